@@ -1,0 +1,552 @@
+//! The aircraft database: the 67 types of Tables 1 and 2, one record each.
+//!
+//! The CSV in `data/aircraft.csv` is embedded at compile time, so the default needs no
+//! file; a user's CSV with the same columns can be loaded instead. Every value is
+//! range-checked on load, and an error names the row, the column and the value.
+
+use crate::constants::{GAMMA, G_ISA_M_S2, P_TP_ISA_PA};
+use crate::error::ModelError;
+use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
+
+/// The embedded database text (Tables 1 and 2 of the paper).
+pub const EMBEDDED_CSV: &str = include_str!("../data/aircraft.csv");
+
+/// One row of the CSV, exactly as written (units in the column names).
+///
+/// Table 1 (engines; thrust and fuel flows are total-aircraft values) and Table 2
+/// (airframe and design optimum).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AircraftRecord {
+    /// ICAO aircraft type designator, e.g. "A320".
+    pub icao: String,
+    /// Year of first flight of the type.
+    pub first_flight_year: u16,
+    /// Nominal engine overall pressure ratio (OPR).
+    pub nominal_opr: f64,
+    /// Nominal engine bypass ratio (BPR), used by Eq. (29).
+    pub nominal_bpr: f64,
+    /// Maximum take-off static thrust (F00)_ISA, all engines, kN.
+    pub max_takeoff_thrust_kn: f64,
+    /// Fuel flow at maximum take-off thrust, all engines, kg/s (Section 8).
+    pub max_takeoff_fuel_flow_kg_s: f64,
+    /// Fuel flow at flight idle, sea-level static, all engines, kg/s (Eq. 65).
+    pub flight_idle_fuel_flow_kg_s: f64,
+    /// Engine characteristic Mach number M_EC (Eq. E4).
+    pub m_ec: f64,
+    /// Engine characteristic throttle ratio TR_EC (Eq. E4).
+    pub tr_ec: f64,
+    /// Overall efficiency at the design optimum (η_o)_DO.
+    pub eta_o_do: f64,
+    /// η₁ of the engine paper (Ref. 6); kept for completeness, unused here.
+    pub eta_1: f64,
+    /// Total thrust coefficient at the design optimum (C_T)_DO (= drag coefficient).
+    pub c_t_do: f64,
+    /// Turbine entry temperature at maximum continuous climb (TET)_MCC, K.
+    pub tet_mcc_k: f64,
+    /// Reference wing area S_ref (Airbus definition), m².
+    pub wing_area_m2: f64,
+    /// Wing span s, m.
+    pub wing_span_m: f64,
+    /// Maximum fuselage width b_f, m.
+    pub fuselage_width_m: f64,
+    /// Wing quarter-chord sweep Λ_w, degrees.
+    pub sweep_deg: f64,
+    /// Zero-lift drag factor ψ₀ of Eq. (32).
+    pub psi_0: f64,
+    /// Weight parameter ψ₆ of Eq. (49) (gives MTOM).
+    pub psi_6: f64,
+    /// Design optimum Mach number M_DO.
+    pub m_do: f64,
+    /// Reynolds number at the design optimum (R^ac)_DO (check value, Eq. 34).
+    pub reynolds_do: f64,
+    /// Lift coefficient at the design optimum (C_L)_DO.
+    pub c_l_do: f64,
+    /// Technology-level Mach number (M_TF)^ac of Eq. (41).
+    pub m_tf: f64,
+    /// Wave-drag coefficient j₁ of Eq. (42).
+    pub j_1: f64,
+    /// Wave-drag onset j₂ of Eq. (42).
+    pub j_2: f64,
+    /// Maximum certified flight level (FL)_MO (cabin-pressure limit, Eq. 58).
+    pub fl_mo: f64,
+    /// Maximum operating Mach number M_MO.
+    pub m_mo: f64,
+    /// 1 if e_LS of Eq. (35) is multiplied by 1.075 (winglets; see the CSV header).
+    pub winglets: u8,
+}
+
+/// Column names in CSV order; the CSV header must match them exactly.
+pub const COLUMNS: [&str; 28] = [
+    "icao",
+    "first_flight_year",
+    "nominal_opr",
+    "nominal_bpr",
+    "max_takeoff_thrust_kn",
+    "max_takeoff_fuel_flow_kg_s",
+    "flight_idle_fuel_flow_kg_s",
+    "m_ec",
+    "tr_ec",
+    "eta_o_do",
+    "eta_1",
+    "c_t_do",
+    "tet_mcc_k",
+    "wing_area_m2",
+    "wing_span_m",
+    "fuselage_width_m",
+    "sweep_deg",
+    "psi_0",
+    "psi_6",
+    "m_do",
+    "reynolds_do",
+    "c_l_do",
+    "m_tf",
+    "j_1",
+    "j_2",
+    "fl_mo",
+    "m_mo",
+    "winglets",
+];
+
+/// Winglet multiplier on e_LS (see `AircraftRecord::winglets`).
+pub const WINGLET_OSWALD_FACTOR: f64 = 1.075;
+
+/// An aircraft ready for evaluation: the record plus quantities derived once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Aircraft {
+    pub record: AircraftRecord,
+    /// Maximum take-off mass from ψ₆, Eq. (49), kg.
+    pub mtom_kg: f64,
+    /// Aspect ratio AR = s²/S_ref, Eq. (31).
+    pub aspect_ratio: f64,
+    /// Fuselage interference δ₂ = 2 (b_f/s)², Eq. (36).
+    pub delta_2: f64,
+    /// cos Λ_w.
+    pub cos_sweep: f64,
+    /// Characteristic length l = S_ref^½, m (Eq. 34).
+    pub reference_length_m: f64,
+    /// Wave-drag variable at the design optimum X_DO, Eq. (43).
+    pub x_do: f64,
+    /// Engine exponent η₂ = 0.65 (1 − 0.035 BPR), Eq. (29).
+    pub eta_2: f64,
+    /// Oswald multiplier: 1.075 with winglets, else 1.
+    pub oswald_multiplier: f64,
+}
+
+impl Aircraft {
+    /// Builds an aircraft from a record after checking every value. `row` is for messages.
+    pub fn from_record(record: AircraftRecord, row: usize) -> Result<Aircraft, ModelError> {
+        validate(&record, row)?;
+        let r = &record;
+        let cos_sweep = r.sweep_deg.to_radians().cos();
+        let mtom_kg =
+            r.psi_6 * 0.5 * GAMMA * P_TP_ISA_PA * r.m_do * r.m_do * r.wing_area_m2 / G_ISA_M_S2;
+        let x_do = r.m_do * cos_sweep / (r.m_tf - 0.10 * r.c_l_do / (cos_sweep * cos_sweep));
+        Ok(Aircraft {
+            mtom_kg,
+            aspect_ratio: r.wing_span_m * r.wing_span_m / r.wing_area_m2,
+            delta_2: 2.0 * (r.fuselage_width_m / r.wing_span_m).powi(2),
+            cos_sweep,
+            reference_length_m: r.wing_area_m2.sqrt(),
+            x_do,
+            eta_2: 0.65 * (1.0 - 0.035 * r.nominal_bpr),
+            oswald_multiplier: if r.winglets == 1 {
+                WINGLET_OSWALD_FACTOR
+            } else {
+                1.0
+            },
+            record,
+        })
+    }
+
+    /// ICAO type code.
+    pub fn icao(&self) -> &str {
+        &self.record.icao
+    }
+}
+
+/// Plausible range of each numeric column; a value outside is "physically impossible".
+fn column_range(column: &str) -> (f64, f64) {
+    match column {
+        "first_flight_year" => (1950.0, 2100.0),
+        "nominal_opr" => (2.0, 100.0),
+        "nominal_bpr" => (0.0, 20.0),
+        "max_takeoff_thrust_kn" => (1.0, 5000.0),
+        "max_takeoff_fuel_flow_kg_s" => (0.01, 50.0),
+        "flight_idle_fuel_flow_kg_s" => (0.001, 10.0),
+        "m_ec" => (0.2, 1.0),
+        "tr_ec" => (1.0, 20.0),
+        "eta_o_do" | "eta_1" => (0.01, 0.8),
+        "c_t_do" => (0.001, 0.2),
+        "tet_mcc_k" => (700.0, 2500.0),
+        "wing_area_m2" => (5.0, 2000.0),
+        "wing_span_m" => (5.0, 150.0),
+        "fuselage_width_m" => (0.5, 15.0),
+        "sweep_deg" => (0.0, 60.0),
+        "psi_0" => (1.0, 30.0),
+        "psi_6" => (0.05, 3.0),
+        "m_do" => (0.3, 0.95),
+        "reynolds_do" => (1e6, 1e10),
+        "c_l_do" => (0.1, 1.5),
+        "m_tf" => (0.4, 1.2),
+        "j_1" => (0.0, 1.0),
+        "j_2" => (0.3, 1.5),
+        "fl_mo" => (100.0, 650.0),
+        "m_mo" => (0.3, 1.2),
+        "winglets" => (0.0, 1.0),
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
+fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
+    let bad = |column: &str, value: String, reason: String| ModelError::Database {
+        row,
+        column: column.to_string(),
+        value,
+        reason,
+    };
+    if r.icao.trim().is_empty() || r.icao.len() > 8 {
+        return Err(bad(
+            "icao",
+            r.icao.clone(),
+            "must be a type code of 1 to 8 characters".into(),
+        ));
+    }
+    let values: [(&str, f64); 27] = [
+        ("first_flight_year", r.first_flight_year as f64),
+        ("nominal_opr", r.nominal_opr),
+        ("nominal_bpr", r.nominal_bpr),
+        ("max_takeoff_thrust_kn", r.max_takeoff_thrust_kn),
+        ("max_takeoff_fuel_flow_kg_s", r.max_takeoff_fuel_flow_kg_s),
+        ("flight_idle_fuel_flow_kg_s", r.flight_idle_fuel_flow_kg_s),
+        ("m_ec", r.m_ec),
+        ("tr_ec", r.tr_ec),
+        ("eta_o_do", r.eta_o_do),
+        ("eta_1", r.eta_1),
+        ("c_t_do", r.c_t_do),
+        ("tet_mcc_k", r.tet_mcc_k),
+        ("wing_area_m2", r.wing_area_m2),
+        ("wing_span_m", r.wing_span_m),
+        ("fuselage_width_m", r.fuselage_width_m),
+        ("sweep_deg", r.sweep_deg),
+        ("psi_0", r.psi_0),
+        ("psi_6", r.psi_6),
+        ("m_do", r.m_do),
+        ("reynolds_do", r.reynolds_do),
+        ("c_l_do", r.c_l_do),
+        ("m_tf", r.m_tf),
+        ("j_1", r.j_1),
+        ("j_2", r.j_2),
+        ("fl_mo", r.fl_mo),
+        ("m_mo", r.m_mo),
+        ("winglets", r.winglets as f64),
+    ];
+    for (column, value) in values {
+        let (lo, hi) = column_range(column);
+        if !(value.is_finite() && value >= lo && value <= hi) {
+            return Err(bad(
+                column,
+                value.to_string(),
+                format!("outside the physically possible range [{lo}, {hi}]"),
+            ));
+        }
+    }
+    if r.flight_idle_fuel_flow_kg_s >= r.max_takeoff_fuel_flow_kg_s {
+        return Err(bad(
+            "flight_idle_fuel_flow_kg_s",
+            r.flight_idle_fuel_flow_kg_s.to_string(),
+            "must be below max_takeoff_fuel_flow_kg_s".into(),
+        ));
+    }
+    if r.fuselage_width_m >= r.wing_span_m {
+        return Err(bad(
+            "fuselage_width_m",
+            r.fuselage_width_m.to_string(),
+            "must be below wing_span_m".into(),
+        ));
+    }
+    if r.m_mo < r.m_do {
+        return Err(bad(
+            "m_mo",
+            r.m_mo.to_string(),
+            "must not be below m_do".into(),
+        ));
+    }
+    let cos2 = r.sweep_deg.to_radians().cos().powi(2);
+    if r.m_tf - 0.10 * r.c_l_do / cos2 <= 0.0 {
+        return Err(bad(
+            "m_tf",
+            r.m_tf.to_string(),
+            "gives a non-positive crest-critical Mach number at (C_L)_DO (Eq. 41)".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// A set of aircraft, looked up by ICAO code.
+#[derive(Debug, Clone)]
+pub struct AircraftDatabase {
+    aircraft: Vec<Aircraft>,
+}
+
+impl AircraftDatabase {
+    /// The embedded database (parsed once, on first use).
+    pub fn embedded() -> &'static AircraftDatabase {
+        static DB: OnceLock<AircraftDatabase> = OnceLock::new();
+        DB.get_or_init(|| {
+            AircraftDatabase::from_csv_str(EMBEDDED_CSV)
+                .expect("the embedded aircraft database is valid (checked by tests)")
+        })
+    }
+
+    /// Parses a CSV text with the columns of `COLUMNS` ('#' lines are comments).
+    pub fn from_csv_str(text: &str) -> Result<AircraftDatabase, ModelError> {
+        let mut reader = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes());
+        let headers = reader
+            .headers()
+            .map_err(|e| ModelError::Database {
+                row: 0,
+                column: String::new(),
+                value: String::new(),
+                reason: format!("unreadable header: {e}"),
+            })?
+            .clone();
+        for column in COLUMNS {
+            if !headers.iter().any(|h| h == column) {
+                return Err(ModelError::Database {
+                    row: 0,
+                    column: column.to_string(),
+                    value: String::new(),
+                    reason: "missing column in the header".into(),
+                });
+            }
+        }
+        let mut aircraft: Vec<Aircraft> = Vec::new();
+        for (i, result) in reader.records().enumerate() {
+            let row = i + 1;
+            let record = result.map_err(|e| ModelError::Database {
+                row,
+                column: String::new(),
+                value: String::new(),
+                reason: format!("unreadable row: {e}"),
+            })?;
+            let parsed: AircraftRecord = record
+                .deserialize(Some(&headers))
+                .map_err(|e| describe_field_error(&e, &record, &headers, row))?;
+            if aircraft.iter().any(|a| a.record.icao == parsed.icao) {
+                return Err(ModelError::Database {
+                    row,
+                    column: "icao".into(),
+                    value: parsed.icao.clone(),
+                    reason: "duplicate aircraft type".into(),
+                });
+            }
+            aircraft.push(Aircraft::from_record(parsed, row)?);
+        }
+        if aircraft.is_empty() {
+            return Err(ModelError::Database {
+                row: 0,
+                column: String::new(),
+                value: String::new(),
+                reason: "no aircraft rows".into(),
+            });
+        }
+        Ok(AircraftDatabase { aircraft })
+    }
+
+    /// Reads and parses a CSV file.
+    pub fn from_csv_path(
+        path: impl AsRef<std::path::Path>,
+    ) -> Result<AircraftDatabase, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_csv_str(&text)
+    }
+
+    /// The aircraft with this ICAO code (case-insensitive), or an error with suggestions.
+    pub fn get(&self, code: &str) -> Result<&Aircraft, ModelError> {
+        let wanted = code.trim();
+        self.aircraft
+            .iter()
+            .find(|a| a.record.icao.eq_ignore_ascii_case(wanted))
+            .ok_or_else(|| ModelError::UnknownAircraft {
+                code: code.to_string(),
+                suggestions: self.suggest(wanted),
+            })
+    }
+
+    /// Up to three known codes nearest to `code` (edit distance ≤ 2).
+    pub fn suggest(&self, code: &str) -> Vec<String> {
+        let wanted = code.to_ascii_uppercase();
+        let mut scored: Vec<(usize, &str)> = self
+            .aircraft
+            .iter()
+            .map(|a| {
+                (
+                    edit_distance(&wanted, &a.record.icao),
+                    a.record.icao.as_str(),
+                )
+            })
+            .filter(|(d, _)| *d <= 2)
+            .collect();
+        scored.sort();
+        scored
+            .into_iter()
+            .take(3)
+            .map(|(_, c)| c.to_string())
+            .collect()
+    }
+
+    pub fn len(&self) -> usize {
+        self.aircraft.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.aircraft.is_empty()
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Aircraft> {
+        self.aircraft.iter()
+    }
+
+    /// The aircraft at a position (database order), if any.
+    pub fn by_index(&self, index: usize) -> Option<&Aircraft> {
+        self.aircraft.get(index)
+    }
+}
+
+/// Turns a serde field error into one naming the row, column and value.
+fn describe_field_error(
+    error: &csv::Error,
+    record: &csv::StringRecord,
+    headers: &csv::StringRecord,
+    row: usize,
+) -> ModelError {
+    let field = match error.kind() {
+        csv::ErrorKind::Deserialize { err, .. } => err.field(),
+        _ => None,
+    };
+    match field {
+        Some(index) => {
+            let index = index as usize;
+            ModelError::Database {
+                row,
+                column: headers.get(index).unwrap_or("").to_string(),
+                value: record.get(index).unwrap_or("").to_string(),
+                reason: "not a valid number".into(),
+            }
+        }
+        None => ModelError::Database {
+            row,
+            column: String::new(),
+            value: String::new(),
+            reason: error.to_string(),
+        },
+    }
+}
+
+/// Levenshtein distance between two short ASCII strings.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            let cost = usize::from(ca != cb);
+            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_database_has_all_67_types() {
+        let db = AircraftDatabase::embedded();
+        assert_eq!(db.len(), 67);
+        assert_eq!(db.iter().filter(|a| a.record.winglets == 1).count(), 14);
+    }
+
+    #[test]
+    fn mtom_from_psi6() {
+        // Eq. (49) for the A320: ψ6 = 0.656, M_DO = 0.753, S = 122.4 m² → 73.5 t.
+        let a = AircraftDatabase::embedded().get("a320").unwrap();
+        assert!((a.mtom_kg - 73_547.0).abs() < 20.0, "{}", a.mtom_kg);
+    }
+
+    #[test]
+    fn unknown_code_suggests_neighbours() {
+        let err = AircraftDatabase::embedded().get("A32O").unwrap_err();
+        match &err {
+            ModelError::UnknownAircraft { suggestions, .. } => {
+                assert!(suggestions.contains(&"A320".to_string()), "{suggestions:?}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(err.to_string().contains("did you mean"));
+    }
+
+    fn header() -> String {
+        COLUMNS.join(",")
+    }
+
+    const A320_ROW: &str = "A320,1987,27,5.6,225,2.15,0.22,0.701,5.59,0.309,0.358,0.0347,1529,122.4,34.10,3.95,25.0,8.40,0.656,0.753,5.59E+07,0.590,0.750,0.073,0.869,410,0.82,0";
+
+    #[test]
+    fn user_csv_loads() {
+        let db = AircraftDatabase::from_csv_str(&format!("{}\n{}\n", header(), A320_ROW)).unwrap();
+        assert_eq!(db.len(), 1);
+    }
+
+    #[test]
+    fn user_csv_errors_name_row_column_value() {
+        // Missing column.
+        let text = format!("{}\n{}\n", header().replace(",psi_6", ""), A320_ROW);
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("psi_6") && e.contains("missing"), "{e}");
+        // Not a number.
+        let text = format!("{}\n{}\n", header(), A320_ROW.replace(",8.40,", ",eight,"));
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("row 1") && e.contains("psi_0") && e.contains("eight"),
+            "{e}"
+        );
+        // Duplicate.
+        let text = format!("{}\n{}\n{}\n", header(), A320_ROW, A320_ROW);
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("row 2") && e.contains("duplicate"), "{e}");
+        // Physically impossible: negative wing area.
+        let text = format!(
+            "{}\n{}\n",
+            header(),
+            A320_ROW.replace(",122.4,", ",-122.4,")
+        );
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("wing_area_m2") && e.contains("-122.4"), "{e}");
+    }
+
+    #[test]
+    fn edit_distance_basics() {
+        assert_eq!(edit_distance("A320", "A320"), 0);
+        assert_eq!(edit_distance("A32O", "A320"), 1);
+        assert_eq!(edit_distance("B77", "B77W"), 1);
+    }
+}

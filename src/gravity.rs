@@ -1,0 +1,90 @@
+//! Gravity: local g from latitude and height (Appendix A) and the Eötvös/Coriolis
+//! correction for an aircraft moving over the rotating Earth (Eq. 7).
+
+use crate::constants::*;
+
+/// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
+pub fn earth_radius_m(latitude_deg: f64) -> f64 {
+    let ratio_sq = (EARTH_POLAR_RADIUS_M / EARTH_EQUATORIAL_RADIUS_M).powi(2);
+    let cos_phi = latitude_deg.to_radians().cos();
+    EARTH_EQUATORIAL_RADIUS_M * (ratio_sq / (1.0 - (1.0 - ratio_sq) * cos_phi * cos_phi)).sqrt()
+}
+
+/// Sea-level gravity from the International Gravity Formula, Eq. (A5), m/s².
+pub fn sea_level_gravity_m_s2(latitude_deg: f64) -> f64 {
+    let s2 = latitude_deg.to_radians().sin().powi(2);
+    G_ISA_M_S2 * 0.997_316 * (1.0 + 0.001_931_85 * s2) / (1.0 - 0.006_694_38 * s2).sqrt()
+}
+
+/// Local gravity g at a latitude and geometric height, Eqs (A2)–(A5), m/s².
+///
+/// Uses the exact inverse-square form of Eq. (A3), r²/(r + h)².
+pub fn gravity_m_s2(latitude_deg: f64, geometric_height_m: f64) -> f64 {
+    let r = earth_radius_m(latitude_deg);
+    let ratio = r / (r + geometric_height_m);
+    sea_level_gravity_m_s2(latitude_deg) * ratio * ratio
+}
+
+/// Net vertical acceleration g_n including the Eötvös effect, Eq. (7), m/s².
+///
+/// `track_deg` is the ground track β_t from true North; eastward flight (β_t = 90°)
+/// reduces g_n, and every ground speed adds a centrifugal −V_G²/(r + h).
+pub fn net_gravity_m_s2(
+    gravity_m_s2: f64,
+    latitude_deg: f64,
+    geometric_height_m: f64,
+    groundspeed_m_s: f64,
+    track_deg: f64,
+) -> f64 {
+    let r = earth_radius_m(latitude_deg);
+    gravity_m_s2
+        - 2.0
+            * EARTH_ROTATION_RAD_S
+            * groundspeed_m_s
+            * track_deg.to_radians().sin()
+            * latitude_deg.to_radians().cos()
+        - groundspeed_m_s * groundspeed_m_s / (r + geometric_height_m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sea_level_gravity_equator_and_pole() {
+        // Somigliana: 9.7803 m/s² at the equator, 9.8322 m/s² at the poles.
+        assert!((sea_level_gravity_m_s2(0.0) - 9.78033).abs() < 1e-4);
+        assert!((sea_level_gravity_m_s2(90.0) - 9.83219).abs() < 2e-4);
+        // Paper: +0.25 % at the poles relative to (g_SL)_ISA.
+        let pole = sea_level_gravity_m_s2(90.0) / G_ISA_M_S2 - 1.0;
+        assert!((pole - 0.0026).abs() < 3e-4);
+    }
+
+    #[test]
+    fn radius_at_equator_and_pole() {
+        assert!((earth_radius_m(0.0) - EARTH_EQUATORIAL_RADIUS_M).abs() < 1e-6);
+        assert!((earth_radius_m(90.0) - EARTH_POLAR_RADIUS_M).abs() < 1e-3);
+    }
+
+    #[test]
+    fn altitude_reduces_gravity_by_about_half_a_percent_at_15_km() {
+        let g = gravity_m_s2(0.0, 15_000.0) / G_ISA_M_S2 - 1.0;
+        // Paper: -0.75 % at 15,000 m at the equator.
+        assert!((g + 0.0074).abs() < 5e-4, "{g}");
+    }
+
+    #[test]
+    fn eotvos_matches_footnote_7() {
+        // Footnote 7: ±0.035 m/s² at the equator, FL360, M0.85 east or west in ISA.
+        let v = 0.85 * 295.07;
+        let h = 10_973.0;
+        let g = gravity_m_s2(0.0, h);
+        let east = net_gravity_m_s2(g, 0.0, h, v, 90.0) - g;
+        let west = net_gravity_m_s2(g, 0.0, h, v, 270.0) - g;
+        let centrifugal = -v * v / (earth_radius_m(0.0) + h);
+        assert!(((east - centrifugal) + 0.0366).abs() < 2e-3, "{east}");
+        assert!(((west - centrifugal) - 0.0366).abs() < 2e-3, "{west}");
+        // Paper: about -0.01 m/s² from flight speed alone.
+        assert!((centrifugal + 0.0098).abs() < 1e-3);
+    }
+}
