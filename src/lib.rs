@@ -20,13 +20,16 @@ pub mod atmosphere;
 pub mod constants;
 pub mod engine;
 pub mod error;
+pub mod ffi;
 pub mod flags;
 pub mod flight_idle;
 pub mod gravity;
+pub mod integration;
 pub mod kinematics;
 pub mod limits;
 pub mod lto;
 pub mod performance;
+pub mod trajectory;
 
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
 pub use atmosphere::Atmosphere;

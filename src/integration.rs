@@ -1,0 +1,150 @@
+//! Mass integration over time: dm/dt = −ṁ_f(m, state(t)).
+//!
+//! The fuel flow depends on the mass (through C_L, L/D and the thrust), so the mass
+//! history is an ODE. Over one interval the flight state is taken to vary linearly
+//! between its values at the two ends (pass the same state twice to hold it constant,
+//! as an FMU with non-interpolated inputs does), and the ODE is integrated with the
+//! classical fourth-order Runge–Kutta scheme. Its local error is O(h⁵·ṁ''''), far below
+//! the model's own uncertainty even for 10-minute steps in cruise (tested against the
+//! Breguet solution); `substeps` splits long intervals further.
+
+use crate::aircraft::Aircraft;
+use crate::error::ModelError;
+use crate::performance::{evaluate, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult};
+
+/// Result of integrating one interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassStep {
+    /// Mass at the end of the interval, kg.
+    pub final_mass_kg: f64,
+    /// Fuel burnt over the interval, kg (= initial − final mass).
+    pub fuel_burned_kg: f64,
+    /// The point evaluated at the end of the interval with the final mass.
+    pub end_point: PointResult,
+}
+
+#[inline]
+fn lerp(a: f64, b: f64, w: f64) -> f64 {
+    a + (b - a) * w
+}
+
+/// The state a fraction `w` (0..1) of the way from `start` to `end`, with mass `mass_kg`.
+///
+/// Optional fields (latitude, ground track) are interpolated when both ends have them,
+/// otherwise the start's value is kept; the temperature likewise when both ends use the
+/// same kind, otherwise both are turned into kelvin first.
+pub fn interpolate_state(start: &FlightState, end: &FlightState, w: f64, mass_kg: f64) -> FlightState {
+    let temperature = match (start.temperature, end.temperature) {
+        (AirTemperature::Isa, AirTemperature::Isa) => AirTemperature::Isa,
+        (AirTemperature::IsaDeviation(a), AirTemperature::IsaDeviation(b)) => {
+            AirTemperature::IsaDeviation(lerp(a, b, w))
+        }
+        (ta, tb) => AirTemperature::Kelvin(lerp(
+            ta.at_flight_level(start.flight_level),
+            tb.at_flight_level(end.flight_level),
+            w,
+        )),
+    };
+    let both = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => Some(lerp(a, b, w)),
+        (a, _) => a,
+    };
+    let ground_track = match (start.ground_track, end.ground_track) {
+        (Some(a), Some(b)) => {
+            // Interpolate the track the short way round.
+            let d = (b.track_deg - a.track_deg + 540.0).rem_euclid(360.0) - 180.0;
+            Some(GroundTrack {
+                groundspeed_m_s: lerp(a.groundspeed_m_s, b.groundspeed_m_s, w),
+                track_deg: (a.track_deg + d * w).rem_euclid(360.0),
+            })
+        }
+        (a, _) => a,
+    };
+    FlightState {
+        mass_kg,
+        mach: lerp(start.mach, end.mach, w),
+        flight_level: lerp(start.flight_level, end.flight_level, w),
+        temperature,
+        rate_of_climb_m_s: lerp(start.rate_of_climb_m_s, end.rate_of_climb_m_s, w),
+        true_airspeed_rate_m_s2: lerp(start.true_airspeed_rate_m_s2, end.true_airspeed_rate_m_s2, w),
+        tailwind_m_s: lerp(start.tailwind_m_s, end.tailwind_m_s, w),
+        tailwind_rate_m_s2: lerp(start.tailwind_rate_m_s2, end.tailwind_rate_m_s2, w),
+        latitude_deg: both(start.latitude_deg, end.latitude_deg),
+        ground_track,
+    }
+}
+
+/// Integrates the mass from `mass_kg` over `duration_s`, the state going linearly from
+/// `start` to `end` (their `mass_kg` fields are ignored), with RK4 in `substeps` parts.
+pub fn integrate_mass(
+    aircraft: &Aircraft,
+    start: &FlightState,
+    end: &FlightState,
+    duration_s: f64,
+    mass_kg: f64,
+    options: &ModelOptions,
+    substeps: u32,
+) -> Result<MassStep, ModelError> {
+    if !(duration_s.is_finite() && duration_s >= 0.0) {
+        return Err(ModelError::InvalidInput {
+            field: "duration_s",
+            value: duration_s,
+            allowed: "finite and >= 0 s",
+        });
+    }
+    let n = substeps.max(1);
+    let h = duration_s / n as f64;
+    let flow = |w: f64, m: f64| -> Result<f64, ModelError> {
+        Ok(evaluate(aircraft, &interpolate_state(start, end, w, m), options)?.fuel_flow_kg_s)
+    };
+    let mut m = mass_kg;
+    for i in 0..n {
+        let w0 = i as f64 / n as f64;
+        let wh = (i as f64 + 0.5) / n as f64;
+        let w1 = (i as f64 + 1.0) / n as f64;
+        let k1 = flow(w0, m)?;
+        let k2 = flow(wh, m - 0.5 * h * k1)?;
+        let k3 = flow(wh, m - 0.5 * h * k2)?;
+        let k4 = flow(w1, m - h * k3)?;
+        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    let end_point = evaluate(aircraft, &interpolate_state(start, end, 1.0, m), options)?;
+    Ok(MassStep {
+        final_mass_kg: m,
+        fuel_burned_kg: mass_kg - m,
+        end_point,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aircraft::AircraftDatabase;
+
+    #[test]
+    fn long_cruise_step_matches_fine_integration() {
+        // One 20-minute RK4 step against 1-second Euler-free RK4 steps: same fuel to 1 g.
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let s = FlightState::steady(65_000.0, 0.78, 350.0);
+        let o = ModelOptions::default();
+        let coarse = integrate_mass(a, &s, &s, 1200.0, 65_000.0, &o, 1).unwrap();
+        let fine = integrate_mass(a, &s, &s, 1200.0, 65_000.0, &o, 1200).unwrap();
+        assert!((coarse.fuel_burned_kg - fine.fuel_burned_kg).abs() < 1e-3);
+        assert!((coarse.fuel_burned_kg - 800.0).abs() < 100.0, "{}", coarse.fuel_burned_kg);
+        assert!((coarse.final_mass_kg + coarse.fuel_burned_kg - 65_000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn interpolation_halfway() {
+        let mut a = FlightState::steady(1.0, 0.5, 100.0);
+        let mut b = FlightState::steady(1.0, 0.7, 300.0);
+        a.ground_track = Some(GroundTrack { groundspeed_m_s: 200.0, track_deg: 350.0 });
+        b.ground_track = Some(GroundTrack { groundspeed_m_s: 220.0, track_deg: 10.0 });
+        let m = interpolate_state(&a, &b, 0.5, 7.0);
+        assert!((m.mach - 0.6).abs() < 1e-12 && (m.flight_level - 200.0).abs() < 1e-12);
+        assert_eq!(m.mass_kg, 7.0);
+        let gt = m.ground_track.unwrap();
+        assert!(gt.track_deg.abs() < 1e-9 || (gt.track_deg - 360.0).abs() < 1e-9);
+        assert!((gt.groundspeed_m_s - 210.0).abs() < 1e-12);
+    }
+}

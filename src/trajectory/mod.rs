@@ -1,0 +1,1 @@
+//! Whole-trajectory integration (being built; see the flight-profile issue).
