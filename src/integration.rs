@@ -10,7 +10,9 @@
 
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
-use crate::performance::{evaluate, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult};
+use crate::performance::{
+    evaluate, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+};
 
 /// Result of integrating one interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,7 +35,12 @@ fn lerp(a: f64, b: f64, w: f64) -> f64 {
 /// Optional fields (latitude, ground track) are interpolated when both ends have them,
 /// otherwise the start's value is kept; the temperature likewise when both ends use the
 /// same kind, otherwise both are turned into kelvin first.
-pub fn interpolate_state(start: &FlightState, end: &FlightState, w: f64, mass_kg: f64) -> FlightState {
+pub fn interpolate_state(
+    start: &FlightState,
+    end: &FlightState,
+    w: f64,
+    mass_kg: f64,
+) -> FlightState {
     let temperature = match (start.temperature, end.temperature) {
         (AirTemperature::Isa, AirTemperature::Isa) => AirTemperature::Isa,
         (AirTemperature::IsaDeviation(a), AirTemperature::IsaDeviation(b)) => {
@@ -66,7 +73,11 @@ pub fn interpolate_state(start: &FlightState, end: &FlightState, w: f64, mass_kg
         flight_level: lerp(start.flight_level, end.flight_level, w),
         temperature,
         rate_of_climb_m_s: lerp(start.rate_of_climb_m_s, end.rate_of_climb_m_s, w),
-        true_airspeed_rate_m_s2: lerp(start.true_airspeed_rate_m_s2, end.true_airspeed_rate_m_s2, w),
+        true_airspeed_rate_m_s2: lerp(
+            start.true_airspeed_rate_m_s2,
+            end.true_airspeed_rate_m_s2,
+            w,
+        ),
         tailwind_m_s: lerp(start.tailwind_m_s, end.tailwind_m_s, w),
         tailwind_rate_m_s2: lerp(start.tailwind_rate_m_s2, end.tailwind_rate_m_s2, w),
         latitude_deg: both(start.latitude_deg, end.latitude_deg),
@@ -130,7 +141,11 @@ mod tests {
         let coarse = integrate_mass(a, &s, &s, 1200.0, 65_000.0, &o, 1).unwrap();
         let fine = integrate_mass(a, &s, &s, 1200.0, 65_000.0, &o, 1200).unwrap();
         assert!((coarse.fuel_burned_kg - fine.fuel_burned_kg).abs() < 1e-3);
-        assert!((coarse.fuel_burned_kg - 800.0).abs() < 100.0, "{}", coarse.fuel_burned_kg);
+        assert!(
+            (coarse.fuel_burned_kg - 800.0).abs() < 100.0,
+            "{}",
+            coarse.fuel_burned_kg
+        );
         assert!((coarse.final_mass_kg + coarse.fuel_burned_kg - 65_000.0).abs() < 1e-9);
     }
 
@@ -138,8 +153,14 @@ mod tests {
     fn interpolation_halfway() {
         let mut a = FlightState::steady(1.0, 0.5, 100.0);
         let mut b = FlightState::steady(1.0, 0.7, 300.0);
-        a.ground_track = Some(GroundTrack { groundspeed_m_s: 200.0, track_deg: 350.0 });
-        b.ground_track = Some(GroundTrack { groundspeed_m_s: 220.0, track_deg: 10.0 });
+        a.ground_track = Some(GroundTrack {
+            groundspeed_m_s: 200.0,
+            track_deg: 350.0,
+        });
+        b.ground_track = Some(GroundTrack {
+            groundspeed_m_s: 220.0,
+            track_deg: 10.0,
+        });
         let m = interpolate_state(&a, &b, 0.5, 7.0);
         assert!((m.mach - 0.6).abs() < 1e-12 && (m.flight_level - 200.0).abs() < 1e-12);
         assert_eq!(m.mass_kg, 7.0);
