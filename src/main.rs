@@ -6,7 +6,11 @@ use std::process::ExitCode;
 mod cli;
 
 #[derive(Parser)]
-#[command(name = "psmodel", version, about = "Poll-Schumann aircraft performance model (Aeronaut. J. 2025, part 3)")]
+#[command(
+    name = "psmodel",
+    version,
+    about = "Poll-Schumann aircraft performance model (Aeronaut. J. 2025, part 3)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -1,9 +1,184 @@
-//! `psmodel limits`.
+//! `psmodel limits`: the operating-envelope figures of Section 5 for one aircraft and mass.
+
+use super::common::DatabaseArgs;
+use psmodel::atmosphere::pressure_from_flight_level;
+use psmodel::constants::KNOT_M_S;
+use psmodel::limits::{design_optimum, Envelope};
+use psmodel::Atmosphere;
 
 /// Arguments of `psmodel limits`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// ICAO aircraft type, e.g. A320.
+    #[arg(long)]
+    pub aircraft: String,
+    /// Aircraft mass, kg.
+    #[arg(long)]
+    pub mass_kg: f64,
+    /// Constant deviation from the ISA temperature, K.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub isa_deviation_k: f64,
+    /// Use footnote 12's relaxed boundaries (+20 % lift and throttle ratio).
+    #[arg(long)]
+    pub relaxed: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub database: DatabaseArgs,
+}
 
-pub fn run(_args: &Args) -> Result<(), String> {
-    Err("psmodel limits is not built yet".into())
+/// Flight levels of the speed table.
+const TABLE_LEVELS: [f64; 9] = [50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 390.0, 410.0];
+
+/// Mach range allowed by the manoeuvre boundary at a flight level (scan of Eq. 47), and
+/// the maximum Mach allowed by V_EAS,MO/M_MO there.
+fn mach_range(e: &Envelope, flight_level: f64) -> (Option<(f64, f64)>, f64) {
+    let p = pressure_from_flight_level(flight_level);
+    let m_mo = e.aircraft().record.m_mo;
+    let mut lo = None;
+    let mut hi = None;
+    let mut m: f64 = 0.10;
+    while m <= m_mo + 1e-9 {
+        if e.manoeuvre_min_pressure_pa(m) <= p {
+            lo.get_or_insert(m);
+            hi = Some(m);
+        }
+        m += 0.001;
+    }
+    let max_speed = e
+        .max_speed_max_pressure_pa(m_mo)
+        .map(|p_max| {
+            if p <= p_max {
+                m_mo
+            } else {
+                m_mo * (p_max / p).sqrt()
+            }
+        })
+        .unwrap_or(m_mo);
+    (lo.zip(hi), max_speed)
+}
+
+pub fn run(args: &Args) -> Result<(), String> {
+    let db = args.database.load()?;
+    let ac = db.get(&args.aircraft).map_err(|e| e.to_string())?;
+    let mut e = Envelope::new(
+        ac,
+        args.mass_kg,
+        Atmosphere::with_isa_deviation(args.isa_deviation_k),
+    )
+    .map_err(|e| e.to_string())?;
+    if args.relaxed {
+        e = e.relaxed();
+    }
+    let r = &ac.record;
+    let d = design_optimum(ac);
+    let aero = e.aerodynamic_ceiling();
+    let aero_approx = e.aerodynamic_ceiling_approx();
+    let sc_exact = e.service_ceiling_flight_level(r.m_do);
+    let sc_approx = e.service_ceiling_approx_flight_level();
+    let co = e.crossover();
+    let rows: Vec<serde_json::Value> = TABLE_LEVELS
+        .iter()
+        .map(|&fl| {
+            let (range, max_speed) = mach_range(&e, fl);
+            serde_json::json!({
+                "flight_level": fl,
+                "manoeuvre_min_mach": range.map(|r| r.0),
+                "manoeuvre_max_mach": range.map(|r| r.1),
+                "max_operating_mach": max_speed,
+                "service_ceiling_residual_climb_m_s": e.residual_climb_rate_m_s(r.m_do.min(max_speed), fl),
+                "max_climb_thrust_n": e.max_climb_thrust_n(r.m_do.min(max_speed), fl),
+            })
+        })
+        .collect();
+    if args.json {
+        let v = serde_json::json!({
+            "aircraft": ac.icao(),
+            "mass_kg": args.mass_kg,
+            "mtom_kg": ac.mtom_kg,
+            "isa_deviation_k": args.isa_deviation_k,
+            "relaxed": args.relaxed,
+            "design_optimum": d,
+            "aerodynamic_ceiling": aero,
+            "aerodynamic_ceiling_approx": aero_approx,
+            "service_ceiling_flight_level_at_m_do": sc_exact,
+            "service_ceiling_approx_flight_level": sc_approx,
+            "cabin_pressure_flight_level": e.cabin_pressure_flight_level(),
+            "max_operating_eas_m_s": e.max_eas_m_s(),
+            "max_operating_mach": r.m_mo,
+            "crossover": co,
+            "levels": rows,
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    println!(
+        "{} at {:.0} kg ({:.3} MTOM, MTOM {:.0} kg), ISA{:+} K{}",
+        ac.icao(),
+        args.mass_kg,
+        args.mass_kg / ac.mtom_kg,
+        ac.mtom_kg,
+        args.isa_deviation_k,
+        if args.relaxed {
+            ", relaxed (footnote 12)"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "design optimum (Eq 48)       M {:.3} FL{:.1} at {:.0} kg",
+        d.point.mach, d.point.flight_level, d.mass_kg
+    );
+    println!(
+        "aerodynamic ceiling (D1-D4)  M {:.3} FL{:.1}   (Eqs 52-53: M {:.3} FL{:.1})",
+        aero.mach, aero.flight_level, aero_approx.mach, aero_approx.flight_level
+    );
+    match sc_exact {
+        Some(fl) => println!(
+            "service ceiling at M_DO      FL{fl:.1} (exact, Eq E2)   FL{sc_approx:.1} (approx, E7-E13)"
+        ),
+        None => println!("service ceiling at M_DO      none: 300 ft/min not reachable (approx FL{sc_approx:.1})"),
+    }
+    println!(
+        "cabin-pressure limit         FL{:.0}",
+        e.cabin_pressure_flight_level()
+    );
+    println!(
+        "max operating speed          {:.1} kt EAS (Eq 63) / M {:.2}, crossover FL{:.1} (Eq 62)",
+        e.max_eas_m_s() / KNOT_M_S,
+        r.m_mo,
+        co.flight_level
+    );
+    println!();
+    println!(
+        "{:>6} {:>16} {:>10} {:>18} {:>14}",
+        "FL", "buffet Mach", "max Mach", "residual ROC ft/min", "max thrust kN"
+    );
+    for row in &rows {
+        let range = match (
+            row["manoeuvre_min_mach"].as_f64(),
+            row["manoeuvre_max_mach"].as_f64(),
+        ) {
+            (Some(a), Some(b)) => format!("{a:.3}-{b:.3}"),
+            _ => "none".to_string(),
+        };
+        println!(
+            "{:>6.0} {:>16} {:>10.3} {:>18.0} {:>14.1}",
+            row["flight_level"].as_f64().unwrap_or(f64::NAN),
+            range,
+            row["max_operating_mach"].as_f64().unwrap_or(f64::NAN),
+            row["service_ceiling_residual_climb_m_s"]
+                .as_f64()
+                .unwrap_or(f64::NAN)
+                * 60.0
+                / 0.3048,
+            row["max_climb_thrust_n"].as_f64().unwrap_or(f64::NAN) / 1000.0
+        );
+    }
+    println!("(residual ROC and max climb thrust at min(M_DO, max Mach), Eqs E1 and E6)");
+    Ok(())
 }
