@@ -13,7 +13,7 @@ pub struct Args {
     #[arg(long)]
     pub aircraft: String,
     /// Aircraft mass, kg.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mass_kg: f64,
     /// Constant deviation from the ISA temperature, K.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]

@@ -12,13 +12,13 @@ pub struct Args {
     #[arg(long)]
     pub aircraft: String,
     /// Aircraft mass, kg.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mass_kg: f64,
     /// Flight Mach number.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mach: f64,
     /// Flight level (pressure altitude / 100 ft).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub flight_level: f64,
     /// Static air temperature, K (default: ISA).
     #[arg(long, conflicts_with = "isa_deviation_k")]
