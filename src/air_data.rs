@@ -104,6 +104,21 @@ pub fn impact_to_dynamic_pressure_series(mach: f64) -> f64 {
     1.0 + m2 / 4.0 + (2.0 - GAMMA) * m2 * m2 / 24.0
 }
 
+/// Approximate Mach from impact and static pressure, Eq. (B8) (series form of B7).
+#[inline]
+pub fn mach_from_impact_pressure_approx(impact_pressure_pa: f64, static_pressure_pa: f64) -> f64 {
+    (2.0 * ((2.0 / GAMMA * impact_pressure_pa / static_pressure_pa + 1.0).sqrt() - 1.0)).sqrt()
+}
+
+/// One speed, given in any of the four ways the air data system reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    Mach(f64),
+    TrueAirspeedMS(f64),
+    CalibratedAirspeedMS(f64),
+    EquivalentAirspeedMS(f64),
+}
+
 /// All four speeds of one flight condition, m/s and Mach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Airspeeds {
@@ -122,6 +137,17 @@ impl Airspeeds {
             calibrated_airspeed_m_s: cas_from_mach_m_s(mach, static_pressure_pa),
             equivalent_airspeed_m_s: eas_from_mach_m_s(mach, static_pressure_pa),
         }
+    }
+
+    /// Every airspeed from any one of them at a static pressure and air temperature.
+    pub fn from_speed(speed: Speed, static_pressure_pa: f64, air_temperature_k: f64) -> Self {
+        let mach = match speed {
+            Speed::Mach(m) => m,
+            Speed::TrueAirspeedMS(v) => mach_from_true_airspeed(v, air_temperature_k),
+            Speed::CalibratedAirspeedMS(v) => mach_from_cas(v, static_pressure_pa),
+            Speed::EquivalentAirspeedMS(v) => mach_from_eas(v, static_pressure_pa),
+        };
+        Self::from_mach(mach, static_pressure_pa, air_temperature_k)
     }
 }
 
@@ -167,6 +193,27 @@ mod tests {
         let m: f64 = 0.8;
         let exact = impact_pressure_pa(m, 1.0) / dynamic_pressure_pa(m, 1.0);
         assert!((impact_to_dynamic_pressure_series(m) - exact).abs() < 5e-4);
+    }
+
+    #[test]
+    fn every_speed_converts_to_the_others() {
+        let p = pressure_from_flight_level(350.0);
+        let t = 230.0;
+        let a = Airspeeds::from_mach(0.8, p, t);
+        for s in [
+            Speed::TrueAirspeedMS(a.true_airspeed_m_s),
+            Speed::CalibratedAirspeedMS(a.calibrated_airspeed_m_s),
+            Speed::EquivalentAirspeedMS(a.equivalent_airspeed_m_s),
+        ] {
+            let b = Airspeeds::from_speed(s, p, t);
+            assert!((b.mach - 0.8).abs() < 1e-12, "{s:?}");
+        }
+        // CAS > EAS at altitude (compressibility), TAS > both.
+        assert!(a.calibrated_airspeed_m_s > a.equivalent_airspeed_m_s);
+        assert!(a.true_airspeed_m_s > a.calibrated_airspeed_m_s);
+        // Eq. (B8) is a good approximation at M0.8 (< 1 %).
+        let approx = mach_from_impact_pressure_approx(impact_pressure_pa(0.8, p), p);
+        assert!((approx - 0.8).abs() < 0.008, "{approx}");
     }
 
     #[test]

@@ -72,18 +72,46 @@ pub struct Efficiency {
     pub overall_efficiency: f64,
 }
 
+/// The engine's normalising values at one Mach number, Eqs (26)–(28): computed once per
+/// point so that iterating on the thrust costs only Eq. (24).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineAtMach {
+    /// (η_o)_B, Eq. (27).
+    pub best_efficiency: f64,
+    /// (C_T)_ηB, Eq. (28).
+    pub thrust_coefficient_at_best_efficiency: f64,
+    /// Σ, Eq. (26).
+    pub sigma: f64,
+}
+
+impl EngineAtMach {
+    #[inline]
+    pub fn new(aircraft: &Aircraft, mach: f64) -> Self {
+        EngineAtMach {
+            best_efficiency: aircraft.record.eta_o_do * best_efficiency_ratio(aircraft, mach),
+            thrust_coefficient_at_best_efficiency: aircraft.record.c_t_do
+                * best_thrust_ratio(aircraft, mach),
+            sigma: sigma(mach),
+        }
+    }
+
+    /// Overall efficiency for a total thrust coefficient, Eqs (22)–(24) and (C1).
+    #[inline]
+    pub fn efficiency(&self, thrust_coefficient: f64) -> Efficiency {
+        let tau = thrust_coefficient / self.thrust_coefficient_at_best_efficiency;
+        Efficiency {
+            best_efficiency: self.best_efficiency,
+            thrust_coefficient_at_best_efficiency: self.thrust_coefficient_at_best_efficiency,
+            normalised_thrust: tau,
+            overall_efficiency: self.best_efficiency * normalised_efficiency(tau, self.sigma),
+        }
+    }
+}
+
 /// Overall efficiency for a total thrust coefficient at a Mach number, Eqs (22)–(29).
 #[inline]
 pub fn overall_efficiency(aircraft: &Aircraft, thrust_coefficient: f64, mach: f64) -> Efficiency {
-    let eta_b = aircraft.record.eta_o_do * best_efficiency_ratio(aircraft, mach);
-    let c_t_b = aircraft.record.c_t_do * best_thrust_ratio(aircraft, mach);
-    let tau = thrust_coefficient / c_t_b;
-    Efficiency {
-        best_efficiency: eta_b,
-        thrust_coefficient_at_best_efficiency: c_t_b,
-        normalised_thrust: tau,
-        overall_efficiency: eta_b * normalised_efficiency(tau, sigma(mach)),
-    }
+    EngineAtMach::new(aircraft, mach).efficiency(thrust_coefficient)
 }
 
 /// Throttle parameter T_R at a turbine entry temperature, Eq. (E4).

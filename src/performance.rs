@@ -12,7 +12,7 @@ use crate::atmosphere::{
 };
 use crate::constants::*;
 use crate::engine::{
-    overall_efficiency, Efficiency, EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST,
+    Efficiency, EngineAtMach, EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST,
     MIN_ENGINE_MACH,
 };
 use crate::error::{check_positive, check_range, ModelError};
@@ -197,8 +197,9 @@ pub struct PointResult {
     pub iterations: u32,
 }
 
-/// Convergence test of the mass-loss iteration (relative change of ṁ_f).
-const MASS_LOSS_TOLERANCE: f64 = 1e-12;
+/// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
+/// model's own accuracy (a few per cent) and reached in 3–4 Newton steps.
+const MASS_LOSS_TOLERANCE: f64 = 1e-10;
 const MASS_LOSS_MAX_ITERATIONS: u32 = 20;
 
 /// Checks one flight state; every error names the field, the value and the range.
@@ -270,8 +271,9 @@ pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
 /// Evaluates one flight point (Section 6 scheme, Section 7 flight idle).
 ///
 /// The mass-loss terms of Eq. (13) contain the fuel flow, which itself depends on the
-/// thrust; they are solved by fixed-point iteration (it is a contraction: the terms are
-/// ~0.3 % of the thrust, so each iteration gains ~2.5 digits, 3–5 iterations in all).
+/// thrust; they are solved self-consistently by Newton steps with the derivative taken
+/// at fixed η (the terms are ~0.3 % of the thrust, and η is flat near its best point), each
+/// gaining ~4 digits, 3–4 steps in all.
 pub fn evaluate(
     aircraft: &Aircraft,
     state: &FlightState,
@@ -345,8 +347,11 @@ pub fn evaluate(
     let lcv = options.lower_calorific_value_j_kg;
     let det = options.deterioration_factor;
     let idle = flight_idle_fuel_flow_kg_s(aircraft, fl);
+    let engine = EngineAtMach::new(aircraft, mach);
 
-    // Fixed-point iteration on ṁ_f (Eqs 13, 17, 24, 19).
+    // Solve ṁ = T(ṁ) V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by Newton's
+    // method, with the derivative taken at fixed η (dη/dT is small near the engine's best
+    // point): g(ṁ) = T V/(det η LCV) − ṁ, g' ≈ −(1 + B V/(det η LCV)).
     let mut fuel_flow = 0.0;
     let mut thrust = thrust_without_mass_loss;
     let mut eff = Efficiency::default();
@@ -359,11 +364,18 @@ pub fn evaluate(
             converged = true;
             break;
         }
-        eff = overall_efficiency(aircraft, thrust / q_s, mach);
-        let next = thrust * v / (det * eff.overall_efficiency * lcv);
-        let change = (next - fuel_flow).abs();
-        fuel_flow = next;
-        if change <= MASS_LOSS_TOLERANCE * next {
+        eff = engine.efficiency(thrust / q_s);
+        let per_newton = v / (det * eff.overall_efficiency * lcv);
+        let residual = thrust * per_newton - fuel_flow;
+        let step = residual / (1.0 + mass_loss_speed * per_newton);
+        fuel_flow += step;
+        if step.abs() <= MASS_LOSS_TOLERANCE * fuel_flow {
+            // Consistent final state: thrust and efficiency at the converged ṁ.
+            thrust = thrust_without_mass_loss - mass_loss_speed * fuel_flow;
+            if thrust > 0.0 {
+                eff = engine.efficiency(thrust / q_s);
+                fuel_flow = thrust * v / (det * eff.overall_efficiency * lcv);
+            }
             converged = true;
             break;
         }
@@ -384,9 +396,9 @@ pub fn evaluate(
         fuel_flow = idle;
         thrust = thrust_without_mass_loss - mass_loss_speed * fuel_flow;
         eff = if thrust > 0.0 {
-            overall_efficiency(aircraft, thrust / q_s, mach)
+            engine.efficiency(thrust / q_s)
         } else {
-            overall_efficiency(aircraft, 0.0, mach)
+            engine.efficiency(0.0)
         };
     }
     let c_t = thrust / q_s;
@@ -483,7 +495,7 @@ mod tests {
         let expected =
             65_000.0 * G_ISA_M_S2 / r.lift_to_drag - r.true_airspeed_m_s * r.fuel_flow_kg_s;
         assert!((r.thrust_n - expected).abs() < 1e-6 * expected);
-        assert!(r.iterations >= 2 && r.iterations <= 8, "{}", r.iterations);
+        assert!(r.iterations >= 2 && r.iterations <= 4, "{}", r.iterations);
         // The term is small but not nothing: ~0.3–0.4 % of the thrust.
         let share = r.true_airspeed_m_s * r.fuel_flow_kg_s / r.thrust_n;
         assert!((0.002..0.006).contains(&share), "{share}");
