@@ -50,7 +50,7 @@ fn every_row_reproduces_its_design_optimum() {
             ("R^ac", re_err, re_tol),
         ];
         for (what, err, tol) in checks {
-            if !(err.abs() <= tol) {
+            if err.is_nan() || err.abs() > tol {
                 failures.push(format!(
                     "{} {what}: relative error {err:+.5} > {tol}",
                     r.icao
