@@ -6,4 +6,5 @@ pub mod common;
 pub mod envelope;
 pub mod flight;
 pub mod limits;
+pub mod plot;
 pub mod point;

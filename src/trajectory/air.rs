@@ -1,0 +1,248 @@
+//! One point's air state from what the sample gives: pressure, temperature, airspeed,
+//! wind components and gravity, each checked (Appendix B, Eqs 12, 14, A2–A5).
+
+use super::input::{Sample, Speed, Vertical};
+use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
+use super::status::BadData;
+use crate::air_data::mach_from_cas;
+use crate::atmosphere::{
+    geometric_from_geopotential_m, pressure_altitude_m, pressure_from_flight_level,
+    speed_of_sound_m_s,
+};
+use crate::constants::G_ISA_M_S2;
+use crate::gravity::{earth_radius_m, gravity_m_s2};
+use crate::kinematics::{ground_vector, horizontal_airspeed_m_s, tailwind_m_s};
+use crate::performance::{AirTemperature, GroundTrack};
+
+/// Highest plausible true airspeed of a subsonic transport (M 0.99 at sea level), m/s.
+pub const MAX_TRUE_AIRSPEED_M_S: f64 = 350.0;
+/// Highest accepted calibrated airspeed (≈ 583 kt), m/s.
+pub const MAX_CALIBRATED_AIRSPEED_M_S: f64 = 300.0;
+/// Highest accepted ground speed, m/s.
+pub const MAX_GROUNDSPEED_M_S: f64 = 400.0;
+/// Highest accepted wind speed, m/s (the strongest jet streams are below 110 m/s).
+pub const MAX_WIND_M_S: f64 = 200.0;
+/// Highest accepted Mach number (the point model's range).
+pub const MAX_MACH: f64 = 0.99;
+
+/// The per-point quantities that need no neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirPoint {
+    pub flight_level: f64,
+    pub temperature: AirTemperature,
+    pub air_temperature_k: f64,
+    pub static_pressure_pa: f64,
+    /// True airspeed, or with `horizontal` the horizontal airspeed V cos θ, m/s.
+    pub speed_m_s: f64,
+    pub horizontal: bool,
+    /// Tail-wind component along the heading, Eq. (12), m/s (0 without wind).
+    pub tailwind_m_s: f64,
+    pub vertical: Vertical,
+    pub latitude_deg: Option<f64>,
+    pub ground_track: Option<GroundTrack>,
+    /// Gravity for Eq. (15): local g with a latitude, else (g_SL)_ISA, m/s².
+    pub gravity_m_s2: f64,
+}
+
+fn finite_in(x: f64, lo: f64, hi: f64) -> bool {
+    x.is_finite() && x >= lo && x <= hi
+}
+
+/// Heading from ground track, horizontal airspeed and wind (crab angle of the wind
+/// triangle): the air vector has no component across the track except the wind's.
+fn heading_from_track(track_deg: f64, horizontal_airspeed_m_s: f64, wind_speed_m_s: f64, from_deg: f64) -> f64 {
+    if horizontal_airspeed_m_s <= 0.0 {
+        return track_deg;
+    }
+    // Wind blows towards from + 180°; its component to the right of the track:
+    let across = -wind_speed_m_s * (from_deg - track_deg).to_radians().sin();
+    let crab = (-across / horizontal_airspeed_m_s).clamp(-1.0, 1.0).asin();
+    (track_deg + crab.to_degrees()).rem_euclid(360.0)
+}
+
+/// Checks a sample and derives its air state; the error names what is wrong.
+pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData> {
+    let fl = s.flight_level;
+    if !finite_in(fl, -20.0, 650.0) {
+        return Err(BadData::InvalidAltitude);
+    }
+    let temperature = match s.temperature {
+        AirTemperature::Isa => AirTemperature::Isa,
+        AirTemperature::IsaDeviation(d) if finite_in(d, -80.0, 80.0) => s.temperature,
+        AirTemperature::Kelvin(t) if finite_in(t, 150.0, 350.0) => s.temperature,
+        _ => return Err(BadData::InvalidTemperature),
+    };
+    let t = temperature.at_flight_level(fl);
+    if !finite_in(t, 150.0, 350.0) {
+        return Err(BadData::InvalidTemperature);
+    }
+    let p = pressure_from_flight_level(fl);
+    let a = speed_of_sound_m_s(t);
+    let latitude_deg = match s.latitude_deg {
+        Some(lat) if finite_in(lat, -90.0, 90.0) => Some(lat),
+        Some(_) => return Err(BadData::InvalidLatitude),
+        None => None,
+    };
+    let heading = match s.heading_deg {
+        Some(h) if h.is_finite() => Some(h.rem_euclid(360.0)),
+        Some(_) => return Err(BadData::InvalidHeading),
+        None => None,
+    };
+    let track = match s.track_deg {
+        Some(x) if x.is_finite() => Some(x.rem_euclid(360.0)),
+        Some(_) => return Err(BadData::InvalidTrack),
+        None => None,
+    };
+    let wind = match s.wind {
+        Some(w) if finite_in(w.speed_m_s, 0.0, MAX_WIND_M_S) && w.from_deg.is_finite() => Some(w),
+        Some(_) => return Err(BadData::InvalidWind),
+        None => None,
+    };
+    let vertical = match s.vertical {
+        Vertical::Derive => Vertical::Derive,
+        Vertical::RateOfClimb(r) if finite_in(r, -150.0, 150.0) => s.vertical,
+        // ±150 m/s is ±29,500 ft/min.
+        Vertical::PressureAltitudeRate(r) if finite_in(r, -29_500.0, 29_500.0) => s.vertical,
+        _ => return Err(BadData::InvalidVerticalRate),
+    };
+
+    let (speed_m_s, horizontal, groundspeed) = match s.speed {
+        Speed::Mach(m) if finite_in(m, 0.0, MAX_MACH) => (m * a, false, None),
+        Speed::TrueAirspeed(v) if finite_in(v, 0.0, MAX_TRUE_AIRSPEED_M_S) => (v, false, None),
+        Speed::CalibratedAirspeed(v) if finite_in(v, 0.0, MAX_CALIBRATED_AIRSPEED_M_S) => {
+            let m = mach_from_cas(v, p);
+            if !finite_in(m, 0.0, MAX_MACH) {
+                return Err(BadData::InvalidSpeed);
+            }
+            (m * a, false, None)
+        }
+        Speed::Ground(gs) if finite_in(gs, 0.0, MAX_GROUNDSPEED_M_S) => {
+            let track = track.ok_or(BadData::InvalidTrack)?;
+            let vh = match wind {
+                Some(w) => horizontal_airspeed_m_s(gs, track, w.speed_m_s, w.from_deg),
+                None => gs,
+            };
+            (vh, true, Some(gs))
+        }
+        _ => return Err(BadData::InvalidSpeed),
+    };
+    if speed_m_s > MAX_TRUE_AIRSPEED_M_S || speed_m_s / a > MAX_MACH {
+        return Err(BadData::InvalidSpeed);
+    }
+    if speed_m_s < GROUND_SPEED_LIMIT_M_S && fl > GROUND_MAX_FLIGHT_LEVEL {
+        return Err(BadData::InvalidSpeed);
+    }
+
+    // Heading for Eq. (12): given, or from the track and the wind triangle.
+    let heading = heading.or_else(|| match (track, wind) {
+        (Some(tr), Some(w)) => Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg)),
+        _ => None,
+    });
+    let tailwind = match (wind, heading) {
+        (Some(w), Some(h)) => tailwind_m_s(h, w.speed_m_s, w.from_deg),
+        _ => 0.0,
+    };
+
+    // Ground vector for the Eötvös term of Eq. (7): given, or from the wind triangle.
+    let ground = match (groundspeed, track) {
+        (Some(gs), Some(tr)) => Some((gs, tr)),
+        _ => match (heading, wind, track) {
+            (Some(h), Some(w), _) => Some(ground_vector(speed_m_s, 1.0, h, w.speed_m_s, w.from_deg)),
+            (Some(h), None, _) => Some((speed_m_s, h)),
+            (None, None, Some(tr)) => Some((speed_m_s, tr)),
+            _ => None,
+        },
+    };
+    let ground_track = match (latitude_deg, ground) {
+        (Some(_), Some((gs, tr))) => Some(GroundTrack {
+            groundspeed_m_s: gs,
+            track_deg: tr,
+        }),
+        _ => None,
+    };
+    let gravity_m_s2 = match (latitude_deg, constant_gravity) {
+        (Some(lat), false) => {
+            let h = geometric_from_geopotential_m(pressure_altitude_m(fl), earth_radius_m(lat));
+            gravity_m_s2(lat, h)
+        }
+        _ => G_ISA_M_S2,
+    };
+    Ok(AirPoint {
+        flight_level: fl,
+        temperature,
+        air_temperature_k: t,
+        static_pressure_pa: p,
+        speed_m_s,
+        horizontal,
+        tailwind_m_s: tailwind,
+        vertical,
+        latitude_deg,
+        ground_track,
+        gravity_m_s2,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::constants::KNOT_M_S;
+    use crate::trajectory::input::Wind;
+
+    #[test]
+    fn speed_variants_agree() {
+        let p = pressure_from_flight_level(350.0);
+        let t = 218.0;
+        let mach = 0.78;
+        let tas = mach * speed_of_sound_m_s(t);
+        let cas = crate::air_data::cas_from_mach_m_s(mach, p);
+        let mut s = Sample::new(0.0, 350.0, Speed::Mach(mach));
+        s.temperature = AirTemperature::Kelvin(t);
+        let a = air_point(&s, true).unwrap();
+        s.speed = Speed::TrueAirspeed(tas);
+        let b = air_point(&s, true).unwrap();
+        s.speed = Speed::CalibratedAirspeed(cas);
+        let c = air_point(&s, true).unwrap();
+        assert!((a.speed_m_s - tas).abs() < 1e-9 && (b.speed_m_s - tas).abs() < 1e-9);
+        assert!((c.speed_m_s - tas).abs() < 1e-6);
+        // Ground speed with a 40 m/s wind from 300° on a track of 80°: Eq. (14) gives back
+        // the horizontal airspeed, and the derived heading gives the tail wind of Eq. (12).
+        let heading = 75.0;
+        let w = Wind { speed_m_s: 40.0, from_deg: 300.0 };
+        let (gs, track) = ground_vector(tas, 1.0, heading, w.speed_m_s, w.from_deg);
+        s.speed = Speed::Ground(gs);
+        s.track_deg = Some(track);
+        s.wind = Some(w);
+        let g = air_point(&s, true).unwrap();
+        assert!(g.horizontal && (g.speed_m_s - tas).abs() < 1e-9);
+        let expected_tw = tailwind_m_s(heading, 40.0, 300.0);
+        assert!((g.tailwind_m_s - expected_tw).abs() < 1e-9, "{} {}", g.tailwind_m_s, expected_tw);
+        assert!(expected_tw > 20.0);
+        // Same heading recovered for an airspeed with a track and no heading.
+        s.speed = Speed::Mach(mach);
+        let h = air_point(&s, true).unwrap();
+        assert!((h.tailwind_m_s - expected_tw).abs() < 1e-9);
+    }
+
+    #[test]
+    fn impossible_values_are_named() {
+        let base = Sample::new(0.0, 350.0, Speed::Mach(0.78));
+        let bad = |f: &dyn Fn(&mut Sample)| {
+            let mut s = base;
+            f(&mut s);
+            air_point(&s, true).unwrap_err()
+        };
+        assert_eq!(bad(&|s| s.flight_level = f64::NAN), BadData::InvalidAltitude);
+        assert_eq!(bad(&|s| s.flight_level = 35_000.0), BadData::InvalidAltitude);
+        assert_eq!(bad(&|s| s.speed = Speed::Mach(78.0)), BadData::InvalidSpeed);
+        assert_eq!(bad(&|s| s.speed = Speed::Mach(0.05)), BadData::InvalidSpeed);
+        assert_eq!(bad(&|s| s.speed = Speed::TrueAirspeed(450.0 * KNOT_M_S * 2.0)), BadData::InvalidSpeed);
+        assert_eq!(bad(&|s| s.temperature = AirTemperature::Kelvin(-50.0)), BadData::InvalidTemperature);
+        assert_eq!(bad(&|s| s.speed = Speed::Ground(230.0)), BadData::InvalidTrack);
+        assert_eq!(bad(&|s| s.vertical = Vertical::RateOfClimb(f64::NAN)), BadData::InvalidVerticalRate);
+        // Slow near the ground is fine: taxiing.
+        let mut taxi = base;
+        taxi.flight_level = 3.0;
+        taxi.speed = Speed::Mach(0.02);
+        assert!(air_point(&taxi, true).is_ok());
+    }
+}

@@ -1,0 +1,131 @@
+//! Flight phases from altitude and vertical speed.
+//!
+//! The paper separates the clean configuration (above 3,000 ft, which it takes as FL 30,
+//! Section 5.1 and Appendix D) from take-off, initial climb and approach (Section 8).
+//! Within the clean part, a point is climbing or descending when its smoothed vertical
+//! speed exceeds ±250 ft/min, and level ("cruise", which includes level-offs and holds)
+//! otherwise. A point is on the ground when its airspeed is below 50 m/s (97 kt), which
+//! no jet transport can fly at; below FL 30 it is take-off/initial climb until the
+//! aircraft has been above FL 30, approach after.
+
+use crate::constants::FOOT_M;
+use crate::performance::CLEAN_CONFIGURATION_MIN_FL;
+use serde::Serialize;
+
+/// Vertical speed separating level flight from climb and descent: 250 ft/min, m/s.
+pub const LEVEL_FLIGHT_RATE_M_S: f64 = 250.0 * FOOT_M / 60.0;
+/// Airspeed below which a point is on the ground, m/s.
+pub const GROUND_SPEED_LIMIT_M_S: f64 = 50.0;
+/// Highest flight level at which a slow point is taken to be on the ground (the
+/// highest airports are near FL 145); a slower point above it is bad data.
+pub const GROUND_MAX_FLIGHT_LEVEL: f64 = 150.0;
+
+/// The phase of one point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    Ground,
+    /// Take-off and initial climb below FL 30.
+    TakeOff,
+    Climb,
+    Cruise,
+    Descent,
+    /// Approach and landing below FL 30.
+    Approach,
+    /// Not known (a point with bad data).
+    Unknown,
+}
+
+impl Phase {
+    /// Every phase in flight order, with its name.
+    pub const ALL: [Phase; 7] = [
+        Phase::Ground,
+        Phase::TakeOff,
+        Phase::Climb,
+        Phase::Cruise,
+        Phase::Descent,
+        Phase::Approach,
+        Phase::Unknown,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Ground => "ground",
+            Phase::TakeOff => "take_off",
+            Phase::Climb => "climb",
+            Phase::Cruise => "cruise",
+            Phase::Descent => "descent",
+            Phase::Approach => "approach",
+            Phase::Unknown => "unknown",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Below FL 30 and airborne: where Section 8 applies.
+    pub fn is_lto(self) -> bool {
+        matches!(self, Phase::TakeOff | Phase::Approach)
+    }
+}
+
+impl std::fmt::Display for Phase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Labels points in order; remembers whether the aircraft has been above FL 30.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PhaseTracker {
+    been_clean: bool,
+}
+
+impl PhaseTracker {
+    /// `true_airspeed_m_s` below the ground limit must already have been checked against
+    /// `GROUND_MAX_FLIGHT_LEVEL` by the caller.
+    pub fn classify(&mut self, flight_level: f64, true_airspeed_m_s: f64, rate_of_climb_m_s: f64) -> Phase {
+        if true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S {
+            // A landing ends the flight: the next take-off starts a new one.
+            self.been_clean = false;
+            return Phase::Ground;
+        }
+        if flight_level < CLEAN_CONFIGURATION_MIN_FL {
+            return if self.been_clean {
+                Phase::Approach
+            } else {
+                Phase::TakeOff
+            };
+        }
+        self.been_clean = true;
+        if rate_of_climb_m_s > LEVEL_FLIGHT_RATE_M_S {
+            Phase::Climb
+        } else if rate_of_climb_m_s < -LEVEL_FLIGHT_RATE_M_S {
+            Phase::Descent
+        } else {
+            Phase::Cruise
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flight_in_order() {
+        let mut p = PhaseTracker::default();
+        assert_eq!(p.classify(3.0, 5.0, 0.0), Phase::Ground);
+        assert_eq!(p.classify(5.0, 80.0, 12.0), Phase::TakeOff);
+        assert_eq!(p.classify(29.9, 90.0, 0.0), Phase::TakeOff);
+        assert_eq!(p.classify(100.0, 150.0, 10.0), Phase::Climb);
+        assert_eq!(p.classify(350.0, 230.0, 1.0), Phase::Cruise);
+        assert_eq!(p.classify(300.0, 230.0, -1.5), Phase::Descent);
+        assert_eq!(p.classify(20.0, 75.0, -3.0), Phase::Approach);
+        assert_eq!(p.classify(20.0, 75.0, 5.0), Phase::Approach, "a go-around stays approach");
+        assert_eq!(p.classify(1.0, 20.0, 0.0), Phase::Ground);
+        assert_eq!(p.classify(2.0, 80.0, 10.0), Phase::TakeOff, "second leg");
+        assert!((LEVEL_FLIGHT_RATE_M_S - 1.27).abs() < 1e-3);
+    }
+}

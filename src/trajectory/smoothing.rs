@@ -1,0 +1,118 @@
+//! Derivatives of noisy, irregularly sampled series: a centred local linear regression.
+//!
+//! The slope of the least-squares line through the points within ±w/2 seconds of a point
+//! is its derivative. For evenly spaced data this is the first-order Savitzky–Golay
+//! differentiator; unlike a finite difference it averages the noise down as w^(-3/2)
+//! (a 1 Hz series quantised to q has a slope noise ≈ q/√12 · √(12/w³)), and it handles
+//! gaps and uneven spacing because it works in seconds, not in samples. The window is
+//! one-sided at the ends of the record and next to gaps longer than w/2.
+//!
+//! Spikes are found before the fit with a centred running median (robust to the spike
+//! itself): a monotonic series has its median at the centre point, so a point far from
+//! the median of its neighbours is a glitch, not a trend.
+
+/// Weighted least-squares line accumulator in (Δt, x), Δt relative to the centre.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LineFit {
+    s0: f64,
+    s1: f64,
+    s2: f64,
+    sx: f64,
+    stx: f64,
+}
+
+impl LineFit {
+    #[inline]
+    pub fn add(&mut self, dt: f64, x: f64, weight: f64) {
+        self.s0 += weight;
+        self.s1 += weight * dt;
+        self.s2 += weight * dt * dt;
+        self.sx += weight * x;
+        self.stx += weight * dt * x;
+    }
+
+    /// Slope dx/dt, or `None` with fewer than two distinct times.
+    #[inline]
+    pub fn slope(&self) -> Option<f64> {
+        let det = self.s0 * self.s2 - self.s1 * self.s1;
+        if self.s0 > 0.0 && det > 1e-12 * self.s0 * self.s2.max(1e-300) {
+            Some((self.s0 * self.stx - self.s1 * self.sx) / det)
+        } else {
+            None
+        }
+    }
+}
+
+/// Weight of a point at `dt` from the centre in a window of half-width `half_s`.
+///
+/// Uniform weights: for the same window they give the smallest slope variance of any
+/// linear fit, and the bias at the corners of a speed schedule stays below the noise for
+/// the windows that remove the noise (see docs/flight.md for the measurements).
+#[inline]
+pub fn window_weight(dt: f64, half_s: f64) -> f64 {
+    if dt.abs() <= half_s {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Median of a small scratch slice (reordered in place); `None` if empty.
+pub fn median(values: &mut [f64]) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let n = values.len();
+    values.sort_unstable_by(|a, b| a.total_cmp(b));
+    Some(if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_for_a_line_with_uneven_spacing() {
+        let mut f = LineFit::default();
+        for &t in &[-7.0, -3.0, -2.5, 0.0, 4.0, 6.5] {
+            f.add(t, 3.0 + 0.25 * t, 1.0);
+        }
+        assert!((f.slope().unwrap() - 0.25).abs() < 1e-12);
+        let mut one = LineFit::default();
+        one.add(0.0, 1.0, 1.0);
+        assert!(one.slope().is_none());
+    }
+
+    #[test]
+    fn quantisation_noise_falls_with_the_window() {
+        // A ramp of 0.37 quanta per second, quantised: 1 Hz differences are 0 or 1 quantum
+        // (errors of ±0.6), while a 31-point centred fit has q/√12·√(12/w³) ≈ 0.0058.
+        let slope = 0.37;
+        let x = |t: f64| (slope * t).round();
+        let slope_at = |c: f64, half: f64| {
+            let mut f = LineFit::default();
+            let mut t = c - half;
+            while t <= c + half {
+                f.add(t - c, x(t), 1.0);
+                t += 1.0;
+            }
+            f.slope().unwrap()
+        };
+        let worst = |half: f64| (100..400).map(|c| (slope_at(c as f64, half) - slope).abs()).fold(0.0, f64::max);
+        // Worst of 300 points: below 4σ for the fit, more than half a quantum per second
+        // for the raw differences.
+        assert!(worst(15.0) < 0.024, "{}", worst(15.0));
+        assert!(worst(0.5) > 0.5, "{}", worst(0.5));
+    }
+
+    #[test]
+    fn median_of_small_sets() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&mut []), None);
+    }
+}

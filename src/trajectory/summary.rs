@@ -1,0 +1,160 @@
+//! The summary of a flight: trip fuel, fuel and time by phase, cruise averages, and
+//! what was bridged or filtered.
+
+use super::phases::Phase;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Fuel and time of one phase.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PhaseTotals {
+    pub fuel_kg: f64,
+    pub time_s: f64,
+    /// Points labelled with this phase that entered the integration.
+    pub points: u64,
+}
+
+/// Everything `psmodel flight` prints at the end (and writes with `--summary-json`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Summary {
+    pub aircraft: String,
+    pub initial_mass_kg: f64,
+    pub final_mass_kg: f64,
+    /// Initial minus final mass, kg (every kilogram is attributed to a phase).
+    pub trip_fuel_kg: f64,
+    /// Time from the first to the last point with a valid time, s.
+    pub duration_s: f64,
+    /// Input rows.
+    pub points: u64,
+    /// Points with bad data, bridged.
+    pub points_bridged: u64,
+    /// Points outside the relaxed envelope excluded with `filter_envelope`, bridged.
+    pub points_filtered: u64,
+    /// Points computed with the clean-configuration model and integrated.
+    pub points_computed: u64,
+    /// Points whose fuel flow came from Section 8 (`lto`).
+    pub points_lto: u64,
+    pub points_ground: u64,
+    /// Points that violate at least one limit of the relaxed envelope.
+    pub points_outside_envelope: u64,
+    /// Bridged points by reason.
+    pub bridged_by_reason: BTreeMap<String, u64>,
+    /// Longest interval the integration had to span (gaps and bridged runs), s.
+    pub longest_interval_s: f64,
+    /// By phase name (ground, take_off, climb, cruise, descent, approach).
+    pub phases: BTreeMap<String, PhaseTotals>,
+    /// Time-weighted means over the computed cruise points (NaN without cruise).
+    pub cruise_mean_overall_efficiency: f64,
+    pub cruise_mean_lift_to_drag: f64,
+    pub cruise_mean_fuel_flow_kg_s: f64,
+    /// Section 8 fuel and time added for parts of the LTO cycle missing from the record
+    /// (`lto` only), included in `trip_fuel_kg` and the phase totals.
+    pub lto_added_fuel_kg: f64,
+    pub lto_added_time_s: f64,
+    /// Plain-language warnings (e.g. most points bridged: check the units).
+    pub warnings: Vec<String>,
+}
+
+/// Running sums behind the summary.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Totals {
+    pub phases: [PhaseTotals; 7],
+    pub cruise_weight_s: f64,
+    pub cruise_eta_s: f64,
+    pub cruise_ld_s: f64,
+    pub cruise_ff_s: f64,
+    pub bridged: BTreeMap<&'static str, u64>,
+    pub first_time_s: Option<f64>,
+    pub last_time_s: Option<f64>,
+}
+
+impl Totals {
+    pub fn add(&mut self, phase: Phase, fuel_kg: f64, time_s: f64) {
+        let p = &mut self.phases[phase.index()];
+        p.fuel_kg += fuel_kg;
+        p.time_s += time_s;
+    }
+
+    pub fn add_cruise(&mut self, weight_s: f64, eta: f64, lift_to_drag: f64, fuel_flow_kg_s: f64) {
+        self.cruise_weight_s += weight_s;
+        self.cruise_eta_s += weight_s * eta;
+        self.cruise_ld_s += weight_s * lift_to_drag;
+        self.cruise_ff_s += weight_s * fuel_flow_kg_s;
+    }
+
+    pub fn phase_map(&self) -> BTreeMap<String, PhaseTotals> {
+        Phase::ALL
+            .iter()
+            .filter(|p| **p != Phase::Unknown)
+            .map(|p| (p.name().to_string(), self.phases[p.index()]))
+            .collect()
+    }
+
+    pub fn cruise_means(&self) -> (f64, f64, f64) {
+        if self.cruise_weight_s > 0.0 {
+            let w = self.cruise_weight_s;
+            (self.cruise_eta_s / w, self.cruise_ld_s / w, self.cruise_ff_s / w)
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        }
+    }
+}
+
+impl Summary {
+    /// The summary as an aligned text table.
+    pub fn to_table(&self) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let _ = writeln!(s, "Flight summary ({})", self.aircraft);
+        let h = |x: f64| format!("{:>2}:{:02}:{:02}", (x / 3600.0) as u64, ((x % 3600.0) / 60.0) as u64, (x % 60.0) as u64);
+        let _ = writeln!(s, "  initial mass        {:>10.0} kg", self.initial_mass_kg);
+        let _ = writeln!(s, "  final mass          {:>10.0} kg", self.final_mass_kg);
+        let _ = writeln!(s, "  trip fuel           {:>10.0} kg", self.trip_fuel_kg);
+        let _ = writeln!(s, "  duration            {:>10}   ({:.0} s)", h(self.duration_s), self.duration_s);
+        if self.lto_added_time_s > 0.0 {
+            let _ = writeln!(
+                s,
+                "  LTO added (Sec. 8)  {:>10.0} kg over {:.0} s not in the record",
+                self.lto_added_fuel_kg, self.lto_added_time_s
+            );
+        }
+        let _ = writeln!(s, "  phase          fuel kg     time    points  mean fuel flow kg/h");
+        for (name, p) in &self.phases {
+            if p.time_s == 0.0 && p.points == 0 {
+                continue;
+            }
+            let rate = if p.time_s > 0.0 { p.fuel_kg / p.time_s * 3600.0 } else { 0.0 };
+            let _ = writeln!(s, "  {:<12} {:>9.0} {:>10} {:>8}  {:>10.0}", name, p.fuel_kg, h(p.time_s), p.points, rate);
+        }
+        if self.cruise_mean_lift_to_drag.is_finite() {
+            let _ = writeln!(
+                s,
+                "  cruise means: L/D {:.2}, overall efficiency {:.3}, fuel flow {:.0} kg/h",
+                self.cruise_mean_lift_to_drag,
+                self.cruise_mean_overall_efficiency,
+                self.cruise_mean_fuel_flow_kg_s * 3600.0
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  points: {} in total, {} computed, {} LTO, {} ground, {} bridged, {} filtered ({} outside the envelope)",
+            self.points,
+            self.points_computed,
+            self.points_lto,
+            self.points_ground,
+            self.points_bridged,
+            self.points_filtered,
+            self.points_outside_envelope
+        );
+        if !self.bridged_by_reason.is_empty() {
+            let list: Vec<String> =
+                self.bridged_by_reason.iter().map(|(k, v)| format!("{k} {v}")).collect();
+            let _ = writeln!(s, "  bridged: {}", list.join(", "));
+        }
+        let _ = writeln!(s, "  longest interval integrated: {:.0} s", self.longest_interval_s);
+        for w in &self.warnings {
+            let _ = writeln!(s, "  warning: {w}");
+        }
+        s
+    }
+}
