@@ -121,7 +121,11 @@ pub fn run(args: &Args) -> Result<(), String> {
     let code = match (&args.aircraft, sample) {
         (Some(c), _) => c.clone(),
         (None, true) => "A320".to_string(),
-        (None, false) => return Err("--aircraft is required with a trajectory file (e.g. --aircraft A320)".into()),
+        (None, false) => {
+            return Err(
+                "--aircraft is required with a trajectory file (e.g. --aircraft A320)".into(),
+            )
+        }
     };
     let aircraft = db.get(&code).map_err(|e| e.to_string())?;
     let initial_mass_kg = match (args.initial_mass_kg, args.initial_mass_fraction) {
@@ -153,7 +157,10 @@ pub fn run(args: &Args) -> Result<(), String> {
         ))),
         None => None,
     };
-    let mut plot = args.plot.as_ref().map(|_| super::plot::ProfileSeries::default());
+    let mut plot = args
+        .plot
+        .as_ref()
+        .map(|_| super::plot::ProfileSeries::default());
     let summary = process(aircraft, initial_mass_kg, options, input, output, |o| {
         if let Some(p) = plot.as_mut() {
             p.push(o);
@@ -185,7 +192,10 @@ pub fn process(
         .flexible(true)
         .trim(csv::Trim::All)
         .from_reader(input);
-    let headers = reader.headers().map_err(|e| format!("reading the header: {e}"))?.clone();
+    let headers = reader
+        .headers()
+        .map_err(|e| format!("reading the header: {e}"))?
+        .clone();
     let names: Vec<&str> = headers.iter().collect();
     let map = ColumnMap::from_header(&names).map_err(|e| e.to_string())?;
     for note in &map.notes {
@@ -205,7 +215,9 @@ pub fn process(
             each(&o);
             if let Some(w) = writer.as_mut() {
                 // Input columns as read (padded to the header's width), then the results.
-                let mut row: Vec<String> = (0..width).map(|i| record.get(i).unwrap_or("").to_string()).collect();
+                let mut row: Vec<String> = (0..width)
+                    .map(|i| record.get(i).unwrap_or("").to_string())
+                    .collect();
                 row.extend(output_fields(&o));
                 w.write_record(&row).map_err(|e| e.to_string())?;
             }

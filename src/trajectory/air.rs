@@ -37,6 +37,11 @@ pub struct AirPoint {
     pub horizontal: bool,
     /// Tail-wind component along the heading, Eq. (12), m/s (0 without wind).
     pub tailwind_m_s: f64,
+    /// Wind vector (where it blows *to*: east, north), m/s, for the wind-rate term.
+    pub wind_east_m_s: f64,
+    pub wind_north_m_s: f64,
+    /// Heading used for Eq. (12), deg (`None`: no wind, or no way to know the heading).
+    pub heading_deg: Option<f64>,
     pub vertical: Vertical,
     pub latitude_deg: Option<f64>,
     pub ground_track: Option<GroundTrack>,
@@ -50,7 +55,12 @@ fn finite_in(x: f64, lo: f64, hi: f64) -> bool {
 
 /// Heading from ground track, horizontal airspeed and wind (crab angle of the wind
 /// triangle): the air vector has no component across the track except the wind's.
-fn heading_from_track(track_deg: f64, horizontal_airspeed_m_s: f64, wind_speed_m_s: f64, from_deg: f64) -> f64 {
+fn heading_from_track(
+    track_deg: f64,
+    horizontal_airspeed_m_s: f64,
+    wind_speed_m_s: f64,
+    from_deg: f64,
+) -> f64 {
     if horizontal_airspeed_m_s <= 0.0 {
         return track_deg;
     }
@@ -138,16 +148,23 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData
         (Some(tr), Some(w)) => Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg)),
         _ => None,
     });
-    let tailwind = match (wind, heading) {
-        (Some(w), Some(h)) => tailwind_m_s(h, w.speed_m_s, w.from_deg),
-        _ => 0.0,
+    let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading) {
+        (Some(w), Some(h)) => (
+            tailwind_m_s(h, w.speed_m_s, w.from_deg),
+            -w.speed_m_s * w.from_deg.to_radians().sin(),
+            -w.speed_m_s * w.from_deg.to_radians().cos(),
+            Some(h),
+        ),
+        _ => (0.0, 0.0, 0.0, None),
     };
 
     // Ground vector for the Eötvös term of Eq. (7): given, or from the wind triangle.
     let ground = match (groundspeed, track) {
         (Some(gs), Some(tr)) => Some((gs, tr)),
         _ => match (heading, wind, track) {
-            (Some(h), Some(w), _) => Some(ground_vector(speed_m_s, 1.0, h, w.speed_m_s, w.from_deg)),
+            (Some(h), Some(w), _) => {
+                Some(ground_vector(speed_m_s, 1.0, h, w.speed_m_s, w.from_deg))
+            }
             (Some(h), None, _) => Some((speed_m_s, h)),
             (None, None, Some(tr)) => Some((speed_m_s, tr)),
             _ => None,
@@ -175,6 +192,9 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData
         speed_m_s,
         horizontal,
         tailwind_m_s: tailwind,
+        wind_east_m_s: wind_east,
+        wind_north_m_s: wind_north,
+        heading_deg: tailwind_heading,
         vertical,
         latitude_deg,
         ground_track,
@@ -207,7 +227,10 @@ mod tests {
         // Ground speed with a 40 m/s wind from 300° on a track of 80°: Eq. (14) gives back
         // the horizontal airspeed, and the derived heading gives the tail wind of Eq. (12).
         let heading = 75.0;
-        let w = Wind { speed_m_s: 40.0, from_deg: 300.0 };
+        let w = Wind {
+            speed_m_s: 40.0,
+            from_deg: 300.0,
+        };
         let (gs, track) = ground_vector(tas, 1.0, heading, w.speed_m_s, w.from_deg);
         s.speed = Speed::Ground(gs);
         s.track_deg = Some(track);
@@ -215,7 +238,12 @@ mod tests {
         let g = air_point(&s, true).unwrap();
         assert!(g.horizontal && (g.speed_m_s - tas).abs() < 1e-9);
         let expected_tw = tailwind_m_s(heading, 40.0, 300.0);
-        assert!((g.tailwind_m_s - expected_tw).abs() < 1e-9, "{} {}", g.tailwind_m_s, expected_tw);
+        assert!(
+            (g.tailwind_m_s - expected_tw).abs() < 1e-9,
+            "{} {}",
+            g.tailwind_m_s,
+            expected_tw
+        );
         assert!(expected_tw > 20.0);
         // Same heading recovered for an airspeed with a track and no heading.
         s.speed = Speed::Mach(mach);
@@ -231,14 +259,32 @@ mod tests {
             f(&mut s);
             air_point(&s, true).unwrap_err()
         };
-        assert_eq!(bad(&|s| s.flight_level = f64::NAN), BadData::InvalidAltitude);
-        assert_eq!(bad(&|s| s.flight_level = 35_000.0), BadData::InvalidAltitude);
+        assert_eq!(
+            bad(&|s| s.flight_level = f64::NAN),
+            BadData::InvalidAltitude
+        );
+        assert_eq!(
+            bad(&|s| s.flight_level = 35_000.0),
+            BadData::InvalidAltitude
+        );
         assert_eq!(bad(&|s| s.speed = Speed::Mach(78.0)), BadData::InvalidSpeed);
         assert_eq!(bad(&|s| s.speed = Speed::Mach(0.05)), BadData::InvalidSpeed);
-        assert_eq!(bad(&|s| s.speed = Speed::TrueAirspeed(450.0 * KNOT_M_S * 2.0)), BadData::InvalidSpeed);
-        assert_eq!(bad(&|s| s.temperature = AirTemperature::Kelvin(-50.0)), BadData::InvalidTemperature);
-        assert_eq!(bad(&|s| s.speed = Speed::Ground(230.0)), BadData::InvalidTrack);
-        assert_eq!(bad(&|s| s.vertical = Vertical::RateOfClimb(f64::NAN)), BadData::InvalidVerticalRate);
+        assert_eq!(
+            bad(&|s| s.speed = Speed::TrueAirspeed(450.0 * KNOT_M_S * 2.0)),
+            BadData::InvalidSpeed
+        );
+        assert_eq!(
+            bad(&|s| s.temperature = AirTemperature::Kelvin(-50.0)),
+            BadData::InvalidTemperature
+        );
+        assert_eq!(
+            bad(&|s| s.speed = Speed::Ground(230.0)),
+            BadData::InvalidTrack
+        );
+        assert_eq!(
+            bad(&|s| s.vertical = Vertical::RateOfClimb(f64::NAN)),
+            BadData::InvalidVerticalRate
+        );
         // Slow near the ground is fine: taxiing.
         let mut taxi = base;
         taxi.flight_level = 3.0;

@@ -120,8 +120,11 @@ enum WindColumns {
 
 /// The recognised columns, in the order of preference within each group.
 pub const TIME_COLUMNS: [&str; 2] = ["time_s", "timestamp"];
-pub const ALTITUDE_COLUMNS: [&str; 3] =
-    ["flight_level", "pressure_altitude_ft", "pressure_altitude_m"];
+pub const ALTITUDE_COLUMNS: [&str; 3] = [
+    "flight_level",
+    "pressure_altitude_ft",
+    "pressure_altitude_m",
+];
 pub const SPEED_COLUMNS: [&str; 5] = [
     "mach",
     "true_airspeed_m_s",
@@ -153,7 +156,11 @@ fn find(names: &[&str], wanted: &str) -> Option<usize> {
 }
 
 /// The first of `group` present in `names`, with a note if others are ignored.
-fn first_of(names: &[&str], group: &[&'static str], notes: &mut Vec<String>) -> Option<(usize, usize)> {
+fn first_of(
+    names: &[&str],
+    group: &[&'static str],
+    notes: &mut Vec<String>,
+) -> Option<(usize, usize)> {
     let present: Vec<(usize, usize)> = group
         .iter()
         .enumerate()
@@ -183,10 +190,20 @@ impl ColumnMap {
         };
         let (k, i) = first_of(names, &TIME_COLUMNS, &mut notes)
             .ok_or_else(|| missing("time", &TIME_COLUMNS))?;
-        let time = (i, if k == 0 { TimeKind::Seconds } else { TimeKind::Timestamp });
+        let time = (
+            i,
+            if k == 0 {
+                TimeKind::Seconds
+            } else {
+                TimeKind::Timestamp
+            },
+        );
         let (k, i) = first_of(names, &ALTITUDE_COLUMNS, &mut notes)
             .ok_or_else(|| missing("altitude", &ALTITUDE_COLUMNS))?;
-        let altitude = (i, [Altitude::FlightLevel, Altitude::Feet, Altitude::Metres][k]);
+        let altitude = (
+            i,
+            [Altitude::FlightLevel, Altitude::Feet, Altitude::Metres][k],
+        );
         let (k, i) = first_of(names, &SPEED_COLUMNS, &mut notes)
             .ok_or_else(|| missing("speed", &SPEED_COLUMNS))?;
         let kind = [
@@ -342,7 +359,10 @@ mod tests {
     fn timestamps() {
         assert_eq!(parse_timestamp_s("1715673600"), 1_715_673_600.0);
         assert_eq!(parse_timestamp_s("2024-05-14T08:00:00Z"), 1_715_673_600.0);
-        assert_eq!(parse_timestamp_s("2024-05-14T10:00:00+02:00"), 1_715_673_600.0);
+        assert_eq!(
+            parse_timestamp_s("2024-05-14T10:00:00+02:00"),
+            1_715_673_600.0
+        );
         assert_eq!(parse_timestamp_s("2024-05-14T08:00:00"), 1_715_673_600.0);
         assert_eq!(parse_timestamp_s("2024-05-14 08:00:01.5"), 1_715_673_601.5);
         assert!(parse_timestamp_s("yesterday").is_nan());
@@ -364,7 +384,17 @@ mod tests {
         ];
         let map = ColumnMap::from_header(&names).unwrap();
         assert_eq!(map.notes.len(), 1, "{:?}", map.notes);
-        let row = ["2024-05-14T08:00:00Z", "35000", "250", "450", "90", "5", "10", "0", "X"];
+        let row = [
+            "2024-05-14T08:00:00Z",
+            "35000",
+            "250",
+            "450",
+            "90",
+            "5",
+            "10",
+            "0",
+            "X",
+        ];
         let s = map.parse_row(|i| row.get(i).copied());
         assert_eq!(s.flight_level, 350.0);
         assert_eq!(s.speed, Speed::CalibratedAirspeed(250.0 * KNOT_M_S));
@@ -381,7 +411,10 @@ mod tests {
     #[test]
     fn missing_groups_are_named() {
         let e = ColumnMap::from_header(&["time_s", "mach"]).unwrap_err();
-        assert!(e.0.contains("altitude") && e.0.contains("pressure_altitude_ft"), "{e}");
+        assert!(
+            e.0.contains("altitude") && e.0.contains("pressure_altitude_ft"),
+            "{e}"
+        );
         let e = ColumnMap::from_header(&["time_s", "flight_level", "groundspeed_kt"]).unwrap_err();
         assert!(e.0.contains("track_deg"));
         let e = ColumnMap::from_header(&["time_s", "flight_level", "mach", "wind_speed_m_s"])

@@ -30,6 +30,8 @@ pub mod synthetic;
 
 pub use input::{ColumnError, ColumnMap, Sample, Speed, Vertical, Wind};
 pub use phases::Phase;
-pub use process::{run_trajectory, FlightProcessor, PointOutput, TrajectoryOptions, DEFAULT_SMOOTHING_WINDOW_S};
+pub use process::{
+    run_trajectory, FlightProcessor, PointOutput, TrajectoryOptions, DEFAULT_SMOOTHING_WINDOW_S,
+};
 pub use status::{BadData, Status, StatusKind};
 pub use summary::{PhaseTotals, Summary};

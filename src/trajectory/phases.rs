@@ -85,7 +85,12 @@ pub struct PhaseTracker {
 impl PhaseTracker {
     /// `true_airspeed_m_s` below the ground limit must already have been checked against
     /// `GROUND_MAX_FLIGHT_LEVEL` by the caller.
-    pub fn classify(&mut self, flight_level: f64, true_airspeed_m_s: f64, rate_of_climb_m_s: f64) -> Phase {
+    pub fn classify(
+        &mut self,
+        flight_level: f64,
+        true_airspeed_m_s: f64,
+        rate_of_climb_m_s: f64,
+    ) -> Phase {
         if true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S {
             // A landing ends the flight: the next take-off starts a new one.
             self.been_clean = false;
@@ -123,7 +128,11 @@ mod tests {
         assert_eq!(p.classify(350.0, 230.0, 1.0), Phase::Cruise);
         assert_eq!(p.classify(300.0, 230.0, -1.5), Phase::Descent);
         assert_eq!(p.classify(20.0, 75.0, -3.0), Phase::Approach);
-        assert_eq!(p.classify(20.0, 75.0, 5.0), Phase::Approach, "a go-around stays approach");
+        assert_eq!(
+            p.classify(20.0, 75.0, 5.0),
+            Phase::Approach,
+            "a go-around stays approach"
+        );
         assert_eq!(p.classify(1.0, 20.0, 0.0), Phase::Ground);
         assert_eq!(p.classify(2.0, 80.0, 10.0), Phase::TakeOff, "second leg");
         assert!((LEVEL_FLIGHT_RATE_M_S - 1.27).abs() < 1e-3);

@@ -19,7 +19,9 @@ use crate::integration::integrate_mass;
 use crate::kinematics::rate_of_climb_from_flight_level_rate;
 use crate::limits::check_state;
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
-use crate::performance::{evaluate, FlightState, ModelOptions, PointResult, CLEAN_CONFIGURATION_MIN_FL};
+use crate::performance::{
+    evaluate, FlightState, ModelOptions, PointResult, CLEAN_CONFIGURATION_MIN_FL,
+};
 use std::collections::VecDeque;
 
 /// Default smoothing window, s (centred, ±15 s): chosen on the sample flight's noisy
@@ -340,7 +342,10 @@ impl<'a, T> FlightProcessor<'a, T> {
                 Err(_) => None,
             };
             let idx = (i - self.base) as usize;
-            let tag = self.queue[idx].tag.take().expect("each entry is passed on once");
+            let tag = self.queue[idx]
+                .tag
+                .take()
+                .expect("each entry is passed on once");
             let (time_s, air, after_gap) = {
                 let e = &self.queue[idx];
                 (e.time_s, e.air, e.after_gap)
@@ -373,17 +378,18 @@ impl<'a, T> FlightProcessor<'a, T> {
             Err(_) => return,
         };
         let half = self.half_s;
-        let neighbours = |q: &VecDeque<Entry<T>>, f: &dyn Fn(&AirPoint) -> f64, out: &mut Vec<f64>| {
-            out.clear();
-            for e in q.iter() {
-                // The point itself is left out (good points have distinct times).
-                if let Ok(b) = &e.air {
-                    if (e.t_order - t).abs() <= half && e.t_order != t {
-                        out.push(f(b));
+        let neighbours =
+            |q: &VecDeque<Entry<T>>, f: &dyn Fn(&AirPoint) -> f64, out: &mut Vec<f64>| {
+                out.clear();
+                for e in q.iter() {
+                    // The point itself is left out (good points have distinct times).
+                    if let Ok(b) = &e.air {
+                        if (e.t_order - t).abs() <= half && e.t_order != t {
+                            out.push(f(b));
+                        }
                     }
                 }
-            }
-        };
+            };
         let mut scratch = std::mem::take(&mut self.scratch);
         neighbours(&self.queue, &|b| b.flight_level, &mut scratch);
         let mut verdict = None;
@@ -411,7 +417,8 @@ impl<'a, T> FlightProcessor<'a, T> {
     fn rates(&self, i: u64, a: AirPoint) -> Rates {
         let t = self.entry(i).t_order;
         let half = self.half_s;
-        let (mut fl, mut v, mut tw) = (LineFit::default(), LineFit::default(), LineFit::default());
+        let (mut fl, mut v) = (LineFit::default(), LineFit::default());
+        let (mut we, mut wn) = (LineFit::default(), LineFit::default());
         let mut prev: Option<(f64, AirPoint)> = self.dropped_good;
         let mut next: Option<(f64, AirPoint)> = None;
         for (k, e) in self.queue.iter().enumerate() {
@@ -421,7 +428,8 @@ impl<'a, T> FlightProcessor<'a, T> {
             if w > 0.0 {
                 fl.add(dt, b.flight_level, w);
                 v.add(dt, b.speed_m_s, w);
-                tw.add(dt, b.tailwind_m_s, w);
+                we.add(dt, b.wind_east_m_s, w);
+                wn.add(dt, b.wind_north_m_s, w);
             }
             let index = self.base + k as u64;
             if index < i {
@@ -441,7 +449,19 @@ impl<'a, T> FlightProcessor<'a, T> {
         };
         let fl_rate = fl.slope().unwrap_or_else(|| secant(&|b| b.flight_level));
         let v_rate = v.slope().unwrap_or_else(|| secant(&|b| b.speed_m_s));
-        let tw_rate = tw.slope().unwrap_or_else(|| secant(&|b| b.tailwind_m_s));
+        // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
+        // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
+        // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise
+        // thrust, in a rate-one turn with 43 m/s of wind), though a uniform wind exerts
+        // no force on a turning aircraft.
+        let tw_rate = match a.heading_deg {
+            Some(h) => {
+                let de = we.slope().unwrap_or_else(|| secant(&|b| b.wind_east_m_s));
+                let dn = wn.slope().unwrap_or_else(|| secant(&|b| b.wind_north_m_s));
+                de * h.to_radians().sin() + dn * h.to_radians().cos()
+            }
+            None => 0.0,
+        };
         let isa = isa_temperature_k(a.flight_level);
         let roc = match a.vertical {
             Vertical::RateOfClimb(r) => r,
@@ -451,9 +471,12 @@ impl<'a, T> FlightProcessor<'a, T> {
                 isa,
                 a.gravity_m_s2,
             ),
-            Vertical::Derive => {
-                rate_of_climb_from_flight_level_rate(fl_rate, a.air_temperature_k, isa, a.gravity_m_s2)
-            }
+            Vertical::Derive => rate_of_climb_from_flight_level_rate(
+                fl_rate,
+                a.air_temperature_k,
+                isa,
+                a.gravity_m_s2,
+            ),
         };
         let tas = if a.horizontal {
             a.speed_m_s.hypot(roc)
@@ -468,7 +491,15 @@ impl<'a, T> FlightProcessor<'a, T> {
         }
     }
 
-    fn bridged(&mut self, tag: T, time_s: f64, reason: BadData, field: Option<&'static str>, after_gap: bool, air: Option<(AirPoint, Rates)>) {
+    fn bridged(
+        &mut self,
+        tag: T,
+        time_s: f64,
+        reason: BadData,
+        field: Option<&'static str>,
+        after_gap: bool,
+        air: Option<(AirPoint, Rates)>,
+    ) {
         let mut status = Status::new(StatusKind::Bridged(reason));
         status.rejected_field = field;
         status.after_gap = after_gap;
@@ -490,11 +521,19 @@ impl<'a, T> FlightProcessor<'a, T> {
     fn missing_departure(&self, flight_level: f64) -> (f64, f64) {
         let share = (flight_level / CLEAN_CONFIGURATION_MIN_FL).clamp(0.0, 1.0);
         let t_climb = CLIMB_OUT.time_s * share;
-        let fuel = self.lto_fuel_flow(&TAKE_OFF) * TAKE_OFF.time_s + self.lto_fuel_flow(&CLIMB_OUT) * t_climb;
+        let fuel = self.lto_fuel_flow(&TAKE_OFF) * TAKE_OFF.time_s
+            + self.lto_fuel_flow(&CLIMB_OUT) * t_climb;
         (fuel, TAKE_OFF.time_s + t_climb)
     }
 
-    fn integrate(&mut self, tag: T, time_s: f64, air: Result<AirPoint, BadData>, rates: Option<Rates>, after_gap: bool) {
+    fn integrate(
+        &mut self,
+        tag: T,
+        time_s: f64,
+        air: Result<AirPoint, BadData>,
+        rates: Option<Rates>,
+        after_gap: bool,
+    ) {
         let (a, r) = match (air, rates) {
             (Ok(a), Some(r)) => (a, r),
             (Err(reason), _) => return self.bridged(tag, time_s, reason, None, after_gap, None),
@@ -502,8 +541,8 @@ impl<'a, T> FlightProcessor<'a, T> {
         };
         let mut tracker = self.tracker;
         let phase = tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s);
-        let starts_departure = phase != Phase::Ground
-            && matches!(self.last_phase, None | Some(Phase::Ground));
+        let starts_departure =
+            phase != Phase::Ground && matches!(self.last_phase, None | Some(Phase::Ground));
         let mut departure_start = self.departure_start_s;
         let mut added = (0.0, 0.0);
         if starts_departure {
@@ -540,9 +579,20 @@ impl<'a, T> FlightProcessor<'a, T> {
             ground_track: a.ground_track,
         };
         let opts = self.options.model;
-        let eval = |m: f64| evaluate(self.aircraft, &FlightState { mass_kg: m, ..state }, &opts);
+        let eval = |m: f64| {
+            evaluate(
+                self.aircraft,
+                &FlightState {
+                    mass_kg: m,
+                    ..state
+                },
+                &opts,
+            )
+        };
         let rate_of = |kind: Kind| match kind {
-            Kind::Ground if self.options.taxi_fuel => self.aircraft.record.flight_idle_fuel_flow_kg_s,
+            Kind::Ground if self.options.taxi_fuel => {
+                self.aircraft.record.flight_idle_fuel_flow_kg_s
+            }
             Kind::Ground => 0.0,
             Kind::Lto(mode) => self.lto_fuel_flow(&mode),
             Kind::Clean => f64::NAN,
@@ -589,7 +639,10 @@ impl<'a, T> FlightProcessor<'a, T> {
         };
 
         // Output of this point.
-        let state = FlightState { mass_kg: mass, ..state };
+        let state = FlightState {
+            mass_kg: mass,
+            ..state
+        };
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
         fill_air(&mut o, &a, &r);
         o.mach = state.mach;
@@ -649,9 +702,11 @@ impl<'a, T> FlightProcessor<'a, T> {
         }
         self.totals.phases[phase.index()].points += 1;
         let cruise = match (&result, kind, phase) {
-            (Some(p), Kind::Clean, Phase::Cruise) => {
-                Some((p.overall_efficiency_in_service, p.lift_to_drag, p.fuel_flow_kg_s))
-            }
+            (Some(p), Kind::Clean, Phase::Cruise) => Some((
+                p.overall_efficiency_in_service,
+                p.lift_to_drag,
+                p.fuel_flow_kg_s,
+            )),
             _ => None,
         };
         let (t0, m0) = match &self.anchor {
@@ -690,12 +745,27 @@ impl<'a, T> FlightProcessor<'a, T> {
         });
     }
 
-    fn rejected(&mut self, tag: T, time_s: f64, e: ModelError, after_gap: bool, a: AirPoint, r: Rates) {
+    fn rejected(
+        &mut self,
+        tag: T,
+        time_s: f64,
+        e: ModelError,
+        after_gap: bool,
+        a: AirPoint,
+        r: Rates,
+    ) {
         let field = match e {
             ModelError::InvalidInput { field, .. } => Some(field),
             _ => None,
         };
-        self.bridged(tag, time_s, BadData::ModelRejected, field, after_gap, Some((a, r)));
+        self.bridged(
+            tag,
+            time_s,
+            BadData::ModelRejected,
+            field,
+            after_gap,
+            Some((a, r)),
+        );
     }
 
     /// Gives the waiting points their mass: linear in time between the two good points
@@ -704,7 +774,9 @@ impl<'a, T> FlightProcessor<'a, T> {
         let before = self.anchor.map(|an| an.state.mass_kg);
         for (mut o, tag) in self.pending.drain(..) {
             let m = match span {
-                Some((t0, m0, t1, m1)) if o.time_s.is_finite() && t1 > t0 && o.time_s >= t0 && o.time_s <= t1 => {
+                Some((t0, m0, t1, m1))
+                    if o.time_s.is_finite() && t1 > t0 && o.time_s >= t0 && o.time_s <= t1 =>
+                {
                     m0 + (m1 - m0) * (o.time_s - t0) / (t1 - t0)
                 }
                 _ => before.unwrap_or(self.initial_mass_kg),
@@ -717,7 +789,9 @@ impl<'a, T> FlightProcessor<'a, T> {
 
     fn close(&mut self) {
         self.flush_pending(None);
-        let mut final_mass = self.anchor.map_or(self.initial_mass_kg, |a| a.state.mass_kg);
+        let mut final_mass = self
+            .anchor
+            .map_or(self.initial_mass_kg, |a| a.state.mass_kg);
         if self.options.lto {
             if let Some(an) = self.anchor {
                 if an.phase != Phase::Ground {
@@ -744,7 +818,12 @@ impl<'a, T> FlightProcessor<'a, T> {
         s.cruise_mean_overall_efficiency = e;
         s.cruise_mean_lift_to_drag = l;
         s.cruise_mean_fuel_flow_kg_s = f;
-        s.bridged_by_reason = self.totals.bridged.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+        s.bridged_by_reason = self
+            .totals
+            .bridged
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect();
         if s.points > 0 && s.points_bridged * 2 > s.points {
             s.warnings.push(format!(
                 "{} of {} points were bridged: check the column units (see the status column)",
@@ -752,7 +831,8 @@ impl<'a, T> FlightProcessor<'a, T> {
             ));
         }
         if s.points_computed + s.points_lto == 0 && s.points > 0 {
-            s.warnings.push("no airborne point could be computed".into());
+            s.warnings
+                .push("no airborne point could be computed".into());
         }
     }
 }

@@ -102,7 +102,11 @@ mod tests {
             }
             f.slope().unwrap()
         };
-        let worst = |half: f64| (100..400).map(|c| (slope_at(c as f64, half) - slope).abs()).fold(0.0, f64::max);
+        let worst = |half: f64| {
+            (100..400)
+                .map(|c| (slope_at(c as f64, half) - slope).abs())
+                .fold(0.0, f64::max)
+        };
         // Worst of 300 points: below 4σ for the fit, more than half a quantum per second
         // for the raw differences.
         assert!(worst(15.0) < 0.024, "{}", worst(15.0));

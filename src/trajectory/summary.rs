@@ -93,7 +93,11 @@ impl Totals {
     pub fn cruise_means(&self) -> (f64, f64, f64) {
         if self.cruise_weight_s > 0.0 {
             let w = self.cruise_weight_s;
-            (self.cruise_eta_s / w, self.cruise_ld_s / w, self.cruise_ff_s / w)
+            (
+                self.cruise_eta_s / w,
+                self.cruise_ld_s / w,
+                self.cruise_ff_s / w,
+            )
         } else {
             (f64::NAN, f64::NAN, f64::NAN)
         }
@@ -106,11 +110,23 @@ impl Summary {
         use std::fmt::Write;
         let mut s = String::new();
         let _ = writeln!(s, "Flight summary ({})", self.aircraft);
-        let h = |x: f64| format!("{:>2}:{:02}:{:02}", (x / 3600.0) as u64, ((x % 3600.0) / 60.0) as u64, (x % 60.0) as u64);
+        let h = |x: f64| {
+            format!(
+                "{:>2}:{:02}:{:02}",
+                (x / 3600.0) as u64,
+                ((x % 3600.0) / 60.0) as u64,
+                (x % 60.0) as u64
+            )
+        };
         let _ = writeln!(s, "  initial mass        {:>10.0} kg", self.initial_mass_kg);
         let _ = writeln!(s, "  final mass          {:>10.0} kg", self.final_mass_kg);
         let _ = writeln!(s, "  trip fuel           {:>10.0} kg", self.trip_fuel_kg);
-        let _ = writeln!(s, "  duration            {:>10}   ({:.0} s)", h(self.duration_s), self.duration_s);
+        let _ = writeln!(
+            s,
+            "  duration            {:>10}   ({:.0} s)",
+            h(self.duration_s),
+            self.duration_s
+        );
         if self.lto_added_time_s > 0.0 {
             let _ = writeln!(
                 s,
@@ -118,13 +134,31 @@ impl Summary {
                 self.lto_added_fuel_kg, self.lto_added_time_s
             );
         }
-        let _ = writeln!(s, "  phase          fuel kg     time    points  mean fuel flow kg/h");
-        for (name, p) in &self.phases {
+        let _ = writeln!(
+            s,
+            "  phase          fuel kg     time    points  mean fuel flow kg/h"
+        );
+        for (name, p) in Phase::ALL
+            .iter()
+            .filter_map(|ph| self.phases.get(ph.name()).map(|p| (ph.name(), p)))
+        {
             if p.time_s == 0.0 && p.points == 0 {
                 continue;
             }
-            let rate = if p.time_s > 0.0 { p.fuel_kg / p.time_s * 3600.0 } else { 0.0 };
-            let _ = writeln!(s, "  {:<12} {:>9.0} {:>10} {:>8}  {:>10.0}", name, p.fuel_kg, h(p.time_s), p.points, rate);
+            let rate = if p.time_s > 0.0 {
+                p.fuel_kg / p.time_s * 3600.0
+            } else {
+                0.0
+            };
+            let _ = writeln!(
+                s,
+                "  {:<12} {:>9.0} {:>10} {:>8}  {:>10.0}",
+                name,
+                p.fuel_kg,
+                h(p.time_s),
+                p.points,
+                rate
+            );
         }
         if self.cruise_mean_lift_to_drag.is_finite() {
             let _ = writeln!(
@@ -147,11 +181,18 @@ impl Summary {
             self.points_outside_envelope
         );
         if !self.bridged_by_reason.is_empty() {
-            let list: Vec<String> =
-                self.bridged_by_reason.iter().map(|(k, v)| format!("{k} {v}")).collect();
+            let list: Vec<String> = self
+                .bridged_by_reason
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect();
             let _ = writeln!(s, "  bridged: {}", list.join(", "));
         }
-        let _ = writeln!(s, "  longest interval integrated: {:.0} s", self.longest_interval_s);
+        let _ = writeln!(
+            s,
+            "  longest interval integrated: {:.0} s",
+            self.longest_interval_s
+        );
         for w in &self.warnings {
             let _ = writeln!(s, "  warning: {w}");
         }

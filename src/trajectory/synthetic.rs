@@ -5,9 +5,9 @@
 //! `cargo run --example make_sample_flight`) and the ground truth for choosing the
 //! smoothing window (`cargo run --release --example smoothing_study`).
 //!
-//! The flight: taxi out, take-off roll, initial climb at 160 kt, 250 kt to FL100,
+//! The flight: taxi out, take-off roll, initial climb at 160 kt, 248 kt to FL100,
 //! acceleration to 290 kt, climb at 290 kt/M0.78 to FL350, cruise, a step climb to
-//! FL370, descent at M0.78/280 kt, 250 kt below FL100, a 3° approach at 137 kt, roll-out
+//! FL370, descent at M0.78/280 kt, 248 kt below FL100, a 3° approach at 137 kt, roll-out
 //! and taxi in. Speeds follow a first-order autopilot law with acceleration limits;
 //! vertical speed follows a schedule with a 4-s lag and exponential level capture. The
 //! temperature (ISA +8 K at the surface to ISA +2 K at altitude, slowly varying) and the
@@ -52,6 +52,7 @@ pub struct TruthPoint {
     pub track_deg: f64,
     pub groundspeed_m_s: f64,
     pub tailwind_m_s: f64,
+    /// Rate of change of the wind vector along the heading (Eq. 13's dV_w/dt), m/s².
     pub tailwind_rate_m_s2: f64,
     pub latitude_deg: f64,
     pub longitude_deg: f64,
@@ -134,8 +135,10 @@ fn approach(x: f64, target: f64, rate: f64, dt: f64) -> f64 {
 
 impl Sim {
     fn airborne(&self) -> bool {
-        !matches!(self.stage, Stage::TaxiOut | Stage::Roll | Stage::Rollout | Stage::TaxiIn | Stage::Done)
-            || (self.stage == Stage::Roll && self.h_ft > DEPARTURE_ELEVATION_FT + 0.01)
+        !matches!(
+            self.stage,
+            Stage::TaxiOut | Stage::Roll | Stage::Rollout | Stage::TaxiIn | Stage::Done
+        ) || (self.stage == Stage::Roll && self.h_ft > DEPARTURE_ELEVATION_FT + 0.01)
     }
 
     /// Target (vertical speed fpm, speed kt, speed rate kt/s, track deg) of this stage.
@@ -179,7 +182,8 @@ impl Sim {
                 } else if agl_dep < 3000.0 {
                     210.0
                 } else if h < 10_000.0 {
-                    250.0
+                    // Pilots hold a couple of knots below the 250-kt limit.
+                    248.0
                 } else {
                     290.0
                 };
@@ -194,7 +198,11 @@ impl Sim {
                 } else {
                     900.0
                 };
-                let vs = if accelerating && agl_dep > 1500.0 { 1000.0 } else { vs_sched };
+                let vs = if accelerating && agl_dep > 1500.0 {
+                    1000.0
+                } else {
+                    vs_sched
+                };
                 vs_cmd = capture(35_000.0, vs);
                 speed_rate = if agl_dep < 1500.0 { 1.0 } else { 0.7 };
                 track_target = if agl_dep < 3000.0 { 250.0 } else { 110.0 };
@@ -204,14 +212,30 @@ impl Sim {
                 let _ = CLIMB_END_T_OFFSET;
             }
             Stage::Cruise1 | Stage::Cruise2 => {
-                let level = if self.stage == Stage::Cruise1 { 35_000.0 } else { 37_000.0 };
+                let level = if self.stage == Stage::Cruise1 {
+                    35_000.0
+                } else {
+                    37_000.0
+                };
                 vs_cmd = capture(level, 1000.0);
                 speed_target = cas_for_mach_kt(0.78, h);
                 speed_rate = 0.5;
-                track_target = if self.stage == Stage::Cruise1 { 110.0 } else { 95.0 };
-                let limit = if self.stage == Stage::Cruise1 { CRUISE1_S } else { CRUISE2_S };
+                track_target = if self.stage == Stage::Cruise1 {
+                    110.0
+                } else {
+                    95.0
+                };
+                let limit = if self.stage == Stage::Cruise1 {
+                    CRUISE1_S
+                } else {
+                    CRUISE2_S
+                };
                 if in_stage >= limit {
-                    next = if self.stage == Stage::Cruise1 { Stage::Step } else { Stage::Descent };
+                    next = if self.stage == Stage::Cruise1 {
+                        Stage::Step
+                    } else {
+                        Stage::Descent
+                    };
                 }
             }
             Stage::Step => {
@@ -225,17 +249,21 @@ impl Sim {
             }
             Stage::Descent => {
                 let mach_cas = cas_for_mach_kt(0.78, h);
-                let schedule: f64 = if h > 10_500.0 {
+                let schedule: f64 = if h > 12_000.0 {
                     280.0
                 } else if agl_arr > 4000.0 {
-                    250.0
+                    248.0
                 } else {
                     210.0
                 };
                 speed_target = schedule.min(mach_cas);
                 let decelerating = self.speed_kt - speed_target > 5.0;
                 let vs = if h > 10_000.0 { 2300.0 } else { 1800.0 };
-                let vs = if decelerating && h < 11_000.0 { 500.0 } else { vs };
+                let vs = if decelerating && h < 12_500.0 {
+                    500.0
+                } else {
+                    vs
+                };
                 vs_cmd = capture(ARRIVAL_ELEVATION_FT + 3000.0, vs);
                 speed_rate = 0.7;
                 track_target = 95.0;
@@ -247,7 +275,11 @@ impl Sim {
                 // 3° glide path: −101 ft per NM, i.e. −1.69 ft/min per knot of ground speed.
                 let gs_kt = self.speed_kt;
                 vs_cmd = if agl_arr > 40.0 { -5.3 * gs_kt } else { -150.0 };
-                speed_target = if agl_arr > 1000.0 { 180.0 - 43.0 * (3000.0 - agl_arr).max(0.0) / 2000.0 } else { 137.0 };
+                speed_target = if agl_arr > 1000.0 {
+                    180.0 - 43.0 * (3000.0 - agl_arr).max(0.0) / 2000.0
+                } else {
+                    137.0
+                };
                 speed_rate = 0.8;
                 track_target = 95.0;
                 if agl_arr <= 0.0 {
@@ -393,7 +425,14 @@ pub fn sample_flight_truth() -> Vec<TruthPoint> {
         let (a, b) = (k.saturating_sub(1), (k + 1).min(fine.len() - 1));
         let span = (b - a) as f64 * DT;
         p.true_airspeed_rate_m_s2 = (fine[b].true_airspeed_m_s - fine[a].true_airspeed_m_s) / span;
-        p.tailwind_rate_m_s2 = (fine[b].tailwind_m_s - fine[a].tailwind_m_s) / span;
+        // The wind-rate term of Eq. (13): the change of the wind vector along the heading.
+        let towards = |q: &TruthPoint| {
+            let f = q.wind_from_deg.to_radians();
+            (-q.wind_speed_m_s * f.sin(), -q.wind_speed_m_s * f.cos())
+        };
+        let ((e0, n0), (e1, n1)) = (towards(&fine[a]), towards(&fine[b]));
+        let h = p.heading_deg.to_radians();
+        p.tailwind_rate_m_s2 = ((e1 - e0) * h.sin() + (n1 - n0) * h.cos()) / span;
         out.push(p);
         k += per_s;
     }
@@ -430,7 +469,12 @@ pub fn record(truth: &[TruthPoint], seed: u64) -> Vec<RecordedRow> {
     let (av, ah) = ((-1.0f64 / 5.0).exp(), (-1.0f64 / 3.0).exp());
     let mut rows = Vec::with_capacity(truth.len() + 1);
     let n = truth.len() as f64;
-    let (dup_at, gap_from, spike_at, empty_at) = ((0.2 * n) as usize, (0.4 * n) as usize, (0.55 * n) as usize, (0.7 * n) as usize);
+    let (dup_at, gap_from, spike_at, empty_at) = (
+        (0.2 * n) as usize,
+        (0.4 * n) as usize,
+        (0.55 * n) as usize,
+        (0.7 * n) as usize,
+    );
     for (k, p) in truth.iter().enumerate() {
         turb_v = av * turb_v + (1.0 - av * av).sqrt() * 0.5 * rng.normal();
         turb_h = ah * turb_h + (1.0 - ah * ah).sqrt() * 6.0 * rng.normal();
@@ -446,12 +490,15 @@ pub fn record(truth: &[TruthPoint], seed: u64) -> Vec<RecordedRow> {
             pressure_altitude_ft: quantise(h, 25.0),
             mach: quantise(mach, 0.001),
             calibrated_airspeed_kt: quantise(cas, 1.0),
-            groundspeed_kt: quantise(p.groundspeed_m_s / KNOT_M_S + 0.3 * rng.normal(), 1.0).max(0.0) + 0.0,
+            groundspeed_kt: quantise(p.groundspeed_m_s / KNOT_M_S + 0.3 * rng.normal(), 1.0)
+                .max(0.0)
+                + 0.0,
             track_deg: quantise(p.track_deg, 0.1).rem_euclid(360.0),
             heading_deg: quantise(p.heading_deg, 0.1).rem_euclid(360.0),
             air_temperature_k: quantise(p.air_temperature_k + 0.2 * rng.normal(), 0.25),
             wind_speed_m_s: quantise((p.wind_speed_m_s + 0.8 * rng.normal()).max(0.0), 0.1),
-            wind_direction_deg: quantise(p.wind_from_deg + 3.0 * rng.normal(), 1.0).rem_euclid(360.0),
+            wind_direction_deg: quantise(p.wind_from_deg + 3.0 * rng.normal(), 1.0)
+                .rem_euclid(360.0),
         };
         if (gap_from..gap_from + 30).contains(&k) {
             continue;
@@ -506,7 +553,11 @@ pub fn sample_flight_csv() -> String {
     s.push_str(&SAMPLE_COLUMNS.join(","));
     s.push('\n');
     for r in &rows {
-        let mach = if r.mach.is_nan() { String::new() } else { format!("{:.3}", r.mach) };
+        let mach = if r.mach.is_nan() {
+            String::new()
+        } else {
+            format!("{:.3}", r.mach)
+        };
         let _ = writeln!(
             s,
             "{},{:.5},{:.5},{:.0},{},{:.0},{:.0},{:.1},{:.1},{:.2},{:.1},{:.0}",
@@ -527,7 +578,6 @@ pub fn sample_flight_csv() -> String {
     s
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -539,11 +589,21 @@ mod tests {
         assert!((6_600.0..8_400.0).contains(&dur), "{dur} s");
         let top = t.iter().map(|p| p.flight_level).fold(0.0, f64::max);
         assert!((369.0..371.0).contains(&top), "{top}");
-        let m_cruise = t.iter().filter(|p| (p.flight_level - 350.0).abs() < 0.5).map(|p| p.mach);
+        let m_cruise = t
+            .iter()
+            .filter(|p| (p.flight_level - 350.0).abs() < 0.5)
+            .map(|p| p.mach);
         let m: Vec<f64> = m_cruise.collect();
-        assert!(m.iter().all(|x| (x - 0.78).abs() < 0.01), "{:?}", m.iter().fold(0.0f64, |a, b| a.max(*b)));
+        assert!(
+            m.iter().all(|x| (x - 0.78).abs() < 0.01),
+            "{:?}",
+            m.iter().fold(0.0f64, |a, b| a.max(*b))
+        );
         // 250 kt below FL100 in climb, a speed schedule, and it lands and stops.
-        assert!(t.iter().filter(|p| p.flight_level < 95.0 && !p.on_ground).all(|p| p.calibrated_airspeed_m_s < 256.0 * KNOT_M_S));
+        assert!(t
+            .iter()
+            .filter(|p| p.flight_level < 95.0 && !p.on_ground)
+            .all(|p| p.calibrated_airspeed_m_s < 256.0 * KNOT_M_S));
         assert!(t.last().unwrap().on_ground && t.last().unwrap().groundspeed_m_s < 8.0);
         assert!(t.iter().all(|p| p.true_airspeed_rate_m_s2.abs() < 2.5));
     }
