@@ -1,0 +1,353 @@
+//! modelDescription.xml, written with quick-xml from the variable table, and the GUID.
+//!
+//! The GUID is a 128-bit FNV-1a hash of the description written with an empty GUID:
+//! any change to a variable, unit or capability changes it, and the binary (which
+//! computes the same hash) refuses an XML of another build at fmi2Instantiate.
+
+use crate::variables::{
+    Causality, Start, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
+};
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use std::io;
+use std::sync::OnceLock;
+
+/// Crate version, written into the XML (`version`, `generationTool`).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Default experiment written into the XML: one hour of flight in 10 s steps.
+pub const DEFAULT_START_TIME_S: f64 = 0.0;
+pub const DEFAULT_STOP_TIME_S: f64 = 3600.0;
+pub const DEFAULT_STEP_SIZE_S: f64 = 10.0;
+
+/// The GUID of this build (computed once).
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| {
+        let text = write_xml("").expect("writing XML to memory cannot fail");
+        format_guid(fnv1a_128(text.as_bytes()))
+    })
+}
+
+/// The complete modelDescription.xml of this build.
+pub fn model_description_xml() -> String {
+    write_xml(guid()).expect("writing XML to memory cannot fail")
+}
+
+fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+}
+
+fn format_guid(h: u128) -> String {
+    let s = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &s[0..8],
+        &s[8..12],
+        &s[12..16],
+        &s[16..20],
+        &s[20..32]
+    )
+}
+
+/// Shortest decimal that reads back as the same f64 (never NaN/INF: table values).
+fn real(x: f64) -> String {
+    debug_assert!(x.is_finite());
+    format!("{x}")
+}
+
+fn boolean(b: bool) -> &'static str {
+    if b {
+        "true"
+    } else {
+        "false"
+    }
+}
+
+fn write_xml(guid: &str) -> io::Result<String> {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let description = format!(
+        "Poll-Schumann aircraft performance model (Aeronautical Journal 2025, part 3): \
+         thrust, engine efficiency and fuel flow from the flight state, with the mass \
+         integrated over the simulation (psmodel {VERSION})"
+    );
+    let tool = format!("psmodel-fmu {VERSION}");
+    w.create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "2.0"),
+            ("modelName", MODEL_NAME),
+            ("guid", guid),
+            ("description", description.as_str()),
+            ("version", VERSION),
+            ("license", "MIT OR Apache-2.0"),
+            ("generationTool", tool.as_str()),
+            ("variableNamingConvention", "flat"),
+            ("numberOfEventIndicators", "0"),
+        ])
+        .write_inner_content(|w| {
+            write_co_simulation(w)?;
+            write_units(w)?;
+            write_log_categories(w)?;
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", real(DEFAULT_START_TIME_S).as_str()),
+                    ("stopTime", real(DEFAULT_STOP_TIME_S).as_str()),
+                    ("stepSize", real(DEFAULT_STEP_SIZE_S).as_str()),
+                ])
+                .write_empty()?;
+            write_variables(w)?;
+            write_structure(w)
+        })?;
+    let mut bytes = w.into_inner();
+    bytes.push(b'\n');
+    String::from_utf8(bytes).map_err(io::Error::other)
+}
+
+fn write_co_simulation(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    // Honest flags: any step size (the model is algebraic plus an ODE integrated with
+    // sub-steps), no input interpolation or output derivatives, FMU state supported;
+    // Rust allocates with its own allocator, hence canNotUseMemoryManagementFunctions.
+    w.create_element("CoSimulation")
+        .with_attributes([
+            ("modelIdentifier", MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "false"),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for u in UNITS {
+                w.create_element("Unit")
+                    .with_attribute(("name", u.name))
+                    .write_inner_content(|w| {
+                        let exps: Vec<(String, String)> = u
+                            .base
+                            .iter()
+                            .map(|(k, e)| (k.to_string(), e.to_string()))
+                            .collect();
+                        let mut el = w.create_element("BaseUnit");
+                        for (k, e) in &exps {
+                            el = el.with_attribute((k.as_str(), e.as_str()));
+                        }
+                        if u.factor != 1.0 {
+                            el = el.with_attribute(("factor", real(u.factor).as_str()));
+                        }
+                        el.write_empty()?;
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("LogCategories")
+        .write_inner_content(|w| {
+            for (name, description) in LOG_CATEGORIES {
+                w.create_element("Category")
+                    .with_attributes([("name", name), ("description", description)])
+                    .write_empty()?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("ModelVariables")
+        .write_inner_content(|w| {
+            for v in &VARIABLES {
+                let vr = v.value_reference.to_string();
+                let mut el = w.create_element("ScalarVariable").with_attributes([
+                    ("name", v.name),
+                    ("valueReference", vr.as_str()),
+                    ("description", v.description),
+                    ("causality", v.causality.xml_name()),
+                    ("variability", v.variability.xml_name()),
+                ]);
+                if let Some(initial) = v.initial() {
+                    el = el.with_attribute(("initial", initial));
+                }
+                el.write_inner_content(|w| {
+                    let mut attrs: Vec<(&str, String)> = Vec::new();
+                    if let Some(u) = v.unit {
+                        attrs.push(("unit", u.to_string()));
+                    }
+                    match v.start {
+                        Start::None => {}
+                        Start::Real(x) => attrs.push(("start", real(x))),
+                        Start::Boolean(b) => attrs.push(("start", boolean(b).to_string())),
+                        Start::String(s) => attrs.push(("start", s.to_string())),
+                    }
+                    if let Some(m) = v.min {
+                        attrs.push(("min", real(m)));
+                    }
+                    if let Some(m) = v.max {
+                        attrs.push(("max", real(m)));
+                    }
+                    w.create_element(v.var_type.xml_name())
+                        .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
+                        .write_empty()?;
+                    Ok(())
+                })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    // Every output is an initial unknown (initial="calculated"); indices are 1-based.
+    // No `dependencies` attribute: each output depends on every input and parameter.
+    let outputs: Vec<String> = VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            for list in ["Outputs", "InitialUnknowns"] {
+                w.create_element(list).write_inner_content(|w| {
+                    for index in &outputs {
+                        w.create_element("Unknown")
+                            .with_attribute(("index", index.as_str()))
+                            .write_empty()?;
+                    }
+                    Ok(())
+                })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::{by_name, VarType, N_VARIABLES};
+    use quick_xml::events::BytesStart;
+    use quick_xml::{Reader, XmlVersion};
+    use std::collections::HashMap;
+
+    fn attrs(e: &BytesStart) -> HashMap<String, String> {
+        e.attributes()
+            .map(|a| {
+                let a = a.unwrap();
+                (
+                    a.key.0.to_string(),
+                    a.normalized_value(XmlVersion::Explicit1_0)
+                        .unwrap()
+                        .into_owned(),
+                )
+            })
+            .collect()
+    }
+
+    /// Parses the XML back and checks every variable against the table.
+    #[test]
+    fn xml_agrees_with_the_table() {
+        let xml = model_description_xml();
+        let mut reader = Reader::from_str(&xml);
+        let mut current: Option<HashMap<String, String>> = None;
+        let mut seen = Vec::new();
+        let mut outputs = Vec::new();
+        let mut initial_unknowns = Vec::new();
+        let mut section = String::new();
+        let mut root = HashMap::new();
+        let mut units = Vec::new();
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Eof => break,
+                Event::Start(e) | Event::Empty(e) => {
+                    let name = e.name().0.to_string();
+                    let a = attrs(&e);
+                    match name.as_str() {
+                        "fmiModelDescription" => root = a,
+                        "Unit" => units.push(a["name"].clone()),
+                        "ScalarVariable" => current = Some(a),
+                        "Real" | "Integer" | "Boolean" | "String" => {
+                            let sv = current.take().expect("type element inside ScalarVariable");
+                            seen.push((name, sv, a));
+                        }
+                        "Outputs" | "InitialUnknowns" => section = name,
+                        "Unknown" => {
+                            let i: usize = a["index"].parse().unwrap();
+                            if section == "Outputs" {
+                                outputs.push(i)
+                            } else {
+                                initial_unknowns.push(i)
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(root["fmiVersion"], "2.0");
+        assert_eq!(root["guid"], guid());
+        assert_eq!(seen.len(), N_VARIABLES);
+        assert_eq!(units.len(), UNITS.len());
+        for (i, (ty, sv, el)) in seen.iter().enumerate() {
+            let v = by_name(&sv["name"]).expect("variable in the table");
+            assert_eq!(v.value_reference as usize, i);
+            assert_eq!(sv["valueReference"], v.value_reference.to_string());
+            assert_eq!(ty, v.var_type.xml_name());
+            assert_eq!(sv["causality"], v.causality.xml_name());
+            assert_eq!(sv["variability"], v.variability.xml_name());
+            assert_eq!(sv.get("initial").map(String::as_str), v.initial());
+            assert_eq!(el.get("unit").map(String::as_str), v.unit);
+            match v.start {
+                Start::None => assert!(!el.contains_key("start")),
+                Start::Real(x) => assert_eq!(el["start"].parse::<f64>().unwrap(), x),
+                Start::Boolean(b) => assert_eq!(el["start"], boolean(b)),
+                Start::String(s) => assert_eq!(el["start"], s),
+            }
+            assert_eq!(el.get("min").map(|m| m.parse::<f64>().unwrap()), v.min);
+            assert_eq!(el.get("max").map(|m| m.parse::<f64>().unwrap()), v.max);
+            if v.var_type != VarType::Real {
+                assert!(!el.contains_key("unit"));
+            }
+        }
+        let expected: Vec<usize> = VARIABLES
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Output)
+            .map(|(i, _)| i + 1)
+            .collect();
+        assert_eq!(outputs, expected);
+        assert_eq!(initial_unknowns, expected);
+        assert!(!xml.contains("=\"NaN") && !xml.contains("INF\"") && !xml.contains("inf\""));
+    }
+
+    #[test]
+    fn guid_is_stable_and_shaped() {
+        let g = guid();
+        assert_eq!(g.len(), 38);
+        assert!(g.starts_with('{') && g.ends_with('}'));
+        assert_eq!(g, format_guid(fnv1a_128(write_xml("").unwrap().as_bytes())));
+        // FNV-1a 128 of the empty input is the offset basis.
+        assert_eq!(fnv1a_128(b""), 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d);
+        // Published test vector: FNV-1a-128("a").
+        assert_eq!(fnv1a_128(b"a"), 0xd228_cb69_6f1a_8caf_7891_2b70_4e4a_8964);
+    }
+}

@@ -1,0 +1,718 @@
+//! The one table of the FMU's variables.
+//!
+//! `modelDescription.xml`, the documentation page, the Get/Set dispatch and the start
+//! values restored by `fmi2Reset` are all produced from [`VARIABLES`], so they cannot
+//! disagree. The value reference of a variable is its index in the table (checked by a
+//! test), which makes the dispatch a bounds-checked array access.
+
+/// The FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    /// The element name used in modelDescription.xml.
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// FMI causality (only the ones this FMU uses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// FMI variability (only the ones this FMU uses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Parameters: set before initialisation, constant afterwards.
+    Fixed,
+    /// Real inputs and outputs.
+    Continuous,
+    /// Integer and Boolean outputs (they change only at communication points).
+    Discrete,
+}
+
+impl Variability {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+            Variability::Discrete => "discrete",
+        }
+    }
+}
+
+/// Start value of a variable (outputs have none: they are calculated).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    None,
+    Real(f64),
+    Boolean(bool),
+    String(&'static str),
+}
+
+/// One scalar variable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub var_type: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub start: Start,
+    /// Unit name (defined in [`UNITS`]); `None` for dimensionless quantities.
+    pub unit: Option<&'static str>,
+    /// Inclusive bounds checked by fmi2SetReal (Real only). The core model may reject a
+    /// combination of values inside them (e.g. a climb angle above 30°) at evaluation.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+}
+
+impl Variable {
+    /// The FMI `initial` attribute: exact for parameters, calculated for outputs,
+    /// none for inputs (FMI 2.0 section 2.2.7, the only legal choices here).
+    pub fn initial(&self) -> Option<&'static str> {
+        match self.causality {
+            Causality::Parameter => Some("exact"),
+            Causality::Input => None,
+            Causality::Output => Some("calculated"),
+        }
+    }
+}
+
+/// The model identifier: the name of the shared library inside the FMU and of the FMU.
+pub const MODEL_IDENTIFIER: &str = "PollSchumann";
+/// The model name in modelDescription.xml.
+pub const MODEL_NAME: &str = "PollSchumann";
+
+/// A unit and its exponents of the SI base units (kg, m, s, K, rad) and its factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitDef {
+    pub name: &'static str,
+    pub base: &'static [(&'static str, i32)],
+    /// value in SI = factor × value in this unit.
+    pub factor: f64,
+    pub description: &'static str,
+}
+
+/// Every unit used by a variable (a test checks the two lists agree).
+pub const UNITS: &[UnitDef] = &[
+    UnitDef {
+        name: "kg",
+        base: &[("kg", 1)],
+        factor: 1.0,
+        description: "kilogram",
+    },
+    UnitDef {
+        name: "kg/s",
+        base: &[("kg", 1), ("s", -1)],
+        factor: 1.0,
+        description: "kilogram per second",
+    },
+    UnitDef {
+        name: "N",
+        base: &[("kg", 1), ("m", 1), ("s", -2)],
+        factor: 1.0,
+        description: "newton",
+    },
+    UnitDef {
+        name: "m/s",
+        base: &[("m", 1), ("s", -1)],
+        factor: 1.0,
+        description: "metre per second",
+    },
+    UnitDef {
+        name: "m/s2",
+        base: &[("m", 1), ("s", -2)],
+        factor: 1.0,
+        description: "metre per second squared",
+    },
+    UnitDef {
+        name: "K",
+        base: &[("K", 1)],
+        factor: 1.0,
+        description: "kelvin",
+    },
+    UnitDef {
+        name: "s",
+        base: &[("s", 1)],
+        factor: 1.0,
+        description: "second",
+    },
+    UnitDef {
+        name: "J/kg",
+        base: &[("m", 2), ("s", -2)],
+        factor: 1.0,
+        description: "joule per kilogram",
+    },
+    UnitDef {
+        name: "deg",
+        base: &[("rad", 1)],
+        factor: std::f64::consts::PI / 180.0,
+        description: "degree of arc",
+    },
+    UnitDef {
+        // Flight level: pressure altitude in hundreds of feet, 1 FL = 30.48 m.
+        name: "FL",
+        base: &[("m", 1)],
+        factor: 30.48,
+        description: "flight level (pressure altitude in hundreds of feet)",
+    },
+];
+
+// Value references, one per variable, equal to the index in `VARIABLES`.
+pub const VR_AIRCRAFT_TYPE: u32 = 0;
+pub const VR_INITIAL_MASS: u32 = 1;
+pub const VR_DETERIORATION_FACTOR: u32 = 2;
+pub const VR_LOWER_CALORIFIC_VALUE: u32 = 3;
+pub const VR_FLIGHT_IDLE_FLOOR: u32 = 4;
+pub const VR_CONSTANT_GRAVITY: u32 = 5;
+pub const VR_RELAXED_LIMITS: u32 = 6;
+pub const VR_MAX_SUBSTEP: u32 = 7;
+pub const VR_MACH: u32 = 8;
+pub const VR_FLIGHT_LEVEL: u32 = 9;
+pub const VR_ISA_DEVIATION: u32 = 10;
+pub const VR_AIR_TEMPERATURE: u32 = 11;
+pub const VR_RATE_OF_CLIMB: u32 = 12;
+pub const VR_TRUE_AIRSPEED_RATE: u32 = 13;
+pub const VR_TAILWIND: u32 = 14;
+pub const VR_TAILWIND_RATE: u32 = 15;
+pub const VR_LATITUDE: u32 = 16;
+pub const VR_THRUST: u32 = 17;
+pub const VR_OVERALL_EFFICIENCY: u32 = 18;
+pub const VR_FUEL_FLOW: u32 = 19;
+pub const VR_MASS: u32 = 20;
+pub const VR_FUEL_BURNED: u32 = 21;
+pub const VR_LIFT_TO_DRAG: u32 = 22;
+pub const VR_LIFT_COEFFICIENT: u32 = 23;
+pub const VR_DRAG_COEFFICIENT: u32 = 24;
+pub const VR_THRUST_COEFFICIENT: u32 = 25;
+pub const VR_TRUE_AIRSPEED: u32 = 26;
+pub const VR_STATIC_AIR_TEMPERATURE: u32 = 27;
+pub const VR_FLIGHT_IDLE: u32 = 28;
+pub const VR_ENVELOPE_STATUS: u32 = 29;
+pub const VR_MODEL_STATUS: u32 = 30;
+
+/// Number of variables (= one past the largest value reference).
+pub const N_VARIABLES: usize = 31;
+
+const fn parameter(
+    name: &'static str,
+    value_reference: u32,
+    var_type: VarType,
+    start: Start,
+    unit: Option<&'static str>,
+    range: (Option<f64>, Option<f64>),
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        value_reference,
+        var_type,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start,
+        unit,
+        min: range.0,
+        max: range.1,
+        description,
+    }
+}
+
+const fn input(
+    name: &'static str,
+    value_reference: u32,
+    start: f64,
+    unit: Option<&'static str>,
+    min: f64,
+    max: f64,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        value_reference,
+        var_type: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        start: Start::Real(start),
+        unit,
+        min: Some(min),
+        max: Some(max),
+        description,
+    }
+}
+
+const fn output(
+    name: &'static str,
+    value_reference: u32,
+    var_type: VarType,
+    unit: Option<&'static str>,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        value_reference,
+        var_type,
+        causality: Causality::Output,
+        variability: match var_type {
+            VarType::Real => Variability::Continuous,
+            _ => Variability::Discrete,
+        },
+        start: Start::None,
+        unit,
+        min: None,
+        max: None,
+        description,
+    }
+}
+
+/// The variables, in value-reference order.
+///
+/// Input ranges are the core model's own (`psmodel::performance::validate_state`); a
+/// test checks that the core accepts the bounds and rejects values just outside.
+pub const VARIABLES: [Variable; N_VARIABLES] = [
+    parameter(
+        "aircraft_type",
+        VR_AIRCRAFT_TYPE,
+        VarType::String,
+        Start::String("A320"),
+        None,
+        (None, None),
+        "ICAO type designator of one of the 67 aircraft of the embedded database (case-insensitive)",
+    ),
+    parameter(
+        "initial_mass",
+        VR_INITIAL_MASS,
+        VarType::Real,
+        Start::Real(65_000.0),
+        Some("kg"),
+        (Some(0.0), Some(2.0e6)),
+        "Aircraft mass at the start time (must be > 0)",
+    ),
+    parameter(
+        "deterioration_factor",
+        VR_DETERIORATION_FACTOR,
+        VarType::Real,
+        Start::Real(psmodel::constants::DEFAULT_DETERIORATION_FACTOR),
+        None,
+        (Some(0.5), Some(1.0)),
+        "In-service multiplier on the overall efficiency, Eq. (66)",
+    ),
+    parameter(
+        "lower_calorific_value",
+        VR_LOWER_CALORIFIC_VALUE,
+        VarType::Real,
+        Start::Real(psmodel::constants::LCV_JET_A1_J_KG),
+        Some("J/kg"),
+        (Some(3.0e7), Some(1.5e8)),
+        "Lower calorific value of the fuel (Jet A-1: 43.13 MJ/kg)",
+    ),
+    parameter(
+        "flight_idle_floor",
+        VR_FLIGHT_IDLE_FLOOR,
+        VarType::Boolean,
+        Start::Boolean(true),
+        None,
+        (None, None),
+        "Raise the fuel flow to flight idle in descent (Section 7, Eq. 65)",
+    ),
+    parameter(
+        "constant_gravity",
+        VR_CONSTANT_GRAVITY,
+        VarType::Boolean,
+        Start::Boolean(false),
+        None,
+        (None, None),
+        "Use the constant ISA gravity 9.80665 m/s2 instead of g(latitude, height) of Appendix A",
+    ),
+    parameter(
+        "relaxed_limits",
+        VR_RELAXED_LIMITS,
+        VarType::Boolean,
+        Start::Boolean(false),
+        None,
+        (None, None),
+        "Raise the lift and throttle limits of envelope_status by 20 % (footnote 12)",
+    ),
+    parameter(
+        "max_substep",
+        VR_MAX_SUBSTEP,
+        VarType::Real,
+        Start::Real(60.0),
+        Some("s"),
+        (Some(1.0e-3), Some(3600.0)),
+        "Longest Runge-Kutta sub-step of the mass integration inside one fmi2DoStep",
+    ),
+    input(
+        "mach",
+        VR_MACH,
+        0.78,
+        None,
+        0.0,
+        0.99,
+        "Flight Mach number (must be > 0)",
+    ),
+    input(
+        "flight_level",
+        VR_FLIGHT_LEVEL,
+        350.0,
+        Some("FL"),
+        -20.0,
+        650.0,
+        "Flight level: pressure altitude in hundreds of feet (ISA pressure by definition)",
+    ),
+    input(
+        "isa_deviation",
+        VR_ISA_DEVIATION,
+        0.0,
+        Some("K"),
+        -80.0,
+        80.0,
+        "Static air temperature minus the ISA temperature; used only when air_temperature is 0",
+    ),
+    input(
+        "air_temperature",
+        VR_AIR_TEMPERATURE,
+        0.0,
+        Some("K"),
+        0.0,
+        350.0,
+        "Static air temperature; when > 0 it wins over isa_deviation, 0 means ISA + isa_deviation",
+    ),
+    input(
+        "rate_of_climb",
+        VR_RATE_OF_CLIMB,
+        0.0,
+        Some("m/s"),
+        -150.0,
+        150.0,
+        "True (geometric) rate of climb, negative in descent",
+    ),
+    input(
+        "true_airspeed_rate",
+        VR_TRUE_AIRSPEED_RATE,
+        0.0,
+        Some("m/s2"),
+        -30.0,
+        30.0,
+        "Rate of change of the true airspeed",
+    ),
+    input(
+        "tailwind",
+        VR_TAILWIND,
+        0.0,
+        Some("m/s"),
+        -250.0,
+        250.0,
+        "Tail-wind component along the heading, Eq. (12) (negative: headwind)",
+    ),
+    input(
+        "tailwind_rate",
+        VR_TAILWIND_RATE,
+        0.0,
+        Some("m/s2"),
+        -30.0,
+        30.0,
+        "Rate of change of the tail-wind component, Eq. (13)",
+    ),
+    input(
+        "latitude",
+        VR_LATITUDE,
+        45.0,
+        Some("deg"),
+        -90.0,
+        90.0,
+        "Geodetic latitude for local gravity (ignored when constant_gravity is true)",
+    ),
+    output(
+        "thrust",
+        VR_THRUST,
+        VarType::Real,
+        Some("N"),
+        "Total required net thrust of all engines, Eq. (13)",
+    ),
+    output(
+        "overall_efficiency",
+        VR_OVERALL_EFFICIENCY,
+        VarType::Real,
+        None,
+        "In-service overall engine efficiency thrust*TAS/(fuel_flow*LCV), Eqs (1), (24), (66)",
+    ),
+    output(
+        "fuel_flow",
+        VR_FUEL_FLOW,
+        VarType::Real,
+        Some("kg/s"),
+        "Total fuel mass flow, Eq. (19) or flight idle, Eq. (65)",
+    ),
+    output(
+        "mass",
+        VR_MASS,
+        VarType::Real,
+        Some("kg"),
+        "Aircraft mass, integrated over the steps with dm/dt = -fuel_flow",
+    ),
+    output(
+        "fuel_burned",
+        VR_FUEL_BURNED,
+        VarType::Real,
+        Some("kg"),
+        "Fuel burned since the start time",
+    ),
+    output(
+        "lift_to_drag",
+        VR_LIFT_TO_DRAG,
+        VarType::Real,
+        None,
+        "Lift-to-drag ratio, Eq. (45)",
+    ),
+    output(
+        "lift_coefficient",
+        VR_LIFT_COEFFICIENT,
+        VarType::Real,
+        None,
+        "Lift coefficient, Eqs (9) and (16)",
+    ),
+    output(
+        "drag_coefficient",
+        VR_DRAG_COEFFICIENT,
+        VarType::Real,
+        None,
+        "Drag coefficient, Eq. (39)",
+    ),
+    output(
+        "thrust_coefficient",
+        VR_THRUST_COEFFICIENT,
+        VarType::Real,
+        None,
+        "Total thrust coefficient, Eq. (17)",
+    ),
+    output(
+        "true_airspeed",
+        VR_TRUE_AIRSPEED,
+        VarType::Real,
+        Some("m/s"),
+        "True airspeed",
+    ),
+    output(
+        "static_air_temperature",
+        VR_STATIC_AIR_TEMPERATURE,
+        VarType::Real,
+        Some("K"),
+        "Static air temperature used (air_temperature, or ISA + isa_deviation)",
+    ),
+    output(
+        "flight_idle",
+        VR_FLIGHT_IDLE,
+        VarType::Boolean,
+        None,
+        "True when the fuel flow is the flight-idle value (Section 7)",
+    ),
+    output(
+        "envelope_status",
+        VR_ENVELOPE_STATUS,
+        VarType::Integer,
+        None,
+        "Bit-set of violated operating limits (Section 5): 1 manoeuvre, 2 thrust, 4 service_ceiling, 8 cabin_pressure, 16 max_eas, 32 max_mach, 64 atc_250_kt",
+    ),
+    output(
+        "model_status",
+        VR_MODEL_STATUS,
+        VarType::Integer,
+        None,
+        "0 ok; > 0 bit-set of out-of-model conditions (see documentation); < 0 the point could not be evaluated: -1 invalid input, -2 no solution",
+    ),
+];
+
+/// The variable with this value reference, if any.
+#[inline]
+pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
+    VARIABLES.get(vr as usize)
+}
+
+/// The variable with this name, if any.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.name == name)
+}
+
+/// The unit definition with this name, if any.
+pub fn unit(name: &str) -> Option<&'static UnitDef> {
+    UNITS.iter().find(|u| u.name == name)
+}
+
+/// Log categories declared in modelDescription.xml, in bit order.
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    ("logStatusWarning", "Warnings"),
+    ("logStatusDiscard", "Discarded steps and unavailable outputs"),
+    ("logStatusError", "Errors: illegal calls, bad arguments, invalid values"),
+    ("logStatusFatal", "Fatal errors (internal faults)"),
+    ("logCalls", "Trace of the state-changing FMI calls"),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use psmodel::performance::validate_state;
+    use psmodel::{AirTemperature, FlightState};
+
+    #[test]
+    fn value_reference_is_the_table_index() {
+        for (i, v) in VARIABLES.iter().enumerate() {
+            assert_eq!(v.value_reference as usize, i, "{}", v.name);
+            assert_eq!(by_value_reference(i as u32), Some(v));
+            assert_eq!(by_name(v.name), Some(v));
+        }
+        assert!(by_value_reference(N_VARIABLES as u32).is_none());
+    }
+
+    #[test]
+    fn names_are_unique_and_flat() {
+        for (i, a) in VARIABLES.iter().enumerate() {
+            assert!(a.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+            assert!(!a.description.is_empty(), "{}", a.name);
+            for b in &VARIABLES[i + 1..] {
+                assert_ne!(a.name, b.name);
+            }
+        }
+    }
+
+    #[test]
+    fn every_unit_is_defined_and_every_definition_used() {
+        for v in &VARIABLES {
+            if let Some(u) = v.unit {
+                assert!(unit(u).is_some(), "{} uses undefined unit {u}", v.name);
+            }
+        }
+        for u in UNITS {
+            assert!(
+                VARIABLES.iter().any(|v| v.unit == Some(u.name)),
+                "unit {} is unused",
+                u.name
+            );
+        }
+    }
+
+    #[test]
+    fn start_values_match_types_and_ranges() {
+        for v in &VARIABLES {
+            match (v.var_type, v.start, v.causality) {
+                (_, Start::None, Causality::Output) => {}
+                (VarType::Real, Start::Real(x), _) => {
+                    assert!(v.min.is_none_or(|m| x >= m), "{}", v.name);
+                    assert!(v.max.is_none_or(|m| x <= m), "{}", v.name);
+                }
+                (VarType::Boolean, Start::Boolean(_), Causality::Parameter) => {}
+                (VarType::String, Start::String(_), Causality::Parameter) => {}
+                other => panic!("{}: {other:?}", v.name),
+            }
+            if v.var_type != VarType::Real {
+                assert!(v.min.is_none() && v.max.is_none(), "{}", v.name);
+                assert_ne!(v.variability, Variability::Continuous, "{}", v.name);
+            }
+        }
+    }
+
+    #[test]
+    fn envelope_status_description_matches_the_core_flags() {
+        let d = by_value_reference(VR_ENVELOPE_STATUS).unwrap().description;
+        for (flag, name) in psmodel::LimitFlags::ALL {
+            assert!(d.contains(&format!("{} {name}", flag.bits())), "{name}");
+        }
+    }
+
+    /// The input bounds are the core's: the core accepts each bound (where the core's
+    /// range is closed) and rejects a value just outside it.
+    #[test]
+    fn input_bounds_agree_with_the_core_validation() {
+        let base = FlightState::steady(65_000.0, 0.5, 100.0);
+        let with = |vr: u32, x: f64| -> FlightState {
+            let mut s = base;
+            match vr {
+                VR_MACH => s.mach = x,
+                VR_FLIGHT_LEVEL => s.flight_level = x,
+                VR_ISA_DEVIATION => s.temperature = AirTemperature::IsaDeviation(x),
+                VR_AIR_TEMPERATURE => s.temperature = AirTemperature::Kelvin(x),
+                VR_RATE_OF_CLIMB => s.rate_of_climb_m_s = x,
+                VR_TRUE_AIRSPEED_RATE => s.true_airspeed_rate_m_s2 = x,
+                VR_TAILWIND => s.tailwind_m_s = x,
+                VR_TAILWIND_RATE => s.tailwind_rate_m_s2 = x,
+                VR_LATITUDE => s.latitude_deg = Some(x),
+                VR_INITIAL_MASS => s.mass_kg = x,
+                _ => unreachable!(),
+            }
+            s
+        };
+        let checked = [
+            VR_MACH,
+            VR_FLIGHT_LEVEL,
+            VR_ISA_DEVIATION,
+            VR_AIR_TEMPERATURE,
+            VR_RATE_OF_CLIMB,
+            VR_TRUE_AIRSPEED_RATE,
+            VR_TAILWIND,
+            VR_TAILWIND_RATE,
+            VR_LATITUDE,
+            VR_INITIAL_MASS,
+        ];
+        for vr in checked {
+            let v = by_value_reference(vr).unwrap();
+            let (lo, hi) = (v.min.unwrap(), v.max.unwrap());
+            let eps = 1e-9 * hi.abs().max(1.0);
+            assert!(validate_state(&with(vr, hi + eps)).is_err(), "{} above", v.name);
+            assert!(validate_state(&with(vr, hi)).is_ok(), "{} at max", v.name);
+            // Mach, mass and air temperature: 0 is the table's bound but the core needs
+            // > 0 (air temperature 0 means "not given" in the FMU and is never passed on).
+            if matches!(vr, VR_MACH | VR_INITIAL_MASS | VR_AIR_TEMPERATURE) {
+                assert!(validate_state(&with(vr, lo)).is_err(), "{} at 0", v.name);
+            } else {
+                assert!(validate_state(&with(vr, lo)).is_ok(), "{} at min", v.name);
+                assert!(validate_state(&with(vr, lo - eps)).is_err(), "{} below", v.name);
+            }
+        }
+        // The option ranges are the core's too.
+        let o = psmodel::ModelOptions::default();
+        for (vr, set) in [
+            (VR_DETERIORATION_FACTOR, 0usize),
+            (VR_LOWER_CALORIFIC_VALUE, 1usize),
+        ] {
+            let v = by_value_reference(vr).unwrap();
+            let opt = |x: f64| {
+                let mut o = o;
+                if set == 0 {
+                    o.deterioration_factor = x
+                } else {
+                    o.lower_calorific_value_j_kg = x
+                }
+                o.validate()
+            };
+            let (lo, hi) = (v.min.unwrap(), v.max.unwrap());
+            assert!(opt(lo).is_ok() && opt(hi).is_ok(), "{}", v.name);
+            assert!(opt(lo * (1.0 - 1e-9)).is_err(), "{}", v.name);
+            assert!(opt(hi * (1.0 + 1e-9)).is_err(), "{}", v.name);
+        }
+    }
+}

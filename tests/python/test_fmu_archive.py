@@ -1,0 +1,153 @@
+"""The FMU archive and its modelDescription.xml: validators, layout, and agreement
+between the XML and what the binary serves."""
+
+import ctypes
+import math
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.validation import validate_fmu
+
+from fmu_helpers import Log, open_slave, vrs
+
+# The 34 functions of FMI 2.0 Co-Simulation (common + CS API), from the standard.
+FMI2_CS_FUNCTIONS = """
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate
+fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal
+fmi2SetInteger fmi2SetBoolean fmi2SetString fmi2GetFMUstate fmi2SetFMUstate
+fmi2FreeFMUstate fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate
+fmi2GetDirectionalDerivative fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
+fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
+fmi2GetBooleanStatus fmi2GetStringStatus
+""".split()
+
+
+def test_fmpy_validation_reports_no_problem(fmu_path):
+    assert validate_fmu(str(fmu_path)) == []
+
+
+def test_fmutool_check_reports_no_error(fmu_path):
+    fmutool = Path(sys.executable).parent / "fmutool"
+    run = subprocess.run([str(fmutool), "-input", str(fmu_path), "-check"],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    assert run.returncode == 0, run.stdout
+    assert "No semantic error" in run.stdout, run.stdout
+    assert "ERROR" not in run.stdout, run.stdout
+
+
+def test_archive_layout(fmu_path):
+    with zipfile.ZipFile(fmu_path) as z:
+        infos = {i.filename: i for i in z.infolist()}
+        files = {n for n in infos if not n.endswith("/")}
+        assert files == {"modelDescription.xml", "binaries/linux64/PollSchumann.so",
+                         "documentation/index.html"}
+        for name, info in infos.items():
+            assert "\\" not in name and not name.startswith(("/", "."))
+            assert info.compress_type in (zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED)
+            assert info.extract_version <= 20
+            assert info.flag_bits & 0x1 == 0  # not encrypted
+        assert z.testzip() is None
+        html = z.read("documentation/index.html").decode()
+        xml = z.read("modelDescription.xml").decode()
+    assert xml.startswith('<?xml version="1.0" encoding="UTF-8"?>')
+    assert "doi:10.1017/aer.2024.141" in html
+
+
+def test_documentation_lists_every_variable(fmu_path, model_description):
+    with zipfile.ZipFile(fmu_path) as z:
+        html = z.read("documentation/index.html").decode()
+    for v in model_description.modelVariables:
+        assert f"<code>{v.name}</code>" in html, v.name
+    assert model_description.guid in html
+
+
+def test_interface_names_are_the_documented_ones(model_description):
+    by_name = {v.name: v for v in model_description.modelVariables}
+    parameters = {"aircraft_type", "initial_mass", "deterioration_factor", "flight_idle_floor",
+                  "constant_gravity"}
+    inputs = {"mach", "flight_level", "isa_deviation", "air_temperature", "rate_of_climb",
+              "true_airspeed_rate", "tailwind", "latitude"}
+    outputs = {"thrust", "overall_efficiency", "fuel_flow", "mass", "fuel_burned",
+               "lift_to_drag", "lift_coefficient", "drag_coefficient", "thrust_coefficient",
+               "true_airspeed", "flight_idle", "envelope_status", "model_status"}
+    for names, causality in [(parameters, "parameter"), (inputs, "input"), (outputs, "output")]:
+        for n in names:
+            assert by_name[n].causality == causality, n
+    assert by_name["aircraft_type"].type == "String"
+    assert by_name["aircraft_type"].start == "A320"
+    assert by_name["flight_idle"].type == "Boolean"
+    assert by_name["envelope_status"].type == "Integer"
+    assert by_name["model_status"].type == "Integer"
+    units = {"thrust": "N", "fuel_flow": "kg/s", "mass": "kg", "initial_mass": "kg",
+             "rate_of_climb": "m/s", "true_airspeed_rate": "m/s2", "tailwind": "m/s",
+             "latitude": "deg", "isa_deviation": "K", "air_temperature": "K",
+             "true_airspeed": "m/s", "fuel_burned": "kg"}
+    for n, u in units.items():
+        assert by_name[n].unit == u, n
+    cs = model_description.coSimulation
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert cs.canNotUseMemoryManagementFunctions
+    assert cs.canHandleVariableCommunicationStepSize
+    assert not cs.canInterpolateInputs and not cs.providesDirectionalDerivative
+    assert model_description.modelExchange is None
+
+
+def test_binary_exports_all_34_functions(unzipped):
+    lib = ctypes.CDLL(str(unzipped / "binaries" / "linux64" / "PollSchumann.so"))
+    missing = [f for f in FMI2_CS_FUNCTIONS if not hasattr(lib, f)]
+    assert missing == []
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    lib.fmi2GetVersion.restype = ctypes.c_char_p
+    lib.fmi2GetTypesPlatform.restype = ctypes.c_char_p
+    assert lib.fmi2GetVersion() == b"2.0"
+    assert lib.fmi2GetTypesPlatform() == b"default"
+
+
+def test_binary_serves_the_start_values_of_the_xml(unzipped, model_description):
+    """Every variable of modelDescription.xml is served by the binary under its value
+    reference and type, with the XML's start value (the one table behind both)."""
+    md = model_description
+    slave = open_slave(unzipped, md)
+    try:
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        for v in md.modelVariables:
+            get = {"Real": slave.getReal, "Integer": slave.getInteger,
+                   "Boolean": slave.getBoolean, "String": slave.getString}[v.type]
+            (value,) = get([v.valueReference])
+            if v.start is None:
+                assert v.causality == "output", v.name
+                if v.type == "Real":
+                    assert math.isfinite(value), v.name
+                continue
+            if v.type == "Real":
+                assert value == float(v.start), v.name
+            elif v.type == "Boolean":
+                assert value == (v.start in ("true", True, "1")), v.name
+            elif v.type == "String":
+                assert value.decode() == v.start, v.name
+        # Before initialisation ends the mass output is the initial mass.
+        by = vrs(md)
+        assert slave.getReal([by["mass"]]) == [float(
+            next(v.start for v in md.modelVariables if v.name == "initial_mass"))]
+        # The next value reference after the table's last one is unknown to the binary.
+        beyond = max(v.valueReference for v in md.modelVariables) + 1
+        with pytest.raises(FMICallException):
+            slave.getReal([beyond])
+        assert "unknown value reference" in slave._test_log.text()
+    finally:
+        slave.freeInstance()
+
+
+def test_wrong_guid_is_refused_with_a_message(unzipped, model_description):
+    log = Log()
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        open_slave(unzipped, model_description, log=log,
+                   guid="{00000000-0000-0000-0000-000000000000}")
+    assert "GUID" in log.text()
+    assert log.messages[0][0] == 3  # fmi2Error
