@@ -1,1 +1,38 @@
-//! C ABI (being built; see the C ABI issue).
+//! The C ABI of libpsmodel (`include/psmodel.h`, generated from this module by cbindgen).
+//!
+//! A thin adapter: it checks what C passes in, converts it, calls the core and maps the
+//! result or error back. No equation lives here.
+//!
+//! Conventions (repeated in the header):
+//! * every symbol starts with `psm_` (functions) or `Psm` / `PSM_` (types, constants);
+//! * a fallible function returns a `PsmStatus`; outputs are written only on `PSM_OK`;
+//!   `psm_last_error_message()` then says what went wrong (per thread);
+//! * every pointer is checked (NULL → `PSM_ERR_NULL_POINTER`), NaN/Inf and out-of-range
+//!   values give `PSM_ERR_OUT_OF_RANGE`, and no Rust panic crosses the boundary
+//!   (`PSM_ERR_INTERNAL`);
+//! * handles are opaque, immutable and thread-safe; `_free(NULL)` is a no-op;
+//! * optional inputs are selected explicitly (`*_kind`, `has_*`, or a NULL batch
+//!   column), never by a NaN sentinel.
+
+pub mod air_data;
+pub mod aircraft;
+pub mod args;
+pub mod batch;
+pub mod flags;
+pub mod fuel;
+pub mod limits;
+pub mod point;
+pub mod status;
+pub mod version;
+
+pub use air_data::*;
+pub use aircraft::*;
+pub use batch::*;
+pub use flags::*;
+pub use fuel::*;
+pub use limits::*;
+pub use point::*;
+pub use status::{
+    last_error, psm_last_error_message, psm_status_string, PsmStatus, LAST_ERROR_CAPACITY,
+};
+pub use version::*;

@@ -1,0 +1,508 @@
+//! Many points in one call.
+//!
+//! * `psm_evaluate_batch`: struct of arrays (one array per quantity). The fast path:
+//!   the caller passes only the columns it has and asks only for the columns it wants,
+//!   the arguments are checked once per call, and results are written column by column.
+//! * `psm_evaluate_array`: array of `PsmFlightState` in, array of `PsmPointResult` out;
+//!   convenient when the points already live in structs.
+//!
+//! Both give every row its own status; a failed row never stops the others.
+
+use super::aircraft::{handle, PsmAircraft};
+use super::args::{array, array_mut, flag, input, optional_array, optional_array_mut};
+use super::point::{
+    set_speed, with_result_fields, PsmFlightState, PsmOptions, PsmPointResult, PsmSpeedKind,
+};
+use super::status::{guard, Failure, PsmStatus};
+use crate::limits::check_state;
+use crate::performance::{evaluate, AirTemperature, FlightState, GroundTrack, PointResult};
+
+/// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
+///
+/// Required: `mass_kg`, `flight_level`, and exactly one of the four speed columns.
+/// Optional (NULL means the stated default for every row): at most one of
+/// `isa_deviation_k` / `air_temperature_k` (neither: ISA); the rate columns (0);
+/// `latitude_deg` (none: constant gravity); `groundspeed_m_s` with `track_deg` (both
+/// or neither; need `latitude_deg`). Zero-initialise the struct (`PsmBatchInput in =
+/// {0};`) and set the columns you have. Ranges and units as in `PsmFlightState`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmBatchInput {
+    /// Total aircraft mass, kg. Required.
+    pub mass_kg: *const f64,
+    /// Flight level (pressure altitude in hundreds of feet). Required.
+    pub flight_level: *const f64,
+    /// Flight Mach number.
+    pub mach: *const f64,
+    /// True airspeed, m/s.
+    pub true_airspeed_m_s: *const f64,
+    /// Calibrated airspeed, m/s.
+    pub calibrated_airspeed_m_s: *const f64,
+    /// Equivalent airspeed, m/s.
+    pub equivalent_airspeed_m_s: *const f64,
+    /// Deviation from ISA temperature, K.
+    pub isa_deviation_k: *const f64,
+    /// Static air temperature, K.
+    pub air_temperature_k: *const f64,
+    /// True rate of climb dh/dt, m/s.
+    pub rate_of_climb_m_s: *const f64,
+    /// Rate of change of true airspeed, m/s².
+    pub true_airspeed_rate_m_s2: *const f64,
+    /// Tail-wind component, m/s.
+    pub tailwind_m_s: *const f64,
+    /// Rate of change of the tail-wind component, m/s².
+    pub tailwind_rate_m_s2: *const f64,
+    /// Geodetic latitude, degrees.
+    pub latitude_deg: *const f64,
+    /// Ground speed, m/s (Eötvös term of Eq. 7).
+    pub groundspeed_m_s: *const f64,
+    /// Ground track from true North, degrees.
+    pub track_deg: *const f64,
+    /// 1: check the operating limits with footnote 12's 20 % relaxation; 0: nominal.
+    /// Used only when `PsmBatchOutput.limit_flags` is not NULL.
+    pub relaxed_limits: u32,
+}
+
+/// Output columns of `psm_evaluate_batch`: each a pointer to room for `count` values,
+/// or NULL for "not wanted" (only `status` is required). The names, units and
+/// meanings are those of `PsmPointResult`. Rows whose status is not `PSM_OK` get NaN
+/// in every double column and 0 in every integer column.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmBatchOutput {
+    /// Per-row status (`PsmStatus` values). Required.
+    pub status: *mut u32,
+    /// Per-row bit-set of `PsmLimitFlag` values (computed only when not NULL).
+    pub limit_flags: *mut u32,
+    /// Flight Mach number used.
+    pub mach: *mut f64,
+    /// Static pressure, Pa.
+    pub static_pressure_pa: *mut f64,
+    /// Static air temperature, K.
+    pub air_temperature_k: *mut f64,
+    /// Air density, kg/m³.
+    pub density_kg_m3: *mut f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_m_s: *mut f64,
+    /// Dynamic viscosity, Pa·s.
+    pub dynamic_viscosity_pa_s: *mut f64,
+    /// True airspeed, m/s.
+    pub true_airspeed_m_s: *mut f64,
+    /// Net vertical acceleration, m/s².
+    pub gravity_m_s2: *mut f64,
+    /// Climb gradient, rad.
+    pub climb_angle_rad: *mut f64,
+    /// Aircraft Reynolds number.
+    pub reynolds_number: *mut f64,
+    /// Skin-friction coefficient.
+    pub skin_friction_coefficient: *mut f64,
+    /// Zero-lift drag coefficient.
+    pub zero_lift_drag_coefficient: *mut f64,
+    /// Low-speed Oswald factor.
+    pub oswald_factor: *mut f64,
+    /// Lift-dependent drag factor.
+    pub lift_dependent_drag_factor: *mut f64,
+    /// Crest-critical Mach number.
+    pub crest_critical_mach: *mut f64,
+    /// Wave-drag variable.
+    pub wave_drag_variable: *mut f64,
+    /// Wave-drag coefficient.
+    pub wave_drag_coefficient: *mut f64,
+    /// Lift coefficient.
+    pub lift_coefficient: *mut f64,
+    /// Drag coefficient.
+    pub drag_coefficient: *mut f64,
+    /// Lift-to-drag ratio.
+    pub lift_to_drag: *mut f64,
+    /// Total required net thrust, N.
+    pub thrust_n: *mut f64,
+    /// Total thrust coefficient.
+    pub thrust_coefficient: *mut f64,
+    /// Best overall efficiency at this Mach number.
+    pub best_overall_efficiency: *mut f64,
+    /// Thrust coefficient of best efficiency.
+    pub thrust_coefficient_at_best_efficiency: *mut f64,
+    /// Normalised thrust.
+    pub normalised_thrust: *mut f64,
+    /// η_o from the engine map before deterioration.
+    pub map_overall_efficiency: *mut f64,
+    /// η_o before deterioration, consistent with the fuel flow.
+    pub overall_efficiency: *mut f64,
+    /// In-service η_o.
+    pub overall_efficiency_in_service: *mut f64,
+    /// Total fuel mass flow, kg/s.
+    pub fuel_flow_kg_s: *mut f64,
+    /// Flight-idle fuel flow, kg/s.
+    pub flight_idle_fuel_flow_kg_s: *mut f64,
+    /// 1 when at flight idle, else 0.
+    pub flight_idle: *mut u32,
+    /// Bit-set of `PsmModelFlag` values.
+    pub model_flags: *mut u32,
+    /// Iterations of the mass-loss term.
+    pub iterations: *mut u32,
+}
+
+/// The value a failed row gets: NaN for quantities, 0 for integers.
+trait Missing: Copy {
+    const MISSING: Self;
+}
+impl Missing for f64 {
+    const MISSING: f64 = f64::NAN;
+}
+impl Missing for u32 {
+    const MISSING: u32 = 0;
+}
+
+/// Points evaluated per chunk: results are gathered for a chunk, then written column
+/// by column (so a NULL column costs one test per chunk, not per point).
+const CHUNK: usize = 64;
+
+macro_rules! output_columns {
+    (; $($ty:ident $name:ident = $value:expr;)*) => {
+        /// The checked output columns (None: not wanted).
+        struct Columns {
+            $($name: Option<*mut $ty>,)*
+        }
+
+        impl Columns {
+            fn new(out: &PsmBatchOutput, count: usize) -> Result<Columns, Failure> {
+                Ok(Columns {
+                    $($name: optional_array_mut(
+                        out.$name,
+                        count,
+                        concat!("output->", stringify!($name)),
+                    )?,)*
+                })
+            }
+
+            /// Writes rows `start..start + results.len()` of every wanted column.
+            ///
+            /// # Safety
+            /// Every column must have room for `start + results.len()` values.
+            #[inline]
+            unsafe fn write(&self, start: usize, results: &[PointResult], machs: &[f64], ok: &[bool]) {
+                $(
+                    if let Some(column) = self.$name {
+                        for (j, r) in results.iter().enumerate() {
+                            let v: $ty = if ok[j] { ($value)(r, machs[j]) } else { <$ty as Missing>::MISSING };
+                            // SAFETY: in bounds by the caller's contract.
+                            unsafe { column.add(start + j).write(v) };
+                        }
+                    }
+                )*
+            }
+        }
+
+        impl PsmPointResult {
+            /// The result of a failed row: NaN quantities, zero integers.
+            fn missing() -> PsmPointResult {
+                PsmPointResult { $($name: <$ty as Missing>::MISSING,)* }
+            }
+        }
+    };
+}
+with_result_fields!(output_columns!());
+
+/// How the air temperature columns are given.
+#[derive(Clone, Copy)]
+enum TemperatureColumn {
+    Isa,
+    Deviation(*const f64),
+    Kelvin(*const f64),
+}
+
+/// The checked input columns.
+struct InputColumns {
+    mass_kg: *const f64,
+    flight_level: *const f64,
+    speed_kind: PsmSpeedKind,
+    speed: *const f64,
+    temperature: TemperatureColumn,
+    rate_of_climb_m_s: Option<*const f64>,
+    true_airspeed_rate_m_s2: Option<*const f64>,
+    tailwind_m_s: Option<*const f64>,
+    tailwind_rate_m_s2: Option<*const f64>,
+    latitude_deg: Option<*const f64>,
+    ground_track: Option<(*const f64, *const f64)>,
+}
+
+impl InputColumns {
+    fn new(input: &PsmBatchInput, count: usize) -> Result<InputColumns, Failure> {
+        let speeds = [
+            (PsmSpeedKind::Mach, input.mach),
+            (PsmSpeedKind::TrueAirspeed, input.true_airspeed_m_s),
+            (
+                PsmSpeedKind::CalibratedAirspeed,
+                input.calibrated_airspeed_m_s,
+            ),
+            (
+                PsmSpeedKind::EquivalentAirspeed,
+                input.equivalent_airspeed_m_s,
+            ),
+        ];
+        let given = speeds.iter().filter(|(_, p)| !p.is_null()).count();
+        let first = speeds.iter().find(|(_, p)| !p.is_null());
+        let (speed_kind, speed) = match (given, first) {
+            (1, Some(&pair)) => pair,
+            _ => {
+                return Err(Failure::argument(format!(
+                    "exactly one of input->mach, true_airspeed_m_s, calibrated_airspeed_m_s, \
+                     equivalent_airspeed_m_s must be given ({given} are)"
+                )))
+            }
+        };
+        let speed = array(speed, count, &format!("input->{}", speed_kind.field()))?;
+        let temperature = match (
+            optional_array(input.isa_deviation_k, count, "input->isa_deviation_k")?,
+            optional_array(input.air_temperature_k, count, "input->air_temperature_k")?,
+        ) {
+            (None, None) => TemperatureColumn::Isa,
+            (Some(d), None) => TemperatureColumn::Deviation(d),
+            (None, Some(t)) => TemperatureColumn::Kelvin(t),
+            (Some(_), Some(_)) => {
+                return Err(Failure::argument(
+                    "input->isa_deviation_k and input->air_temperature_k are both given \
+                     (at most one may be)",
+                ))
+            }
+        };
+        let latitude_deg = optional_array(input.latitude_deg, count, "input->latitude_deg")?;
+        let ground_track = match (
+            optional_array(input.groundspeed_m_s, count, "input->groundspeed_m_s")?,
+            optional_array(input.track_deg, count, "input->track_deg")?,
+        ) {
+            (None, None) => None,
+            (Some(g), Some(t)) => {
+                if latitude_deg.is_none() {
+                    return Err(Failure::argument(
+                        "input->groundspeed_m_s and track_deg need input->latitude_deg (the \
+                         Eötvös term of Eq. 7 depends on the latitude)",
+                    ));
+                }
+                Some((g, t))
+            }
+            _ => {
+                return Err(Failure::argument(
+                    "input->groundspeed_m_s and input->track_deg must be given together",
+                ))
+            }
+        };
+        Ok(InputColumns {
+            mass_kg: array(input.mass_kg, count, "input->mass_kg")?,
+            flight_level: array(input.flight_level, count, "input->flight_level")?,
+            speed_kind,
+            speed,
+            temperature,
+            rate_of_climb_m_s: optional_array(
+                input.rate_of_climb_m_s,
+                count,
+                "input->rate_of_climb_m_s",
+            )?,
+            true_airspeed_rate_m_s2: optional_array(
+                input.true_airspeed_rate_m_s2,
+                count,
+                "input->true_airspeed_rate_m_s2",
+            )?,
+            tailwind_m_s: optional_array(input.tailwind_m_s, count, "input->tailwind_m_s")?,
+            tailwind_rate_m_s2: optional_array(
+                input.tailwind_rate_m_s2,
+                count,
+                "input->tailwind_rate_m_s2",
+            )?,
+            latitude_deg,
+            ground_track,
+        })
+    }
+
+    /// The core state of row `i` (speed still to be set).
+    ///
+    /// # Safety
+    /// `i` must be below the count the columns were checked for.
+    #[inline]
+    unsafe fn state(&self, i: usize) -> FlightState {
+        // SAFETY: every column holds at least `count` values (caller's contract).
+        let at = |p: *const f64| unsafe { p.add(i).read() };
+        let or_zero = |p: Option<*const f64>| p.map_or(0.0, at);
+        FlightState {
+            mass_kg: at(self.mass_kg),
+            mach: 0.0,
+            flight_level: at(self.flight_level),
+            temperature: match self.temperature {
+                TemperatureColumn::Isa => AirTemperature::Isa,
+                TemperatureColumn::Deviation(p) => AirTemperature::IsaDeviation(at(p)),
+                TemperatureColumn::Kelvin(p) => AirTemperature::Kelvin(at(p)),
+            },
+            rate_of_climb_m_s: or_zero(self.rate_of_climb_m_s),
+            true_airspeed_rate_m_s2: or_zero(self.true_airspeed_rate_m_s2),
+            tailwind_m_s: or_zero(self.tailwind_m_s),
+            tailwind_rate_m_s2: or_zero(self.tailwind_rate_m_s2),
+            latitude_deg: self.latitude_deg.map(at),
+            ground_track: self.ground_track.map(|(g, t)| GroundTrack {
+                groundspeed_m_s: at(g),
+                track_deg: at(t),
+            }),
+        }
+    }
+}
+
+/// Keeps the count of failed rows and the message of the first.
+#[derive(Default)]
+struct RowFailures {
+    count: usize,
+    first: Option<String>,
+}
+
+impl RowFailures {
+    fn add(&mut self, row: usize, failure: &Failure) {
+        self.count += 1;
+        if self.first.is_none() {
+            self.first = Some(format!("row {row}: {}", failure.message));
+        }
+    }
+
+    fn finish(self, total: usize) -> Result<(), Failure> {
+        match self.first {
+            None => Ok(()),
+            Some(first) => Err(Failure {
+                status: PsmStatus::PsmErrRowsFailed,
+                message: format!("{} of {total} rows failed; first: {first}", self.count),
+            }),
+        }
+    }
+}
+
+/// Evaluates `count` points given as columns (struct of arrays). This is the fast path.
+///
+/// `output->status[i]` is written for every row; the other wanted columns get the row's
+/// values, or NaN/0 when its status is not `PSM_OK`. Returns `PSM_OK` when every row
+/// succeeded, `PSM_ERR_ROWS_FAILED` when some did (the message describes the first),
+/// and another status, with nothing written, when the arguments themselves are bad
+/// (NULL, a missing or contradictory column, a 0/1 flag out of range).
+///
+/// Input and output arrays must not overlap. Thread-safe: `aircraft` is only read, so
+/// several threads may each evaluate their own slice of a large batch.
+///
+/// # Safety
+/// Each pointer must be NULL or valid for its type; every non-NULL column must hold
+/// (or have room for) `count` values.
+#[no_mangle]
+pub unsafe extern "C" fn psm_evaluate_batch(
+    aircraft: *const PsmAircraft,
+    options: *const PsmOptions,
+    count: usize,
+    input: *const PsmBatchInput,
+    output: *const PsmBatchOutput,
+) -> PsmStatus {
+    guard("psm_evaluate_batch", || {
+        // SAFETY: forwarded contract.
+        let a = unsafe { handle(aircraft) }?;
+        // SAFETY: forwarded contract.
+        let o = unsafe { super::args::input(options, "options") }?.to_core()?;
+        // SAFETY: forwarded contract.
+        let inp = unsafe { super::args::input(input, "input") }?;
+        // SAFETY: forwarded contract.
+        let out = unsafe { super::args::input(output, "output") }?;
+        let columns = InputColumns::new(inp, count)?;
+        let status = array_mut(out.status, count, "output->status")?;
+        let limit_flags = optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
+        let relaxed = flag(inp.relaxed_limits, "input->relaxed_limits")?;
+        let wanted = Columns::new(out, count)?;
+
+        let mut results = [PointResult::default(); CHUNK];
+        let mut machs = [0.0; CHUNK];
+        let mut ok = [false; CHUNK];
+        let mut failures = RowFailures::default();
+        let mut start = 0;
+        while start < count {
+            let n = CHUNK.min(count - start);
+            for j in 0..n {
+                let i = start + j;
+                // SAFETY: i < count.
+                let mut state = unsafe { columns.state(i) };
+                // SAFETY: i < count.
+                let speed = unsafe { columns.speed.add(i).read() };
+                let row = set_speed(&mut state, columns.speed_kind, speed)
+                    .and_then(|()| evaluate(a, &state, &o).map_err(Failure::from));
+                let code = match row {
+                    Ok(r) => {
+                        if let Some(flags) = limit_flags {
+                            let bits = check_state(a, &state, &r, &o, relaxed).bits();
+                            // SAFETY: i < count.
+                            unsafe { flags.add(i).write(bits) };
+                        }
+                        results[j] = r;
+                        machs[j] = state.mach;
+                        ok[j] = true;
+                        PsmStatus::PsmOk
+                    }
+                    Err(failure) => {
+                        if let Some(flags) = limit_flags {
+                            // SAFETY: i < count.
+                            unsafe { flags.add(i).write(0) };
+                        }
+                        ok[j] = false;
+                        failures.add(i, &failure);
+                        failure.status
+                    }
+                };
+                // SAFETY: i < count.
+                unsafe { status.add(i).write(code as u32) };
+            }
+            // SAFETY: every wanted column has room for `count` values.
+            unsafe { wanted.write(start, &results[..n], &machs[..n], &ok[..n]) };
+            start += n;
+        }
+        failures.finish(count)
+    })
+}
+
+/// Evaluates `count` points given as an array of `PsmFlightState` into an array of
+/// `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
+/// fail get NaN in every double field and 0 in every integer field. Returns as
+/// `psm_evaluate_batch` does.
+///
+/// # Safety
+/// Each pointer must be NULL or valid for its type; `states`, `results` and `statuses`
+/// must each hold (or have room for) `count` elements and must not overlap.
+#[no_mangle]
+pub unsafe extern "C" fn psm_evaluate_array(
+    aircraft: *const PsmAircraft,
+    options: *const PsmOptions,
+    count: usize,
+    states: *const PsmFlightState,
+    results: *mut PsmPointResult,
+    statuses: *mut u32,
+) -> PsmStatus {
+    guard("psm_evaluate_array", || {
+        // SAFETY: forwarded contract.
+        let a = unsafe { handle(aircraft) }?;
+        // SAFETY: forwarded contract.
+        let o = unsafe { input(options, "options") }?.to_core()?;
+        let states = array(states, count, "states")?;
+        let results = array_mut(results, count, "results")?;
+        let statuses = array_mut(statuses, count, "statuses")?;
+        let mut failures = RowFailures::default();
+        for i in 0..count {
+            // SAFETY: i < count.
+            let s = unsafe { &*states.add(i) };
+            let row = s.to_core().and_then(|state| {
+                evaluate(a, &state, &o)
+                    .map(|r| PsmPointResult::from_core(&r, state.mach))
+                    .map_err(Failure::from)
+            });
+            let (value, code) = match row {
+                Ok(r) => (r, PsmStatus::PsmOk),
+                Err(failure) => {
+                    failures.add(i, &failure);
+                    (PsmPointResult::missing(), failure.status)
+                }
+            };
+            // SAFETY: i < count.
+            unsafe {
+                results.add(i).write(value);
+                statuses.add(i).write(code as u32);
+            }
+        }
+        failures.finish(count)
+    })
+}
