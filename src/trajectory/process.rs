@@ -294,6 +294,12 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.finished = true;
     }
 
+    /// Points held inside (window, bridged run, ready results): bounded by the window
+    /// and the longest run of bad points, not by the record's length.
+    pub fn buffered_points(&self) -> usize {
+        self.queue.len() + self.pending.len() + self.out.len()
+    }
+
     /// The summary (complete after `finish`).
     pub fn summary(&self) -> &Summary {
         &self.summary
@@ -769,18 +775,28 @@ impl<'a, T> FlightProcessor<'a, T> {
     }
 
     /// Gives the waiting points their mass: linear in time between the two good points
-    /// around them, or the previous good point's mass when their time is unusable.
+    /// around them; a point whose time is unusable (missing, repeated, out of order)
+    /// takes the mass of the row before it, so the mass column never rises.
     fn flush_pending(&mut self, span: Option<(f64, f64, f64, f64)>) {
-        let before = self.anchor.map(|an| an.state.mass_kg);
+        let mut last = self
+            .anchor
+            .map_or(self.initial_mass_kg, |an| an.state.mass_kg);
         for (mut o, tag) in self.pending.drain(..) {
+            let time_usable = !matches!(
+                o.status.kind,
+                StatusKind::Bridged(
+                    BadData::InvalidTime | BadData::DuplicateTime | BadData::TimeNotMonotonic
+                )
+            );
             let m = match span {
                 Some((t0, m0, t1, m1))
-                    if o.time_s.is_finite() && t1 > t0 && o.time_s >= t0 && o.time_s <= t1 =>
+                    if time_usable && t1 > t0 && o.time_s >= t0 && o.time_s <= t1 =>
                 {
-                    m0 + (m1 - m0) * (o.time_s - t0) / (t1 - t0)
+                    (m0 + (m1 - m0) * (o.time_s - t0) / (t1 - t0)).min(last)
                 }
-                _ => before.unwrap_or(self.initial_mass_kg),
+                _ => last,
             };
+            last = m;
             o.mass_kg = m;
             o.fuel_burned_kg = self.initial_mass_kg - m;
             self.out.push_back((o, tag));
