@@ -1,7 +1,9 @@
 //! `documentation/index.html` of the FMU, generated from the variable table and the
 //! flag tables of the core, so that it always lists what the binary serves.
 
-use crate::model::{MODEL_STATUS_INVALID_INPUT, MODEL_STATUS_NO_SOLUTION, MODEL_STATUS_OTHER_ERROR};
+use crate::model::{
+    MODEL_STATUS_INVALID_INPUT, MODEL_STATUS_NO_SOLUTION, MODEL_STATUS_OTHER_ERROR,
+};
 use crate::model_description::{guid, DEFAULT_STEP_SIZE_S, DEFAULT_STOP_TIME_S, VERSION};
 use crate::variables::{Causality, Start, VARIABLES};
 use psmodel::{LimitFlags, ModelFlags};
@@ -152,7 +154,11 @@ mod tests {
     fn page_lists_every_variable_and_flag() {
         let html = index_html();
         for v in &VARIABLES {
-            assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}", v.name);
+            assert!(
+                html.contains(&format!("<code>{}</code>", v.name)),
+                "{}",
+                v.name
+            );
         }
         for (_, name) in ModelFlags::ALL {
             assert!(html.contains(name));
@@ -165,10 +171,31 @@ mod tests {
     }
 
     #[test]
+    fn readme_lists_every_flag_with_its_bit() {
+        let readme = include_str!("../README.md");
+        for (flag, name) in ModelFlags::ALL {
+            assert!(
+                readme.contains(&format!("{} `{name}`", flag.bits())),
+                "{name}"
+            );
+        }
+        for (flag, name) in LimitFlags::ALL {
+            assert!(
+                readme.contains(&format!("{} `{name}`", flag.bits())),
+                "{name}"
+            );
+        }
+    }
+
+    #[test]
     fn readme_lists_every_variable() {
         let readme = include_str!("../README.md");
         for v in &VARIABLES {
-            assert!(readme.contains(&format!("`{}`", v.name)), "README lacks {}", v.name);
+            assert!(
+                readme.contains(&format!("`{}`", v.name)),
+                "README lacks {}",
+                v.name
+            );
         }
     }
 }

@@ -211,7 +211,10 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     unsafe {
         with_instance(c, "fmi2SetDebugLogging", |i| {
             let Some(list) = slice(categories, nCategories) else {
-                return i.log_error("fmi2SetDebugLogging", "NULL categories with nCategories > 0");
+                return i.log_error(
+                    "fmi2SetDebugLogging",
+                    "NULL categories with nCategories > 0",
+                );
             };
             let names: Vec<Option<&CStr>> = list.iter().map(|p| c_str(*p)).collect();
             i.set_debug_logging(loggingOn != FMI2_FALSE, &names)
@@ -389,7 +392,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
                 return i.log_error("fmi2GetFMUstate", "FMUstate is NULL");
             }
             if (*FMUstate).is_null() {
-                *FMUstate = Box::into_raw(Box::new(SavedState::new(i.data.clone()))) as fmi2FMUstate;
+                *FMUstate =
+                    Box::into_raw(Box::new(SavedState::new(i.data.clone()))) as fmi2FMUstate;
                 return Status::Ok;
             }
             match saved(*FMUstate) {
@@ -419,7 +423,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
                     i.restore(&s.data);
                     Status::Ok
                 }
-                None => i.log_error("fmi2SetFMUstate", "FMUstate is NULL or not a state of this FMU"),
+                None => i.log_error(
+                    "fmi2SetFMUstate",
+                    "FMUstate is NULL or not a state of this FMU",
+                ),
             }
         })
     }
@@ -504,7 +511,10 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
             if size < bytes.len() {
                 return i.log_error(
                     F,
-                    &format!("size = {size} is smaller than the {} bytes needed", bytes.len()),
+                    &format!(
+                        "size = {size} is smaller than the {} bytes needed",
+                        bytes.len()
+                    ),
                 );
             }
             match slice_mut(serializedState as *mut u8, bytes.len()) {
@@ -824,7 +834,8 @@ mod tests {
             assert!(no_name.is_null());
             let empty = fmi2Instantiate(c"".as_ptr(), 1, g.as_ptr(), ptr::null(), &cb, 0, 0);
             assert!(empty.is_null());
-            let no_cb = fmi2Instantiate(c"a".as_ptr(), 1, g.as_ptr(), ptr::null(), ptr::null(), 0, 0);
+            let no_cb =
+                fmi2Instantiate(c"a".as_ptr(), 1, g.as_ptr(), ptr::null(), ptr::null(), 0, 0);
             assert!(no_cb.is_null());
             let no_guid = fmi2Instantiate(c"a".as_ptr(), 1, ptr::null(), ptr::null(), &cb, 0, 0);
             assert!(no_guid.is_null());
@@ -840,12 +851,18 @@ mod tests {
         unsafe {
             assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
             assert_eq!(fmi2GetReal(c, ptr::null(), 0, ptr::null_mut()), Status::Ok);
-            assert_eq!(fmi2GetReal(c, ptr::null(), 1, ptr::null_mut()), Status::Error);
+            assert_eq!(
+                fmi2GetReal(c, ptr::null(), 1, ptr::null_mut()),
+                Status::Error
+            );
             // The error put the instance in the error state: Reset recovers it.
             assert_eq!(fmi2EnterInitializationMode(c), Status::Error);
             assert_eq!(fmi2Reset(c), Status::Ok);
             assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
-            assert_eq!(fmi2GetReal(ptr::null_mut(), ptr::null(), 0, ptr::null_mut()), Status::Error);
+            assert_eq!(
+                fmi2GetReal(ptr::null_mut(), ptr::null(), 0, ptr::null_mut()),
+                Status::Error
+            );
             assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 1.0, 0), Status::Error);
             fmi2FreeInstance(c);
         }
@@ -869,11 +886,20 @@ mod tests {
             let mut size = 0usize;
             assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), Status::Ok);
             let mut bytes = vec![0 as fmi2Byte; size];
-            assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), Status::Ok);
-            assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1), Status::Error);
+            assert_eq!(
+                fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
+                Status::Ok
+            );
+            assert_eq!(
+                fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1),
+                Status::Error
+            );
             fmi2Reset(c);
             let mut copy: fmi2FMUstate = ptr::null_mut();
-            assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Ok);
+            assert_eq!(
+                fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy),
+                Status::Ok
+            );
             assert_eq!(fmi2SetFMUstate(c, copy), Status::Ok);
             // Back at t = 60 s: the same step gives the same mass, bit for bit.
             assert_eq!(fmi2DoStep(c, 60.0, 60.0, 0), Status::Ok);
@@ -905,7 +931,10 @@ mod tests {
     fn version_strings() {
         unsafe {
             assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
-            assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+            assert_eq!(
+                CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
+                "default"
+            );
         }
     }
 }

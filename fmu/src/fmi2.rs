@@ -59,14 +59,8 @@ pub const FMI2_TERMINATED: fmi2StatusKind = 3;
 /// `fmi2CallbackLogger`: variadic, `message` is a printf format. Calling a C-variadic
 /// function pointer is stable Rust; we always pass a pre-formatted message with `%`
 /// escaped and no variadic arguments.
-pub type fmi2CallbackLogger = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    c_int,
-    fmi2String,
-    fmi2String,
-    ...
-);
+pub type fmi2CallbackLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, c_int, fmi2String, fmi2String, ...);
 pub type fmi2CallbackAllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
 pub type fmi2CallbackFreeMemory = unsafe extern "C" fn(*mut c_void);
 pub type fmi2StepFinished = unsafe extern "C" fn(fmi2ComponentEnvironment, c_int);

@@ -77,7 +77,13 @@ pub mod allowed {
         Terminated,
         Error,
     ]);
-    pub const GET: u8 = m(&[InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const GET: u8 = m(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
     pub const SET: u8 = m(&[Instantiated, InitializationMode, StepComplete]);
     pub const GET_FMU_STATE: u8 = m(&[
         Instantiated,
@@ -621,9 +627,9 @@ impl Instance {
             let reason = match (v.causality, self.data.mode) {
                 (Causality::Output, _) => Some("it is an output"),
                 (Causality::Parameter, Mode::Instantiated | Mode::InitializationMode) => None,
-                (Causality::Parameter, _) => Some(
-                    "it is a fixed parameter, settable only before fmi2ExitInitializationMode",
-                ),
+                (Causality::Parameter, _) => {
+                    Some("it is a fixed parameter, settable only before fmi2ExitInitializationMode")
+                }
                 (Causality::Input, _) => None,
             };
             if let Some(reason) = reason {
@@ -1144,7 +1150,10 @@ mod tests {
         let mut i = initialised();
         let before = i.data.clone();
         assert_eq!(i.set_real(&[VR_MACH], &[f64::NAN]), Status::Error);
-        assert_eq!(i.set_real(&[VR_MACH, VR_FLIGHT_LEVEL], &[0.5, 900.0]), Status::Error);
+        assert_eq!(
+            i.set_real(&[VR_MACH, VR_FLIGHT_LEVEL], &[0.5, 900.0]),
+            Status::Error
+        );
         assert_eq!(i.set_real(&[VR_THRUST], &[1.0]), Status::Error);
         assert_eq!(i.set_real(&[VR_INITIAL_MASS], &[60_000.0]), Status::Error);
         assert_eq!(i.set_real(&[999], &[1.0]), Status::Error);
@@ -1164,12 +1173,18 @@ mod tests {
     #[test]
     fn unknown_aircraft_is_rejected() {
         let mut i = instance();
-        assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"A3200")]), Status::Error);
+        assert_eq!(
+            i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"A3200")]),
+            Status::Error
+        );
         assert_eq!(i.data.aircraft.icao(), "A320");
         let mut i = instance();
         assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[None]), Status::Error);
         let mut i = instance();
-        assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"b738")]), Status::Ok);
+        assert_eq!(
+            i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"b738")]),
+            Status::Ok
+        );
         assert_eq!(i.data.aircraft.icao(), "B738");
     }
 
@@ -1193,7 +1208,10 @@ mod tests {
         assert_eq!(i.data.mode, Mode::StepFailed);
         let mut t = 0.0;
         let mut term = 0;
-        assert_eq!(i.get_real_status(FMI2_LAST_SUCCESSFUL_TIME, &mut t), Status::Ok);
+        assert_eq!(
+            i.get_real_status(FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+            Status::Ok
+        );
         assert_eq!(i.get_boolean_status(FMI2_TERMINATED, &mut term), Status::Ok);
         assert_eq!((t, term), (10.0, 1));
         assert_eq!(real(&mut i, VR_MASS), mass);

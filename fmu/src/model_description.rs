@@ -159,15 +159,14 @@ fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
 }
 
 fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    w.create_element("LogCategories")
-        .write_inner_content(|w| {
-            for (name, description) in LOG_CATEGORIES {
-                w.create_element("Category")
-                    .with_attributes([("name", name), ("description", description)])
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, description) in LOG_CATEGORIES {
+            w.create_element("Category")
+                .with_attributes([("name", name), ("description", description)])
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
     Ok(())
 }
 

@@ -567,8 +567,14 @@ pub fn unit(name: &str) -> Option<&'static UnitDef> {
 /// Log categories declared in modelDescription.xml, in bit order.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logStatusWarning", "Warnings"),
-    ("logStatusDiscard", "Discarded steps and unavailable outputs"),
-    ("logStatusError", "Errors: illegal calls, bad arguments, invalid values"),
+    (
+        "logStatusDiscard",
+        "Discarded steps and unavailable outputs",
+    ),
+    (
+        "logStatusError",
+        "Errors: illegal calls, bad arguments, invalid values",
+    ),
     ("logStatusFatal", "Fatal errors (internal faults)"),
     ("logCalls", "Trace of the state-changing FMI calls"),
 ];
@@ -592,7 +598,10 @@ mod tests {
     #[test]
     fn names_are_unique_and_flat() {
         for (i, a) in VARIABLES.iter().enumerate() {
-            assert!(a.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+            assert!(a
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_'));
             assert!(!a.description.is_empty(), "{}", a.name);
             for b in &VARIABLES[i + 1..] {
                 assert_ne!(a.name, b.name);
@@ -682,7 +691,11 @@ mod tests {
             let v = by_value_reference(vr).unwrap();
             let (lo, hi) = (v.min.unwrap(), v.max.unwrap());
             let eps = 1e-9 * hi.abs().max(1.0);
-            assert!(validate_state(&with(vr, hi + eps)).is_err(), "{} above", v.name);
+            assert!(
+                validate_state(&with(vr, hi + eps)).is_err(),
+                "{} above",
+                v.name
+            );
             assert!(validate_state(&with(vr, hi)).is_ok(), "{} at max", v.name);
             // Mach, mass and air temperature: 0 is the table's bound but the core needs
             // > 0 (air temperature 0 means "not given" in the FMU and is never passed on).
@@ -690,7 +703,11 @@ mod tests {
                 assert!(validate_state(&with(vr, lo)).is_err(), "{} at 0", v.name);
             } else {
                 assert!(validate_state(&with(vr, lo)).is_ok(), "{} at min", v.name);
-                assert!(validate_state(&with(vr, lo - eps)).is_err(), "{} below", v.name);
+                assert!(
+                    validate_state(&with(vr, lo - eps)).is_err(),
+                    "{} below",
+                    v.name
+                );
             }
         }
         // The option ranges are the core's too.

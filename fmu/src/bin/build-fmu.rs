@@ -137,11 +137,19 @@ fn write_zip(path: &Path, files: &[(String, Vec<u8>, u32)]) -> Result<(), String
     for (name, data, mode) in files {
         // Directory entries for each parent, once (some importers list them).
         let mut prefix = String::new();
-        for part in name.split('/').collect::<Vec<_>>().iter().rev().skip(1).rev() {
+        for part in name
+            .split('/')
+            .collect::<Vec<_>>()
+            .iter()
+            .rev()
+            .skip(1)
+            .rev()
+        {
             prefix.push_str(part);
             prefix.push('/');
             if !made.contains(&prefix) {
-                zip.add_directory(prefix.as_str(), dirs).map_err(|e| err(&e))?;
+                zip.add_directory(prefix.as_str(), dirs)
+                    .map_err(|e| err(&e))?;
                 made.push(prefix.clone());
             }
         }
@@ -172,8 +180,8 @@ fn run() -> Result<PathBuf, String> {
         Some(p) => p.clone(),
         None => build_library()?,
     };
-    let library = std::fs::read(&library_path)
-        .map_err(|e| format!("{}: {e}", library_path.display()))?;
+    let library =
+        std::fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
     let files = entries(&library, platform);
     write_zip(&args.output, &files)?;
     if let Some(dir) = &args.extract {

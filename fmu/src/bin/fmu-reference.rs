@@ -31,7 +31,9 @@ fn number(spec: &Value, key: &str, default: f64) -> Result<f64, String> {
 fn flag(spec: &Value, key: &str, default: bool) -> Result<bool, String> {
     match spec.get(key) {
         None => Ok(default),
-        Some(v) => v.as_bool().ok_or_else(|| format!("{key} must be a boolean")),
+        Some(v) => v
+            .as_bool()
+            .ok_or_else(|| format!("{key} must be a boolean")),
     }
 }
 
@@ -120,7 +122,10 @@ fn run() -> Result<Value, String> {
                 .collect::<Result<Vec<_>, _>>()?,
         };
         if column.len() != n {
-            return Err(format!("inputs.{name} has {} values, times {n}", column.len()));
+            return Err(format!(
+                "inputs.{name} has {} values, times {n}",
+                column.len()
+            ));
         }
         inputs.push(column);
     }
