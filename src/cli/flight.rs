@@ -224,9 +224,8 @@ pub fn process(
         }
         Ok(())
     };
-    let mut line = 1u64;
-    for record in reader.records() {
-        line += 1;
+    for (k, record) in reader.records().enumerate() {
+        let line = k + 2;
         // A row the CSV reader cannot decode (e.g. invalid UTF-8) is kept as an empty row
         // so that it still gets a status.
         let record = record.unwrap_or_else(|e| {
@@ -239,7 +238,6 @@ pub fn process(
     }
     processor.finish();
     write_ready(&mut processor)?;
-    drop(write_ready);
     if let Some(mut w) = writer {
         w.flush().map_err(|e| e.to_string())?;
     }

@@ -224,11 +224,13 @@ pub fn draw_profile(path: &Path, series: &ProfileSeries, summary: &Summary) -> R
     Ok(())
 }
 
+/// One curve: (label, (Mach, flight level) points, colour index, thin line).
+pub type Curve = (String, Vec<(f64, f64)>, usize, bool);
+
 /// Every curve of the envelope chart, flight level against Mach.
 pub struct EnvelopeCurves {
     pub title: String,
-    /// (label, points, colour index, thin line)
-    pub curves: Vec<(String, Vec<(f64, f64)>, usize, bool)>,
+    pub curves: Vec<Curve>,
     /// (label, Mach, flight level)
     pub markers: Vec<(String, f64, f64)>,
     pub mach_range: (f64, f64),
