@@ -8,7 +8,7 @@
 #   PSMODEL_FMU          a built PollSchumann.fmu; empty (default): build it at build time
 #                        with `cargo run --release -p psmodel-fmu --bin build-fmu`
 #   PSMODEL_FMU_VALGRIND also run the test under valgrind when it is found (default ON)
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.18)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(psmodel_fmu_c_test C)
   enable_testing()

@@ -997,11 +997,18 @@ impl<'a> ByteReader<'a> {
         }
     }
     fn f64(&mut self) -> Result<f64, String> {
-        let x = f64::from_le_bytes(self.take(8)?.try_into().map_err(|_| "short")?);
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().map_err(|_| "short")?,
+        ))
+    }
+    /// A time: must be finite (values are restored as written; inputs are checked
+    /// again by the model when used).
+    fn time(&mut self) -> Result<f64, String> {
+        let x = self.f64()?;
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(format!("non-finite value {x}"))
+            Err(format!("non-finite time {x}"))
         }
     }
     fn i32(&mut self) -> Result<i32, String> {
@@ -1024,11 +1031,11 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
     }
     let code = r.u8()?;
     let mode = Mode::from_code(code).ok_or_else(|| format!("invalid mode code {code}"))?;
-    let start_time = r.f64()?;
+    let start_time = r.time()?;
     let has_stop = r.bool()?;
-    let stop = r.f64()?;
-    let time = r.f64()?;
-    let last_successful_time = r.f64()?;
+    let stop = r.time()?;
+    let time = r.time()?;
+    let last_successful_time = r.time()?;
     let terminated = r.bool()?;
     let outputs_current = r.bool()?;
     let n = r.u8()? as usize;

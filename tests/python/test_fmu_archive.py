@@ -108,6 +108,20 @@ def test_binary_exports_all_34_functions(unzipped):
     assert lib.fmi2GetTypesPlatform() == b"default"
 
 
+def test_binary_exports_nothing_else(unzipped):
+    """Only the fmi2* functions are visible: the core's C API (psm_*) linked in from the
+    psmodel rlib is hidden (fmu/build.rs)."""
+    import shutil
+    nm = shutil.which("nm")
+    if nm is None:
+        pytest.skip("nm (binutils) not found")
+    out = subprocess.run([nm, "-D", "--defined-only",
+                          str(unzipped / "binaries" / "linux64" / "PollSchumann.so")],
+                         check=True, stdout=subprocess.PIPE, text=True).stdout
+    exported = sorted(line.split()[-1] for line in out.splitlines() if line.strip())
+    assert exported == sorted(FMI2_CS_FUNCTIONS)
+
+
 def test_binary_serves_the_start_values_of_the_xml(unzipped, model_description):
     """Every variable of modelDescription.xml is served by the binary under its value
     reference and type, with the XML's start value (the one table behind both)."""
