@@ -348,16 +348,16 @@ impl<'a, T> FlightProcessor<'a, T> {
                 Err(_) => None,
             };
             let idx = (i - self.base) as usize;
-            let tag = self.queue[idx]
-                .tag
-                .take()
-                .expect("each entry is passed on once");
+            self.next_derive += 1;
+            // Each entry is passed on exactly once (the index only moves forward).
+            let Some(tag) = self.queue[idx].tag.take() else {
+                continue;
+            };
             let (time_s, air, after_gap) = {
                 let e = &self.queue[idx];
                 (e.time_s, e.air, e.after_gap)
             };
             self.integrate(tag, time_s, air, rates, after_gap);
-            self.next_derive += 1;
         }
         // Drop what no later window can reach.
         let t_ref = if self.next_derive < self.end() {
@@ -370,7 +370,9 @@ impl<'a, T> FlightProcessor<'a, T> {
             if front.t_order >= t_ref - self.half_s && front.air.is_ok() {
                 break;
             }
-            let e = self.queue.pop_front().expect("non-empty");
+            let Some(e) = self.queue.pop_front() else {
+                break;
+            };
             if let Ok(a) = e.air {
                 self.dropped_good = Some((e.t_order, a));
             }
@@ -543,7 +545,10 @@ impl<'a, T> FlightProcessor<'a, T> {
         let (a, r) = match (air, rates) {
             (Ok(a), Some(r)) => (a, r),
             (Err(reason), _) => return self.bridged(tag, time_s, reason, None, after_gap, None),
-            (Ok(_), None) => unreachable!("rates are computed for every good point"),
+            // Rates are computed for every good point; keep the row if that ever fails.
+            (Ok(_), None) => {
+                return self.bridged(tag, time_s, BadData::ModelRejected, None, after_gap, None)
+            }
         };
         let mut tracker = self.tracker;
         let phase = tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s);
