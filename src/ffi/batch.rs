@@ -421,21 +421,28 @@ pub unsafe extern "C" fn psm_evaluate_batch(
                 let mut state = unsafe { columns.state(i) };
                 // SAFETY: i < count.
                 let speed = unsafe { columns.speed.add(i).read() };
-                let row = set_speed(&mut state, columns.speed_kind, speed)
-                    .and_then(|()| evaluate(a, &state, &o).map_err(Failure::from));
-                let code = match row {
-                    Ok(r) => {
+                // The result is matched where evaluate wrote it and copied once, into
+                // the chunk buffer (moving it through Result adapters costs copies).
+                let evaluated = set_speed(&mut state, columns.speed_kind, speed)
+                    .map(|()| evaluate(a, &state, &o));
+                let failure = match &evaluated {
+                    Ok(Ok(r)) => {
                         if let Some(flags) = limit_flags {
-                            let bits = check_state(a, &state, &r, &o, relaxed).bits();
+                            let bits = check_state(a, &state, r, &o, relaxed).bits();
                             // SAFETY: i < count.
                             unsafe { flags.add(i).write(bits) };
                         }
-                        results[j] = r;
+                        results[j] = *r;
                         machs[j] = state.mach;
                         ok[j] = true;
-                        PsmStatus::PsmOk
+                        None
                     }
-                    Err(failure) => {
+                    Ok(Err(e)) => Some(Failure::from(e.clone())),
+                    Err(f) => Some(f.clone()),
+                };
+                let code = match failure {
+                    None => PsmStatus::PsmOk,
+                    Some(failure) => {
                         if let Some(flags) = limit_flags {
                             // SAFETY: i < count.
                             unsafe { flags.add(i).write(0) };

@@ -456,9 +456,14 @@ pub unsafe extern "C" fn psm_evaluate(
         // SAFETY: forwarded contract.
         let o = unsafe { input(options, "options") }?.to_core()?;
         let out = output(result, "result")?;
-        let r = evaluate(a, &s, &o)?;
-        // SAFETY: checked non-NULL and aligned.
-        unsafe { out.write(PsmPointResult::from_core(&r, s.mach)) };
-        Ok(())
+        // Read the result where evaluate wrote it (no copy of the whole struct).
+        match &evaluate(a, &s, &o) {
+            Ok(r) => {
+                // SAFETY: checked non-NULL and aligned.
+                unsafe { out.write(PsmPointResult::from_core(r, s.mach)) };
+                Ok(())
+            }
+            Err(e) => Err(e.clone().into()),
+        }
     })
 }

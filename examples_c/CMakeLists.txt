@@ -1,0 +1,165 @@
+# The C and C++ examples of libpsmodel, registered as CTest tests, plus the install
+# rules for C users (header, libraries, psmodel.pc, CMake package config).
+#
+# After `cargo build --release` in the repository:
+#   cmake -S examples_c -B build/c && cmake --build build/c && ctest --test-dir build/c
+#   cmake --install build/c --prefix /some/prefix     # header, libs, .pc, CMake config
+#
+# Cache variables (all optional):
+#   PSMODEL_ROOT         the repository (default: the parent of this directory)
+#   PSMODEL_INCLUDE_DIR  where psmodel.h is (default: ${PSMODEL_ROOT}/include)
+#   PSMODEL_LIBRARY_DIR  where libpsmodel.so/.a are (default: ${PSMODEL_ROOT}/target/release,
+#                        or ${CARGO_TARGET_DIR}/release when that is set)
+#   PSMODEL_MEMCHECK     also run every example under valgrind memcheck (default OFF)
+cmake_minimum_required(VERSION 3.16)
+
+get_filename_component(_psm_default_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+set(PSMODEL_ROOT "${_psm_default_root}" CACHE PATH "psmodel repository")
+set(PSMODEL_INCLUDE_DIR "${PSMODEL_ROOT}/include" CACHE PATH "directory of psmodel.h")
+if(DEFINED ENV{CARGO_TARGET_DIR} AND NOT "$ENV{CARGO_TARGET_DIR}" STREQUAL "")
+  set(_psm_default_lib "$ENV{CARGO_TARGET_DIR}/release")
+else()
+  set(_psm_default_lib "${PSMODEL_ROOT}/target/release")
+endif()
+set(PSMODEL_LIBRARY_DIR "${_psm_default_lib}" CACHE PATH "directory of libpsmodel.so/.a")
+option(PSMODEL_MEMCHECK "Also run every example under valgrind memcheck" OFF)
+
+# The version comes from the header (which a Rust test keeps equal to Cargo.toml).
+if(NOT EXISTS "${PSMODEL_INCLUDE_DIR}/psmodel.h")
+  message(FATAL_ERROR "psmodel.h not found in PSMODEL_INCLUDE_DIR=${PSMODEL_INCLUDE_DIR}")
+endif()
+foreach(_part MAJOR MINOR PATCH)
+  file(STRINGS "${PSMODEL_INCLUDE_DIR}/psmodel.h" _line
+       REGEX "^#define PSM_VERSION_${_part} [0-9]+$")
+  string(REGEX REPLACE "^#define PSM_VERSION_${_part} " "" _psm_${_part} "${_line}")
+endforeach()
+
+project(psmodel_c_examples
+  VERSION ${_psm_MAJOR}.${_psm_MINOR}.${_psm_PATCH}
+  DESCRIPTION "C and C++ examples of libpsmodel"
+  LANGUAGES C CXX)
+enable_testing()
+include(GNUInstallDirs)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
+
+set(PSMODEL_SHARED_NAME
+    "${CMAKE_SHARED_LIBRARY_PREFIX}psmodel${CMAKE_SHARED_LIBRARY_SUFFIX}")
+set(PSMODEL_STATIC_NAME
+    "${CMAKE_STATIC_LIBRARY_PREFIX}psmodel${CMAKE_STATIC_LIBRARY_SUFFIX}")
+set(PSMODEL_SHARED "${PSMODEL_LIBRARY_DIR}/${PSMODEL_SHARED_NAME}")
+set(PSMODEL_STATIC "${PSMODEL_LIBRARY_DIR}/${PSMODEL_STATIC_NAME}")
+foreach(_lib "${PSMODEL_SHARED}" "${PSMODEL_STATIC}")
+  if(NOT EXISTS "${_lib}")
+    message(FATAL_ERROR "${_lib} not found: run `cargo build --release` in ${PSMODEL_ROOT} "
+                        "first, or set PSMODEL_LIBRARY_DIR")
+  endif()
+endforeach()
+# What a Rust staticlib needs from the system (`--print native-static-libs`, less libc).
+if(UNIX AND NOT APPLE)
+  set(PSMODEL_STATIC_EXTRA "gcc_s;util;rt;m")
+  set(PSMODEL_NATIVE_LIBS "-lgcc_s -lutil -lrt -lpthread -lm -ldl")
+else()
+  set(PSMODEL_STATIC_EXTRA "")
+  set(PSMODEL_NATIVE_LIBS "")
+endif()
+
+# The library as a user links it: shared and static.
+add_library(psmodel::shared SHARED IMPORTED)
+set_target_properties(psmodel::shared PROPERTIES
+  IMPORTED_LOCATION "${PSMODEL_SHARED}"
+  IMPORTED_NO_SONAME TRUE
+  INTERFACE_INCLUDE_DIRECTORIES "${PSMODEL_INCLUDE_DIR}")
+add_library(psmodel::static STATIC IMPORTED)
+set_target_properties(psmodel::static PROPERTIES
+  IMPORTED_LOCATION "${PSMODEL_STATIC}"
+  INTERFACE_INCLUDE_DIRECTORIES "${PSMODEL_INCLUDE_DIR}"
+  INTERFACE_LINK_LIBRARIES "Threads::Threads;${CMAKE_DL_LIBS};${PSMODEL_STATIC_EXTRA}")
+
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set(PSMODEL_WARNINGS -Wall -Wextra -pedantic -Werror)
+else()
+  set(PSMODEL_WARNINGS "")
+endif()
+
+find_program(PSMODEL_VALGRIND valgrind)
+if(PSMODEL_MEMCHECK AND NOT PSMODEL_VALGRIND)
+  message(FATAL_ERROR "PSMODEL_MEMCHECK=ON but valgrind was not found")
+endif()
+
+# psm_example(NAME SOURCE [ARGS...]): NAME_shared and NAME_static executables, each a
+# test (and a valgrind test with PSMODEL_MEMCHECK) run with ARGS.
+function(psm_example name source)
+  foreach(_link shared static)
+    set(_target ${name}_${_link})
+    add_executable(${_target} ${source})
+    target_link_libraries(${_target} PRIVATE psmodel::${_link} Threads::Threads)
+    if(UNIX AND NOT APPLE)
+      target_link_libraries(${_target} PRIVATE m)
+    endif()
+    target_compile_options(${_target} PRIVATE ${PSMODEL_WARNINGS})
+    set_target_properties(${_target} PROPERTIES
+      C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+      CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+      BUILD_RPATH "${PSMODEL_LIBRARY_DIR}")
+    add_test(NAME ${_target} COMMAND ${_target} ${ARGN})
+    if(PSMODEL_MEMCHECK)
+      add_test(NAME ${_target}_memcheck
+               COMMAND ${PSMODEL_VALGRIND} --tool=memcheck --error-exitcode=99
+                       --leak-check=full --show-leak-kinds=definite,indirect
+                       --errors-for-leak-kinds=definite,indirect --track-origins=yes
+                       --quiet $<TARGET_FILE:${_target}> ${ARGN})
+    endif()
+  endforeach()
+endfunction()
+
+psm_example(point point.c)
+psm_example(batch batch.c)
+psm_example(limits limits.c)
+psm_example(errors errors.c "${CMAKE_CURRENT_SOURCE_DIR}/data")
+psm_example(cpp_example cpp_example.cpp)
+# The benchmark runs as a smoke test only (a few points, no timing checked); run it by
+# hand for the figures: build/c/benchmark_shared 2000000 5
+psm_example(benchmark benchmark.c 2000 1)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
+  psm_example(flight flight.c "${CMAKE_CURRENT_SOURCE_DIR}/data/flight_a320.csv")
+endif()
+
+# The header alone, warning-free in each standard (-fsyntax-only: nothing is linked).
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  foreach(_std c99 c11)
+    add_test(NAME header_${_std}
+             COMMAND ${CMAKE_C_COMPILER} -std=${_std} ${PSMODEL_WARNINGS} -fsyntax-only
+                     -I${PSMODEL_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/header_check.c)
+  endforeach()
+endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  foreach(_std c++11 c++17)
+    add_test(NAME header_${_std}
+             COMMAND ${CMAKE_CXX_COMPILER} -std=${_std} ${PSMODEL_WARNINGS} -fsyntax-only
+                     -I${PSMODEL_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/header_check.cpp)
+  endforeach()
+endif()
+
+# The FMU's own C test, when its directory is there.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fmu/CMakeLists.txt")
+  add_subdirectory(fmu)
+endif()
+
+# Installation for C users: cmake --install <build> --prefix <prefix>.
+include(CMakePackageConfigHelpers)
+install(FILES "${PSMODEL_INCLUDE_DIR}/psmodel.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${PSMODEL_SHARED}" "${PSMODEL_STATIC}" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+configure_file(psmodel.pc.in "${CMAKE_CURRENT_BINARY_DIR}/psmodel.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/psmodel.pc"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_package_config_file(psmodelConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/psmodelConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/psmodel
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_LIBDIR)
+# 0.x: minor versions may break the API, so only the same minor version is compatible.
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/psmodelConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/psmodelConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/psmodelConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/psmodel)
