@@ -45,6 +45,34 @@ pub fn normalised_efficiency(normalised_thrust: f64, sigma: f64) -> f64 {
     }
 }
 
+/// h₀ of [`normalised_efficiency`] and its slope dh₀/dτ, for Newton's method on the
+/// mass-loss term of Eq. (13). h₀ is computed by the same expressions, so it is
+/// bit-identical to `normalised_efficiency`.
+#[inline]
+pub fn normalised_efficiency_with_slope(normalised_thrust: f64, sigma: f64) -> (f64, f64) {
+    let tau = normalised_thrust;
+    if tau <= 0.0 {
+        (0.0, 0.0)
+    } else if tau < EQ24_MIN_NORMALISED_THRUST {
+        let h1 = 6.560 * (1.0 + 0.8244 * sigma);
+        let h2 = -19.43 * (1.0 + 1.053 * sigma);
+        let h3 = 21.11 * (1.0 + 1.063 * sigma);
+        (
+            tau * (h1 + tau * (h2 + tau * h3)),
+            h1 + tau * (2.0 * h2 + tau * 3.0 * h3),
+        )
+    } else if tau <= EQ24_MAX_NORMALISED_THRUST {
+        let u = tau - 1.0;
+        let u2 = u * u;
+        let a = 1.0 - 0.43 * u2;
+        let b = 1.0 + sigma * u2;
+        (a * b, 2.0 * u * (sigma * a - 0.43 * b))
+    } else {
+        // Held at its τ = 1.8 value beyond the fit (see `normalised_efficiency`).
+        (normalised_efficiency(tau, sigma), 0.0)
+    }
+}
+
 /// h₁ = (η_o)_B/(η_o)_DO = (M/M_DO)^η₂, Eq. (27).
 #[inline]
 pub fn best_efficiency_ratio(aircraft: &Aircraft, mach: f64) -> f64 {
@@ -93,6 +121,22 @@ impl EngineAtMach {
                 * best_thrust_ratio(aircraft, mach),
             sigma: sigma(mach),
         }
+    }
+
+    /// Overall efficiency and dη_o/dτ at a normalised thrust τ = C_T/(C_T)_ηB (Eq. 22).
+    #[inline]
+    pub fn efficiency_with_slope(&self, normalised_thrust: f64) -> (Efficiency, f64) {
+        let tau = normalised_thrust;
+        let (h0, slope) = normalised_efficiency_with_slope(tau, self.sigma);
+        (
+            Efficiency {
+                best_efficiency: self.best_efficiency,
+                thrust_coefficient_at_best_efficiency: self.thrust_coefficient_at_best_efficiency,
+                normalised_thrust: tau,
+                overall_efficiency: self.best_efficiency * h0,
+            },
+            self.best_efficiency * slope,
+        )
     }
 
     /// Overall efficiency for a total thrust coefficient, Eqs (22)–(24) and (C1).
@@ -211,6 +255,22 @@ mod tests {
             normalised_efficiency(2.2, 0.0),
             normalised_efficiency(1.8, 0.0)
         );
+    }
+
+    #[test]
+    fn slope_is_the_derivative_and_value_is_unchanged() {
+        // Central differences with h = 1e-6 are good to ~1e-9 on these polynomials.
+        for &s in &[0.0, 0.13, 0.26] {
+            for &tau in &[0.01, 0.1, 0.25, 0.31, 0.7, 1.0, 1.3, 1.79, 2.5] {
+                let (h0, slope) = normalised_efficiency_with_slope(tau, s);
+                assert_eq!(h0, normalised_efficiency(tau, s), "τ={tau} Σ={s}");
+                let h = 1e-6;
+                let fd = (normalised_efficiency(tau + h, s) - normalised_efficiency(tau - h, s))
+                    / (2.0 * h);
+                assert!((slope - fd).abs() < 1e-7, "τ={tau} Σ={s}: {slope} vs {fd}");
+            }
+        }
+        assert_eq!(normalised_efficiency_with_slope(-0.1, 0.0), (0.0, 0.0));
     }
 
     #[test]

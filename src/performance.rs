@@ -349,9 +349,15 @@ pub fn evaluate(
     let idle = flight_idle_fuel_flow_kg_s(aircraft, fl);
     let engine = EngineAtMach::new(aircraft, mach);
 
-    // Solve ṁ = T(ṁ) V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by Newton's
-    // method, with the derivative taken at fixed η (dη/dT is small near the engine's best
-    // point): g(ṁ) = T V/(det η LCV) − ṁ, g' ≈ −(1 + B V/(det η LCV)).
+    // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
+    // Newton's method with the exact slope g' = −B (g/T)(1 − τ η'/η), η' = dη/dτ from
+    // Eq. (24) or (C1): quadratic convergence, three iterations from ṁ = 0 across the
+    // envelope, and no stalling where η varies steeply with thrust (Appendix C region),
+    // which a slope taken at fixed η suffers. The last iterate reports g itself, so
+    // thrust, η and ṁ satisfy Eq. (19) exactly. Divisions by quantities fixed for the
+    // point are done once, off the iteration's critical path.
+    let flow_per_watt = v / (det * lcv);
+    let tau_per_newton = 1.0 / (q_s * engine.thrust_coefficient_at_best_efficiency);
     let mut fuel_flow = 0.0;
     let mut thrust = thrust_without_mass_loss;
     let mut eff = Efficiency::default();
@@ -364,21 +370,20 @@ pub fn evaluate(
             converged = true;
             break;
         }
-        eff = engine.efficiency(thrust / q_s);
-        let per_newton = v / (det * eff.overall_efficiency * lcv);
-        let residual = thrust * per_newton - fuel_flow;
-        let step = residual / (1.0 + mass_loss_speed * per_newton);
-        fuel_flow += step;
-        if step.abs() <= MASS_LOSS_TOLERANCE * fuel_flow {
-            // Consistent final state: thrust and efficiency at the converged ṁ.
-            thrust = thrust_without_mass_loss - mass_loss_speed * fuel_flow;
-            if thrust > 0.0 {
-                eff = engine.efficiency(thrust / q_s);
-                fuel_flow = thrust * v / (det * eff.overall_efficiency * lcv);
-            }
+        let (e, eta_slope) = engine.efficiency_with_slope(thrust * tau_per_newton);
+        eff = e;
+        // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
+        // g' = −B c (η − τ η')/η², over the common denominator: one division.
+        let eta = eff.overall_efficiency;
+        let step = (thrust * flow_per_watt - fuel_flow * eta) * eta
+            / (eta * eta
+                + mass_loss_speed * flow_per_watt * (eta - eff.normalised_thrust * eta_slope));
+        if step.abs() <= MASS_LOSS_TOLERANCE * (fuel_flow + step) {
+            fuel_flow = thrust * flow_per_watt / eta;
             converged = true;
             break;
         }
+        fuel_flow += step;
     }
     if !converged {
         flags.insert(ModelFlags::MASS_LOSS_NOT_CONVERGED);
@@ -625,5 +630,56 @@ mod tests {
         )
         .unwrap();
         assert_eq!(c.gravity_m_s2, G_ISA_M_S2);
+    }
+
+    #[test]
+    fn mass_loss_newton_converges_everywhere_in_three_or_four_steps() {
+        // Across aircraft, speeds, levels and climb rates, including the Appendix C
+        // region near zero thrust where η changes steeply with thrust.
+        let opts = ModelOptions::default();
+        let mut low_thrust = 0;
+        for code in ["A320", "B77W", "E190", "A388", "CRJ9"] {
+            let a = crate::aircraft::AircraftDatabase::embedded()
+                .get(code)
+                .unwrap();
+            for i in 0..12 {
+                for j in 0..10 {
+                    for roc in [-12.0, -8.0, -4.0, 0.0, 6.0, 15.0] {
+                        let mut s = FlightState::steady(
+                            a.mtom_kg * 0.75,
+                            0.25 + 0.05 * i as f64,
+                            20.0 + 40.0 * j as f64,
+                        );
+                        s.rate_of_climb_m_s = roc;
+                        let Ok(r) = evaluate(a, &s, &opts) else {
+                            continue;
+                        };
+                        assert!(
+                            !r.flags.contains(ModelFlags::MASS_LOSS_NOT_CONVERGED),
+                            "{code} {s:?}"
+                        );
+                        if r.flags.contains(ModelFlags::THRUST_NOT_POSITIVE) {
+                            continue;
+                        }
+                        assert!(r.iterations <= 4, "{code} {s:?}: {}", r.iterations);
+                        low_thrust += usize::from(r.efficiency.normalised_thrust < 0.3);
+                        // Eq. (13) holds at the reported ṁ to the iteration's tolerance.
+                        let a_term = r.thrust_n + (r.true_airspeed_m_s) * r.fuel_flow_kg_s;
+                        let scale = a_term.abs().max(r.true_airspeed_m_s * r.fuel_flow_kg_s);
+                        let expected = s.mass_kg
+                            * r.gravity_m_s2
+                            * (r.climb_angle_rad.cos() / r.lift_to_drag + r.climb_angle_rad.sin());
+                        assert!(
+                            (a_term - expected).abs() < 1e-9 * scale,
+                            "{code} {s:?}: {a_term} vs {expected}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            low_thrust > 50,
+            "the grid reaches the Appendix C region: {low_thrust}"
+        );
     }
 }
