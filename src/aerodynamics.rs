@@ -38,7 +38,8 @@ pub fn reynolds_number(
 /// Mean skin-friction coefficient, Eq. (33).
 #[inline]
 pub fn skin_friction_coefficient(reynolds_number: f64) -> f64 {
-    SKIN_FRICTION_A / reynolds_number.powf(SKIN_FRICTION_B)
+    // a·R^−b as exp(−b ln R): about half the cost of powf, within 1e-15 relative.
+    SKIN_FRICTION_A * (-SKIN_FRICTION_B * reynolds_number.ln()).exp()
 }
 
 /// Everything the drag polar gives at one lift coefficient, Mach and Reynolds number.
@@ -73,9 +74,10 @@ pub fn zero_lift_and_induced(aircraft: &Aircraft, reynolds_number: f64) -> (f64,
     let k_1 = 0.80 * (1.0 - 0.53 * aircraft.cos_sweep) * cd_0;
     // Eq. (35), with the winglet multiplier the tables require (see data/aircraft.csv).
     let pi_ar = PI * aircraft.aspect_ratio;
-    let e_ls = aircraft.oswald_multiplier / (1.03 + aircraft.delta_2 + pi_ar * k_1);
-    // Eq. (38): K = 1/(π AR e_LS).
-    let k = 1.0 / (pi_ar * e_ls);
+    let denominator = 1.03 + aircraft.delta_2 + pi_ar * k_1;
+    let e_ls = aircraft.oswald_multiplier / denominator;
+    // Eq. (38): K = 1/(π AR e_LS), written without e_LS so that K does not wait for it.
+    let k = denominator / (pi_ar * aircraft.oswald_multiplier);
     (c_f, cd_0, e_ls, k)
 }
 
@@ -84,7 +86,7 @@ pub fn zero_lift_and_induced(aircraft: &Aircraft, reynolds_number: f64) -> (f64,
 pub fn wave_drag(aircraft: &Aircraft, lift_coefficient: f64, mach: f64) -> (f64, f64, f64) {
     let r = &aircraft.record;
     let cos = aircraft.cos_sweep;
-    let m_cc = r.m_tf - 0.10 * lift_coefficient / (cos * cos);
+    let m_cc = r.m_tf - lift_coefficient * (0.10 / (cos * cos));
     let x = mach * cos / m_cc;
     let cos3 = cos * cos * cos;
     let cd_w = if x <= r.j_2 {

@@ -339,7 +339,8 @@ pub fn evaluate(
     }
 
     // Eq. (13): thrust = A − B ṁ_f, with the mass-loss terms in B.
-    let thrust_without_mass_loss = m * g_n * (cos_theta / l_over_d + sin_theta)
+    // cos θ/(L/D) written as cos θ Cd/C_L: one division on the critical path, not two.
+    let thrust_without_mass_loss = m * g_n * (cos_theta * polar.drag_coefficient / c_l + sin_theta)
         + m * state.true_airspeed_rate_m_s2
         + m * cos_theta * state.tailwind_rate_m_s2;
     let mass_loss_speed = v + cos_theta * state.tailwind_m_s;
