@@ -441,6 +441,34 @@ fn bad_arguments_write_nothing() {
             PsmStatus::PsmErrInvalidArgument,
             &["flight_idle_floor = 4"],
         );
+        // Option values are checked once, before any row: nothing is written.
+        let bad = PsmOptions {
+            deterioration_factor: 3.0,
+            ..o2
+        };
+        let st = psm_evaluate_batch(h, &bad, n, &base, &o);
+        assert_failed(
+            st,
+            PsmStatus::PsmErrOutOfRange,
+            &["deterioration_factor = 3"],
+        );
+        let mut results = [PsmPointResult::default(); 4];
+        let states = [psm_flight_state_steady(60_000.0, 0.7, 300.0); 4];
+        let mut status2 = [55u32; 4];
+        let st = psm_evaluate_array(
+            h,
+            &bad,
+            n,
+            states.as_ptr(),
+            results.as_mut_ptr(),
+            status2.as_mut_ptr(),
+        );
+        assert_failed(
+            st,
+            PsmStatus::PsmErrOutOfRange,
+            &["psm_evaluate_array", "deterioration_factor = 3"],
+        );
+        assert_eq!(status2, [55; 4]);
     }
     assert_eq!(status, [55; 4]);
     // Zero rows is fine and writes nothing.

@@ -239,21 +239,28 @@ macro_rules! build_result {
 
 impl PsmPointResult {
     /// The C result from the core's result and the Mach number used.
-    #[inline]
+    #[inline(always)]
     pub fn from_core(r: &PointResult, mach: f64) -> PsmPointResult {
         with_result_fields!(build_result!(r, mach))
     }
 }
 
 impl PsmOptions {
-    /// The core options (0/1 flags checked; values checked by the core).
+    /// The core options (0/1 flags checked here; the values by `ModelOptions::validate`,
+    /// which `evaluate` calls).
+    #[inline(always)]
     pub fn to_core(&self) -> Result<ModelOptions, Failure> {
-        let o = ModelOptions {
+        Ok(ModelOptions {
             deterioration_factor: self.deterioration_factor,
             lower_calorific_value_j_kg: self.lower_calorific_value_j_kg,
             flight_idle_floor: flag(self.flight_idle_floor, "options.flight_idle_floor")?,
             constant_gravity: flag(self.constant_gravity, "options.constant_gravity")?,
-        };
+        })
+    }
+
+    /// The core options, fully checked (for calls that evaluate many points).
+    pub fn to_core_checked(&self) -> Result<ModelOptions, Failure> {
+        let o = self.to_core()?;
         o.validate()?;
         Ok(o)
     }
@@ -337,6 +344,7 @@ pub(crate) fn set_speed(
 
 impl PsmFlightState {
     /// The core flight state (selectors and flags checked; values checked by the core).
+    #[inline(always)]
     pub fn to_core(&self) -> Result<FlightState, Failure> {
         let temperature = match self.temperature_kind {
             0 => AirTemperature::Isa,
