@@ -268,6 +268,165 @@ typedef uint32_t PsmLimitFlag;
 #endif // __cplusplus
 
 /**
+ * How a row entered the fuel integration.
+ */
+enum PsmFlightPointStatus
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Clean-configuration model (Sections 2–7), integrated.
+     */
+    PSM_FLIGHT_POINT_STATUS_COMPUTED = 0,
+    /**
+     * Below FL 30 with lto: the Section 8 fuel flow of the mode, integrated.
+     */
+    PSM_FLIGHT_POINT_STATUS_LTO = 1,
+    /**
+     * On the ground: no fuel, or the ICAO idle fuel flow with taxi_fuel.
+     */
+    PSM_FLIGHT_POINT_STATUS_GROUND = 2,
+    /**
+     * Computed but outside the relaxed envelope with filter_envelope: bridged.
+     */
+    PSM_FLIGHT_POINT_STATUS_FILTERED = 3,
+    /**
+     * Bad data (reason in `bad_data`): bridged.
+     */
+    PSM_FLIGHT_POINT_STATUS_BRIDGED = 4,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmFlightPointStatus PsmFlightPointStatus;
+#else
+typedef uint32_t PsmFlightPointStatus;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Why a row was bridged (0: it was not).
+ */
+enum PsmBadData
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * The row was not bridged for bad data.
+     */
+    PSM_BAD_DATA_NONE = 0,
+    /**
+     * Time missing or unreadable.
+     */
+    PSM_BAD_DATA_INVALID_TIME = 1,
+    /**
+     * Same time as the previous row.
+     */
+    PSM_BAD_DATA_DUPLICATE_TIME = 2,
+    /**
+     * Earlier than the previous row.
+     */
+    PSM_BAD_DATA_TIME_NOT_MONOTONIC = 3,
+    /**
+     * Flight level missing, NaN or outside −20 to 650.
+     */
+    PSM_BAD_DATA_INVALID_ALTITUDE = 4,
+    /**
+     * Speed missing, negative or impossible.
+     */
+    PSM_BAD_DATA_INVALID_SPEED = 5,
+    /**
+     * Ground track missing (needed with a ground speed).
+     */
+    PSM_BAD_DATA_INVALID_TRACK = 6,
+    /**
+     * Temperature missing or out of range.
+     */
+    PSM_BAD_DATA_INVALID_TEMPERATURE = 7,
+    /**
+     * Given vertical rate missing or out of range.
+     */
+    PSM_BAD_DATA_INVALID_VERTICAL_RATE = 8,
+    /**
+     * Wind missing or above 200 m/s.
+     */
+    PSM_BAD_DATA_INVALID_WIND = 9,
+    /**
+     * Latitude missing or out of range.
+     */
+    PSM_BAD_DATA_INVALID_LATITUDE = 10,
+    /**
+     * Heading missing or out of range.
+     */
+    PSM_BAD_DATA_INVALID_HEADING = 11,
+    /**
+     * Altitude more than 300 ft from the running median of its neighbours.
+     */
+    PSM_BAD_DATA_SPIKE_ALTITUDE = 12,
+    /**
+     * Airspeed more than 15 m/s from the running median of its neighbours.
+     */
+    PSM_BAD_DATA_SPIKE_SPEED = 13,
+    /**
+     * The point model refused the derived state (e.g. climb steeper than 30°).
+     */
+    PSM_BAD_DATA_MODEL_REJECTED = 14,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmBadData PsmBadData;
+#else
+typedef uint32_t PsmBadData;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Flight phase of a row; also the index of the `phase_*` arrays of the summary.
+ */
+enum PsmPhase
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * On the ground.
+     */
+    PSM_PHASE_GROUND = 0,
+    /**
+     * Take-off and initial climb below FL 30.
+     */
+    PSM_PHASE_TAKE_OFF = 1,
+    /**
+     * Climb.
+     */
+    PSM_PHASE_CLIMB = 2,
+    /**
+     * Cruise.
+     */
+    PSM_PHASE_CRUISE = 3,
+    /**
+     * Descent.
+     */
+    PSM_PHASE_DESCENT = 4,
+    /**
+     * Approach and landing below FL 30.
+     */
+    PSM_PHASE_APPROACH = 5,
+    /**
+     * Not known (a row with bad data).
+     */
+    PSM_PHASE_UNKNOWN = 6,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmPhase PsmPhase;
+#else
+typedef uint32_t PsmPhase;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An aircraft ready for evaluation (one row of Tables 1 and 2 plus the quantities
  * derived from it). Opaque; create it with `psm_aircraft_new` or
  * `psm_aircraft_from_csv`, release it with `psm_aircraft_free`.
@@ -933,6 +1092,308 @@ typedef struct PsmPointResult {
 } PsmPointResult;
 
 /**
+ * Options of `psm_flight_run`. Start from `psm_flight_options_default`.
+ */
+typedef struct PsmFlightOptions {
+    /**
+     * The point model's options.
+     */
+    struct PsmOptions model;
+    /**
+     * Width of the centred window for the derived rates, s (0 to 3600; 0: central
+     * differences; default 30).
+     */
+    double smoothing_window_s;
+    /**
+     * 1: below FL 30 use Section 8's LTO fuel flows and add the parts of the LTO cycle
+     * the record lacks; 0: the clean-configuration model everywhere (default).
+     */
+    uint32_t lto;
+    /**
+     * 1: exclude points outside the relaxed envelope (footnote 12) from the fuel
+     * integration, bridging them; 0: keep them (default).
+     */
+    uint32_t filter_envelope;
+    /**
+     * 1: burn the ICAO idle fuel flow on the ground; 0: no ground fuel (default).
+     */
+    uint32_t taxi_fuel;
+    /**
+     * Padding; must be 0.
+     */
+    uint32_t reserved;
+} PsmFlightOptions;
+
+/**
+ * Input columns of `psm_flight_run`, one value per trajectory point, each a pointer to
+ * `count` values or NULL when the record lacks that quantity.
+ *
+ * Required: `time_s` (increasing), `flight_level`, and exactly one speed column.
+ * Optional: at most one temperature column (none: ISA); at most one vertical-speed
+ * column (none: derived from the flight-level series); `wind_speed_m_s` with
+ * `wind_from_deg` (both or neither); `latitude_deg`, `heading_deg`, `track_deg`
+ * (`track_deg` is required with `groundspeed_m_s`). Zero-initialise and set the
+ * columns you have.
+ */
+typedef struct PsmFlightInput {
+    /**
+     * Time, s (any origin).
+     */
+    const double *time_s;
+    /**
+     * Flight level (pressure altitude in hundreds of feet).
+     */
+    const double *flight_level;
+    /**
+     * Flight Mach number.
+     */
+    const double *mach;
+    /**
+     * True airspeed, m/s.
+     */
+    const double *true_airspeed_m_s;
+    /**
+     * Calibrated airspeed, m/s.
+     */
+    const double *calibrated_airspeed_m_s;
+    /**
+     * Ground speed, m/s (with `track_deg`; the wind triangle of Eq. 14 gives the
+     * airspeed).
+     */
+    const double *groundspeed_m_s;
+    /**
+     * Static air temperature, K.
+     */
+    const double *air_temperature_k;
+    /**
+     * Deviation from the ISA temperature, K.
+     */
+    const double *isa_deviation_k;
+    /**
+     * True (geometric) rate of climb dh/dt, m/s.
+     */
+    const double *rate_of_climb_m_s;
+    /**
+     * Barometric vertical rate (of pressure altitude), ft/min (Eq. 15 gives dh/dt).
+     */
+    const double *vertical_rate_ft_min;
+    /**
+     * Wind speed, m/s.
+     */
+    const double *wind_speed_m_s;
+    /**
+     * Direction the wind blows from, degrees true.
+     */
+    const double *wind_from_deg;
+    /**
+     * Geodetic latitude, degrees (local gravity, Appendix A; Eötvös term, Eq. 7).
+     */
+    const double *latitude_deg;
+    /**
+     * True heading, degrees (tail wind of Eq. 12).
+     */
+    const double *heading_deg;
+    /**
+     * Ground track, degrees true.
+     */
+    const double *track_deg;
+} PsmFlightInput;
+
+/**
+ * Output columns of `psm_flight_run`: each a pointer to room for `count` values, or
+ * NULL for "not wanted". Quantities that do not apply to a row (a bridged point's
+ * lift coefficient, a ground point's thrust) are NaN.
+ */
+typedef struct PsmFlightOutput {
+    /**
+     * How the row entered the fuel integration (`PsmFlightPointStatus`).
+     */
+    uint32_t *point_status;
+    /**
+     * Why a bridged row was bridged (`PsmBadData`; 0 otherwise).
+     */
+    uint32_t *bad_data;
+    /**
+     * Flight phase (`PsmPhase`).
+     */
+    uint32_t *phase;
+    /**
+     * The point model's `PsmModelFlag` bits.
+     */
+    uint32_t *model_flags;
+    /**
+     * The relaxed envelope's `PsmLimitFlag` bits (footnote 12).
+     */
+    uint32_t *limit_flags;
+    /**
+     * 1 if the row follows a gap longer than the smoothing window, else 0.
+     */
+    uint32_t *after_gap;
+    /**
+     * Flight level used.
+     */
+    double *flight_level;
+    /**
+     * Static air temperature used, K.
+     */
+    double *air_temperature_k;
+    /**
+     * Mach number used.
+     */
+    double *mach;
+    /**
+     * True airspeed used, m/s.
+     */
+    double *true_airspeed_m_s;
+    /**
+     * True rate of climb, given or derived, m/s.
+     */
+    double *rate_of_climb_m_s;
+    /**
+     * Rate of change of true airspeed, m/s².
+     */
+    double *true_airspeed_rate_m_s2;
+    /**
+     * Tail-wind component, m/s (Eq. 12).
+     */
+    double *tailwind_m_s;
+    /**
+     * Rate of change of the tail-wind component, m/s².
+     */
+    double *tailwind_rate_m_s2;
+    /**
+     * Lift coefficient, Eq. (16).
+     */
+    double *lift_coefficient;
+    /**
+     * Drag coefficient, Eq. (39).
+     */
+    double *drag_coefficient;
+    /**
+     * Lift-to-drag ratio, Eq. (45).
+     */
+    double *lift_to_drag;
+    /**
+     * Total required net thrust, N (Eq. 13; Section 8 mode thrust with lto).
+     */
+    double *thrust_n;
+    /**
+     * In-service overall efficiency consistent with the fuel flow (Eqs 1, 66).
+     */
+    double *overall_efficiency;
+    /**
+     * Total fuel flow, kg/s.
+     */
+    double *fuel_flow_kg_s;
+    /**
+     * Aircraft mass at this row, kg (integrated; interpolated on bridged rows).
+     */
+    double *mass_kg;
+    /**
+     * Fuel burned since the first row (with LTO fuel added before the record), kg.
+     */
+    double *fuel_burned_kg;
+} PsmFlightOutput;
+
+/**
+ * The flight's totals, filled by `psm_flight_run`.
+ */
+typedef struct PsmFlightSummary {
+    /**
+     * Mass at the first row, kg.
+     */
+    double initial_mass_kg;
+    /**
+     * Mass at the end, kg.
+     */
+    double final_mass_kg;
+    /**
+     * Initial minus final mass, kg (every kilogram is in a phase).
+     */
+    double trip_fuel_kg;
+    /**
+     * From the first to the last row with a valid time, s.
+     */
+    double duration_s;
+    /**
+     * Longest interval the integration had to span (gaps, bridged runs), s.
+     */
+    double longest_interval_s;
+    /**
+     * Time-weighted mean in-service η_o over computed cruise rows (NaN: no cruise).
+     */
+    double cruise_mean_overall_efficiency;
+    /**
+     * Time-weighted mean L/D over computed cruise rows (NaN: no cruise).
+     */
+    double cruise_mean_lift_to_drag;
+    /**
+     * Time-weighted mean fuel flow over computed cruise rows, kg/s (NaN: no cruise).
+     */
+    double cruise_mean_fuel_flow_kg_s;
+    /**
+     * Section 8 fuel added for parts of the LTO cycle missing from the record, kg.
+     */
+    double lto_added_fuel_kg;
+    /**
+     * Section 8 time added for those parts, s.
+     */
+    double lto_added_time_s;
+    /**
+     * Input rows.
+     */
+    uint64_t points;
+    /**
+     * Rows bridged for bad data.
+     */
+    uint64_t points_bridged;
+    /**
+     * Rows outside the relaxed envelope excluded with filter_envelope.
+     */
+    uint64_t points_filtered;
+    /**
+     * Rows computed with the clean-configuration model.
+     */
+    uint64_t points_computed;
+    /**
+     * Rows whose fuel flow came from Section 8.
+     */
+    uint64_t points_lto;
+    /**
+     * Rows on the ground.
+     */
+    uint64_t points_ground;
+    /**
+     * Rows violating at least one limit of the relaxed envelope.
+     */
+    uint64_t points_outside_envelope;
+    /**
+     * Fuel by phase, kg, indexed by `PsmPhase`.
+     */
+    double phase_fuel_kg[7];
+    /**
+     * Time by phase, s, indexed by `PsmPhase`.
+     */
+    double phase_time_s[7];
+    /**
+     * Integrated rows by phase, indexed by `PsmPhase`.
+     */
+    uint64_t phase_points[7];
+    /**
+     * Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
+     */
+    uint64_t bridged_by_reason[15];
+    /**
+     * Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
+     */
+    uint64_t warning_count;
+    /**
+     * Plain-language warnings, NUL-terminated ("" when none).
+     */
+    char warnings[512];
+} PsmFlightSummary;
+
+/**
  * One mode of the ICAO LTO cycle for one aircraft (all engines).
  */
 typedef struct PsmLtoMode {
@@ -1278,6 +1739,36 @@ PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
                              const struct PsmFlightState *states,
                              struct PsmPointResult *results,
                              uint32_t *statuses);
+
+/**
+ * The default flight options: default model options, a 30-s window, no LTO
+ * substitution, no envelope filter, no taxi fuel.
+ */
+struct PsmFlightOptions psm_flight_options_default(void);
+
+/**
+ * Processes a whole flight given as columns: derived rates (smoothed), phases, the
+ * point model, the relaxed envelope and the mass integrated from `initial_mass_kg`
+ * (RK4 between good points; bad rows bridged). Each wanted output column gets one
+ * value per input row, in input order; `*summary` gets the totals.
+ *
+ * Returns `PSM_OK` when the flight was processed — bridged rows are reported per row
+ * and in the summary, not as a failure — or another status, with nothing written,
+ * when the arguments are bad (NULL, missing or contradictory columns, options or the
+ * initial mass out of range). Memory held inside is bounded by the smoothing window,
+ * not by `count`. Thread-safe: `aircraft` is only read.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type; every non-NULL column must hold
+ * (or have room for) `count` values; inputs and outputs must not overlap.
+ */
+PsmStatus psm_flight_run(const struct PsmAircraft *aircraft,
+                         const struct PsmFlightOptions *options,
+                         double initial_mass_kg,
+                         size_t count,
+                         const struct PsmFlightInput *input,
+                         const struct PsmFlightOutput *output,
+                         struct PsmFlightSummary *summary);
 
 /**
  * Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with

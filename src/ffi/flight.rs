@@ -1,0 +1,685 @@
+//! The whole flight: a trajectory given as columns (time, altitude, speed, …) through the
+//! trajectory module — derived rates, phases, point model, envelope, mass integration —
+//! with one result row per input row and the flight's summary.
+//!
+//! Within a column, NaN marks a missing or unreadable sample of a recorded trajectory:
+//! that row gets a bridged status (`PSM_FLIGHT_POINT_STATUS_BRIDGED` and its `PsmBadData`
+//! reason) and the integration spans it; nothing is silently dropped. Which columns
+//! exist is chosen by NULL / non-NULL, as in `psm_evaluate_batch`.
+
+use super::aircraft::{handle, PsmAircraft};
+use super::args::{array, flag, input, optional_array, optional_array_mut, output};
+use super::point::PsmOptions;
+use super::status::{guard, guard_value, Failure, PsmStatus};
+use crate::performance::AirTemperature;
+use crate::trajectory::{
+    BadData, FlightProcessor, Phase, PointOutput, Sample, Speed, StatusKind, Summary,
+    TrajectoryOptions, Vertical, Wind,
+};
+use std::ffi::c_char;
+
+/// Options of `psm_flight_run`. Start from `psm_flight_options_default`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PsmFlightOptions {
+    /// The point model's options.
+    pub model: PsmOptions,
+    /// Width of the centred window for the derived rates, s (0 to 3600; 0: central
+    /// differences; default 30).
+    pub smoothing_window_s: f64,
+    /// 1: below FL 30 use Section 8's LTO fuel flows and add the parts of the LTO cycle
+    /// the record lacks; 0: the clean-configuration model everywhere (default).
+    pub lto: u32,
+    /// 1: exclude points outside the relaxed envelope (footnote 12) from the fuel
+    /// integration, bridging them; 0: keep them (default).
+    pub filter_envelope: u32,
+    /// 1: burn the ICAO idle fuel flow on the ground; 0: no ground fuel (default).
+    pub taxi_fuel: u32,
+    /// Padding; must be 0.
+    pub reserved: u32,
+}
+
+/// Input columns of `psm_flight_run`, one value per trajectory point, each a pointer to
+/// `count` values or NULL when the record lacks that quantity.
+///
+/// Required: `time_s` (increasing), `flight_level`, and exactly one speed column.
+/// Optional: at most one temperature column (none: ISA); at most one vertical-speed
+/// column (none: derived from the flight-level series); `wind_speed_m_s` with
+/// `wind_from_deg` (both or neither); `latitude_deg`, `heading_deg`, `track_deg`
+/// (`track_deg` is required with `groundspeed_m_s`). Zero-initialise and set the
+/// columns you have.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmFlightInput {
+    /// Time, s (any origin).
+    pub time_s: *const f64,
+    /// Flight level (pressure altitude in hundreds of feet).
+    pub flight_level: *const f64,
+    /// Flight Mach number.
+    pub mach: *const f64,
+    /// True airspeed, m/s.
+    pub true_airspeed_m_s: *const f64,
+    /// Calibrated airspeed, m/s.
+    pub calibrated_airspeed_m_s: *const f64,
+    /// Ground speed, m/s (with `track_deg`; the wind triangle of Eq. 14 gives the
+    /// airspeed).
+    pub groundspeed_m_s: *const f64,
+    /// Static air temperature, K.
+    pub air_temperature_k: *const f64,
+    /// Deviation from the ISA temperature, K.
+    pub isa_deviation_k: *const f64,
+    /// True (geometric) rate of climb dh/dt, m/s.
+    pub rate_of_climb_m_s: *const f64,
+    /// Barometric vertical rate (of pressure altitude), ft/min (Eq. 15 gives dh/dt).
+    pub vertical_rate_ft_min: *const f64,
+    /// Wind speed, m/s.
+    pub wind_speed_m_s: *const f64,
+    /// Direction the wind blows from, degrees true.
+    pub wind_from_deg: *const f64,
+    /// Geodetic latitude, degrees (local gravity, Appendix A; Eötvös term, Eq. 7).
+    pub latitude_deg: *const f64,
+    /// True heading, degrees (tail wind of Eq. 12).
+    pub heading_deg: *const f64,
+    /// Ground track, degrees true.
+    pub track_deg: *const f64,
+}
+
+/// Output columns of `psm_flight_run`: each a pointer to room for `count` values, or
+/// NULL for "not wanted". Quantities that do not apply to a row (a bridged point's
+/// lift coefficient, a ground point's thrust) are NaN.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmFlightOutput {
+    /// How the row entered the fuel integration (`PsmFlightPointStatus`).
+    pub point_status: *mut u32,
+    /// Why a bridged row was bridged (`PsmBadData`; 0 otherwise).
+    pub bad_data: *mut u32,
+    /// Flight phase (`PsmPhase`).
+    pub phase: *mut u32,
+    /// The point model's `PsmModelFlag` bits.
+    pub model_flags: *mut u32,
+    /// The relaxed envelope's `PsmLimitFlag` bits (footnote 12).
+    pub limit_flags: *mut u32,
+    /// 1 if the row follows a gap longer than the smoothing window, else 0.
+    pub after_gap: *mut u32,
+    /// Flight level used.
+    pub flight_level: *mut f64,
+    /// Static air temperature used, K.
+    pub air_temperature_k: *mut f64,
+    /// Mach number used.
+    pub mach: *mut f64,
+    /// True airspeed used, m/s.
+    pub true_airspeed_m_s: *mut f64,
+    /// True rate of climb, given or derived, m/s.
+    pub rate_of_climb_m_s: *mut f64,
+    /// Rate of change of true airspeed, m/s².
+    pub true_airspeed_rate_m_s2: *mut f64,
+    /// Tail-wind component, m/s (Eq. 12).
+    pub tailwind_m_s: *mut f64,
+    /// Rate of change of the tail-wind component, m/s².
+    pub tailwind_rate_m_s2: *mut f64,
+    /// Lift coefficient, Eq. (16).
+    pub lift_coefficient: *mut f64,
+    /// Drag coefficient, Eq. (39).
+    pub drag_coefficient: *mut f64,
+    /// Lift-to-drag ratio, Eq. (45).
+    pub lift_to_drag: *mut f64,
+    /// Total required net thrust, N (Eq. 13; Section 8 mode thrust with lto).
+    pub thrust_n: *mut f64,
+    /// In-service overall efficiency consistent with the fuel flow (Eqs 1, 66).
+    pub overall_efficiency: *mut f64,
+    /// Total fuel flow, kg/s.
+    pub fuel_flow_kg_s: *mut f64,
+    /// Aircraft mass at this row, kg (integrated; interpolated on bridged rows).
+    pub mass_kg: *mut f64,
+    /// Fuel burned since the first row (with LTO fuel added before the record), kg.
+    pub fuel_burned_kg: *mut f64,
+}
+
+/// How a row entered the fuel integration.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmFlightPointStatus {
+    /// Clean-configuration model (Sections 2–7), integrated.
+    Computed = 0,
+    /// Below FL 30 with lto: the Section 8 fuel flow of the mode, integrated.
+    Lto = 1,
+    /// On the ground: no fuel, or the ICAO idle fuel flow with taxi_fuel.
+    Ground = 2,
+    /// Computed but outside the relaxed envelope with filter_envelope: bridged.
+    Filtered = 3,
+    /// Bad data (reason in `bad_data`): bridged.
+    Bridged = 4,
+}
+
+/// Why a row was bridged (0: it was not).
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmBadData {
+    /// The row was not bridged for bad data.
+    None = 0,
+    /// Time missing or unreadable.
+    InvalidTime = 1,
+    /// Same time as the previous row.
+    DuplicateTime = 2,
+    /// Earlier than the previous row.
+    TimeNotMonotonic = 3,
+    /// Flight level missing, NaN or outside −20 to 650.
+    InvalidAltitude = 4,
+    /// Speed missing, negative or impossible.
+    InvalidSpeed = 5,
+    /// Ground track missing (needed with a ground speed).
+    InvalidTrack = 6,
+    /// Temperature missing or out of range.
+    InvalidTemperature = 7,
+    /// Given vertical rate missing or out of range.
+    InvalidVerticalRate = 8,
+    /// Wind missing or above 200 m/s.
+    InvalidWind = 9,
+    /// Latitude missing or out of range.
+    InvalidLatitude = 10,
+    /// Heading missing or out of range.
+    InvalidHeading = 11,
+    /// Altitude more than 300 ft from the running median of its neighbours.
+    SpikeAltitude = 12,
+    /// Airspeed more than 15 m/s from the running median of its neighbours.
+    SpikeSpeed = 13,
+    /// The point model refused the derived state (e.g. climb steeper than 30°).
+    ModelRejected = 14,
+}
+
+/// Flight phase of a row; also the index of the `phase_*` arrays of the summary.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmPhase {
+    /// On the ground.
+    Ground = 0,
+    /// Take-off and initial climb below FL 30.
+    TakeOff = 1,
+    /// Climb.
+    Climb = 2,
+    /// Cruise.
+    Cruise = 3,
+    /// Descent.
+    Descent = 4,
+    /// Approach and landing below FL 30.
+    Approach = 5,
+    /// Not known (a row with bad data).
+    Unknown = 6,
+}
+
+/// Number of `PsmPhase` values (the length of the summary's phase arrays; the arrays
+/// are written with the literal, which cbindgen needs, and checked below).
+const PHASES: usize = 7;
+/// Number of `PsmBadData` values, `PSM_BAD_DATA_NONE` included.
+const BAD_DATA_KINDS: usize = 15;
+/// Capacity of `PsmFlightSummary.warnings`, bytes including the terminating NUL.
+const WARNINGS_CAPACITY: usize = 512;
+
+const _: () = {
+    assert!(Phase::ALL.len() == PHASES);
+    assert!(BadData::ALL.len() + 1 == BAD_DATA_KINDS);
+    assert!(PsmPhase::Unknown as usize == PHASES - 1);
+    assert!(PsmBadData::ModelRejected as usize == BAD_DATA_KINDS - 1);
+};
+
+/// The flight's totals, filled by `psm_flight_run`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmFlightSummary {
+    /// Mass at the first row, kg.
+    pub initial_mass_kg: f64,
+    /// Mass at the end, kg.
+    pub final_mass_kg: f64,
+    /// Initial minus final mass, kg (every kilogram is in a phase).
+    pub trip_fuel_kg: f64,
+    /// From the first to the last row with a valid time, s.
+    pub duration_s: f64,
+    /// Longest interval the integration had to span (gaps, bridged runs), s.
+    pub longest_interval_s: f64,
+    /// Time-weighted mean in-service η_o over computed cruise rows (NaN: no cruise).
+    pub cruise_mean_overall_efficiency: f64,
+    /// Time-weighted mean L/D over computed cruise rows (NaN: no cruise).
+    pub cruise_mean_lift_to_drag: f64,
+    /// Time-weighted mean fuel flow over computed cruise rows, kg/s (NaN: no cruise).
+    pub cruise_mean_fuel_flow_kg_s: f64,
+    /// Section 8 fuel added for parts of the LTO cycle missing from the record, kg.
+    pub lto_added_fuel_kg: f64,
+    /// Section 8 time added for those parts, s.
+    pub lto_added_time_s: f64,
+    /// Input rows.
+    pub points: u64,
+    /// Rows bridged for bad data.
+    pub points_bridged: u64,
+    /// Rows outside the relaxed envelope excluded with filter_envelope.
+    pub points_filtered: u64,
+    /// Rows computed with the clean-configuration model.
+    pub points_computed: u64,
+    /// Rows whose fuel flow came from Section 8.
+    pub points_lto: u64,
+    /// Rows on the ground.
+    pub points_ground: u64,
+    /// Rows violating at least one limit of the relaxed envelope.
+    pub points_outside_envelope: u64,
+    /// Fuel by phase, kg, indexed by `PsmPhase`.
+    pub phase_fuel_kg: [f64; 7],
+    /// Time by phase, s, indexed by `PsmPhase`.
+    pub phase_time_s: [f64; 7],
+    /// Integrated rows by phase, indexed by `PsmPhase`.
+    pub phase_points: [u64; 7],
+    /// Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
+    pub bridged_by_reason: [u64; 15],
+    /// Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
+    pub warning_count: u64,
+    /// Plain-language warnings, NUL-terminated ("" when none).
+    pub warnings: [c_char; 512],
+}
+
+// The literal array lengths of `PsmFlightSummary` match the enums.
+const _: () = {
+    // SAFETY: all-zero bytes are a valid PsmFlightSummary (numbers and arrays).
+    let s: PsmFlightSummary = unsafe { std::mem::zeroed() };
+    assert!(s.phase_fuel_kg.len() == PHASES && s.phase_points.len() == PHASES);
+    assert!(s.phase_time_s.len() == PHASES);
+    assert!(s.bridged_by_reason.len() == BAD_DATA_KINDS);
+    assert!(s.warnings.len() == WARNINGS_CAPACITY);
+};
+
+impl PsmFlightOptions {
+    fn core_options(&self) -> Result<TrajectoryOptions, Failure> {
+        if self.reserved != 0 {
+            return Err(Failure::argument("options.reserved must be 0"));
+        }
+        Ok(TrajectoryOptions {
+            model: self.model.to_core_checked()?,
+            smoothing_window_s: self.smoothing_window_s,
+            lto: flag(self.lto, "options.lto")?,
+            filter_envelope: flag(self.filter_envelope, "options.filter_envelope")?,
+            taxi_fuel: flag(self.taxi_fuel, "options.taxi_fuel")?,
+        })
+    }
+}
+
+/// The default flight options: default model options, a 30-s window, no LTO
+/// substitution, no envelope filter, no taxi fuel.
+#[no_mangle]
+pub extern "C" fn psm_flight_options_default() -> PsmFlightOptions {
+    let d = TrajectoryOptions::default();
+    let o = PsmFlightOptions {
+        model: PsmOptions::from_core(&d.model),
+        smoothing_window_s: d.smoothing_window_s,
+        lto: u32::from(d.lto),
+        filter_envelope: u32::from(d.filter_envelope),
+        taxi_fuel: u32::from(d.taxi_fuel),
+        reserved: 0,
+    };
+    guard_value("psm_flight_options_default", o, || o)
+}
+
+type Column = Option<*const f64>;
+/// A column and how its values become the core's type.
+type Reader<T> = (fn(f64) -> T, *const f64);
+
+/// The checked input columns.
+struct Columns {
+    time_s: *const f64,
+    flight_level: *const f64,
+    speed: Reader<Speed>,
+    temperature: Option<Reader<AirTemperature>>,
+    vertical: Option<Reader<Vertical>>,
+    wind: Option<(*const f64, *const f64)>,
+    latitude_deg: Column,
+    heading_deg: Column,
+    track_deg: Column,
+}
+
+/// The one non-NULL column of a group, or an error naming the group's columns.
+fn one_of<T: Copy>(
+    group: &str,
+    columns: &[(&str, *const f64, T)],
+    count: usize,
+    required: bool,
+) -> Result<Option<(T, *const f64)>, Failure> {
+    let given = columns.iter().filter(|c| !c.1.is_null()).count();
+    let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    match (given, columns.iter().find(|c| !c.1.is_null())) {
+        (0, _) if !required => Ok(None),
+        (1, Some(&(name, ptr, kind))) => {
+            Ok(Some((kind, array(ptr, count, &format!("input->{name}"))?)))
+        }
+        _ => Err(Failure::argument(format!(
+            "{} one {group} column of input->{} must be given ({given} are)",
+            if required { "exactly" } else { "at most" },
+            names.join(", ")
+        ))),
+    }
+}
+
+impl Columns {
+    fn new(i: &PsmFlightInput, count: usize) -> Result<Columns, Failure> {
+        let time_s = array(i.time_s, count, "input->time_s")?;
+        let flight_level = array(i.flight_level, count, "input->flight_level")?;
+        let speed = one_of::<fn(f64) -> Speed>(
+            "speed",
+            &[
+                ("mach", i.mach, Speed::Mach),
+                (
+                    "true_airspeed_m_s",
+                    i.true_airspeed_m_s,
+                    Speed::TrueAirspeed,
+                ),
+                (
+                    "calibrated_airspeed_m_s",
+                    i.calibrated_airspeed_m_s,
+                    Speed::CalibratedAirspeed,
+                ),
+                ("groundspeed_m_s", i.groundspeed_m_s, Speed::Ground),
+            ],
+            count,
+            true,
+        )?
+        .ok_or_else(|| Failure::argument("no speed column"))?;
+        let temperature = one_of::<fn(f64) -> AirTemperature>(
+            "temperature",
+            &[
+                (
+                    "air_temperature_k",
+                    i.air_temperature_k,
+                    AirTemperature::Kelvin,
+                ),
+                (
+                    "isa_deviation_k",
+                    i.isa_deviation_k,
+                    AirTemperature::IsaDeviation,
+                ),
+            ],
+            count,
+            false,
+        )?;
+        let vertical = one_of::<fn(f64) -> Vertical>(
+            "vertical-speed",
+            &[
+                (
+                    "rate_of_climb_m_s",
+                    i.rate_of_climb_m_s,
+                    Vertical::RateOfClimb,
+                ),
+                (
+                    "vertical_rate_ft_min",
+                    i.vertical_rate_ft_min,
+                    Vertical::PressureAltitudeRate,
+                ),
+            ],
+            count,
+            false,
+        )?;
+        let wind = match (
+            optional_array(i.wind_speed_m_s, count, "input->wind_speed_m_s")?,
+            optional_array(i.wind_from_deg, count, "input->wind_from_deg")?,
+        ) {
+            (Some(s), Some(d)) => Some((s, d)),
+            (None, None) => None,
+            _ => {
+                return Err(Failure::argument(
+                    "input->wind_speed_m_s and input->wind_from_deg must be given together",
+                ))
+            }
+        };
+        let track_deg = optional_array(i.track_deg, count, "input->track_deg")?;
+        if !i.groundspeed_m_s.is_null() && track_deg.is_none() {
+            return Err(Failure::argument(
+                "input->groundspeed_m_s needs input->track_deg (Eq. 14)",
+            ));
+        }
+        Ok(Columns {
+            time_s,
+            flight_level,
+            speed: (speed.0, speed.1),
+            temperature,
+            vertical,
+            wind,
+            latitude_deg: optional_array(i.latitude_deg, count, "input->latitude_deg")?,
+            heading_deg: optional_array(i.heading_deg, count, "input->heading_deg")?,
+            track_deg,
+        })
+    }
+
+    /// The sample of row `i`.
+    ///
+    /// # Safety
+    /// `i` must be below the count the columns were checked for.
+    unsafe fn sample(&self, i: usize) -> Sample {
+        // SAFETY: every column holds at least `count` values (caller's contract).
+        let at = |p: *const f64| unsafe { p.add(i).read() };
+        Sample {
+            time_s: at(self.time_s),
+            flight_level: at(self.flight_level),
+            speed: (self.speed.0)(at(self.speed.1)),
+            temperature: self
+                .temperature
+                .map_or(AirTemperature::Isa, |(f, p)| f(at(p))),
+            vertical: self.vertical.map_or(Vertical::Derive, |(f, p)| f(at(p))),
+            wind: self.wind.map(|(s, d)| Wind {
+                speed_m_s: at(s),
+                from_deg: at(d),
+            }),
+            latitude_deg: self.latitude_deg.map(at),
+            heading_deg: self.heading_deg.map(at),
+            track_deg: self.track_deg.map(at),
+        }
+    }
+}
+
+/// The checked output columns.
+struct Outputs {
+    u32s: [Option<*mut u32>; 6],
+    f64s: [Option<*mut f64>; 16],
+}
+
+impl Outputs {
+    fn new(o: &PsmFlightOutput, count: usize) -> Result<Outputs, Failure> {
+        let u = |p: *mut u32, name: &str| optional_array_mut(p, count, name);
+        let f = |p: *mut f64, name: &str| optional_array_mut(p, count, name);
+        Ok(Outputs {
+            u32s: [
+                u(o.point_status, "output->point_status")?,
+                u(o.bad_data, "output->bad_data")?,
+                u(o.phase, "output->phase")?,
+                u(o.model_flags, "output->model_flags")?,
+                u(o.limit_flags, "output->limit_flags")?,
+                u(o.after_gap, "output->after_gap")?,
+            ],
+            f64s: [
+                f(o.flight_level, "output->flight_level")?,
+                f(o.air_temperature_k, "output->air_temperature_k")?,
+                f(o.mach, "output->mach")?,
+                f(o.true_airspeed_m_s, "output->true_airspeed_m_s")?,
+                f(o.rate_of_climb_m_s, "output->rate_of_climb_m_s")?,
+                f(o.true_airspeed_rate_m_s2, "output->true_airspeed_rate_m_s2")?,
+                f(o.tailwind_m_s, "output->tailwind_m_s")?,
+                f(o.tailwind_rate_m_s2, "output->tailwind_rate_m_s2")?,
+                f(o.lift_coefficient, "output->lift_coefficient")?,
+                f(o.drag_coefficient, "output->drag_coefficient")?,
+                f(o.lift_to_drag, "output->lift_to_drag")?,
+                f(o.thrust_n, "output->thrust_n")?,
+                f(o.overall_efficiency, "output->overall_efficiency")?,
+                f(o.fuel_flow_kg_s, "output->fuel_flow_kg_s")?,
+                f(o.mass_kg, "output->mass_kg")?,
+                f(o.fuel_burned_kg, "output->fuel_burned_kg")?,
+            ],
+        })
+    }
+
+    /// Writes row `i` (in the order of the fields of `PsmFlightOutput`).
+    ///
+    /// # Safety
+    /// Every column must have room for more than `i` values.
+    unsafe fn write(&self, i: usize, p: &PointOutput) {
+        let (kind, bad) = match p.status.kind {
+            StatusKind::Ok => (PsmFlightPointStatus::Computed, 0),
+            StatusKind::Lto(_) => (PsmFlightPointStatus::Lto, 0),
+            StatusKind::Ground => (PsmFlightPointStatus::Ground, 0),
+            StatusKind::Filtered => (PsmFlightPointStatus::Filtered, 0),
+            StatusKind::Bridged(b) => (PsmFlightPointStatus::Bridged, bad_data_code(b)),
+        };
+        let u = [
+            kind as u32,
+            bad,
+            phase_code(p.phase),
+            p.status.model_flags.bits(),
+            p.limits.bits(),
+            u32::from(p.status.after_gap),
+        ];
+        let f = [
+            p.flight_level,
+            p.air_temperature_k,
+            p.mach,
+            p.true_airspeed_m_s,
+            p.rate_of_climb_m_s,
+            p.true_airspeed_rate_m_s2,
+            p.tailwind_m_s,
+            p.tailwind_rate_m_s2,
+            p.lift_coefficient,
+            p.drag_coefficient,
+            p.lift_to_drag,
+            p.thrust_n,
+            p.overall_efficiency,
+            p.fuel_flow_kg_s,
+            p.mass_kg,
+            p.fuel_burned_kg,
+        ];
+        for (column, value) in self.u32s.iter().zip(u) {
+            if let Some(c) = column {
+                // SAFETY: in bounds by the caller's contract.
+                unsafe { c.add(i).write(value) };
+            }
+        }
+        for (column, value) in self.f64s.iter().zip(f) {
+            if let Some(c) = column {
+                // SAFETY: in bounds by the caller's contract.
+                unsafe { c.add(i).write(value) };
+            }
+        }
+    }
+}
+
+/// `PsmBadData` code of a core reason (its position in `BadData::ALL`, plus one).
+fn bad_data_code(b: BadData) -> u32 {
+    BadData::ALL
+        .iter()
+        .position(|x| *x == b)
+        .map_or(0, |i| i as u32 + 1)
+}
+
+/// `PsmPhase` code of a core phase.
+fn phase_code(p: Phase) -> u32 {
+    p.index() as u32
+}
+
+fn summary(s: &Summary) -> PsmFlightSummary {
+    let mut out = PsmFlightSummary {
+        initial_mass_kg: s.initial_mass_kg,
+        final_mass_kg: s.final_mass_kg,
+        trip_fuel_kg: s.trip_fuel_kg,
+        duration_s: s.duration_s,
+        longest_interval_s: s.longest_interval_s,
+        cruise_mean_overall_efficiency: s.cruise_mean_overall_efficiency,
+        cruise_mean_lift_to_drag: s.cruise_mean_lift_to_drag,
+        cruise_mean_fuel_flow_kg_s: s.cruise_mean_fuel_flow_kg_s,
+        lto_added_fuel_kg: s.lto_added_fuel_kg,
+        lto_added_time_s: s.lto_added_time_s,
+        points: s.points,
+        points_bridged: s.points_bridged,
+        points_filtered: s.points_filtered,
+        points_computed: s.points_computed,
+        points_lto: s.points_lto,
+        points_ground: s.points_ground,
+        points_outside_envelope: s.points_outside_envelope,
+        phase_fuel_kg: [0.0; PHASES],
+        phase_time_s: [0.0; PHASES],
+        phase_points: [0; PHASES],
+        bridged_by_reason: [0; BAD_DATA_KINDS],
+        warning_count: s.warnings.len() as u64,
+        warnings: [0; WARNINGS_CAPACITY],
+    };
+    for phase in Phase::ALL {
+        if let Some(t) = s.phases.get(phase.name()) {
+            let k = phase.index();
+            out.phase_fuel_kg[k] = t.fuel_kg;
+            out.phase_time_s[k] = t.time_s;
+            out.phase_points[k] = t.points;
+        }
+    }
+    for b in BadData::ALL {
+        if let Some(n) = s.bridged_by_reason.get(b.name()) {
+            out.bridged_by_reason[bad_data_code(b) as usize] = *n;
+        }
+    }
+    let text = s.warnings.join("; ");
+    let mut end = text.len().min(WARNINGS_CAPACITY - 1);
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    for (dst, src) in out.warnings.iter_mut().zip(text.as_bytes()[..end].iter()) {
+        *dst = if *src == 0 { b'?' } else { *src } as c_char;
+    }
+    out
+}
+
+/// Processes a whole flight given as columns: derived rates (smoothed), phases, the
+/// point model, the relaxed envelope and the mass integrated from `initial_mass_kg`
+/// (RK4 between good points; bad rows bridged). Each wanted output column gets one
+/// value per input row, in input order; `*summary` gets the totals.
+///
+/// Returns `PSM_OK` when the flight was processed — bridged rows are reported per row
+/// and in the summary, not as a failure — or another status, with nothing written,
+/// when the arguments are bad (NULL, missing or contradictory columns, options or the
+/// initial mass out of range). Memory held inside is bounded by the smoothing window,
+/// not by `count`. Thread-safe: `aircraft` is only read.
+///
+/// # Safety
+/// Each pointer must be NULL or valid for its type; every non-NULL column must hold
+/// (or have room for) `count` values; inputs and outputs must not overlap.
+#[no_mangle]
+pub unsafe extern "C" fn psm_flight_run(
+    aircraft: *const PsmAircraft,
+    options: *const PsmFlightOptions,
+    initial_mass_kg: f64,
+    count: usize,
+    input: *const PsmFlightInput,
+    output: *const PsmFlightOutput,
+    summary: *mut PsmFlightSummary,
+) -> PsmStatus {
+    guard("psm_flight_run", || {
+        // SAFETY: forwarded contract.
+        let a = unsafe { handle(aircraft) }?;
+        // SAFETY: forwarded contract.
+        let o = unsafe { self::input(options, "options") }?.core_options()?;
+        // SAFETY: forwarded contract.
+        let columns = Columns::new(unsafe { self::input(input, "input") }?, count)?;
+        // SAFETY: forwarded contract.
+        let outputs = Outputs::new(unsafe { self::input(output, "output") }?, count)?;
+        let summary_out = output_ptr(summary)?;
+        let mut processor = FlightProcessor::new(a, initial_mass_kg, o)?;
+        for i in 0..count {
+            // SAFETY: i < count.
+            processor.push(unsafe { columns.sample(i) }, i);
+            while let Some((p, row)) = processor.next_output() {
+                // SAFETY: row < count (tags are input rows).
+                unsafe { outputs.write(row, &p) };
+            }
+        }
+        processor.finish();
+        while let Some((p, row)) = processor.next_output() {
+            // SAFETY: row < count.
+            unsafe { outputs.write(row, &p) };
+        }
+        // SAFETY: checked non-NULL and aligned.
+        unsafe { summary_out.write(self::summary(processor.summary())) };
+        Ok(())
+    })
+}
+
+fn output_ptr(p: *mut PsmFlightSummary) -> Result<*mut PsmFlightSummary, Failure> {
+    output(p, "summary")
+}

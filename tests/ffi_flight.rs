@@ -1,0 +1,487 @@
+//! psm_flight_run: the whole sample flight through the C ABI gives exactly the
+//! trajectory module's results; bad rows are bridged and reported; bad arguments are
+//! statuses with nothing written.
+
+mod ffi_common;
+use ffi_common::*;
+use psmodel::ffi::*;
+use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
+use psmodel::trajectory::{
+    run_trajectory, BadData, ColumnMap, Phase, Sample, Speed, StatusKind, TrajectoryOptions,
+    Vertical,
+};
+use psmodel::{AirTemperature, AircraftDatabase};
+use std::ptr::{null, null_mut};
+
+const SAMPLE: &str = include_str!("../data/sample_flight.csv");
+
+fn samples() -> Vec<Sample> {
+    let mut reader = csv::Reader::from_reader(SAMPLE.as_bytes());
+    let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let map = ColumnMap::from_header(&refs).unwrap();
+    reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            map.parse_row(|i| r.get(i))
+        })
+        .collect()
+}
+
+/// The sample's columns (it has Mach, static temperature, wind, latitude, heading, track).
+struct Columns {
+    time: Vec<f64>,
+    fl: Vec<f64>,
+    mach: Vec<f64>,
+    temp: Vec<f64>,
+    wind: Vec<f64>,
+    wind_from: Vec<f64>,
+    lat: Vec<f64>,
+    heading: Vec<f64>,
+    track: Vec<f64>,
+}
+
+fn columns(s: &[Sample]) -> Columns {
+    let mut c = Columns {
+        time: vec![],
+        fl: vec![],
+        mach: vec![],
+        temp: vec![],
+        wind: vec![],
+        wind_from: vec![],
+        lat: vec![],
+        heading: vec![],
+        track: vec![],
+    };
+    for x in s {
+        c.time.push(x.time_s);
+        c.fl.push(x.flight_level);
+        let Speed::Mach(m) = x.speed else {
+            panic!("the sample gives Mach")
+        };
+        c.mach.push(m);
+        let AirTemperature::Kelvin(t) = x.temperature else {
+            panic!("and kelvin")
+        };
+        c.temp.push(t);
+        assert_eq!(x.vertical, Vertical::Derive);
+        let w = x.wind.unwrap();
+        c.wind.push(w.speed_m_s);
+        c.wind_from.push(w.from_deg);
+        c.lat.push(x.latitude_deg.unwrap());
+        c.heading.push(x.heading_deg.unwrap());
+        c.track.push(x.track_deg.unwrap());
+    }
+    c
+}
+
+fn input(c: &Columns) -> PsmFlightInput {
+    // SAFETY: all-NULL is a valid PsmFlightInput.
+    let mut i: PsmFlightInput = unsafe { std::mem::zeroed() };
+    i.time_s = c.time.as_ptr();
+    i.flight_level = c.fl.as_ptr();
+    i.mach = c.mach.as_ptr();
+    i.air_temperature_k = c.temp.as_ptr();
+    i.wind_speed_m_s = c.wind.as_ptr();
+    i.wind_from_deg = c.wind_from.as_ptr();
+    i.latitude_deg = c.lat.as_ptr();
+    i.heading_deg = c.heading.as_ptr();
+    i.track_deg = c.track.as_ptr();
+    i
+}
+
+fn empty_output() -> PsmFlightOutput {
+    // SAFETY: all-NULL is a valid PsmFlightOutput.
+    unsafe { std::mem::zeroed() }
+}
+
+fn empty_summary() -> PsmFlightSummary {
+    // SAFETY: all-zero is a valid PsmFlightSummary.
+    unsafe { std::mem::zeroed() }
+}
+
+#[test]
+fn sample_flight_matches_the_trajectory_module_exactly() {
+    let s = samples();
+    let n = s.len();
+    let c = columns(&s);
+    let a320 = AircraftDatabase::embedded().get("A320").unwrap();
+    for lto in [0u32, 1] {
+        let core_options = TrajectoryOptions {
+            lto: lto == 1,
+            ..TrajectoryOptions::default()
+        };
+        let (expected, summary) = run_trajectory(
+            a320,
+            SAMPLE_INITIAL_MASS_KG,
+            s.iter().copied(),
+            core_options,
+        )
+        .unwrap();
+        assert_eq!(expected.len(), n);
+        let h = aircraft("A320");
+        let mut options = psm_flight_options_default();
+        options.lto = lto;
+        let mut mass = vec![0.0; n];
+        let mut fuel_flow = vec![0.0; n];
+        let mut burned = vec![0.0; n];
+        let mut ld = vec![0.0; n];
+        let mut mach = vec![0.0; n];
+        let mut roc = vec![0.0; n];
+        let mut status = vec![99u32; n];
+        let mut bad = vec![99u32; n];
+        let mut phase = vec![99u32; n];
+        let mut limits = vec![99u32; n];
+        let mut out = empty_output();
+        out.mass_kg = mass.as_mut_ptr();
+        out.fuel_flow_kg_s = fuel_flow.as_mut_ptr();
+        out.fuel_burned_kg = burned.as_mut_ptr();
+        out.lift_to_drag = ld.as_mut_ptr();
+        out.mach = mach.as_mut_ptr();
+        out.rate_of_climb_m_s = roc.as_mut_ptr();
+        out.point_status = status.as_mut_ptr();
+        out.bad_data = bad.as_mut_ptr();
+        out.phase = phase.as_mut_ptr();
+        out.limit_flags = limits.as_mut_ptr();
+        let mut sum = empty_summary();
+        let inp = input(&c);
+        // SAFETY: columns of n values.
+        let st =
+            unsafe { psm_flight_run(h, &options, SAMPLE_INITIAL_MASS_KG, n, &inp, &out, &mut sum) };
+        assert_eq!(st, PsmStatus::PsmOk, "{}", message());
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        let mut phases_seen = [false; 7];
+        for (i, e) in expected.iter().enumerate() {
+            assert!(
+                same(mass[i], e.mass_kg),
+                "row {i}: {} vs {}",
+                mass[i],
+                e.mass_kg
+            );
+            assert!(same(fuel_flow[i], e.fuel_flow_kg_s), "row {i}");
+            assert!(same(burned[i], e.fuel_burned_kg), "row {i}");
+            assert!(same(ld[i], e.lift_to_drag), "row {i}");
+            assert!(same(mach[i], e.mach), "row {i}");
+            assert!(same(roc[i], e.rate_of_climb_m_s), "row {i}");
+            assert_eq!(phase[i] as usize, e.phase.index(), "row {i}");
+            assert_eq!(limits[i], e.limits.bits());
+            let (k, b) = match e.status.kind {
+                StatusKind::Ok => (PsmFlightPointStatus::Computed, 0),
+                StatusKind::Lto(_) => (PsmFlightPointStatus::Lto, 0),
+                StatusKind::Ground => (PsmFlightPointStatus::Ground, 0),
+                StatusKind::Filtered => (PsmFlightPointStatus::Filtered, 0),
+                StatusKind::Bridged(b) => (
+                    PsmFlightPointStatus::Bridged,
+                    BadData::ALL.iter().position(|x| *x == b).unwrap() as u32 + 1,
+                ),
+            };
+            assert_eq!((status[i], bad[i]), (k as u32, b), "row {i}");
+            phases_seen[phase[i] as usize] = true;
+        }
+        // A whole flight: ground, take-off, climb, cruise, descent, approach.
+        assert!(phases_seen[..6].iter().all(|&x| x), "{phases_seen:?}");
+        assert_eq!(sum.points, summary.points);
+        assert_eq!(sum.trip_fuel_kg, summary.trip_fuel_kg);
+        assert_eq!(sum.final_mass_kg, summary.final_mass_kg);
+        assert_eq!(sum.initial_mass_kg, SAMPLE_INITIAL_MASS_KG);
+        assert_eq!(sum.duration_s, summary.duration_s);
+        assert_eq!(sum.points_computed, summary.points_computed);
+        assert_eq!(sum.points_lto, summary.points_lto);
+        assert_eq!(sum.points_bridged, summary.points_bridged);
+        assert_eq!(sum.lto_added_fuel_kg, summary.lto_added_fuel_kg);
+        assert!(same(
+            sum.cruise_mean_lift_to_drag,
+            summary.cruise_mean_lift_to_drag
+        ));
+        for p in Phase::ALL {
+            let (f, t) = summary
+                .phases
+                .get(p.name())
+                .map_or((0.0, 0.0), |x| (x.fuel_kg, x.time_s));
+            assert_eq!(sum.phase_fuel_kg[p.index()], f, "{p}");
+            assert_eq!(sum.phase_time_s[p.index()], t, "{p}");
+        }
+        // Every kilogram is in a phase; the last row's mass is the final mass.
+        let phase_total: f64 = sum.phase_fuel_kg.iter().sum();
+        assert!((phase_total - sum.trip_fuel_kg).abs() < 1e-6 * sum.trip_fuel_kg);
+        assert!(
+            (sum.trip_fuel_kg - (SAMPLE_INITIAL_MASS_KG - mass[n - 1])).abs()
+                <= sum.lto_added_fuel_kg + 1e-9
+        );
+        // An A320 on a 1 h 51 min trip burns 3-6 t; cruise L/D 15-19 (Table 2 optimum 17.9).
+        assert!(
+            (3_000.0..6_000.0).contains(&sum.trip_fuel_kg),
+            "{}",
+            sum.trip_fuel_kg
+        );
+        assert!((15.0..19.0).contains(&sum.cruise_mean_lift_to_drag));
+        free(h);
+    }
+}
+
+#[test]
+fn bad_rows_are_bridged_with_their_reason() {
+    let s = samples();
+    let mut c = columns(&s[..2000]);
+    let n = c.time.len();
+    c.mach[1500] = f64::NAN;
+    c.fl[1600] = 900.0;
+    c.temp[1700] = 20.0;
+    c.time[1800] = c.time[1799]; // duplicate time
+    let h = aircraft("A320");
+    let mut status = vec![0u32; n];
+    let mut bad = vec![0u32; n];
+    let mut mass = vec![0.0; n];
+    let mut out = empty_output();
+    out.point_status = status.as_mut_ptr();
+    out.bad_data = bad.as_mut_ptr();
+    out.mass_kg = mass.as_mut_ptr();
+    let mut sum = empty_summary();
+    // SAFETY: columns of n values.
+    let st = unsafe {
+        psm_flight_run(
+            h,
+            &psm_flight_options_default(),
+            SAMPLE_INITIAL_MASS_KG,
+            n,
+            &input(&c),
+            &out,
+            &mut sum,
+        )
+    };
+    assert_eq!(st, PsmStatus::PsmOk, "{}", message());
+    let bridged = PsmFlightPointStatus::Bridged as u32;
+    assert_eq!(
+        (status[1500], bad[1500]),
+        (bridged, PsmBadData::InvalidSpeed as u32)
+    );
+    assert_eq!(
+        (status[1600], bad[1600]),
+        (bridged, PsmBadData::InvalidAltitude as u32)
+    );
+    assert_eq!(
+        (status[1700], bad[1700]),
+        (bridged, PsmBadData::InvalidTemperature as u32)
+    );
+    assert_eq!(
+        (status[1800], bad[1800]),
+        (bridged, PsmBadData::DuplicateTime as u32)
+    );
+    // The summary's counts by reason are the rows' reasons.
+    for (k, count) in sum.bridged_by_reason.iter().enumerate().skip(1) {
+        let rows = bad.iter().filter(|&&b| b as usize == k).count() as u64;
+        assert_eq!(*count, rows, "reason {k}");
+    }
+    assert_eq!(sum.bridged_by_reason[0], 0);
+    assert!(sum.bridged_by_reason[PsmBadData::DuplicateTime as usize] >= 1);
+    assert!(sum.points_bridged >= 4);
+    // The bridged rows get masses between their neighbours', never above.
+    for i in [1500, 1600, 1700] {
+        assert!(mass[i] <= mass[i - 1] && mass[i] >= mass[i + 1], "row {i}");
+    }
+    free(h);
+}
+
+#[test]
+fn codes_are_the_cores_names() {
+    let h =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmodel.h")).unwrap();
+    for p in Phase::ALL {
+        let line = format!("PSM_PHASE_{} = {},", p.name().to_uppercase(), p.index());
+        assert!(h.contains(&line), "{line}");
+    }
+    for (i, b) in BadData::ALL.iter().enumerate() {
+        let line = format!("PSM_BAD_DATA_{} = {},", b.name().to_uppercase(), i + 1);
+        assert!(h.contains(&line), "{line}");
+    }
+}
+
+#[test]
+fn warnings_reach_the_summary() {
+    let s = samples();
+    let c = columns(&s[..300]);
+    let h = aircraft("A320");
+    let mut sum = empty_summary();
+    // SAFETY: columns of 300 values.
+    let st = unsafe {
+        psm_flight_run(
+            h,
+            &psm_flight_options_default(),
+            80_000.0,
+            300,
+            &input(&c),
+            &empty_output(),
+            &mut sum,
+        )
+    };
+    assert_eq!(st, PsmStatus::PsmOk);
+    let text = text(sum.warnings.as_ptr());
+    assert!(sum.warning_count >= 1, "{text}");
+    assert!(text.contains("initial mass 80000 kg is above the MTOM"), "{text}");
+    assert_eq!(text.matches("; ").count() as u64, sum.warning_count - 1, "{text}");
+    free(h);
+}
+
+#[test]
+fn bad_arguments_are_statuses_and_write_nothing() {
+    let s = samples();
+    let c = columns(&s[..100]);
+    let n = 100;
+    let h = aircraft("A320");
+    let o = psm_flight_options_default();
+    let base = input(&c);
+    let mut mass = vec![-7.0; n];
+    let mut out = empty_output();
+    out.mass_kg = mass.as_mut_ptr();
+    let extra = vec![1.0; n];
+    let cases: Vec<(PsmFlightInput, PsmStatus, &str)> = vec![
+        (
+            PsmFlightInput {
+                time_s: null(),
+                ..base
+            },
+            PsmStatus::PsmErrNullPointer,
+            "input->time_s is NULL",
+        ),
+        (
+            PsmFlightInput {
+                flight_level: null(),
+                ..base
+            },
+            PsmStatus::PsmErrNullPointer,
+            "input->flight_level is NULL",
+        ),
+        (
+            PsmFlightInput {
+                mach: null(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "exactly one speed column",
+        ),
+        (
+            PsmFlightInput {
+                true_airspeed_m_s: extra.as_ptr(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "(2 are)",
+        ),
+        (
+            PsmFlightInput {
+                isa_deviation_k: extra.as_ptr(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "at most one temperature column",
+        ),
+        (
+            PsmFlightInput {
+                rate_of_climb_m_s: extra.as_ptr(),
+                vertical_rate_ft_min: extra.as_ptr(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "vertical-speed",
+        ),
+        (
+            PsmFlightInput {
+                wind_from_deg: null(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "must be given together",
+        ),
+        (
+            PsmFlightInput {
+                mach: null(),
+                groundspeed_m_s: extra.as_ptr(),
+                track_deg: null(),
+                ..base
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "needs input->track_deg",
+        ),
+    ];
+    let mut sum = empty_summary();
+    for (inp, expected, part) in cases {
+        // SAFETY: columns of n values.
+        let st = unsafe { psm_flight_run(h, &o, 65_000.0, n, &inp, &out, &mut sum) };
+        assert_failed(st, expected, &["psm_flight_run", part]);
+        assert!(mass.iter().all(|&m| m == -7.0), "{part}: written");
+        assert_eq!(sum.points, 0, "{part}: summary written");
+    }
+    let bad_options: Vec<(PsmFlightOptions, PsmStatus, &str)> = vec![
+        (
+            PsmFlightOptions { lto: 2, ..o },
+            PsmStatus::PsmErrInvalidArgument,
+            "options.lto = 2",
+        ),
+        (
+            PsmFlightOptions { taxi_fuel: 5, ..o },
+            PsmStatus::PsmErrInvalidArgument,
+            "options.taxi_fuel = 5",
+        ),
+        (
+            PsmFlightOptions {
+                filter_envelope: 3,
+                ..o
+            },
+            PsmStatus::PsmErrInvalidArgument,
+            "filter_envelope = 3",
+        ),
+        (
+            PsmFlightOptions { reserved: 1, ..o },
+            PsmStatus::PsmErrInvalidArgument,
+            "reserved",
+        ),
+        (
+            PsmFlightOptions {
+                smoothing_window_s: -1.0,
+                ..o
+            },
+            PsmStatus::PsmErrOutOfRange,
+            "smoothing_window_s = -1",
+        ),
+        (
+            PsmFlightOptions {
+                model: PsmOptions {
+                    deterioration_factor: 0.1,
+                    ..o.model
+                },
+                ..o
+            },
+            PsmStatus::PsmErrOutOfRange,
+            "deterioration_factor = 0.1",
+        ),
+    ];
+    for (opt, expected, part) in bad_options {
+        // SAFETY: columns of n values.
+        let st = unsafe { psm_flight_run(h, &opt, 65_000.0, n, &base, &out, &mut sum) };
+        assert_failed(st, expected, &[part]);
+        assert!(mass.iter().all(|&m| m == -7.0));
+    }
+    // SAFETY: NULL and bad scalars are what is tested.
+    unsafe {
+        let st = psm_flight_run(h, &o, f64::NAN, n, &base, &out, &mut sum);
+        assert_failed(st, PsmStatus::PsmErrOutOfRange, &["initial_mass_kg = NaN"]);
+        let st = psm_flight_run(null(), &o, 65_000.0, n, &base, &out, &mut sum);
+        assert_failed(st, PsmStatus::PsmErrNullPointer, &["aircraft is NULL"]);
+        let st = psm_flight_run(h, null(), 65_000.0, n, &base, &out, &mut sum);
+        assert_failed(st, PsmStatus::PsmErrNullPointer, &["options is NULL"]);
+        let st = psm_flight_run(h, &o, 65_000.0, n, null(), &out, &mut sum);
+        assert_failed(st, PsmStatus::PsmErrNullPointer, &["input is NULL"]);
+        let st = psm_flight_run(h, &o, 65_000.0, n, &base, null(), &mut sum);
+        assert_failed(st, PsmStatus::PsmErrNullPointer, &["output is NULL"]);
+        let st = psm_flight_run(h, &o, 65_000.0, n, &base, &out, null_mut());
+        assert_failed(st, PsmStatus::PsmErrNullPointer, &["summary is NULL"]);
+    }
+    assert!(mass.iter().all(|&m| m == -7.0));
+    // Zero rows: a valid, empty flight.
+    // SAFETY: zero-length columns.
+    let st = unsafe { psm_flight_run(h, &o, 65_000.0, 0, &base, &out, &mut sum) };
+    assert_eq!(st, PsmStatus::PsmOk);
+    assert_eq!((sum.points, sum.trip_fuel_kg), (0, 0.0));
+    free(h);
+}
