@@ -122,7 +122,7 @@ psm_example(cpp_example cpp_example.cpp)
 # hand for the figures: build/c/benchmark_shared 2000000 5
 psm_example(benchmark benchmark.c 2000 1)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
-  psm_example(flight flight.c "${CMAKE_CURRENT_SOURCE_DIR}/data/flight_a320.csv")
+  psm_example(flight flight.c "${PSMODEL_ROOT}/data/sample_flight.csv")
 endif()
 
 # The header alone, warning-free in each standard (-fsyntax-only: nothing is linked).
@@ -150,6 +150,8 @@ endif()
 include(CMakePackageConfigHelpers)
 install(FILES "${PSMODEL_INCLUDE_DIR}/psmodel.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES "${PSMODEL_SHARED}" "${PSMODEL_STATIC}" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The .pc finds its prefix relative to itself, so `cmake --install --prefix P` works.
+file(RELATIVE_PATH PSMODEL_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(psmodel.pc.in "${CMAKE_CURRENT_BINARY_DIR}/psmodel.pc" @ONLY)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/psmodel.pc"
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

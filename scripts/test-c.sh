@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The C side of the project: build libpsmodel, build and run the C/C++ examples with
+# CTest (linked against the shared and the static library, each also under valgrind
+# memcheck: 0 errors, 0 definite or indirect leaks), check the header alone in C99,
+# C11, C++11 and C++17 with -Wall -Wextra -pedantic -Werror, install to a temporary
+# prefix and build an example out of tree against it with find_package(psmodel) and
+# with pkg-config.
+#
+# Needs cargo, cmake (3.16+), a C and a C++ compiler, valgrind and pkg-config
+# (.ci/run installs them). Work files go to a temporary directory, removed at the end
+# (set PSM_C_KEEP=1 to keep it). Runs in about two minutes on two cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root="$PWD"
+
+for tool in cargo cmake ctest cc c++ valgrind pkg-config; do
+  command -v "$tool" >/dev/null || { echo "test-c.sh: $tool is missing" >&2; exit 1; }
+done
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/psmodel-c.XXXXXX")"
+if [ "${PSM_C_KEEP:-0}" != 1 ]; then
+  trap 'rm -rf "$work"' EXIT
+else
+  echo "work directory: $work"
+fi
+jobs="$(nproc 2>/dev/null || echo 2)"
+
+echo "== cargo build --release (libpsmodel.so, libpsmodel.a)"
+cargo build --release
+# The same libraries built without the rlib crate type: rustc can then internalise
+# everything but the C API, which makes the C calls ~20 % faster and libpsmodel.a a
+# third of the size. These are the ones tested and installed below.
+cargo rustc --release --lib --crate-type cdylib,staticlib
+libdir="${CARGO_TARGET_DIR:-$root/target}/release"
+echo "C API symbols exported by libpsmodel.so:" \
+  "$(nm -D --defined-only "$libdir/libpsmodel.so" | grep -c ' T psm_')"
+
+echo "== CMake: configure, build, CTest (shared + static, valgrind memcheck)"
+cmake -S examples_c -B "$work/build" -DPSMODEL_MEMCHECK=ON -DPSMODEL_LIBRARY_DIR="$libdir"
+cmake --build "$work/build" --parallel "$jobs"
+ctest --test-dir "$work/build" --output-on-failure --parallel "$jobs"
+
+echo "== the shared and the static examples really link differently"
+ldd "$work/build/point_shared" | grep -q 'libpsmodel.so' \
+  || { echo "point_shared does not load libpsmodel.so" >&2; exit 1; }
+if ldd "$work/build/point_static" | grep -q 'libpsmodel'; then
+  echo "point_static depends on libpsmodel.so" >&2; exit 1
+fi
+
+echo "== cmake --install to a temporary prefix"
+prefix="$work/prefix"
+cmake --install "$work/build" --prefix "$prefix"
+for f in include/psmodel.h lib/libpsmodel.so lib/libpsmodel.a lib/pkgconfig/psmodel.pc \
+         lib/cmake/psmodel/psmodelConfig.cmake lib/cmake/psmodel/psmodelConfigVersion.cmake; do
+  [ -e "$prefix/$f" ] || { echo "not installed: $f" >&2; exit 1; }
+done
+
+echo "== out of tree with find_package(psmodel)"
+cmake -S examples_c/installed -B "$work/installed" -DCMAKE_PREFIX_PATH="$prefix"
+cmake --build "$work/installed" --parallel "$jobs"
+ctest --test-dir "$work/installed" --output-on-failure
+
+echo "== out of tree with pkg-config and cc"
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
+[ "$(pkg-config --modversion psmodel)" = "$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)" ] \
+  || { echo "psmodel.pc version differs from Cargo.toml" >&2; exit 1; }
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Wextra -pedantic -Werror -o "$work/point_pkgconfig" examples_c/point.c \
+  $(pkg-config --cflags --libs psmodel) -lm -Wl,-rpath,"$prefix/lib"
+"$work/point_pkgconfig"
+# Static: the archive by path, with the system libraries from Libs.private.
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Wextra -pedantic -Werror -o "$work/point_pkgconfig_static" \
+  examples_c/point.c $(pkg-config --cflags psmodel) "$prefix/lib/libpsmodel.a" \
+  $(pkg-config --static --libs-only-l psmodel | sed 's/-lpsmodel//')
+"$work/point_pkgconfig_static"
+
+echo "== test-c.sh: all passed"
