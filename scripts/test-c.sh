@@ -32,8 +32,12 @@ cargo build --release
 # third of the size. These are the ones tested and installed below.
 cargo rustc --release --lib --crate-type cdylib,staticlib
 libdir="${CARGO_TARGET_DIR:-$root/target}/release"
-echo "C API symbols exported by libpsmodel.so:" \
-  "$(nm -D --defined-only "$libdir/libpsmodel.so" | grep -c ' T psm_')"
+# Every function of the header is exported, and nothing else with the prefix.
+diff <(grep -oE '^[A-Za-z].*[ *](psm_[a-z_0-9]+)\(' include/psmodel.h \
+         | grep -oE 'psm_[a-z_0-9]+' | sort) \
+     <(nm -D --defined-only "$libdir/libpsmodel.so" | grep -oE ' psm_[a-z_0-9]+$' \
+         | tr -d ' ' | sort) \
+  || { echo "header and libpsmodel.so exports differ" >&2; exit 1; }
 
 echo "== CMake: configure, build, CTest (shared + static, valgrind memcheck)"
 cmake -S examples_c -B "$work/build" -DPSMODEL_MEMCHECK=ON -DPSMODEL_LIBRARY_DIR="$libdir"
