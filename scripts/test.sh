@@ -14,9 +14,7 @@ echo "== cargo test"
 cargo test --workspace
 
 for part in scripts/test-c.sh scripts/test-fmu.sh; do
-  if [ -x "$part" ]; then
-    echo "== $part"
-    "$part"
-  fi
+  echo "== $part"
+  "$part"
 done
 echo "== all tests passed"

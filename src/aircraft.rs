@@ -108,6 +108,10 @@ pub const COLUMNS: [&str; 28] = [
     "winglets",
 ];
 
+/// Lightest and heaviest mass accepted for a type, as fractions of its MTOM.
+pub const MIN_MASS_FRACTION: f64 = 0.2;
+pub const MAX_MASS_FRACTION: f64 = 1.5;
+
 /// Winglet multiplier on e_LS (see `AircraftRecord::winglets`).
 pub const WINGLET_OSWALD_FACTOR: f64 = 1.075;
 
@@ -162,6 +166,19 @@ impl Aircraft {
     /// ICAO type code.
     pub fn icao(&self) -> &str {
         &self.record.icao
+    }
+
+    /// Checks that a mass is possible for this type: between 0.2 and 1.5 MTOM (operating
+    /// empty masses are ~0.5 MTOM; anything outside is a unit or data error).
+    #[inline]
+    pub fn check_mass(&self, mass_kg: f64) -> Result<f64, ModelError> {
+        crate::error::check_range(
+            "mass_kg",
+            mass_kg,
+            MIN_MASS_FRACTION * self.mtom_kg,
+            MAX_MASS_FRACTION * self.mtom_kg,
+            "0.2 to 1.5 times the type's MTOM",
+        )
     }
 }
 
@@ -336,7 +353,10 @@ impl AircraftDatabase {
             let parsed: AircraftRecord = record
                 .deserialize(Some(&headers))
                 .map_err(|e| describe_field_error(&e, &record, &headers, row))?;
-            if aircraft.iter().any(|a| a.record.icao == parsed.icao) {
+            if aircraft
+                .iter()
+                .any(|a| a.record.icao.eq_ignore_ascii_case(&parsed.icao))
+            {
                 return Err(ModelError::Database {
                     row,
                     column: "icao".into(),
@@ -381,19 +401,16 @@ impl AircraftDatabase {
             })
     }
 
-    /// Up to three known codes nearest to `code` (edit distance ≤ 2).
+    /// The three known codes nearest to `code` (edit distance, then alphabetical).
     pub fn suggest(&self, code: &str) -> Vec<String> {
         let wanted = code.to_ascii_uppercase();
         let mut scored: Vec<(usize, &str)> = self
             .aircraft
             .iter()
             .map(|a| {
-                (
-                    edit_distance(&wanted, &a.record.icao),
-                    a.record.icao.as_str(),
-                )
+                let icao = a.record.icao.as_str();
+                (edit_distance(&wanted, &icao.to_ascii_uppercase()), icao)
             })
-            .filter(|(d, _)| *d <= 2)
             .collect();
         scored.sort();
         scored
@@ -494,6 +511,8 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert!(err.to_string().contains("did you mean"));
+        // Even a code far from all others gets the nearest three.
+        assert_eq!(AircraftDatabase::embedded().suggest("XYZW").len(), 3);
     }
 
     fn header() -> String {
@@ -527,6 +546,13 @@ mod tests {
         );
         // Duplicate.
         let text = format!("{}\n{}\n{}\n", header(), A320_ROW, A320_ROW);
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("row 2") && e.contains("duplicate"), "{e}");
+        // Duplicates differing only in case are duplicates too (look-up ignores case).
+        let lower = A320_ROW.replacen("A320", "a320", 1);
+        let text = format!("{}\n{}\n{}\n", header(), A320_ROW, lower);
         let e = AircraftDatabase::from_csv_str(&text)
             .unwrap_err()
             .to_string();

@@ -21,13 +21,10 @@ pub const TROPOPAUSE_HEIGHT_M: f64 = 11_000.0;
 pub const T_TP_ISA_K: f64 = 216.65;
 /// ISA tropopause pressure (p_TP)_ISA, Pa (ICAO Doc 7488: 22632.06 Pa at 11 km).
 pub const P_TP_ISA_PA: f64 = 22_632.06;
-/// Pressure ratio p/p_SL at the ISA tropopause; the paper rounds it to 0.223363 in Eq. (50).
+/// Pressure ratio p/p_SL at the ISA tropopause (0.2233611); Eq. (50) switches at the
+/// paper's rounding of it, 0.223363, which `atmosphere` keeps so as to follow the text.
 pub const P_TP_RATIO: f64 = P_TP_ISA_PA / P_SL_ISA_PA;
-/// ISA sea-level speed of sound (a_SL)_ISA = (γℜT_SL)^½, m/s (≈ 340.294).
-pub fn a_sl_isa_m_s() -> f64 {
-    (GAMMA * GAS_CONSTANT_J_KG_K * T_SL_ISA_K).sqrt()
-}
-/// (a_SL)_ISA as a constant for places that need one, m/s.
+/// ISA sea-level speed of sound (a_SL)_ISA = (γℜT_SL)^½, m/s (a test checks the digits).
 pub const A_SL_ISA_M_S: f64 = 340.293_988;
 
 /// Sutherland's law reference viscosity coefficient β_s, kg/(m·s·K^½) (ICAO Doc 7488).
@@ -61,7 +58,8 @@ mod tests {
 
     #[test]
     fn speed_of_sound_constant_matches_formula() {
-        assert!((a_sl_isa_m_s() - A_SL_ISA_M_S).abs() < 1e-4);
+        let a = (GAMMA * GAS_CONSTANT_J_KG_K * T_SL_ISA_K).sqrt();
+        assert!((a - A_SL_ISA_M_S).abs() < 1e-6);
     }
 
     #[test]

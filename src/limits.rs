@@ -14,7 +14,7 @@ use crate::atmosphere::{
 };
 use crate::constants::*;
 use crate::engine::max_climb_thrust_coefficient;
-use crate::error::{check_positive, check_range, ModelError};
+use crate::error::{check_range, ModelError};
 use crate::flags::LimitFlags;
 use crate::performance::{
     FlightState, ModelOptions, PointResult, CLEAN_CONFIGURATION_MIN_FL, LOW_SPEED_MAX_LIFT_RATIO,
@@ -31,7 +31,8 @@ pub const ATC_SPEED_LIMIT_CAS_M_S: f64 = 250.0 * KNOT_M_S;
 pub const ATC_SPEED_LIMIT_BELOW_FL: f64 = 100.0;
 
 /// Highest and lowest flight levels searched for ceilings (the model's pressure range).
-const SEARCH_MAX_FL: f64 = 650.0;
+pub const SERVICE_CEILING_SEARCH_MAX_FL: f64 = 650.0;
+const SEARCH_MAX_FL: f64 = SERVICE_CEILING_SEARCH_MAX_FL;
 
 /// A point in Mach–pressure space.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -104,7 +105,7 @@ impl<'a> Envelope<'a> {
         mass_kg: f64,
         atmosphere: Atmosphere,
     ) -> Result<Self, ModelError> {
-        check_positive("mass_kg", mass_kg, 2.0e6, "0 < mass_kg <= 2e6")?;
+        aircraft.check_mass(mass_kg)?;
         check_range(
             "isa_deviation_k",
             atmosphere.isa_deviation_k,
@@ -200,7 +201,8 @@ impl<'a> Envelope<'a> {
     /// Service ceiling at a Mach number: the highest flight level where the residual climb
     /// rate is 300 ft/min — the exact, iterative solution of Eq. (55)/(E2) with the full
     /// polar and (C_T)_MCC of Eq. (E6). `None` if the aircraft cannot reach 300 ft/min
-    /// anywhere from FL 0 to FL 650 at this Mach number; FL 650 if it can everywhere.
+    /// anywhere from FL 0 to FL 650 at this Mach number; exactly `SERVICE_CEILING_SEARCH_MAX_FL`
+    /// (650) if it still can at FL 650, i.e. the ceiling is at or above the model's range.
     pub fn service_ceiling_flight_level(&self, mach: f64) -> Option<f64> {
         let f = |fl: f64| self.residual_climb_rate_m_s(mach, fl) - SERVICE_CEILING_CLIMB_RATE_M_S;
         if f(SEARCH_MAX_FL) >= 0.0 {
@@ -285,6 +287,23 @@ impl<'a> Envelope<'a> {
         Some(P_SL_ISA_PA * r * r)
     }
 
+    /// Highest Mach number allowed at a flight level by (V_EAS)_MO (Eq. 60 solved for M)
+    /// and M_MO, whichever is lower.
+    pub fn max_speed_max_mach(&self, flight_level: f64) -> f64 {
+        let p = pressure_from_flight_level(flight_level);
+        let by_eas = self.max_eas_m_s() / A_SL_ISA_M_S * (P_SL_ISA_PA / p).sqrt();
+        by_eas.min(self.aircraft.record.m_mo)
+    }
+
+    /// Highest Mach number allowed at a flight level by 250 kt CAS (Eq. 64 solved for M);
+    /// only meaningful below FL100, where the limit applies.
+    pub fn atc_max_mach(&self, flight_level: f64) -> f64 {
+        crate::air_data::mach_from_cas(
+            ATC_SPEED_LIMIT_CAS_M_S,
+            pressure_from_flight_level(flight_level),
+        )
+    }
+
     /// Lowest flight level allowed at a Mach number by the maximum-speed limit.
     pub fn max_speed_min_flight_level(&self, mach: f64) -> Option<f64> {
         self.max_speed_max_pressure_pa(mach)
@@ -351,7 +370,7 @@ pub fn service_ceiling_coefficients(
 ) -> ServiceCeilingCoefficients {
     let r = &aircraft.record;
     let d = design_optimum(aircraft).point;
-    let t = T_TP_ISA_K.max(crate::atmosphere::isa_temperature_k(d.flight_level));
+    let t = crate::atmosphere::isa_temperature_k(d.flight_level);
     let re = reynolds_number(
         aircraft.reference_length_m,
         r.m_do,
@@ -511,6 +530,11 @@ mod tests {
         let eas = eas_from_mach_m_s(co.mach, co.static_pressure_pa);
         assert!((eas - e.max_eas_m_s()).abs() < 1e-9);
         assert!(e.max_speed_min_flight_level(0.83).is_none());
+        // Eq. (60) solved for M and Eq. (64) solved for M agree with the forward forms.
+        let m = e.max_speed_max_mach(150.0);
+        assert!((e.max_speed_min_flight_level(m).unwrap() - 150.0).abs() < 1e-9);
+        assert!((e.atc_min_flight_level(e.atc_max_mach(50.0)) - 50.0).abs() < 1e-6);
+        assert_eq!(e.max_speed_max_mach(350.0), 0.82);
         // Eq. (64): at its minimum flight level, M has exactly 250 kt CAS.
         let fl = e.atc_min_flight_level(0.4);
         let cas = cas_from_mach_m_s(0.4, pressure_from_flight_level(fl));

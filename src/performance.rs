@@ -271,15 +271,14 @@ pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
 /// Evaluates one flight point (Section 6 scheme, Section 7 flight idle).
 ///
 /// The mass-loss terms of Eq. (13) contain the fuel flow, which itself depends on the
-/// thrust; they are solved self-consistently by Newton steps with the derivative taken
-/// at fixed η (the terms are ~0.3 % of the thrust, and η is flat near its best point), each
-/// gaining ~4 digits, 3–4 steps in all.
+/// thrust; they are solved self-consistently by Newton's method (see the loop below).
 pub fn evaluate(
     aircraft: &Aircraft,
     state: &FlightState,
     options: &ModelOptions,
 ) -> Result<PointResult, ModelError> {
     validate_state(state)?;
+    aircraft.check_mass(state.mass_kg)?;
     options.validate()?;
     let r = &aircraft.record;
     let mut flags = ModelFlags::empty();
@@ -536,7 +535,7 @@ mod tests {
     fn bad_inputs_are_errors_not_panics() {
         let opts = ModelOptions::default();
         let good = FlightState::steady(65_000.0, 0.78, 350.0);
-        let cases: [(&str, FlightState); 6] = [
+        let cases: [(&str, FlightState); 7] = [
             (
                 "mass_kg",
                 FlightState {
@@ -552,6 +551,14 @@ mod tests {
                 },
             ),
             ("mach", FlightState { mach: 0.0, ..good }),
+            // 13.6 × MTOM: a unit slip, not an aircraft.
+            (
+                "mass_kg",
+                FlightState {
+                    mass_kg: 1.0e6,
+                    ..good
+                },
+            ),
             (
                 "mach",
                 FlightState {

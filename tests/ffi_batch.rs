@@ -141,7 +141,7 @@ fn every_row_equals_the_single_point_call() {
 
 #[test]
 fn every_output_column_equals_the_result_struct() {
-    let h = aircraft("B77W");
+    let h = aircraft("A321");
     let n = 70;
     let p = points(n);
     let mut status = vec![0u32; n];

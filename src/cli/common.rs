@@ -27,10 +27,10 @@ impl DatabaseArgs {
 #[derive(clap::Args, Debug, Clone)]
 pub struct OptionArgs {
     /// In-service multiplier on the overall efficiency, Eq. (66).
-    #[arg(long, default_value_t = psmodel::constants::DEFAULT_DETERIORATION_FACTOR)]
+    #[arg(long, default_value_t = psmodel::constants::DEFAULT_DETERIORATION_FACTOR, allow_negative_numbers = true)]
     pub deterioration_factor: f64,
     /// Lower calorific value of the fuel, J/kg (Jet A-1: 43.13e6).
-    #[arg(long, default_value_t = psmodel::constants::LCV_JET_A1_J_KG)]
+    #[arg(long, default_value_t = psmodel::constants::LCV_JET_A1_J_KG, allow_negative_numbers = true)]
     pub lcv_j_kg: f64,
     /// Do not raise the fuel flow to flight idle in descent (Section 7).
     #[arg(long)]

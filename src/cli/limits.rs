@@ -2,8 +2,11 @@
 
 use super::common::DatabaseArgs;
 use psmodel::atmosphere::pressure_from_flight_level;
+use psmodel::constants::FOOT_M;
 use psmodel::constants::KNOT_M_S;
-use psmodel::limits::{design_optimum, Envelope};
+use psmodel::limits::{
+    design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL, SERVICE_CEILING_SEARCH_MAX_FL,
+};
 use psmodel::Atmosphere;
 
 /// Arguments of `psmodel limits`.
@@ -31,32 +34,28 @@ pub struct Args {
 /// Flight levels of the speed table.
 const TABLE_LEVELS: [f64; 9] = [50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 390.0, 410.0];
 
-/// Mach range allowed by the manoeuvre boundary at a flight level (scan of Eq. 47), and
-/// the maximum Mach allowed by V_EAS,MO/M_MO there.
-fn mach_range(e: &Envelope, flight_level: f64) -> (Option<(f64, f64)>, f64) {
+/// Mach range allowed by the manoeuvre boundary at a flight level (a scan of Eq. 47 in
+/// steps of 0.001 up to M_MO).
+fn buffet_mach_range(e: &Envelope, flight_level: f64) -> Option<(f64, f64)> {
     let p = pressure_from_flight_level(flight_level);
     let m_mo = e.aircraft().record.m_mo;
-    let mut lo = None;
-    let mut hi = None;
-    let mut m: f64 = 0.10;
-    while m <= m_mo + 1e-9 {
+    let mut range: Option<(f64, f64)> = None;
+    for i in 100..=(m_mo * 1000.0).round() as i32 {
+        let m = i as f64 / 1000.0;
         if e.manoeuvre_min_pressure_pa(m) <= p {
-            lo.get_or_insert(m);
-            hi = Some(m);
+            range = Some(range.map_or((m, m), |(lo, _)| (lo, m)));
         }
-        m += 0.001;
     }
-    let max_speed = e
-        .max_speed_max_pressure_pa(m_mo)
-        .map(|p_max| {
-            if p <= p_max {
-                m_mo
-            } else {
-                m_mo * (p_max / p).sqrt()
-            }
-        })
-        .unwrap_or(m_mo);
-    (lo.zip(hi), max_speed)
+    range
+}
+
+/// A flight level for text, or where it lies outside the model's range (FL −20 to 650).
+fn level_text(flight_level: f64) -> String {
+    if flight_level >= SERVICE_CEILING_SEARCH_MAX_FL {
+        format!("above FL{SERVICE_CEILING_SEARCH_MAX_FL:.0} (outside the model)")
+    } else {
+        format!("FL{flight_level:.1}")
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), String> {
@@ -81,14 +80,19 @@ pub fn run(args: &Args) -> Result<(), String> {
     let rows: Vec<serde_json::Value> = TABLE_LEVELS
         .iter()
         .map(|&fl| {
-            let (range, max_speed) = mach_range(&e, fl);
+            let range = buffet_mach_range(&e, fl);
+            let max_speed = e.max_speed_max_mach(fl);
+            let atc = (fl < ATC_SPEED_LIMIT_BELOW_FL).then(|| e.atc_max_mach(fl));
+            let m = r.m_do.min(max_speed);
             serde_json::json!({
                 "flight_level": fl,
                 "manoeuvre_min_mach": range.map(|r| r.0),
                 "manoeuvre_max_mach": range.map(|r| r.1),
                 "max_operating_mach": max_speed,
-                "service_ceiling_residual_climb_m_s": e.residual_climb_rate_m_s(r.m_do.min(max_speed), fl),
-                "max_climb_thrust_n": e.max_climb_thrust_n(r.m_do.min(max_speed), fl),
+                "atc_250_kt_max_mach": atc,
+                "residual_climb_mach": m,
+                "service_ceiling_residual_climb_m_s": e.residual_climb_rate_m_s(m, fl),
+                "max_climb_thrust_n": e.max_climb_thrust_n(m, fl),
             })
         })
         .collect();
@@ -134,14 +138,22 @@ pub fn run(args: &Args) -> Result<(), String> {
         d.point.mach, d.point.flight_level, d.mass_kg
     );
     println!(
-        "aerodynamic ceiling (D1-D4)  M {:.3} FL{:.1}   (Eqs 52-53: M {:.3} FL{:.1})",
-        aero.mach, aero.flight_level, aero_approx.mach, aero_approx.flight_level
+        "aerodynamic ceiling (D1-D4)  M {:.3} {}   (Eqs 52-53: M {:.3} {})",
+        aero.mach,
+        level_text(aero.flight_level),
+        aero_approx.mach,
+        level_text(aero_approx.flight_level)
     );
     match sc_exact {
         Some(fl) => println!(
-            "service ceiling at M_DO      FL{fl:.1} (exact, Eq E2)   FL{sc_approx:.1} (approx, E7-E13)"
+            "service ceiling at M_DO      {} (exact, Eq E2)   {} (approx, E7-E13)",
+            level_text(fl),
+            level_text(sc_approx)
         ),
-        None => println!("service ceiling at M_DO      none: 300 ft/min not reachable (approx FL{sc_approx:.1})"),
+        None => println!(
+            "service ceiling at M_DO      none: 300 ft/min not reachable (approx {})",
+            level_text(sc_approx)
+        ),
     }
     println!(
         "cabin-pressure limit         FL{:.0}",
@@ -155,8 +167,8 @@ pub fn run(args: &Args) -> Result<(), String> {
     );
     println!();
     println!(
-        "{:>6} {:>16} {:>10} {:>18} {:>14}",
-        "FL", "buffet Mach", "max Mach", "residual ROC ft/min", "max thrust kN"
+        "{:>6} {:>16} {:>10} {:>12} {:>20} {:>14}",
+        "FL", "buffet Mach", "VMO/MMO", "250 kt CAS", "residual ROC ft/min", "max thrust kN"
     );
     for row in &rows {
         let range = match (
@@ -166,19 +178,23 @@ pub fn run(args: &Args) -> Result<(), String> {
             (Some(a), Some(b)) => format!("{a:.3}-{b:.3}"),
             _ => "none".to_string(),
         };
+        let atc = row["atc_250_kt_max_mach"]
+            .as_f64()
+            .map_or("-".to_string(), |m| format!("M {m:.3}"));
         println!(
-            "{:>6.0} {:>16} {:>10.3} {:>18.0} {:>14.1}",
+            "{:>6.0} {:>16} {:>10.3} {:>12} {:>20.0} {:>14.1}",
             row["flight_level"].as_f64().unwrap_or(f64::NAN),
             range,
             row["max_operating_mach"].as_f64().unwrap_or(f64::NAN),
+            atc,
             row["service_ceiling_residual_climb_m_s"]
                 .as_f64()
                 .unwrap_or(f64::NAN)
                 * 60.0
-                / 0.3048,
+                / FOOT_M,
             row["max_climb_thrust_n"].as_f64().unwrap_or(f64::NAN) / 1000.0
         );
     }
-    println!("(residual ROC and max climb thrust at min(M_DO, max Mach), Eqs E1 and E6)");
+    println!("(buffet range: Eq 47 with Appendix D; VMO/MMO: Eqs 60-63; 250 kt: Eq 64, below FL100;\n residual ROC and max climb thrust at min(M_DO, VMO/MMO), Eqs E1 and E6)");
     Ok(())
 }

@@ -21,10 +21,14 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     pub flight_level: f64,
     /// Static air temperature, K (default: ISA).
-    #[arg(long, conflicts_with = "isa_deviation_k")]
+    #[arg(
+        long,
+        conflicts_with = "isa_deviation_k",
+        allow_negative_numbers = true
+    )]
     pub air_temperature_k: Option<f64>,
     /// Deviation from the ISA temperature, K.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub isa_deviation_k: Option<f64>,
     /// True rate of climb, m/s (negative in descent).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
