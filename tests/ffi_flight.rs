@@ -318,8 +318,15 @@ fn warnings_reach_the_summary() {
     assert_eq!(st, PsmStatus::PsmOk);
     let text = text(sum.warnings.as_ptr());
     assert!(sum.warning_count >= 1, "{text}");
-    assert!(text.contains("initial mass 80000 kg is above the MTOM"), "{text}");
-    assert_eq!(text.matches("; ").count() as u64, sum.warning_count - 1, "{text}");
+    assert!(
+        text.contains("initial mass 80000 kg is above the MTOM"),
+        "{text}"
+    );
+    assert_eq!(
+        text.matches("; ").count() as u64,
+        sum.warning_count - 1,
+        "{text}"
+    );
     free(h);
 }
 
