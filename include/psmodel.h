@@ -436,54 +436,6 @@ typedef uint32_t PsmPhase;
 typedef struct PsmAircraft PsmAircraft;
 
 /**
- * Properties of air at a static pressure and temperature.
- */
-typedef struct PsmAirProperties {
-    /**
-     * Density ρ = p/(ℜT), kg/m³.
-     */
-    double density_kg_m3;
-    /**
-     * Speed of sound a = (γℜT)^½, m/s.
-     */
-    double speed_of_sound_m_s;
-    /**
-     * Dynamic viscosity by Sutherland's law, Pa·s.
-     */
-    double dynamic_viscosity_pa_s;
-} PsmAirProperties;
-
-/**
- * One flight condition's speeds and pressures (Appendix B).
- */
-typedef struct PsmAirspeeds {
-    /**
-     * Flight Mach number.
-     */
-    double mach;
-    /**
-     * True airspeed, Eq. (B4), m/s.
-     */
-    double true_airspeed_m_s;
-    /**
-     * Calibrated airspeed (ISA sea-level reference), Eqs (B1) and (B6), m/s.
-     */
-    double calibrated_airspeed_m_s;
-    /**
-     * Equivalent airspeed, Eq. (B7), m/s.
-     */
-    double equivalent_airspeed_m_s;
-    /**
-     * Impact pressure p₀ − p, Eq. (B1), Pa.
-     */
-    double impact_pressure_pa;
-    /**
-     * Dynamic pressure (γ/2) p M², Pa.
-     */
-    double dynamic_pressure_pa;
-} PsmAirspeeds;
-
-/**
  * Every value of one aircraft's row of Tables 1 and 2 (units as in data/aircraft.csv)
  * and the quantities derived from it.
  */
@@ -615,6 +567,93 @@ typedef struct PsmAircraftInfo {
 } PsmAircraftInfo;
 
 /**
+ * The state of the aircraft at one instant (Section 6's inputs). Start from
+ * `psm_flight_state_steady` and change what you need.
+ */
+typedef struct PsmFlightState {
+    /**
+     * Instantaneous total aircraft mass, kg (0 < m ≤ 2e6).
+     */
+    double mass_kg;
+    /**
+     * Flight level FL: pressure altitude in hundreds of feet (−20 to 650).
+     */
+    double flight_level;
+    /**
+     * One of `PsmSpeedKind`: which of the next four fields is read.
+     */
+    uint32_t speed_kind;
+    /**
+     * One of `PsmTemperatureKind`: which temperature field is read.
+     */
+    uint32_t temperature_kind;
+    /**
+     * Flight Mach number (0 < M ≤ 0.99), read when speed_kind is PSM_SPEED_KIND_MACH.
+     */
+    double mach;
+    /**
+     * True airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_TRUE_AIRSPEED.
+     */
+    double true_airspeed_m_s;
+    /**
+     * Calibrated airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_CALIBRATED_AIRSPEED.
+     */
+    double calibrated_airspeed_m_s;
+    /**
+     * Equivalent airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_EQUIVALENT_AIRSPEED.
+     */
+    double equivalent_airspeed_m_s;
+    /**
+     * Deviation from the ISA temperature, K (−80 to 80), read when temperature_kind is
+     * PSM_TEMPERATURE_KIND_ISA_DEVIATION.
+     */
+    double isa_deviation_k;
+    /**
+     * Static air temperature, K (150 to 350), read when temperature_kind is
+     * PSM_TEMPERATURE_KIND_STATIC_AIR_TEMPERATURE.
+     */
+    double air_temperature_k;
+    /**
+     * True (geometric) rate of climb dh/dt, m/s, negative in descent (−150 to 150).
+     */
+    double rate_of_climb_m_s;
+    /**
+     * Rate of change of true airspeed dV/dt, m/s² (−30 to 30).
+     */
+    double true_airspeed_rate_m_s2;
+    /**
+     * Tail-wind component along the heading V_tw, m/s (Eq. 12; −250 to 250).
+     */
+    double tailwind_m_s;
+    /**
+     * Rate of change of the tail-wind component dV_w/dt, m/s² (Eq. 13; −30 to 30).
+     */
+    double tailwind_rate_m_s2;
+    /**
+     * 1: `latitude_deg` is given and gravity follows Appendix A; 0: constant
+     * (g_SL)_ISA = 9.80665 m/s².
+     */
+    uint32_t has_latitude;
+    /**
+     * 1: `groundspeed_m_s` and `track_deg` are given for the Eötvös term of Eq. (7)
+     * (needs has_latitude = 1); 0: no Eötvös term.
+     */
+    uint32_t has_ground_track;
+    /**
+     * Geodetic latitude, degrees (−90 to 90), read when has_latitude = 1.
+     */
+    double latitude_deg;
+    /**
+     * Ground speed, m/s (0 to 600), read when has_ground_track = 1.
+     */
+    double groundspeed_m_s;
+    /**
+     * Ground track from true North, degrees (−360 to 720), read when has_ground_track = 1.
+     */
+    double track_deg;
+} PsmFlightState;
+
+/**
  * Choices the paper leaves open. Start from `psm_options_default`.
  */
 typedef struct PsmOptions {
@@ -636,6 +675,146 @@ typedef struct PsmOptions {
      */
     uint32_t constant_gravity;
 } PsmOptions;
+
+/**
+ * Everything computed at one point, SI units. Quantities without a unit are
+ * dimensionless.
+ */
+typedef struct PsmPointResult {
+    /**
+     * Flight Mach number used (given, or from the given airspeed).
+     */
+    double mach;
+    /**
+     * Static pressure p from the flight level (Eqs 50–51), Pa.
+     */
+    double static_pressure_pa;
+    /**
+     * Static air temperature T, K.
+     */
+    double air_temperature_k;
+    /**
+     * Air density ρ, kg/m³.
+     */
+    double density_kg_m3;
+    /**
+     * Speed of sound a, m/s.
+     */
+    double speed_of_sound_m_s;
+    /**
+     * Dynamic viscosity μ (Sutherland), Pa·s.
+     */
+    double dynamic_viscosity_pa_s;
+    /**
+     * True airspeed V, m/s.
+     */
+    double true_airspeed_m_s;
+    /**
+     * Net vertical acceleration g_n used in Eqs (8)–(9), m/s².
+     */
+    double gravity_m_s2;
+    /**
+     * Climb gradient θ (Eq. 4), rad.
+     */
+    double climb_angle_rad;
+    /**
+     * Aircraft Reynolds number R^ac, Eq. (34).
+     */
+    double reynolds_number;
+    /**
+     * Mean skin-friction coefficient C_F, Eq. (33).
+     */
+    double skin_friction_coefficient;
+    /**
+     * Zero-lift drag coefficient Cd₀ = ψ₀ C_F, Eq. (32).
+     */
+    double zero_lift_drag_coefficient;
+    /**
+     * Low-speed Oswald factor e_LS, Eq. (35) (× 1.075 with winglets).
+     */
+    double oswald_factor;
+    /**
+     * Lift-dependent drag factor K = 1/(π AR e_LS), Eq. (38).
+     */
+    double lift_dependent_drag_factor;
+    /**
+     * Crest-critical Mach number (M_CC)^ac, Eq. (41).
+     */
+    double crest_critical_mach;
+    /**
+     * Wave-drag variable X, Eq. (40).
+     */
+    double wave_drag_variable;
+    /**
+     * Wave-drag coefficient Cd_w, Eqs (42) and (44).
+     */
+    double wave_drag_coefficient;
+    /**
+     * Lift coefficient C_L, Eqs (9) and (16).
+     */
+    double lift_coefficient;
+    /**
+     * Drag coefficient Cd, Eq. (39).
+     */
+    double drag_coefficient;
+    /**
+     * Lift-to-drag ratio L/D, Eq. (45).
+     */
+    double lift_to_drag;
+    /**
+     * Total required net thrust, Eq. (13), N.
+     */
+    double thrust_n;
+    /**
+     * Total thrust coefficient C_T, Eq. (17).
+     */
+    double thrust_coefficient;
+    /**
+     * Best overall efficiency at this Mach number (η_o)_B, Eq. (27).
+     */
+    double best_overall_efficiency;
+    /**
+     * Thrust coefficient of best efficiency (C_T)_ηB, Eq. (28).
+     */
+    double thrust_coefficient_at_best_efficiency;
+    /**
+     * Normalised thrust τ = C_T/(C_T)_ηB, Eq. (22).
+     */
+    double normalised_thrust;
+    /**
+     * η_o read from the engine map (Eq. 24 or C1) at this thrust, before deterioration.
+     */
+    double map_overall_efficiency;
+    /**
+     * η_o before deterioration, consistent with the fuel flow by Eq. (1) (equal to
+     * map_overall_efficiency except at flight idle).
+     */
+    double overall_efficiency;
+    /**
+     * In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
+     */
+    double overall_efficiency_in_service;
+    /**
+     * Total fuel mass flow, Eq. (19) or flight idle, kg/s.
+     */
+    double fuel_flow_kg_s;
+    /**
+     * Flight-idle fuel flow at this flight level, Eq. (65), kg/s.
+     */
+    double flight_idle_fuel_flow_kg_s;
+    /**
+     * 1 when the fuel flow was set to flight idle (Section 7), else 0.
+     */
+    uint32_t flight_idle;
+    /**
+     * Out-of-model conditions: a bit-set of `PsmModelFlag` values (0 = none).
+     */
+    uint32_t model_flags;
+    /**
+     * Iterations of the mass-loss term of Eq. (13).
+     */
+    uint32_t iterations;
+} PsmPointResult;
 
 /**
  * Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
@@ -865,231 +1044,203 @@ typedef struct PsmBatchOutput {
 } PsmBatchOutput;
 
 /**
- * The state of the aircraft at one instant (Section 6's inputs). Start from
- * `psm_flight_state_steady` and change what you need.
+ * The operating envelope of one aircraft at one mass, ISA deviation and Mach number.
+ * Flight levels are pressure altitudes in hundreds of feet. A `has_*` field of 0 means
+ * the quantity has no value (no solution), and the value field is then NaN.
  */
-typedef struct PsmFlightState {
+typedef struct PsmEnvelope {
     /**
-     * Instantaneous total aircraft mass, kg (0 < m ≤ 2e6).
+     * Lowest static pressure on the 1.3 g manoeuvre boundary at this Mach, Eq. (47), Pa.
      */
-    double mass_kg;
+    double manoeuvre_min_pressure_pa;
     /**
-     * Flight level FL: pressure altitude in hundreds of feet (−20 to 650).
+     * Highest flight level on the manoeuvre boundary at this Mach (Eqs 47, 50–51).
      */
-    double flight_level;
+    double manoeuvre_max_flight_level;
     /**
-     * One of `PsmSpeedKind`: which of the next four fields is read.
+     * Mach number of the aerodynamic ceiling (maximum of Eq. 47, Appendix D).
      */
-    uint32_t speed_kind;
+    double aerodynamic_ceiling_mach;
     /**
-     * One of `PsmTemperatureKind`: which temperature field is read.
+     * Flight level of the aerodynamic ceiling.
      */
-    uint32_t temperature_kind;
+    double aerodynamic_ceiling_flight_level;
     /**
-     * Flight Mach number (0 < M ≤ 0.99), read when speed_kind is PSM_SPEED_KIND_MACH.
+     * Mach number of the aerodynamic ceiling by Eq. (52): 1.035 M_DO.
      */
-    double mach;
+    double aerodynamic_ceiling_approx_mach;
     /**
-     * True airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_TRUE_AIRSPEED.
+     * Flight level of the aerodynamic ceiling by Eq. (53).
      */
-    double true_airspeed_m_s;
+    double aerodynamic_ceiling_approx_flight_level;
     /**
-     * Calibrated airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_CALIBRATED_AIRSPEED.
+     * 1 if the aircraft can climb at 300 ft/min somewhere from FL 0 to FL 650 at this
+     * Mach number, else 0.
      */
-    double calibrated_airspeed_m_s;
+    uint32_t has_service_ceiling;
     /**
-     * Equivalent airspeed, m/s, read when speed_kind is PSM_SPEED_KIND_EQUIVALENT_AIRSPEED.
+     * 1 if Eqs (E7)–(E13) have a solution, else 0.
      */
-    double equivalent_airspeed_m_s;
+    uint32_t has_service_ceiling_approx;
     /**
-     * Deviation from the ISA temperature, K (−80 to 80), read when temperature_kind is
-     * PSM_TEMPERATURE_KIND_ISA_DEVIATION.
+     * Service ceiling at this Mach (exact, Eq. E2: 300 ft/min residual climb); 650
+     * if it climbs that well everywhere.
      */
-    double isa_deviation_k;
+    double service_ceiling_flight_level;
     /**
-     * Static air temperature, K (150 to 350), read when temperature_kind is
-     * PSM_TEMPERATURE_KIND_STATIC_AIR_TEMPERATURE.
+     * Approximate service ceiling at M_DO, Eqs (E7)–(E13).
      */
-    double air_temperature_k;
+    double service_ceiling_approx_flight_level;
     /**
-     * True (geometric) rate of climb dh/dt, m/s, negative in descent (−150 to 150).
+     * Cabin-pressure limit: the maximum certified flight level (FL)_MO (Section 5.3).
      */
-    double rate_of_climb_m_s;
+    double cabin_pressure_flight_level;
     /**
-     * Rate of change of true airspeed dV/dt, m/s² (−30 to 30).
+     * Maximum operating equivalent airspeed (V_EAS)_MO, Eq. (63), m/s.
      */
-    double true_airspeed_rate_m_s2;
+    double max_eas_m_s;
     /**
-     * Tail-wind component along the heading V_tw, m/s (Eq. 12; −250 to 250).
+     * 1 if this Mach number is at or below M_MO (so a lowest flight level exists).
      */
-    double tailwind_m_s;
+    uint32_t has_max_speed_min_flight_level;
     /**
-     * Rate of change of the tail-wind component dV_w/dt, m/s² (Eq. 13; −30 to 30).
+     * Padding; always 0.
      */
-    double tailwind_rate_m_s2;
+    uint32_t reserved;
     /**
-     * 1: `latitude_deg` is given and gravity follows Appendix A; 0: constant
-     * (g_SL)_ISA = 9.80665 m/s².
+     * Lowest flight level allowed at this Mach by (V_EAS)_MO and M_MO (Eqs 59–63).
      */
-    uint32_t has_latitude;
+    double max_speed_min_flight_level;
     /**
-     * 1: `groundspeed_m_s` and `track_deg` are given for the Eötvös term of Eq. (7)
-     * (needs has_latitude = 1); 0: no Eötvös term.
+     * Mach number of the EAS/Mach crossover (M_MO), Eq. (62).
      */
-    uint32_t has_ground_track;
+    double crossover_mach;
     /**
-     * Geodetic latitude, degrees (−90 to 90), read when has_latitude = 1.
+     * Flight level of the EAS/Mach crossover, Eq. (62).
      */
-    double latitude_deg;
+    double crossover_flight_level;
     /**
-     * Ground speed, m/s (0 to 600), read when has_ground_track = 1.
+     * Lowest flight level at which this Mach is within 250 kt CAS (Eq. 64; the limit
+     * applies below FL100 only).
      */
-    double groundspeed_m_s;
+    double atc_min_flight_level;
     /**
-     * Ground track from true North, degrees (−360 to 720), read when has_ground_track = 1.
+     * Design-optimum mass 0.8 MTOM, kg.
      */
-    double track_deg;
-} PsmFlightState;
+    double design_optimum_mass_kg;
+    /**
+     * Design-optimum Mach number M_DO.
+     */
+    double design_optimum_mach;
+    /**
+     * Design-optimum static pressure, Eq. (48), Pa.
+     */
+    double design_optimum_pressure_pa;
+    /**
+     * Design-optimum flight level.
+     */
+    double design_optimum_flight_level;
+} PsmEnvelope;
 
 /**
- * Everything computed at one point, SI units. Quantities without a unit are
- * dimensionless.
+ * One mode of the ICAO LTO cycle for one aircraft (all engines).
  */
-typedef struct PsmPointResult {
+typedef struct PsmLtoMode {
     /**
-     * Flight Mach number used (given, or from the given airspeed).
+     * Thrust as a fraction of maximum take-off thrust.
      */
-    double mach;
+    double thrust_fraction;
     /**
-     * Static pressure p from the flight level (Eqs 50–51), Pa.
+     * Fuel flow as a fraction of the maximum take-off fuel flow.
      */
-    double static_pressure_pa;
+    double fuel_flow_fraction;
     /**
-     * Static air temperature T, K.
+     * ICAO time in mode, s.
      */
-    double air_temperature_k;
+    double time_s;
     /**
-     * Air density ρ, kg/m³.
-     */
-    double density_kg_m3;
-    /**
-     * Speed of sound a, m/s.
-     */
-    double speed_of_sound_m_s;
-    /**
-     * Dynamic viscosity μ (Sutherland), Pa·s.
-     */
-    double dynamic_viscosity_pa_s;
-    /**
-     * True airspeed V, m/s.
-     */
-    double true_airspeed_m_s;
-    /**
-     * Net vertical acceleration g_n used in Eqs (8)–(9), m/s².
-     */
-    double gravity_m_s2;
-    /**
-     * Climb gradient θ (Eq. 4), rad.
-     */
-    double climb_angle_rad;
-    /**
-     * Aircraft Reynolds number R^ac, Eq. (34).
-     */
-    double reynolds_number;
-    /**
-     * Mean skin-friction coefficient C_F, Eq. (33).
-     */
-    double skin_friction_coefficient;
-    /**
-     * Zero-lift drag coefficient Cd₀ = ψ₀ C_F, Eq. (32).
-     */
-    double zero_lift_drag_coefficient;
-    /**
-     * Low-speed Oswald factor e_LS, Eq. (35) (× 1.075 with winglets).
-     */
-    double oswald_factor;
-    /**
-     * Lift-dependent drag factor K = 1/(π AR e_LS), Eq. (38).
-     */
-    double lift_dependent_drag_factor;
-    /**
-     * Crest-critical Mach number (M_CC)^ac, Eq. (41).
-     */
-    double crest_critical_mach;
-    /**
-     * Wave-drag variable X, Eq. (40).
-     */
-    double wave_drag_variable;
-    /**
-     * Wave-drag coefficient Cd_w, Eqs (42) and (44).
-     */
-    double wave_drag_coefficient;
-    /**
-     * Lift coefficient C_L, Eqs (9) and (16).
-     */
-    double lift_coefficient;
-    /**
-     * Drag coefficient Cd, Eq. (39).
-     */
-    double drag_coefficient;
-    /**
-     * Lift-to-drag ratio L/D, Eq. (45).
-     */
-    double lift_to_drag;
-    /**
-     * Total required net thrust, Eq. (13), N.
+     * Total thrust in the mode (static, ISA sea level), N.
      */
     double thrust_n;
     /**
-     * Total thrust coefficient C_T, Eq. (17).
-     */
-    double thrust_coefficient;
-    /**
-     * Best overall efficiency at this Mach number (η_o)_B, Eq. (27).
-     */
-    double best_overall_efficiency;
-    /**
-     * Thrust coefficient of best efficiency (C_T)_ηB, Eq. (28).
-     */
-    double thrust_coefficient_at_best_efficiency;
-    /**
-     * Normalised thrust τ = C_T/(C_T)_ηB, Eq. (22).
-     */
-    double normalised_thrust;
-    /**
-     * η_o read from the engine map (Eq. 24 or C1) at this thrust, before deterioration.
-     */
-    double map_overall_efficiency;
-    /**
-     * η_o before deterioration, consistent with the fuel flow by Eq. (1) (equal to
-     * map_overall_efficiency except at flight idle).
-     */
-    double overall_efficiency;
-    /**
-     * In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
-     */
-    double overall_efficiency_in_service;
-    /**
-     * Total fuel mass flow, Eq. (19) or flight idle, kg/s.
+     * Total fuel flow in the mode, kg/s.
      */
     double fuel_flow_kg_s;
     /**
-     * Flight-idle fuel flow at this flight level, Eq. (65), kg/s.
+     * Fuel burnt over the ICAO time in mode, kg.
      */
-    double flight_idle_fuel_flow_kg_s;
+    double fuel_kg;
+} PsmLtoMode;
+
+/**
+ * The airborne part of the ICAO LTO cycle (Section 8): take-off, climb-out, approach.
+ */
+typedef struct PsmLto {
     /**
-     * 1 when the fuel flow was set to flight idle (Section 7), else 0.
+     * Take-off: 100 % thrust for 0.7 min.
      */
-    uint32_t flight_idle;
+    struct PsmLtoMode take_off;
     /**
-     * Out-of-model conditions: a bit-set of `PsmModelFlag` values (0 = none).
+     * Climb-out: 85 % thrust for 2.2 min (fuel flow 0.82 of take-off).
      */
-    uint32_t model_flags;
+    struct PsmLtoMode climb_out;
     /**
-     * Iterations of the mass-loss term of Eq. (13).
+     * Approach and landing: 30 % thrust for 4.0 min (fuel flow 0.28 of take-off).
      */
-    uint32_t iterations;
-} PsmPointResult;
+    struct PsmLtoMode approach;
+    /**
+     * Fuel of the three modes together, kg.
+     */
+    double airborne_fuel_kg;
+} PsmLto;
+
+/**
+ * Properties of air at a static pressure and temperature.
+ */
+typedef struct PsmAirProperties {
+    /**
+     * Density ρ = p/(ℜT), kg/m³.
+     */
+    double density_kg_m3;
+    /**
+     * Speed of sound a = (γℜT)^½, m/s.
+     */
+    double speed_of_sound_m_s;
+    /**
+     * Dynamic viscosity by Sutherland's law, Pa·s.
+     */
+    double dynamic_viscosity_pa_s;
+} PsmAirProperties;
+
+/**
+ * One flight condition's speeds and pressures (Appendix B).
+ */
+typedef struct PsmAirspeeds {
+    /**
+     * Flight Mach number.
+     */
+    double mach;
+    /**
+     * True airspeed, Eq. (B4), m/s.
+     */
+    double true_airspeed_m_s;
+    /**
+     * Calibrated airspeed (ISA sea-level reference), Eqs (B1) and (B6), m/s.
+     */
+    double calibrated_airspeed_m_s;
+    /**
+     * Equivalent airspeed, Eq. (B7), m/s.
+     */
+    double equivalent_airspeed_m_s;
+    /**
+     * Impact pressure p₀ − p, Eq. (B1), Pa.
+     */
+    double impact_pressure_pa;
+    /**
+     * Dynamic pressure (γ/2) p M², Pa.
+     */
+    double dynamic_pressure_pa;
+} PsmAirspeeds;
 
 /**
  * Options of `psm_flight_run`. Start from `psm_flight_options_default`.
@@ -1393,160 +1544,239 @@ typedef struct PsmFlightSummary {
     char warnings[512];
 } PsmFlightSummary;
 
-/**
- * One mode of the ICAO LTO cycle for one aircraft (all engines).
- */
-typedef struct PsmLtoMode {
-    /**
-     * Thrust as a fraction of maximum take-off thrust.
-     */
-    double thrust_fraction;
-    /**
-     * Fuel flow as a fraction of the maximum take-off fuel flow.
-     */
-    double fuel_flow_fraction;
-    /**
-     * ICAO time in mode, s.
-     */
-    double time_s;
-    /**
-     * Total thrust in the mode (static, ISA sea level), N.
-     */
-    double thrust_n;
-    /**
-     * Total fuel flow in the mode, kg/s.
-     */
-    double fuel_flow_kg_s;
-    /**
-     * Fuel burnt over the ICAO time in mode, kg.
-     */
-    double fuel_kg;
-} PsmLtoMode;
-
-/**
- * The airborne part of the ICAO LTO cycle (Section 8): take-off, climb-out, approach.
- */
-typedef struct PsmLto {
-    /**
-     * Take-off: 100 % thrust for 0.7 min.
-     */
-    struct PsmLtoMode take_off;
-    /**
-     * Climb-out: 85 % thrust for 2.2 min (fuel flow 0.82 of take-off).
-     */
-    struct PsmLtoMode climb_out;
-    /**
-     * Approach and landing: 30 % thrust for 4.0 min (fuel flow 0.28 of take-off).
-     */
-    struct PsmLtoMode approach;
-    /**
-     * Fuel of the three modes together, kg.
-     */
-    double airborne_fuel_kg;
-} PsmLto;
-
-/**
- * The operating envelope of one aircraft at one mass, ISA deviation and Mach number.
- * Flight levels are pressure altitudes in hundreds of feet. A `has_*` field of 0 means
- * the quantity has no value (no solution), and the value field is then NaN.
- */
-typedef struct PsmEnvelope {
-    /**
-     * Lowest static pressure on the 1.3 g manoeuvre boundary at this Mach, Eq. (47), Pa.
-     */
-    double manoeuvre_min_pressure_pa;
-    /**
-     * Highest flight level on the manoeuvre boundary at this Mach (Eqs 47, 50–51).
-     */
-    double manoeuvre_max_flight_level;
-    /**
-     * Mach number of the aerodynamic ceiling (maximum of Eq. 47, Appendix D).
-     */
-    double aerodynamic_ceiling_mach;
-    /**
-     * Flight level of the aerodynamic ceiling.
-     */
-    double aerodynamic_ceiling_flight_level;
-    /**
-     * Mach number of the aerodynamic ceiling by Eq. (52): 1.035 M_DO.
-     */
-    double aerodynamic_ceiling_approx_mach;
-    /**
-     * Flight level of the aerodynamic ceiling by Eq. (53).
-     */
-    double aerodynamic_ceiling_approx_flight_level;
-    /**
-     * 1 if the aircraft can climb at 300 ft/min somewhere from FL 0 to FL 650 at this
-     * Mach number, else 0.
-     */
-    uint32_t has_service_ceiling;
-    /**
-     * 1 if Eqs (E7)–(E13) have a solution, else 0.
-     */
-    uint32_t has_service_ceiling_approx;
-    /**
-     * Service ceiling at this Mach (exact, Eq. E2: 300 ft/min residual climb); 650
-     * if it climbs that well everywhere.
-     */
-    double service_ceiling_flight_level;
-    /**
-     * Approximate service ceiling at M_DO, Eqs (E7)–(E13).
-     */
-    double service_ceiling_approx_flight_level;
-    /**
-     * Cabin-pressure limit: the maximum certified flight level (FL)_MO (Section 5.3).
-     */
-    double cabin_pressure_flight_level;
-    /**
-     * Maximum operating equivalent airspeed (V_EAS)_MO, Eq. (63), m/s.
-     */
-    double max_eas_m_s;
-    /**
-     * 1 if this Mach number is at or below M_MO (so a lowest flight level exists).
-     */
-    uint32_t has_max_speed_min_flight_level;
-    /**
-     * Padding; always 0.
-     */
-    uint32_t reserved;
-    /**
-     * Lowest flight level allowed at this Mach by (V_EAS)_MO and M_MO (Eqs 59–63).
-     */
-    double max_speed_min_flight_level;
-    /**
-     * Mach number of the EAS/Mach crossover (M_MO), Eq. (62).
-     */
-    double crossover_mach;
-    /**
-     * Flight level of the EAS/Mach crossover, Eq. (62).
-     */
-    double crossover_flight_level;
-    /**
-     * Lowest flight level at which this Mach is within 250 kt CAS (Eq. 64; the limit
-     * applies below FL100 only).
-     */
-    double atc_min_flight_level;
-    /**
-     * Design-optimum mass 0.8 MTOM, kg.
-     */
-    double design_optimum_mass_kg;
-    /**
-     * Design-optimum Mach number M_DO.
-     */
-    double design_optimum_mach;
-    /**
-     * Design-optimum static pressure, Eq. (48), Pa.
-     */
-    double design_optimum_pressure_pa;
-    /**
-     * Design-optimum flight level.
-     */
-    double design_optimum_flight_level;
-} PsmEnvelope;
-
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * A short, static description of a status code ("unknown status" for any other
+ * number). Never NULL; the string lives as long as the program.
+ */
+const char *psm_status_string(uint32_t status);
+
+/**
+ * The message of the last failed call on this thread: which function, which argument
+ * or field, the value and the allowed range. "" before any failure. Successful calls
+ * leave it unchanged, so read it right after a status other than `PSM_OK`.
+ *
+ * Never NULL. The pointer stays valid for the life of the calling thread; the text is
+ * overwritten by the next failing call on the same thread. Thread-safe (per thread).
+ */
+const char *psm_last_error_message(void);
+
+/**
+ * The library's version string, "MAJOR.MINOR.PATCH" (compare with
+ * `PSM_VERSION_STRING`). Never NULL; static.
+ */
+const char *psm_version(void);
+
+/**
+ * The library's version as MAJOR·10000 + MINOR·100 + PATCH (compare with
+ * `PSM_VERSION_NUMBER` to check that the header and the loaded library agree).
+ */
+uint32_t psm_version_number(void);
+
+/**
+ * Number of aircraft types in the embedded database (Tables 1 and 2: 67).
+ */
+size_t psm_database_count(void);
+
+/**
+ * The ICAO type code of the embedded aircraft at `index` (0 ≤ index <
+ * `psm_database_count()`), in database order.
+ *
+ * On success `*code` points to a static NUL-terminated string (never freed).
+ *
+ * # Safety
+ * `code` must be NULL or point to writable storage for one pointer.
+ */
+PsmStatus psm_database_code(size_t index, const char **code);
+
+/**
+ * Creates an aircraft from its ICAO type code in the embedded database
+ * (case-insensitive, e.g. "A320").
+ *
+ * On success `*aircraft` is a new handle owned by the caller (release it with
+ * `psm_aircraft_free`); on failure it is left unchanged. An unknown code gives
+ * `PSM_ERR_UNKNOWN_AIRCRAFT` with suggestions in the message.
+ *
+ * # Safety
+ * `code` must be NULL or a NUL-terminated string; `aircraft` NULL or writable.
+ */
+PsmStatus psm_aircraft_new(const char *code, struct PsmAircraft **aircraft);
+
+/**
+ * Creates an aircraft from a user CSV file with the columns of data/aircraft.csv
+ * (every value range-checked) and a type code in it.
+ *
+ * On success `*aircraft` is a new handle owned by the caller; on failure it is left
+ * unchanged. `PSM_ERR_IO` if the file cannot be read, `PSM_ERR_BAD_DATA` if a row
+ * is malformed (the message names row, column and value), `PSM_ERR_UNKNOWN_AIRCRAFT`
+ * if the code is not in the file.
+ *
+ * # Safety
+ * `path` and `code` must be NULL or NUL-terminated strings; `aircraft` NULL or
+ * writable.
+ */
+PsmStatus psm_aircraft_from_csv(const char *path, const char *code, struct PsmAircraft **aircraft);
+
+/**
+ * Releases an aircraft handle. NULL is a no-op. The handle must not be used after
+ * this, nor freed twice; no other thread may be using it.
+ *
+ * # Safety
+ * `aircraft` must be NULL or a live handle from `psm_aircraft_new`/`_from_csv`.
+ */
+void psm_aircraft_free(struct PsmAircraft *aircraft);
+
+/**
+ * The ICAO type code of an aircraft. On success `*code` points to a NUL-terminated
+ * string owned by the handle, valid until `psm_aircraft_free`.
+ *
+ * # Safety
+ * `aircraft` must be NULL or a live handle; `code` NULL or writable.
+ */
+PsmStatus psm_aircraft_code(const struct PsmAircraft *aircraft, const char **code);
+
+/**
+ * Every value of an aircraft's record and the derived quantities.
+ *
+ * # Safety
+ * `aircraft` must be NULL or a live handle; `info` NULL or writable.
+ */
+PsmStatus psm_aircraft_info(const struct PsmAircraft *aircraft, struct PsmAircraftInfo *info);
+
+/**
+ * Steady, level, still-air flight in ISA with constant gravity at a mass (kg), Mach
+ * number and flight level; every other field zero. Values are checked when the state
+ * is evaluated, not here.
+ */
+struct PsmFlightState psm_flight_state_steady(double mass_kg, double mach, double flight_level);
+
+/**
+ * The default options: deterioration 0.975, LCV 43.13 MJ/kg, flight-idle floor on,
+ * local gravity when a latitude is given.
+ */
+struct PsmOptions psm_options_default(void);
+
+/**
+ * Evaluates one flight point (Sections 2–7): lift, drag, thrust, engine efficiency and
+ * fuel flow. On success `*result` is written; on failure it is left unchanged and the
+ * status says why (`PSM_ERR_OUT_OF_RANGE` names the field, value and range).
+ *
+ * Thread-safe: `aircraft` is only read.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
+                       const struct PsmFlightState *state,
+                       const struct PsmOptions *options,
+                       struct PsmPointResult *result);
+
+/**
+ * Evaluates `count` points given as columns (struct of arrays). This is the fast path.
+ *
+ * `output->status[i]` is written for every row; the other wanted columns get the row's
+ * values, or NaN/0 when its status is not `PSM_OK`. Returns `PSM_OK` when every row
+ * succeeded, `PSM_ERR_ROWS_FAILED` when some did (the message describes the first),
+ * and another status, with nothing written, when the arguments themselves are bad
+ * (NULL, a missing or contradictory column, a 0/1 flag out of range).
+ *
+ * Input and output arrays must not overlap. Thread-safe: `aircraft` is only read, so
+ * several threads may each evaluate their own slice of a large batch.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type; every non-NULL column must hold
+ * (or have room for) `count` values.
+ */
+PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
+                             const struct PsmOptions *options,
+                             size_t count,
+                             const struct PsmBatchInput *input,
+                             const struct PsmBatchOutput *output);
+
+/**
+ * Evaluates `count` points given as an array of `PsmFlightState` into an array of
+ * `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
+ * fail get NaN in every double field and 0 in every integer field. Returns as
+ * `psm_evaluate_batch` does.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type; `states`, `results` and `statuses`
+ * must each hold (or have room for) `count` elements and must not overlap.
+ */
+PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
+                             const struct PsmOptions *options,
+                             size_t count,
+                             const struct PsmFlightState *states,
+                             struct PsmPointResult *results,
+                             uint32_t *statuses);
+
+/**
+ * Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
+ * relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
+ * every error of `psm_evaluate` can occur. On success `*limit_flags` is a bit-set of
+ * `PsmLimitFlag` values (0: within every limit).
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
+                           const struct PsmFlightState *state,
+                           const struct PsmOptions *options,
+                           uint32_t relaxed,
+                           uint32_t *limit_flags);
+
+/**
+ * The envelope at a mass (kg), a constant ISA deviation (K) and a Mach number
+ * (`relaxed` = 1: footnote 12's 20 % relaxation). On success `*envelope` is written.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
+                       double mass_kg,
+                       double isa_deviation_k,
+                       uint32_t relaxed,
+                       double mach,
+                       struct PsmEnvelope *envelope);
+
+/**
+ * Maximum continuous climb thrust (Eq. E6, N) and the residual rate of climb at that
+ * thrust in level, constant-speed flight (Eq. 54/E1, m/s) at a mass (kg), ISA
+ * deviation (K), Mach number and flight level. Both outputs are written on success.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
+                               double mass_kg,
+                               double isa_deviation_k,
+                               uint32_t relaxed,
+                               double mach,
+                               double flight_level,
+                               double *max_climb_thrust_n,
+                               double *residual_climb_rate_m_s);
+
+/**
+ * Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with
+ * Table 1, kg/s.
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
+                                    double flight_level,
+                                    double *fuel_flow_kg_s);
+
+/**
+ * Fuel flows and fuel of the airborne ICAO LTO modes (Section 8, Table 1 values).
+ *
+ * # Safety
+ * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
+ */
+PsmStatus psm_lto(const struct PsmAircraft *aircraft, struct PsmLto *lto);
 
 /**
  * Static pressure at a flight level (−20 to 650), Eqs (50)–(51) solved for p, Pa.
@@ -1632,115 +1862,6 @@ PsmStatus psm_airspeeds_from_equivalent_airspeed(double equivalent_airspeed_m_s,
                                                  struct PsmAirspeeds *airspeeds);
 
 /**
- * Number of aircraft types in the embedded database (Tables 1 and 2: 67).
- */
-size_t psm_database_count(void);
-
-/**
- * The ICAO type code of the embedded aircraft at `index` (0 ≤ index <
- * `psm_database_count()`), in database order.
- *
- * On success `*code` points to a static NUL-terminated string (never freed).
- *
- * # Safety
- * `code` must be NULL or point to writable storage for one pointer.
- */
-PsmStatus psm_database_code(size_t index, const char **code);
-
-/**
- * Creates an aircraft from its ICAO type code in the embedded database
- * (case-insensitive, e.g. "A320").
- *
- * On success `*aircraft` is a new handle owned by the caller (release it with
- * `psm_aircraft_free`); on failure it is left unchanged. An unknown code gives
- * `PSM_ERR_UNKNOWN_AIRCRAFT` with suggestions in the message.
- *
- * # Safety
- * `code` must be NULL or a NUL-terminated string; `aircraft` NULL or writable.
- */
-PsmStatus psm_aircraft_new(const char *code, struct PsmAircraft **aircraft);
-
-/**
- * Creates an aircraft from a user CSV file with the columns of data/aircraft.csv
- * (every value range-checked) and a type code in it.
- *
- * On success `*aircraft` is a new handle owned by the caller; on failure it is left
- * unchanged. `PSM_ERR_IO` if the file cannot be read, `PSM_ERR_BAD_DATA` if a row
- * is malformed (the message names row, column and value), `PSM_ERR_UNKNOWN_AIRCRAFT`
- * if the code is not in the file.
- *
- * # Safety
- * `path` and `code` must be NULL or NUL-terminated strings; `aircraft` NULL or
- * writable.
- */
-PsmStatus psm_aircraft_from_csv(const char *path, const char *code, struct PsmAircraft **aircraft);
-
-/**
- * Releases an aircraft handle. NULL is a no-op. The handle must not be used after
- * this, nor freed twice; no other thread may be using it.
- *
- * # Safety
- * `aircraft` must be NULL or a live handle from `psm_aircraft_new`/`_from_csv`.
- */
-void psm_aircraft_free(struct PsmAircraft *aircraft);
-
-/**
- * The ICAO type code of an aircraft. On success `*code` points to a NUL-terminated
- * string owned by the handle, valid until `psm_aircraft_free`.
- *
- * # Safety
- * `aircraft` must be NULL or a live handle; `code` NULL or writable.
- */
-PsmStatus psm_aircraft_code(const struct PsmAircraft *aircraft, const char **code);
-
-/**
- * Every value of an aircraft's record and the derived quantities.
- *
- * # Safety
- * `aircraft` must be NULL or a live handle; `info` NULL or writable.
- */
-PsmStatus psm_aircraft_info(const struct PsmAircraft *aircraft, struct PsmAircraftInfo *info);
-
-/**
- * Evaluates `count` points given as columns (struct of arrays). This is the fast path.
- *
- * `output->status[i]` is written for every row; the other wanted columns get the row's
- * values, or NaN/0 when its status is not `PSM_OK`. Returns `PSM_OK` when every row
- * succeeded, `PSM_ERR_ROWS_FAILED` when some did (the message describes the first),
- * and another status, with nothing written, when the arguments themselves are bad
- * (NULL, a missing or contradictory column, a 0/1 flag out of range).
- *
- * Input and output arrays must not overlap. Thread-safe: `aircraft` is only read, so
- * several threads may each evaluate their own slice of a large batch.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type; every non-NULL column must hold
- * (or have room for) `count` values.
- */
-PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
-                             const struct PsmOptions *options,
-                             size_t count,
-                             const struct PsmBatchInput *input,
-                             const struct PsmBatchOutput *output);
-
-/**
- * Evaluates `count` points given as an array of `PsmFlightState` into an array of
- * `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
- * fail get NaN in every double field and 0 in every integer field. Returns as
- * `psm_evaluate_batch` does.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type; `states`, `results` and `statuses`
- * must each hold (or have room for) `count` elements and must not overlap.
- */
-PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
-                             const struct PsmOptions *options,
-                             size_t count,
-                             const struct PsmFlightState *states,
-                             struct PsmPointResult *results,
-                             uint32_t *statuses);
-
-/**
  * The default flight options: default model options, a 30-s window, no LTO
  * substitution, no envelope filter, no taxi fuel.
  */
@@ -1769,127 +1890,6 @@ PsmStatus psm_flight_run(const struct PsmAircraft *aircraft,
                          const struct PsmFlightInput *input,
                          const struct PsmFlightOutput *output,
                          struct PsmFlightSummary *summary);
-
-/**
- * Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with
- * Table 1, kg/s.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
-                                    double flight_level,
-                                    double *fuel_flow_kg_s);
-
-/**
- * Fuel flows and fuel of the airborne ICAO LTO modes (Section 8, Table 1 values).
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_lto(const struct PsmAircraft *aircraft, struct PsmLto *lto);
-
-/**
- * Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
- * relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
- * every error of `psm_evaluate` can occur. On success `*limit_flags` is a bit-set of
- * `PsmLimitFlag` values (0: within every limit).
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
-                           const struct PsmFlightState *state,
-                           const struct PsmOptions *options,
-                           uint32_t relaxed,
-                           uint32_t *limit_flags);
-
-/**
- * The envelope at a mass (kg), a constant ISA deviation (K) and a Mach number
- * (`relaxed` = 1: footnote 12's 20 % relaxation). On success `*envelope` is written.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
-                       double mass_kg,
-                       double isa_deviation_k,
-                       uint32_t relaxed,
-                       double mach,
-                       struct PsmEnvelope *envelope);
-
-/**
- * Maximum continuous climb thrust (Eq. E6, N) and the residual rate of climb at that
- * thrust in level, constant-speed flight (Eq. 54/E1, m/s) at a mass (kg), ISA
- * deviation (K), Mach number and flight level. Both outputs are written on success.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
-                               double mass_kg,
-                               double isa_deviation_k,
-                               uint32_t relaxed,
-                               double mach,
-                               double flight_level,
-                               double *max_climb_thrust_n,
-                               double *residual_climb_rate_m_s);
-
-/**
- * Steady, level, still-air flight in ISA with constant gravity at a mass (kg), Mach
- * number and flight level; every other field zero. Values are checked when the state
- * is evaluated, not here.
- */
-struct PsmFlightState psm_flight_state_steady(double mass_kg, double mach, double flight_level);
-
-/**
- * The default options: deterioration 0.975, LCV 43.13 MJ/kg, flight-idle floor on,
- * local gravity when a latitude is given.
- */
-struct PsmOptions psm_options_default(void);
-
-/**
- * Evaluates one flight point (Sections 2–7): lift, drag, thrust, engine efficiency and
- * fuel flow. On success `*result` is written; on failure it is left unchanged and the
- * status says why (`PSM_ERR_OUT_OF_RANGE` names the field, value and range).
- *
- * Thread-safe: `aircraft` is only read.
- *
- * # Safety
- * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
- */
-PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
-                       const struct PsmFlightState *state,
-                       const struct PsmOptions *options,
-                       struct PsmPointResult *result);
-
-/**
- * A short, static description of a status code ("unknown status" for any other
- * number). Never NULL; the string lives as long as the program.
- */
-const char *psm_status_string(uint32_t status);
-
-/**
- * The message of the last failed call on this thread: which function, which argument
- * or field, the value and the allowed range. "" before any failure. Successful calls
- * leave it unchanged, so read it right after a status other than `PSM_OK`.
- *
- * Never NULL. The pointer stays valid for the life of the calling thread; the text is
- * overwritten by the next failing call on the same thread. Thread-safe (per thread).
- */
-const char *psm_last_error_message(void);
-
-/**
- * The library's version string, "MAJOR.MINOR.PATCH" (compare with
- * `PSM_VERSION_STRING`). Never NULL; static.
- */
-const char *psm_version(void);
-
-/**
- * The library's version as MAJOR·10000 + MINOR·100 + PATCH (compare with
- * `PSM_VERSION_NUMBER` to check that the header and the loaded library agree).
- */
-uint32_t psm_version_number(void);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -14,17 +14,29 @@
 //! * optional inputs are selected explicitly (`*_kind`, `has_*`, or a NULL batch
 //!   column), never by a NaN sentinel.
 
-pub mod air_data;
-pub mod aircraft;
-pub mod args;
-pub mod batch;
-pub mod flags;
-pub mod flight;
-pub mod fuel;
-pub mod limits;
-pub mod point;
+// Declared in the order of the header (cbindgen follows it): errors and version first,
+// then the aircraft, one point, many points, limits, fuel, air data, the whole flight.
 pub mod status;
+
 pub mod version;
+
+pub mod args;
+
+pub mod aircraft;
+
+pub mod point;
+
+pub mod flags;
+
+pub mod batch;
+
+pub mod limits;
+
+pub mod fuel;
+
+pub mod air_data;
+
+pub mod flight;
 
 pub use air_data::*;
 pub use aircraft::*;
