@@ -492,3 +492,16 @@ fn bad_arguments_are_statuses_and_write_nothing() {
     assert_eq!((sum.points, sum.trip_fuel_kg), (0, 0.0));
     free(h);
 }
+
+#[test]
+fn default_flight_options_are_the_cores() {
+    let o = psm_flight_options_default();
+    let d = TrajectoryOptions::default();
+    assert_eq!(o.smoothing_window_s, d.smoothing_window_s);
+    assert_eq!(o.smoothing_window_s, 30.0);
+    assert_eq!(
+        (o.lto, o.filter_envelope, o.taxi_fuel, o.reserved),
+        (0, 0, 0, 0)
+    );
+    assert_eq!(o.model, psm_options_default());
+}
