@@ -86,7 +86,7 @@ pub fn zero_lift_and_induced(aircraft: &Aircraft, reynolds_number: f64) -> (f64,
 pub fn wave_drag(aircraft: &Aircraft, lift_coefficient: f64, mach: f64) -> (f64, f64, f64) {
     let r = &aircraft.record;
     let cos = aircraft.cos_sweep;
-    let m_cc = r.m_tf - lift_coefficient * (0.10 / (cos * cos));
+    let m_cc = r.m_tf - 0.10 * lift_coefficient / (cos * cos);
     let x = mach * cos / m_cc;
     let cos3 = cos * cos * cos;
     let cd_w = if x <= r.j_2 {
