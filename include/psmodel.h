@@ -209,10 +209,6 @@ enum PsmModelFlag
      * Lift coefficient above the low-speed maximum usable value 1.8 (C_L)_DO (Eq. D5).
      */
     PSM_MODEL_FLAG_LIFT_ABOVE_MAXIMUM = (1 << 8),
-    /**
-     * A climb gradient |sin θ| ≥ 1 was requested.
-     */
-    PSM_MODEL_FLAG_CLIMB_GRADIENT_CLIPPED = (1 << 9),
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

@@ -27,11 +27,9 @@ impl ModelFlags {
     pub const MASS_LOSS_NOT_CONVERGED: ModelFlags = ModelFlags(1 << 7);
     /// Lift coefficient above the low-speed maximum usable value 1.8 (C_L)_DO (Eq. D5).
     pub const LIFT_ABOVE_MAXIMUM: ModelFlags = ModelFlags(1 << 8);
-    /// Climb gradient |sin θ| ≥ 1 was requested: rate of climb exceeds the airspeed.
-    pub const CLIMB_GRADIENT_CLIPPED: ModelFlags = ModelFlags(1 << 9);
 
     /// Every flag with its short name, in bit order (for text output and docs).
-    pub const ALL: [(ModelFlags, &'static str); 10] = [
+    pub const ALL: [(ModelFlags, &'static str); 9] = [
         (Self::MACH_BELOW_RANGE, "mach_below_range"),
         (Self::MACH_ABOVE_MMO, "mach_above_mmo"),
         (Self::THRUST_BELOW_EQ24_RANGE, "thrust_below_eq24_range"),
@@ -41,7 +39,6 @@ impl ModelFlags {
         (Self::BELOW_CLEAN_ALTITUDE, "below_clean_altitude"),
         (Self::MASS_LOSS_NOT_CONVERGED, "mass_loss_not_converged"),
         (Self::LIFT_ABOVE_MAXIMUM, "lift_above_maximum"),
-        (Self::CLIMB_GRADIENT_CLIPPED, "climb_gradient_clipped"),
     ];
 
     pub const fn empty() -> Self {

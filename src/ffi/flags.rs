@@ -27,8 +27,6 @@ pub enum PsmModelFlag {
     MassLossNotConverged = 1 << 7,
     /// Lift coefficient above the low-speed maximum usable value 1.8 (C_L)_DO (Eq. D5).
     LiftAboveMaximum = 1 << 8,
-    /// A climb gradient |sin θ| ≥ 1 was requested.
-    ClimbGradientClipped = 1 << 9,
 }
 
 /// Bits of a limit-flags value: the operating limits (Section 5) a point violates.
@@ -54,7 +52,7 @@ pub enum PsmLimitFlag {
 
 impl PsmModelFlag {
     /// Every C flag with the core flag's short name (the C name is its upper case).
-    pub const ALL: [(PsmModelFlag, &'static str); 10] = [
+    pub const ALL: [(PsmModelFlag, &'static str); 9] = [
         (PsmModelFlag::MachBelowRange, "mach_below_range"),
         (PsmModelFlag::MachAboveMmo, "mach_above_mmo"),
         (
@@ -73,7 +71,6 @@ impl PsmModelFlag {
             "mass_loss_not_converged",
         ),
         (PsmModelFlag::LiftAboveMaximum, "lift_above_maximum"),
-        (PsmModelFlag::ClimbGradientClipped, "climb_gradient_clipped"),
     ];
 }
 
@@ -106,7 +103,6 @@ const _: () = {
         PsmModelFlag::MassLossNotConverged as u32 == ModelFlags::MASS_LOSS_NOT_CONVERGED.bits()
     );
     assert!(PsmModelFlag::LiftAboveMaximum as u32 == ModelFlags::LIFT_ABOVE_MAXIMUM.bits());
-    assert!(PsmModelFlag::ClimbGradientClipped as u32 == ModelFlags::CLIMB_GRADIENT_CLIPPED.bits());
     assert!(PsmModelFlag::ALL.len() == ModelFlags::ALL.len());
     assert!(PsmLimitFlag::Manoeuvre as u32 == LimitFlags::MANOEUVRE.bits());
     assert!(PsmLimitFlag::Thrust as u32 == LimitFlags::THRUST.bits());
