@@ -176,13 +176,24 @@ fn output_csv_summary_json_and_plot() {
                 );
             }
             "ground" => assert_eq!(ff, 0.0),
+            // The take-off roll below 50 m/s: Section 8 take-off fuel flow (A320 2.15 kg/s).
+            "lto" => {
+                assert_eq!(status, "lto|take_off", "row {i}");
+                assert_eq!(&b[col("phase")], "take_off", "row {i}");
+                assert_eq!(ff, 2.15, "row {i}");
+            }
             "bridged" => assert!(num(b, "thrust_n").is_nan() && mass.is_finite()),
             other => panic!("row {i}: unexpected status {other}"),
         }
     }
     // The emptied altitude and the sample's duplicated row are the two bridged points.
     assert_eq!(statuses["bridged"], 2, "{statuses:?}");
-    assert_eq!(&out_rows[700][col("status")], "bridged|invalid_altitude");
+    assert_eq!(
+        &out_rows[700][col("status")],
+        "bridged|invalid_altitude:flight_level=missing (allowed -20..650)"
+    );
+    // Brake release to 97 kt: about 22 s of take-off roll.
+    assert!((20..25).contains(&statuses["lto"]), "{statuses:?}");
 
     // Summary JSON: the required keys, and the numbers agree with the CSV.
     let json: serde_json::Value =
@@ -249,8 +260,10 @@ fn mass_fraction_and_options() {
     let line = text.lines().find(|l| l.contains("initial mass")).unwrap();
     let m: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
     assert!((69_000.0..71_000.0).contains(&m), "{line}");
-    // The excerpt ends in the climb: the approach is added (Section 8).
-    assert!(text.contains("LTO added"), "{text}");
+    // The excerpt starts on the ground and ends in the climb: no part of the LTO cycle
+    // is added (an approach only after a record that ends descending).
+    assert!(!text.contains("LTO added"), "{text}");
+    assert!(text.contains("take_off"), "{text}");
 }
 
 #[test]

@@ -60,8 +60,8 @@ fn broken_rows_get_statuses_and_are_bridged() {
     lines[251] = "250,35000,0.78,row250".into(); // flight level in feet (wrong units)
     lines[301] = "abc,350,0.78,row300".into(); // unreadable time
     lines[351] = "350,362,0.78,row350".into(); // 1,200-ft spike
-    lines[451] = "460,320,0.78,row450".into(); // jumps ahead...
-    lines[452] = "451,349,0.78,row451".into(); // ...so these are out of order
+    lines[451] = "460,320,0.78,row450".into(); // stamped 9 s ahead (a forward glitch)
+    lines[452] = "451,349,0.78,row451".into(); // in order again, but 1,400 ft high
     lines.insert(602, "600,300,0.78,dup".into()); // duplicate of row 600 after it
     lines.drain(702..742); // a 40-s gap (rows 700..739)
     let t800 = lines[800].split(',').next().unwrap().to_string();
@@ -79,25 +79,56 @@ fn broken_rows_get_statuses_and_are_bridged() {
     assert_eq!(status_of(",row250"), Some(BadData::InvalidAltitude));
     assert_eq!(status_of(",row300"), Some(BadData::InvalidTime));
     assert_eq!(status_of(",row350"), Some(BadData::SpikeAltitude));
-    assert_eq!(status_of(",row451"), Some(BadData::TimeNotMonotonic));
+    assert_eq!(status_of(",row450"), Some(BadData::TimeNotMonotonic));
+    assert_eq!(status_of(",row451"), Some(BadData::SpikeAltitude));
     assert_eq!(status_of(",dup"), Some(BadData::DuplicateTime));
     assert_eq!(bridged(&out[799]), Some(BadData::InvalidSpeed), "short row");
-    // Rows 452..459 also come before 460 in time: all out of order; row 460 repeats the
-    // time 460; and row 450, stamped 460 with FL 320 where the neighbours say 332, is a
-    // spike.
+    // Each status names the field, its value and the range or the reference.
+    let text_of = |note: &str| {
+        let i = lines.iter().position(|l| l.ends_with(note)).unwrap() - 1;
+        out[i].status.to_string()
+    };
+    assert_eq!(
+        text_of(",row250"),
+        "bridged|invalid_altitude:flight_level=35000 (allowed -20..650)"
+    );
+    assert_eq!(
+        text_of(",row200"),
+        "bridged|invalid_speed:mach=78 (allowed 0..0.99)"
+    );
+    assert_eq!(
+        text_of(",row100"),
+        "bridged|invalid_speed:mach=missing (allowed 0..0.99)"
+    );
+    assert_eq!(
+        text_of(",row450"),
+        "bridged|time_not_monotonic:time_s=460 (next point at 451)"
+    );
+    assert_eq!(
+        text_of(",dup"),
+        "bridged|duplicate_time:time_s=600 (repeats the previous point)"
+    );
+    // FL 362 against the line through FL 350 (level until 400 s).
+    assert_eq!(
+        text_of(",row350"),
+        "bridged|spike_altitude:flight_level=362 (local fit 350 ±3)"
+    );
+    assert!(!text_of(",row350").contains(','));
+    // Row 450, stamped 460 between 449 and 451, is the outlier, not the nine rows after
+    // it that continue from 449 (row 460 is then no repeat of its time).
     let expected: std::collections::BTreeMap<String, u64> = [
-        ("duplicate_time", 2),
+        ("duplicate_time", 1),
         ("invalid_altitude", 2),
         ("invalid_speed", 3),
         ("invalid_time", 1),
         ("spike_altitude", 2),
-        ("time_not_monotonic", 9),
+        ("time_not_monotonic", 1),
     ]
     .iter()
     .map(|(k, v)| (k.to_string(), *v))
     .collect();
     assert_eq!(s.bridged_by_reason, expected);
-    assert_eq!(s.points_bridged, 19);
+    assert_eq!(s.points_bridged, 10);
     // The point after the gap says so; the gap was integrated across.
     let after = out.iter().find(|o| o.time_s == 740.0).unwrap();
     assert!(

@@ -2,8 +2,9 @@
 //! (like the paper's Figs 5–7), drawn as SVG from `psmodel::limits::Envelope`.
 
 use super::common::DatabaseArgs;
-use super::plot::{draw_envelope, EnvelopeCurves};
+use super::plot::{draw_envelope, Curve, EnvelopeCurves, Line};
 use psmodel::limits::{design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL};
+use psmodel::performance::CLEAN_CONFIGURATION_MIN_FL;
 use psmodel::Atmosphere;
 use std::path::PathBuf;
 
@@ -14,10 +15,10 @@ pub struct Args {
     #[arg(long)]
     pub aircraft: String,
     /// Mass as a fraction of the maximum take-off mass (Eq. 49).
-    #[arg(long, conflicts_with = "mass_kg")]
+    #[arg(long, conflicts_with = "mass_kg", allow_negative_numbers = true)]
     pub mass_fraction: Option<f64>,
     /// Mass, kg.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mass_kg: Option<f64>,
     /// Constant deviation from the ISA temperature, K.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -38,7 +39,17 @@ pub fn run(args: &Args) -> Result<(), String> {
     let db = args.database.load()?;
     let ac = db.get(&args.aircraft).map_err(|e| e.to_string())?;
     let mass_kg = match (args.mass_kg, args.mass_fraction) {
-        (Some(m), _) => m,
+        (Some(m), _) => {
+            ac.check_mass(m).map_err(|_| {
+                format!(
+                    "--mass-kg = {m} is invalid (allowed: {:.0} to {:.0} kg, 0.2 to 1.5 times the {} MTOM)",
+                    0.2 * ac.mtom_kg,
+                    1.5 * ac.mtom_kg,
+                    ac.icao()
+                )
+            })?;
+            m
+        }
         (None, Some(f)) if f.is_finite() && f > 0.0 && f <= 1.2 => f * ac.mtom_kg,
         (None, Some(f)) => {
             return Err(format!(
@@ -58,18 +69,28 @@ pub fn run(args: &Args) -> Result<(), String> {
     }
     let r = &ac.record;
     let m_max = (r.m_mo + 0.04).min(0.99);
-    let machs: Vec<f64> = (0..)
+    let mut machs: Vec<f64> = (0..)
         .map(|i| 0.2 + i as f64 * MACH_STEP)
         .take_while(|m| *m <= m_max + 1e-9)
         .collect();
+    // M_MO itself, where the manoeuvre boundary's range ends.
+    if let Some(k) = machs.iter().position(|m| *m > r.m_mo) {
+        if (machs[k - 1] - r.m_mo).abs() > 1e-9 {
+            machs.insert(k, r.m_mo);
+        }
+    }
     let fl_top = (r.fl_mo + 60.0).max(450.0);
     let within = |fl: f64| fl.is_finite() && (0.0..=fl_top).contains(&fl);
 
-    let manoeuvre: Vec<(f64, f64)> = machs
-        .iter()
-        .map(|&m| (m, env.manoeuvre_max_flight_level(m)))
-        .filter(|(_, fl)| within(*fl))
-        .collect();
+    // Appendix D's boundary holds above 3,000 ft and up to M_MO (Eq. D4): solid there,
+    // dashed beyond.
+    let (manoeuvre, manoeuvre_outside) = split_runs(
+        machs
+            .iter()
+            .map(|&m| (m, env.manoeuvre_max_flight_level(m)))
+            .filter(|(_, fl)| within(*fl)),
+        |(m, fl)| fl >= CLEAN_CONFIGURATION_MIN_FL && m <= r.m_mo + 1e-12,
+    );
     let ceiling: Vec<(f64, f64)> = machs
         .iter()
         .filter_map(|&m| env.service_ceiling_flight_level(m).map(|fl| (m, fl)))
@@ -92,38 +113,58 @@ pub fn run(args: &Args) -> Result<(), String> {
         .collect();
     let d = design_optimum(ac);
 
+    let curve = |label: String, segments: Vec<Vec<(f64, f64)>>, colour, line| Curve {
+        label,
+        segments,
+        colour,
+        line,
+    };
     let mut curves = vec![
-        (
-            "manoeuvre boundary, 1.3 g (Eq. 47)".to_string(),
+        curve(
+            "manoeuvre boundary, 1.3 g (Eq. 47, App. D)".to_string(),
             manoeuvre,
             0,
-            false,
+            Line::Thick,
         ),
-        (
+        curve(
+            "manoeuvre boundary outside App. D's range (below FL 30, above MMO)".to_string(),
+            manoeuvre_outside,
+            0,
+            Line::Dashed,
+        ),
+        curve(
             "service ceiling, 300 ft/min (Eq. E2)".to_string(),
-            ceiling,
+            vec![ceiling],
             1,
-            false,
+            Line::Thick,
         ),
-        (
+        curve(
             format!("cabin-pressure limit, FL {cabin:.0} (Eq. 58)"),
-            vec![(machs[0], cabin), (m_max, cabin)],
+            vec![vec![(machs[0], cabin), (m_max, cabin)]],
             2,
-            true,
+            Line::Thin,
         ),
-        (
+        curve(
             format!(
                 "VMO {:.0} kt EAS / MMO {:.2} (Eqs 59-63)",
                 env.max_eas_m_s() / psmodel::constants::KNOT_M_S,
                 r.m_mo
             ),
-            max_speed,
+            vec![max_speed],
             3,
-            false,
+            Line::Thick,
         ),
-        ("250 kt CAS below FL 100 (Eq. 64)".to_string(), atc, 4, true),
+        curve(
+            "250 kt CAS below FL 100 (Eq. 64)".to_string(),
+            vec![atc],
+            4,
+            Line::Thin,
+        ),
     ];
-    curves.retain(|c| c.1.len() >= 2);
+    for c in &mut curves {
+        c.segments.retain(|s| s.len() >= 2);
+    }
+    curves.retain(|c| !c.segments.is_empty());
     let title = format!(
         "{} operating envelope: {:.0} kg ({:.2} MTOM), ISA{:+.0} K{}",
         r.icao,
@@ -151,6 +192,60 @@ pub fn run(args: &Args) -> Result<(), String> {
         flight_level_range: (0.0, fl_top),
     };
     draw_envelope(&args.output, &plot)?;
-    println!("wrote {}", args.output.display());
-    Ok(())
+    super::flight::write_ignoring_broken_pipe(
+        &mut std::io::stdout().lock(),
+        &format!("wrote {}\n", args.output.display()),
+    )
+}
+
+type Polyline = Vec<(f64, f64)>;
+
+/// Splits a polyline into runs inside and outside a region; neighbouring runs share
+/// their end point so that the drawn line has no hole.
+fn split_runs(
+    points: impl Iterator<Item = (f64, f64)>,
+    inside: impl Fn((f64, f64)) -> bool,
+) -> (Vec<Polyline>, Vec<Polyline>) {
+    let (mut ins, mut outs): (Vec<Polyline>, Vec<Polyline>) = (vec![], vec![]);
+    let mut last: Option<((f64, f64), bool)> = None;
+    for p in points {
+        let here = inside(p);
+        let runs = if here { &mut ins } else { &mut outs };
+        match last {
+            Some((_, was)) if was == here => {
+                if let Some(run) = runs.last_mut() {
+                    run.push(p);
+                }
+            }
+            Some((q, _)) => runs.push(vec![q, p]),
+            None => runs.push(vec![p]),
+        }
+        last = Some((p, here));
+    }
+    (ins, outs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_share_their_ends() {
+        let pts = [
+            (0.0, 10.0),
+            (1.0, 40.0),
+            (2.0, 50.0),
+            (3.0, 20.0),
+            (4.0, 10.0),
+        ];
+        let (ins, outs) = split_runs(pts.into_iter(), |(_, y)| y >= 30.0);
+        assert_eq!(ins, vec![vec![(0.0, 10.0), (1.0, 40.0), (2.0, 50.0)]]);
+        assert_eq!(
+            outs,
+            vec![
+                vec![(0.0, 10.0)],
+                vec![(2.0, 50.0), (3.0, 20.0), (4.0, 10.0)]
+            ]
+        );
+    }
 }

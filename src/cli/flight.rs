@@ -5,9 +5,10 @@
 //! the file), and prints the summary.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
 use psmodel::trajectory::{ColumnMap, FlightProcessor, PointOutput, Summary, TrajectoryOptions};
-use std::io::{Read, Write};
+use std::io::{ErrorKind, Read, Write};
 use std::path::PathBuf;
 
 /// The embedded sample trajectory (see data/README.md and examples/make_sample_flight.rs).
@@ -23,11 +24,17 @@ pub struct Args {
     /// ICAO type code, e.g. A320 (see `psmodel aircraft`).
     #[arg(long)]
     pub aircraft: Option<String>,
-    /// Initial (take-off) mass, kg: the mass at the first row.
-    #[arg(long, conflicts_with = "initial_mass_fraction")]
+    /// Initial (take-off) mass, kg: the mass at the first row; with --lto and a record
+    /// that starts airborne in a climb, the mass at the start of the take-off added
+    /// before it (the first row then has this less the added fuel).
+    #[arg(
+        long,
+        conflicts_with = "initial_mass_fraction",
+        allow_negative_numbers = true
+    )]
     pub initial_mass_kg: Option<f64>,
     /// Initial mass as a fraction of the maximum take-off mass (Eq. 49).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub initial_mass_fraction: Option<f64>,
     /// Below FL 30 use the Section 8 (ICAO LTO) fuel flows, and add the parts of the LTO
     /// cycle missing from the record with the ICAO times.
@@ -39,12 +46,13 @@ pub struct Args {
     pub filter_envelope: bool,
     /// Width of the centred local-regression window for the derivatives (dFL/dt, dV/dt,
     /// dV_w/dt), s.
-    #[arg(long, default_value_t = psmodel::trajectory::DEFAULT_SMOOTHING_WINDOW_S)]
+    #[arg(long, default_value_t = psmodel::trajectory::DEFAULT_SMOOTHING_WINDOW_S, allow_negative_numbers = true)]
     pub smoothing_s: f64,
     /// Burn the ICAO idle fuel flow on the ground (taxi); default: no fuel on the ground.
     #[arg(long)]
     pub taxi_fuel: bool,
-    /// Write every input row with the results appended.
+    /// Write every input row with the results appended ('-': standard output; the
+    /// summary then goes to standard error).
     #[arg(short, long, value_name = "CSV")]
     pub output: Option<PathBuf>,
     /// Write the summary as JSON.
@@ -75,6 +83,9 @@ Output columns (after the input columns):
   mach, true_airspeed_m_s, rate_of_climb_m_s, lift_coefficient, drag_coefficient,
   lift_to_drag, thrust_n, overall_efficiency (in service, Eq. 66), fuel_flow_kg_s,
   mass_kg, fuel_burned_kg (cumulative), phase, limits, status
+  Input cells are copied as they are. A row with fewer fields than the header is
+  padded with empty cells, extra fields are kept after the status column; either way
+  its status ends in |field_count=N (header M).
 See docs/flight.md for the statuses, the phases and the smoothing.";
 
 /// Output columns appended after the input columns.
@@ -128,20 +139,39 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
     };
     let aircraft = db.get(&code).map_err(|e| e.to_string())?;
+    let mtom = aircraft.mtom_kg;
+    let (lo, hi) = (MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION);
     let initial_mass_kg = match (args.initial_mass_kg, args.initial_mass_fraction) {
-        (Some(m), _) => m,
-        (None, Some(f)) => {
-            if !(f.is_finite() && f > 0.0 && f <= 1.2) {
-                return Err(format!("--initial-mass-fraction = {f} is invalid (allowed: 0 < fraction <= 1.2 of MTOM)"));
+        (Some(m), _) => {
+            if !(m.is_finite() && m >= lo * mtom && m <= hi * mtom) {
+                return Err(format!(
+                    "--initial-mass-kg = {m} is invalid (allowed: {:.0} to {:.0} kg, {lo} to {hi} times the {code} MTOM of {mtom:.0} kg)",
+                    lo * mtom,
+                    hi * mtom
+                ));
             }
-            f * aircraft.mtom_kg
+            m
+        }
+        (None, Some(f)) => {
+            if !(f.is_finite() && (lo..=hi).contains(&f)) {
+                return Err(format!(
+                    "--initial-mass-fraction = {f} is invalid (allowed: {lo} to {hi} of MTOM)"
+                ));
+            }
+            f * mtom
         }
         (None, None) if sample => SAMPLE_INITIAL_MASS_KG,
         (None, None) => return Err("give --initial-mass-kg or --initial-mass-fraction".into()),
     };
+    let w = args.smoothing_s;
+    if !(w.is_finite() && (0.0..=3600.0).contains(&w)) {
+        return Err(format!(
+            "--smoothing-s = {w} is invalid (allowed: 0 to 3600 s; 0 means no smoothing)"
+        ));
+    }
     let options = TrajectoryOptions {
         model: args.options.options()?,
-        smoothing_window_s: args.smoothing_s,
+        smoothing_window_s: w,
         lto: args.lto,
         filter_envelope: args.filter_envelope,
         taxi_fuel: args.taxi_fuel,
@@ -151,7 +181,9 @@ pub fn run(args: &Args) -> Result<(), String> {
         Some(p) if p.as_os_str() == "-" => Box::new(std::io::stdin()),
         Some(p) => Box::new(std::fs::File::open(p).map_err(|e| format!("{}: {e}", p.display()))?),
     };
+    let to_stdout = args.output.as_ref().is_some_and(|p| p.as_os_str() == "-");
     let output: Option<Box<dyn Write>> = match &args.output {
+        Some(_) if to_stdout => Some(Box::new(std::io::BufWriter::new(std::io::stdout().lock()))),
         Some(p) => Some(Box::new(std::io::BufWriter::new(
             std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?,
         ))),
@@ -166,7 +198,6 @@ pub fn run(args: &Args) -> Result<(), String> {
             p.push(o);
         }
     })?;
-    print!("{}", summary.to_table());
     if let Some(p) = &args.summary_json {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
         std::fs::write(p, text + "\n").map_err(|e| format!("{}: {e}", p.display()))?;
@@ -174,12 +205,27 @@ pub fn run(args: &Args) -> Result<(), String> {
     if let (Some(path), Some(series)) = (&args.plot, &plot) {
         super::plot::draw_profile(path, series, &summary)?;
     }
-    Ok(())
+    let table = summary.to_table();
+    if to_stdout {
+        write_ignoring_broken_pipe(&mut std::io::stderr().lock(), &table)
+    } else {
+        write_ignoring_broken_pipe(&mut std::io::stdout().lock(), &table)
+    }
+}
+
+/// Writes `text`; a reader that has gone away (`psmodel flight | head -3`) is not an
+/// error.
+pub fn write_ignoring_broken_pipe(w: &mut impl Write, text: &str) -> Result<(), String> {
+    match w.write_all(text.as_bytes()).and_then(|()| w.flush()) {
+        Err(e) if e.kind() != ErrorKind::BrokenPipe => Err(format!("writing the output: {e}")),
+        _ => Ok(()),
+    }
 }
 
 /// Streams `input` through the trajectory processor into `output` (if any); `each`
 /// sees every result in order. Returns the summary. Fails only on a whole-file problem
-/// (unreadable file, unusable header); bad rows get a status.
+/// (unreadable file, unusable header); bad rows get a status. Every input cell is
+/// written back byte for byte (a cell that is not UTF-8 reads as missing).
 pub fn process(
     aircraft: &psmodel::Aircraft,
     initial_mass_kg: f64,
@@ -188,58 +234,135 @@ pub fn process(
     output: Option<impl Write>,
     mut each: impl FnMut(&PointOutput),
 ) -> Result<Summary, String> {
-    let mut reader = csv::ReaderBuilder::new()
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(input);
+    let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(input);
     let headers = reader
-        .headers()
+        .byte_headers()
         .map_err(|e| format!("reading the header: {e}"))?
         .clone();
-    let names: Vec<&str> = headers.iter().collect();
-    let map = ColumnMap::from_header(&names).map_err(|e| e.to_string())?;
+    let names: Vec<String> = headers
+        .iter()
+        .map(|h| String::from_utf8_lossy(h).into_owned())
+        .collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let map = ColumnMap::from_header(&refs).map_err(|e| e.to_string())?;
     for note in &map.notes {
         eprintln!("psmodel flight: {note}");
     }
-    let width = names.len();
+    let width = headers.len();
     let mut writer = output.map(|w| csv::WriterBuilder::new().flexible(true).from_writer(w));
-    if let Some(w) = writer.as_mut() {
-        let mut header: Vec<&str> = names.clone();
-        header.extend_from_slice(&OUTPUT_COLUMNS);
-        w.write_record(&header).map_err(|e| e.to_string())?;
-    }
-    let mut processor: FlightProcessor<csv::StringRecord> =
-        FlightProcessor::new(aircraft, initial_mass_kg, options).map_err(|e| e.to_string())?;
-    let mut write_ready = |p: &mut FlightProcessor<csv::StringRecord>| -> Result<(), String> {
-        while let Some((o, record)) = p.next_output() {
-            each(&o);
-            if let Some(w) = writer.as_mut() {
-                // Input columns as read (padded to the header's width), then the results.
-                let mut row: Vec<String> = (0..width)
-                    .map(|i| record.get(i).unwrap_or("").to_string())
-                    .collect();
-                row.extend(output_fields(&o));
-                w.write_record(&row).map_err(|e| e.to_string())?;
+    // A closed standard output (`-o - | head`) stops the writing, not the run.
+    let write_or_stop = |w: &mut Option<csv::Writer<_>>, row: &[&[u8]]| -> Result<(), String> {
+        if let Some(wr) = w.as_mut() {
+            if let Err(e) = wr.write_record(row) {
+                match e.kind() {
+                    csv::ErrorKind::Io(io) if io.kind() == ErrorKind::BrokenPipe => *w = None,
+                    _ => return Err(format!("writing the output: {e}")),
+                }
             }
         }
         Ok(())
     };
-    for (k, record) in reader.records().enumerate() {
-        let line = k + 2;
-        // A row the CSV reader cannot decode (e.g. invalid UTF-8) is kept as an empty row
-        // so that it still gets a status.
-        let record = record.unwrap_or_else(|e| {
-            eprintln!("psmodel flight: line {line}: {e}");
-            csv::StringRecord::new()
-        });
-        let sample = map.parse_row(|i| record.get(i));
-        processor.push(sample, record);
-        write_ready(&mut processor)?;
+    let mut header: Vec<&[u8]> = headers.iter().collect();
+    header.extend(OUTPUT_COLUMNS.iter().map(|c| c.as_bytes()));
+    write_or_stop(&mut writer, &header)?;
+    let mut processor: FlightProcessor<csv::ByteRecord> =
+        FlightProcessor::new(aircraft, initial_mass_kg, options).map_err(|e| e.to_string())?;
+    let mut odd_rows = 0u64;
+    let mut write_ready = |p: &mut FlightProcessor<csv::ByteRecord>,
+                           w: &mut Option<csv::Writer<_>>|
+     -> Result<(), String> {
+        while let Some((o, record)) = p.next_output() {
+            each(&o);
+            if w.is_none() {
+                continue;
+            }
+            let mut fields = output_fields(&o);
+            if record.len() != width {
+                fields[13].push_str(&format!("|field_count={} (header {width})", record.len()));
+            }
+            // Input cells as read (padded to the header's width), the results, then any
+            // fields beyond the header's.
+            let mut row: Vec<&[u8]> = (0..width).map(|i| record.get(i).unwrap_or(b"")).collect();
+            row.extend(fields.iter().map(|f| f.as_bytes()));
+            row.extend(record.iter().skip(width));
+            write_or_stop(w, &row)?;
+        }
+        Ok(())
+    };
+    let mut record = csv::ByteRecord::new();
+    loop {
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(format!("reading the trajectory: {e}")),
+        }
+        if record.len() != width {
+            odd_rows += 1;
+        }
+        let sample = map.parse_row(|i| record.get(i).and_then(|b| std::str::from_utf8(b).ok()));
+        processor.push(sample, record.clone());
+        write_ready(&mut processor, &mut writer)?;
     }
     processor.finish();
-    write_ready(&mut processor)?;
+    write_ready(&mut processor, &mut writer)?;
     if let Some(mut w) = writer {
-        w.flush().map_err(|e| e.to_string())?;
+        if let Err(e) = w.flush() {
+            if e.kind() != ErrorKind::BrokenPipe {
+                return Err(format!("writing the output: {e}"));
+            }
+        }
     }
-    Ok(processor.summary().clone())
+    let mut summary = processor.summary().clone();
+    if odd_rows > 0 {
+        summary.warnings.push(format!(
+            "{odd_rows} rows do not have the header's {width} fields (status field_count): \
+             short rows are padded with empty cells, extra fields are kept after the status column"
+        ));
+    }
+    Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pipe whose reader has gone after `room` bytes.
+    struct ClosedAfter {
+        room: usize,
+    }
+
+    impl Write for ClosedAfter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.room == 0 {
+                return Err(std::io::Error::from(ErrorKind::BrokenPipe));
+            }
+            let n = buf.len().min(self.room);
+            self.room -= n;
+            Ok(n)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_closed_reader_ends_the_writing_not_the_run() {
+        assert_eq!(
+            write_ignoring_broken_pipe(&mut ClosedAfter { room: 10 }, "Flight summary\n..."),
+            Ok(())
+        );
+        let a320 = psmodel::AircraftDatabase::embedded().get("A320").unwrap();
+        let mut seen = 0;
+        let summary = process(
+            a320,
+            SAMPLE_INITIAL_MASS_KG,
+            TrajectoryOptions::default(),
+            SAMPLE_FLIGHT_CSV.as_bytes(),
+            Some(ClosedAfter { room: 3000 }),
+            |_| seen += 1,
+        )
+        .unwrap();
+        assert_eq!((summary.points, seen), (6661, 6661));
+        assert!(summary.trip_fuel_kg > 4000.0);
+    }
 }

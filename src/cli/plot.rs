@@ -224,8 +224,22 @@ pub fn draw_profile(path: &Path, series: &ProfileSeries, summary: &Summary) -> R
     Ok(())
 }
 
-/// One curve: (label, (Mach, flight level) points, colour index, thin line).
-pub type Curve = (String, Vec<(f64, f64)>, usize, bool);
+/// How a curve is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Line {
+    Thick,
+    Thin,
+    /// Where a relation is used outside its stated range.
+    Dashed,
+}
+
+/// One curve: label, (Mach, flight level) polylines, colour index, line.
+pub struct Curve {
+    pub label: String,
+    pub segments: Vec<Vec<(f64, f64)>>,
+    pub colour: usize,
+    pub line: Line,
+}
 
 /// Every curve of the envelope chart, flight level against Mach.
 pub struct EnvelopeCurves {
@@ -271,14 +285,28 @@ pub fn draw_envelope(path: &Path, e: &EnvelopeCurves) -> Result<(), String> {
         .y_label_formatter(&|v| format!("{v:.0}"))
         .draw()
         .map_err(err)?;
-    for (label, points, colour, thin) in &e.curves {
-        let c = CURVE_COLOURS[*colour % CURVE_COLOURS.len()];
-        let style = ShapeStyle::from(&c).stroke_width(if *thin { 2 } else { 3 });
-        chart
-            .draw_series(LineSeries::new(points.clone(), style))
-            .map_err(err)?
-            .label(label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    for curve in &e.curves {
+        let c = CURVE_COLOURS[curve.colour % CURVE_COLOURS.len()];
+        let style =
+            ShapeStyle::from(&c).stroke_width(if curve.line == Line::Thick { 3 } else { 2 });
+        for (k, points) in curve.segments.iter().enumerate() {
+            let drawn = if curve.line == Line::Dashed {
+                chart.draw_series(DashedLineSeries::new(points.clone(), 9, 6, style))
+            } else {
+                chart.draw_series(LineSeries::new(points.clone(), style))
+            }
+            .map_err(err)?;
+            if k == 0 {
+                let dashed = curve.line == Line::Dashed;
+                // A dashed legend sample: two dashes; a solid one: the second covers the gap.
+                let second = if dashed { 15 } else { 9 };
+                drawn.label(curve.label.clone()).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (9, 0)], style)
+                        + PathElement::new(vec![(second, 0), (24, 0)], style)
+                });
+            }
+        }
     }
     for (label, m, fl) in &e.markers {
         let c = RGBColor(0, 0, 0);

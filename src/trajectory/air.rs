@@ -3,7 +3,7 @@
 
 use super::input::{Sample, Speed, Vertical};
 use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
-use super::status::BadData;
+use super::status::{BadData, BadPoint};
 use crate::air_data::mach_from_cas;
 use crate::atmosphere::{
     geometric_from_geopotential_m, pressure_altitude_m, pressure_from_flight_level,
@@ -70,42 +70,60 @@ fn heading_from_track(
     (track_deg + crab.to_degrees()).rem_euclid(360.0)
 }
 
-/// Checks a sample and derives its air state; the error names what is wrong.
-pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData> {
+/// Checks a sample and derives its air state; the error names the reason, the field,
+/// its value and the accepted range.
+pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoint> {
+    use BadData::*;
+    let bad = BadPoint::new;
     let fl = s.flight_level;
     if !finite_in(fl, -20.0, 650.0) {
-        return Err(BadData::InvalidAltitude);
+        return Err(bad(InvalidAltitude, "flight_level", fl, "-20..650"));
     }
     let temperature = match s.temperature {
         AirTemperature::Isa => AirTemperature::Isa,
         AirTemperature::IsaDeviation(d) if finite_in(d, -80.0, 80.0) => s.temperature,
         AirTemperature::Kelvin(t) if finite_in(t, 150.0, 350.0) => s.temperature,
-        _ => return Err(BadData::InvalidTemperature),
+        AirTemperature::IsaDeviation(d) => {
+            return Err(bad(InvalidTemperature, "isa_deviation_k", d, "-80..80"))
+        }
+        AirTemperature::Kelvin(t) => {
+            return Err(bad(InvalidTemperature, "air_temperature_k", t, "150..350"))
+        }
     };
     let t = temperature.at_flight_level(fl);
     if !finite_in(t, 150.0, 350.0) {
-        return Err(BadData::InvalidTemperature);
+        return Err(bad(InvalidTemperature, "air_temperature_k", t, "150..350"));
     }
     let p = pressure_from_flight_level(fl);
     let a = speed_of_sound_m_s(t);
     let latitude_deg = match s.latitude_deg {
         Some(lat) if finite_in(lat, -90.0, 90.0) => Some(lat),
-        Some(_) => return Err(BadData::InvalidLatitude),
+        Some(lat) => return Err(bad(InvalidLatitude, "latitude_deg", lat, "-90..90")),
         None => None,
     };
     let heading = match s.heading_deg {
         Some(h) if h.is_finite() => Some(h.rem_euclid(360.0)),
-        Some(_) => return Err(BadData::InvalidHeading),
+        Some(h) => return Err(bad(InvalidHeading, "heading_deg", h, "any finite angle")),
         None => None,
     };
     let track = match s.track_deg {
         Some(x) if x.is_finite() => Some(x.rem_euclid(360.0)),
-        Some(_) => return Err(BadData::InvalidTrack),
+        Some(x) => return Err(bad(InvalidTrack, "track_deg", x, "any finite angle")),
         None => None,
     };
     let wind = match s.wind {
         Some(w) if finite_in(w.speed_m_s, 0.0, MAX_WIND_M_S) && w.from_deg.is_finite() => Some(w),
-        Some(_) => return Err(BadData::InvalidWind),
+        Some(w) if !finite_in(w.speed_m_s, 0.0, MAX_WIND_M_S) => {
+            return Err(bad(InvalidWind, "wind_speed_m_s", w.speed_m_s, "0..200"))
+        }
+        Some(w) => {
+            return Err(bad(
+                InvalidWind,
+                "wind_direction_deg",
+                w.from_deg,
+                "any finite angle",
+            ))
+        }
         None => None,
     };
     let vertical = match s.vertical {
@@ -113,7 +131,22 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData
         Vertical::RateOfClimb(r) if finite_in(r, -150.0, 150.0) => s.vertical,
         // ±150 m/s is ±29,500 ft/min.
         Vertical::PressureAltitudeRate(r) if finite_in(r, -29_500.0, 29_500.0) => s.vertical,
-        _ => return Err(BadData::InvalidVerticalRate),
+        Vertical::RateOfClimb(r) => {
+            return Err(bad(
+                InvalidVerticalRate,
+                "rate_of_climb_m_s",
+                r,
+                "-150..150",
+            ))
+        }
+        Vertical::PressureAltitudeRate(r) => {
+            return Err(bad(
+                InvalidVerticalRate,
+                "vertical_rate_ft_min",
+                r,
+                "-29500..29500",
+            ))
+        }
     };
 
     let (speed_m_s, horizontal, groundspeed) = match s.speed {
@@ -122,25 +155,38 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadData
         Speed::CalibratedAirspeed(v) if finite_in(v, 0.0, MAX_CALIBRATED_AIRSPEED_M_S) => {
             let m = mach_from_cas(v, p);
             if !finite_in(m, 0.0, MAX_MACH) {
-                return Err(BadData::InvalidSpeed);
+                return Err(bad(InvalidSpeed, "mach", m, "0..0.99 (from the CAS)"));
             }
             (m * a, false, None)
         }
         Speed::Ground(gs) if finite_in(gs, 0.0, MAX_GROUNDSPEED_M_S) => {
-            let track = track.ok_or(BadData::InvalidTrack)?;
+            let track = track.ok_or(bad(InvalidTrack, "track_deg", f64::NAN, "an angle"))?;
             let vh = match wind {
                 Some(w) => horizontal_airspeed_m_s(gs, track, w.speed_m_s, w.from_deg),
                 None => gs,
             };
             (vh, true, Some(gs))
         }
-        _ => return Err(BadData::InvalidSpeed),
+        Speed::Mach(m) => return Err(bad(InvalidSpeed, "mach", m, "0..0.99")),
+        Speed::TrueAirspeed(v) => return Err(bad(InvalidSpeed, "true_airspeed_m_s", v, "0..350")),
+        Speed::CalibratedAirspeed(v) => {
+            return Err(bad(InvalidSpeed, "calibrated_airspeed_m_s", v, "0..300"))
+        }
+        Speed::Ground(v) => return Err(bad(InvalidSpeed, "groundspeed_m_s", v, "0..400")),
     };
-    if speed_m_s > MAX_TRUE_AIRSPEED_M_S || speed_m_s / a > MAX_MACH {
-        return Err(BadData::InvalidSpeed);
+    if speed_m_s > MAX_TRUE_AIRSPEED_M_S {
+        return Err(bad(InvalidSpeed, "true_airspeed_m_s", speed_m_s, "0..350"));
+    }
+    if speed_m_s / a > MAX_MACH {
+        return Err(bad(InvalidSpeed, "mach", speed_m_s / a, "0..0.99"));
     }
     if speed_m_s < GROUND_SPEED_LIMIT_M_S && fl > GROUND_MAX_FLIGHT_LEVEL {
-        return Err(BadData::InvalidSpeed);
+        return Err(bad(
+            InvalidSpeed,
+            "true_airspeed_m_s",
+            speed_m_s,
+            "50..350 above FL 150",
+        ));
     }
 
     // Heading for Eq. (12): given, or from the track and the wind triangle.
@@ -257,7 +303,7 @@ mod tests {
         let bad = |f: &dyn Fn(&mut Sample)| {
             let mut s = base;
             f(&mut s);
-            air_point(&s, true).unwrap_err()
+            air_point(&s, true).unwrap_err().reason
         };
         assert_eq!(
             bad(&|s| s.flight_level = f64::NAN),
@@ -285,6 +331,18 @@ mod tests {
             bad(&|s| s.vertical = Vertical::RateOfClimb(f64::NAN)),
             BadData::InvalidVerticalRate
         );
+        // The error names the field, its value and the range.
+        let mut s = base;
+        s.flight_level = 35_000.0;
+        let e = air_point(&s, true).unwrap_err();
+        assert_eq!(
+            e.detail.to_string(),
+            "flight_level=35000 (allowed -20..650)"
+        );
+        s = base;
+        s.speed = Speed::Mach(78.0);
+        let e = air_point(&s, true).unwrap_err();
+        assert_eq!(e.detail.to_string(), "mach=78 (allowed 0..0.99)");
         // Slow near the ground is fine: taxiing.
         let mut taxi = base;
         taxi.flight_level = 3.0;

@@ -1,15 +1,21 @@
 //! The streaming pipeline: checks and air state per point, spike filter, smoothed
 //! derivatives, phase, point model, envelope check and mass integration.
 //!
-//! Each stage looks at most half a smoothing window ahead, so the processor holds about
-//! one window of points (plus any run of bridged points waiting for the next good one),
-//! whatever the length of the record; results come out in input order.
+//! Stages, each looking half a smoothing window ahead of the previous one: the spike
+//! test (on the raw values of the neighbours), the rate of climb (on the points that
+//! passed it), dV/dt and the wind rate (on the true airspeeds, which for a ground-speed
+//! input need the rate of climb), then the phase and the integration. The processor
+//! therefore holds about two windows of points (plus any run of bridged points waiting
+//! for the next good one, at most `MAX_PENDING_POINTS`, and a take-off roll waiting for
+//! its lift-off), whatever the length of the record; results come out in input order.
+//! The newest point is not trusted until the next one arrives, so that one forward
+//! time glitch cannot make the points before it look complete.
 
 use super::air::{air_point, AirPoint};
 use super::input::{Sample, Vertical};
-use super::phases::{Phase, PhaseTracker};
-use super::smoothing::{median, window_weight, LineFit};
-use super::status::{lto_token, BadData, Status, StatusKind};
+use super::phases::{is_climbing, is_descending, Phase, PhaseTracker, GROUND_SPEED_LIMIT_M_S};
+use super::smoothing::{robust_line_at_centre, window_weight, LineFit};
+use super::status::{lto_token, BadData, BadPoint, Context, Detail, Status, StatusKind};
 use super::summary::{Summary, Totals};
 use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
@@ -27,13 +33,34 @@ use std::collections::VecDeque;
 /// Default smoothing window, s (centred, ±15 s): chosen on the sample flight's noisy
 /// 1 Hz record, see docs/flight.md.
 pub const DEFAULT_SMOOTHING_WINDOW_S: f64 = 30.0;
-/// Spike thresholds: distance from the running median of the neighbours.
+/// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
 pub const SPIKE_SPEED_M_S: f64 = 15.0;
-/// Fewest neighbours in the window for the spike test to be made.
-const SPIKE_MIN_NEIGHBOURS: usize = 4;
+/// Fewest neighbours on each side for the spike test to be made: at the start of a
+/// record, next to a gap, the line would be an extrapolation.
+const SPIKE_MIN_PER_SIDE: usize = 2;
+/// Most neighbours used on each side (the nearest), to keep the pairwise slopes cheap
+/// with long windows.
+const SPIKE_MAX_PER_SIDE: usize = 16;
 /// Longest RK4 step in the mass integration; longer intervals are split, s.
 pub const MAX_INTEGRATION_STEP_S: f64 = 60.0;
+/// An integration interval longer than this gets `long_interval` and is counted, s.
+pub const LONG_INTERVAL_S: f64 = 300.0;
+/// Lowest mass the integration goes to, as a fraction of MTOM: far below any
+/// aircraft's empty mass (an A320's is about 0.54), so reaching it means the initial
+/// mass or the record is wrong.
+pub const MASS_FLOOR_FRACTION: f64 = 0.3;
+/// Highest initial mass accepted, as a fraction of MTOM (the point model's limit).
+pub const MAX_INITIAL_MASS_FRACTION: f64 = 1.5;
+/// Smoothed dV/dt on the ground above which a point may be the take-off roll (taxiing
+/// stays well below; jet take-off rolls accelerate at 1.5–3 m/s²), m/s².
+pub const ROLL_MIN_ACCELERATION_M_S2: f64 = 1.0;
+/// Longest stretch of accelerating ground points held while waiting for the lift-off;
+/// longer, and they are taxi, s.
+const ROLL_MAX_S: f64 = 90.0;
+/// Most bridged points held for the next good point; a longer run of bad rows keeps the
+/// mass of the last good point instead of an interpolated one (bounded memory).
+pub const MAX_PENDING_POINTS: usize = 4096;
 
 /// What to do with a trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,8 +161,59 @@ struct Entry<T> {
     /// Own time if accepted, else the last accepted time before it (for windowing).
     t_order: f64,
     time_s: f64,
-    air: Result<AirPoint, BadData>,
+    air: Result<AirPoint, BadPoint>,
+    /// The spike test's verdict, kept apart from `air`: the tests of the neighbours
+    /// still see this point's raw values, so one verdict cannot cause the next.
+    spike: Option<BadPoint>,
+    /// Rate of climb, m/s (NaN until the second stage).
+    rate_of_climb_m_s: f64,
+    /// True airspeed for the dV/dt fit, m/s (NaN until known: from a horizontal speed
+    /// it needs the rate of climb).
+    true_airspeed_m_s: f64,
     after_gap: bool,
+}
+
+impl<T> Entry<T> {
+    /// The air state if the point passed every test.
+    fn usable(&self) -> Option<&AirPoint> {
+        match (&self.air, &self.spike) {
+            (Ok(a), None) => Some(a),
+            _ => None,
+        }
+    }
+
+    fn verdict(&self) -> Result<AirPoint, BadPoint> {
+        match (&self.air, &self.spike) {
+            (Ok(a), None) => Ok(*a),
+            (Ok(_), Some(b)) | (Err(b), _) => Err(*b),
+        }
+    }
+}
+
+/// The last usable point dropped from the window (for the secant fallback).
+#[derive(Debug, Clone, Copy)]
+struct Dropped {
+    t_order: f64,
+    air: AirPoint,
+    true_airspeed_m_s: f64,
+}
+
+/// A point with its derived rates, on its way to the integration.
+struct Derived<T> {
+    tag: T,
+    time_s: f64,
+    air: Result<AirPoint, BadPoint>,
+    rates: Option<Rates>,
+    after_gap: bool,
+}
+
+impl<T> Derived<T> {
+    /// A ground point accelerating like a take-off roll.
+    fn is_roll_candidate(&self) -> bool {
+        matches!((&self.air, &self.rates), (Ok(_), Some(r))
+            if r.true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S
+                && r.true_airspeed_rate_m_s2 >= ROLL_MIN_ACCELERATION_M_S2)
+    }
 }
 
 /// How the fuel flow of an integrated point is found.
@@ -154,6 +232,7 @@ struct Anchor {
     fuel_flow_kg_s: f64,
     phase: Phase,
     flight_level: f64,
+    rate_of_climb_m_s: f64,
     /// (η_o, L/D, ṁ) of a computed cruise point, for the cruise means.
     cruise: Option<(f64, f64, f64)>,
 }
@@ -164,16 +243,26 @@ pub struct FlightProcessor<'a, T> {
     aircraft: &'a Aircraft,
     options: TrajectoryOptions,
     initial_mass_kg: f64,
+    mass_floor_kg: f64,
     half_s: f64,
     queue: VecDeque<Entry<T>>,
     base: u64,
     next_spike: u64,
+    next_vertical: u64,
     next_derive: u64,
+    /// The last two accepted times, and where the last one is in the queue.
     last_time_s: Option<f64>,
-    /// The last good point dropped from the window (for the secant fallback).
-    dropped_good: Option<(f64, AirPoint)>,
+    prev_time_s: Option<f64>,
+    last_index: Option<u64>,
+    dropped_good: Option<Dropped>,
+    /// Scratch for the spike test: (Δt, flight level, speed) each side, pair slopes.
+    left: Vec<(f64, f64, f64)>,
+    right: Vec<(f64, f64, f64)>,
     scratch: Vec<f64>,
     // Integration stage.
+    /// Accelerating ground points (and anything after them) waiting to see whether a
+    /// lift-off follows.
+    held: Vec<Derived<T>>,
     tracker: PhaseTracker,
     anchor: Option<Anchor>,
     pending: Vec<(PointOutput, T)>,
@@ -193,11 +282,16 @@ impl<'a, T> FlightProcessor<'a, T> {
         options: TrajectoryOptions,
     ) -> Result<Self, ModelError> {
         options.model.validate()?;
-        if !(initial_mass_kg.is_finite() && initial_mass_kg > 0.0 && initial_mass_kg <= 2.0e6) {
+        let mtom = aircraft.mtom_kg;
+        let mass_floor_kg = MASS_FLOOR_FRACTION * mtom;
+        if !(initial_mass_kg.is_finite()
+            && initial_mass_kg >= mass_floor_kg
+            && initial_mass_kg <= MAX_INITIAL_MASS_FRACTION * mtom)
+        {
             return Err(ModelError::InvalidInput {
                 field: "initial_mass_kg",
                 value: initial_mass_kg,
-                allowed: "0 < initial_mass_kg <= 2e6",
+                allowed: "0.3 to 1.5 times the type's MTOM (Eq. 49)",
             });
         }
         let w = options.smoothing_window_s;
@@ -213,24 +307,30 @@ impl<'a, T> FlightProcessor<'a, T> {
             initial_mass_kg,
             ..Summary::default()
         };
-        if initial_mass_kg > aircraft.mtom_kg * 1.001 {
+        if initial_mass_kg > mtom * 1.001 {
             summary.warnings.push(format!(
-                "initial mass {initial_mass_kg:.0} kg is above the MTOM of {:.0} kg (Eq. 49)",
-                aircraft.mtom_kg
+                "initial mass {initial_mass_kg:.0} kg is above the MTOM of {mtom:.0} kg (Eq. 49)"
             ));
         }
         Ok(FlightProcessor {
             aircraft,
             options,
             initial_mass_kg,
+            mass_floor_kg,
             half_s: 0.5 * w,
             queue: VecDeque::new(),
             base: 0,
             next_spike: 0,
+            next_vertical: 0,
             next_derive: 0,
             last_time_s: None,
+            prev_time_s: None,
+            last_index: None,
             dropped_good: None,
+            left: Vec::new(),
+            right: Vec::new(),
             scratch: Vec::new(),
+            held: Vec::new(),
             tracker: PhaseTracker::default(),
             anchor: None,
             pending: Vec::new(),
@@ -247,36 +347,98 @@ impl<'a, T> FlightProcessor<'a, T> {
     pub fn push(&mut self, sample: Sample, tag: T) {
         self.summary.points += 1;
         let t = sample.time_s;
-        let mut after_gap = false;
         let time_check = if !t.is_finite() {
-            Err(BadData::InvalidTime)
+            Err(BadPoint::new(
+                BadData::InvalidTime,
+                "time_s",
+                t,
+                "seconds or an ISO 8601 time",
+            ))
         } else {
-            match self.last_time_s {
-                Some(last) if t == last => Err(BadData::DuplicateTime),
-                Some(last) if t < last => Err(BadData::TimeNotMonotonic),
-                Some(last) => {
-                    after_gap = t - last > self.options.smoothing_window_s.max(1.0);
-                    Ok(())
-                }
-                None => Ok(()),
+            let last_time = self.last_time_s;
+            match last_time {
+                Some(last) if t == last => Err(BadPoint {
+                    reason: BadData::DuplicateTime,
+                    detail: Detail {
+                        field: "time_s",
+                        value: t,
+                        context: Context::Repeated,
+                    },
+                }),
+                Some(last) if t < last && !self.reject_forward_glitch(t) => Err(BadPoint {
+                    reason: BadData::TimeNotMonotonic,
+                    detail: Detail {
+                        field: "time_s",
+                        value: t,
+                        context: Context::BeforePrevious(last),
+                    },
+                }),
+                _ => Ok(()),
             }
         };
+        let mut after_gap = false;
         let t_order = match time_check {
             Ok(()) => {
+                if let Some(last) = self.last_time_s {
+                    after_gap = t - last > self.options.smoothing_window_s.max(1.0);
+                }
+                self.prev_time_s = self.last_time_s;
                 self.last_time_s = Some(t);
+                self.last_index = Some(self.end());
                 t
             }
             Err(_) => self.last_time_s.unwrap_or(f64::NEG_INFINITY),
         };
         let air = time_check.and_then(|()| air_point(&sample, self.options.model.constant_gravity));
+        let true_airspeed_m_s = match &air {
+            Ok(a) if !a.horizontal => a.speed_m_s,
+            _ => f64::NAN,
+        };
         self.queue.push_back(Entry {
             tag: Some(tag),
             t_order,
             time_s: t,
             air,
+            spike: None,
+            rate_of_climb_m_s: f64::NAN,
+            true_airspeed_m_s,
             after_gap,
         });
         self.advance(false);
+    }
+
+    /// A time `t` earlier than the last accepted one but later than the one before:
+    /// the last point is the outlier (one bad forward stamp), not every point after it.
+    /// It is still in the queue, untested (the newest point is never trusted before the
+    /// next arrives): mark it, and go on from the point before it.
+    fn reject_forward_glitch(&mut self, t: f64) -> bool {
+        let (Some(prev), Some(last), Some(k)) =
+            (self.prev_time_s, self.last_time_s, self.last_index)
+        else {
+            return false;
+        };
+        if t <= prev || k < self.base {
+            return false;
+        }
+        let idx = (k - self.base) as usize;
+        if k >= self.next_spike && self.queue[idx].air.is_ok() {
+            self.queue[idx].air = Err(BadPoint {
+                reason: BadData::TimeNotMonotonic,
+                detail: Detail {
+                    field: "time_s",
+                    value: last,
+                    context: Context::AfterNext(t),
+                },
+            });
+        }
+        for e in self.queue.range_mut(idx..) {
+            if e.t_order == last {
+                e.t_order = prev;
+            }
+        }
+        self.last_time_s = Some(prev);
+        self.last_index = None;
+        true
     }
 
     /// The next result in input order, when it is ready.
@@ -290,14 +452,15 @@ impl<'a, T> FlightProcessor<'a, T> {
             return;
         }
         self.advance(true);
+        self.release_held(false);
         self.close();
         self.finished = true;
     }
 
-    /// Points held inside (window, bridged run, ready results): bounded by the window
-    /// and the longest run of bad points, not by the record's length.
+    /// Points held inside (windows, a take-off roll, a bridged run, ready results):
+    /// bounded by the window and `MAX_PENDING_POINTS`, not by the record's length.
     pub fn buffered_points(&self) -> usize {
-        self.queue.len() + self.pending.len() + self.out.len()
+        self.queue.len() + self.held.len() + self.pending.len() + self.out.len()
     }
 
     /// The summary (complete after `finish`).
@@ -313,57 +476,78 @@ impl<'a, T> FlightProcessor<'a, T> {
         &self.queue[(index - self.base) as usize]
     }
 
+    /// Whether every point up to half a window after `t` has passed the stage that
+    /// `next` is the first index not yet through.
+    fn done_beyond(&self, next: u64, t: f64) -> bool {
+        next < self.end() && self.entry(next).t_order > t + self.half_s
+    }
+
     fn advance(&mut self, finishing: bool) {
-        let latest = self.last_time_s.unwrap_or(f64::NEG_INFINITY);
-        // Spike test: needs half a window ahead.
+        // The newest accepted point may be a forward glitch: trust the one before it.
+        let horizon = if finishing {
+            f64::INFINITY
+        } else {
+            self.prev_time_s.unwrap_or(f64::NEG_INFINITY)
+        };
+        // Spike test: the raw neighbours up to half a window ahead.
         while self.next_spike < self.end() {
             let i = self.next_spike;
-            let ready = match &self.entry(i).air {
-                Err(_) => true,
-                Ok(_) => finishing || latest > self.entry(i).t_order + self.half_s,
-            };
-            if !ready {
+            let e = self.entry(i);
+            if e.air.is_ok() && e.t_order + self.half_s >= horizon {
                 break;
             }
             self.spike_test(i);
             self.next_spike += 1;
         }
-        // Derivatives: every point within half a window ahead must be spike-tested.
-        while self.next_derive < self.next_spike {
-            let i = self.next_derive;
+        // Rate of climb: every point within half a window ahead has been spike-tested.
+        while self.next_vertical < self.next_spike {
+            let i = self.next_vertical;
             let e = self.entry(i);
-            let ready = match &e.air {
-                Err(_) => true,
-                Ok(_) => {
-                    finishing
-                        || (self.next_spike < self.end()
-                            && self.entry(self.next_spike).t_order > e.t_order + self.half_s)
-                }
-            };
-            if !ready {
+            if e.usable().is_some() && !finishing && !self.done_beyond(self.next_spike, e.t_order) {
                 break;
             }
-            let rates = match &self.entry(i).air {
-                Ok(a) => Some(self.rates(i, *a)),
-                Err(_) => None,
+            if let Some(a) = e.usable().copied() {
+                let (roc, tas) = self.vertical(i, a);
+                let idx = (i - self.base) as usize;
+                self.queue[idx].rate_of_climb_m_s = roc;
+                self.queue[idx].true_airspeed_m_s = tas;
+            }
+            self.next_vertical += 1;
+        }
+        // dV/dt and wind rate: every point within half a window ahead has its true
+        // airspeed (from a horizontal speed, after the rate of climb: one more stage).
+        while self.next_derive < self.next_vertical {
+            let i = self.next_derive;
+            let e = self.entry(i);
+            let ahead = match e.usable() {
+                Some(a) if a.horizontal => self.next_vertical,
+                _ => self.next_spike,
             };
+            if e.usable().is_some() && !finishing && !self.done_beyond(ahead, e.t_order) {
+                break;
+            }
+            let rates = e.usable().map(|a| self.rates(i, *a));
             let idx = (i - self.base) as usize;
             self.next_derive += 1;
             // Each entry is passed on exactly once (the index only moves forward).
             let Some(tag) = self.queue[idx].tag.take() else {
                 continue;
             };
-            let (time_s, air, after_gap) = {
-                let e = &self.queue[idx];
-                (e.time_s, e.air, e.after_gap)
+            let e = &self.queue[idx];
+            let d = Derived {
+                tag,
+                time_s: e.time_s,
+                air: e.verdict(),
+                rates,
+                after_gap: e.after_gap,
             };
-            self.integrate(tag, time_s, air, rates, after_gap);
+            self.route(d);
         }
         // Drop what no later window can reach.
         let t_ref = if self.next_derive < self.end() {
             self.entry(self.next_derive).t_order
         } else {
-            latest
+            self.last_time_s.unwrap_or(f64::NEG_INFINITY)
         };
         while self.base < self.next_derive {
             let front = &self.queue[0];
@@ -373,103 +557,138 @@ impl<'a, T> FlightProcessor<'a, T> {
             let Some(e) = self.queue.pop_front() else {
                 break;
             };
-            if let Ok(a) = e.air {
-                self.dropped_good = Some((e.t_order, a));
+            if let Some(a) = e.usable() {
+                self.dropped_good = Some(Dropped {
+                    t_order: e.t_order,
+                    air: *a,
+                    true_airspeed_m_s: e.true_airspeed_m_s,
+                });
             }
             self.base += 1;
         }
     }
 
+    /// Compares the point with the robust local line through its neighbours' raw
+    /// values (Theil–Sen: median of the slopes of the pairs across the point, median
+    /// intercept). A line, unlike the median of the neighbours, follows a steady climb or
+    /// acceleration however the window is placed; the medians make it ignore a spike
+    /// among the neighbours. The test needs neighbours on both sides.
     fn spike_test(&mut self, i: u64) {
-        let (t, a) = match &self.entry(i).air {
-            Ok(a) => (self.entry(i).t_order, *a),
+        let idx = (i - self.base) as usize;
+        let (t, a) = match &self.queue[idx].air {
+            Ok(a) => (self.queue[idx].t_order, *a),
             Err(_) => return,
         };
         let half = self.half_s;
-        let neighbours =
-            |q: &VecDeque<Entry<T>>, f: &dyn Fn(&AirPoint) -> f64, out: &mut Vec<f64>| {
-                out.clear();
-                for e in q.iter() {
-                    // The point itself is left out (good points have distinct times).
-                    if let Ok(b) = &e.air {
-                        if (e.t_order - t).abs() <= half && e.t_order != t {
-                            out.push(f(b));
-                        }
-                    }
-                }
-            };
-        let mut scratch = std::mem::take(&mut self.scratch);
-        neighbours(&self.queue, &|b| b.flight_level, &mut scratch);
+        let (mut left, mut right) = (
+            std::mem::take(&mut self.left),
+            std::mem::take(&mut self.right),
+        );
+        left.clear();
+        right.clear();
+        let near = |e: &Entry<T>| match &e.air {
+            Ok(b) if (e.t_order - t).abs() <= half && e.t_order != t => {
+                Some((e.t_order - t, b.flight_level, b.speed_m_s))
+            }
+            _ => None,
+        };
+        for e in self.queue.range(..idx).rev() {
+            if left.len() == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
+                break;
+            }
+            left.extend(near(e));
+        }
+        for e in self.queue.range(idx + 1..) {
+            if right.len() == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
+                break;
+            }
+            right.extend(near(e));
+        }
         let mut verdict = None;
-        if scratch.len() >= SPIKE_MIN_NEIGHBOURS {
-            let m = median(&mut scratch).unwrap_or(a.flight_level);
-            if (a.flight_level - m).abs() > SPIKE_FLIGHT_LEVEL {
-                verdict = Some(BadData::SpikeAltitude);
-            }
-            if verdict.is_none() {
-                neighbours(&self.queue, &|b| b.speed_m_s, &mut scratch);
-                let m = median(&mut scratch).unwrap_or(a.speed_m_s);
-                if (a.speed_m_s - m).abs() > SPIKE_SPEED_M_S {
-                    verdict = Some(BadData::SpikeSpeed);
+        if left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE {
+            let speed_field = if a.horizontal {
+                "horizontal_airspeed_m_s"
+            } else {
+                "true_airspeed_m_s"
+            };
+            type Get = fn(&(f64, f64, f64)) -> f64;
+            let tests: [(Get, f64, f64, BadData, &'static str); 2] = [
+                (
+                    |p| p.1,
+                    a.flight_level,
+                    SPIKE_FLIGHT_LEVEL,
+                    BadData::SpikeAltitude,
+                    "flight_level",
+                ),
+                (
+                    |p| p.2,
+                    a.speed_m_s,
+                    SPIKE_SPEED_M_S,
+                    BadData::SpikeSpeed,
+                    speed_field,
+                ),
+            ];
+            for (get, x, allowed, reason, field) in tests {
+                let fit = robust_line_at_centre(
+                    left.iter().map(|p| (p.0, get(p))),
+                    right.iter().map(|p| (p.0, get(p))),
+                    &mut self.scratch,
+                );
+                if (x - fit).abs() > allowed {
+                    verdict = Some(BadPoint {
+                        reason,
+                        detail: Detail {
+                            field,
+                            value: x,
+                            context: Context::Spike { fit, allowed },
+                        },
+                    });
+                    break;
                 }
             }
         }
-        self.scratch = scratch;
-        if let Some(v) = verdict {
-            let idx = (i - self.base) as usize;
-            self.queue[idx].air = Err(v);
-        }
+        self.left = left;
+        self.right = right;
+        self.queue[idx].spike = verdict;
     }
 
-    /// Smoothed slopes of flight level, airspeed and tail wind at entry `i`.
-    fn rates(&self, i: u64, a: AirPoint) -> Rates {
+    /// The nearest usable neighbours of entry `i` with a value for `ok`, before and
+    /// after it, for the secant fallback.
+    fn neighbours(
+        &self,
+        i: u64,
+        ok: impl Fn(&Entry<T>) -> bool,
+    ) -> (Option<Neighbour>, Option<Neighbour>) {
+        let idx = (i - self.base) as usize;
+        let pick = |e: &Entry<T>| {
+            e.usable()
+                .filter(|_| ok(e))
+                .map(|a| (e.t_order, *a, e.true_airspeed_m_s))
+        };
+        let prev = self.queue.range(..idx).rev().find_map(pick).or_else(|| {
+            self.dropped_good
+                .map(|d| (d.t_order, d.air, d.true_airspeed_m_s))
+        });
+        let next = self.queue.range(idx + 1..).find_map(pick);
+        (prev, next)
+    }
+
+    /// Rate of climb at entry `i` (given, or from the smoothed flight-level slope by
+    /// Eq. 15) and its true airspeed (√(V_h² + (dh/dt)²) from a horizontal speed).
+    fn vertical(&self, i: u64, a: AirPoint) -> (f64, f64) {
         let t = self.entry(i).t_order;
-        let half = self.half_s;
-        let (mut fl, mut v) = (LineFit::default(), LineFit::default());
-        let (mut we, mut wn) = (LineFit::default(), LineFit::default());
-        let mut prev: Option<(f64, AirPoint)> = self.dropped_good;
-        let mut next: Option<(f64, AirPoint)> = None;
-        for (k, e) in self.queue.iter().enumerate() {
-            let Ok(b) = &e.air else { continue };
-            let dt = e.t_order - t;
-            let w = window_weight(dt, half);
+        let mut fl = LineFit::default();
+        for e in self.queue.iter() {
+            let Some(b) = e.usable() else { continue };
+            let w = window_weight(e.t_order - t, self.half_s);
             if w > 0.0 {
-                fl.add(dt, b.flight_level, w);
-                v.add(dt, b.speed_m_s, w);
-                we.add(dt, b.wind_east_m_s, w);
-                wn.add(dt, b.wind_north_m_s, w);
-            }
-            let index = self.base + k as u64;
-            if index < i {
-                prev = Some((e.t_order, *b));
-            } else if index > i && next.is_none() {
-                next = Some((e.t_order, *b));
+                fl.add(e.t_order - t, b.flight_level, w);
             }
         }
-        // Fewer than two points in the window: the secant through the nearest neighbours.
-        let secant = |f: &dyn Fn(&AirPoint) -> f64| -> f64 {
-            match (prev, next) {
-                (Some((t0, p)), Some((t1, n))) => (f(&n) - f(&p)) / (t1 - t0),
-                (Some((t0, p)), None) => (f(&a) - f(&p)) / (t - t0),
-                (None, Some((t1, n))) => (f(&n) - f(&a)) / (t1 - t),
-                (None, None) => 0.0,
-            }
-        };
-        let fl_rate = fl.slope().unwrap_or_else(|| secant(&|b| b.flight_level));
-        let v_rate = v.slope().unwrap_or_else(|| secant(&|b| b.speed_m_s));
-        // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
-        // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
-        // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise
-        // thrust, in a rate-one turn with 43 m/s of wind), though a uniform wind exerts
-        // no force on a turning aircraft.
-        let tw_rate = match a.heading_deg {
-            Some(h) => {
-                let de = we.slope().unwrap_or_else(|| secant(&|b| b.wind_east_m_s));
-                let dn = wn.slope().unwrap_or_else(|| secant(&|b| b.wind_north_m_s));
-                de * h.to_radians().sin() + dn * h.to_radians().cos()
-            }
-            None => 0.0,
-        };
+        let fl_rate = fl.slope().unwrap_or_else(|| {
+            let (prev, next) = self.neighbours(i, |_| true);
+            secant(t, a.flight_level, prev, next, |(_, b, _)| b.flight_level)
+        });
         let isa = isa_temperature_k(a.flight_level);
         let roc = match a.vertical {
             Vertical::RateOfClimb(r) => r,
@@ -491,11 +710,87 @@ impl<'a, T> FlightProcessor<'a, T> {
         } else {
             a.speed_m_s
         };
+        (roc, tas)
+    }
+
+    /// Smoothed slopes of true airspeed and tail wind at entry `i`.
+    fn rates(&self, i: u64, a: AirPoint) -> Rates {
+        let e = self.entry(i);
+        let t = e.t_order;
+        let mut v = LineFit::default();
+        let (mut we, mut wn) = (LineFit::default(), LineFit::default());
+        for e in self.queue.iter() {
+            let Some(b) = e.usable() else { continue };
+            let w = window_weight(e.t_order - t, self.half_s);
+            if w > 0.0 && e.true_airspeed_m_s.is_finite() {
+                v.add(e.t_order - t, e.true_airspeed_m_s, w);
+                we.add(e.t_order - t, b.wind_east_m_s, w);
+                wn.add(e.t_order - t, b.wind_north_m_s, w);
+            }
+        }
+        let (prev, next) = self.neighbours(i, |e| e.true_airspeed_m_s.is_finite());
+        let tas = e.true_airspeed_m_s;
+        let v_rate = v
+            .slope()
+            .unwrap_or_else(|| secant(t, tas, prev, next, |(_, _, v)| v));
+        // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
+        // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
+        // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise
+        // thrust, in a rate-one turn with 43 m/s of wind), though a uniform wind exerts
+        // no force on a turning aircraft.
+        let tw_rate = match a.heading_deg {
+            Some(h) => {
+                let de = we.slope().unwrap_or_else(|| {
+                    secant(t, a.wind_east_m_s, prev, next, |(_, b, _)| b.wind_east_m_s)
+                });
+                let dn = wn.slope().unwrap_or_else(|| {
+                    secant(t, a.wind_north_m_s, prev, next, |(_, b, _)| {
+                        b.wind_north_m_s
+                    })
+                });
+                de * h.to_radians().sin() + dn * h.to_radians().cos()
+            }
+            None => 0.0,
+        };
         Rates {
-            rate_of_climb_m_s: roc,
+            rate_of_climb_m_s: e.rate_of_climb_m_s,
             true_airspeed_m_s: tas,
             true_airspeed_rate_m_s2: v_rate,
             tailwind_rate_m_s2: tw_rate,
+        }
+    }
+
+    /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
+    /// was; everything else goes straight to the integration.
+    fn route(&mut self, d: Derived<T>) {
+        let candidate = d.is_roll_candidate();
+        if self.held.is_empty() && !candidate {
+            return self.commit(d, false);
+        }
+        match (&d.air, &d.rates) {
+            (Ok(_), Some(r)) if !candidate => {
+                let lift_off = r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S;
+                self.release_held(lift_off);
+                self.commit(d, false);
+            }
+            _ => {
+                // A candidate, or a bad point within the roll.
+                let t0 = self.held.first().map_or(d.time_s, |h| h.time_s);
+                let too_long = d.time_s - t0 > ROLL_MAX_S || self.held.len() >= MAX_PENDING_POINTS;
+                self.held.push(d);
+                if too_long {
+                    self.release_held(false);
+                }
+            }
+        }
+    }
+
+    /// Integrates the held points: the accelerating ones as the take-off roll if
+    /// `roll`, as ground points otherwise.
+    fn release_held(&mut self, roll: bool) {
+        for d in std::mem::take(&mut self.held) {
+            let is_roll = roll && d.is_roll_candidate();
+            self.commit(d, is_roll);
         }
     }
 
@@ -503,21 +798,28 @@ impl<'a, T> FlightProcessor<'a, T> {
         &mut self,
         tag: T,
         time_s: f64,
-        reason: BadData,
-        field: Option<&'static str>,
+        bad: BadPoint,
         after_gap: bool,
         air: Option<(AirPoint, Rates)>,
     ) {
-        let mut status = Status::new(StatusKind::Bridged(reason));
-        status.rejected_field = field;
+        let mut status = Status::new(StatusKind::Bridged(bad.reason));
+        status.detail = Some(bad.detail);
         status.after_gap = after_gap;
         let mut o = PointOutput::blank(time_s, status);
         if let Some((a, r)) = air {
             fill_air(&mut o, &a, &r);
         }
-        *self.totals.bridged.entry(reason.name()).or_insert(0) += 1;
+        *self.totals.bridged.entry(bad.reason.name()).or_insert(0) += 1;
         self.summary.points_bridged += 1;
+        self.park(o, tag);
+    }
+
+    /// Keeps a bridged or filtered point for the next good one (which gives its mass).
+    fn park(&mut self, o: PointOutput, tag: T) {
         self.pending.push((o, tag));
+        if self.pending.len() >= MAX_PENDING_POINTS {
+            self.flush_pending(None);
+        }
     }
 
     fn lto_fuel_flow(&self, mode: &LtoMode) -> f64 {
@@ -534,46 +836,69 @@ impl<'a, T> FlightProcessor<'a, T> {
         (fuel, TAKE_OFF.time_s + t_climb)
     }
 
-    fn integrate(
-        &mut self,
-        tag: T,
-        time_s: f64,
-        air: Result<AirPoint, BadData>,
-        rates: Option<Rates>,
-        after_gap: bool,
-    ) {
+    /// Phase, fuel flow and mass of one point; it becomes the new anchor unless bad
+    /// or filtered. `roll`: a ground point that is part of the take-off roll.
+    fn commit(&mut self, d: Derived<T>, roll: bool) {
+        let Derived {
+            tag,
+            time_s,
+            air,
+            rates,
+            after_gap,
+        } = d;
         let (a, r) = match (air, rates) {
             (Ok(a), Some(r)) => (a, r),
-            (Err(reason), _) => return self.bridged(tag, time_s, reason, None, after_gap, None),
+            (Err(bad), _) => return self.bridged(tag, time_s, bad, after_gap, None),
             // Rates are computed for every good point; keep the row if that ever fails.
             (Ok(_), None) => {
-                return self.bridged(tag, time_s, BadData::ModelRejected, None, after_gap, None)
+                let bad = BadPoint::new(BadData::ModelRejected, "rates", f64::NAN, "derived");
+                return self.bridged(tag, time_s, bad, after_gap, None);
             }
         };
         let mut tracker = self.tracker;
-        let phase = tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s);
+        let mut phase = tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s);
+        if roll {
+            phase = Phase::TakeOff;
+        }
         let starts_departure =
             phase != Phase::Ground && matches!(self.last_phase, None | Some(Phase::Ground));
         let mut departure_start = self.departure_start_s;
         let mut added = (0.0, 0.0);
         if starts_departure {
             departure_start = Some(time_s);
-            if self.anchor.is_none() && self.options.lto {
+            // The record starts airborne in a climb: its take-off is missing.
+            if self.anchor.is_none()
+                && self.options.lto
+                && !roll
+                && is_climbing(r.rate_of_climb_m_s)
+            {
                 added = self.missing_departure(a.flight_level);
                 departure_start = Some(time_s - added.1);
             }
         }
-        let kind = if phase == Phase::Ground {
-            Kind::Ground
-        } else if self.options.lto && phase.is_lto() {
-            let mode = if phase == Phase::Approach {
-                APPROACH
-            } else if time_s - departure_start.unwrap_or(time_s) < TAKE_OFF.time_s {
+        let departure_mode = || {
+            if time_s - departure_start.unwrap_or(time_s) < TAKE_OFF.time_s {
                 TAKE_OFF
             } else {
                 CLIMB_OUT
-            };
-            Kind::Lto(mode)
+            }
+        };
+        let kind = if roll {
+            // Take-off thrust from brake release; the clean model cannot describe the
+            // roll, and no fuel would lose ~50 kg for an A320.
+            Kind::Lto(if self.options.lto {
+                departure_mode()
+            } else {
+                TAKE_OFF
+            })
+        } else if phase == Phase::Ground {
+            Kind::Ground
+        } else if self.options.lto && phase.is_lto() {
+            Kind::Lto(if phase == Phase::Approach {
+                APPROACH
+            } else {
+                departure_mode()
+            })
         } else {
             Kind::Clean
         };
@@ -608,11 +933,12 @@ impl<'a, T> FlightProcessor<'a, T> {
             Kind::Lto(mode) => self.lto_fuel_flow(&mode),
             Kind::Clean => f64::NAN,
         };
+        let floor = self.mass_floor_kg;
 
         // Mass here: from the anchor over the interval, or the initial mass.
         let start_mass = self.initial_mass_kg - added.0;
         let (mass, result): (f64, Option<PointResult>) = match (&self.anchor, kind) {
-            (None, Kind::Clean) => match eval(start_mass) {
+            (None, Kind::Clean) => match eval(start_mass.max(floor)) {
                 Ok(p) => (start_mass, Some(p)),
                 Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
             },
@@ -620,7 +946,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             (Some(an), Kind::Clean) => {
                 let dt = time_s - an.time_s;
                 let m0 = an.state.mass_kg;
-                let guess = match eval(m0 - an.fuel_flow_kg_s * dt) {
+                let guess = match eval((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
                     Ok(p) => p,
                     Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
                 };
@@ -632,14 +958,11 @@ impl<'a, T> FlightProcessor<'a, T> {
                 };
                 match rk4 {
                     Some(step) => (step.final_mass_kg, Some(step.end_point)),
-                    None => {
-                        // Mixed interval (or RK4 refused an interior state): trapezoid.
-                        let m = m0 - 0.5 * dt * (an.fuel_flow_kg_s + guess.fuel_flow_kg_s);
-                        match eval(m) {
-                            Ok(p) => (m, Some(p)),
-                            Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
-                        }
-                    }
+                    // Mixed interval (or RK4 refused an interior state): trapezoid.
+                    None => (
+                        m0 - 0.5 * dt * (an.fuel_flow_kg_s + guess.fuel_flow_kg_s),
+                        None,
+                    ),
                 }
             }
             (Some(an), k) => {
@@ -647,6 +970,18 @@ impl<'a, T> FlightProcessor<'a, T> {
                 let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
                 (m, None)
             }
+        };
+        // Below the floor: hold the mass there and count no more fuel.
+        let at_floor = mass < floor;
+        let mass = mass.max(floor);
+        // The point model at the mass of the point (RK4 gives it, unless clamped).
+        let result = match (kind, result) {
+            (Kind::Clean, Some(p)) if !at_floor => Some(p),
+            (Kind::Clean, _) => match eval(mass) {
+                Ok(p) => Some(p),
+                Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+            },
+            _ => None,
         };
 
         // Output of this point.
@@ -693,7 +1028,7 @@ impl<'a, T> FlightProcessor<'a, T> {
         if self.options.filter_envelope && !o.limits.is_empty() {
             o.status.kind = StatusKind::Filtered;
             self.summary.points_filtered += 1;
-            self.pending.push((o, tag));
+            self.park(o, tag);
             return;
         }
 
@@ -710,6 +1045,16 @@ impl<'a, T> FlightProcessor<'a, T> {
             Kind::Clean => self.summary.points_computed += 1,
             Kind::Lto(_) => self.summary.points_lto += 1,
             Kind::Ground => self.summary.points_ground += 1,
+        }
+        if at_floor {
+            o.status.mass_floor = true;
+            self.summary.points_at_mass_floor += 1;
+            if self.summary.points_at_mass_floor == 1 {
+                self.summary.warnings.push(format!(
+                    "at t = {time_s} s the mass would drop below {floor:.0} kg ({MASS_FLOOR_FRACTION} MTOM): \
+                     it is held there and later fuel is not counted (initial mass too low, or a wrong record)"
+                ));
+            }
         }
         self.totals.phases[phase.index()].points += 1;
         let cruise = match (&result, kind, phase) {
@@ -733,6 +1078,10 @@ impl<'a, T> FlightProcessor<'a, T> {
                     self.totals.add_cruise(0.5 * dt, e, l, f);
                 }
                 self.summary.longest_interval_s = self.summary.longest_interval_s.max(dt);
+                if dt > LONG_INTERVAL_S {
+                    o.status.long_interval = true;
+                    self.summary.long_intervals += 1;
+                }
                 (an.time_s, an.state.mass_kg)
             }
             None => {
@@ -752,6 +1101,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             fuel_flow_kg_s: fuel_flow,
             phase,
             flight_level: a.flight_level,
+            rate_of_climb_m_s: r.rate_of_climb_m_s,
             cruise,
         });
     }
@@ -765,18 +1115,20 @@ impl<'a, T> FlightProcessor<'a, T> {
         a: AirPoint,
         r: Rates,
     ) {
-        let field = match e {
-            ModelError::InvalidInput { field, .. } => Some(field),
-            _ => None,
+        let detail = match e {
+            ModelError::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => Detail::allowed(field, value, allowed),
+            ModelError::NoSolution { what } => Detail::allowed(what, f64::NAN, "a solution"),
+            _ => Detail::allowed("model", f64::NAN, "a valid state"),
         };
-        self.bridged(
-            tag,
-            time_s,
-            BadData::ModelRejected,
-            field,
-            after_gap,
-            Some((a, r)),
-        );
+        let bad = BadPoint {
+            reason: BadData::ModelRejected,
+            detail,
+        };
+        self.bridged(tag, time_s, bad, after_gap, Some((a, r)));
     }
 
     /// Gives the waiting points their mass: linear in time between the two good points
@@ -815,11 +1167,14 @@ impl<'a, T> FlightProcessor<'a, T> {
             .map_or(self.initial_mass_kg, |a| a.state.mass_kg);
         if self.options.lto {
             if let Some(an) = self.anchor {
-                if an.phase != Phase::Ground {
-                    // The record ends airborne: the rest of the approach (Section 8).
+                if an.phase != Phase::Ground && is_descending(an.rate_of_climb_m_s) {
+                    // The record ends airborne on the way down: the rest of the approach
+                    // (Section 8).
                     let share = (an.flight_level / CLEAN_CONFIGURATION_MIN_FL).clamp(0.0, 1.0);
                     let t = APPROACH.time_s * share;
-                    let fuel = self.lto_fuel_flow(&APPROACH) * t;
+                    let fuel = (self.lto_fuel_flow(&APPROACH) * t)
+                        .min(final_mass - self.mass_floor_kg)
+                        .max(0.0);
                     self.totals.add(Phase::Approach, fuel, t);
                     self.summary.lto_added_fuel_kg += fuel;
                     self.summary.lto_added_time_s += t;
@@ -851,10 +1206,36 @@ impl<'a, T> FlightProcessor<'a, T> {
                 s.points_bridged, s.points
             ));
         }
+        if s.long_intervals > 0 {
+            s.warnings.push(format!(
+                "{} integration intervals are longer than {LONG_INTERVAL_S:.0} s (longest {:.0} s): \
+                 the state is interpolated linearly across them (status long_interval)",
+                s.long_intervals, s.longest_interval_s
+            ));
+        }
         if s.points_computed + s.points_lto == 0 && s.points > 0 {
             s.warnings
                 .push("no airborne point could be computed".into());
         }
+    }
+}
+
+/// A neighbour for the secant: (time, air state, true airspeed).
+type Neighbour = (f64, AirPoint, f64);
+
+/// Slope through the nearest neighbours when the window holds fewer than two points.
+fn secant(
+    t: f64,
+    x: f64,
+    prev: Option<Neighbour>,
+    next: Option<Neighbour>,
+    f: impl Fn(Neighbour) -> f64,
+) -> f64 {
+    match (prev, next) {
+        (Some(p), Some(n)) => (f(n) - f(p)) / (n.0 - p.0),
+        (Some(p), None) => (x - f(p)) / (t - p.0),
+        (None, Some(n)) => (f(n) - x) / (n.0 - t),
+        (None, None) => 0.0,
     }
 }
 

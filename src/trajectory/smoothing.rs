@@ -7,9 +7,10 @@
 //! gaps and uneven spacing because it works in seconds, not in samples. The window is
 //! one-sided at the ends of the record and next to gaps longer than w/2.
 //!
-//! Spikes are found before the fit with a centred running median (robust to the spike
-//! itself): a monotonic series has its median at the centre point, so a point far from
-//! the median of its neighbours is a glitch, not a trend.
+//! Spikes are found before the fit by comparing each point with a robust line through
+//! its neighbours (`robust_line_at_centre`): a line follows a steady climb or
+//! acceleration even where the window is lopsided, and its medians ignore a spike
+//! among the neighbours.
 
 /// Weighted least-squares line accumulator in (Δt, x), Δt relative to the centre.
 #[derive(Debug, Clone, Copy, Default)]
@@ -55,6 +56,30 @@ pub fn window_weight(dt: f64, half_s: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// Value at Δt = 0 of a robust line through points before (`left`, Δt < 0) and after
+/// (`right`, Δt > 0) the centre: the Theil–Sen line, with the slope the median of the
+/// slopes of every pair across the centre and the intercept the median of x − slope·Δt.
+/// A point far off (a spike) moves neither median much, so it cannot make its
+/// neighbours look like spikes. NaN if either side is empty.
+pub fn robust_line_at_centre(
+    left: impl Iterator<Item = (f64, f64)> + Clone,
+    right: impl Iterator<Item = (f64, f64)> + Clone,
+    scratch: &mut Vec<f64>,
+) -> f64 {
+    scratch.clear();
+    for (tl, xl) in left.clone() {
+        for (tr, xr) in right.clone() {
+            scratch.push((xr - xl) / (tr - tl));
+        }
+    }
+    let Some(slope) = median(scratch) else {
+        return f64::NAN;
+    };
+    scratch.clear();
+    scratch.extend(left.chain(right).map(|(t, x)| x - slope * t));
+    median(scratch).unwrap_or(f64::NAN)
 }
 
 /// Median of a small scratch slice (reordered in place); `None` if empty.
@@ -111,6 +136,24 @@ mod tests {
         // for the raw differences.
         assert!(worst(15.0) < 0.024, "{}", worst(15.0));
         assert!(worst(0.5) > 0.5, "{}", worst(0.5));
+    }
+
+    #[test]
+    fn robust_line_follows_a_trend_and_ignores_a_spike() {
+        let mut scratch = Vec::new();
+        // Lopsided window on a ramp: 2 points before, 15 after; the median would be
+        // 6.5 s ahead, the line is exact.
+        let ramp = |t: f64| 100.0 + 0.5 * t;
+        let left: Vec<(f64, f64)> = (1..=2).map(|k| (-(k as f64), ramp(-(k as f64)))).collect();
+        let mut right: Vec<(f64, f64)> = (1..=15).map(|k| (k as f64, ramp(k as f64))).collect();
+        let at = |l: &[(f64, f64)], r: &[(f64, f64)], s: &mut Vec<f64>| {
+            robust_line_at_centre(l.iter().copied(), r.iter().copied(), s)
+        };
+        assert!((at(&left, &right, &mut scratch) - 100.0).abs() < 1e-12);
+        // A 12-unit spike among the neighbours moves it by nothing.
+        right[3].1 += 12.0;
+        assert!((at(&left, &right, &mut scratch) - 100.0).abs() < 1e-12);
+        assert!(at(&[], &right, &mut scratch).is_nan());
     }
 
     #[test]

@@ -77,12 +77,104 @@ impl BadData {
     }
 }
 
+/// What exactly was wrong with a bridged point, for its status text.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Detail {
+    /// The quantity as the processor sees it, with its unit (`flight_level`, `mach`,
+    /// `calibrated_airspeed_m_s`, `time_s`, …).
+    pub field: &'static str,
+    /// Its value (NaN: missing or unreadable).
+    pub value: f64,
+    pub context: Context,
+}
+
+/// Why `Detail::value` was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Context {
+    /// Outside the accepted range, e.g. `-20..650`.
+    Allowed(&'static str),
+    /// Same time as the previous point.
+    Repeated,
+    /// Earlier than the previous point, whose time this is.
+    BeforePrevious(f64),
+    /// Later than the point after it, whose time this is (a forward glitch).
+    AfterNext(f64),
+    /// Farther than `allowed` from the robust local line through the neighbours, whose
+    /// value at the point is `fit`.
+    Spike { fit: f64, allowed: f64 },
+}
+
+impl Detail {
+    pub fn allowed(field: &'static str, value: f64, allowed: &'static str) -> Self {
+        Detail {
+            field,
+            value,
+            context: Context::Allowed(allowed),
+        }
+    }
+}
+
+/// A bad point: why, and the value that made it so.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BadPoint {
+    pub reason: BadData,
+    pub detail: Detail,
+}
+
+impl BadPoint {
+    pub fn new(reason: BadData, field: &'static str, value: f64, allowed: &'static str) -> Self {
+        BadPoint {
+            reason,
+            detail: Detail::allowed(field, value, allowed),
+        }
+    }
+}
+
+/// A number in a status: six significant digits at most, no exponent, no comma.
+fn short(x: f64) -> String {
+    if x.is_nan() {
+        return "missing".into();
+    }
+    if !x.is_finite() || x.abs() >= 1e15 {
+        return format!("{x:e}");
+    }
+    let digits = if x == 0.0 {
+        0
+    } else {
+        (5 - x.abs().log10().floor() as i32).clamp(0, 12) as usize
+    };
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+impl fmt::Display for Detail {
+    /// `flight_level=35000 (allowed -20..650)`, `time_s=451 (previous point at 460)`,
+    /// `flight_level=362 (local fit 350 ±3)`; no commas, so a CSV cell needs no quotes.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}={}", self.field, short(self.value))?;
+        match self.context {
+            Context::Allowed(range) => write!(f, " (allowed {range})"),
+            Context::Repeated => f.write_str(" (repeats the previous point)"),
+            Context::BeforePrevious(t) => write!(f, " (previous point at {})", short(t)),
+            Context::AfterNext(t) => write!(f, " (next point at {})", short(t)),
+            Context::Spike { fit, allowed } => {
+                write!(f, " (local fit {} ±{})", short(fit), short(allowed))
+            }
+        }
+    }
+}
+
 /// How a point entered the fuel integration.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum StatusKind {
     /// Clean-configuration model (Sections 2–7), integrated.
     Ok,
-    /// Below FL 30 with `lto`: the Section 8 fuel flow of this mode, integrated.
+    /// The Section 8 fuel flow of this mode, integrated: below FL 30 with `lto`, and the
+    /// take-off roll (`take_off`) always.
     Lto(&'static str),
     /// On the ground: no fuel, or the ICAO idle fuel flow with `taxi_fuel`.
     Ground,
@@ -92,15 +184,22 @@ pub enum StatusKind {
     Bridged(BadData),
 }
 
-/// The status of one point: its kind, the model's validity flags and whether it follows
-/// a gap longer than the smoothing window.
+/// The status of one point: its kind, the model's validity flags and what is unusual
+/// about the interval that ends at it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Status {
     pub kind: StatusKind,
     pub model_flags: ModelFlags,
-    /// For `ModelRejected`: the field the model named.
-    pub rejected_field: Option<&'static str>,
+    /// For a bridged point: the field, its value and why it was refused.
+    pub detail: Option<Detail>,
+    /// The point follows a gap in time longer than the smoothing window.
     pub after_gap: bool,
+    /// The integration interval ending here (from the last good point) is longer than
+    /// `LONG_INTERVAL_S`: the state was interpolated linearly over it.
+    pub long_interval: bool,
+    /// The integrated mass would have dropped below `MASS_FLOOR_FRACTION` of MTOM: it
+    /// is held there and no more fuel is counted.
+    pub mass_floor: bool,
 }
 
 impl Status {
@@ -108,8 +207,10 @@ impl Status {
         Status {
             kind,
             model_flags: ModelFlags::empty(),
-            rejected_field: None,
+            detail: None,
             after_gap: false,
+            long_interval: false,
+            mass_floor: false,
         }
     }
 
@@ -133,8 +234,8 @@ pub fn lto_token(mode: &LtoMode) -> &'static str {
 
 impl fmt::Display for Status {
     /// `ok`, `ok|flight_idle|below_clean_altitude`, `lto|climb_out`, `ground`,
-    /// `filtered`, `bridged|duplicate_time`, `bridged|model_rejected:rate_of_climb_m_s`,
-    /// each followed by `|after_gap` when it applies.
+    /// `filtered`, `bridged|invalid_altitude:flight_level=35000 (allowed -20..650)`,
+    /// each followed by `|after_gap`, `|long_interval`, `|mass_floor` when they apply.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.kind {
             StatusKind::Ok => f.write_str("ok")?,
@@ -143,16 +244,22 @@ impl fmt::Display for Status {
             StatusKind::Filtered => f.write_str("filtered")?,
             StatusKind::Bridged(b) => {
                 write!(f, "bridged|{}", b.name())?;
-                if let Some(field) = self.rejected_field {
-                    write!(f, ":{field}")?;
+                if let Some(d) = &self.detail {
+                    write!(f, ":{d}")?;
                 }
             }
         }
         if !self.model_flags.is_empty() {
             write!(f, "|{}", self.model_flags)?;
         }
-        if self.after_gap {
-            f.write_str("|after_gap")?;
+        for (on, name) in [
+            (self.after_gap, "after_gap"),
+            (self.long_interval, "long_interval"),
+            (self.mass_floor, "mass_floor"),
+        ] {
+            if on {
+                write!(f, "|{name}")?;
+            }
         }
         Ok(())
     }
@@ -168,14 +275,63 @@ mod tests {
         assert_eq!(s.to_string(), "ok");
         s.model_flags = ModelFlags::FLIGHT_IDLE;
         s.after_gap = true;
-        assert_eq!(s.to_string(), "ok|flight_idle|after_gap");
+        s.long_interval = true;
+        assert_eq!(s.to_string(), "ok|flight_idle|after_gap|long_interval");
         let mut b = Status::new(StatusKind::Bridged(BadData::ModelRejected));
-        b.rejected_field = Some("rate_of_climb_m_s");
-        assert_eq!(b.to_string(), "bridged|model_rejected:rate_of_climb_m_s");
+        b.detail = Some(Detail::allowed("rate_of_climb_m_s", 200.0, "-150..150"));
+        assert_eq!(
+            b.to_string(),
+            "bridged|model_rejected:rate_of_climb_m_s=200 (allowed -150..150)"
+        );
         assert_eq!(
             Status::new(StatusKind::Lto(lto_token(&crate::lto::CLIMB_OUT))).to_string(),
             "lto|climb_out"
         );
         assert!(!b.is_integrated() && s.is_integrated());
+    }
+
+    #[test]
+    fn details_name_the_value_and_the_range() {
+        let d = |field, value, context| Detail {
+            field,
+            value,
+            context,
+        };
+        assert_eq!(
+            d("flight_level", 35000.0, Context::Allowed("-20..650")).to_string(),
+            "flight_level=35000 (allowed -20..650)"
+        );
+        assert_eq!(
+            d("mach", f64::NAN, Context::Allowed("0..0.99")).to_string(),
+            "mach=missing (allowed 0..0.99)"
+        );
+        assert_eq!(
+            d("time_s", 1.0e6, Context::AfterNext(1801.0)).to_string(),
+            "time_s=1000000 (next point at 1801)"
+        );
+        assert_eq!(
+            d("time_s", 451.0, Context::BeforePrevious(460.0)).to_string(),
+            "time_s=451 (previous point at 460)"
+        );
+        let spike = Context::Spike {
+            fit: 350.012345,
+            allowed: 3.0,
+        };
+        assert_eq!(
+            d("flight_level", 362.0, spike).to_string(),
+            "flight_level=362 (local fit 350.012 ±3)"
+        );
+        assert_eq!(
+            d(
+                "calibrated_airspeed_m_s",
+                308.666_64,
+                Context::Allowed("0..300")
+            )
+            .to_string(),
+            "calibrated_airspeed_m_s=308.667 (allowed 0..300)"
+        );
+        assert_eq!(short(0.000_123_456_78), "0.000123457");
+        assert_eq!(short(-0.5), "-0.5");
+        assert_eq!(short(0.0), "0");
     }
 }

@@ -32,7 +32,7 @@ pub struct Summary {
     pub points_filtered: u64,
     /// Points computed with the clean-configuration model and integrated.
     pub points_computed: u64,
-    /// Points whose fuel flow came from Section 8 (`lto`).
+    /// Points whose fuel flow came from Section 8 (`lto`, and the take-off roll).
     pub points_lto: u64,
     pub points_ground: u64,
     /// Points that violate at least one limit of the relaxed envelope.
@@ -41,6 +41,10 @@ pub struct Summary {
     pub bridged_by_reason: BTreeMap<String, u64>,
     /// Longest interval the integration had to span (gaps and bridged runs), s.
     pub longest_interval_s: f64,
+    /// Integration intervals longer than `LONG_INTERVAL_S` (status `long_interval`).
+    pub long_intervals: u64,
+    /// Points where the mass was held at the floor (status `mass_floor`).
+    pub points_at_mass_floor: u64,
     /// By phase name (ground, take_off, climb, cruise, descent, approach).
     pub phases: BTreeMap<String, PhaseTotals>,
     /// Time-weighted means over the computed cruise points (NaN without cruise).

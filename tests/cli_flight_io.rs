@@ -1,0 +1,173 @@
+//! `psmodel flight` and `psmodel envelope` at the edges of their input and output:
+//! negative numbers as named-field errors, rows carried through byte for byte, and a
+//! reader that goes away early.
+
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+fn psmodel() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_psmodel"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("psmodel-cli-io-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr_of(args: &[&str]) -> (Option<i32>, String) {
+    let out = psmodel().args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn negative_numbers_are_named_field_errors() {
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["flight", "--initial-mass-kg", "-5"],
+            "--initial-mass-kg = -5 is invalid (allowed: 22065 to 110323 kg",
+        ),
+        (
+            &["flight", "--initial-mass-fraction", "-0.5"],
+            "--initial-mass-fraction = -0.5 is invalid (allowed: 0.3 to 1.5",
+        ),
+        (
+            &["flight", "--smoothing-s", "-1"],
+            "--smoothing-s = -1 is invalid (allowed: 0 to 3600 s",
+        ),
+        (
+            &["flight", "--deterioration-factor", "-1"],
+            "deterioration_factor = -1 is invalid",
+        ),
+        (
+            &["envelope", "--aircraft", "A320", "--mass-kg", "-1"],
+            "--mass-kg = -1 is invalid (allowed: 14710 to 110323 kg",
+        ),
+        (
+            &["envelope", "--aircraft", "A320", "--mass-fraction", "-1"],
+            "--mass-fraction = -1 is invalid",
+        ),
+    ];
+    for (args, expected) in cases {
+        let (code, err) = stderr_of(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn every_input_cell_is_carried_through_verbatim() {
+    let dir = temp_dir("verbatim");
+    let input = dir.join("odd.csv");
+    let output = dir.join("out.csv");
+    let mut text: Vec<u8> = b"time_s, flight_level ,mach,note\n".to_vec();
+    for k in 0..40 {
+        text.extend(format!("{k}, 350 ,0.78,\"a, b\"\n").as_bytes());
+    }
+    text.extend(b"40, 350 ,0.78\n"); // one field short
+    text.extend(b"41, 350 ,0.78,x,extra1,extra2\n"); // two fields too many
+    text.extend(b"42, 350 ,0.78,caf\xe9 latin-1\n"); // not UTF-8
+    text.extend(b"43, 350 ,0.7\xff8,y\n"); // not UTF-8 in a number
+    for k in 44..80 {
+        text.extend(format!("{k}, 350 ,0.78,z\n").as_bytes());
+    }
+    std::fs::write(&input, &text).unwrap();
+    let out = psmodel()
+        .args(["flight", input.to_str().unwrap(), "--aircraft", "A320"])
+        .args(["--initial-mass-kg", "64000", "-o", output.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("2 rows do not have the header's 4 fields"),
+        "{stdout}"
+    );
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_path(&output)
+        .unwrap();
+    let header = reader.byte_headers().unwrap().clone();
+    assert_eq!(&header[1], b" flight_level ");
+    assert_eq!(header.len(), 4 + 14);
+    let rows: Vec<csv::ByteRecord> = reader.byte_records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 80);
+    let status = |r: &csv::ByteRecord| String::from_utf8_lossy(&r[17]).into_owned();
+    // Spaces and a quoted comma survive; the model read " 350 " as FL 350.
+    assert_eq!(&rows[0][1], b" 350 ");
+    assert_eq!(&rows[0][3], b"a, b");
+    assert!(status(&rows[0]).starts_with("ok"), "{}", status(&rows[0]));
+    // The short row is padded, and says so.
+    assert_eq!(rows[40].len(), 18);
+    assert_eq!(&rows[40][3], b"");
+    assert_eq!(status(&rows[40]), "ok|field_count=3 (header 4)");
+    // The extra fields come after the status column.
+    assert_eq!(rows[41].len(), 20);
+    assert_eq!(&rows[41][3], b"x");
+    assert_eq!(status(&rows[41]), "ok|field_count=6 (header 4)");
+    assert_eq!(
+        (&rows[41][18], &rows[41][19]),
+        (&b"extra1"[..], &b"extra2"[..])
+    );
+    // Non-UTF-8 bytes are copied as they are; in a number they make it unreadable.
+    assert_eq!(&rows[42][3], b"caf\xe9 latin-1");
+    assert!(status(&rows[42]).starts_with("ok"));
+    assert_eq!(&rows[43][2], b"0.7\xff8");
+    assert_eq!(
+        status(&rows[43]),
+        "bridged|invalid_speed:mach=missing (allowed 0..0.99)"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Runs `psmodel` with its standard output a pipe that is closed at once; returns
+/// whether it ended well and its standard error. Well: exit code 0, or (Unix, where
+/// `main` restores the default SIGPIPE disposition like other command-line tools) the
+/// quiet end by SIGPIPE.
+fn with_closed_stdout(args: &[&str]) -> (bool, String) {
+    let mut child = psmodel()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let status = child.wait().unwrap();
+    #[cfg(unix)]
+    let by_sigpipe = std::os::unix::process::ExitStatusExt::signal(&status) == Some(13);
+    #[cfg(not(unix))]
+    let by_sigpipe = false;
+    (status.code() == Some(0) || by_sigpipe, err)
+}
+
+#[test]
+fn a_closed_pipe_is_not_a_crash() {
+    // `psmodel flight | head -3`, for the summary table and for `-o -`.
+    for args in [&["flight"][..], &["flight", "-o", "-"][..]] {
+        let (ok, err) = with_closed_stdout(args);
+        assert!(ok, "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // And the whole CSV on standard output when it is read.
+    let out = psmodel().args(["flight", "-o", "-"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 6662, "header and 6,661 rows");
+    assert!(text.starts_with("timestamp,latitude_deg,"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("trip fuel"));
+}
