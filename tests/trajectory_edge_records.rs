@@ -300,6 +300,37 @@ fn brake_release_start_is_the_take_off() {
     }
     assert!((out[24].fuel_burned_kg - 24.0 * ff).abs() < 1e-9);
     assert!(out[25..].iter().all(|o| o.status.kind == StatusKind::Ok));
+    // The roll is found with a wide smoothing window too (its acceleration is taken
+    // over ±5 s at most).
+    let wide = TrajectoryOptions {
+        smoothing_window_s: 120.0,
+        ..TrajectoryOptions::default()
+    };
+    let (out, _) = run(samples(brake_release, times()), 70_000.0, wide);
+    assert_eq!(count(&out[..25], |o| o.phase == Phase::TakeOff), 25);
+}
+
+/// A brisk taxi: 1.5 m/s² (as hard as a take-off roll) to 10 m/s, 60 s at 10 m/s,
+/// stop.
+fn taxi_burst(t: f64) -> (f64, f64, f64, f64) {
+    let v = if t < 70.0 {
+        (1.5 * t).min(10.0)
+    } else {
+        (10.0 - 1.5 * (t - 70.0)).max(0.0)
+    };
+    (1.0, v, 0.0, 0.0)
+}
+
+#[test]
+fn an_acceleration_without_lift_off_is_taxi() {
+    let (out, s) = run(
+        samples(taxi_burst, (0..=120).map(f64::from)),
+        70_000.0,
+        Default::default(),
+    );
+    assert_eq!(s.points_ground, 121, "{:?}", s.phases);
+    assert_eq!(s.trip_fuel_kg, 0.0);
+    assert!(out.iter().all(|o| o.phase == Phase::Ground));
 }
 
 #[test]
@@ -397,4 +428,36 @@ fn acceleration_from_a_ground_speed_is_that_of_the_true_airspeed() {
             o.true_airspeed_rate_m_s2
         );
     }
+}
+
+#[test]
+fn a_long_run_of_bad_rows_does_not_grow_memory_without_bound() {
+    // 5,000 rows without a speed between two cruise stretches: the bridged rows are
+    // held for the next good point only up to MAX_PENDING_POINTS.
+    use psmodel::trajectory::process::MAX_PENDING_POINTS;
+    let mut s = samples(cruise, (0..6200).map(f64::from));
+    for x in &mut s[600..5600] {
+        x.speed = Speed::TrueAirspeed(f64::NAN);
+    }
+    let mut p = FlightProcessor::new(a320(), 66_000.0, TrajectoryOptions::default()).unwrap();
+    let (mut out, mut most_buffered) = (Vec::new(), 0);
+    for x in s {
+        p.push(x, ());
+        most_buffered = most_buffered.max(p.buffered_points());
+        while let Some((o, ())) = p.next_output() {
+            out.push(o);
+        }
+    }
+    p.finish();
+    while let Some((o, ())) = p.next_output() {
+        out.push(o);
+    }
+    assert_eq!(out.len(), 6200);
+    assert_eq!(p.summary().points_bridged, 5000);
+    assert!(most_buffered <= MAX_PENDING_POINTS + 64, "{most_buffered}");
+    assert!(out.windows(2).all(|w| w[1].mass_kg <= w[0].mass_kg));
+    assert_eq!(p.summary().long_intervals, 1);
+    // Steady state: the trip fuel is that of the whole 6,199 s.
+    let expected = exact_fuel_kg(cruise, 66_000.0, 0.0, 6199.0);
+    assert!((p.summary().trip_fuel_kg / expected - 1.0).abs() < 1e-4);
 }

@@ -55,6 +55,9 @@ pub const MAX_INITIAL_MASS_FRACTION: f64 = 1.5;
 /// Smoothed dV/dt on the ground above which a point may be the take-off roll (taxiing
 /// stays well below; jet take-off rolls accelerate at 1.5–3 m/s²), m/s².
 pub const ROLL_MIN_ACCELERATION_M_S2: f64 = 1.0;
+/// Half-width of the window for the roll's acceleration (at most the smoothing
+/// window's), s.
+const ROLL_HALF_WINDOW_S: f64 = 5.0;
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
 /// longer, and they are taxi, s.
 const ROLL_MAX_S: f64 = 90.0;
@@ -154,6 +157,9 @@ struct Rates {
     true_airspeed_m_s: f64,
     true_airspeed_rate_m_s2: f64,
     tailwind_rate_m_s2: f64,
+    /// dV/dt over at most ±`ROLL_HALF_WINDOW_S`, for the take-off roll test: a wide
+    /// smoothing window would spread the roll's acceleration over the taxi around it.
+    roll_acceleration_m_s2: f64,
 }
 
 struct Entry<T> {
@@ -212,7 +218,7 @@ impl<T> Derived<T> {
     fn is_roll_candidate(&self) -> bool {
         matches!((&self.air, &self.rates), (Ok(_), Some(r))
             if r.true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S
-                && r.true_airspeed_rate_m_s2 >= ROLL_MIN_ACCELERATION_M_S2)
+                && r.roll_acceleration_m_s2 >= ROLL_MIN_ACCELERATION_M_S2)
     }
 }
 
@@ -477,9 +483,14 @@ impl<'a, T> FlightProcessor<'a, T> {
     }
 
     /// Whether every point up to half a window after `t` has passed the stage that
-    /// `next` is the first index not yet through.
-    fn done_beyond(&self, next: u64, t: f64) -> bool {
-        next < self.end() && self.entry(next).t_order > t + self.half_s
+    /// `next` is the first index not yet through: the first one waiting is beyond, or
+    /// all have passed and no later point can come within (`horizon`: the trusted time).
+    fn done_beyond(&self, next: u64, t: f64, horizon: f64) -> bool {
+        if next < self.end() {
+            self.entry(next).t_order > t + self.half_s
+        } else {
+            horizon > t + self.half_s
+        }
     }
 
     fn advance(&mut self, finishing: bool) {
@@ -503,7 +514,10 @@ impl<'a, T> FlightProcessor<'a, T> {
         while self.next_vertical < self.next_spike {
             let i = self.next_vertical;
             let e = self.entry(i);
-            if e.usable().is_some() && !finishing && !self.done_beyond(self.next_spike, e.t_order) {
+            if e.usable().is_some()
+                && !finishing
+                && !self.done_beyond(self.next_spike, e.t_order, horizon)
+            {
                 break;
             }
             if let Some(a) = e.usable().copied() {
@@ -523,7 +537,7 @@ impl<'a, T> FlightProcessor<'a, T> {
                 Some(a) if a.horizontal => self.next_vertical,
                 _ => self.next_spike,
             };
-            if e.usable().is_some() && !finishing && !self.done_beyond(ahead, e.t_order) {
+            if e.usable().is_some() && !finishing && !self.done_beyond(ahead, e.t_order, horizon) {
                 break;
             }
             let rates = e.usable().map(|a| self.rates(i, *a));
@@ -717,22 +731,25 @@ impl<'a, T> FlightProcessor<'a, T> {
     fn rates(&self, i: u64, a: AirPoint) -> Rates {
         let e = self.entry(i);
         let t = e.t_order;
-        let mut v = LineFit::default();
+        let (mut v, mut v_roll) = (LineFit::default(), LineFit::default());
         let (mut we, mut wn) = (LineFit::default(), LineFit::default());
+        let roll_half = self.half_s.min(ROLL_HALF_WINDOW_S);
         for e in self.queue.iter() {
             let Some(b) = e.usable() else { continue };
-            let w = window_weight(e.t_order - t, self.half_s);
+            let dt = e.t_order - t;
+            let w = window_weight(dt, self.half_s);
             if w > 0.0 && e.true_airspeed_m_s.is_finite() {
-                v.add(e.t_order - t, e.true_airspeed_m_s, w);
-                we.add(e.t_order - t, b.wind_east_m_s, w);
-                wn.add(e.t_order - t, b.wind_north_m_s, w);
+                v.add(dt, e.true_airspeed_m_s, w);
+                we.add(dt, b.wind_east_m_s, w);
+                wn.add(dt, b.wind_north_m_s, w);
+                v_roll.add(dt, e.true_airspeed_m_s, window_weight(dt, roll_half));
             }
         }
         let (prev, next) = self.neighbours(i, |e| e.true_airspeed_m_s.is_finite());
         let tas = e.true_airspeed_m_s;
-        let v_rate = v
-            .slope()
-            .unwrap_or_else(|| secant(t, tas, prev, next, |(_, _, v)| v));
+        let v_secant = || secant(t, tas, prev, next, |(_, _, v)| v);
+        let v_rate = v.slope().unwrap_or_else(v_secant);
+        let roll_acceleration_m_s2 = v_roll.slope().unwrap_or_else(v_secant);
         // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
         // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
         // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise
@@ -757,6 +774,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             true_airspeed_m_s: tas,
             true_airspeed_rate_m_s2: v_rate,
             tailwind_rate_m_s2: tw_rate,
+            roll_acceleration_m_s2,
         }
     }
 
