@@ -81,13 +81,17 @@ pub fn index_html() -> String {
     );
     o.push_str("<h2>Stepping</h2>\n<ul>\n");
     o.push_str(
-        "<li>The inputs are held constant over a communication step (canInterpolateInputs = \
-         false). <code>fmi2DoStep(t, h)</code> integrates the mass from t to t + h with the \
+        "<li><code>fmi2DoStep(t, h)</code> integrates the mass from t to t + h with the \
          classical 4th-order Runge–Kutta scheme in sub-steps of at most \
-         <code>max_substep</code>, and sets every output at t + h for that mass and the held \
-         inputs. A master that samples after each step therefore sees the outputs at t + h \
-         computed with the inputs of t (the usual one-step lag of direct feedthrough in \
-         co-simulation).</li>\n\
+         <code>max_substep</code>. The inputs vary linearly over the step with the first \
+         derivatives given by <code>fmi2SetRealInputDerivatives</code> \
+         (canInterpolateInputs = true; order 1 only; the derivatives apply to the next \
+         step only and are 0 unless set), otherwise they are held. Every output is set at \
+         t + h for the integrated mass and the inputs extrapolated to t + h. With \
+         derivatives the outputs at t + h are those of a trajectory computation with inputs \
+         linear between the points; without, a master that samples after each step sees \
+         the outputs at t + h computed with the inputs of t (the usual one-step lag of \
+         direct feedthrough in co-simulation).</li>\n\
          <li>Any step size is accepted (canHandleVariableCommunicationStepSize = true).</li>\n\
          <li>Before initialisation ends the outputs are computed with \
          <code>mass = initial_mass</code>; <code>fmi2ExitInitializationMode</code> fails with \

@@ -591,26 +591,28 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     }
 }
 
-/// Not provided (canInterpolateInputs = false): fmi2Error.
+/// First derivatives of Real inputs for the next step (canInterpolateInputs = true).
 ///
 /// # Safety
-/// `c` must be NULL or a live instance.
+/// `c` must be NULL or a live instance; `vr`, `order` and `value` must hold `nvr`
+/// elements.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> Status {
     const F: &str = "fmi2SetRealInputDerivatives";
     unsafe {
         with_instance(c, F, |i| {
-            i.unsupported(
-                F,
-                crate::instance::allowed::DERIVATIVES,
-                "not provided (canInterpolateInputs = false)",
-            )
+            match (slice(vr, nvr), slice(order, nvr), slice(value, nvr)) {
+                (Some(vr), Some(order), Some(value)) => {
+                    i.set_real_input_derivatives(vr, order, value)
+                }
+                _ => null_array(i, F),
+            }
         })
     }
 }

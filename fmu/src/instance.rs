@@ -116,6 +116,9 @@ pub struct ModelData {
     pub real: [f64; N_VARIABLES],
     pub integer: [i32; N_VARIABLES],
     pub boolean: [bool; N_VARIABLES],
+    /// First time derivatives of the Real inputs (fmi2SetRealInputDerivatives, order
+    /// 1), valid for the next fmi2DoStep only.
+    pub input_derivatives: [f64; N_VARIABLES],
 }
 
 /// The aircraft of the `aircraft_type` start value.
@@ -144,6 +147,7 @@ impl ModelData {
             real: [0.0; N_VARIABLES],
             integer: [0; N_VARIABLES],
             boolean: [false; N_VARIABLES],
+            input_derivatives: [0.0; N_VARIABLES],
         };
         for v in &VARIABLES {
             let i = v.value_reference as usize;
@@ -677,6 +681,49 @@ impl Instance {
         Status::Ok
     }
 
+    /// Stores first derivatives of Real inputs for the next fmi2DoStep (order 1 only:
+    /// the inputs are extrapolated linearly over the step).
+    pub fn set_real_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Status {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        if let Err(s) = self.check_mode(F, allowed::DERIVATIVES) {
+            return s;
+        }
+        if let Err(s) = self.check_refs(F, vrs, VarType::Real) {
+            return s;
+        }
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = &VARIABLES[vr as usize];
+            let problem = if v.causality != Causality::Input {
+                Some(format!("'{}' is not an input", v.name))
+            } else if order != 1 {
+                Some(format!(
+                    "order {order} for '{}': only first derivatives (order 1) are used",
+                    v.name
+                ))
+            } else if !x.is_finite() {
+                Some(format!("derivative of '{}' = {x} is not finite", v.name))
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
+                return self.fail(
+                    Status::Error,
+                    F,
+                    &format!("value reference {vr}: {problem}; no derivative was set"),
+                );
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            self.data.input_derivatives[vr as usize] = x;
+        }
+        Status::Ok
+    }
+
     pub fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Status {
         // No Integer variable is settable (both are outputs): check_set reports it.
         if let Err(s) = self.check_set("fmi2SetInteger", vrs, VarType::Integer) {
@@ -733,8 +780,9 @@ impl Instance {
 
     // ---- DoStep ---------------------------------------------------------------------
 
-    /// Integrates the mass from `t` to `t + h` with the inputs held at their current
-    /// values (canInterpolateInputs = false) and sets the outputs at `t + h`.
+    /// Integrates the mass from `t` to `t + h` with the inputs varying linearly from
+    /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
+    /// were set) and sets the outputs at `t + h` for the inputs extrapolated to `t + h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         const F: &str = "fmi2DoStep";
         if let Err(s) = self.check_mode(F, allowed::DO_STEP) {
@@ -771,13 +819,21 @@ impl Instance {
         let d = &mut self.data;
         let mass = d.real[VR_MASS as usize];
         let state = model::flight_state(&d.real, mass);
+        // Inputs at t + h: extrapolated linearly with the input derivatives (0 unless
+        // set for this step), as the trajectory module interpolates between points.
+        let mut end_real = d.real;
+        for (x, dx) in end_real.iter_mut().zip(d.input_derivatives) {
+            *x += h * dx;
+        }
+        d.input_derivatives = [0.0; N_VARIABLES];
+        let end_inputs = model::flight_state(&end_real, mass);
         let options = d.options();
         let n = model::substeps(h, d.real[VR_MAX_SUBSTEP as usize]);
-        match integrate_mass(d.aircraft, &state, &state, h, mass, &options, n) {
+        match integrate_mass(d.aircraft, &state, &end_inputs, h, mass, &options, n) {
             Ok(step) => {
                 let end_state = psmodel::FlightState {
                     mass_kg: step.final_mass_kg,
-                    ..state
+                    ..end_inputs
                 };
                 model::write_outputs(
                     d.aircraft,
@@ -952,6 +1008,9 @@ pub fn serialize(data: &ModelData) -> Vec<u8> {
     for x in data.boolean {
         b.push(x as u8);
     }
+    for x in data.input_derivatives {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
     b
 }
 
@@ -970,7 +1029,7 @@ pub fn serialized_size(data: &ModelData) -> usize {
         + 2
         + 1
         + data.aircraft.icao().len()
-        + N_VARIABLES * (8 + 4 + 1)
+        + N_VARIABLES * (8 + 4 + 1 + 8)
 }
 
 struct ByteReader<'a> {
@@ -1055,6 +1114,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
         real: [0.0; N_VARIABLES],
         integer: [0; N_VARIABLES],
         boolean: [false; N_VARIABLES],
+        input_derivatives: [0.0; N_VARIABLES],
     };
     for x in data.real.iter_mut() {
         *x = r.f64()?;
@@ -1064,6 +1124,12 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
     }
     for x in data.boolean.iter_mut() {
         *x = r.bool()?;
+    }
+    for x in data.input_derivatives.iter_mut() {
+        *x = r.f64()?;
+        if !x.is_finite() {
+            return Err(format!("non-finite input derivative {x}"));
+        }
     }
     if !r.bytes.is_empty() {
         return Err(format!("{} unexpected trailing bytes", r.bytes.len()));
@@ -1136,6 +1202,80 @@ mod tests {
         assert!((real(&mut i, VR_MASS) + burned - 65_000.0).abs() < 1e-9);
         // About 10 min of A320 cruise: 0.6–0.75 kg/s.
         assert!((360.0..450.0).contains(&burned), "{burned}");
+    }
+
+    #[test]
+    fn input_derivatives_make_the_step_a_linear_input_integration() {
+        // A 300 s climb FL300 → FL330 at 3.048 m/s with Mach 0.76 → 0.78: the step
+        // must be integrate_mass between the two end states, the outputs those of the
+        // end state; the derivatives then fall back to 0 (the next step holds).
+        let mut i = initialised();
+        let vrs = [VR_FLIGHT_LEVEL, VR_MACH, VR_RATE_OF_CLIMB];
+        assert_eq!(i.set_real(&vrs, &[300.0, 0.76, 3.048]), Status::Ok);
+        let rates = [30.0 / 300.0, 0.02 / 300.0, 0.0];
+        assert_eq!(
+            i.set_real_input_derivatives(&vrs, &[1, 1, 1], &rates),
+            Status::Ok
+        );
+        assert_eq!(i.do_step(0.0, 300.0), Status::Ok);
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let state = |fl: f64, mach: f64| {
+            let mut s = psmodel::FlightState::steady(65_000.0, mach, fl);
+            s.latitude_deg = Some(45.0);
+            s.rate_of_climb_m_s = 3.048;
+            s.temperature = psmodel::AirTemperature::IsaDeviation(0.0);
+            s
+        };
+        let (s0, s1) = (
+            state(300.0, 0.76),
+            state(300.0 + 300.0 * rates[0], 0.76 + 300.0 * rates[1]),
+        );
+        let o = psmodel::ModelOptions::default();
+        let r = integrate_mass(a, &s0, &s1, 300.0, 65_000.0, &o, 5).unwrap();
+        assert_eq!(real(&mut i, VR_MASS), r.final_mass_kg);
+        assert_eq!(real(&mut i, VR_FUEL_FLOW), r.end_point.fuel_flow_kg_s);
+        assert_eq!(
+            real(&mut i, VR_TRUE_AIRSPEED),
+            r.end_point.true_airspeed_m_s
+        );
+        // The input variables keep the values the master set.
+        assert_eq!(real(&mut i, VR_FLIGHT_LEVEL), 300.0);
+        assert_eq!(i.data.input_derivatives, [0.0; N_VARIABLES]);
+        let m = real(&mut i, VR_MASS);
+        assert_eq!(i.do_step(300.0, 60.0), Status::Ok);
+        let held = psmodel::FlightState { mass_kg: m, ..s0 };
+        let r = integrate_mass(a, &held, &held, 60.0, m, &o, 1).unwrap();
+        assert_eq!(real(&mut i, VR_MASS), r.final_mass_kg);
+    }
+
+    #[test]
+    fn input_derivatives_other_than_first_order_of_inputs_are_errors() {
+        let mut i = initialised();
+        assert_eq!(
+            i.set_real_input_derivatives(&[VR_MACH], &[2], &[0.0]),
+            Status::Error
+        );
+        let mut i = initialised();
+        assert_eq!(
+            i.set_real_input_derivatives(&[VR_INITIAL_MASS], &[1], &[0.0]),
+            Status::Error
+        );
+        let mut i = initialised();
+        assert_eq!(
+            i.set_real_input_derivatives(&[VR_MACH], &[1], &[f64::NAN]),
+            Status::Error
+        );
+        let mut i = initialised();
+        assert_eq!(
+            i.set_real_input_derivatives(&[VR_MACH, VR_THRUST], &[1, 1], &[1e-4, 0.0]),
+            Status::Error
+        );
+        assert_eq!(i.data.input_derivatives, [0.0; N_VARIABLES]);
+        let mut i = instance();
+        assert_eq!(
+            i.set_real_input_derivatives(&[VR_MACH], &[1], &[0.0]),
+            Status::Error
+        );
     }
 
     #[test]

@@ -110,14 +110,15 @@ fn write_xml(guid: &str) -> io::Result<String> {
 
 fn write_co_simulation(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     // Honest flags: any step size (the model is algebraic plus an ODE integrated with
-    // sub-steps), no input interpolation or output derivatives, FMU state supported;
+    // sub-steps), linear input interpolation (first input derivatives), no output
+    // derivatives, FMU state supported;
     // Rust allocates with its own allocator, hence canNotUseMemoryManagementFunctions.
     w.create_element("CoSimulation")
         .with_attributes([
             ("modelIdentifier", MODEL_IDENTIFIER),
             ("needsExecutionTool", "false"),
             ("canHandleVariableCommunicationStepSize", "true"),
-            ("canInterpolateInputs", "false"),
+            ("canInterpolateInputs", "true"),
             ("maxOutputDerivativeOrder", "0"),
             ("canRunAsynchronuously", "false"),
             ("canBeInstantiatedOnlyOncePerProcess", "false"),

@@ -93,7 +93,7 @@ def test_interface_names_are_the_documented_ones(model_description):
     assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canNotUseMemoryManagementFunctions
     assert cs.canHandleVariableCommunicationStepSize
-    assert not cs.canInterpolateInputs and not cs.providesDirectionalDerivative
+    assert cs.canInterpolateInputs and not cs.providesDirectionalDerivative
     assert model_description.modelExchange is None
 
 

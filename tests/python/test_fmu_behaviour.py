@@ -192,7 +192,23 @@ def test_unsupported_capabilities_are_errors(slave, V):
     expect(ERROR, slave.getDirectionalDerivative, [V["thrust"]], [V["mach"]], [1.0])
     slave.reset()
     initialise(slave)
-    expect(ERROR, slave.setRealInputDerivatives, [V["mach"]], [1], [0.0])
+    expect(ERROR, slave.getRealOutputDerivatives, [V["thrust"]], [1])
+
+
+def test_input_derivatives_first_order_of_inputs_only(slave, V):
+    initialise(slave)
+    # Order 1 of an input is accepted; order 2, a parameter, an output are errors.
+    slave.setRealInputDerivatives([V["mach"]], [1], [1e-4])
+    slave.doStep(0.0, 100.0)
+    # The derivative held for that step only: the Mach input itself is unchanged.
+    assert slave.getReal([V["mach"]]) == [0.78]
+    expect(ERROR, slave.setRealInputDerivatives, [V["mach"]], [2], [0.0])
+    slave.reset()
+    initialise(slave)
+    expect(ERROR, slave.setRealInputDerivatives, [V["initial_mass"]], [1], [0.0])
+    slave.reset()
+    initialise(slave)
+    expect(ERROR, slave.setRealInputDerivatives, [V["thrust"]], [1], [0.0])
 
 
 def test_debug_logging_categories(unzipped, model_description, V):

@@ -261,3 +261,96 @@ def test_air_temperature_wins_over_isa_deviation(fmu_path):
     assert both["true_airspeed"] / dev["true_airspeed"] == pytest.approx(
         math.sqrt(230.0 / (isa_fl350 + 10.0)), rel=1e-12)
     assert both["lift_coefficient"] == pytest.approx(dev["lift_coefficient"], rel=1e-12)
+
+
+def forward_slope_signals(times, columns):
+    """A signal table for fmpy.simulate_fmu(set_input_derivatives=True) whose inputs are
+    linear between the rows and whose derivative at each communication point is the
+    slope of the interval *ahead*. fmpy at a table time t_k hands over the slope of
+    [t_(k-1), t_k] (Input.interpolate takes the left interval), except after an event
+    (a repeated time), where it takes the next one, and at the first table time, where
+    it gives 0. So every row is doubled and a row 10 s before the start is added."""
+    names = list(columns)
+    rows = [(times[0] - 10.0, *(columns[n][0] for n in names))]
+    for k, t in enumerate(times):
+        row = (t, *(columns[n][k] for n in names))
+        rows += [row, row]
+    return signal_table(rows, names)
+
+
+def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psmodel_exe,
+                                                                   tmp_path):
+    """The whole flight of FLIGHT (climb with acceleration, cruise, flight-idle descent,
+    level segment) as a 10-s record through `psmodel flight` (issue 3: states linear
+    between rows, RK4 with integrate_mass) and through the FMU with the same rows as
+    inputs and their slopes as input derivatives: then each fmi2DoStep integrates over
+    exactly the CLI's interval with the same linear states, and row k of both is the
+    point of row k (no lag). The FMU is given the CLI's own derived dV/dt: with
+    --smoothing-s 0 the CLI takes it as the nearest-neighbour secant of its true
+    airspeed column, recomputed here by the same formula; the rate of climb is a record
+    column, so used as given. Tail wind is 0 (the CLI takes wind as vectors)."""
+    import csv
+    import subprocess
+    times = np.arange(0.0, STOP + STEP / 2, STEP)
+    u = input_values(FLIGHT, times)
+    record = tmp_path / "flight.csv"
+    with open(record, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time_s", "flight_level", "mach", "rate_of_climb_m_s", "isa_deviation_k",
+                    "latitude_deg"])
+        for k, t in enumerate(times):
+            w.writerow([repr(float(x)) for x in (t, u["flight_level"][k], u["mach"][k],
+                                                 u["rate_of_climb"][k], u["isa_deviation"][k],
+                                                 u["latitude"][k])])
+    out = tmp_path / "out.csv"
+    subprocess.run([str(psmodel_exe), "flight", str(record), "--aircraft", "A320",
+                    "--initial-mass-kg", repr(INITIAL_MASS), "--smoothing-s", "0",
+                    "-o", str(out)], check=True, stdout=subprocess.DEVNULL)
+    with open(out, newline="") as f:
+        rows = list(csv.reader(f))
+    header, rows = rows[0], rows[1:]
+    col = {name: i for i, name in enumerate(header)}  # last occurrence: the outputs
+    assert len(rows) == len(times)
+    # Every point computed (model flags may follow; `after_gap` marks any interval longer
+    # than the smoothing window, here 0 s: informative only, the interval is integrated).
+    assert all(r[col["status"]].split("|")[0] == "ok" for r in rows)
+    cli = {k: np.array([float(r[col[k]]) for r in rows])
+           for k in ("mass_kg", "fuel_burned_kg", "fuel_flow_kg_s", "true_airspeed_m_s",
+                     "thrust_n", "lift_coefficient", "drag_coefficient", "lift_to_drag",
+                     "overall_efficiency", "rate_of_climb_m_s", "mach")}
+    np.testing.assert_array_equal(cli["rate_of_climb_m_s"], u["rate_of_climb"])
+    # The CLI's dV/dt (process.rs `secant`): central, one-sided at the ends.
+    v = cli["true_airspeed_m_s"]
+    dv = np.empty_like(v)
+    dv[1:-1] = (v[2:] - v[:-2]) / (times[2:] - times[:-2])
+    dv[0] = (v[1] - v[0]) / (times[1] - times[0])
+    dv[-1] = (v[-1] - v[-2]) / (times[-1] - times[-2])
+    columns = {"mach": u["mach"], "flight_level": u["flight_level"],
+               "rate_of_climb": u["rate_of_climb"], "true_airspeed_rate": dv,
+               "isa_deviation": u["isa_deviation"], "latitude": u["latitude"],
+               # fmpy 0.3.32 keeps the derivatives in a buffer of 9 (Input.__init__):
+               # with set_input_derivatives it needs exactly 9 Real inputs, so all are
+               # given; 0 K = "use isa_deviation".
+               "air_temperature": np.zeros_like(times), "tailwind": np.zeros_like(times),
+               "tailwind_rate": np.zeros_like(times)}
+    fmu = simulate_fmu(str(fmu_path), stop_time=STOP, output_interval=STEP,
+                       input=forward_slope_signals(times, columns),
+                       set_input_derivatives=True,
+                       start_values={"initial_mass": INITIAL_MASS})
+    np.testing.assert_allclose(fmu["time"], times, rtol=0, atol=1e-9)
+    # Same states (the CLI's Mach goes through TAS and back: 1 ulp), same RK4 steps: the
+    # integrated mass agrees to rounding (measured: fuel burned identical, point outputs
+    # within 6e-16); 1e-12 leaves room for a different summation order.
+    np.testing.assert_allclose(fmu["mass"], cli["mass_kg"], rtol=1e-13)
+    np.testing.assert_allclose(fmu["fuel_burned"], cli["fuel_burned_kg"], rtol=1e-12,
+                               atol=1e-9)
+    for f_name, c_name in (("fuel_flow", "fuel_flow_kg_s"), ("thrust", "thrust_n"),
+                           ("true_airspeed", "true_airspeed_m_s"),
+                           ("lift_coefficient", "lift_coefficient"),
+                           ("drag_coefficient", "drag_coefficient"),
+                           ("lift_to_drag", "lift_to_drag"),
+                           ("overall_efficiency", "overall_efficiency")):
+        np.testing.assert_allclose(fmu[f_name], cli[c_name], rtol=1e-12, err_msg=f_name)
+    # The flight is the whole FLIGHT: flight idle in the descent, ~4 t burned.
+    assert fmu["flight_idle"][int(4900 / STEP)] and not fmu["flight_idle"][int(4700 / STEP)]
+    assert 3500.0 < cli["fuel_burned_kg"][-1] < 5000.0
