@@ -274,9 +274,11 @@ pub fn escape_for_printf(message: &str) -> CString {
 }
 
 /// Whether two communication points are the same (FMI masters compute times in
-/// different ways, so exact equality is too strict): 1e-9 relative, 1e-9 s absolute.
+/// different ways, so exact equality is too strict): a few ulps of the time (8 ε
+/// relative) plus 1 ps, so that the tolerance stays far below any real step even at
+/// epoch-like start times (1.7e9 s: 3 µs).
 pub fn is_close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+    (a - b).abs() <= 8.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-12
 }
 
 impl Instance {
@@ -1391,7 +1393,36 @@ mod tests {
     #[test]
     fn communication_points_tolerate_rounding_only() {
         assert!(is_close(0.2 + 0.10000000000000003, 0.3));
-        assert!(is_close(1e6 + 1e-7, 1e6));
+        assert!(is_close(1e6 + 4e-10, 1e6)); // 3 ulps
+        assert!(!is_close(1e6 + 1e-7, 1e6));
         assert!(!is_close(1.0, 1.0 + 1e-6));
+        assert!(is_close(0.0, 1e-13) && !is_close(0.0, 1e-11));
+    }
+
+    #[test]
+    fn communication_points_at_epoch_start_times() {
+        // startTime 1.7e9 s (a Unix time): a grid computed as start + n·h passes, a
+        // point off by 1 s or 1 ms does not (the old 1e-9 relative tolerance let 1.7 s
+        // through), nor does a step ending 1 ms past stopTime.
+        let t0 = 1.7e9;
+        let mut i = instance();
+        assert_eq!(i.setup_experiment(t0, Some(t0 + 100.0)), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        for n in 0..10 {
+            let t = t0 + n as f64 * 0.1;
+            let next = t0 + (n + 1) as f64 * 0.1;
+            assert_eq!(i.do_step(t, next - t), Status::Ok, "step {n}");
+        }
+        let mut late = instance();
+        late.data = i.data.clone();
+        assert_eq!(late.do_step(t0 + 1.0 + 1.0, 1.0), Status::Error);
+        let mut late = instance();
+        late.data = i.data.clone();
+        assert_eq!(late.do_step(t0 + 1.0 + 1e-3, 1.0), Status::Error);
+        let mut past = instance();
+        past.data = i.data.clone();
+        assert_eq!(past.do_step(t0 + 1.0, 99.001), Status::Error);
+        assert_eq!(i.do_step(t0 + 1.0, 99.0), Status::Ok);
     }
 }

@@ -354,3 +354,18 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
     # The flight is the whole FLIGHT: flight idle in the descent, ~4 t burned.
     assert fmu["flight_idle"][int(4900 / STEP)] and not fmu["flight_idle"][int(4700 / STEP)]
     assert 3500.0 < cli["fuel_burned_kg"][-1] < 5000.0
+
+
+def test_epoch_start_time(fmu_path):
+    """startTime = 1.7e9 s (a Unix time, as masters replaying records use): fmpy's grid
+    start + n·h is accepted within the FMU's few-ulp tolerance, and the fuel burned over
+    10 min equals that of a run from 0 (the model does not depend on absolute time; the
+    steps differ from 10 s by rounding of 1.7e9 + n·10, ~1e-7 s, hence 1e-8)."""
+    start = {"initial_mass": 68_000.0}
+    epoch = simulate_fmu(str(fmu_path), start_time=1.7e9, stop_time=1.7e9 + 600.0,
+                         output_interval=10.0, start_values=start)
+    zero = simulate_fmu(str(fmu_path), stop_time=600.0, output_interval=10.0,
+                        start_values=start)
+    assert len(epoch) == len(zero) == 61
+    assert epoch["time"][-1] == 1.7e9 + 600.0
+    assert epoch["fuel_burned"][-1] == pytest.approx(zero["fuel_burned"][-1], rel=1e-8)
