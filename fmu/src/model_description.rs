@@ -6,6 +6,7 @@
 
 use crate::variables::{
     Causality, Start, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
+    VR_FUEL_BURNED, VR_INITIAL_MASS, VR_MASS,
 };
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -214,22 +215,51 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
+/// Dependencies of an output in `<Outputs>` (`None`: on every known). The mass and
+/// the fuel burned are integrated: no direct feedthrough from any input.
+fn output_dependencies(vr: u32) -> Option<(String, String)> {
+    matches!(vr, VR_MASS | VR_FUEL_BURNED).then(|| (String::new(), String::new()))
+}
+
+/// Dependencies of an output in `<InitialUnknowns>`: at the start time the mass is
+/// `initial_mass` (linear, factor 1: "constant") and the fuel burned 0 (none).
+fn initial_dependencies(vr: u32) -> Option<(String, String)> {
+    match vr {
+        VR_MASS => Some((
+            (VR_INITIAL_MASS as usize + 1).to_string(),
+            "constant".into(),
+        )),
+        VR_FUEL_BURNED => Some((String::new(), String::new())),
+        _ => None,
+    }
+}
+
 fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    // Every output is an initial unknown (initial="calculated"); indices are 1-based.
-    // No `dependencies` attribute: each output depends on every input and parameter.
-    let outputs: Vec<String> = VARIABLES
+    // Every output is an initial unknown (initial="calculated"); indices are 1-based
+    // (the value reference is the table index). Outputs without a `dependencies`
+    // attribute depend on every known (input, parameter).
+    let outputs: Vec<(String, u32)> = VARIABLES
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| (i + 1).to_string())
+        .map(|(i, v)| ((i + 1).to_string(), v.value_reference))
         .collect();
+    let lists: [(&str, fn(u32) -> Option<(String, String)>); 2] = [
+        ("Outputs", output_dependencies),
+        ("InitialUnknowns", initial_dependencies),
+    ];
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
-            for list in ["Outputs", "InitialUnknowns"] {
+            for (list, dependencies) in lists {
                 w.create_element(list).write_inner_content(|w| {
-                    for index in &outputs {
+                    for (index, vr) in &outputs {
+                        let mut attrs = vec![("index", index.clone())];
+                        if let Some((deps, kinds)) = dependencies(*vr) {
+                            attrs.push(("dependencies", deps));
+                            attrs.push(("dependenciesKind", kinds));
+                        }
                         w.create_element("Unknown")
-                            .with_attribute(("index", index.as_str()))
+                            .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
                             .write_empty()?;
                     }
                     Ok(())
@@ -291,10 +321,14 @@ mod tests {
                         "Outputs" | "InitialUnknowns" => section = name,
                         "Unknown" => {
                             let i: usize = a["index"].parse().unwrap();
+                            let deps = (
+                                a.get("dependencies").cloned(),
+                                a.get("dependenciesKind").cloned(),
+                            );
                             if section == "Outputs" {
-                                outputs.push(i)
+                                outputs.push((i, deps))
                             } else {
-                                initial_unknowns.push(i)
+                                initial_unknowns.push((i, deps))
                             }
                         }
                         _ => {}
@@ -334,8 +368,39 @@ mod tests {
             .filter(|(_, v)| v.causality == Causality::Output)
             .map(|(i, _)| i + 1)
             .collect();
-        assert_eq!(outputs, expected);
-        assert_eq!(initial_unknowns, expected);
+        let indices = |l: &[(usize, _)]| l.iter().map(|(i, _)| *i).collect::<Vec<_>>();
+        assert_eq!(indices(&outputs), expected);
+        assert_eq!(indices(&initial_unknowns), expected);
+        // No direct feedthrough to the integrated outputs; at the start the mass is
+        // initial_mass and the fuel burned 0; the others depend on every known.
+        let none = (Some(String::new()), Some(String::new()));
+        let deps_of = |l: &[(usize, (Option<String>, Option<String>))], vr: u32| {
+            l.iter()
+                .find(|(i, _)| *i == vr as usize + 1)
+                .unwrap()
+                .1
+                .clone()
+        };
+        assert_eq!(deps_of(&outputs, VR_MASS), none);
+        assert_eq!(deps_of(&outputs, VR_FUEL_BURNED), none);
+        assert_eq!(deps_of(&initial_unknowns, VR_FUEL_BURNED), none);
+        assert_eq!(
+            deps_of(&initial_unknowns, VR_MASS),
+            (
+                Some((VR_INITIAL_MASS + 1).to_string()),
+                Some("constant".to_string())
+            )
+        );
+        assert_eq!(
+            VARIABLES[VR_INITIAL_MASS as usize].causality,
+            Causality::Parameter
+        );
+        let with_deps = outputs
+            .iter()
+            .chain(&initial_unknowns)
+            .filter(|(_, d)| d.0.is_some())
+            .count();
+        assert_eq!(with_deps, 4);
         assert!(!xml.contains("=\"NaN") && !xml.contains("INF\"") && !xml.contains("inf\""));
     }
 

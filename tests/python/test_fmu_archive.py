@@ -97,6 +97,23 @@ def test_interface_names_are_the_documented_ones(model_description):
     assert model_description.modelExchange is None
 
 
+def test_model_structure_dependencies(model_description):
+    """mass and fuel_burned are integrated, so no input feeds them through (empty
+    dependencies among the Outputs); at the start time mass = initial_mass (kind
+    constant) and fuel_burned = 0; every other output depends on all knowns."""
+    def deps(unknowns):
+        return {u.variable.name: (None if u.dependencies is None
+                                  else [v.name for v in u.dependencies], u.dependenciesKind)
+                for u in unknowns}
+    out = deps(model_description.outputs)
+    init = deps(model_description.initialUnknowns)
+    assert out.pop("mass") == ([], []) and out.pop("fuel_burned") == ([], [])
+    assert init.pop("mass") == (["initial_mass"], ["constant"])
+    assert init.pop("fuel_burned") == ([], [])
+    assert "thrust" in out and all(d == (None, None) for d in out.values())
+    assert all(d == (None, None) for d in init.values())
+
+
 def test_binary_exports_all_34_functions(unzipped):
     lib = ctypes.CDLL(str(unzipped / "binaries" / "linux64" / "PollSchumann.so"))
     missing = [f for f in FMI2_CS_FUNCTIONS if not hasattr(lib, f)]
