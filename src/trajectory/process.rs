@@ -41,7 +41,7 @@ pub const SPIKE_SPEED_M_S: f64 = 15.0;
 const SPIKE_MIN_PER_SIDE: usize = 2;
 /// Most neighbours used on each side (the nearest), to keep the pairwise slopes cheap
 /// with long windows.
-const SPIKE_MAX_PER_SIDE: usize = 16;
+const SPIKE_MAX_PER_SIDE: usize = 8;
 /// Longest RK4 step in the mass integration; longer intervals are split, s.
 pub const MAX_INTEGRATION_STEP_S: f64 = 60.0;
 /// An integration interval longer than this gets `long_interval` and is counted, s.

@@ -82,17 +82,20 @@ pub fn robust_line_at_centre(
     median(scratch).unwrap_or(f64::NAN)
 }
 
-/// Median of a small scratch slice (reordered in place); `None` if empty.
+/// Median of a small scratch slice (reordered in place, in linear time); `None` if
+/// empty.
 pub fn median(values: &mut [f64]) -> Option<f64> {
-    if values.is_empty() {
+    let n = values.len();
+    if n == 0 {
         return None;
     }
-    let n = values.len();
-    values.sort_unstable_by(|a, b| a.total_cmp(b));
+    let (lower, mid, _) = values.select_nth_unstable_by(n / 2, |a, b| a.total_cmp(b));
+    let mid = *mid;
     Some(if n % 2 == 1 {
-        values[n / 2]
+        mid
     } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
+        let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (below + mid)
     })
 }
 

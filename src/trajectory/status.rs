@@ -14,7 +14,8 @@ pub enum BadData {
     InvalidTime,
     /// Same time as the previous point.
     DuplicateTime,
-    /// Earlier than the previous point.
+    /// Earlier than the previous point; or later than the next point, which continues
+    /// from the one before (a single forward glitch).
     TimeNotMonotonic,
     /// Flight level missing, NaN or outside −20 to 650.
     InvalidAltitude,
@@ -31,9 +32,9 @@ pub enum BadData {
     InvalidWind,
     InvalidLatitude,
     InvalidHeading,
-    /// Altitude more than 300 ft from the running median of its neighbours.
+    /// Altitude more than 300 ft from the robust local line through its neighbours.
     SpikeAltitude,
-    /// Airspeed more than 15 m/s from the running median of its neighbours.
+    /// Airspeed more than 15 m/s from the robust local line through its neighbours.
     SpikeSpeed,
     /// The point model refused the derived state (e.g. climb steeper than 30°).
     ModelRejected,
