@@ -215,15 +215,19 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
+/// `dependencies` and `dependenciesKind` of an `<Unknown>` (`None`: no attributes,
+/// i.e. on every known).
+type Dependencies = Option<(String, String)>;
+
 /// Dependencies of an output in `<Outputs>` (`None`: on every known). The mass and
 /// the fuel burned are integrated: no direct feedthrough from any input.
-fn output_dependencies(vr: u32) -> Option<(String, String)> {
+fn output_dependencies(vr: u32) -> Dependencies {
     matches!(vr, VR_MASS | VR_FUEL_BURNED).then(|| (String::new(), String::new()))
 }
 
 /// Dependencies of an output in `<InitialUnknowns>`: at the start time the mass is
 /// `initial_mass` (linear, factor 1: "constant") and the fuel burned 0 (none).
-fn initial_dependencies(vr: u32) -> Option<(String, String)> {
+fn initial_dependencies(vr: u32) -> Dependencies {
     match vr {
         VR_MASS => Some((
             (VR_INITIAL_MASS as usize + 1).to_string(),
@@ -244,8 +248,9 @@ fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| ((i + 1).to_string(), v.value_reference))
         .collect();
-    let lists: [(&str, fn(u32) -> Option<(String, String)>); 2] = [
-        ("Outputs", output_dependencies),
+    let output_list: fn(u32) -> Dependencies = output_dependencies;
+    let lists = [
+        ("Outputs", output_list),
         ("InitialUnknowns", initial_dependencies),
     ];
     w.create_element("ModelStructure")
@@ -374,7 +379,8 @@ mod tests {
         // No direct feedthrough to the integrated outputs; at the start the mass is
         // initial_mass and the fuel burned 0; the others depend on every known.
         let none = (Some(String::new()), Some(String::new()));
-        let deps_of = |l: &[(usize, (Option<String>, Option<String>))], vr: u32| {
+        type Attrs = (Option<String>, Option<String>);
+        let deps_of = |l: &[(usize, Attrs)], vr: u32| {
             l.iter()
                 .find(|(i, _)| *i == vr as usize + 1)
                 .unwrap()
