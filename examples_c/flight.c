@@ -216,7 +216,9 @@ int main(int argc, char **argv) {
         if (lto) {
             CHECK(s.points_lto > 0, "%llu", (unsigned long long)s.points_lto);
         } else {
-            CHECK(s.points_lto == 0 && s.lto_added_fuel_kg == 0.0, "%llu",
+            /* Without lto only the take-off roll (about 40 s of 1 Hz rows) uses Section 8's
+               take-off fuel flow, and nothing is added for a missing LTO part. */
+            CHECK(s.points_lto > 0 && s.points_lto < 120 && s.lto_added_fuel_kg == 0.0, "%llu",
                   (unsigned long long)s.points_lto);
         }
     }

@@ -276,7 +276,8 @@ enum PsmFlightPointStatus
      */
     PSM_FLIGHT_POINT_STATUS_COMPUTED = 0,
     /**
-     * Below FL 30 with lto: the Section 8 fuel flow of the mode, integrated.
+     * The Section 8 fuel flow of the mode, integrated: below FL 30 with lto, and the
+     * take-off roll in any case.
      */
     PSM_FLIGHT_POINT_STATUS_LTO = 1,
     /**
@@ -1253,7 +1254,8 @@ typedef struct PsmFlightOptions {
     double smoothing_window_s;
     /**
      * 1: below FL 30 use Section 8's LTO fuel flows and add the parts of the LTO cycle
-     * the record lacks; 0: the clean-configuration model everywhere (default).
+     * the record lacks; 0 (default): the clean-configuration model for every airborne
+     * point, and Section 8's take-off fuel flow for the take-off roll only.
      */
     uint32_t lto;
     /**

@@ -28,7 +28,8 @@ pub struct PsmFlightOptions {
     /// differences; default 30).
     pub smoothing_window_s: f64,
     /// 1: below FL 30 use Section 8's LTO fuel flows and add the parts of the LTO cycle
-    /// the record lacks; 0: the clean-configuration model everywhere (default).
+    /// the record lacks; 0 (default): the clean-configuration model for every airborne
+    /// point, and Section 8's take-off fuel flow for the take-off roll only.
     pub lto: u32,
     /// 1: exclude points outside the relaxed envelope (footnote 12) from the fuel
     /// integration, bridging them; 0: keep them (default).
@@ -142,7 +143,8 @@ pub struct PsmFlightOutput {
 pub enum PsmFlightPointStatus {
     /// Clean-configuration model (Sections 2–7), integrated.
     Computed = 0,
-    /// Below FL 30 with lto: the Section 8 fuel flow of the mode, integrated.
+    /// The Section 8 fuel flow of the mode, integrated: below FL 30 with lto, and the
+    /// take-off roll in any case.
     Lto = 1,
     /// On the ground: no fuel, or the ICAO idle fuel flow with taxi_fuel.
     Ground = 2,
