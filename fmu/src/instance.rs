@@ -174,6 +174,7 @@ impl ModelData {
         let mass = match self.mode {
             Mode::Instantiated | Mode::InitializationMode => {
                 self.real[VR_FUEL_BURNED as usize] = 0.0;
+                self.real[VR_MASS as usize] = self.real[VR_INITIAL_MASS as usize];
                 self.real[VR_INITIAL_MASS as usize]
             }
             _ => self.real[VR_MASS as usize],
@@ -555,16 +556,23 @@ impl Instance {
                 .filter_map(|&vr| by_value_reference(vr))
                 .any(|v| v.causality == Causality::Output && pred(v))
         };
+        // Terminated too: inputs set just before fmi2Terminate must show in the outputs.
         if !matches!(
             self.data.mode,
-            Mode::InitializationMode | Mode::StepComplete
+            Mode::InitializationMode | Mode::StepComplete | Mode::Terminated
         ) || !wants(&|_| true)
         {
             return Ok(());
         }
         if let Err(e) = self.data.refresh_outputs() {
-            // model_status alone stays readable: it says why the others are missing.
-            if wants(&|v| v.value_reference != VR_MODEL_STATUS) {
+            // model_status stays readable (it says why the others are missing), and so
+            // do the integrated mass and fuel burned, which need no evaluation.
+            if wants(&|v| {
+                !matches!(
+                    v.value_reference,
+                    VR_MODEL_STATUS | VR_MASS | VR_FUEL_BURNED
+                )
+            }) {
                 return Err(self.fail(
                     Status::Discard,
                     function,
@@ -1277,6 +1285,43 @@ mod tests {
         assert_eq!(
             i.set_real_input_derivatives(&[VR_MACH], &[1], &[0.0]),
             Status::Error
+        );
+    }
+
+    #[test]
+    fn mass_and_fuel_burned_stay_readable_when_the_point_cannot_be_evaluated() {
+        let mut i = initialised();
+        assert_eq!(i.do_step(0.0, 60.0), Status::Ok);
+        let (m, burned) = (real(&mut i, VR_MASS), real(&mut i, VR_FUEL_BURNED));
+        // A 60° climb angle at M0.78 (~140 m/s vertical): no solution for the point.
+        assert_eq!(i.set_real(&[VR_RATE_OF_CLIMB], &[140.0]), Status::Ok);
+        let mut x = [0.0; 2];
+        assert_eq!(i.get_real(&[VR_MASS, VR_FUEL_BURNED], &mut x), Status::Ok);
+        assert_eq!(x, [m, burned]);
+        assert_eq!(i.get_real(&[VR_MASS, VR_THRUST], &mut x), Status::Discard);
+        // In initialisation mode the mass is initial_mass even when unevaluable.
+        let mut i = instance();
+        assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(
+            i.set_real(&[VR_INITIAL_MASS, VR_RATE_OF_CLIMB], &[60_000.0, 140.0]),
+            Status::Ok
+        );
+        assert_eq!(i.get_real(&[VR_MASS, VR_FUEL_BURNED], &mut x), Status::Ok);
+        assert_eq!(x, [60_000.0, 0.0]);
+    }
+
+    #[test]
+    fn outputs_after_terminate_belong_to_the_last_inputs() {
+        let mut i = initialised();
+        assert_eq!(i.do_step(0.0, 60.0), Status::Ok);
+        let cruise = real(&mut i, VR_TRUE_AIRSPEED);
+        assert_eq!(i.set_real(&[VR_MACH], &[0.70]), Status::Ok);
+        assert_eq!(i.terminate(), Status::Ok);
+        let slower = real(&mut i, VR_TRUE_AIRSPEED);
+        assert!(
+            (slower / cruise - 0.70 / 0.78).abs() < 1e-12,
+            "{slower} {cruise}"
         );
     }
 
