@@ -8,9 +8,11 @@
  *
  * Conventions:
  *  - Every symbol starts with psm_ (functions), Psm (types) or PSM_ (constants).
- *  - A fallible function returns a PsmStatus (PSM_OK = 0). Outputs are written only on
- *    PSM_OK; psm_last_error_message() then says which argument or field was wrong, its
- *    value and the allowed range (per thread).
+ *  - A fallible function returns a PsmStatus (PSM_OK = 0). Single-value outputs are
+ *    written only on PSM_OK; the batch and whole-flight functions write their row
+ *    outputs also with PSM_ERR_ROWS_FAILED (each row has its status), and may leave
+ *    them partly written after any other error. psm_last_error_message() says which
+ *    argument or field was wrong, its value and the allowed range (per thread).
  *  - NULL pointers, NaN/Inf and out-of-range values, unknown aircraft codes and bad
  *    files give a status, never a crash; no Rust panic crosses the boundary
  *    (PSM_ERR_INTERNAL).

@@ -300,6 +300,9 @@ fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// Largest aircraft CSV file read, bytes.
+const MAX_CSV_BYTES: u64 = 16 * 1024 * 1024;
+
 /// A set of aircraft, looked up by ICAO code.
 #[derive(Debug, Clone)]
 pub struct AircraftDatabase {
@@ -382,10 +385,28 @@ impl AircraftDatabase {
         path: impl AsRef<std::path::Path>,
     ) -> Result<AircraftDatabase, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+        let io = |e: std::io::Error| ModelError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
-        })?;
+        };
+        // A database is a few kB; reading at most 16 MiB keeps /dev/zero or a FIFO from
+        // exhausting memory.
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(std::fs::File::open(path).map_err(io)?, MAX_CSV_BYTES + 1),
+            &mut bytes,
+        )
+        .map_err(io)?;
+        let bad = |reason: &str| ModelError::Database {
+            row: 0,
+            column: String::new(),
+            value: path.display().to_string(),
+            reason: reason.to_string(),
+        };
+        if bytes.len() as u64 > MAX_CSV_BYTES {
+            return Err(bad("file larger than 16 MiB: not an aircraft database"));
+        }
+        let text = String::from_utf8(bytes).map_err(|_| bad("file is not UTF-8 text"))?;
         Self::from_csv_str(&text)
     }
 
@@ -567,6 +588,19 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("wing_area_m2") && e.contains("-122.4"), "{e}");
+    }
+
+    #[test]
+    fn unreadable_files_are_data_errors() {
+        let path = std::env::temp_dir().join(format!("psm_not_utf8_{}.csv", std::process::id()));
+        std::fs::write(&path, [0xff, 0xfe, b'\n']).unwrap();
+        let e = AircraftDatabase::from_csv_path(&path).unwrap_err();
+        assert!(e.to_string().contains("not UTF-8"), "{e}");
+        std::fs::remove_file(&path).ok();
+        let e = AircraftDatabase::from_csv_path("/dev/zero").unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+        let e = AircraftDatabase::from_csv_path("/nonexistent/x.csv").unwrap_err();
+        assert!(matches!(e, ModelError::Io { .. }));
     }
 
     #[test]

@@ -41,6 +41,10 @@ pub fn output<T>(ptr: *mut T, name: &str) -> Result<*mut T, Failure> {
 /// can address.
 #[inline]
 pub fn array<T>(ptr: *const T, count: usize, name: &str) -> Result<*const T, Failure> {
+    if count == 0 {
+        // (NULL, 0) is an empty array in C; a dangling, aligned pointer is Rust's.
+        return Ok(std::ptr::NonNull::<T>::dangling().as_ptr());
+    }
     if ptr.is_null() {
         return Err(Failure::null(name));
     }
