@@ -394,7 +394,9 @@ impl Instance {
             self.log_mask = if on { ALL_CATEGORIES } else { 0 };
             return Status::Ok;
         }
-        let mut mask = self.log_mask;
+        // On with a list: exactly the listed categories (FMI 2.0 section 2.1.5); off with
+        // a list: those are switched off, the others stay.
+        let mut mask = if on { 0 } else { self.log_mask };
         for c in categories {
             let Some(c) = c else {
                 return self.fail(Status::Error, F, "NULL category name");
@@ -1100,6 +1102,9 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
     }
     let code = r.u8()?;
     let mode = Mode::from_code(code).ok_or_else(|| format!("invalid mode code {code}"))?;
+    if mode == Mode::Fatal {
+        return Err("the state is in the Fatal mode, from which nothing may continue".into());
+    }
     let start_time = r.time()?;
     let has_stop = r.bool()?;
     let stop = r.time()?;
@@ -1143,6 +1148,16 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
     }
     if !r.bytes.is_empty() {
         return Err(format!("{} unexpected trailing bytes", r.bytes.len()));
+    }
+    // The values fmi2SetReal would have refused are refused here too.
+    for v in VARIABLES.iter().filter(|v| {
+        v.var_type == VarType::Real
+            && matches!(v.causality, Causality::Input | Causality::Parameter)
+    }) {
+        let x = data.real[v.value_reference as usize];
+        if !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+            return Err(format!("{} = {x} is outside its allowed range", v.name));
+        }
     }
     Ok(data)
 }
@@ -1326,6 +1341,28 @@ mod tests {
     }
 
     #[test]
+    fn debug_logging_with_categories_enables_exactly_those() {
+        let mut i = Instance::new(c"test", None, std::ptr::null_mut(), true);
+        assert_eq!(i.log_mask, ALL_CATEGORIES);
+        assert_eq!(
+            i.set_debug_logging(true, &[Some(c"logStatusError")]),
+            Status::Ok
+        );
+        assert_eq!(i.log_mask, 1 << CAT_ERROR);
+        assert_eq!(i.set_debug_logging(true, &[Some(c"logCalls")]), Status::Ok);
+        assert_eq!(i.log_mask, 1 << CAT_CALLS);
+        assert_eq!(i.set_debug_logging(true, &[]), Status::Ok);
+        assert_eq!(i.set_debug_logging(false, &[Some(c"logCalls")]), Status::Ok);
+        assert_eq!(i.log_mask, ALL_CATEGORIES & !(1 << CAT_CALLS));
+        // An unknown name changes nothing.
+        assert_eq!(
+            i.set_debug_logging(true, &[Some(c"logCalls"), Some(c"x")]),
+            Status::Error
+        );
+        assert_eq!(i.log_mask, ALL_CATEGORIES & !(1 << CAT_CALLS));
+    }
+
+    #[test]
     fn illegal_calls_are_errors_and_enter_the_error_state() {
         let mut i = instance();
         assert_eq!(i.do_step(0.0, 1.0), Status::Error);
@@ -1427,6 +1464,20 @@ mod tests {
         bad[0] = b'X';
         assert!(deserialize(&bad).is_err());
         assert!(deserialize(&[]).is_err());
+        // Values SetReal would refuse, and the Fatal mode, are refused.
+        let at =
+            |vr: u32| serialized_size(&i.data) - N_VARIABLES * (8 + 4 + 1 + 8) + 8 * vr as usize;
+        for (vr, x) in [(VR_MACH, f64::NAN), (VR_MACH, 1.5), (VR_INITIAL_MASS, -1.0)] {
+            let mut bad = bytes.clone();
+            bad[at(vr)..at(vr) + 8].copy_from_slice(&x.to_le_bytes());
+            let e = deserialize(&bad).unwrap_err();
+            assert!(e.contains(VARIABLES[vr as usize].name), "{e}");
+        }
+        let mut fatal = i.data.clone();
+        fatal.mode = Mode::Fatal;
+        assert!(deserialize(&serialize(&fatal))
+            .unwrap_err()
+            .contains("Fatal"));
     }
 
     #[test]
