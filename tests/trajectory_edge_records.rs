@@ -207,6 +207,16 @@ fn one_forward_time_glitch_is_one_bad_row() {
         s.trip_fuel_kg
     );
     assert!((s.duration_s - 3599.0).abs() < 1e-9);
+    // The same at the very first row, which has no point before it.
+    let mut s = samples(cruise, (0..600).map(f64::from));
+    s[0].time_s = 1.0e6;
+    let (out, s) = run(s, m0, TrajectoryOptions::default());
+    assert_eq!(s.points_bridged, 1, "{:?}", s.bridged_by_reason);
+    assert_eq!(
+        out[0].status.to_string(),
+        "bridged|time_not_monotonic:time_s=1000000 (next point at 1)"
+    );
+    assert!((s.duration_s - 598.0).abs() < 1e-9);
 }
 
 /// 700 ft/min from FL 25 at 72 m/s to the runway (FL 0) at t = 214.29 s, then braking

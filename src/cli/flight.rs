@@ -37,7 +37,8 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     pub initial_mass_fraction: Option<f64>,
     /// Below FL 30 use the Section 8 (ICAO LTO) fuel flows, and add the parts of the LTO
-    /// cycle missing from the record with the ICAO times.
+    /// cycle missing from the record with the ICAO times (the take-off before a record
+    /// that starts in a climb, the approach after one that ends descending).
     #[arg(long)]
     pub lto: bool,
     /// Exclude points outside the operating envelope (footnote 12's relaxed limits) from
@@ -48,7 +49,8 @@ pub struct Args {
     /// dV_w/dt), s.
     #[arg(long, default_value_t = psmodel::trajectory::DEFAULT_SMOOTHING_WINDOW_S, allow_negative_numbers = true)]
     pub smoothing_s: f64,
-    /// Burn the ICAO idle fuel flow on the ground (taxi); default: no fuel on the ground.
+    /// Burn the ICAO idle fuel flow on the ground (taxi); default: no fuel on the ground
+    /// (the take-off roll, found by its acceleration, always burns the take-off fuel flow).
     #[arg(long)]
     pub taxi_fuel: bool,
     /// Write every input row with the results appended ('-': standard output; the

@@ -413,17 +413,17 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.advance(false);
     }
 
-    /// A time `t` earlier than the last accepted one but later than the one before:
-    /// the last point is the outlier (one bad forward stamp), not every point after it.
-    /// It is still in the queue, untested (the newest point is never trusted before the
-    /// next arrives): mark it, and go on from the point before it.
+    /// A time `t` earlier than the last accepted one but later than the one before
+    /// (or the last is the first of the record): the last point is the outlier (one bad
+    /// forward stamp), not every point after it. It is still in the queue, untested (the
+    /// newest point is never trusted before the next arrives): mark it, and go on from
+    /// the point before it.
     fn reject_forward_glitch(&mut self, t: f64) -> bool {
-        let (Some(prev), Some(last), Some(k)) =
-            (self.prev_time_s, self.last_time_s, self.last_index)
-        else {
+        let (Some(last), Some(k)) = (self.last_time_s, self.last_index) else {
             return false;
         };
-        if t <= prev || k < self.base {
+        let prev = self.prev_time_s;
+        if prev.is_some_and(|p| t <= p) || k < self.base {
             return false;
         }
         let idx = (k - self.base) as usize;
@@ -437,12 +437,13 @@ impl<'a, T> FlightProcessor<'a, T> {
                 },
             });
         }
+        let before = prev.unwrap_or(f64::NEG_INFINITY);
         for e in self.queue.range_mut(idx..) {
             if e.t_order == last {
-                e.t_order = prev;
+                e.t_order = before;
             }
         }
-        self.last_time_s = Some(prev);
+        self.last_time_s = prev;
         self.last_index = None;
         true
     }
