@@ -471,3 +471,24 @@ fn a_long_run_of_bad_rows_does_not_grow_memory_without_bound() {
     let expected = exact_fuel_kg(cruise, 66_000.0, 0.0, 6199.0);
     assert!((p.summary().trip_fuel_kg / expected - 1.0).abs() < 1e-4);
 }
+
+#[test]
+fn spikes_in_a_climb_are_caught_one_by_one() {
+    // A 30,000-ft spike and, later, two adjacent 1,000-ft ones in the 2,500 ft/min climb:
+    // exactly those three points are rejected, their neighbours are not.
+    let mut s = samples(climb, (0..1800).map(f64::from));
+    s[300].flight_level += 300.0;
+    s[500].flight_level += 10.0;
+    s[501].flight_level += 10.0;
+    let (out, s) = run(s, 68_000.0, TrajectoryOptions::default());
+    assert_eq!(s.points_bridged, 3, "{:?}", s.bridged_by_reason);
+    for i in [300, 500, 501] {
+        assert_eq!(
+            out[i].status.kind,
+            StatusKind::Bridged(BadData::SpikeAltitude),
+            "row {i}"
+        );
+    }
+    let expected = exact_fuel_kg(climb, 68_000.0, 0.0, 1799.0);
+    assert!((s.trip_fuel_kg / expected - 1.0).abs() < 2e-3);
+}
