@@ -755,7 +755,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     }
 }
 
-/// Names of the 34 exported functions (the packer checks the binary exports them all).
+/// Names of the 34 FMI 2.0 CS functions this file exports (fmi2Functions.h), for tools;
+/// `test_binary_exports_all_34_functions` (pytest) checks the binary's symbols.
 pub const EXPORTED_FUNCTIONS: [&str; 34] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",

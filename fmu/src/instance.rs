@@ -666,10 +666,11 @@ impl Instance {
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = &VARIABLES[vr as usize];
-            let below = v.min.is_some_and(|m| x < m);
-            let above = v.max.is_some_and(|m| x > m);
-            if !x.is_finite() || below || above {
+            if !in_range(v, x) {
                 let range = match (v.min, v.max) {
+                    _ if vr == VR_AIR_TEMPERATURE => {
+                        format!("0 (ISA + isa_deviation) or {AIR_TEMPERATURE_MIN_K} to 350")
+                    }
                     (Some(a), Some(b)) => format!("{a} to {b}"),
                     _ => "finite".to_string(),
                 };
@@ -988,6 +989,13 @@ pub(crate) fn log_to(
     };
 }
 
+/// Whether fmi2SetReal accepts `x` for `v`: finite, within min/max, and an
+/// `air_temperature` either 0 (not given) or one the core evaluates.
+fn in_range(v: &Variable, x: f64) -> bool {
+    let gap = v.value_reference == VR_AIR_TEMPERATURE && x > 0.0 && x < AIR_TEMPERATURE_MIN_K;
+    x.is_finite() && !v.min.is_some_and(|m| x < m) && !v.max.is_some_and(|m| x > m) && !gap
+}
+
 // ---- serialisation ------------------------------------------------------------------
 
 const SERIAL_MAGIC: &[u8; 8] = b"PSFMUST1";
@@ -1155,7 +1163,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
             && matches!(v.causality, Causality::Input | Causality::Parameter)
     }) {
         let x = data.real[v.value_reference as usize];
-        if !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+        if !in_range(v, x) {
             return Err(format!("{} = {x} is outside its allowed range", v.name));
         }
     }
@@ -1360,6 +1368,18 @@ mod tests {
             Status::Error
         );
         assert_eq!(i.log_mask, ALL_CATEGORIES & !(1 << CAT_CALLS));
+    }
+
+    #[test]
+    fn air_temperature_is_zero_or_evaluable() {
+        let mut i = initialised();
+        for bad in [1.0, 149.9] {
+            assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[bad]), Status::Error);
+            i = initialised();
+        }
+        assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[150.0]), Status::Ok);
+        assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[0.0]), Status::Ok);
+        assert_eq!(i.data.real[VR_AIR_TEMPERATURE as usize], 0.0);
     }
 
     #[test]

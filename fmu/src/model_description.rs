@@ -192,6 +192,9 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                     if let Some(u) = v.unit {
                         attrs.push(("unit", u.to_string()));
                     }
+                    if v.relative_quantity() {
+                        attrs.push(("relativeQuantity", "true".to_string()));
+                    }
                     match v.start {
                         Start::None => {}
                         Start::Real(x) => attrs.push(("start", real(x))),
@@ -355,6 +358,8 @@ mod tests {
             assert_eq!(sv["variability"], v.variability.xml_name());
             assert_eq!(sv.get("initial").map(String::as_str), v.initial());
             assert_eq!(el.get("unit").map(String::as_str), v.unit);
+            let relative = el.get("relativeQuantity").map(String::as_str);
+            assert_eq!(relative == Some("true"), v.relative_quantity());
             match v.start {
                 Start::None => assert!(!el.contains_key("start")),
                 Start::Real(x) => assert_eq!(el["start"].parse::<f64>().unwrap(), x),

@@ -93,6 +93,12 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// FMI `relativeQuantity`: a temperature difference, so that a master converting
+    /// units (K to °C) does not apply the offset.
+    pub fn relative_quantity(&self) -> bool {
+        self.value_reference == VR_ISA_DEVIATION
+    }
+
     /// The FMI `initial` attribute: exact for parameters, calculated for outputs,
     /// none for inputs (FMI 2.0 section 2.2.7, the only legal choices here).
     pub fn initial(&self) -> Option<&'static str> {
@@ -197,6 +203,8 @@ pub const VR_MACH: u32 = 8;
 pub const VR_FLIGHT_LEVEL: u32 = 9;
 pub const VR_ISA_DEVIATION: u32 = 10;
 pub const VR_AIR_TEMPERATURE: u32 = 11;
+/// Lowest positive `air_temperature` the core evaluates (0 means "use isa_deviation").
+pub const AIR_TEMPERATURE_MIN_K: f64 = 150.0;
 pub const VR_RATE_OF_CLIMB: u32 = 12;
 pub const VR_TRUE_AIRSPEED_RATE: u32 = 13;
 pub const VR_TAILWIND: u32 = 14;
@@ -401,7 +409,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         Some("K"),
         0.0,
         350.0,
-        "Static air temperature; when > 0 it wins over isa_deviation, 0 means ISA + isa_deviation",
+        "Static air temperature; when > 0 (then 150 to 350 K) it wins over isa_deviation, 0 means ISA + isa_deviation",
     ),
     input(
         "rate_of_climb",
@@ -544,7 +552,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_MODEL_STATUS,
         VarType::Integer,
         None,
-        "0 ok; > 0 bit-set of out-of-model conditions (see documentation); < 0 the point could not be evaluated: -1 invalid input, -2 no solution",
+        "0 ok; > 0 bit-set of out-of-model conditions (see documentation); < 0 the point could not be evaluated: -1 invalid input, -2 no solution, -3 other error",
     ),
 ];
 
@@ -697,6 +705,11 @@ mod tests {
                 v.name
             );
             assert!(validate_state(&with(vr, hi)).is_ok(), "{} at max", v.name);
+            if vr == VR_AIR_TEMPERATURE {
+                let t = AIR_TEMPERATURE_MIN_K;
+                assert!(validate_state(&with(vr, t)).is_ok());
+                assert!(validate_state(&with(vr, t - 1e-9)).is_err());
+            }
             // Mach, mass and air temperature: 0 is the table's bound but the core needs
             // > 0 (air temperature 0 means "not given" in the FMU and is never passed on).
             if matches!(vr, VR_MACH | VR_INITIAL_MASS | VR_AIR_TEMPERATURE) {

@@ -183,7 +183,7 @@ fn run() -> Result<Value, String> {
         } else {
             start
         };
-        let substeps = (h / max_substep).ceil().max(1.0) as u32;
+        let substeps = psmodel_fmu::model::substeps(h, max_substep);
         let step = integrate_mass(aircraft, &start, &end, h, mass, &options, substeps)
             .map_err(|e| format!("step {k} at t = {}: {e}", times[k]))?;
         mass = step.final_mass_kg;
