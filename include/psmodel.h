@@ -324,7 +324,8 @@ enum PsmBadData
      */
     PSM_BAD_DATA_DUPLICATE_TIME = 2,
     /**
-     * Earlier than the previous row.
+     * Out of time order: earlier than the previous row, or a lone row stamped ahead of
+     * the rows around it.
      */
     PSM_BAD_DATA_TIME_NOT_MONOTONIC = 3,
     /**
@@ -360,11 +361,11 @@ enum PsmBadData
      */
     PSM_BAD_DATA_INVALID_HEADING = 11,
     /**
-     * Altitude more than 300 ft from the running median of its neighbours.
+     * Altitude more than 300 ft from a robust local line through its neighbours.
      */
     PSM_BAD_DATA_SPIKE_ALTITUDE = 12,
     /**
-     * Airspeed more than 15 m/s from the running median of its neighbours.
+     * Airspeed more than 15 m/s from a robust local line through its neighbours.
      */
     PSM_BAD_DATA_SPIKE_SPEED = 13,
     /**

@@ -164,7 +164,8 @@ pub enum PsmBadData {
     InvalidTime = 1,
     /// Same time as the previous row.
     DuplicateTime = 2,
-    /// Earlier than the previous row.
+    /// Out of time order: earlier than the previous row, or a lone row stamped ahead of
+    /// the rows around it.
     TimeNotMonotonic = 3,
     /// Flight level missing, NaN or outside −20 to 650.
     InvalidAltitude = 4,
@@ -182,9 +183,9 @@ pub enum PsmBadData {
     InvalidLatitude = 10,
     /// Heading missing or out of range.
     InvalidHeading = 11,
-    /// Altitude more than 300 ft from the running median of its neighbours.
+    /// Altitude more than 300 ft from a robust local line through its neighbours.
     SpikeAltitude = 12,
-    /// Airspeed more than 15 m/s from the running median of its neighbours.
+    /// Airspeed more than 15 m/s from a robust local line through its neighbours.
     SpikeSpeed = 13,
     /// The point model refused the derived state (e.g. climb steeper than 30°).
     ModelRejected = 14,
