@@ -78,6 +78,8 @@ typedef fmi2Status (*StateSizeFn)(fmi2Component, fmi2FMUstate, size_t *);
 typedef fmi2Status (*SerializeFn)(fmi2Component, fmi2FMUstate, fmi2Byte[], size_t);
 typedef fmi2Status (*DeSerializeFn)(fmi2Component, const fmi2Byte[], size_t, fmi2FMUstate *);
 typedef fmi2Status (*DoStepFn)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+typedef fmi2Status (*SetInputDerivativesFn)(fmi2Component, const fmi2ValueReference[], size_t,
+                                            const fmi2Integer[], const fmi2Real[]);
 typedef fmi2Status (*GetStatusFn)(fmi2Component, fmi2StatusKind, fmi2Status *);
 typedef fmi2Status (*GetRealStatusFn)(fmi2Component, fmi2StatusKind, fmi2Real *);
 typedef fmi2Status (*GetBooleanStatusFn)(fmi2Component, fmi2StatusKind, fmi2Boolean *);
@@ -115,6 +117,7 @@ static struct {
     SerializeFn serialize;
     DeSerializeFn deserialize;
     DoStepFn doStep;
+    SetInputDerivativesFn setInputDerivatives;
     GetStatusFn getStatus;
     GetRealStatusFn getRealStatus;
     GetBooleanStatusFn getBooleanStatus;
@@ -274,6 +277,7 @@ static int load(void *lib) {
     LOAD(serialize, "fmi2SerializeFMUstate");
     LOAD(deserialize, "fmi2DeSerializeFMUstate");
     LOAD(doStep, "fmi2DoStep");
+    LOAD(setInputDerivatives, "fmi2SetRealInputDerivatives");
     LOAD(getStatus, "fmi2GetStatus");
     LOAD(getRealStatus, "fmi2GetRealStatus");
     LOAD(getBooleanStatus, "fmi2GetBooleanStatus");
@@ -283,7 +287,7 @@ static int load(void *lib) {
 /* ---- the tests ------------------------------------------------------------------ */
 
 static fmi2ValueReference VR_MASS, VR_FUEL_BURNED, VR_FUEL_FLOW, VR_THRUST, VR_MACH,
-    VR_RATE_OF_CLIMB, VR_INITIAL_MASS, VR_AIRCRAFT, VR_MODEL_STATUS, VR_FLIGHT_IDLE;
+    VR_TRUE_AIRSPEED, VR_RATE_OF_CLIMB, VR_INITIAL_MASS, VR_AIRCRAFT, VR_MODEL_STATUS, VR_FLIGHT_IDLE;
 
 static void test_instantiation(void) {
     fmi2Component c;
@@ -399,6 +403,38 @@ static void test_bad_arguments(void) {
         CHECK(fmi.setDebugLogging(c, 1, 1, &unknown) == fmi2Error);
         CHECK(logged(fmi2Error, "unknown log category"));
     }
+    fmi.freeInstance(c);
+}
+
+/* canInterpolateInputs: a Mach slope over one step gives the outputs of the Mach at the
+ * step's end (TAS ∝ Mach at a fixed flight level); only order 1 of inputs is taken. */
+static void test_input_derivatives(void) {
+    fmi2Component c = instantiate("input-derivatives");
+    fmi2ValueReference vr = VR_MACH;
+    fmi2Integer order = 1;
+    fmi2Real slope = 0.01 / 100.0, mach0 = start_of("mach"), tas0, tas1;
+    CHECK(c != NULL && initialise(c, 1000.0));
+    tas0 = get1(c, VR_TRUE_AIRSPEED);
+    CHECK(fmi.setInputDerivatives(c, &vr, 1, &order, &slope) == fmi2OK);
+    CHECK(fmi.doStep(c, 0.0, 100.0, 1) == fmi2OK);
+    tas1 = get1(c, VR_TRUE_AIRSPEED);
+    CHECK(fabs(tas1 / tas0 - (mach0 + 0.01) / mach0) < 1e-12);
+    CHECK(get1(c, VR_MACH) == mach0); /* the input keeps the value set */
+    /* The slope held for that step only: the next step holds the set Mach again. */
+    CHECK(fmi.doStep(c, 100.0, 100.0, 1) == fmi2OK);
+    CHECK(fabs(get1(c, VR_TRUE_AIRSPEED) / tas0 - 1.0) < 1e-12);
+    order = 2;
+    clear_log();
+    CHECK(fmi.setInputDerivatives(c, &vr, 1, &order, &slope) == fmi2Error);
+    CHECK(logged(fmi2Error, "order 2"));
+    CHECK(fmi.reset(c) == fmi2OK && initialise(c, 1000.0));
+    order = 1;
+    CHECK(fmi.setInputDerivatives(c, &VR_THRUST, 1, &order, &slope) == fmi2Error);
+    CHECK(logged(fmi2Error, "not an input"));
+    CHECK(fmi.reset(c) == fmi2OK && initialise(c, 1000.0));
+    CHECK(fmi.setInputDerivatives(c, &vr, 1, NULL, &slope) == fmi2Error);
+    CHECK(fmi.reset(c) == fmi2OK);
+    CHECK(fmi.setInputDerivatives(c, &vr, 1, &order, &slope) == fmi2Error); /* Instantiated */
     fmi.freeInstance(c);
 }
 
@@ -580,6 +616,7 @@ int main(int argc, char **argv) {
     VR_FUEL_FLOW = vr_of("fuel_flow");
     VR_THRUST = vr_of("thrust");
     VR_MACH = vr_of("mach");
+    VR_TRUE_AIRSPEED = vr_of("true_airspeed");
     VR_RATE_OF_CLIMB = vr_of("rate_of_climb");
     VR_INITIAL_MASS = vr_of("initial_mass");
     VR_AIRCRAFT = vr_of("aircraft_type");
@@ -589,6 +626,7 @@ int main(int argc, char **argv) {
     test_instantiation();
     test_wrong_state_calls();
     test_bad_arguments();
+    test_input_derivatives();
     test_stepping_and_mass();
     test_discarded_step();
     test_fmu_state();
