@@ -17,7 +17,7 @@ use crate::engine::max_climb_thrust_coefficient;
 use crate::error::{check_range, ModelError};
 use crate::flags::LimitFlags;
 use crate::performance::{
-    FlightState, ModelOptions, PointResult, CLEAN_CONFIGURATION_MIN_FL, LOW_SPEED_MAX_LIFT_RATIO,
+    FlightState, PointResult, CLEAN_CONFIGURATION_MIN_FL, LOW_SPEED_MAX_LIFT_RATIO,
 };
 
 /// Residual rate of climb that defines the service ceiling: 300 ft/min, m/s (Eq. 55).
@@ -398,10 +398,8 @@ pub fn check_state(
     aircraft: &Aircraft,
     state: &FlightState,
     point: &PointResult,
-    options: &ModelOptions,
     relaxed: bool,
 ) -> LimitFlags {
-    let _ = options;
     let r = &aircraft.record;
     let mut flags = LimitFlags::empty();
     let (lift_ratio, throttle) = if relaxed {
@@ -448,7 +446,7 @@ pub fn check_state(
 mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
-    use crate::performance::evaluate;
+    use crate::performance::{evaluate, ModelOptions};
 
     fn a320() -> &'static Aircraft {
         AircraftDatabase::embedded().get("A320").unwrap()
@@ -547,11 +545,11 @@ mod tests {
         let opts = ModelOptions::default();
         let cruise = FlightState::steady(65_000.0, 0.78, 350.0);
         let p = evaluate(ac, &cruise, &opts).unwrap();
-        assert!(check_state(ac, &cruise, &p, &opts, false).is_empty());
+        assert!(check_state(ac, &cruise, &p, false).is_empty());
         // Too slow and too high: over the buffet boundary and above FL_MO.
         let high = FlightState::steady(70_000.0, 0.6, 420.0);
         let p = evaluate(ac, &high, &opts).unwrap();
-        let high_flags = check_state(ac, &high, &p, &opts, false);
+        let high_flags = check_state(ac, &high, &p, false);
         assert!(
             high_flags.contains(LimitFlags::MANOEUVRE)
                 && high_flags.contains(LimitFlags::CABIN_PRESSURE),
@@ -560,13 +558,13 @@ mod tests {
         // Fast and low: over 250 kt below FL100, over V_EAS,MO.
         let low = FlightState::steady(60_000.0, 0.62, 50.0);
         let p = evaluate(ac, &low, &opts).unwrap();
-        let f = check_state(ac, &low, &p, &opts, false);
+        let f = check_state(ac, &low, &p, false);
         assert!(
             f.contains(LimitFlags::ATC_250_KT) && f.contains(LimitFlags::MAX_EAS),
             "{f}"
         );
         // Relaxation only ever removes flags.
-        let relaxed = check_state(ac, &high, &evaluate(ac, &high, &opts).unwrap(), &opts, true);
+        let relaxed = check_state(ac, &high, &evaluate(ac, &high, &opts).unwrap(), true);
         assert_eq!(relaxed.bits() & !high_flags.bits(), 0);
     }
 }

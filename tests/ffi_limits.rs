@@ -33,7 +33,7 @@ fn check_limits_matches_the_core_and_flags_real_violations() {
             assert_eq!(st, PsmStatus::PsmOk, "{}", message());
             let cs = FlightState::steady(m, mach, fl);
             let p = evaluate(a320(), &cs, &ModelOptions::default()).unwrap();
-            let expected = check_state(a320(), &cs, &p, &ModelOptions::default(), relaxed == 1);
+            let expected = check_state(a320(), &cs, &p, relaxed == 1);
             assert_eq!(bits, expected.bits(), "M{mach} FL{fl} relaxed {relaxed}");
             seen.insert(LimitFlags(bits));
         }

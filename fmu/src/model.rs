@@ -79,7 +79,6 @@ pub fn write_outputs(
     aircraft: &Aircraft,
     state: &FlightState,
     point: &PointResult,
-    options: &ModelOptions,
     relaxed_limits: bool,
     real: &mut [f64; N_VARIABLES],
     integer: &mut [i32; N_VARIABLES],
@@ -96,7 +95,7 @@ pub fn write_outputs(
     real[VR_TRUE_AIRSPEED as usize] = point.true_airspeed_m_s;
     real[VR_STATIC_AIR_TEMPERATURE as usize] = point.air_temperature_k;
     boolean[VR_FLIGHT_IDLE as usize] = point.flight_idle;
-    let limits = check_state(aircraft, state, point, options, relaxed_limits);
+    let limits = check_state(aircraft, state, point, relaxed_limits);
     integer[VR_ENVELOPE_STATUS as usize] = limits.bits() as i32;
     integer[VR_MODEL_STATUS as usize] = point.flags.bits() as i32;
 }

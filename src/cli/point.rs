@@ -76,7 +76,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         ground_track: None,
     };
     let p = evaluate(aircraft, &state, &options).map_err(|e| e.to_string())?;
-    let limits = check_state(aircraft, &state, &p, &options, false);
+    let limits = check_state(aircraft, &state, &p, false);
     let speeds = Airspeeds::from_mach(state.mach, p.static_pressure_pa, p.air_temperature_k);
     if args.json {
         let v = serde_json::json!({

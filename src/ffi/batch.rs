@@ -419,7 +419,7 @@ pub unsafe extern "C" fn psm_evaluate_batch(
             let failure = match &evaluated {
                 Ok(Ok(r)) => {
                     if let Some(flags) = limit_flags {
-                        let bits = check_state(a, &state, r, &o, relaxed).bits();
+                        let bits = check_state(a, &state, r, relaxed).bits();
                         // SAFETY: i < count.
                         unsafe { flags.add(i).write(bits) };
                     }

@@ -34,7 +34,7 @@ pub unsafe extern "C" fn psm_check_limits(
         let relaxed = flag(relaxed, "relaxed")?;
         let out = output(limit_flags, "limit_flags")?;
         let point = evaluate(a, &s, &o)?;
-        let bits = check_state(a, &s, &point, &o, relaxed).bits();
+        let bits = check_state(a, &s, &point, relaxed).bits();
         // SAFETY: checked non-NULL and aligned.
         unsafe { out.write(bits) };
         Ok(())

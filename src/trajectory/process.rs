@@ -1022,7 +1022,7 @@ impl<'a, T> FlightProcessor<'a, T> {
                 o.overall_efficiency = p.overall_efficiency_in_service;
                 o.status.model_flags = p.flags;
                 o.point = Some(*p);
-                o.limits = check_state(self.aircraft, &state, p, &opts, true);
+                o.limits = check_state(self.aircraft, &state, p, true);
                 p.fuel_flow_kg_s
             }
             (Kind::Lto(mode), _) => {

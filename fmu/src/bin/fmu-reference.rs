@@ -149,7 +149,7 @@ fn run() -> Result<Value, String> {
     let mut rows: Vec<Vec<f64>> = vec![Vec::with_capacity(n); names.len()];
     let mut record = |state: &FlightState, burned: f64| -> Result<(), String> {
         let p = evaluate(aircraft, state, &options).map_err(|e| e.to_string())?;
-        let limits = check_state(aircraft, state, &p, &options, relaxed);
+        let limits = check_state(aircraft, state, &p, relaxed);
         let values = [
             state.mass_kg,
             burned,
