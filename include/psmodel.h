@@ -1730,7 +1730,7 @@ PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
                            uint32_t *limit_flags);
 
 /**
- * The envelope at a mass (kg), a constant ISA deviation (K) and a Mach number
+ * The envelope at a mass (kg), a constant ISA deviation (K, −60 to 60) and a Mach number
  * (`relaxed` = 1: footnote 12's 20 % relaxation). On success `*envelope` is written.
  *
  * # Safety
@@ -1746,7 +1746,7 @@ PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
 /**
  * Maximum continuous climb thrust (Eq. E6, N) and the residual rate of climb at that
  * thrust in level, constant-speed flight (Eq. 54/E1, m/s) at a mass (kg), ISA
- * deviation (K), Mach number and flight level. Both outputs are written on success.
+ * deviation (K, −60 to 60), Mach number and flight level. Both outputs are written on success.
  *
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).

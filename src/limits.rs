@@ -34,6 +34,21 @@ pub const ATC_SPEED_LIMIT_BELOW_FL: f64 = 100.0;
 pub const SERVICE_CEILING_SEARCH_MAX_FL: f64 = 650.0;
 const SEARCH_MAX_FL: f64 = SERVICE_CEILING_SEARCH_MAX_FL;
 
+/// Largest |ISA deviation| of an envelope: ±60 K keeps every flight level from 0 to 650
+/// inside the model's 150–350 K temperature range.
+pub const ENVELOPE_MAX_ISA_DEVIATION_K: f64 = 60.0;
+
+/// Checks an envelope's ISA deviation (named in the error).
+pub fn check_envelope_isa_deviation(isa_deviation_k: f64) -> Result<f64, ModelError> {
+    check_range(
+        "isa_deviation_k",
+        isa_deviation_k,
+        -ENVELOPE_MAX_ISA_DEVIATION_K,
+        ENVELOPE_MAX_ISA_DEVIATION_K,
+        "-60 to 60 K",
+    )
+}
+
 /// A point in Mach–pressure space.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct EnvelopePoint {
@@ -106,13 +121,7 @@ impl<'a> Envelope<'a> {
         atmosphere: Atmosphere,
     ) -> Result<Self, ModelError> {
         aircraft.check_mass(mass_kg)?;
-        check_range(
-            "isa_deviation_k",
-            atmosphere.isa_deviation_k,
-            -80.0,
-            80.0,
-            "-80 to 80 K",
-        )?;
+        check_envelope_isa_deviation(atmosphere.isa_deviation_k)?;
         Ok(Envelope {
             aircraft,
             mass_kg,

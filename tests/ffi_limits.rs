@@ -376,3 +376,32 @@ fn airspeed_conversions_round_trip_and_match_standard_values() {
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["airspeeds is NULL"]);
     }
 }
+
+#[test]
+fn envelope_names_an_isa_deviation_out_of_range() {
+    let mut e = std::mem::MaybeUninit::<psmodel::ffi::limits::PsmEnvelope>::uninit();
+    let h = {
+        let mut h = std::ptr::null_mut();
+        let code = std::ffi::CString::new("A320").unwrap();
+        // SAFETY: valid pointers.
+        assert_eq!(
+            unsafe { psmodel::ffi::aircraft::psm_aircraft_new(code.as_ptr(), &mut h) },
+            psmodel::ffi::status::PsmStatus::PsmOk
+        );
+        h
+    };
+    // SAFETY: valid handle and output.
+    let st =
+        unsafe { psmodel::ffi::limits::psm_envelope(h, 65_000.0, -80.0, 0, 0.78, e.as_mut_ptr()) };
+    assert_ne!(st, psmodel::ffi::status::PsmStatus::PsmOk);
+    // SAFETY: the message is a valid C string.
+    let msg = unsafe { std::ffi::CStr::from_ptr(psmodel::ffi::status::psm_last_error_message()) }
+        .to_string_lossy()
+        .into_owned();
+    assert!(
+        msg.contains("isa_deviation_k") && msg.contains("-80") && msg.contains("-60 to 60"),
+        "{msg}"
+    );
+    // SAFETY: handle from psm_aircraft_new.
+    unsafe { psmodel::ffi::aircraft::psm_aircraft_free(h) };
+}

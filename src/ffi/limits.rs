@@ -103,12 +103,13 @@ fn check_condition(
     mach: f64,
     flight_level: f64,
 ) -> Result<(), crate::error::ModelError> {
+    crate::limits::check_envelope_isa_deviation(isa_deviation_k)?;
     let mut s = FlightState::steady(mass_kg, mach, flight_level);
     s.temperature = AirTemperature::IsaDeviation(isa_deviation_k);
     validate_state(&s)
 }
 
-/// The envelope at a mass (kg), a constant ISA deviation (K) and a Mach number
+/// The envelope at a mass (kg), a constant ISA deviation (K, −60 to 60) and a Mach number
 /// (`relaxed` = 1: footnote 12's 20 % relaxation). On success `*envelope` is written.
 ///
 /// # Safety
@@ -175,7 +176,7 @@ pub unsafe extern "C" fn psm_envelope(
 
 /// Maximum continuous climb thrust (Eq. E6, N) and the residual rate of climb at that
 /// thrust in level, constant-speed flight (Eq. 54/E1, m/s) at a mass (kg), ISA
-/// deviation (K), Mach number and flight level. Both outputs are written on success.
+/// deviation (K, −60 to 60), Mach number and flight level. Both outputs are written on success.
 ///
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
