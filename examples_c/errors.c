@@ -45,6 +45,28 @@ int main(int argc, char **argv) {
            "/nonexistent/aircraft.csv", "missing CSV file");
     CHECK(a == NULL, "handle written on failure");
 
+    /* A handle from a user CSV (here the repository's own database file) carries the
+       same data as the embedded one. */
+    {
+        char good_csv[4096];
+        snprintf(good_csv, sizeof good_csv, "%s/../../data/aircraft.csv", argv[1]);
+        PsmAircraft *from_file = NULL;
+        PsmAircraft *embedded = NULL;
+        CHECK_OK(psm_aircraft_from_csv(good_csv, "b738", &from_file));
+        CHECK_OK(psm_aircraft_new("B738", &embedded));
+        if (from_file != NULL && embedded != NULL) {
+            PsmAircraftInfo fi;
+            PsmAircraftInfo ei;
+            CHECK_OK(psm_aircraft_info(from_file, &fi));
+            CHECK_OK(psm_aircraft_info(embedded, &ei));
+            CHECK(fi.mtom_kg == ei.mtom_kg && fi.mtom_kg > 60000.0 && fi.mtom_kg < 90000.0,
+                  "MTOM from file %.1f, embedded %.1f", fi.mtom_kg, ei.mtom_kg);
+            printf("  %-28s -> MTOM %.0f kg (Eq. 49)\n", "B738 from the CSV file", fi.mtom_kg);
+        }
+        psm_aircraft_free(from_file);
+        psm_aircraft_free(embedded);
+    }
+
     CHECK_OK(psm_aircraft_new("A320", &a));
     if (a == NULL) {
         return check_finish("errors");

@@ -127,12 +127,22 @@ pub unsafe extern "C" fn psm_aircraft_from_csv(
     aircraft: *mut *mut PsmAircraft,
 ) -> PsmStatus {
     guard("psm_aircraft_from_csv", || {
-        // SAFETY: forwarded contract.
-        let path = unsafe { string(path, "path") }?;
+        if path.is_null() {
+            return Err(crate::ffi::status::Failure::null("path"));
+        }
+        // A POSIX path is bytes, not necessarily UTF-8.
+        // SAFETY: non-NULL; NUL termination is the caller's contract.
+        let path_bytes = unsafe { std::ffi::CStr::from_ptr(path) }.to_bytes();
+        #[cfg(unix)]
+        let path = std::path::PathBuf::from(
+            <std::ffi::OsStr as std::os::unix::ffi::OsStrExt>::from_bytes(path_bytes),
+        );
+        #[cfg(not(unix))]
+        let path = std::path::PathBuf::from(String::from_utf8_lossy(path_bytes).into_owned());
         // SAFETY: forwarded contract.
         let code = unsafe { string(code, "code") }?;
         let out = output(aircraft, "aircraft")?;
-        let db = AircraftDatabase::from_csv_path(path)?;
+        let db = AircraftDatabase::from_csv_path(&path)?;
         let a = db.get(code)?.clone();
         // SAFETY: checked non-NULL and aligned.
         unsafe { out.write(Box::into_raw(PsmAircraft::new(a))) };
