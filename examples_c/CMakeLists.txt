@@ -64,12 +64,37 @@ else()
   set(PSMODEL_NATIVE_LIBS "")
 endif()
 
+# On ELF systems build.rs gives libpsmodel.so the SONAME libpsmodel.so.<major> (same
+# list of systems as build.rs): programs linked with it record that name, not
+# libpsmodel.so, and the loader looks for it. Cargo writes only libpsmodel.so, so the
+# build tree gets a libpsmodel.so.<major> symlink to it in PSMODEL_RUNTIME_DIR (the
+# examples' rpath), and the install is the usual libpsmodel.so.X.Y.Z with the symlinks
+# libpsmodel.so.X and libpsmodel.so. Elsewhere the library is linked by name and found
+# as libpsmodel.<ext> in PSMODEL_LIBRARY_DIR.
+if(CMAKE_SYSTEM_NAME MATCHES "^(Linux|Android|FreeBSD|DragonFly|NetBSD|OpenBSD)$")
+  set(PSMODEL_SONAME "${PSMODEL_SHARED_NAME}.${PROJECT_VERSION_MAJOR}")
+  set(PSMODEL_SHARED_INSTALLED_NAME "${PSMODEL_SHARED_NAME}.${PROJECT_VERSION}")
+  set(PSMODEL_SONAME_PROPERTY "IMPORTED_SONAME \"${PSMODEL_SONAME}\"")
+  set(PSMODEL_RUNTIME_DIR "${CMAKE_CURRENT_BINARY_DIR}/psmodel-runtime")
+  file(MAKE_DIRECTORY "${PSMODEL_RUNTIME_DIR}")
+  file(CREATE_LINK "${PSMODEL_SHARED}" "${PSMODEL_RUNTIME_DIR}/${PSMODEL_SONAME}" SYMBOLIC)
+else()
+  set(PSMODEL_SONAME "")
+  set(PSMODEL_SHARED_INSTALLED_NAME "${PSMODEL_SHARED_NAME}")
+  set(PSMODEL_SONAME_PROPERTY "IMPORTED_NO_SONAME TRUE")
+  set(PSMODEL_RUNTIME_DIR "${PSMODEL_LIBRARY_DIR}")
+endif()
+
 # The library as a user links it: shared and static.
 add_library(psmodel::shared SHARED IMPORTED)
 set_target_properties(psmodel::shared PROPERTIES
   IMPORTED_LOCATION "${PSMODEL_SHARED}"
-  IMPORTED_NO_SONAME TRUE
   INTERFACE_INCLUDE_DIRECTORIES "${PSMODEL_INCLUDE_DIR}")
+if(PSMODEL_SONAME)
+  set_target_properties(psmodel::shared PROPERTIES IMPORTED_SONAME "${PSMODEL_SONAME}")
+else()
+  set_target_properties(psmodel::shared PROPERTIES IMPORTED_NO_SONAME TRUE)
+endif()
 add_library(psmodel::static STATIC IMPORTED)
 set_target_properties(psmodel::static PROPERTIES
   IMPORTED_LOCATION "${PSMODEL_STATIC}"
@@ -101,7 +126,7 @@ function(psm_example name source)
     set_target_properties(${_target} PROPERTIES
       C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
       CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
-      BUILD_RPATH "${PSMODEL_LIBRARY_DIR}")
+      BUILD_RPATH "${PSMODEL_RUNTIME_DIR}")
     add_test(NAME ${_target} COMMAND ${_target} ${ARGN})
     if(PSMODEL_MEMCHECK)
       add_test(NAME ${_target}_memcheck
@@ -123,6 +148,27 @@ psm_example(cpp_example cpp_example.cpp)
 psm_example(benchmark benchmark.c 2000 1)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
   psm_example(flight flight.c "${PSMODEL_ROOT}/data/sample_flight.csv")
+endif()
+
+# ELF: libpsmodel.so has the SONAME libpsmodel.so.<major>, and a program linked with it
+# records that name (not a path, not libpsmodel.so) and runs through the symlink in
+# PSMODEL_RUNTIME_DIR (point_shared above).
+if(PSMODEL_SONAME)
+  if(CMAKE_READELF)
+    set(PSMODEL_DUMP "${CMAKE_READELF}")
+  elseif(CMAKE_OBJDUMP)
+    set(PSMODEL_DUMP "${CMAKE_OBJDUMP}")
+  else()
+    find_program(PSMODEL_DUMP NAMES readelf llvm-readelf objdump llvm-objdump)
+  endif()
+  if(PSMODEL_DUMP)
+    add_test(NAME soname
+             COMMAND ${CMAKE_COMMAND} -DDUMP=${PSMODEL_DUMP} -DLIBRARY=${PSMODEL_SHARED}
+                     -DSONAME=${PSMODEL_SONAME} -DPROGRAM=$<TARGET_FILE:point_shared>
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_soname.cmake)
+  else()
+    message(STATUS "neither readelf nor objdump found: the SONAME test is left out")
+  endif()
 endif()
 
 # The header alone, warning-free in each standard (-fsyntax-only: nothing is linked).
@@ -149,7 +195,22 @@ endif()
 # Installation for C users: cmake --install <build> --prefix <prefix>.
 include(CMakePackageConfigHelpers)
 install(FILES "${PSMODEL_INCLUDE_DIR}/psmodel.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES "${PSMODEL_SHARED}" "${PSMODEL_STATIC}" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES "${PSMODEL_STATIC}" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(PSMODEL_SONAME)
+  # libpsmodel.so.X.Y.Z, and libpsmodel.so.X -> it, libpsmodel.so -> libpsmodel.so.X
+  # (relative symlinks made here, installed as symlinks).
+  install(PROGRAMS "${PSMODEL_SHARED}" DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RENAME "${PSMODEL_SHARED_INSTALLED_NAME}")
+  set(_psm_links "${CMAKE_CURRENT_BINARY_DIR}/psmodel-install-links")
+  file(MAKE_DIRECTORY "${_psm_links}")
+  file(CREATE_LINK "${PSMODEL_SHARED_INSTALLED_NAME}" "${_psm_links}/${PSMODEL_SONAME}"
+       SYMBOLIC)
+  file(CREATE_LINK "${PSMODEL_SONAME}" "${_psm_links}/${PSMODEL_SHARED_NAME}" SYMBOLIC)
+  install(FILES "${_psm_links}/${PSMODEL_SONAME}" "${_psm_links}/${PSMODEL_SHARED_NAME}"
+          DESTINATION ${CMAKE_INSTALL_LIBDIR})
+else()
+  install(FILES "${PSMODEL_SHARED}" DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 # The .pc finds its prefix relative to itself, so `cmake --install --prefix P` works.
 file(RELATIVE_PATH PSMODEL_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(psmodel.pc.in "${CMAKE_CURRENT_BINARY_DIR}/psmodel.pc" @ONLY)

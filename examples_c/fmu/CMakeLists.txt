@@ -58,3 +58,22 @@ if(PSMODEL_FMU_VALGRIND AND PSMODEL_VALGRIND)
                    --errors-for-leak-kinds=definite --quiet
                    $<TARGET_FILE:fmu_state_machine> ${_psm_fmu_dir} --keep-loaded)
 endif()
+
+# The FMU binary has no SONAME. libpsmodel.so gets one (libpsmodel.so.<major>) from the
+# root build.rs, which uses cargo:rustc-link-arg because Cargo passes a dependency's
+# rustc-cdylib-link-arg on to dependent cdylibs (rust-lang/cargo#9562): PollSchumann.so
+# would then call itself libpsmodel.so.0, and a process that loaded it would take it for
+# libpsmodel.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  if(CMAKE_READELF)
+    set(PSMODEL_FMU_DUMP "${CMAKE_READELF}")
+  else()
+    find_program(PSMODEL_FMU_DUMP NAMES readelf llvm-readelf objdump llvm-objdump)
+  endif()
+  if(PSMODEL_FMU_DUMP)
+    add_test(NAME fmu_no_soname
+             COMMAND ${CMAKE_COMMAND} -DDUMP=${PSMODEL_FMU_DUMP}
+                     -DLIBRARY=${_psm_fmu_dir}/binaries/linux64/PollSchumann.so -DSONAME=
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/../check_soname.cmake)
+  endif()
+endif()
