@@ -18,6 +18,14 @@ pub struct PsmAircraft {
     code: CString,
 }
 
+// The header promises that one handle may be used by any number of threads at once, and
+// C code will move and share it freely: this stops the build if a field ever makes
+// `PsmAircraft` not `Send + Sync` (at no run-time cost).
+const _: () = {
+    const fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<PsmAircraft>();
+};
+
 impl PsmAircraft {
     fn new(aircraft: Aircraft) -> Box<PsmAircraft> {
         // An ICAO code read from CSV text contains no NUL byte.
