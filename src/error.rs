@@ -32,6 +32,39 @@ pub enum ModelError {
     NoSolution { what: &'static str },
 }
 
+/// A number as an error message shows it: the shortest text that reads back as the same
+/// `f64` (`{}`), but in scientific notation (`{:e}`, also shortest) when |v| ≥ 1e7 or
+/// 0 < |v| < 1e-4, so that a mass of 1e300 reads `1e300`, not 301 digits, and 1e-12 not
+/// `0.000000000001`; NaN, infinities and zero as `NaN`, `inf`, `-inf`, `0`. A precision
+/// (`{:.3}`) is passed on to whichever form is used.
+///
+/// Every message that echoes a caller's number (`ModelError::InvalidInput`, the C ABI's
+/// failures, the CLI's and the FMU's argument checks) formats it with this.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MessageValue(pub f64);
+
+impl MessageValue {
+    /// Magnitudes from which on scientific notation is used.
+    pub const SCIENTIFIC_FROM: f64 = 1e7;
+    /// Nonzero magnitudes below which scientific notation is used.
+    pub const SCIENTIFIC_BELOW: f64 = 1e-4;
+}
+
+impl fmt::Display for MessageValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let magnitude = self.0.abs();
+        // NaN fails both comparisons and infinities are kept out: Display writes them.
+        let scientific = magnitude.is_finite()
+            && (magnitude >= Self::SCIENTIFIC_FROM
+                || (magnitude > 0.0 && magnitude < Self::SCIENTIFIC_BELOW));
+        if scientific {
+            fmt::LowerExp::fmt(&self.0, f)
+        } else {
+            fmt::Display::fmt(&self.0, f)
+        }
+    }
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -39,7 +72,11 @@ impl fmt::Display for ModelError {
                 field,
                 value,
                 allowed,
-            } => write!(f, "{field} = {value} is invalid (allowed: {allowed})"),
+            } => write!(
+                f,
+                "{field} = {} is invalid (allowed: {allowed})",
+                MessageValue(*value)
+            ),
             ModelError::UnknownAircraft { code, suggestions } => {
                 write!(f, "unknown aircraft type '{code}'")?;
                 if !suggestions.is_empty() {
@@ -106,6 +143,73 @@ pub(crate) fn check_positive(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn shown(v: f64) -> String {
+        MessageValue(v).to_string()
+    }
+
+    #[test]
+    fn message_values_are_plain_for_ordinary_magnitudes() {
+        for (v, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1.0, "1"),
+            (-5.0, "-5"),
+            (0.78, "0.78"),
+            (65_000.0, "65000"),
+            (1.2, "1.2"),
+            (0.1 + 0.2, "0.30000000000000004"), // shortest round-trip, not rounded
+            (1e-4, "0.0001"),                   // the lower bound is plain
+            (-1e-4, "-0.0001"),
+            (9_999_999.0, "9999999"), // just below the upper bound
+            (-9_999_999.5, "-9999999.5"),
+        ] {
+            assert_eq!(shown(v), text, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn message_values_are_scientific_when_huge_or_tiny() {
+        for (v, text) in [
+            (1e7, "1e7"), // the upper bound is scientific
+            (-1e7, "-1e7"),
+            (12_345_678.0, "1.2345678e7"),
+            (1e300, "1e300"),
+            (-1.5e300, "-1.5e300"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (9.9e-5, "9.9e-5"),
+            (-3e-12, "-3e-12"),
+            (f64::MIN_POSITIVE, "2.2250738585072014e-308"),
+            (5e-324, "5e-324"), // subnormal
+        ] {
+            assert_eq!(shown(v), text, "{v:?}");
+            assert_eq!(text.parse::<f64>(), Ok(v), "{text} reads back");
+        }
+    }
+
+    #[test]
+    fn message_values_name_nan_and_infinities() {
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(-f64::NAN), "NaN");
+        assert_eq!(shown(f64::INFINITY), "inf");
+        assert_eq!(shown(f64::NEG_INFINITY), "-inf");
+    }
+
+    #[test]
+    fn message_values_pass_a_precision_on() {
+        assert_eq!(format!("{:.2}", MessageValue(0.785)), "0.79");
+        assert_eq!(format!("{:.1}", MessageValue(1e300)), "1.0e300");
+    }
+
+    #[test]
+    fn a_huge_mass_gives_a_short_message_naming_the_field() {
+        let e = check_positive("mass_kg", 1e300, 2.0e6, "0 < mass_kg <= 2e6").unwrap_err();
+        let s = e.to_string();
+        assert_eq!(
+            s,
+            "mass_kg = 1e300 is invalid (allowed: 0 < mass_kg <= 2e6)"
+        );
+    }
 
     #[test]
     fn messages_name_field_value_and_range() {

@@ -14,6 +14,7 @@ use crate::atmosphere::{
     density_kg_m3, dynamic_viscosity_pa_s, flight_level_from_pressure, isa_temperature_k,
     pressure_from_flight_level, speed_of_sound_m_s,
 };
+use crate::error::MessageValue;
 use crate::performance::{validate_state, AirTemperature, FlightState};
 
 fn check_flight_level(flight_level: f64) -> Result<(), Failure> {
@@ -168,8 +169,9 @@ fn airspeeds(
             given.0,
             given.1,
             &format!(
-                "a subsonic speed (it gives Mach {mach}; the relations of Appendix B hold \
-                 for M < 1)"
+                "a subsonic speed (it gives Mach {}; the relations of Appendix B hold \
+                 for M < 1)",
+                MessageValue(mach)
             ),
         ));
     }

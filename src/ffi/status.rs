@@ -3,7 +3,7 @@
 //! Every exported function runs inside [`guard`] (or [`guard_value`]): a Rust panic is
 //! caught there and becomes `PSM_ERR_INTERNAL`, so nothing unwinds into C.
 
-use crate::error::ModelError;
+use crate::error::{MessageValue, ModelError};
 use std::cell::RefCell;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -103,7 +103,10 @@ impl Failure {
     pub fn out_of_range(field: &str, value: f64, allowed: &str) -> Failure {
         Failure {
             status: PsmStatus::PsmErrOutOfRange,
-            message: format!("{field} = {value} is invalid (allowed: {allowed})"),
+            message: format!(
+                "{field} = {} is invalid (allowed: {allowed})",
+                MessageValue(value)
+            ),
         }
     }
 }
