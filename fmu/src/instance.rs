@@ -6,6 +6,7 @@
 use crate::fmi2::*;
 use crate::model;
 use crate::variables::*;
+use psmodel::error::MessageValue;
 use psmodel::integration::integrate_mass;
 use psmodel::{evaluate, Aircraft, AircraftDatabase};
 use std::ffi::{c_int, CStr, CString};
@@ -674,6 +675,7 @@ impl Instance {
                     _ => "finite".to_string(),
                 };
                 let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+                let x = MessageValue(x);
                 return self.fail(
                     Status::Error,
                     F,
@@ -1162,6 +1164,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
     }) {
         let x = data.real[v.value_reference as usize];
         if !in_range(v, x) {
+            let x = MessageValue(x);
             return Err(format!("{} = {x} is outside its allowed range", v.name));
         }
     }

@@ -3,6 +3,7 @@
 
 use super::common::DatabaseArgs;
 use super::plot::{draw_envelope, Curve, EnvelopeCurves, Line};
+use psmodel::error::MessageValue;
 use psmodel::limits::{design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL};
 use psmodel::performance::CLEAN_CONFIGURATION_MIN_FL;
 use psmodel::Atmosphere;
@@ -41,6 +42,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     let mass_kg = match (args.mass_kg, args.mass_fraction) {
         (Some(m), _) => {
             ac.check_mass(m).map_err(|_| {
+                let m = MessageValue(m);
                 format!(
                     "--mass-kg = {m} is invalid (allowed: {:.0} to {:.0} kg, 0.2 to 1.5 times the {} MTOM)",
                     0.2 * ac.mtom_kg,
@@ -52,9 +54,10 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         (None, Some(f)) if f.is_finite() && f > 0.0 && f <= 1.2 => f * ac.mtom_kg,
         (None, Some(f)) => {
+            let f = MessageValue(f);
             return Err(format!(
                 "--mass-fraction = {f} is invalid (allowed: 0 < fraction <= 1.2 of MTOM)"
-            ))
+            ));
         }
         (None, None) => return Err("give --mass-fraction or --mass-kg".into()),
     };

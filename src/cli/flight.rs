@@ -5,6 +5,7 @@
 //! the file), and prints the summary.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use psmodel::error::MessageValue;
 use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
 use psmodel::trajectory::{ColumnMap, FlightProcessor, PointOutput, Summary, TrajectoryOptions};
@@ -146,6 +147,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     let initial_mass_kg = match (args.initial_mass_kg, args.initial_mass_fraction) {
         (Some(m), _) => {
             if !(m.is_finite() && m >= lo * mtom && m <= hi * mtom) {
+                let m = MessageValue(m);
                 return Err(format!(
                     "--initial-mass-kg = {m} is invalid (allowed: {:.0} to {:.0} kg, {lo} to {hi} times the {code} MTOM of {mtom:.0} kg)",
                     lo * mtom,
@@ -156,6 +158,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         (None, Some(f)) => {
             if !(f.is_finite() && (lo..=hi).contains(&f)) {
+                let f = MessageValue(f);
                 return Err(format!(
                     "--initial-mass-fraction = {f} is invalid (allowed: {lo} to {hi} of MTOM)"
                 ));
@@ -167,6 +170,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     };
     let w = args.smoothing_s;
     if !(w.is_finite() && (0.0..=3600.0).contains(&w)) {
+        let w = MessageValue(w);
         return Err(format!(
             "--smoothing-s = {w} is invalid (allowed: 0 to 3600 s; 0 means no smoothing)"
         ));

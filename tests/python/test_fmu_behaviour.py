@@ -100,7 +100,8 @@ def test_parameters_are_fixed_after_initialisation(slave, V):
 def test_nan_and_out_of_range_inputs_are_rejected(slave, V):
     initialise(slave)
     mach = slave.getReal([V["mach"]])
-    for value, shown in [(math.nan, "nan"), (math.inf, "inf"), (1.2, "1.2")]:
+    # 1e300: a huge value is shown short, in scientific notation (not 301 digits).
+    for value, shown in [(math.nan, "nan"), (math.inf, "inf"), (1.2, "1.2"), (1e300, "1e300")]:
         slave.reset()
         initialise(slave)
         expect(ERROR, slave.setReal, [V["mach"]], [value])
