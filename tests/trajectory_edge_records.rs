@@ -364,8 +364,12 @@ fn a_mass_that_would_go_below_the_floor_is_held_there() {
     assert!(out.iter().all(|o| o.mass_kg >= floor));
     assert_eq!(s.points_at_mass_floor, 1);
     assert_eq!(s.long_intervals, 1);
+    // Two points 40,000 s apart: no neighbour for a spike test either.
     let text = out[1].status.to_string();
-    assert_eq!(text, "lto|climb_out|after_gap|long_interval|mass_floor");
+    assert_eq!(
+        text,
+        "lto|climb_out|after_gap|spike_unchecked|long_interval|mass_floor"
+    );
     assert!(
         s.warnings.iter().any(|w| w.contains("held there")),
         "{:?}",

@@ -14,7 +14,7 @@
 use super::air::{air_point, AirPoint};
 use super::input::{Sample, Vertical};
 use super::phases::{is_climbing, is_descending, Phase, PhaseTracker, GROUND_SPEED_LIMIT_M_S};
-use super::smoothing::{robust_line_at_centre, window_weight, LineFit};
+use super::smoothing::{robust_line_at_centre, robust_line_through, window_weight, LineFit};
 use super::status::{lto_token, BadData, BadPoint, Context, Detail, Status, StatusKind};
 use super::summary::{Summary, Totals};
 use crate::aircraft::Aircraft;
@@ -36,9 +36,17 @@ pub const DEFAULT_SMOOTHING_WINDOW_S: f64 = 30.0;
 /// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
 pub const SPIKE_SPEED_M_S: f64 = 15.0;
-/// Fewest neighbours on each side for the spike test to be made: at the start of a
-/// record, next to a gap, the line would be an extrapolation.
+/// Fewest neighbours on each side for the two-sided spike test (the line through the
+/// pairs across the point).
 const SPIKE_MIN_PER_SIDE: usize = 2;
+/// With fewer on one side (the ends of a record, next to a gap), fewest on the other
+/// for the one-sided test: the robust line through all the neighbours, extrapolated to
+/// the point. With fewer still the point is not tested (`spike_unchecked`).
+const SPIKE_MIN_ONE_SIDE: usize = 4;
+/// Smallest half-width of the spike test's window, s (the default smoothing window's):
+/// a spike is a property of the record, not of the smoothing, so a narrow window (or
+/// none, `--smoothing-s 0`) does not switch the test off.
+pub const SPIKE_MIN_HALF_WINDOW_S: f64 = 0.5 * DEFAULT_SMOOTHING_WINDOW_S;
 /// Most neighbours used on each side (the nearest), to keep the pairwise slopes cheap
 /// with long windows.
 const SPIKE_MAX_PER_SIDE: usize = 8;
@@ -177,6 +185,8 @@ struct Entry<T> {
     /// it needs the rate of climb).
     true_airspeed_m_s: f64,
     after_gap: bool,
+    /// Too few neighbours for the spike test.
+    spike_unchecked: bool,
 }
 
 impl<T> Entry<T> {
@@ -211,6 +221,7 @@ struct Derived<T> {
     air: Result<AirPoint, BadPoint>,
     rates: Option<Rates>,
     after_gap: bool,
+    spike_unchecked: bool,
 }
 
 impl<T> Derived<T> {
@@ -251,6 +262,8 @@ pub struct FlightProcessor<'a, T> {
     initial_mass_kg: f64,
     mass_floor_kg: f64,
     half_s: f64,
+    /// Half-width of the spike test's window (at least `SPIKE_MIN_HALF_WINDOW_S`), s.
+    spike_half_s: f64,
     queue: VecDeque<Entry<T>>,
     base: u64,
     next_spike: u64,
@@ -324,6 +337,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             initial_mass_kg,
             mass_floor_kg,
             half_s: 0.5 * w,
+            spike_half_s: (0.5 * w).max(SPIKE_MIN_HALF_WINDOW_S),
             queue: VecDeque::new(),
             base: 0,
             next_spike: 0,
@@ -409,6 +423,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             rate_of_climb_m_s: f64::NAN,
             true_airspeed_m_s,
             after_gap,
+            spike_unchecked: false,
         });
         self.advance(false);
     }
@@ -501,23 +516,26 @@ impl<'a, T> FlightProcessor<'a, T> {
         } else {
             self.prev_time_s.unwrap_or(f64::NEG_INFINITY)
         };
-        // Spike test: the raw neighbours up to half a window ahead.
+        // Spike test: the raw neighbours up to half its window ahead.
         while self.next_spike < self.end() {
             let i = self.next_spike;
             let e = self.entry(i);
-            if e.air.is_ok() && e.t_order + self.half_s >= horizon {
+            if e.air.is_ok() && e.t_order + self.spike_half_s >= horizon {
                 break;
             }
             self.spike_test(i);
             self.next_spike += 1;
         }
-        // Rate of climb: every point within half a window ahead has been spike-tested.
+        // Rate of climb: every point within half a window ahead has been spike-tested
+        // (and, if the window is too short for a fit, the next usable point, for the
+        // secant).
         while self.next_vertical < self.next_spike {
             let i = self.next_vertical;
             let e = self.entry(i);
             if e.usable().is_some()
                 && !finishing
-                && !self.done_beyond(self.next_spike, e.t_order, horizon)
+                && (!self.done_beyond(self.next_spike, e.t_order, horizon)
+                    || !self.secant_ready(i, self.next_spike, |_| true))
             {
                 break;
             }
@@ -538,7 +556,12 @@ impl<'a, T> FlightProcessor<'a, T> {
                 Some(a) if a.horizontal => self.next_vertical,
                 _ => self.next_spike,
             };
-            if e.usable().is_some() && !finishing && !self.done_beyond(ahead, e.t_order, horizon) {
+            let has_tas = |e: &Entry<T>| e.true_airspeed_m_s.is_finite();
+            if e.usable().is_some()
+                && !finishing
+                && (!self.done_beyond(ahead, e.t_order, horizon)
+                    || !self.secant_ready(i, self.next_vertical, has_tas))
+            {
                 break;
             }
             let rates = e.usable().map(|a| self.rates(i, *a));
@@ -555,10 +578,11 @@ impl<'a, T> FlightProcessor<'a, T> {
                 air: e.verdict(),
                 rates,
                 after_gap: e.after_gap,
+                spike_unchecked: e.spike_unchecked && e.usable().is_some(),
             };
             self.route(d);
         }
-        // Drop what no later window can reach.
+        // Drop what no later window can reach (the spike test's is the widest).
         let t_ref = if self.next_derive < self.end() {
             self.entry(self.next_derive).t_order
         } else {
@@ -566,7 +590,7 @@ impl<'a, T> FlightProcessor<'a, T> {
         };
         while self.base < self.next_derive {
             let front = &self.queue[0];
-            if front.t_order >= t_ref - self.half_s && front.air.is_ok() {
+            if front.t_order >= t_ref - self.spike_half_s && front.air.is_ok() {
                 break;
             }
             let Some(e) = self.queue.pop_front() else {
@@ -587,14 +611,18 @@ impl<'a, T> FlightProcessor<'a, T> {
     /// values (Theil–Sen: median of the slopes of the pairs across the point, median
     /// intercept). A line, unlike the median of the neighbours, follows a steady climb or
     /// acceleration however the window is placed; the medians make it ignore a spike
-    /// among the neighbours. The test needs neighbours on both sides.
+    /// among the neighbours. With fewer than `SPIKE_MIN_PER_SIDE` neighbours on one side
+    /// (the ends of a record, next to a gap) the line is the Theil–Sen line through all
+    /// of them (at least `SPIKE_MIN_ONE_SIDE` on the other side), extrapolated to the
+    /// point; with fewer, the point is `spike_unchecked`. The window is
+    /// `spike_half_s` each side.
     fn spike_test(&mut self, i: u64) {
         let idx = (i - self.base) as usize;
         let (t, a) = match &self.queue[idx].air {
             Ok(a) => (self.queue[idx].t_order, *a),
             Err(_) => return,
         };
-        let half = self.half_s;
+        let half = self.spike_half_s;
         let (mut left, mut right) = (
             std::mem::take(&mut self.left),
             std::mem::take(&mut self.right),
@@ -620,7 +648,9 @@ impl<'a, T> FlightProcessor<'a, T> {
             right.extend(near(e));
         }
         let mut verdict = None;
-        if left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE {
+        let two_sided = left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE;
+        let one_sided = !two_sided && left.len().max(right.len()) >= SPIKE_MIN_ONE_SIDE;
+        if two_sided || one_sided {
             let speed_field = if a.horizontal {
                 "horizontal_airspeed_m_s"
             } else {
@@ -644,11 +674,18 @@ impl<'a, T> FlightProcessor<'a, T> {
                 ),
             ];
             for (get, x, allowed, reason, field) in tests {
-                let fit = robust_line_at_centre(
-                    left.iter().map(|p| (p.0, get(p))),
-                    right.iter().map(|p| (p.0, get(p))),
-                    &mut self.scratch,
-                );
+                let fit = if two_sided {
+                    robust_line_at_centre(
+                        left.iter().map(|p| (p.0, get(p))),
+                        right.iter().map(|p| (p.0, get(p))),
+                        &mut self.scratch,
+                    )
+                } else {
+                    robust_line_through(
+                        left.iter().chain(right.iter()).map(|p| (p.0, get(p))),
+                        &mut self.scratch,
+                    )
+                };
                 if (x - fit).abs() > allowed {
                     verdict = Some(BadPoint {
                         reason,
@@ -665,13 +702,37 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.left = left;
         self.right = right;
         self.queue[idx].spike = verdict;
+        self.queue[idx].spike_unchecked = !(two_sided || one_sided);
     }
 
-    /// The nearest usable neighbours of entry `i` with a value for `ok`, before and
-    /// after it, for the secant fallback.
+    /// Whether entry `i`'s derivative can be taken now as far as the secant fallback
+    /// goes: its window (±`half_s`) holds another usable point with a value for `ok` (a
+    /// fit, no secant), or the first usable point after it with one is before `limit`
+    /// (through the stage it needs, its spike verdict final), or more than
+    /// `MAX_PENDING_POINTS` points wait after it (bounded memory: the secant is then
+    /// one-sided).
+    fn secant_ready(&self, i: u64, limit: u64, ok: impl Fn(&Entry<T>) -> bool) -> bool {
+        let idx = (i - self.base) as usize;
+        let t = self.queue[idx].t_order;
+        let half = self.half_s;
+        let usable = |e: &&Entry<T>| e.usable().is_some() && ok(e);
+        let in_window = |e: &&Entry<T>| (e.t_order - t).abs() <= half && e.t_order != t;
+        let before = self.queue.range(..idx).rev();
+        let fit = before
+            .take_while(|e| e.t_order >= t - half)
+            .filter(usable)
+            .any(|e| in_window(&e));
+        let lim = ((limit.max(i + 1) - self.base) as usize).min(self.queue.len());
+        fit || self.queue.range(idx + 1..lim).any(|e| usable(&e))
+            || limit.saturating_sub(i) > MAX_PENDING_POINTS as u64
+    }
+
+    /// The nearest usable neighbours of entry `i` with a value for `ok`, before it and
+    /// after it (before `limit`: through the stage it needs), for the secant fallback.
     fn neighbours(
         &self,
         i: u64,
+        limit: u64,
         ok: impl Fn(&Entry<T>) -> bool,
     ) -> (Option<Neighbour>, Option<Neighbour>) {
         let idx = (i - self.base) as usize;
@@ -684,7 +745,8 @@ impl<'a, T> FlightProcessor<'a, T> {
             self.dropped_good
                 .map(|d| (d.t_order, d.air, d.true_airspeed_m_s))
         });
-        let next = self.queue.range(idx + 1..).find_map(pick);
+        let lim = ((limit.max(i + 1) - self.base) as usize).min(self.queue.len());
+        let next = self.queue.range(idx + 1..lim).find_map(pick);
         (prev, next)
     }
 
@@ -701,7 +763,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             }
         }
         let fl_rate = fl.slope().unwrap_or_else(|| {
-            let (prev, next) = self.neighbours(i, |_| true);
+            let (prev, next) = self.neighbours(i, self.next_spike, |_| true);
             secant(t, a.flight_level, prev, next, |(_, b, _)| b.flight_level)
         });
         let isa = isa_temperature_k(a.flight_level);
@@ -746,7 +808,8 @@ impl<'a, T> FlightProcessor<'a, T> {
                 v_roll.add(dt, e.true_airspeed_m_s, window_weight(dt, roll_half));
             }
         }
-        let (prev, next) = self.neighbours(i, |e| e.true_airspeed_m_s.is_finite());
+        let (prev, next) =
+            self.neighbours(i, self.next_vertical, |e| e.true_airspeed_m_s.is_finite());
         let tas = e.true_airspeed_m_s;
         let v_secant = || secant(t, tas, prev, next, |(_, _, v)| v);
         let v_rate = v.slope().unwrap_or_else(v_secant);
@@ -864,6 +927,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             air,
             rates,
             after_gap,
+            spike_unchecked,
         } = d;
         let (a, r) = match (air, rates) {
             (Ok(a), Some(r)) => (a, r),
@@ -1013,6 +1077,7 @@ impl<'a, T> FlightProcessor<'a, T> {
         o.mach = state.mach;
         o.phase = phase;
         o.status.after_gap = after_gap;
+        o.status.spike_unchecked = spike_unchecked;
         let fuel_flow = match (kind, &result) {
             (Kind::Clean, Some(p)) => {
                 o.lift_coefficient = p.lift_coefficient;
@@ -1041,6 +1106,9 @@ impl<'a, T> FlightProcessor<'a, T> {
             }
         };
         o.fuel_flow_kg_s = fuel_flow;
+        if spike_unchecked {
+            self.summary.points_spike_unchecked += 1;
+        }
         if !o.limits.is_empty() {
             self.summary.points_outside_envelope += 1;
         }
@@ -1223,6 +1291,15 @@ impl<'a, T> FlightProcessor<'a, T> {
             s.warnings.push(format!(
                 "{} of {} points were bridged: check the column units (see the status column)",
                 s.points_bridged, s.points
+            ));
+        }
+        if s.points_spike_unchecked > 0 {
+            let n = s.points_spike_unchecked;
+            s.warnings.push(format!(
+                "{n} point{} could not be checked for spikes (too few neighbours within \
+                 ±{:.0} s; status spike_unchecked): used as recorded",
+                if n == 1 { "" } else { "s" },
+                self.spike_half_s
             ));
         }
         if s.long_intervals > 0 {

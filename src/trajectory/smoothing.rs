@@ -82,6 +82,31 @@ pub fn robust_line_at_centre(
     median(scratch).unwrap_or(f64::NAN)
 }
 
+/// Value at Δt = 0 of the Theil–Sen line through `points` (Δt ≠ 0, on one side of the
+/// centre or both): slope the median of the slopes of every pair, intercept the median
+/// of x − slope·Δt; an extrapolation when all points are on one side. For the spike test
+/// where one side has too few points for `robust_line_at_centre`: fewer than 29 % of
+/// points far off move neither median much. NaN with fewer than two distinct times.
+pub fn robust_line_through(
+    points: impl Iterator<Item = (f64, f64)> + Clone,
+    scratch: &mut Vec<f64>,
+) -> f64 {
+    scratch.clear();
+    for (k, (ta, xa)) in points.clone().enumerate() {
+        for (tb, xb) in points.clone().skip(k + 1) {
+            if tb != ta {
+                scratch.push((xb - xa) / (tb - ta));
+            }
+        }
+    }
+    let Some(slope) = median(scratch) else {
+        return f64::NAN;
+    };
+    scratch.clear();
+    scratch.extend(points.map(|(t, x)| x - slope * t));
+    median(scratch).unwrap_or(f64::NAN)
+}
+
 /// Median of a small scratch slice (reordered in place, in linear time); `None` if
 /// empty.
 pub fn median(values: &mut [f64]) -> Option<f64> {
@@ -157,6 +182,21 @@ mod tests {
         right[3].1 += 12.0;
         assert!((at(&left, &right, &mut scratch) - 100.0).abs() < 1e-12);
         assert!(at(&[], &right, &mut scratch).is_nan());
+    }
+
+    #[test]
+    fn one_sided_robust_line_extrapolates_and_ignores_a_spike() {
+        let mut scratch = Vec::new();
+        let ramp = |t: f64| 100.0 + 0.5 * t;
+        // Eight points after the centre only, one of them 12 units off; one before.
+        let mut right: Vec<(f64, f64)> = (1..=8).map(|k| (k as f64, ramp(k as f64))).collect();
+        right[2].1 += 12.0;
+        let at = |p: &[(f64, f64)], s: &mut Vec<f64>| robust_line_through(p.iter().copied(), s);
+        assert!((at(&right, &mut scratch) - 100.0).abs() < 1e-12);
+        let mut both = right.clone();
+        both.push((-1.0, ramp(-1.0) - 40.0));
+        assert!((at(&both, &mut scratch) - 100.0).abs() < 1e-12);
+        assert!(at(&right[..1], &mut scratch).is_nan());
     }
 
     #[test]

@@ -195,6 +195,10 @@ pub struct Status {
     pub detail: Option<Detail>,
     /// The point follows a gap in time longer than the smoothing window.
     pub after_gap: bool,
+    /// Too few neighbours within the spike test's window to tell a spike from a
+    /// manoeuvre (fewer than 2 on each side and fewer than 4 on either): used as
+    /// recorded.
+    pub spike_unchecked: bool,
     /// The integration interval ending here (from the last good point) is longer than
     /// `LONG_INTERVAL_S`: the state was interpolated linearly over it.
     pub long_interval: bool,
@@ -210,6 +214,7 @@ impl Status {
             model_flags: ModelFlags::empty(),
             detail: None,
             after_gap: false,
+            spike_unchecked: false,
             long_interval: false,
             mass_floor: false,
         }
@@ -236,7 +241,8 @@ pub fn lto_token(mode: &LtoMode) -> &'static str {
 impl fmt::Display for Status {
     /// `ok`, `ok|flight_idle|below_clean_altitude`, `lto|climb_out`, `ground`,
     /// `filtered`, `bridged|invalid_altitude:flight_level=35000 (allowed -20..650)`,
-    /// each followed by `|after_gap`, `|long_interval`, `|mass_floor` when they apply.
+    /// each followed by `|after_gap`, `|spike_unchecked`, `|long_interval`,
+    /// `|mass_floor` when they apply.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.kind {
             StatusKind::Ok => f.write_str("ok")?,
@@ -255,6 +261,7 @@ impl fmt::Display for Status {
         }
         for (on, name) in [
             (self.after_gap, "after_gap"),
+            (self.spike_unchecked, "spike_unchecked"),
             (self.long_interval, "long_interval"),
             (self.mass_floor, "mass_floor"),
         ] {
@@ -278,6 +285,11 @@ mod tests {
         s.after_gap = true;
         s.long_interval = true;
         assert_eq!(s.to_string(), "ok|flight_idle|after_gap|long_interval");
+        s.spike_unchecked = true;
+        assert_eq!(
+            s.to_string(),
+            "ok|flight_idle|after_gap|spike_unchecked|long_interval"
+        );
         let mut b = Status::new(StatusKind::Bridged(BadData::ModelRejected));
         b.detail = Some(Detail::allowed("rate_of_climb_m_s", 200.0, "-150..150"));
         assert_eq!(

@@ -45,6 +45,9 @@ pub struct Summary {
     pub long_intervals: u64,
     /// Points where the mass was held at the floor (status `mass_floor`).
     pub points_at_mass_floor: u64,
+    /// Integrated (or filtered) points with too few neighbours for the spike test
+    /// (status `spike_unchecked`).
+    pub points_spike_unchecked: u64,
     /// By phase name (ground, take_off, climb, cruise, descent, approach).
     pub phases: BTreeMap<String, PhaseTotals>,
     /// Time-weighted means over the computed cruise points (NaN without cruise).
