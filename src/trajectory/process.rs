@@ -14,7 +14,9 @@
 use super::air::{air_point, AirPoint};
 use super::input::{Sample, Vertical};
 use super::phases::{is_climbing, is_descending, Phase, PhaseTracker, GROUND_SPEED_LIMIT_M_S};
-use super::smoothing::{robust_line_at_centre, robust_line_through, window_weight, LineFit};
+use super::smoothing::{
+    median, robust_line_at_centre, robust_line_through, window_weight, LineFit,
+};
 use super::status::{lto_token, BadData, BadPoint, Context, Detail, Status, StatusKind};
 use super::summary::{Summary, Totals};
 use crate::aircraft::Aircraft;
@@ -69,6 +71,16 @@ const ROLL_HALF_WINDOW_S: f64 = 5.0;
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
 /// longer, and they are taxi, s.
 const ROLL_MAX_S: f64 = 90.0;
+/// An interval is a gap (status `after_gap`) when it is longer than the smoothing
+/// window, than this many typical sampling intervals and than `GAP_MIN_S`: at 1 Hz more
+/// than two rows missing, and a record sampled every 10 s or 60 s is not one gap after
+/// another.
+pub const GAP_INTERVAL_FACTOR: f64 = 3.0;
+/// Shortest interval that can be a gap, s.
+pub const GAP_MIN_S: f64 = 1.0;
+/// The typical sampling interval is the median of this many latest intervals between
+/// accepted points (it follows a change of sampling rate after half as many).
+pub const TYPICAL_INTERVALS: usize = 15;
 /// Most bridged points held for the next good point; a longer run of bad rows keeps the
 /// mass of the last good point instead of an interpolated one (bounded memory).
 pub const MAX_PENDING_POINTS: usize = 4096;
@@ -206,6 +218,60 @@ impl<T> Entry<T> {
     }
 }
 
+/// An accepted time and where its point is in the input.
+#[derive(Debug, Clone, Copy, Default)]
+struct Accepted {
+    time_s: f64,
+    index: u64,
+}
+
+/// Capacity of `RecentTimes`: `TYPICAL_INTERVALS` intervals.
+const RECENT_TIMES: usize = TYPICAL_INTERVALS + 1;
+
+/// The latest accepted times, newest last, in a fixed ring: the time order, the typical
+/// sampling interval, the trust horizon and the forward-glitch test all read it.
+#[derive(Debug, Default)]
+struct RecentTimes {
+    items: [Accepted; RECENT_TIMES],
+    start: usize,
+    len: usize,
+    /// Older accepted times exist than those kept.
+    truncated: bool,
+}
+
+impl RecentTimes {
+    fn push(&mut self, a: Accepted) {
+        if self.len == RECENT_TIMES {
+            self.start = (self.start + 1) % RECENT_TIMES;
+            self.len -= 1;
+            self.truncated = true;
+        }
+        self.items[(self.start + self.len) % RECENT_TIMES] = a;
+        self.len += 1;
+    }
+
+    fn pop(&mut self) -> Option<Accepted> {
+        let a = self.newest(0)?;
+        self.len -= 1;
+        Some(a)
+    }
+
+    /// The `k`-th newest (0: the newest).
+    fn newest(&self, k: usize) -> Option<Accepted> {
+        (k < self.len).then(|| self.items[(self.start + self.len - 1 - k) % RECENT_TIMES])
+    }
+
+    /// Median of the intervals between the kept times (`None` with fewer than two).
+    fn typical_interval_s(&self) -> Option<f64> {
+        let mut d = [0.0; TYPICAL_INTERVALS];
+        let n = self.len.saturating_sub(1);
+        for (k, x) in d.iter_mut().enumerate().take(n) {
+            *x = self.newest(k)?.time_s - self.newest(k + 1)?.time_s;
+        }
+        median(&mut d[..n])
+    }
+}
+
 /// The last usable point dropped from the window (for the secant fallback).
 #[derive(Debug, Clone, Copy)]
 struct Dropped {
@@ -269,10 +335,8 @@ pub struct FlightProcessor<'a, T> {
     next_spike: u64,
     next_vertical: u64,
     next_derive: u64,
-    /// The last two accepted times, and where the last one is in the queue.
-    last_time_s: Option<f64>,
-    prev_time_s: Option<f64>,
-    last_index: Option<u64>,
+    /// The latest accepted times.
+    recent: RecentTimes,
     dropped_good: Option<Dropped>,
     /// Scratch for the spike test: (Δt, flight level, speed) each side, pair slopes.
     left: Vec<(f64, f64, f64)>,
@@ -343,9 +407,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             next_spike: 0,
             next_vertical: 0,
             next_derive: 0,
-            last_time_s: None,
-            prev_time_s: None,
-            last_index: None,
+            recent: RecentTimes::default(),
             dropped_good: None,
             left: Vec::new(),
             right: Vec::new(),
@@ -375,8 +437,7 @@ impl<'a, T> FlightProcessor<'a, T> {
                 "seconds or an ISO 8601 time",
             ))
         } else {
-            let last_time = self.last_time_s;
-            match last_time {
+            match self.last_time() {
                 Some(last) if t == last => Err(BadPoint {
                     reason: BadData::DuplicateTime,
                     detail: Detail {
@@ -399,15 +460,14 @@ impl<'a, T> FlightProcessor<'a, T> {
         let mut after_gap = false;
         let t_order = match time_check {
             Ok(()) => {
-                if let Some(last) = self.last_time_s {
-                    after_gap = t - last > self.options.smoothing_window_s.max(1.0);
-                }
-                self.prev_time_s = self.last_time_s;
-                self.last_time_s = Some(t);
-                self.last_index = Some(self.end());
+                after_gap = self.is_gap(t);
+                self.recent.push(Accepted {
+                    time_s: t,
+                    index: self.end(),
+                });
                 t
             }
-            Err(_) => self.last_time_s.unwrap_or(f64::NEG_INFINITY),
+            Err(_) => self.last_time().unwrap_or(f64::NEG_INFINITY),
         };
         let air = time_check.and_then(|()| air_point(&sample, self.options.model.constant_gravity));
         let true_airspeed_m_s = match &air {
@@ -428,38 +488,78 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.advance(false);
     }
 
+    /// The latest accepted time.
+    fn last_time(&self) -> Option<f64> {
+        self.recent.newest(0).map(|a| a.time_s)
+    }
+
+    /// The shortest gap, s, for a typical sampling interval `typical_s`.
+    fn gap_threshold_s(&self, typical_s: f64) -> f64 {
+        self.options
+            .smoothing_window_s
+            .max(GAP_INTERVAL_FACTOR * typical_s)
+            .max(GAP_MIN_S)
+    }
+
+    /// Whether the interval from the last accepted time to `t` is a gap: longer than the
+    /// smoothing window, than `GAP_INTERVAL_FACTOR` typical intervals (the median of the
+    /// latest ones) and than `GAP_MIN_S`. The second point of a record has no interval
+    /// before it to compare with: it is judged by the window and `GAP_MIN_S` alone until
+    /// the third arrives, then against the interval to the third.
+    fn is_gap(&mut self, t: f64) -> bool {
+        let Some(last) = self.recent.newest(0) else {
+            return false;
+        };
+        let dt = t - last.time_s;
+        if self.recent.len == 2 && !self.recent.truncated {
+            if let Some(first) = self.recent.newest(1) {
+                let gap = last.time_s - first.time_s > self.gap_threshold_s(dt);
+                // Still waiting in the queue: the newest points are not trusted yet.
+                if last.index >= self.next_derive {
+                    let idx = (last.index - self.base) as usize;
+                    self.queue[idx].after_gap = gap;
+                }
+            }
+        }
+        let typical = self.recent.typical_interval_s().unwrap_or(0.0);
+        dt > self.gap_threshold_s(typical)
+    }
+
     /// A time `t` earlier than the last accepted one but later than the one before
     /// (or the last is the first of the record): the last point is the outlier (one bad
     /// forward stamp), not every point after it. It is still in the queue, untested (the
     /// newest point is never trusted before the next arrives): mark it, and go on from
     /// the point before it.
     fn reject_forward_glitch(&mut self, t: f64) -> bool {
-        let (Some(last), Some(k)) = (self.last_time_s, self.last_index) else {
+        let Some(last) = self.recent.newest(0) else {
             return false;
         };
-        let prev = self.prev_time_s;
-        if prev.is_some_and(|p| t <= p) || k < self.base {
+        let prev = self.recent.newest(1);
+        if prev.is_some_and(|p| t <= p.time_s)
+            || (prev.is_none() && self.recent.truncated)
+            || last.index < self.base
+        {
             return false;
         }
-        let idx = (k - self.base) as usize;
-        if k >= self.next_spike && self.queue[idx].air.is_ok() {
+        let idx = (last.index - self.base) as usize;
+        if last.index >= self.next_spike && self.queue[idx].air.is_ok() {
             self.queue[idx].air = Err(BadPoint {
                 reason: BadData::TimeNotMonotonic,
                 detail: Detail {
                     field: "time_s",
-                    value: last,
+                    value: last.time_s,
                     context: Context::AfterNext(t),
                 },
             });
         }
-        let before = prev.unwrap_or(f64::NEG_INFINITY);
+        self.queue[idx].after_gap = false;
+        let before = prev.map_or(f64::NEG_INFINITY, |p| p.time_s);
         for e in self.queue.range_mut(idx..) {
-            if e.t_order == last {
+            if e.t_order == last.time_s {
                 e.t_order = before;
             }
         }
-        self.last_time_s = prev;
-        self.last_index = None;
+        self.recent.pop();
         true
     }
 
@@ -514,7 +614,9 @@ impl<'a, T> FlightProcessor<'a, T> {
         let horizon = if finishing {
             f64::INFINITY
         } else {
-            self.prev_time_s.unwrap_or(f64::NEG_INFINITY)
+            self.recent
+                .newest(1)
+                .map_or(f64::NEG_INFINITY, |a| a.time_s)
         };
         // Spike test: the raw neighbours up to half its window ahead.
         while self.next_spike < self.end() {
@@ -586,7 +688,7 @@ impl<'a, T> FlightProcessor<'a, T> {
         let t_ref = if self.next_derive < self.end() {
             self.entry(self.next_derive).t_order
         } else {
-            self.last_time_s.unwrap_or(f64::NEG_INFINITY)
+            self.last_time().unwrap_or(f64::NEG_INFINITY)
         };
         while self.base < self.next_derive {
             let front = &self.queue[0];

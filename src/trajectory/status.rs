@@ -193,7 +193,8 @@ pub struct Status {
     pub model_flags: ModelFlags,
     /// For a bridged point: the field, its value and why it was refused.
     pub detail: Option<Detail>,
-    /// The point follows a gap in time longer than the smoothing window.
+    /// The point follows a gap in the sampling: an interval longer than the smoothing
+    /// window, than `GAP_INTERVAL_FACTOR` typical intervals and than `GAP_MIN_S`.
     pub after_gap: bool,
     /// Too few neighbours within the spike test's window to tell a spike from a
     /// manoeuvre (fewer than 2 on each side and fewer than 4 on either): used as
