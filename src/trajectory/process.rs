@@ -8,8 +8,9 @@
 //! therefore holds about two windows of points (plus any run of bridged points waiting
 //! for the next good one, at most `MAX_PENDING_POINTS`, and a take-off roll waiting for
 //! its lift-off), whatever the length of the record; results come out in input order.
-//! The newest point is not trusted until the next one arrives, so that one forward
-//! time glitch cannot make the points before it look complete.
+//! The newest `MAX_FORWARD_GLITCH_ROWS` accepted points are not trusted until later ones
+//! arrive, so that a short run of rows stamped ahead cannot make the points before it
+//! look complete, and can still be taken out when the record comes back.
 
 use super::air::{air_point, AirPoint};
 use super::input::{Sample, Vertical};
@@ -81,6 +82,11 @@ pub const GAP_MIN_S: f64 = 1.0;
 /// The typical sampling interval is the median of this many latest intervals between
 /// accepted points (it follows a change of sampling rate after half as many).
 pub const TYPICAL_INTERVALS: usize = 15;
+/// Longest run of consecutive rows stamped ahead that is recognised as a time glitch
+/// when the record comes back to its time base; a longer run is taken as the time (a
+/// jump forward), and the rows after it are `time_not_monotonic` until the time passes
+/// theirs. The processor holds this many accepted points untrusted.
+pub const MAX_FORWARD_GLITCH_ROWS: usize = 4;
 /// Most bridged points held for the next good point; a longer run of bad rows keeps the
 /// mass of the last good point instead of an interpolated one (bounded memory).
 pub const MAX_PENDING_POINTS: usize = 4096;
@@ -272,6 +278,28 @@ impl RecentTimes {
     }
 }
 
+/// A point of a run taken as stamped ahead, as it was before.
+#[derive(Debug, Clone, Copy)]
+struct Unglitched {
+    at: Accepted,
+    air: Result<AirPoint, BadPoint>,
+    after_gap: bool,
+}
+
+/// A run of rows taken out as stamped ahead when an earlier row came back; the next row
+/// confirms it, or shows that the record follows the run (a gap, then one row stamped
+/// back), and then the run is put back and the row that came back is the outlier.
+#[derive(Debug, Clone, Copy)]
+struct GlitchRun {
+    /// Oldest first; `len` of them.
+    rows: [Option<Unglitched>; MAX_FORWARD_GLITCH_ROWS],
+    len: usize,
+    /// The accepted time before the run (−∞: the run started the record).
+    before_s: f64,
+    /// The row that came back.
+    back: Accepted,
+}
+
 /// The last usable point dropped from the window (for the secant fallback).
 #[derive(Debug, Clone, Copy)]
 struct Dropped {
@@ -337,6 +365,8 @@ pub struct FlightProcessor<'a, T> {
     next_derive: u64,
     /// The latest accepted times.
     recent: RecentTimes,
+    /// A run just taken out as stamped ahead, until the next row confirms it.
+    glitch: Option<GlitchRun>,
     dropped_good: Option<Dropped>,
     /// Scratch for the spike test: (Δt, flight level, speed) each side, pair slopes.
     left: Vec<(f64, f64, f64)>,
@@ -408,6 +438,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             next_vertical: 0,
             next_derive: 0,
             recent: RecentTimes::default(),
+            glitch: None,
             dropped_good: None,
             left: Vec::new(),
             right: Vec::new(),
@@ -429,6 +460,9 @@ impl<'a, T> FlightProcessor<'a, T> {
     pub fn push(&mut self, sample: Sample, tag: T) {
         self.summary.points += 1;
         let t = sample.time_s;
+        if t.is_finite() {
+            self.settle_glitch(t);
+        }
         let time_check = if !t.is_finite() {
             Err(BadPoint::new(
                 BadData::InvalidTime,
@@ -446,7 +480,7 @@ impl<'a, T> FlightProcessor<'a, T> {
                         context: Context::Repeated,
                     },
                 }),
-                Some(last) if t < last && !self.reject_forward_glitch(t) => Err(BadPoint {
+                Some(last) if t < last && !self.reject_forward_run(t) => Err(BadPoint {
                     reason: BadData::TimeNotMonotonic,
                     detail: Detail {
                         field: "time_s",
@@ -525,42 +559,120 @@ impl<'a, T> FlightProcessor<'a, T> {
         dt > self.gap_threshold_s(typical)
     }
 
-    /// A time `t` earlier than the last accepted one but later than the one before
-    /// (or the last is the first of the record): the last point is the outlier (one bad
-    /// forward stamp), not every point after it. It is still in the queue, untested (the
-    /// newest point is never trusted before the next arrives): mark it, and go on from
-    /// the point before it.
-    fn reject_forward_glitch(&mut self, t: f64) -> bool {
-        let Some(last) = self.recent.newest(0) else {
-            return false;
+    /// A time `t` earlier than the last accepted one: if the latest accepted points
+    /// later than `t` are at most `MAX_FORWARD_GLITCH_ROWS`, and the one before them is
+    /// earlier than `t` (or they started the record), they are the outliers (stamped
+    /// ahead), not every point after them. They are still in the queue, untested (the
+    /// newest points are not trusted before later ones arrive): mark them, and go on
+    /// from the point before them. The next row may still show the record follows them
+    /// (`settle_glitch`).
+    fn reject_forward_run(&mut self, t: f64) -> bool {
+        let mut n = 0;
+        let before_s = loop {
+            match self.recent.newest(n) {
+                Some(a) if a.time_s > t => {
+                    n += 1;
+                    if n > MAX_FORWARD_GLITCH_ROWS {
+                        return false;
+                    }
+                }
+                Some(a) if a.time_s < t => break a.time_s,
+                // `t` repeats an earlier accepted time.
+                Some(_) => return false,
+                None if self.recent.truncated => return false,
+                None => break f64::NEG_INFINITY,
+            }
         };
-        let prev = self.recent.newest(1);
-        if prev.is_some_and(|p| t <= p.time_s)
-            || (prev.is_none() && self.recent.truncated)
-            || last.index < self.base
-        {
-            return false;
+        let first = match self.recent.newest(n - 1) {
+            Some(a) if a.index >= self.next_spike => a.index,
+            _ => return false,
+        };
+        let mut run = GlitchRun {
+            rows: [None; MAX_FORWARD_GLITCH_ROWS],
+            len: n,
+            before_s,
+            back: Accepted {
+                time_s: t,
+                index: self.end(),
+            },
+        };
+        for slot in run.rows[..n].iter_mut().rev() {
+            let Some(a) = self.recent.pop() else {
+                return false;
+            };
+            let e = &mut self.queue[(a.index - self.base) as usize];
+            *slot = Some(Unglitched {
+                at: a,
+                air: e.air,
+                after_gap: e.after_gap,
+            });
+            if e.air.is_ok() {
+                e.air = Err(BadPoint {
+                    reason: BadData::TimeNotMonotonic,
+                    detail: Detail {
+                        field: "time_s",
+                        value: a.time_s,
+                        context: Context::AfterNext(t),
+                    },
+                });
+            }
+            e.after_gap = false;
         }
-        let idx = (last.index - self.base) as usize;
-        if last.index >= self.next_spike && self.queue[idx].air.is_ok() {
-            self.queue[idx].air = Err(BadPoint {
+        // The run and the bad rows after it are windowed at the time before the run.
+        let from = (first - self.base) as usize;
+        for e in self.queue.range_mut(from..) {
+            e.t_order = before_s;
+        }
+        self.glitch = Some(run);
+        true
+    }
+
+    /// The row after one that took out a run stamped ahead (`t`, a valid time): if it
+    /// is later than the run, the record follows the run after all (it was a gap and
+    /// the row that came back was stamped back): put the run back, and make that row
+    /// the outlier. Otherwise the run stays out.
+    fn settle_glitch(&mut self, t: f64) {
+        let Some(run) = self.glitch.take() else {
+            return;
+        };
+        let rows = &run.rows[..run.len];
+        let (Some(Some(first)), Some(Some(last))) = (rows.first(), rows.last()) else {
+            return;
+        };
+        let untouched = first.at.index >= self.next_spike
+            && self.recent.newest(0).map(|a| a.index) == Some(run.back.index);
+        if t <= last.at.time_s || !untouched {
+            return;
+        }
+        self.recent.pop();
+        let back = &mut self.queue[(run.back.index - self.base) as usize];
+        if back.air.is_ok() {
+            back.air = Err(BadPoint {
                 reason: BadData::TimeNotMonotonic,
                 detail: Detail {
                     field: "time_s",
-                    value: last.time_s,
-                    context: Context::AfterNext(t),
+                    value: run.back.time_s,
+                    context: Context::BeforePrevious(last.at.time_s),
                 },
             });
         }
-        self.queue[idx].after_gap = false;
-        let before = prev.map_or(f64::NEG_INFINITY, |p| p.time_s);
-        for e in self.queue.range_mut(idx..) {
-            if e.t_order == last.time_s {
-                e.t_order = before;
-            }
+        back.after_gap = false;
+        let (base, from) = (self.base, first.at.index);
+        for u in rows.iter().flatten() {
+            let e = &mut self.queue[(u.at.index - base) as usize];
+            e.air = u.air;
+            e.after_gap = u.after_gap;
+            self.recent.push(u.at);
         }
-        self.recent.pop();
-        true
+        // Each row is windowed at the latest accepted time at or before it again.
+        let mut cur = run.before_s;
+        let mut next = rows.iter().flatten().peekable();
+        for (k, e) in self.queue.range_mut((from - base) as usize..).enumerate() {
+            if let Some(u) = next.next_if(|u| u.at.index == from + k as u64) {
+                cur = u.at.time_s;
+            }
+            e.t_order = cur;
+        }
     }
 
     /// The next result in input order, when it is ready.
@@ -610,19 +722,27 @@ impl<'a, T> FlightProcessor<'a, T> {
     }
 
     fn advance(&mut self, finishing: bool) {
-        // The newest accepted point may be a forward glitch: trust the one before it.
-        let horizon = if finishing {
-            f64::INFINITY
+        // The newest accepted points may be stamped ahead: trust the time before them,
+        // and leave them and everything after them untouched.
+        let (horizon, untrusted_from) = if finishing {
+            (f64::INFINITY, u64::MAX)
         } else {
-            self.recent
-                .newest(1)
-                .map_or(f64::NEG_INFINITY, |a| a.time_s)
+            let k = MAX_FORWARD_GLITCH_ROWS;
+            (
+                self.recent
+                    .newest(k)
+                    .map_or(f64::NEG_INFINITY, |a| a.time_s),
+                self.recent
+                    .newest(k - 1)
+                    .or_else(|| self.recent.newest(self.recent.len.saturating_sub(1)))
+                    .map_or(u64::MAX, |a| a.index),
+            )
         };
         // Spike test: the raw neighbours up to half its window ahead.
         while self.next_spike < self.end() {
             let i = self.next_spike;
             let e = self.entry(i);
-            if e.air.is_ok() && e.t_order + self.spike_half_s >= horizon {
+            if i >= untrusted_from || (e.air.is_ok() && e.t_order + self.spike_half_s >= horizon) {
                 break;
             }
             self.spike_test(i);

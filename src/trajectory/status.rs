@@ -14,8 +14,9 @@ pub enum BadData {
     InvalidTime,
     /// Same time as the previous point.
     DuplicateTime,
-    /// Earlier than the previous point; or later than the next point, which continues
-    /// from the one before (a single forward glitch).
+    /// Earlier than the previous point; or one of at most 4 consecutive points later
+    /// than the point after them, which continues from the one before them (a forward
+    /// glitch).
     TimeNotMonotonic,
     /// Flight level missing, NaN or outside −20 to 650.
     InvalidAltitude,
@@ -98,7 +99,8 @@ pub enum Context {
     Repeated,
     /// Earlier than the previous point, whose time this is.
     BeforePrevious(f64),
-    /// Later than the point after it, whose time this is (a forward glitch).
+    /// Later than the point after it (or after the run of points stamped ahead it
+    /// belongs to), whose time this is (a forward glitch).
     AfterNext(f64),
     /// Farther than `allowed` from the robust local line through the neighbours, whose
     /// value at the point is `fit`.
