@@ -3,6 +3,7 @@
 
 use crate::aircraft::Aircraft;
 use crate::constants::GAMMA;
+use crate::math;
 use std::f64::consts::PI;
 
 /// Skin-friction law constants of Eq. (33): C_F = a / R^b.
@@ -12,7 +13,7 @@ pub const SKIN_FRICTION_B: f64 = 0.14;
 pub const J_3: f64 = 40.0;
 
 /// Lift (or any force) coefficient from force, Mach, pressure and area, Eq. (16)/(17).
-#[inline]
+#[inline(always)]
 pub fn force_coefficient(
     force_n: f64,
     mach: f64,
@@ -23,7 +24,7 @@ pub fn force_coefficient(
 }
 
 /// Aircraft Reynolds number R^ac = S^½ γ p M / (μ a), Eq. (34).
-#[inline]
+#[inline(always)]
 pub fn reynolds_number(
     reference_length_m: f64,
     mach: f64,
@@ -36,10 +37,10 @@ pub fn reynolds_number(
 }
 
 /// Mean skin-friction coefficient, Eq. (33).
-#[inline]
+#[inline(always)]
 pub fn skin_friction_coefficient(reynolds_number: f64) -> f64 {
-    // a·R^−b as exp(−b ln R): about half the cost of powf, within 1e-15 relative.
-    SKIN_FRICTION_A * (-SKIN_FRICTION_B * reynolds_number.ln()).exp()
+    // a·R^−b as exp(−b ln R), with the vectorisable exp and ln of `math`.
+    SKIN_FRICTION_A * math::exp(-SKIN_FRICTION_B * math::ln(reynolds_number))
 }
 
 /// Everything the drag polar gives at one lift coefficient, Mach and Reynolds number.
@@ -66,7 +67,7 @@ pub struct DragPolar {
 }
 
 /// Cd₀ and K for a Reynolds number, Eqs (32)–(38). Returns (C_F, Cd₀, e_LS, K).
-#[inline]
+#[inline(always)]
 pub fn zero_lift_and_induced(aircraft: &Aircraft, reynolds_number: f64) -> (f64, f64, f64, f64) {
     let c_f = skin_friction_coefficient(reynolds_number);
     let cd_0 = aircraft.record.psi_0 * c_f;
@@ -77,16 +78,17 @@ pub fn zero_lift_and_induced(aircraft: &Aircraft, reynolds_number: f64) -> (f64,
     let denominator = 1.03 + aircraft.delta_2 + pi_ar * k_1;
     let e_ls = aircraft.oswald_multiplier / denominator;
     // Eq. (38): K = 1/(π AR e_LS), written without e_LS so that K does not wait for it.
-    let k = denominator / (pi_ar * aircraft.oswald_multiplier);
+    // (A constant reciprocal: the batch loop computes it once, not per point.)
+    let k = denominator * (1.0 / (pi_ar * aircraft.oswald_multiplier));
     (c_f, cd_0, e_ls, k)
 }
 
 /// Wave drag for a lift coefficient and Mach number, Eqs (40)–(44). Returns (M_CC, X, Cd_w).
-#[inline]
+#[inline(always)]
 pub fn wave_drag(aircraft: &Aircraft, lift_coefficient: f64, mach: f64) -> (f64, f64, f64) {
     let r = &aircraft.record;
     let cos = aircraft.cos_sweep;
-    let m_cc = r.m_tf - 0.10 * lift_coefficient / (cos * cos);
+    let m_cc = r.m_tf - lift_coefficient * (0.10 / (cos * cos));
     let x = mach * cos / m_cc;
     let cos3 = cos * cos * cos;
     let cd_w = if x <= r.j_2 {
@@ -104,7 +106,7 @@ pub fn wave_drag(aircraft: &Aircraft, lift_coefficient: f64, mach: f64) -> (f64,
 }
 
 /// The complete drag polar at a lift coefficient, Mach and Reynolds number, Eq. (39).
-#[inline]
+#[inline(always)]
 pub fn drag_polar(
     aircraft: &Aircraft,
     lift_coefficient: f64,

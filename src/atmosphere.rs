@@ -6,6 +6,7 @@
 //! temperature is whatever the caller measured or forecast; ISA is only the default.
 
 use crate::constants::*;
+use crate::math;
 
 /// Eq. (50): FL = 1454.4302 (1 − (p/p_SL)^0.190263) holds above this pressure ratio.
 const TROPOPAUSE_SWITCH_RATIO: f64 = 0.223_363;
@@ -13,6 +14,9 @@ const FL_TROPO_COEFF: f64 = 1_454.430_2;
 const FL_TROPO_EXPONENT: f64 = 0.190_263;
 const FL_STRATO_COEFF: f64 = 49.020_22;
 const FL_STRATO_LOG: f64 = 4.244_36;
+/// The flight level where Eq. (50) gives the switch ratio, 1454.4302 (1 − 0.223363^0.190263):
+/// the two branches of `pressure_from_flight_level` meet there (FL ≈ 360.9).
+const SWITCH_FLIGHT_LEVEL: f64 = 360.892_378_900_766;
 
 /// Flight level from static pressure, Eqs (50) and (51) (= A13, A14 with more digits).
 ///
@@ -28,16 +32,15 @@ pub fn flight_level_from_pressure(static_pressure_pa: f64) -> f64 {
 }
 
 /// Static pressure from flight level: Eqs (50) and (51) solved for p.
-#[inline]
+#[inline(always)]
 pub fn pressure_from_flight_level(flight_level: f64) -> f64 {
-    // The two branches meet where Eq. (50) gives the switch ratio (FL ≈ 360.9).
-    let fl_switch = FL_TROPO_COEFF * (1.0 - TROPOPAUSE_SWITCH_RATIO.powf(FL_TROPO_EXPONENT));
-    let ratio = if flight_level < fl_switch {
-        (1.0 - flight_level / FL_TROPO_COEFF).powf(1.0 / FL_TROPO_EXPONENT)
-    } else {
-        ((1.0 - flight_level / FL_STRATO_COEFF) / FL_STRATO_LOG).exp()
-    };
-    ratio * P_SL_ISA_PA
+    // One ln and one exp whichever the branch (a select, so the batch loop vectorises):
+    // the troposphere's power as exp(ln(·)/n), the stratosphere's exponential as is.
+    let tropo = flight_level < SWITCH_FLIGHT_LEVEL;
+    let tropo_log =
+        math::ln(1.0 - flight_level * (1.0 / FL_TROPO_COEFF)) * (1.0 / FL_TROPO_EXPONENT);
+    let strato_log = (1.0 - flight_level * (1.0 / FL_STRATO_COEFF)) * (1.0 / FL_STRATO_LOG);
+    math::exp(if tropo { tropo_log } else { strato_log }) * P_SL_ISA_PA
 }
 
 /// Pressure altitude (ISA geopotential altitude H_ISA) in metres for a flight level.
@@ -60,13 +63,13 @@ pub fn isa_temperature_k(flight_level: f64) -> f64 {
 }
 
 /// Speed of sound a = (γℜT)^½, m/s.
-#[inline]
+#[inline(always)]
 pub fn speed_of_sound_m_s(air_temperature_k: f64) -> f64 {
     (GAMMA * GAS_CONSTANT_J_KG_K * air_temperature_k).sqrt()
 }
 
 /// Density of an ideal gas, ρ = p/(ℜT), kg/m³.
-#[inline]
+#[inline(always)]
 pub fn density_kg_m3(static_pressure_pa: f64, air_temperature_k: f64) -> f64 {
     static_pressure_pa / (GAS_CONSTANT_J_KG_K * air_temperature_k)
 }
@@ -76,7 +79,7 @@ pub fn density_kg_m3(static_pressure_pa: f64, air_temperature_k: f64) -> f64 {
 /// The paper needs μ∞ for the Reynolds number (Eq. 34) but does not say how to get it;
 /// Sutherland's law with the ICAO Doc 7488 constants (β_s = 1.458e-6, S = 110.4 K) is
 /// the standard-atmosphere definition and is accurate to ~1 % over 150–400 K.
-#[inline]
+#[inline(always)]
 pub fn dynamic_viscosity_pa_s(air_temperature_k: f64) -> f64 {
     SUTHERLAND_BETA * air_temperature_k * air_temperature_k.sqrt()
         / (air_temperature_k + SUTHERLAND_S_K)
@@ -160,6 +163,7 @@ mod tests {
         let a = FL_TROPO_COEFF * (1.0 - TROPOPAUSE_SWITCH_RATIO.powf(FL_TROPO_EXPONENT));
         let b = FL_STRATO_COEFF * (1.0 - FL_STRATO_LOG * TROPOPAUSE_SWITCH_RATIO.ln());
         assert!((a - b).abs() < 0.01, "{a} {b}");
+        assert!((a - SWITCH_FLIGHT_LEVEL).abs() < 1e-9, "{a}");
         // ISA tropopause: 11 km = FL 360.89.
         assert!((flight_level_from_pressure(p) - 360.89).abs() < 0.05);
     }

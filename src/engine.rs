@@ -3,6 +3,7 @@
 
 use crate::air_data::total_temperature_ratio;
 use crate::aircraft::Aircraft;
+use crate::math;
 
 /// Lower edge of the Eq. (24) fit in normalised thrust, Eq. (23).
 pub const EQ24_MIN_NORMALISED_THRUST: f64 = 0.3;
@@ -15,7 +16,7 @@ pub const MIN_ENGINE_MACH: f64 = 0.2;
 ///
 /// Below M 0.2 (outside the fit) Σ is held at its M 0.2 value, 0.26, and the point is
 /// flagged by the caller.
-#[inline]
+#[inline(always)]
 pub fn sigma(mach: f64) -> f64 {
     1.30 * (0.4 - mach.max(MIN_ENGINE_MACH)).max(0.0)
 }
@@ -28,7 +29,7 @@ pub fn sigma(mach: f64) -> f64 {
 ///   realistic throttle ratio stays below ~1.8); h₀ is held at its τ = 1.8 value so fuel
 ///   flow stays proportional to thrust, and the caller flags the point.
 /// * τ ≤ 0: no propulsive efficiency (returns 0).
-#[inline]
+#[inline(always)]
 pub fn normalised_efficiency(normalised_thrust: f64, sigma: f64) -> f64 {
     let tau = normalised_thrust;
     if tau <= 0.0 {
@@ -48,7 +49,7 @@ pub fn normalised_efficiency(normalised_thrust: f64, sigma: f64) -> f64 {
 /// h₀ of [`normalised_efficiency`] and its slope dh₀/dτ, for Newton's method on the
 /// mass-loss term of Eq. (13). h₀ is computed by the same expressions, so it is
 /// bit-identical to `normalised_efficiency`.
-#[inline]
+#[inline(always)]
 pub fn normalised_efficiency_with_slope(normalised_thrust: f64, sigma: f64) -> (f64, f64) {
     let tau = normalised_thrust;
     if tau <= 0.0 {
@@ -74,18 +75,18 @@ pub fn normalised_efficiency_with_slope(normalised_thrust: f64, sigma: f64) -> (
 }
 
 /// h₁ = (η_o)_B/(η_o)_DO = (M/M_DO)^η₂, Eq. (27).
-#[inline]
+#[inline(always)]
 pub fn best_efficiency_ratio(aircraft: &Aircraft, mach: f64) -> f64 {
-    // exp(η₂ ln x) rather than powf: about half the cost, and within 1e-15 relative.
-    (aircraft.eta_2 * (mach / aircraft.record.m_do).ln()).exp()
+    // x^η₂ as exp(η₂ ln x), with the vectorisable exp and ln of `math`.
+    math::exp(aircraft.eta_2 * math::ln(mach * (1.0 / aircraft.record.m_do)))
 }
 
 /// h₂ = (C_T)_ηB/(C_T)_DO, Eq. (28).
-#[inline]
+#[inline(always)]
 pub fn best_thrust_ratio(aircraft: &Aircraft, mach: f64) -> f64 {
     let m_do = aircraft.record.m_do;
-    let r = m_do / mach;
-    (1.0 + 0.55 * mach) / (1.0 + 0.55 * m_do) * r * r
+    // Constant factors as one (hoisted out of batch loops): one division per point.
+    (1.0 + 0.55 * mach) * (m_do * m_do / (1.0 + 0.55 * m_do)) / (mach * mach)
 }
 
 /// Overall efficiency η_o before deterioration, with its normalising values.
@@ -114,7 +115,7 @@ pub struct EngineAtMach {
 }
 
 impl EngineAtMach {
-    #[inline]
+    #[inline(always)]
     pub fn new(aircraft: &Aircraft, mach: f64) -> Self {
         EngineAtMach {
             best_efficiency: aircraft.record.eta_o_do * best_efficiency_ratio(aircraft, mach),
@@ -125,7 +126,7 @@ impl EngineAtMach {
     }
 
     /// Overall efficiency and dη_o/dτ at a normalised thrust τ = C_T/(C_T)_ηB (Eq. 22).
-    #[inline]
+    #[inline(always)]
     pub fn efficiency_with_slope(&self, normalised_thrust: f64) -> (Efficiency, f64) {
         let tau = normalised_thrust;
         let (h0, slope) = normalised_efficiency_with_slope(tau, self.sigma);
@@ -141,7 +142,7 @@ impl EngineAtMach {
     }
 
     /// Overall efficiency for a total thrust coefficient, Eqs (22)–(24) and (C1).
-    #[inline]
+    #[inline(always)]
     pub fn efficiency(&self, thrust_coefficient: f64) -> Efficiency {
         let tau = thrust_coefficient / self.thrust_coefficient_at_best_efficiency;
         Efficiency {

@@ -7,14 +7,14 @@ use crate::aircraft::Aircraft;
 ///
 /// The fit covers the descent range (sea level to about FL 450); its minimum lies at
 /// FL 1047, far above, so it stays positive and decreasing over the whole model range.
-#[inline]
+#[inline(always)]
 pub fn flight_idle_ratio(flight_level: f64) -> f64 {
-    let x = flight_level / 100.0;
+    let x = flight_level * 0.01;
     1.0 - 0.178 * x + 0.0085 * x * x
 }
 
 /// Total-aircraft flight-idle fuel flow at a flight level, kg/s (Eq. 65 with Table 1).
-#[inline]
+#[inline(always)]
 pub fn flight_idle_fuel_flow_kg_s(aircraft: &Aircraft, flight_level: f64) -> f64 {
     aircraft.record.flight_idle_fuel_flow_kg_s * flight_idle_ratio(flight_level)
 }

@@ -17,6 +17,7 @@ pub mod aerodynamics;
 pub mod air_data;
 pub mod aircraft;
 pub mod atmosphere;
+pub mod batch;
 pub mod constants;
 pub mod engine;
 pub mod error;
@@ -26,13 +27,16 @@ pub mod flight_idle;
 pub mod gravity;
 pub mod integration;
 pub mod kinematics;
+pub mod lanes;
 pub mod limits;
 pub mod lto;
+pub mod math;
 pub mod performance;
 pub mod trajectory;
 
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
 pub use atmosphere::Atmosphere;
+pub use batch::evaluate_batch;
 pub use error::ModelError;
 pub use flags::{LimitFlags, ModelFlags};
 pub use performance::{

@@ -4,21 +4,17 @@
 //! This is the hot path: it allocates nothing and returns every intermediate quantity
 //! in a plain struct.
 
-use crate::aerodynamics::{drag_polar, force_coefficient, reynolds_number, DragPolar};
+use crate::aerodynamics::DragPolar;
 use crate::aircraft::Aircraft;
 use crate::atmosphere::{
-    density_kg_m3, dynamic_viscosity_pa_s, geometric_from_geopotential_m, isa_temperature_k,
-    pressure_altitude_m, pressure_from_flight_level, speed_of_sound_m_s,
+    geometric_from_geopotential_m, isa_temperature_k, pressure_altitude_m, speed_of_sound_m_s,
 };
 use crate::constants::*;
-use crate::engine::{
-    Efficiency, EngineAtMach, EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST,
-    MIN_ENGINE_MACH,
-};
+use crate::engine::Efficiency;
 use crate::error::{check_positive, check_range, ModelError};
 use crate::flags::ModelFlags;
-use crate::flight_idle::flight_idle_fuel_flow_kg_s;
 use crate::gravity::{earth_radius_m, gravity_m_s2, net_gravity_m_s2};
+use crate::lanes::{evaluate_lanes, PointLanes, StateLanes};
 use serde::{Deserialize, Serialize};
 
 /// Lowest flight level of the clean configuration (Section 5.1, Appendix D: FL 30).
@@ -197,11 +193,6 @@ pub struct PointResult {
     pub iterations: u32,
 }
 
-/// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
-/// model's own accuracy (a few per cent) and reached in 3–4 Newton steps.
-const MASS_LOSS_TOLERANCE: f64 = 1e-10;
-const MASS_LOSS_MAX_ITERATIONS: u32 = 20;
-
 /// Checks one flight state; every error names the field, the value and the range.
 pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
     check_positive("mass_kg", state.mass_kg, 2.0e6, "0 < mass_kg <= 2e6")?;
@@ -268,44 +259,29 @@ pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Evaluates one flight point (Section 6 scheme, Section 7 flight idle).
-///
-/// The mass-loss terms of Eq. (13) contain the fuel flow, which itself depends on the
-/// thrust; they are solved self-consistently by Newton's method (see the loop below).
-pub fn evaluate(
-    aircraft: &Aircraft,
-    state: &FlightState,
-    options: &ModelOptions,
-) -> Result<PointResult, ModelError> {
+/// Checks a state for the point model: every field in range (`validate_state`), the
+/// mass within the type's range, and the climb angle of Eq. (4) below 30°.
+pub fn check_point(aircraft: &Aircraft, state: &FlightState) -> Result<(), ModelError> {
     validate_state(state)?;
     aircraft.check_mass(state.mass_kg)?;
-    options.validate()?;
-    let r = &aircraft.record;
-    let mut flags = ModelFlags::empty();
-
-    // Air: pressure from the flight level by definition, temperature as given.
-    let fl = state.flight_level;
-    let p = pressure_from_flight_level(fl);
-    let t = state.temperature.at_flight_level(fl);
-    let a = speed_of_sound_m_s(t);
-    let mu = dynamic_viscosity_pa_s(t);
-    let mach = state.mach;
-    let v = mach * a;
-
-    // Eq. (4): climb gradient.
-    let sin_theta = state.rate_of_climb_m_s / v;
-    if sin_theta.abs() >= 0.5 {
+    let v = state.mach * speed_of_sound_m_s(state.temperature.at_flight_level(state.flight_level));
+    if (state.rate_of_climb_m_s / v).abs() >= 0.5 {
         return Err(ModelError::InvalidInput {
             field: "rate_of_climb_m_s",
             value: state.rate_of_climb_m_s,
             allowed: "|rate of climb| below half the true airspeed (climb angle < 30 deg)",
         });
     }
-    let cos_theta = (1.0 - sin_theta * sin_theta).sqrt();
+    Ok(())
+}
 
-    // Gravity: constant (g_SL)_ISA, or local g (A2–A5) with the Eötvös term (Eq. 7).
-    let g_n = match (state.latitude_deg, options.constant_gravity) {
+/// The net vertical acceleration g_n of Eqs (8)–(9): the constant (g_SL)_ISA, or the
+/// local g at the latitude and height (A2–A5) with the Eötvös term (Eq. 7).
+#[inline]
+pub fn vertical_acceleration_m_s2(state: &FlightState, options: &ModelOptions) -> f64 {
+    match (state.latitude_deg, options.constant_gravity) {
         (Some(lat), false) => {
+            let fl = state.flight_level;
             let h = geometric_from_geopotential_m(pressure_altitude_m(fl), earth_radius_m(lat));
             let g = gravity_m_s2(lat, h);
             match state.ground_track {
@@ -314,145 +290,32 @@ pub fn evaluate(
             }
         }
         _ => G_ISA_M_S2,
-    };
+    }
+}
 
-    // Eq. (9) lift, Eq. (16) lift coefficient, Eq. (34) Reynolds number, Eqs (30)–(45).
-    let m = state.mass_kg;
-    let lift_n = m * g_n * cos_theta;
-    let c_l = force_coefficient(lift_n, mach, p, r.wing_area_m2);
-    let re = reynolds_number(aircraft.reference_length_m, mach, p, a, mu);
-    let polar = drag_polar(aircraft, c_l, mach, re);
-    let l_over_d = polar.lift_to_drag;
-
-    if fl < CLEAN_CONFIGURATION_MIN_FL {
-        flags.insert(ModelFlags::BELOW_CLEAN_ALTITUDE);
-    }
-    if mach < MIN_ENGINE_MACH {
-        flags.insert(ModelFlags::MACH_BELOW_RANGE);
-    }
-    if mach > r.m_mo {
-        flags.insert(ModelFlags::MACH_ABOVE_MMO);
-    }
-    if c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do {
-        flags.insert(ModelFlags::LIFT_ABOVE_MAXIMUM);
-    }
-
-    // Eq. (13): thrust = A − B ṁ_f, with the mass-loss terms in B.
-    // cos θ/(L/D) written as cos θ Cd/C_L: one division on the critical path, not two.
-    let thrust_without_mass_loss = m * g_n * (cos_theta * polar.drag_coefficient / c_l + sin_theta)
-        + m * state.true_airspeed_rate_m_s2
-        + m * cos_theta * state.tailwind_rate_m_s2;
-    let mass_loss_speed = v + cos_theta * state.tailwind_m_s;
-    let q_s = 0.5 * GAMMA * p * mach * mach * r.wing_area_m2;
-    let lcv = options.lower_calorific_value_j_kg;
-    let det = options.deterioration_factor;
-    let idle = flight_idle_fuel_flow_kg_s(aircraft, fl);
-    let engine = EngineAtMach::new(aircraft, mach);
-
-    // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
-    // Newton's method with the exact slope g' = −B (g/T)(1 − τ η'/η), η' = dη/dτ from
-    // Eq. (24) or (C1): quadratic convergence, three iterations from ṁ = 0 across the
-    // envelope, and no stalling where η varies steeply with thrust (Appendix C region),
-    // which a slope taken at fixed η suffers. The last iterate reports g itself, so
-    // thrust, η and ṁ satisfy Eq. (19) exactly. Divisions by quantities fixed for the
-    // point are done once, off the iteration's critical path.
-    let flow_per_watt = v / (det * lcv);
-    let tau_per_newton = 1.0 / (q_s * engine.thrust_coefficient_at_best_efficiency);
-    let mut fuel_flow = 0.0;
-    let mut thrust = thrust_without_mass_loss;
-    let mut eff = Efficiency::default();
-    let mut iterations = 0;
-    let mut converged = false;
-    while iterations < MASS_LOSS_MAX_ITERATIONS {
-        iterations += 1;
-        thrust = thrust_without_mass_loss - mass_loss_speed * fuel_flow;
-        if thrust <= 0.0 {
-            converged = true;
-            break;
-        }
-        let (e, eta_slope) = engine.efficiency_with_slope(thrust * tau_per_newton);
-        eff = e;
-        // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
-        // g' = −B c (η − τ η')/η², over the common denominator: one division.
-        let eta = eff.overall_efficiency;
-        let step = (thrust * flow_per_watt - fuel_flow * eta) * eta
-            / (eta * eta
-                + mass_loss_speed * flow_per_watt * (eta - eff.normalised_thrust * eta_slope));
-        if step.abs() <= MASS_LOSS_TOLERANCE * (fuel_flow + step) {
-            fuel_flow = thrust * flow_per_watt / eta;
-            converged = true;
-            break;
-        }
-        fuel_flow += step;
-    }
-    if !converged {
-        flags.insert(ModelFlags::MASS_LOSS_NOT_CONVERGED);
-    }
-
-    // Section 7: flight idle whenever thrust is not positive, and as the floor in descent.
-    let descending = state.rate_of_climb_m_s < 0.0;
-    let flight_idle =
-        thrust <= 0.0 || (options.flight_idle_floor && descending && fuel_flow < idle);
-    if thrust <= 0.0 {
-        flags.insert(ModelFlags::THRUST_NOT_POSITIVE);
-    }
-    if flight_idle {
-        flags.insert(ModelFlags::FLIGHT_IDLE);
-        fuel_flow = idle;
-        thrust = thrust_without_mass_loss - mass_loss_speed * fuel_flow;
-        eff = if thrust > 0.0 {
-            engine.efficiency(thrust / q_s)
-        } else {
-            engine.efficiency(0.0)
-        };
-    }
-    let c_t = thrust / q_s;
-    if c_t > 0.0 && eff.normalised_thrust < EQ24_MIN_NORMALISED_THRUST {
-        flags.insert(ModelFlags::THRUST_BELOW_EQ24_RANGE);
-    }
-    if eff.normalised_thrust >= EQ24_MAX_NORMALISED_THRUST {
-        flags.insert(ModelFlags::THRUST_ABOVE_EQ24_RANGE);
-    }
-
-    // Eq. (1) defines η_o from thrust and fuel flow; at flight idle that is the honest
-    // efficiency (the engine map of Eq. 24 does not set the fuel flow there).
-    let eta_in_service = if flight_idle {
-        (thrust.max(0.0) * v) / (fuel_flow * lcv)
-    } else {
-        det * eff.overall_efficiency
-    };
-
-    Ok(PointResult {
-        static_pressure_pa: p,
-        air_temperature_k: t,
-        density_kg_m3: density_kg_m3(p, t),
-        speed_of_sound_m_s: a,
-        dynamic_viscosity_pa_s: mu,
-        true_airspeed_m_s: v,
-        gravity_m_s2: g_n,
-        climb_angle_rad: sin_theta.asin(),
-        reynolds_number: re,
-        polar,
-        lift_coefficient: c_l,
-        drag_coefficient: polar.drag_coefficient,
-        lift_to_drag: l_over_d,
-        thrust_n: thrust,
-        thrust_coefficient: c_t,
-        efficiency: eff,
-        overall_efficiency: eta_in_service / det,
-        overall_efficiency_in_service: eta_in_service,
-        fuel_flow_kg_s: fuel_flow,
-        flight_idle_fuel_flow_kg_s: idle,
-        flight_idle,
-        flags,
-        iterations,
-    })
+/// Evaluates one flight point (Section 6 scheme, Section 7 flight idle).
+///
+/// The equations are in `lanes::evaluate_lanes`, shared with the batch paths; this runs
+/// them for one point after checking it.
+pub fn evaluate(
+    aircraft: &Aircraft,
+    state: &FlightState,
+    options: &ModelOptions,
+) -> Result<PointResult, ModelError> {
+    check_point(aircraft, state)?;
+    options.validate()?;
+    let mut lanes = StateLanes::<1>::zeroed();
+    lanes.set(0, state, options);
+    let mut out = PointLanes::<1>::zeroed();
+    evaluate_lanes(aircraft, options, &lanes, &mut out);
+    Ok(out.result(0))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
+    use crate::flight_idle::flight_idle_fuel_flow_kg_s;
 
     fn a320() -> &'static Aircraft {
         AircraftDatabase::embedded().get("A320").unwrap()

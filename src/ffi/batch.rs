@@ -14,8 +14,11 @@ use super::point::{
     set_speed, with_result_fields, PsmFlightState, PsmOptions, PsmPointResult, PsmSpeedKind,
 };
 use super::status::{guard, Failure, PsmStatus};
+use crate::aircraft::Aircraft;
+use crate::batch::{evaluate_rows, BatchRows, Chunk};
+use crate::lanes::{PointLanes, LANES};
 use crate::limits::check_state;
-use crate::performance::{evaluate, AirTemperature, FlightState, GroundTrack, PointResult};
+use crate::performance::{AirTemperature, FlightState, GroundTrack};
 
 /// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
 ///
@@ -154,7 +157,7 @@ impl Missing for u32 {
 }
 
 macro_rules! output_columns {
-    (; $($ty:ident $name:ident = $value:expr;)*) => {
+    (; $($ty:ident $name:ident = $value:expr, $lane:expr;)*) => {
         /// The checked output columns (None: not wanted).
         struct Columns {
             $($name: Option<*mut $ty>,)*
@@ -171,20 +174,24 @@ macro_rules! output_columns {
                 })
             }
 
-            /// Writes row `i` of every wanted column (None: the row failed).
+            /// Writes the rows of `chunk` into every wanted column, column by column
+            /// (NaN/0 for the rows that failed).
             ///
             /// # Safety
-            /// Every column must have room for more than `i` values.
+            /// Every column must have room for `chunk.start + chunk.len` values.
             #[inline(always)]
-            unsafe fn write_row(&self, i: usize, result: Option<(&PointResult, f64)>) {
+            unsafe fn write_chunk(&self, chunk: &Chunk) {
                 $(
                     if let Some(column) = self.$name {
-                        let v: $ty = match result {
-                            Some((r, m)) => ($value)(r, m),
-                            None => <$ty as Missing>::MISSING,
-                        };
-                        // SAFETY: in bounds by the caller's contract.
-                        unsafe { column.add(i).write(v) };
+                        for k in 0..chunk.len {
+                            let v: $ty = if chunk.ok[k] {
+                                ($lane)(&chunk.points, k)
+                            } else {
+                                <$ty as Missing>::MISSING
+                            };
+                            // SAFETY: in bounds by the caller's contract.
+                            unsafe { column.add(chunk.start + k).write(v) };
+                        }
                     }
                 )*
             }
@@ -404,50 +411,75 @@ pub unsafe extern "C" fn psm_evaluate_batch(
         let limit_flags = optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
         let relaxed = flag(inp.relaxed_limits, "input->relaxed_limits")?;
         let wanted = Columns::new(out, count)?;
-
-        let mut failures = RowFailures::default();
-        for i in 0..count {
-            // SAFETY: i < count.
-            let mut state = unsafe { columns.state(i) };
-            // SAFETY: i < count.
-            let speed = unsafe { columns.speed.add(i).read() };
-            // The result is read where evaluate wrote it and each wanted column written
-            // from it directly: no copy of the whole result (measured: 20 % faster than
-            // gathering results per chunk and writing column by column).
-            let evaluated =
-                set_speed(&mut state, columns.speed_kind, speed).map(|()| evaluate(a, &state, &o));
-            let failure = match &evaluated {
-                Ok(Ok(r)) => {
-                    if let Some(flags) = limit_flags {
-                        let bits = check_state(a, &state, r, relaxed).bits();
-                        // SAFETY: i < count.
-                        unsafe { flags.add(i).write(bits) };
-                    }
-                    // SAFETY: i < count.
-                    unsafe { wanted.write_row(i, Some((r, state.mach))) };
-                    None
-                }
-                Ok(Err(e)) => Some(Failure::from(e.clone())),
-                Err(f) => Some(f.clone()),
-            };
-            let code = match failure {
-                None => PsmStatus::PsmOk,
-                Some(failure) => {
-                    if let Some(flags) = limit_flags {
-                        // SAFETY: i < count.
-                        unsafe { flags.add(i).write(0) };
-                    }
-                    // SAFETY: i < count.
-                    unsafe { wanted.write_row(i, None) };
-                    failures.add(i, &failure);
-                    failure.status
-                }
-            };
-            // SAFETY: i < count.
-            unsafe { status.add(i).write(code as u32) };
-        }
-        failures.finish(count)
+        let mut rows = ColumnRows {
+            aircraft: a,
+            columns,
+            wanted,
+            status,
+            limit_flags,
+            relaxed,
+            failures: RowFailures::default(),
+        };
+        evaluate_rows(a, &o, count, &mut rows);
+        rows.failures.finish(count)
     })
+}
+
+/// The rows of `psm_evaluate_batch`: read from the input columns, written to the
+/// wanted output columns.
+struct ColumnRows<'a> {
+    aircraft: &'a Aircraft,
+    columns: InputColumns,
+    wanted: Columns,
+    status: *mut u32,
+    limit_flags: Option<*mut u32>,
+    relaxed: bool,
+    failures: RowFailures,
+}
+
+/// The columns were checked for `count` rows, and `evaluate_rows` asks only for rows
+/// below `count`: every pointer access below is in bounds.
+impl BatchRows for ColumnRows<'_> {
+    type Error = Failure;
+
+    #[inline]
+    fn state(&mut self, row: usize) -> Result<FlightState, Failure> {
+        // SAFETY: row < count (see the impl's comment).
+        let mut state = unsafe { self.columns.state(row) };
+        // SAFETY: as above.
+        let speed = unsafe { self.columns.speed.add(row).read() };
+        set_speed(&mut state, self.columns.speed_kind, speed)?;
+        Ok(state)
+    }
+
+    fn failed(&mut self, row: usize, failure: Failure) {
+        // SAFETY: as above.
+        unsafe { self.status.add(row).write(failure.status as u32) };
+        self.failures.add(row, &failure);
+    }
+
+    #[inline]
+    fn evaluated(&mut self, chunk: &Chunk) {
+        for k in 0..chunk.len {
+            let row = chunk.start + k;
+            if chunk.ok[k] {
+                // SAFETY: as above.
+                unsafe { self.status.add(row).write(PsmStatus::PsmOk as u32) };
+            }
+            if let Some(flags) = self.limit_flags {
+                let bits = if chunk.ok[k] {
+                    let point = chunk.points.result(k);
+                    check_state(self.aircraft, &chunk.states[k], &point, self.relaxed).bits()
+                } else {
+                    0
+                };
+                // SAFETY: as above.
+                unsafe { flags.add(row).write(bits) };
+            }
+        }
+        // SAFETY: as above.
+        unsafe { self.wanted.write_chunk(chunk) };
+    }
 }
 
 /// Evaluates `count` points given as an array of `PsmFlightState` into an array of
@@ -475,28 +507,58 @@ pub unsafe extern "C" fn psm_evaluate_array(
         let states = array(states, count, "states")?;
         let results = array_mut(results, count, "results")?;
         let statuses = array_mut(statuses, count, "statuses")?;
-        let mut failures = RowFailures::default();
-        for i in 0..count {
-            // SAFETY: i < count.
-            let s = unsafe { &*states.add(i) };
-            let row = s.to_core().and_then(|state| {
-                evaluate(a, &state, &o)
-                    .map(|r| PsmPointResult::from_core(&r, state.mach))
-                    .map_err(Failure::from)
-            });
-            let (value, code) = match row {
-                Ok(r) => (r, PsmStatus::PsmOk),
-                Err(failure) => {
-                    failures.add(i, &failure);
-                    (PsmPointResult::missing(), failure.status)
+        let mut rows = StructRows {
+            states,
+            results,
+            statuses,
+            failures: RowFailures::default(),
+        };
+        evaluate_rows(a, &o, count, &mut rows);
+        rows.failures.finish(count)
+    })
+}
+
+/// The rows of `psm_evaluate_array`. The arrays were checked for `count` elements and
+/// `evaluate_rows` asks only for rows below `count`: every access is in bounds.
+struct StructRows {
+    states: *const PsmFlightState,
+    results: *mut PsmPointResult,
+    statuses: *mut u32,
+    failures: RowFailures,
+}
+
+impl BatchRows for StructRows {
+    type Error = Failure;
+
+    #[inline]
+    fn state(&mut self, row: usize) -> Result<FlightState, Failure> {
+        // SAFETY: row < count (see the struct's comment).
+        unsafe { &*self.states.add(row) }.to_core()
+    }
+
+    fn failed(&mut self, row: usize, failure: Failure) {
+        // SAFETY: as above.
+        unsafe {
+            self.results.add(row).write(PsmPointResult::missing());
+            self.statuses.add(row).write(failure.status as u32);
+        }
+        self.failures.add(row, &failure);
+    }
+
+    #[inline]
+    fn evaluated(&mut self, chunk: &Chunk) {
+        for k in 0..chunk.len {
+            if chunk.ok[k] {
+                let r = chunk.points.result(k);
+                let value = PsmPointResult::from_core(&r, chunk.states[k].mach);
+                // SAFETY: as above.
+                unsafe {
+                    self.results.add(chunk.start + k).write(value);
+                    self.statuses
+                        .add(chunk.start + k)
+                        .write(PsmStatus::PsmOk as u32);
                 }
-            };
-            // SAFETY: i < count.
-            unsafe {
-                results.add(i).write(value);
-                statuses.add(i).write(code as u32);
             }
         }
-        failures.finish(count)
-    })
+    }
 }

@@ -179,60 +179,86 @@ pub struct PsmPointResult {
     pub iterations: u32,
 }
 
-/// The one list of result quantities: C name, C type and the value from the core's
-/// `PointResult` and the Mach number used. Used for `PsmPointResult` and for every
+/// The one list of result quantities: C name, C type, the value from the core's
+/// `PointResult` and the Mach number used, and the value from lane `k` of the batch
+/// kernel's `PointLanes`. Used for `PsmPointResult` and for every
 /// column of `PsmBatchOutput`, so the two cannot drift apart.
 macro_rules! with_result_fields {
     ($callback:ident!($($args:tt)*)) => {
         $callback! { $($args)*;
-            f64 mach = |_r: &PointResult, m: f64| m;
-            f64 static_pressure_pa = |r: &PointResult, _m: f64| r.static_pressure_pa;
-            f64 air_temperature_k = |r: &PointResult, _m: f64| r.air_temperature_k;
-            f64 density_kg_m3 = |r: &PointResult, _m: f64| r.density_kg_m3;
-            f64 speed_of_sound_m_s = |r: &PointResult, _m: f64| r.speed_of_sound_m_s;
-            f64 dynamic_viscosity_pa_s = |r: &PointResult, _m: f64| r.dynamic_viscosity_pa_s;
-            f64 true_airspeed_m_s = |r: &PointResult, _m: f64| r.true_airspeed_m_s;
-            f64 gravity_m_s2 = |r: &PointResult, _m: f64| r.gravity_m_s2;
-            f64 climb_angle_rad = |r: &PointResult, _m: f64| r.climb_angle_rad;
-            f64 reynolds_number = |r: &PointResult, _m: f64| r.reynolds_number;
-            f64 skin_friction_coefficient =
-                |r: &PointResult, _m: f64| r.polar.skin_friction_coefficient;
-            f64 zero_lift_drag_coefficient =
-                |r: &PointResult, _m: f64| r.polar.zero_lift_drag_coefficient;
-            f64 oswald_factor = |r: &PointResult, _m: f64| r.polar.oswald_factor;
-            f64 lift_dependent_drag_factor =
-                |r: &PointResult, _m: f64| r.polar.lift_dependent_drag_factor;
-            f64 crest_critical_mach = |r: &PointResult, _m: f64| r.polar.crest_critical_mach;
-            f64 wave_drag_variable = |r: &PointResult, _m: f64| r.polar.wave_drag_variable;
-            f64 wave_drag_coefficient =
-                |r: &PointResult, _m: f64| r.polar.wave_drag_coefficient;
-            f64 lift_coefficient = |r: &PointResult, _m: f64| r.lift_coefficient;
-            f64 drag_coefficient = |r: &PointResult, _m: f64| r.drag_coefficient;
-            f64 lift_to_drag = |r: &PointResult, _m: f64| r.lift_to_drag;
-            f64 thrust_n = |r: &PointResult, _m: f64| r.thrust_n;
-            f64 thrust_coefficient = |r: &PointResult, _m: f64| r.thrust_coefficient;
-            f64 best_overall_efficiency = |r: &PointResult, _m: f64| r.efficiency.best_efficiency;
-            f64 thrust_coefficient_at_best_efficiency =
-                |r: &PointResult, _m: f64| r.efficiency.thrust_coefficient_at_best_efficiency;
-            f64 normalised_thrust = |r: &PointResult, _m: f64| r.efficiency.normalised_thrust;
-            f64 map_overall_efficiency =
-                |r: &PointResult, _m: f64| r.efficiency.overall_efficiency;
-            f64 overall_efficiency = |r: &PointResult, _m: f64| r.overall_efficiency;
-            f64 overall_efficiency_in_service =
-                |r: &PointResult, _m: f64| r.overall_efficiency_in_service;
-            f64 fuel_flow_kg_s = |r: &PointResult, _m: f64| r.fuel_flow_kg_s;
-            f64 flight_idle_fuel_flow_kg_s =
-                |r: &PointResult, _m: f64| r.flight_idle_fuel_flow_kg_s;
-            u32 flight_idle = |r: &PointResult, _m: f64| u32::from(r.flight_idle);
-            u32 model_flags = |r: &PointResult, _m: f64| r.flags.bits();
-            u32 iterations = |r: &PointResult, _m: f64| r.iterations;
+            f64 mach = |_r: &PointResult, m: f64| m,
+                |l: &PointLanes<LANES>, k: usize| l.mach[k];
+            f64 static_pressure_pa = |r: &PointResult, _m: f64| r.static_pressure_pa,
+                |l: &PointLanes<LANES>, k: usize| l.static_pressure_pa[k];
+            f64 air_temperature_k = |r: &PointResult, _m: f64| r.air_temperature_k,
+                |l: &PointLanes<LANES>, k: usize| l.air_temperature_k[k];
+            f64 density_kg_m3 = |r: &PointResult, _m: f64| r.density_kg_m3,
+                |l: &PointLanes<LANES>, k: usize| l.density_kg_m3[k];
+            f64 speed_of_sound_m_s = |r: &PointResult, _m: f64| r.speed_of_sound_m_s,
+                |l: &PointLanes<LANES>, k: usize| l.speed_of_sound_m_s[k];
+            f64 dynamic_viscosity_pa_s = |r: &PointResult, _m: f64| r.dynamic_viscosity_pa_s,
+                |l: &PointLanes<LANES>, k: usize| l.dynamic_viscosity_pa_s[k];
+            f64 true_airspeed_m_s = |r: &PointResult, _m: f64| r.true_airspeed_m_s,
+                |l: &PointLanes<LANES>, k: usize| l.true_airspeed_m_s[k];
+            f64 gravity_m_s2 = |r: &PointResult, _m: f64| r.gravity_m_s2,
+                |l: &PointLanes<LANES>, k: usize| l.gravity_m_s2[k];
+            f64 climb_angle_rad = |r: &PointResult, _m: f64| r.climb_angle_rad,
+                |l: &PointLanes<LANES>, k: usize| l.climb_angle_rad(k);
+            f64 reynolds_number = |r: &PointResult, _m: f64| r.reynolds_number,
+                |l: &PointLanes<LANES>, k: usize| l.reynolds_number[k];
+            f64 skin_friction_coefficient = |r: &PointResult, _m: f64| r.polar.skin_friction_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.skin_friction_coefficient[k];
+            f64 zero_lift_drag_coefficient = |r: &PointResult, _m: f64| r.polar.zero_lift_drag_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.zero_lift_drag_coefficient[k];
+            f64 oswald_factor = |r: &PointResult, _m: f64| r.polar.oswald_factor,
+                |l: &PointLanes<LANES>, k: usize| l.oswald_factor[k];
+            f64 lift_dependent_drag_factor = |r: &PointResult, _m: f64| r.polar.lift_dependent_drag_factor,
+                |l: &PointLanes<LANES>, k: usize| l.lift_dependent_drag_factor[k];
+            f64 crest_critical_mach = |r: &PointResult, _m: f64| r.polar.crest_critical_mach,
+                |l: &PointLanes<LANES>, k: usize| l.crest_critical_mach[k];
+            f64 wave_drag_variable = |r: &PointResult, _m: f64| r.polar.wave_drag_variable,
+                |l: &PointLanes<LANES>, k: usize| l.wave_drag_variable[k];
+            f64 wave_drag_coefficient = |r: &PointResult, _m: f64| r.polar.wave_drag_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.wave_drag_coefficient[k];
+            f64 lift_coefficient = |r: &PointResult, _m: f64| r.lift_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.lift_coefficient[k];
+            f64 drag_coefficient = |r: &PointResult, _m: f64| r.drag_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.drag_coefficient[k];
+            f64 lift_to_drag = |r: &PointResult, _m: f64| r.lift_to_drag,
+                |l: &PointLanes<LANES>, k: usize| l.lift_to_drag[k];
+            f64 thrust_n = |r: &PointResult, _m: f64| r.thrust_n,
+                |l: &PointLanes<LANES>, k: usize| l.thrust_n[k];
+            f64 thrust_coefficient = |r: &PointResult, _m: f64| r.thrust_coefficient,
+                |l: &PointLanes<LANES>, k: usize| l.thrust_coefficient[k];
+            f64 best_overall_efficiency = |r: &PointResult, _m: f64| r.efficiency.best_efficiency,
+                |l: &PointLanes<LANES>, k: usize| l.best_efficiency[k];
+            f64 thrust_coefficient_at_best_efficiency = |r: &PointResult, _m: f64| r.efficiency.thrust_coefficient_at_best_efficiency,
+                |l: &PointLanes<LANES>, k: usize| l.thrust_coefficient_at_best_efficiency[k];
+            f64 normalised_thrust = |r: &PointResult, _m: f64| r.efficiency.normalised_thrust,
+                |l: &PointLanes<LANES>, k: usize| l.normalised_thrust[k];
+            f64 map_overall_efficiency = |r: &PointResult, _m: f64| r.efficiency.overall_efficiency,
+                |l: &PointLanes<LANES>, k: usize| l.map_overall_efficiency[k];
+            f64 overall_efficiency = |r: &PointResult, _m: f64| r.overall_efficiency,
+                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency[k];
+            f64 overall_efficiency_in_service = |r: &PointResult, _m: f64| r.overall_efficiency_in_service,
+                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency_in_service[k];
+            f64 fuel_flow_kg_s = |r: &PointResult, _m: f64| r.fuel_flow_kg_s,
+                |l: &PointLanes<LANES>, k: usize| l.fuel_flow_kg_s[k];
+            f64 flight_idle_fuel_flow_kg_s = |r: &PointResult, _m: f64| r.flight_idle_fuel_flow_kg_s,
+                |l: &PointLanes<LANES>, k: usize| l.flight_idle_fuel_flow_kg_s[k];
+            u32 flight_idle = |r: &PointResult, _m: f64| u32::from(r.flight_idle),
+                |l: &PointLanes<LANES>, k: usize| u32::from(l.flight_idle[k]);
+            u32 model_flags = |r: &PointResult, _m: f64| r.flags.bits(),
+                |l: &PointLanes<LANES>, k: usize| l.flags[k];
+            u32 iterations = |r: &PointResult, _m: f64| r.iterations,
+                |l: &PointLanes<LANES>, k: usize| l.iterations[k];
         }
     };
 }
 pub(crate) use with_result_fields;
 
 macro_rules! build_result {
-    ($r:expr, $m:expr; $($ty:ident $name:ident = $value:expr;)*) => {
+    ($r:expr, $m:expr; $($ty:ident $name:ident = $value:expr, $lane:expr;)*) => {
         PsmPointResult { $($name: ($value)($r, $m),)* }
     };
 }
@@ -306,7 +332,7 @@ impl PsmSpeedKind {
 /// For an airspeed the rest of the state is checked first (with a stand-in Mach), so
 /// that a bad flight level or temperature is reported as such and not as a bad speed;
 /// a Mach number out of range is reported against the airspeed the caller gave.
-#[inline]
+#[inline(always)]
 pub(crate) fn set_speed(
     state: &mut FlightState,
     kind: PsmSpeedKind,
@@ -316,6 +342,12 @@ pub(crate) fn set_speed(
         state.mach = value;
         return Ok(());
     }
+    set_airspeed(state, kind, value)
+}
+
+/// `set_speed` for the three airspeeds (out of line: the Mach case is the hot one).
+#[inline(never)]
+fn set_airspeed(state: &mut FlightState, kind: PsmSpeedKind, value: f64) -> Result<(), Failure> {
     let name = kind.field();
     positive(name, value, 1.0e3, "0 < airspeed <= 1000 m/s")?;
     state.mach = 0.5;

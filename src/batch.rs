@@ -1,0 +1,365 @@
+//! Many points in one call, each with its own outcome.
+//!
+//! Rows are checked one by one (`check_point`), evaluated [`LANES`] at a time by
+//! `lanes::evaluate_lanes`, and handed back in order; a failed row never stops the
+//! others. On x86-64 the loop runs in a copy compiled for AVX-512 or AVX2 when the
+//! processor has them (chosen at run time, once per call), else in the baseline (SSE2)
+//! copy. The numbers are bit-for-bit those of the baseline copy and of `evaluate`:
+//! Rust never fuses or reorders floating-point operations, and every operation used
+//! is correctly rounded by IEEE 754 on each instruction set. Nothing here allocates.
+
+use crate::aircraft::Aircraft;
+use crate::error::ModelError;
+use crate::lanes::{evaluate_lanes, PointLanes, StateLanes, LANES};
+use crate::performance::{check_point, FlightState, ModelOptions, PointResult};
+
+/// One group of up to [`LANES`] consecutive rows after evaluation.
+pub struct Chunk {
+    /// Index of the chunk's first row.
+    pub start: usize,
+    /// Rows in the chunk (`LANES`, or fewer at the end).
+    pub len: usize,
+    /// Whether row `start + k` passed its checks and has its result in lane `k`.
+    pub ok: [bool; LANES],
+    /// The checked states (lanes whose row failed hold a copy of another lane's).
+    pub states: [FlightState; LANES],
+    /// The results, lane by lane.
+    pub points: PointLanes<LANES>,
+}
+
+/// Where a batch reads its rows and writes its results.
+pub trait BatchRows {
+    /// Why a row could not be evaluated.
+    type Error;
+    /// The state of `row` (its checks are done by the batch), or why it has none.
+    fn state(&mut self, row: usize) -> Result<FlightState, Self::Error>;
+    /// `row` failed (from `state` or from the model's checks).
+    fn failed(&mut self, row: usize, error: Self::Error);
+    /// The rows of `chunk` are evaluated: write them out. Called in row order, after
+    /// `failed` for each of its failed rows.
+    fn evaluated(&mut self, chunk: &Chunk);
+}
+
+/// Evaluates rows `0..count` of `rows`. `options` must have passed `validate`.
+pub fn evaluate_rows<R>(aircraft: &Aircraft, options: &ModelOptions, count: usize, rows: &mut R)
+where
+    R: BatchRows,
+    R::Error: From<ModelError>,
+{
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the processor has the features the copy was compiled for.
+            return unsafe { evaluate_rows_avx512(aircraft, options, count, rows) };
+        }
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: as above.
+            return unsafe { evaluate_rows_avx2(aircraft, options, count, rows) };
+        }
+    }
+    evaluate_rows_portable(aircraft, options, count, rows)
+}
+
+/// Declares a copy of `evaluate_rows_portable` compiled for the given target features.
+macro_rules! compiled_copy {
+    ($(#[$doc:meta])* $name:ident, $features:literal) => {
+        $(#[$doc])*
+        /// # Safety
+        /// The processor must support the features named in `target_feature`.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<R>(aircraft: &Aircraft, options: &ModelOptions, count: usize, rows: &mut R)
+        where
+            R: BatchRows,
+            R::Error: From<ModelError>,
+        {
+            evaluate_rows_portable(aircraft, options, count, rows)
+        }
+    };
+}
+
+compiled_copy!(
+    /// The loop for AVX-512 (eight f64 per instruction).
+    evaluate_rows_avx512,
+    "avx512f,avx512dq,avx512vl,avx2,fma"
+);
+compiled_copy!(
+    /// The loop for AVX2 (four f64 per instruction).
+    evaluate_rows_avx2,
+    "avx2,fma"
+);
+
+#[inline(always)]
+fn evaluate_rows_portable<R>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    count: usize,
+    rows: &mut R,
+) where
+    R: BatchRows,
+    R::Error: From<ModelError>,
+{
+    let mut lanes = StateLanes::<LANES>::zeroed();
+    let mut chunk = Chunk {
+        start: 0,
+        len: 0,
+        ok: [false; LANES],
+        states: [FlightState::steady(0.0, 0.0, 0.0); LANES],
+        points: PointLanes::zeroed(),
+    };
+    let mut start = 0;
+    while start < count {
+        let len = LANES.min(count - start);
+        let mut first_ok = None;
+        for k in 0..LANES {
+            chunk.ok[k] = false;
+            if k >= len {
+                continue;
+            }
+            let row = start + k;
+            let checked = rows.state(row).and_then(|state| {
+                check_point(aircraft, &state)?;
+                Ok(state)
+            });
+            match checked {
+                Ok(state) => {
+                    lanes.set(k, &state, options);
+                    chunk.states[k] = state;
+                    chunk.ok[k] = true;
+                    first_ok.get_or_insert(k);
+                }
+                Err(error) => rows.failed(row, error),
+            }
+        }
+        chunk.start = start;
+        chunk.len = len;
+        if let Some(good) = first_ok {
+            // Lanes without a valid row compute on a copy of a valid one.
+            for k in 0..LANES {
+                if !chunk.ok[k] {
+                    lanes.copy_lane(good, k);
+                    chunk.states[k] = chunk.states[good];
+                }
+            }
+            evaluate_lanes(aircraft, options, &lanes, &mut chunk.points);
+        }
+        rows.evaluated(&chunk);
+        start += len;
+    }
+}
+
+/// Evaluates every state into `results` (same length): the batch form of `evaluate`,
+/// with the same numbers, several times faster per point.
+///
+/// Returns an error, with `results` untouched, when the lengths differ or `options`
+/// are invalid; otherwise each row gets its own `Ok` or `Err`.
+pub fn evaluate_batch(
+    aircraft: &Aircraft,
+    states: &[FlightState],
+    options: &ModelOptions,
+    results: &mut [Result<PointResult, ModelError>],
+) -> Result<(), ModelError> {
+    if results.len() != states.len() {
+        return Err(ModelError::InvalidInput {
+            field: "results.len()",
+            value: results.len() as f64,
+            allowed: "the number of states",
+        });
+    }
+    options.validate()?;
+    struct Slices<'a> {
+        states: &'a [FlightState],
+        results: &'a mut [Result<PointResult, ModelError>],
+    }
+    impl BatchRows for Slices<'_> {
+        type Error = ModelError;
+        fn state(&mut self, row: usize) -> Result<FlightState, ModelError> {
+            Ok(self.states[row])
+        }
+        fn failed(&mut self, row: usize, error: ModelError) {
+            self.results[row] = Err(error);
+        }
+        fn evaluated(&mut self, chunk: &Chunk) {
+            for k in 0..chunk.len {
+                if chunk.ok[k] {
+                    self.results[chunk.start + k] = Ok(chunk.points.result(k));
+                }
+            }
+        }
+    }
+    evaluate_rows(
+        aircraft,
+        options,
+        states.len(),
+        &mut Slices { states, results },
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aircraft::AircraftDatabase;
+    use crate::performance::{evaluate, AirTemperature, GroundTrack};
+
+    /// A spread of states over the envelope and beyond it, some invalid.
+    fn states(code: &str) -> Vec<FlightState> {
+        let a = AircraftDatabase::embedded().get(code).unwrap();
+        let mut out = Vec::new();
+        for i in 0..9 {
+            for j in 0..8 {
+                for (n, roc) in [-12.0, -3.0, 0.0, 4.0, 15.0].into_iter().enumerate() {
+                    let mut s = FlightState::steady(
+                        a.mtom_kg * (0.55 + 0.05 * j as f64),
+                        0.22 + 0.075 * i as f64,
+                        5.0 + 55.0 * j as f64 + 3.0 * i as f64,
+                    );
+                    s.rate_of_climb_m_s = roc;
+                    s.true_airspeed_rate_m_s2 = 0.2 * (n as f64 - 2.0);
+                    s.tailwind_m_s = 10.0 * (i as f64 - 4.0);
+                    s.tailwind_rate_m_s2 = 0.05 * (j as f64 - 3.0);
+                    s.temperature = match (i + j) % 3 {
+                        0 => AirTemperature::Isa,
+                        1 => AirTemperature::IsaDeviation(12.0),
+                        _ => AirTemperature::Kelvin(240.0),
+                    };
+                    if n == 3 {
+                        s.latitude_deg = Some(10.0 * j as f64 - 30.0);
+                        s.ground_track = Some(GroundTrack {
+                            groundspeed_m_s: 220.0,
+                            track_deg: 45.0 * i as f64,
+                        });
+                    }
+                    if (i * 8 + j) % 11 == 0 && n == 1 {
+                        s.mass_kg = f64::NAN; // invalid row
+                    }
+                    out.push(s);
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn batch_gives_exactly_what_evaluate_gives_row_by_row() {
+        let options = ModelOptions::default();
+        for code in ["A320", "B77W", "E190", "A388", "CRJ9"] {
+            let a = AircraftDatabase::embedded().get(code).unwrap();
+            // An odd count: the last chunk is partial.
+            let states: Vec<FlightState> = states(code).into_iter().take(357).collect();
+            let mut results = vec![Ok(PointResult::default()); states.len()];
+            evaluate_batch(a, &states, &options, &mut results).unwrap();
+            let (mut ok, mut failed, mut idle) = (0, 0, 0);
+            for (s, got) in states.iter().zip(&results) {
+                match (evaluate(a, s, &options), got) {
+                    (Ok(want), Ok(got)) => {
+                        // Bit for bit: the same operations in the same order.
+                        assert_eq!(want, *got, "{code} {s:?}");
+                        ok += 1;
+                        idle += usize::from(got.flight_idle);
+                    }
+                    (Err(want), Err(got)) => {
+                        // (Display, since a NaN value never compares equal.)
+                        assert_eq!(want.to_string(), got.to_string());
+                        failed += 1;
+                    }
+                    (want, got) => panic!("{code} {s:?}: {want:?} vs {got:?}"),
+                }
+            }
+            // The grid covers valid, invalid and flight-idle rows.
+            assert!(
+                ok > 250 && failed > 5 && idle > 20,
+                "{code}: {ok} {failed} {idle}"
+            );
+        }
+    }
+
+    /// Collects what `evaluate_rows` hands back, for comparing the compiled copies.
+    struct Collect<'a> {
+        states: &'a [FlightState],
+        results: Vec<Option<PointResult>>,
+    }
+
+    impl BatchRows for Collect<'_> {
+        type Error = ModelError;
+        fn state(&mut self, row: usize) -> Result<FlightState, ModelError> {
+            Ok(self.states[row])
+        }
+        fn failed(&mut self, row: usize, _: ModelError) {
+            self.results[row] = None;
+        }
+        fn evaluated(&mut self, chunk: &Chunk) {
+            for k in 0..chunk.len {
+                if chunk.ok[k] {
+                    self.results[chunk.start + k] = Some(chunk.points.result(k));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_compiled_copy_gives_the_same_bits() {
+        // The dispatch picks one copy per machine; check each copy this machine can run.
+        let options = ModelOptions::default();
+        let a = AircraftDatabase::embedded().get("B738").unwrap();
+        let states = states("B738");
+        let run = |copy: &dyn Fn(&mut Collect)| {
+            let mut rows = Collect {
+                states: &states,
+                results: vec![None; states.len()],
+            };
+            copy(&mut rows);
+            rows.results
+        };
+        let portable = run(&|rows| evaluate_rows_portable(a, &options, states.len(), rows));
+        let expected: Vec<Option<PointResult>> = states
+            .iter()
+            .map(|s| evaluate(a, s, &options).ok())
+            .collect();
+        assert_eq!(portable, expected);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the features were just detected.
+                let avx2 =
+                    run(&|rows| unsafe { evaluate_rows_avx2(a, &options, states.len(), rows) });
+                assert_eq!(avx2, expected);
+            }
+            if std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512dq")
+                && std::is_x86_feature_detected!("avx512vl")
+            {
+                // SAFETY: as above.
+                let avx512 =
+                    run(&|rows| unsafe { evaluate_rows_avx512(a, &options, states.len(), rows) });
+                assert_eq!(avx512, expected);
+            }
+        }
+        assert!(expected.iter().filter(|r| r.is_some()).count() > 250);
+    }
+
+    #[test]
+    fn length_mismatch_and_bad_options_are_errors() {
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let states = [FlightState::steady(65_000.0, 0.78, 350.0); 3];
+        let mut results = vec![Ok(PointResult::default()); 2];
+        let e = evaluate_batch(a, &states, &ModelOptions::default(), &mut results);
+        assert!(matches!(
+            e,
+            Err(ModelError::InvalidInput {
+                field: "results.len()",
+                ..
+            })
+        ));
+        let mut results = vec![Ok(PointResult::default()); 3];
+        let bad = ModelOptions {
+            deterioration_factor: 2.0,
+            ..ModelOptions::default()
+        };
+        assert!(evaluate_batch(a, &states, &bad, &mut results).is_err());
+        evaluate_batch(a, &[], &ModelOptions::default(), &mut []).unwrap();
+    }
+}
