@@ -1,12 +1,13 @@
 //! Points per second: the Rust `evaluate` called directly, the same through the C ABI
 //! one point per call (`psm_evaluate`), and the batch calls (`psm_evaluate_batch`,
-//! struct of arrays; `psm_evaluate_array`, array of structs). One thread.
+//! struct of arrays; `psm_evaluate_array`, array of structs; the Rust
+//! `evaluate_batch`). One thread.
 //!
 //! `cargo bench --bench ffi`; criterion prints "thrpt" in elements (points) per second.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use psmodel::ffi::*;
-use psmodel::{evaluate, AircraftDatabase, FlightState, ModelOptions};
+use psmodel::{evaluate, evaluate_batch, AircraftDatabase, FlightState, ModelOptions, PointResult};
 use std::ffi::CString;
 use std::ptr::null_mut;
 use std::time::Duration;
@@ -94,6 +95,15 @@ fn batch(c: &mut Criterion) {
     few.status = status.as_mut_ptr();
     few.fuel_flow_kg_s = fuel.as_mut_ptr();
     g.throughput(Throughput::Elements(n as u64));
+    let a320 = AircraftDatabase::embedded().get("A320").unwrap();
+    let options = ModelOptions::default();
+    let rust_states: Vec<FlightState> = (0..n)
+        .map(|i| FlightState::steady(mass[i], mach[i], fl[i]))
+        .collect();
+    let mut rust_results = vec![Ok(PointResult::default()); n];
+    g.bench_with_input(BenchmarkId::new("rust_evaluate_batch", n), &n, |b, _| {
+        b.iter(|| evaluate_batch(a320, black_box(&rust_states), &options, &mut rust_results))
+    });
     g.bench_with_input(BenchmarkId::new("c_abi_soa_fuel_flow", n), &n, |b, &n| {
         // SAFETY: every column holds n values.
         b.iter(|| unsafe { psm_evaluate_batch(h, &c_options, n, &input, &few) })

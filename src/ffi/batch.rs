@@ -318,34 +318,33 @@ impl InputColumns {
         })
     }
 
-    /// The core state of row `i` (speed still to be set).
+    /// Writes the core state of row `i` into `state` field by field (speed still to be
+    /// set).
     ///
     /// # Safety
     /// `i` must be below the count the columns were checked for.
     #[inline]
-    unsafe fn state(&self, i: usize) -> FlightState {
+    unsafe fn read_state(&self, i: usize, state: &mut FlightState) {
         // SAFETY: every column holds at least `count` values (caller's contract).
         let at = |p: *const f64| unsafe { p.add(i).read() };
         let or_zero = |p: Option<*const f64>| p.map_or(0.0, at);
-        FlightState {
-            mass_kg: at(self.mass_kg),
-            mach: 0.0,
-            flight_level: at(self.flight_level),
-            temperature: match self.temperature {
-                TemperatureColumn::Isa => AirTemperature::Isa,
-                TemperatureColumn::Deviation(p) => AirTemperature::IsaDeviation(at(p)),
-                TemperatureColumn::Kelvin(p) => AirTemperature::Kelvin(at(p)),
-            },
-            rate_of_climb_m_s: or_zero(self.rate_of_climb_m_s),
-            true_airspeed_rate_m_s2: or_zero(self.true_airspeed_rate_m_s2),
-            tailwind_m_s: or_zero(self.tailwind_m_s),
-            tailwind_rate_m_s2: or_zero(self.tailwind_rate_m_s2),
-            latitude_deg: self.latitude_deg.map(at),
-            ground_track: self.ground_track.map(|(g, t)| GroundTrack {
-                groundspeed_m_s: at(g),
-                track_deg: at(t),
-            }),
-        }
+        state.mass_kg = at(self.mass_kg);
+        state.mach = 0.0;
+        state.flight_level = at(self.flight_level);
+        state.temperature = match self.temperature {
+            TemperatureColumn::Isa => AirTemperature::Isa,
+            TemperatureColumn::Deviation(p) => AirTemperature::IsaDeviation(at(p)),
+            TemperatureColumn::Kelvin(p) => AirTemperature::Kelvin(at(p)),
+        };
+        state.rate_of_climb_m_s = or_zero(self.rate_of_climb_m_s);
+        state.true_airspeed_rate_m_s2 = or_zero(self.true_airspeed_rate_m_s2);
+        state.tailwind_m_s = or_zero(self.tailwind_m_s);
+        state.tailwind_rate_m_s2 = or_zero(self.tailwind_rate_m_s2);
+        state.latitude_deg = self.latitude_deg.map(at);
+        state.ground_track = self.ground_track.map(|(g, t)| GroundTrack {
+            groundspeed_m_s: at(g),
+            track_deg: at(t),
+        });
     }
 }
 
@@ -443,13 +442,12 @@ impl BatchRows for ColumnRows<'_> {
     type Error = Failure;
 
     #[inline]
-    fn state(&mut self, row: usize) -> Result<FlightState, Failure> {
+    fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), Failure> {
         // SAFETY: row < count (see the impl's comment).
-        let mut state = unsafe { self.columns.state(row) };
+        unsafe { self.columns.read_state(row, state) };
         // SAFETY: as above.
         let speed = unsafe { self.columns.speed.add(row).read() };
-        set_speed(&mut state, self.columns.speed_kind, speed)?;
-        Ok(state)
+        set_speed(state, self.columns.speed_kind, speed)
     }
 
     fn failed(&mut self, row: usize, failure: Failure) {
@@ -531,9 +529,10 @@ impl BatchRows for StructRows {
     type Error = Failure;
 
     #[inline]
-    fn state(&mut self, row: usize) -> Result<FlightState, Failure> {
+    fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), Failure> {
         // SAFETY: row < count (see the struct's comment).
-        unsafe { &*self.states.add(row) }.to_core()
+        *state = unsafe { &*self.states.add(row) }.to_core()?;
+        Ok(())
     }
 
     fn failed(&mut self, row: usize, failure: Failure) {
