@@ -98,10 +98,12 @@ fn no_smoothing_on_a_10_s_record_marks_only_the_real_gap() {
     assert_eq!(s.points_bridged, 0, "{:?}", s.bridged_by_reason);
     // 100 s > max(0 s window, 3 × 10 s, 1 s); the 10-s intervals are the sampling.
     assert_eq!(gap_times(&out), vec![1300.0]);
-    assert_eq!(out[121].status.to_string(), "ok|after_gap|spike_unchecked");
-    // 10-s sampling gives no neighbour within ±15 s on both sides, so no spike test
-    // (that status is tested in trajectory_spike_edges.rs); nothing else is flagged.
-    assert_eq!(out[120].status.to_string(), "ok|spike_unchecked");
+    assert_eq!(out[121].status.to_string(), "ok|after_gap");
+    // The spike window (±45 s: 4.5 sampling intervals) holds 4 rows on the far side of
+    // each row next to the gap, enough for the one-sided test; nothing else is flagged
+    // (trajectory_spike_sampling.rs has the spike test on coarse records).
+    assert_eq!(out[120].status.to_string(), "ok");
+    assert_eq!(s.points_spike_unchecked, 0);
     assert!((s.longest_interval_s - 100.0).abs() < 1e-12);
     assert_eq!(s.long_intervals, 0);
     // 2.4 t in the hour at FL 350.

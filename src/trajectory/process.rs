@@ -16,7 +16,7 @@ use super::air::{air_point, AirPoint};
 use super::input::{Sample, Vertical};
 use super::phases::{is_climbing, is_descending, Phase, PhaseTracker, GROUND_SPEED_LIMIT_M_S};
 use super::smoothing::{
-    median, robust_line_at_centre, robust_line_through, window_weight, LineFit,
+    median, robust_line_at_centre, robust_line_through, window_weight, LineFit, RobustLine,
 };
 use super::status::{lto_token, BadData, BadPoint, Context, Detail, Status, StatusKind};
 use super::summary::{Summary, Totals};
@@ -50,6 +50,29 @@ const SPIKE_MIN_ONE_SIDE: usize = 4;
 /// a spike is a property of the record, not of the smoothing, so a narrow window (or
 /// none, `--smoothing-s 0`) does not switch the test off.
 pub const SPIKE_MIN_HALF_WINDOW_S: f64 = 0.5 * DEFAULT_SMOOTHING_WINDOW_S;
+/// The spike test's window is also at least this many typical sampling intervals each
+/// side (the median of the latest `TYPICAL_INTERVALS`, as for gaps), up to
+/// `SPIKE_MAX_HALF_WINDOW_S`: a record sampled regularly at any rate then has
+/// `SPIKE_MIN_ONE_SIDE` neighbours on each side, enough for the two-sided test with
+/// rows missing and for the one-sided test at its ends; the half interval allows for
+/// jittery times. At 1 Hz the ±15 s are wider; every 10 s the window is ±45 s, every
+/// 60 s ±270 s. (With ±15 s only, a record sampled more coarsely than every 7.5 s had
+/// no row tested.)
+pub const SPIKE_WINDOW_INTERVALS: f64 = 4.5;
+/// Widest the sampling makes the spike window, s: a line through the neighbours over
+/// more than ±5 min of flight says little about one point. A record sampled every 75 s
+/// to 2.5 min is tested in its middle (2 neighbours each side) but not in its first and
+/// last two points (fewer than 4 on one side); one sampled more coarsely is not tested
+/// (`spike_unchecked`).
+pub const SPIKE_MAX_HALF_WINDOW_S: f64 = 300.0;
+/// A point is a spike when it is farther from the line than the threshold
+/// (`SPIKE_FLIGHT_LEVEL`, `SPIKE_SPEED_M_S`) and than this many times the neighbours'
+/// median distance from the same line (`spike_allowance`). Neighbours on a line (1 Hz,
+/// cruise) are at 0 and the threshold applies; a bend between coarse samples that the
+/// line cuts puts the point at the bend up to 3 times the neighbours' median distance
+/// off (a corner with 2 neighbours each side; 2 to 2.5 with 3 to 8, 1.3 to 1.7 for a
+/// steady curve), so 5 leaves room for the noise.
+pub const SPIKE_SCATTER_FACTOR: f64 = 5.0;
 /// Most neighbours used on each side (the nearest), to keep the pairwise slopes cheap
 /// with long windows.
 const SPIKE_MAX_PER_SIDE: usize = 8;
@@ -356,7 +379,12 @@ pub struct FlightProcessor<'a, T> {
     initial_mass_kg: f64,
     mass_floor_kg: f64,
     half_s: f64,
-    /// Half-width of the spike test's window (at least `SPIKE_MIN_HALF_WINDOW_S`), s.
+    /// Smallest half-width of the spike test's window: half the smoothing window, at
+    /// least `SPIKE_MIN_HALF_WINDOW_S`, s.
+    spike_min_half_s: f64,
+    /// Half-width of the spike test's window now: `spike_min_half_s`, or
+    /// `SPIKE_WINDOW_INTERVALS` typical sampling intervals (at most
+    /// `SPIKE_MAX_HALF_WINDOW_S`) if longer, s. Updated on each push.
     spike_half_s: f64,
     queue: VecDeque<Entry<T>>,
     base: u64,
@@ -431,6 +459,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             initial_mass_kg,
             mass_floor_kg,
             half_s: 0.5 * w,
+            spike_min_half_s: (0.5 * w).max(SPIKE_MIN_HALF_WINDOW_S),
             spike_half_s: (0.5 * w).max(SPIKE_MIN_HALF_WINDOW_S),
             queue: VecDeque::new(),
             base: 0,
@@ -722,6 +751,15 @@ impl<'a, T> FlightProcessor<'a, T> {
     }
 
     fn advance(&mut self, finishing: bool) {
+        // The spike window follows the sampling; the points waiting for their test and
+        // the points kept for later tests follow it. It changes slowly (a median of the
+        // latest intervals); points dropped before it widens (after a change to a
+        // slower rate) stay dropped, so the first tests at the new rate may see fewer
+        // neighbours before them.
+        let typical = self.recent.typical_interval_s().unwrap_or(0.0);
+        self.spike_half_s = self
+            .spike_min_half_s
+            .max((SPIKE_WINDOW_INTERVALS * typical).min(SPIKE_MAX_HALF_WINDOW_S));
         // The newest accepted points may be stamped ahead: trust the time before them,
         // and leave them and everything after them untouched.
         let (horizon, untrusted_from) = if finishing {
@@ -837,7 +875,9 @@ impl<'a, T> FlightProcessor<'a, T> {
     /// (the ends of a record, next to a gap) the line is the Theil–Sen line through all
     /// of them (at least `SPIKE_MIN_ONE_SIDE` on the other side), extrapolated to the
     /// point; with fewer, the point is `spike_unchecked`. The window is
-    /// `spike_half_s` each side.
+    /// `spike_half_s` each side. The point must be farther from the line than
+    /// `spike_allowance`; with neighbours on both sides, also farther from the lines
+    /// through each side's (a corner, a step).
     fn spike_test(&mut self, i: u64) {
         let idx = (i - self.base) as usize;
         let (t, a) = match &self.queue[idx].air {
@@ -895,30 +935,54 @@ impl<'a, T> FlightProcessor<'a, T> {
                     speed_field,
                 ),
             ];
-            for (get, x, allowed, reason, field) in tests {
-                let fit = if two_sided {
+            for (get, x, threshold, reason, field) in tests {
+                let all = || left.iter().chain(right.iter()).map(|p| (p.0, get(p)));
+                let line = if two_sided {
                     robust_line_at_centre(
                         left.iter().map(|p| (p.0, get(p))),
                         right.iter().map(|p| (p.0, get(p))),
                         &mut self.scratch,
                     )
                 } else {
-                    robust_line_through(
-                        left.iter().chain(right.iter()).map(|p| (p.0, get(p))),
-                        &mut self.scratch,
-                    )
+                    robust_line_through(all(), &mut self.scratch)
                 };
-                if (x - fit).abs() > allowed {
-                    verdict = Some(BadPoint {
-                        reason,
-                        detail: Detail {
-                            field,
-                            value: x,
-                            context: Context::Spike { fit, allowed },
-                        },
-                    });
-                    break;
+                let Some(line) = line else { continue };
+                let fit = line.at_centre;
+                let off = (x - fit).abs();
+                // The allowance is at least the threshold: most points need no more.
+                if off <= threshold {
+                    continue;
                 }
+                let allowed = spike_allowance(threshold, &line, all(), &mut self.scratch);
+                if off <= allowed {
+                    continue;
+                }
+                // Off the line across the point, but where the line through the
+                // neighbours on one side leads: a corner the line across cuts (a
+                // level-off, the start of the take-off roll between coarse samples),
+                // or a step, not a spike.
+                let leads_to_x = |side: &[(f64, f64, f64)], scratch: &mut Vec<f64>| {
+                    let pts = || side.iter().map(|p| (p.0, get(p)));
+                    robust_line_through(pts(), scratch).is_some_and(|l| {
+                        let off = (x - l.at_centre).abs();
+                        off <= threshold || off <= spike_allowance(threshold, &l, pts(), scratch)
+                    })
+                };
+                if two_sided
+                    && (leads_to_x(&left, &mut self.scratch)
+                        || leads_to_x(&right, &mut self.scratch))
+                {
+                    continue;
+                }
+                verdict = Some(BadPoint {
+                    reason,
+                    detail: Detail {
+                        field,
+                        value: x,
+                        context: Context::Spike { fit, allowed },
+                    },
+                });
+                break;
             }
         }
         self.left = left;
@@ -1518,10 +1582,11 @@ impl<'a, T> FlightProcessor<'a, T> {
         if s.points_spike_unchecked > 0 {
             let n = s.points_spike_unchecked;
             s.warnings.push(format!(
-                "{n} point{} could not be checked for spikes (too few neighbours within \
-                 ±{:.0} s; status spike_unchecked): used as recorded",
+                "{n} point{} could not be checked for spikes (too few neighbours in \
+                 the spike window, ±{:.0} s or {SPIKE_WINDOW_INTERVALS} sampling intervals up to \
+                 ±{SPIKE_MAX_HALF_WINDOW_S:.0} s; status spike_unchecked): used as recorded",
                 if n == 1 { "" } else { "s" },
-                self.spike_half_s
+                self.spike_min_half_s
             ));
         }
         if s.long_intervals > 0 {
@@ -1554,6 +1619,27 @@ fn secant(
         (Some(p), None) => (x - f(p)) / (t - p.0),
         (None, Some(n)) => (f(n) - x) / (n.0 - t),
         (None, None) => 0.0,
+    }
+}
+
+/// How far from the robust `line` through `points` a value at the centre may be before
+/// it is a spike: `threshold`, or `SPIKE_SCATTER_FACTOR` times the points' median
+/// distance from the line if that is more. On a line (cruise, a steady climb) the
+/// points lie on it and the threshold applies; where the record bends between the
+/// samples (a level-off or a change of climb rate sampled every 30 or 60 s) a line
+/// cannot follow it, the neighbours themselves lie off it, and the test asks for
+/// proportionally more.
+fn spike_allowance(
+    threshold: f64,
+    line: &RobustLine,
+    points: impl Iterator<Item = (f64, f64)>,
+    scratch: &mut Vec<f64>,
+) -> f64 {
+    let scatter = line.scatter(points, scratch);
+    if scatter.is_finite() {
+        threshold.max(SPIKE_SCATTER_FACTOR * scatter)
+    } else {
+        threshold
     }
 }
 

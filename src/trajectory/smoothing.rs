@@ -58,39 +58,58 @@ pub fn window_weight(dt: f64, half_s: f64) -> f64 {
     }
 }
 
-/// Value at Δt = 0 of a robust line through points before (`left`, Δt < 0) and after
-/// (`right`, Δt > 0) the centre: the Theil–Sen line, with the slope the median of the
-/// slopes of every pair across the centre and the intercept the median of x − slope·Δt.
-/// A point far off (a spike) moves neither median much, so it cannot make its
-/// neighbours look like spikes. NaN if either side is empty.
+/// A robust line in (Δt, x): its value at the centre (Δt = 0) and its slope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RobustLine {
+    pub at_centre: f64,
+    pub slope: f64,
+}
+
+impl RobustLine {
+    /// The median distance of `points` from the line: the scatter of the points the
+    /// line was fitted to about it (their median absolute deviation, since the
+    /// intercept is the median). 0 for points on a line; a spike among them moves it
+    /// little. NaN if `points` is empty.
+    pub fn scatter(&self, points: impl Iterator<Item = (f64, f64)>, scratch: &mut Vec<f64>) -> f64 {
+        scratch.clear();
+        scratch.extend(points.map(|(t, x)| (x - self.at_centre - self.slope * t).abs()));
+        median(scratch).unwrap_or(f64::NAN)
+    }
+}
+
+/// The robust line through points before (`left`, Δt < 0) and after (`right`, Δt > 0)
+/// the centre: the Theil–Sen line, with the slope the median of the slopes of every
+/// pair across the centre and the intercept the median of x − slope·Δt. A point far
+/// off (a spike) moves neither median much, so it cannot make its neighbours look like
+/// spikes. `None` if either side is empty.
 pub fn robust_line_at_centre(
     left: impl Iterator<Item = (f64, f64)> + Clone,
     right: impl Iterator<Item = (f64, f64)> + Clone,
     scratch: &mut Vec<f64>,
-) -> f64 {
+) -> Option<RobustLine> {
     scratch.clear();
     for (tl, xl) in left.clone() {
         for (tr, xr) in right.clone() {
             scratch.push((xr - xl) / (tr - tl));
         }
     }
-    let Some(slope) = median(scratch) else {
-        return f64::NAN;
-    };
+    let slope = median(scratch)?;
     scratch.clear();
     scratch.extend(left.chain(right).map(|(t, x)| x - slope * t));
-    median(scratch).unwrap_or(f64::NAN)
+    let at_centre = median(scratch)?;
+    Some(RobustLine { at_centre, slope })
 }
 
-/// Value at Δt = 0 of the Theil–Sen line through `points` (Δt ≠ 0, on one side of the
-/// centre or both): slope the median of the slopes of every pair, intercept the median
-/// of x − slope·Δt; an extrapolation when all points are on one side. For the spike test
-/// where one side has too few points for `robust_line_at_centre`: fewer than 29 % of
-/// points far off move neither median much. NaN with fewer than two distinct times.
+/// The Theil–Sen line through `points` (Δt ≠ 0, on one side of the centre or both):
+/// slope the median of the slopes of every pair, intercept the median of x − slope·Δt;
+/// its value at the centre is an extrapolation when all points are on one side. For
+/// the spike test where one side has too few points for `robust_line_at_centre`:
+/// fewer than 29 % of points far off move neither median much. `None` with fewer than
+/// two distinct times.
 pub fn robust_line_through(
     points: impl Iterator<Item = (f64, f64)> + Clone,
     scratch: &mut Vec<f64>,
-) -> f64 {
+) -> Option<RobustLine> {
     scratch.clear();
     for (k, (ta, xa)) in points.clone().enumerate() {
         for (tb, xb) in points.clone().skip(k + 1) {
@@ -99,12 +118,11 @@ pub fn robust_line_through(
             }
         }
     }
-    let Some(slope) = median(scratch) else {
-        return f64::NAN;
-    };
+    let slope = median(scratch)?;
     scratch.clear();
     scratch.extend(points.map(|(t, x)| x - slope * t));
-    median(scratch).unwrap_or(f64::NAN)
+    let at_centre = median(scratch)?;
+    Some(RobustLine { at_centre, slope })
 }
 
 /// Median of a small scratch slice (reordered in place, in linear time); `None` if
@@ -176,6 +194,7 @@ mod tests {
         let mut right: Vec<(f64, f64)> = (1..=15).map(|k| (k as f64, ramp(k as f64))).collect();
         let at = |l: &[(f64, f64)], r: &[(f64, f64)], s: &mut Vec<f64>| {
             robust_line_at_centre(l.iter().copied(), r.iter().copied(), s)
+                .map_or(f64::NAN, |line| line.at_centre)
         };
         assert!((at(&left, &right, &mut scratch) - 100.0).abs() < 1e-12);
         // A 12-unit spike among the neighbours moves it by nothing.
@@ -191,7 +210,9 @@ mod tests {
         // Eight points after the centre only, one of them 12 units off; one before.
         let mut right: Vec<(f64, f64)> = (1..=8).map(|k| (k as f64, ramp(k as f64))).collect();
         right[2].1 += 12.0;
-        let at = |p: &[(f64, f64)], s: &mut Vec<f64>| robust_line_through(p.iter().copied(), s);
+        let at = |p: &[(f64, f64)], s: &mut Vec<f64>| {
+            robust_line_through(p.iter().copied(), s).map_or(f64::NAN, |line| line.at_centre)
+        };
         assert!((at(&right, &mut scratch) - 100.0).abs() < 1e-12);
         let mut both = right.clone();
         both.push((-1.0, ramp(-1.0) - 40.0));
