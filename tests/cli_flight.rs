@@ -51,6 +51,7 @@ fn default_run_prints_the_sample_summary() {
         "cruise",
         "descent",
         "bridged: duplicate_time 1",
+        "3 bridged, 0 filtered (12 outside the envelope, 0 spike_unchecked)",
     ] {
         assert!(text.contains(needle), "{needle} missing in\n{text}");
     }
@@ -66,6 +67,45 @@ fn default_run_prints_the_sample_summary() {
         .parse()
         .unwrap();
     assert!((2200.0..2700.0).contains(&kg_h), "{line}");
+}
+
+#[test]
+fn the_summary_table_counts_the_rows_not_spike_checked() {
+    // Cruise sampled every 5 min: no row has the neighbours for the spike test. The
+    // table shows the count the JSON has.
+    let dir = temp_dir("unchecked");
+    let (record, json_path) = (dir.join("coarse.csv"), dir.join("summary.json"));
+    let mut text = String::from("time_s,flight_level,mach\n");
+    for k in 0..=24 {
+        text.push_str(&format!("{},350,0.78\n", 300 * k));
+    }
+    std::fs::write(&record, text).unwrap();
+    let out = psmodel()
+        .args(["flight", record.to_str().unwrap(), "--aircraft", "A320"])
+        .args(["--initial-mass-kg", "66000", "--summary-json"])
+        .arg(&json_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert_eq!(json["points_spike_unchecked"], 25);
+    assert!(
+        table.contains(
+            "points: 25 in total, 25 computed, 0 LTO, 0 ground, 0 bridged, 0 filtered \
+             (0 outside the envelope, 25 spike_unchecked)"
+        ),
+        "{table}"
+    );
+    assert!(
+        table.contains("warning: 25 points could not be checked for spikes"),
+        "{table}"
+    );
 }
 
 #[test]

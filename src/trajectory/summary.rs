@@ -178,14 +178,15 @@ impl Summary {
         }
         let _ = writeln!(
             s,
-            "  points: {} in total, {} computed, {} LTO, {} ground, {} bridged, {} filtered ({} outside the envelope)",
+            "  points: {} in total, {} computed, {} LTO, {} ground, {} bridged, {} filtered ({} outside the envelope, {} spike_unchecked)",
             self.points,
             self.points_computed,
             self.points_lto,
             self.points_ground,
             self.points_bridged,
             self.points_filtered,
-            self.points_outside_envelope
+            self.points_outside_envelope,
+            self.points_spike_unchecked
         );
         if !self.bridged_by_reason.is_empty() {
             let list: Vec<String> = self
