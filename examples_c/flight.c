@@ -137,7 +137,8 @@ int main(int argc, char **argv) {
     double *ld = malloc(n * sizeof *ld);
     uint32_t *status = malloc(n * sizeof *status);
     uint32_t *phase = malloc(n * sizeof *phase);
-    if (!fl || !mass || !fuel_flow || !ld || !status || !phase) {
+    uint32_t *unchecked = malloc(n * sizeof *unchecked);
+    if (!fl || !mass || !fuel_flow || !ld || !status || !phase || !unchecked) {
         return 1;
     }
     for (size_t i = 0; i < n; i++) {
@@ -165,6 +166,7 @@ int main(int argc, char **argv) {
     out.lift_to_drag = ld;
     out.point_status = status;
     out.phase = phase;
+    out.spike_unchecked = unchecked;
 
     const double initial_mass_kg = 68000.0;
     for (uint32_t lto = 0; lto <= 1; lto++) {
@@ -198,6 +200,14 @@ int main(int argc, char **argv) {
               s.trip_fuel_kg);
         /* The sample is clean: almost every row is used. */
         CHECK(s.points_bridged * 100 < n, "%llu bridged", (unsigned long long)s.points_bridged);
+        /* At 1 Hz every row has the neighbours for the spike test. */
+        CHECK(s.points_spike_unchecked == 0, "%llu unchecked",
+              (unsigned long long)s.points_spike_unchecked);
+        size_t unchecked_rows = 0;
+        for (size_t i = 0; i < n; i++) {
+            unchecked_rows += unchecked[i] != 0;
+        }
+        CHECK(unchecked_rows == 0, "%zu rows spike_unchecked", unchecked_rows);
         /* Mass never rises, and the phases come in flight order. */
         size_t climb = 0, cruise = 0, descent = 0;
         for (size_t i = 1; i < n; i++) {
@@ -241,6 +251,7 @@ int main(int argc, char **argv) {
     free(ld);
     free(status);
     free(phase);
+    free(unchecked);
     psm_aircraft_free(a320);
     return check_finish("flight");
 }

@@ -324,8 +324,8 @@ enum PsmBadData
      */
     PSM_BAD_DATA_DUPLICATE_TIME = 2,
     /**
-     * Out of time order: earlier than the previous row, or a lone row stamped ahead of
-     * the rows around it.
+     * Out of time order: earlier than the previous row, or one of up to 4 consecutive
+     * rows stamped ahead of the rows around them.
      */
     PSM_BAD_DATA_TIME_NOT_MONOTONIC = 3,
     /**
@@ -361,11 +361,13 @@ enum PsmBadData
      */
     PSM_BAD_DATA_INVALID_HEADING = 11,
     /**
-     * Altitude more than 300 ft from a robust local line through its neighbours.
+     * Altitude more than 300 ft from a robust local line through its neighbours (more
+     * where they scatter about it: a coarse record's level-offs).
      */
     PSM_BAD_DATA_SPIKE_ALTITUDE = 12,
     /**
-     * Airspeed more than 15 m/s from a robust local line through its neighbours.
+     * Airspeed more than 15 m/s from a robust local line through its neighbours (more
+     * where they scatter about it).
      */
     PSM_BAD_DATA_SPIKE_SPEED = 13,
     /**
@@ -1378,9 +1380,19 @@ typedef struct PsmFlightOutput {
      */
     uint32_t *limit_flags;
     /**
-     * 1 if the row follows a gap longer than the smoothing window, else 0.
+     * 1 if the row follows a gap in the sampling — an interval longer than the
+     * smoothing window, than 3 typical sampling intervals (the median of the latest
+     * 15) and than 1 s — else 0. Informative: the interval is integrated like any.
      */
     uint32_t *after_gap;
+    /**
+     * 1 if the row could not be tested for a spike and was used as recorded: too few
+     * neighbours within the spike window (±15 s, or 4.5 typical sampling intervals up
+     * to ±300 s) — fewer than 2 on each side and fewer than 4 on either, as for a row
+     * isolated between gaps or a record sampled every 5 min; else 0. Counted in
+     * `PsmFlightSummary.points_spike_unchecked`.
+     */
+    uint32_t *spike_unchecked;
     /**
      * Flight level used.
      */
@@ -1519,6 +1531,10 @@ typedef struct PsmFlightSummary {
      * Rows violating at least one limit of the relaxed envelope.
      */
     uint64_t points_outside_envelope;
+    /**
+     * Rows used as recorded without a spike test (`PsmFlightOutput.spike_unchecked`).
+     */
+    uint64_t points_spike_unchecked;
     /**
      * Fuel by phase, kg, indexed by `PsmPhase`.
      */

@@ -189,6 +189,7 @@ fn sample_flight_matches_the_trajectory_module_exactly() {
         assert_eq!(sum.points_computed, summary.points_computed);
         assert_eq!(sum.points_lto, summary.points_lto);
         assert_eq!(sum.points_bridged, summary.points_bridged);
+        assert_eq!(sum.points_spike_unchecked, summary.points_spike_unchecked);
         assert_eq!(sum.lto_added_fuel_kg, summary.lto_added_fuel_kg);
         assert!(same(
             sum.cruise_mean_lift_to_drag,
@@ -504,4 +505,67 @@ fn default_flight_options_are_the_cores() {
         (0, 0, 0, 0)
     );
     assert_eq!(o.model, psm_options_default());
+}
+
+#[test]
+fn gap_and_spike_unchecked_bits_and_count_are_the_cores() {
+    // Cruise every 10 s, 0–600 s, two rows alone at 1000 and 1010 s, then 2000–2600 s.
+    // The spike window (±45 s at 10 s) holds 4 neighbours beside every row but the two
+    // alone, which have 1: those are spike_unchecked; 1000 and 2000 follow gaps.
+    let times: Vec<f64> = (0..=60)
+        .map(|k| 10.0 * f64::from(k))
+        .chain([1000.0, 1010.0])
+        .chain((200..=260).map(|k| 10.0 * f64::from(k)))
+        .collect();
+    let n = times.len();
+    let fl = vec![350.0; n];
+    let tas = vec![230.0; n];
+    let samples: Vec<Sample> = times
+        .iter()
+        .map(|&t| Sample::new(t, 350.0, Speed::TrueAirspeed(230.0)))
+        .collect();
+    let a320 = AircraftDatabase::embedded().get("A320").unwrap();
+    let (expected, summary) =
+        run_trajectory(a320, 66_000.0, samples, TrajectoryOptions::default()).unwrap();
+    let h = aircraft("A320");
+    // SAFETY: all-NULL is a valid PsmFlightInput.
+    let mut inp: PsmFlightInput = unsafe { std::mem::zeroed() };
+    inp.time_s = times.as_ptr();
+    inp.flight_level = fl.as_ptr();
+    inp.true_airspeed_m_s = tas.as_ptr();
+    let (mut gap, mut unchecked) = (vec![99u32; n], vec![99u32; n]);
+    let mut out = empty_output();
+    out.after_gap = gap.as_mut_ptr();
+    out.spike_unchecked = unchecked.as_mut_ptr();
+    let mut sum = empty_summary();
+    // SAFETY: columns of n values.
+    let st = unsafe {
+        psm_flight_run(
+            h,
+            &psm_flight_options_default(),
+            66_000.0,
+            n,
+            &inp,
+            &out,
+            &mut sum,
+        )
+    };
+    assert_eq!(st, PsmStatus::PsmOk, "{}", message());
+    for (i, e) in expected.iter().enumerate() {
+        assert_eq!(gap[i], u32::from(e.status.after_gap), "row {i}");
+        assert_eq!(unchecked[i], u32::from(e.status.spike_unchecked), "row {i}");
+    }
+    let rows = |c: &[u32]| (0..n).filter(|&i| c[i] == 1).collect::<Vec<_>>();
+    assert_eq!(rows(&gap), vec![61, 63]);
+    assert_eq!(rows(&unchecked), vec![61, 62]);
+    assert!(gap.iter().chain(&unchecked).all(|&b| b <= 1));
+    assert_eq!(sum.points_spike_unchecked, 2);
+    assert_eq!(sum.points_spike_unchecked, summary.points_spike_unchecked);
+    assert_eq!(sum.points_bridged, 0);
+    let text = text(sum.warnings.as_ptr());
+    assert!(
+        text.contains("2 points could not be checked for spikes"),
+        "{text}"
+    );
+    free(h);
 }

@@ -101,8 +101,16 @@ pub struct PsmFlightOutput {
     pub model_flags: *mut u32,
     /// The relaxed envelope's `PsmLimitFlag` bits (footnote 12).
     pub limit_flags: *mut u32,
-    /// 1 if the row follows a gap longer than the smoothing window, else 0.
+    /// 1 if the row follows a gap in the sampling — an interval longer than the
+    /// smoothing window, than 3 typical sampling intervals (the median of the latest
+    /// 15) and than 1 s — else 0. Informative: the interval is integrated like any.
     pub after_gap: *mut u32,
+    /// 1 if the row could not be tested for a spike and was used as recorded: too few
+    /// neighbours within the spike window (±15 s, or 4.5 typical sampling intervals up
+    /// to ±300 s) — fewer than 2 on each side and fewer than 4 on either, as for a row
+    /// isolated between gaps or a record sampled every 5 min; else 0. Counted in
+    /// `PsmFlightSummary.points_spike_unchecked`.
+    pub spike_unchecked: *mut u32,
     /// Flight level used.
     pub flight_level: *mut f64,
     /// Static air temperature used, K.
@@ -164,8 +172,8 @@ pub enum PsmBadData {
     InvalidTime = 1,
     /// Same time as the previous row.
     DuplicateTime = 2,
-    /// Out of time order: earlier than the previous row, or a lone row stamped ahead of
-    /// the rows around it.
+    /// Out of time order: earlier than the previous row, or one of up to 4 consecutive
+    /// rows stamped ahead of the rows around them.
     TimeNotMonotonic = 3,
     /// Flight level missing, NaN or outside −20 to 650.
     InvalidAltitude = 4,
@@ -183,9 +191,11 @@ pub enum PsmBadData {
     InvalidLatitude = 10,
     /// Heading missing or out of range.
     InvalidHeading = 11,
-    /// Altitude more than 300 ft from a robust local line through its neighbours.
+    /// Altitude more than 300 ft from a robust local line through its neighbours (more
+    /// where they scatter about it: a coarse record's level-offs).
     SpikeAltitude = 12,
-    /// Airspeed more than 15 m/s from a robust local line through its neighbours.
+    /// Airspeed more than 15 m/s from a robust local line through its neighbours (more
+    /// where they scatter about it).
     SpikeSpeed = 13,
     /// The point model refused the derived state (e.g. climb steeper than 30°).
     ModelRejected = 14,
@@ -264,6 +274,8 @@ pub struct PsmFlightSummary {
     pub points_ground: u64,
     /// Rows violating at least one limit of the relaxed envelope.
     pub points_outside_envelope: u64,
+    /// Rows used as recorded without a spike test (`PsmFlightOutput.spike_unchecked`).
+    pub points_spike_unchecked: u64,
     /// Fuel by phase, kg, indexed by `PsmPhase`.
     pub phase_fuel_kg: [f64; 7],
     /// Time by phase, s, indexed by `PsmPhase`.
@@ -475,7 +487,7 @@ impl Columns {
 
 /// The checked output columns.
 struct Outputs {
-    u32s: [Option<*mut u32>; 6],
+    u32s: [Option<*mut u32>; 7],
     f64s: [Option<*mut f64>; 16],
 }
 
@@ -491,6 +503,7 @@ impl Outputs {
                 u(o.model_flags, "output->model_flags")?,
                 u(o.limit_flags, "output->limit_flags")?,
                 u(o.after_gap, "output->after_gap")?,
+                u(o.spike_unchecked, "output->spike_unchecked")?,
             ],
             f64s: [
                 f(o.flight_level, "output->flight_level")?,
@@ -532,6 +545,7 @@ impl Outputs {
             p.status.model_flags.bits(),
             p.limits.bits(),
             u32::from(p.status.after_gap),
+            u32::from(p.status.spike_unchecked),
         ];
         let f = [
             p.flight_level,
@@ -598,6 +612,7 @@ fn summary(s: &Summary) -> PsmFlightSummary {
         points_lto: s.points_lto,
         points_ground: s.points_ground,
         points_outside_envelope: s.points_outside_envelope,
+        points_spike_unchecked: s.points_spike_unchecked,
         phase_fuel_kg: [0.0; PHASES],
         phase_time_s: [0.0; PHASES],
         phase_points: [0; PHASES],
