@@ -311,9 +311,12 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
     header, rows = rows[0], rows[1:]
     col = {name: i for i, name in enumerate(header)}  # last occurrence: the outputs
     assert len(rows) == len(times)
-    # Every point computed (model flags may follow; `after_gap` marks any interval longer
-    # than the smoothing window, here 0 s: informative only, the interval is integrated).
-    assert all(r[col["status"]].split("|")[0] == "ok" for r in rows)
+    # Every point computed (model flags may follow). A regular 10-s record has no gap
+    # (`after_gap` needs an interval longer than the 0-s window, than 3 typical intervals
+    # and than 1 s) and every row is spike-tested (the spike window is ±4.5 intervals).
+    statuses = [r[col["status"]].split("|") for r in rows]
+    assert all(s[0] == "ok" for s in statuses)
+    assert not any("after_gap" in s or "spike_unchecked" in s for s in statuses)
     cli = {k: np.array([float(r[col[k]]) for r in rows])
            for k in ("mass_kg", "fuel_burned_kg", "fuel_flow_kg_s", "true_airspeed_m_s",
                      "thrust_n", "lift_coefficient", "drag_coefficient", "lift_to_drag",
