@@ -14,9 +14,11 @@ const FL_TROPO_COEFF: f64 = 1_454.430_2;
 const FL_TROPO_EXPONENT: f64 = 0.190_263;
 const FL_STRATO_COEFF: f64 = 49.020_22;
 const FL_STRATO_LOG: f64 = 4.244_36;
-/// The flight level where Eq. (50) gives the switch ratio, 1454.4302 (1 − 0.223363^0.190263):
-/// the two branches of `pressure_from_flight_level` meet there (FL ≈ 360.9).
-const SWITCH_FLIGHT_LEVEL: f64 = 360.892_378_900_766;
+/// The flight level where Eq. (50) gives the switch ratio, 1454.4302 (1 − 0.223363^0.190263)
+/// = FL 360.89 (the double nearest the value computed in f64): `pressure_from_flight_level`
+/// changes branch there. With the paper's rounded constants the two branches differ
+/// there by 1.6e-7 relative.
+const SWITCH_FLIGHT_LEVEL: f64 = 360.892_378_900_766_06;
 
 /// Flight level from static pressure, Eqs (50) and (51) (= A13, A14 with more digits).
 ///
@@ -163,7 +165,7 @@ mod tests {
         let a = FL_TROPO_COEFF * (1.0 - TROPOPAUSE_SWITCH_RATIO.powf(FL_TROPO_EXPONENT));
         let b = FL_STRATO_COEFF * (1.0 - FL_STRATO_LOG * TROPOPAUSE_SWITCH_RATIO.ln());
         assert!((a - b).abs() < 0.01, "{a} {b}");
-        assert!((a - SWITCH_FLIGHT_LEVEL).abs() < 1e-9, "{a}");
+        assert_eq!(a, SWITCH_FLIGHT_LEVEL);
         // ISA tropopause: 11 km = FL 360.89.
         assert!((flight_level_from_pressure(p) - 360.89).abs() < 0.05);
     }

@@ -32,7 +32,8 @@ use crate::performance::{
 pub const LANES: usize = 16;
 
 /// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
-/// model's own accuracy (a few per cent) and reached in 3–4 Newton steps.
+/// model's own accuracy (a few per cent); 2–3 Newton steps, rarely 4 (measured over
+/// 2.8 M random states of all 67 types).
 pub const MASS_LOSS_TOLERANCE: f64 = 1e-10;
 /// Iterations after which a point is flagged `MASS_LOSS_NOT_CONVERGED`.
 pub const MASS_LOSS_MAX_ITERATIONS: u32 = 20;
@@ -314,8 +315,8 @@ pub fn evaluate_lanes<const N: usize>(
 
     // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
     // Newton's method with the exact slope g' = −B (g/T)(1 − τ η'/η), η' = dη/dτ from
-    // Eq. (24) or (C1): quadratic convergence, three iterations from ṁ = 0 across the
-    // envelope, and no stalling where η varies steeply with thrust (Appendix C region),
+    // Eq. (24) or (C1): quadratic convergence, 2–3 iterations from ṁ = 0 (rarely 4),
+    // and no stalling where η varies steeply with thrust (Appendix C region),
     // which a slope taken at fixed η suffers. A lane that has converged keeps its
     // values while the others finish; the last iterate reports g itself, so thrust, η
     // and ṁ satisfy Eq. (19) exactly.

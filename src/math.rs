@@ -53,8 +53,8 @@ const LN_SERIES: [f64; 9] = [
 ];
 
 /// The polynomial Σ cₖ xᵏ by Estrin's scheme: pairs c₂ⱼ + c₂ⱼ₊₁ x combined with x², x⁴,
-/// x⁸ in a tree. The same operations as Horner's rule but a dependency chain of depth
-/// log₂ K instead of K, so one point alone is not held up by the latency of 13
+/// x⁸ in a tree: a few more products than Horner's rule (and different rounding,
+/// tested below) but a dependency chain of depth log₂ K instead of K, so one point alone is not held up by the latency of 13
 /// dependent multiply-adds. K ≤ 16.
 #[inline(always)]
 fn estrin<const K: usize>(c: &[f64; K], x: f64) -> f64 {
@@ -150,16 +150,14 @@ pub fn ln(x: f64) -> f64 {
     }
 }
 
-/// xʸ for x > 0 as exp(y ln x): ~(1 + |y ln x|) ulp, plenty for the model's powers
-/// of pressure ratios and Mach ratios with |y ln x| below 10.
-#[inline(always)]
-pub fn powf(x: f64, y: f64) -> f64 {
-    exp(y * ln(x))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// xʸ as the model computes its powers (Eqs 33, 50): exp(y ln x).
+    fn powf(x: f64, y: f64) -> f64 {
+        exp(y * ln(x))
+    }
 
     /// Distance in ulps between two finite doubles of the same sign.
     fn ulps(a: f64, b: f64) -> u64 {

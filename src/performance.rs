@@ -302,8 +302,8 @@ pub fn evaluate(
     state: &FlightState,
     options: &ModelOptions,
 ) -> Result<PointResult, ModelError> {
-    check_point(aircraft, state)?;
     options.validate()?;
+    check_point(aircraft, state)?;
     let mut lanes = StateLanes::<1>::zeroed();
     lanes.set(0, state, options);
     let mut out = PointLanes::<1>::zeroed();

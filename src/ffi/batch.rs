@@ -419,7 +419,7 @@ pub unsafe extern "C" fn psm_evaluate_batch(
             relaxed,
             failures: RowFailures::default(),
         };
-        evaluate_rows(a, &o, count, &mut rows);
+        evaluate_rows(a, &o, count, &mut rows)?;
         rows.failures.finish(count)
     })
 }
@@ -511,7 +511,7 @@ pub unsafe extern "C" fn psm_evaluate_array(
             statuses,
             failures: RowFailures::default(),
         };
-        evaluate_rows(a, &o, count, &mut rows);
+        evaluate_rows(a, &o, count, &mut rows)?;
         rows.failures.finish(count)
     })
 }
