@@ -196,7 +196,9 @@ pub struct PointResult {
 /// Checks one flight state; every error names the field, the value and the range.
 pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
     check_positive("mass_kg", state.mass_kg, 2.0e6, "0 < mass_kg <= 2e6")?;
-    check_positive("mach", state.mach, 0.99, "0 < mach <= 0.99")?;
+    // Below Mach 0.001 (0.34 m/s) the aircraft is standing still and M² heads for
+    // underflow (C_L = inf, NaN fuel flow): an input error, not a flagged point.
+    check_range("mach", state.mach, 1e-3, 0.99, "0.001 to 0.99")?;
     check_range(
         "flight_level",
         state.flight_level,
@@ -398,7 +400,7 @@ mod tests {
     fn bad_inputs_are_errors_not_panics() {
         let opts = ModelOptions::default();
         let good = FlightState::steady(65_000.0, 0.78, 350.0);
-        let cases: [(&str, FlightState); 7] = [
+        let cases: [(&str, FlightState); 8] = [
             (
                 "mass_kg",
                 FlightState {
@@ -414,6 +416,13 @@ mod tests {
                 },
             ),
             ("mach", FlightState { mach: 0.0, ..good }),
+            (
+                "mach",
+                FlightState {
+                    mach: 5e-324,
+                    ..good
+                },
+            ),
             // 13.6 × MTOM: a unit slip, not an aircraft.
             (
                 "mass_kg",
