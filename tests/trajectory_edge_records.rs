@@ -5,16 +5,14 @@
 //! module: the point model integrated along the exact kinematics with RK4, or the
 //! Section 8 rates summed by hand.
 
+mod trajectory_common;
 use psmodel::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use psmodel::trajectory::{
     run_trajectory, BadData, FlightProcessor, Phase, PointOutput, Sample, Speed, StatusKind,
     Summary, TrajectoryOptions,
 };
-use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
-
-fn a320() -> &'static Aircraft {
-    AircraftDatabase::embedded().get("A320").unwrap()
-}
+use psmodel::{evaluate, FlightState, ModelOptions};
+use trajectory_common::a320;
 
 /// Exact kinematics at time t: (flight level, true airspeed m/s, dh/dt m/s, dV/dt m/s²).
 type Kinematics = fn(f64) -> (f64, f64, f64, f64);

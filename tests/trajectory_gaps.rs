@@ -7,53 +7,12 @@
 //! The mass integration does not depend on the flag; each test also checks the trip
 //! fuel against the point model integrated along the exact (steady) state.
 
+mod trajectory_common;
 use psmodel::trajectory::{
-    run_trajectory, synthetic::sample_flight_csv, ColumnMap, PointOutput, Sample, Speed, Summary,
+    run_trajectory, synthetic::sample_flight_csv, ColumnMap, PointOutput, Sample, Summary,
     TrajectoryOptions,
 };
-use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
-
-fn a320() -> &'static Aircraft {
-    AircraftDatabase::embedded().get("A320").unwrap()
-}
-
-const M0: f64 = 66_000.0;
-const FL: f64 = 350.0;
-const TAS_M_S: f64 = 230.0;
-
-/// Steady cruise at FL 350 and 230 m/s TAS at the given times.
-fn cruise(times: impl Iterator<Item = f64>) -> Vec<Sample> {
-    times
-        .map(|t| Sample::new(t, FL, Speed::TrueAirspeed(TAS_M_S)))
-        .collect()
-}
-
-/// Fuel of the steady cruise from `t0` to `t1`: RK4 with 1-s steps on
-/// dm/dt = −ṁ_f(m), straight from `psmodel::evaluate`.
-fn exact_fuel_kg(t0: f64, t1: f64) -> f64 {
-    let mach = TAS_M_S
-        / psmodel::atmosphere::speed_of_sound_m_s(psmodel::atmosphere::isa_temperature_k(FL));
-    let f = |m: f64| {
-        evaluate(
-            a320(),
-            &FlightState::steady(m, mach, FL),
-            &ModelOptions::default(),
-        )
-        .unwrap()
-        .fuel_flow_kg_s
-    };
-    let (mut t, mut m) = (t0, M0);
-    while t < t1 - 1e-9 {
-        let h = (t1 - t).min(1.0);
-        let k1 = f(m);
-        let k2 = f(m - 0.5 * h * k1);
-        let k3 = f(m - 0.5 * h * k2);
-        let k4 = f(m - h * k3);
-        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        t += h;
-    }
-    M0 - m
-}
+use trajectory_common::{a320, cruise, exact_cruise_fuel_kg, M0};
 
 fn run(s: Vec<Sample>, smoothing_window_s: f64) -> (Vec<PointOutput>, Summary) {
     let o = TrajectoryOptions {
@@ -78,7 +37,7 @@ fn gap_times(out: &[PointOutput]) -> Vec<f64> {
 const RK4_STEP_TOLERANCE: f64 = 1e-9;
 
 fn assert_trip_fuel(s: &Summary, t0: f64, t1: f64) {
-    let expected = exact_fuel_kg(t0, t1);
+    let expected = exact_cruise_fuel_kg(t0, t1);
     let rel = s.trip_fuel_kg / expected - 1.0;
     assert!(
         rel.abs() < RK4_STEP_TOLERANCE,

@@ -6,62 +6,13 @@
 //! such rows were not tested at all: a spike there was integrated, and its raw value
 //! bent the smoothed rate of climb or acceleration of its neighbours.
 
-use psmodel::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
+mod trajectory_common;
 use psmodel::trajectory::synthetic::sample_flight_csv;
 use psmodel::trajectory::{
     run_trajectory, BadData, ColumnMap, PointOutput, Sample, Speed, StatusKind, Summary,
     TrajectoryOptions,
 };
-use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
-
-fn a320() -> &'static Aircraft {
-    AircraftDatabase::embedded().get("A320").unwrap()
-}
-
-const M0: f64 = 66_000.0;
-const FL: f64 = 350.0;
-const TAS_M_S: f64 = 230.0;
-
-fn cruise(times: impl Iterator<Item = f64>) -> Vec<Sample> {
-    times
-        .map(|t| Sample::new(t, FL, Speed::TrueAirspeed(TAS_M_S)))
-        .collect()
-}
-
-/// Fuel of the steady cruise over `duration_s`: RK4 with 1-s steps on dm/dt = −ṁ_f(m).
-fn exact_fuel_kg(duration_s: f64) -> f64 {
-    let mach = TAS_M_S / speed_of_sound_m_s(isa_temperature_k(FL));
-    let f = |m: f64| {
-        evaluate(
-            a320(),
-            &FlightState::steady(m, mach, FL),
-            &ModelOptions::default(),
-        )
-        .unwrap()
-        .fuel_flow_kg_s
-    };
-    let (mut t, mut m) = (0.0, M0);
-    while t < duration_s - 1e-9 {
-        let h = (duration_s - t).min(1.0);
-        let k1 = f(m);
-        let k2 = f(m - 0.5 * h * k1);
-        let k3 = f(m - 0.5 * h * k2);
-        let k4 = f(m - h * k3);
-        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        t += h;
-    }
-    M0 - m
-}
-
-fn run(s: Vec<Sample>) -> (Vec<PointOutput>, Summary) {
-    run_trajectory(a320(), M0, s, TrajectoryOptions::default()).unwrap()
-}
-
-fn bridged_rows(out: &[PointOutput]) -> Vec<usize> {
-    (0..out.len())
-        .filter(|&i| !out[i].status.is_integrated())
-        .collect()
-}
+use trajectory_common::{a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, M0};
 
 /// The smoothed rates of the good rows: exactly 0 on this steady record unless a spike
 /// got into a window (before the fix, a 12-FL spike in the first row gave row 1 a rate
@@ -90,7 +41,7 @@ fn assert_steady_rates(out: &[PointOutput], rows: impl Iterator<Item = usize>) {
 /// below 1e-12 (measured: under 2e-13): 1e-9 relative. A spike integrated instead was
 /// −0.7 % (first row) and +2.2 % (last row) of these 10 minutes.
 fn assert_trip_fuel(s: &Summary, duration_s: f64) {
-    let expected = exact_fuel_kg(duration_s);
+    let expected = exact_cruise_fuel_kg(0.0, duration_s);
     let rel = s.trip_fuel_kg / expected - 1.0;
     assert!(
         rel.abs() < 1e-9,

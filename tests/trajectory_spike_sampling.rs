@@ -8,58 +8,19 @@
 //! ±15 s only, a record sampled more coarsely than every 7.5 s had no row tested: every
 //! row was `spike_unchecked`.
 
-use psmodel::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
+mod trajectory_common;
 use psmodel::trajectory::process::{SPIKE_MAX_HALF_WINDOW_S, SPIKE_WINDOW_INTERVALS};
 use psmodel::trajectory::synthetic::sample_flight_csv;
 use psmodel::trajectory::{
     run_trajectory, BadData, ColumnMap, PointOutput, Sample, Speed, StatusKind, Summary,
     TrajectoryOptions,
 };
-use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
-
-fn a320() -> &'static Aircraft {
-    AircraftDatabase::embedded().get("A320").unwrap()
-}
-
-const M0: f64 = 66_000.0;
-const FL: f64 = 350.0;
-const TAS_M_S: f64 = 230.0;
-
-fn cruise(times: impl Iterator<Item = f64>) -> Vec<Sample> {
-    times
-        .map(|t| Sample::new(t, FL, Speed::TrueAirspeed(TAS_M_S)))
-        .collect()
-}
+use trajectory_common::{a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, TAS_M_S};
 
 /// Every `step_s` from `t0` to `t1` (inclusive).
 fn every(step_s: f64, t0: f64, t1: f64) -> impl Iterator<Item = f64> {
     let n = ((t1 - t0) / step_s).round() as u32;
     (0..=n).map(move |k| t0 + step_s * f64::from(k))
-}
-
-/// Fuel of the steady cruise over `duration_s`: RK4 with 1-s steps on dm/dt = −ṁ_f(m).
-fn exact_cruise_fuel_kg(duration_s: f64) -> f64 {
-    let mach = TAS_M_S / speed_of_sound_m_s(isa_temperature_k(FL));
-    let f = |m: f64| {
-        evaluate(
-            a320(),
-            &FlightState::steady(m, mach, FL),
-            &ModelOptions::default(),
-        )
-        .unwrap()
-        .fuel_flow_kg_s
-    };
-    let (mut t, mut m) = (0.0, M0);
-    while t < duration_s - 1e-9 {
-        let h = (duration_s - t).min(1.0);
-        let k1 = f(m);
-        let k2 = f(m - 0.5 * h * k1);
-        let k3 = f(m - 0.5 * h * k2);
-        let k4 = f(m - h * k3);
-        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        t += h;
-    }
-    M0 - m
 }
 
 /// A profile with the corners a coarse record cuts: from FL 100 at 180 m/s a 2,500
@@ -89,19 +50,9 @@ fn profile_record(times: impl Iterator<Item = f64>) -> Vec<Sample> {
         .collect()
 }
 
-fn run(s: Vec<Sample>) -> (Vec<PointOutput>, Summary) {
-    run_trajectory(a320(), M0, s, TrajectoryOptions::default()).unwrap()
-}
-
 fn unchecked_rows(out: &[PointOutput]) -> Vec<usize> {
     (0..out.len())
         .filter(|&i| out[i].status.spike_unchecked)
-        .collect()
-}
-
-fn bridged_rows(out: &[PointOutput]) -> Vec<usize> {
-    (0..out.len())
-        .filter(|&i| !out[i].status.is_integrated())
         .collect()
 }
 
@@ -110,7 +61,7 @@ fn bridged_rows(out: &[PointOutput]) -> Vec<usize> {
 /// and barely, so they agree to below 1e-12: 1e-9 relative (one 10-s interval left out
 /// would be 3e-3).
 fn assert_cruise_fuel(s: &Summary, duration_s: f64) {
-    let expected = exact_cruise_fuel_kg(duration_s);
+    let expected = exact_cruise_fuel_kg(0.0, duration_s);
     let rel = s.trip_fuel_kg / expected - 1.0;
     assert!(
         rel.abs() < 1e-9,

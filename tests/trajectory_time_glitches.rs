@@ -5,51 +5,10 @@
 //! is stamped back: the row after that one shows which time base the record follows.
 //! (One forward row, also the first, is in trajectory_edge_records.rs.)
 
+mod trajectory_common;
 use psmodel::trajectory::process::MAX_FORWARD_GLITCH_ROWS;
-use psmodel::trajectory::{
-    FlightProcessor, PointOutput, Sample, Speed, Summary, TrajectoryOptions,
-};
-use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
-
-fn a320() -> &'static Aircraft {
-    AircraftDatabase::embedded().get("A320").unwrap()
-}
-
-const M0: f64 = 66_000.0;
-const FL: f64 = 350.0;
-const TAS_M_S: f64 = 230.0;
-
-fn cruise(times: impl Iterator<Item = f64>) -> Vec<Sample> {
-    times
-        .map(|t| Sample::new(t, FL, Speed::TrueAirspeed(TAS_M_S)))
-        .collect()
-}
-
-/// Fuel of the steady cruise over `duration_s`: RK4 with 1-s steps on dm/dt = −ṁ_f(m).
-fn exact_fuel_kg(duration_s: f64) -> f64 {
-    let mach = TAS_M_S
-        / psmodel::atmosphere::speed_of_sound_m_s(psmodel::atmosphere::isa_temperature_k(FL));
-    let f = |m: f64| {
-        evaluate(
-            a320(),
-            &FlightState::steady(m, mach, FL),
-            &ModelOptions::default(),
-        )
-        .unwrap()
-        .fuel_flow_kg_s
-    };
-    let (mut t, mut m) = (0.0, M0);
-    while t < duration_s - 1e-9 {
-        let h = (duration_s - t).min(1.0);
-        let k1 = f(m);
-        let k2 = f(m - 0.5 * h * k1);
-        let k3 = f(m - 0.5 * h * k2);
-        let k4 = f(m - h * k3);
-        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        t += h;
-    }
-    M0 - m
-}
+use psmodel::trajectory::{FlightProcessor, PointOutput, Sample, Summary, TrajectoryOptions};
+use trajectory_common::{a320, bridged_rows, cruise, exact_cruise_fuel_kg, M0};
 
 /// Streams the samples; returns the outputs, the summary and the most points held.
 fn run(s: Vec<Sample>) -> (Vec<PointOutput>, Summary, usize) {
@@ -69,19 +28,13 @@ fn run(s: Vec<Sample>) -> (Vec<PointOutput>, Summary, usize) {
     (out, p.summary().clone(), most)
 }
 
-fn bridged_rows(out: &[PointOutput]) -> Vec<usize> {
-    (0..out.len())
-        .filter(|&i| !out[i].status.is_integrated())
-        .collect()
-}
-
 /// Trip fuel against the steady cruise over the record's good span. Both integrate the
 /// same ODE with RK4 (1-s steps here, up to 60-s steps across a gap); in steady cruise
 /// ṁ_f depends on the mass alone and barely, so the step error is below 1e-12
 /// (measured: under 1e-13). 1e-9 relative leaves room for rounding; one second of
 /// cruise left out or counted twice would be 3e-4 of an hour's fuel.
 fn assert_trip_fuel(s: &Summary, duration_s: f64) {
-    let expected = exact_fuel_kg(duration_s);
+    let expected = exact_cruise_fuel_kg(0.0, duration_s);
     let rel = s.trip_fuel_kg / expected - 1.0;
     assert!(
         rel.abs() < 1e-9,
