@@ -8,11 +8,8 @@
 //! fuel against the point model integrated along the exact (steady) state.
 
 mod trajectory_common;
-use psmodel::trajectory::{
-    run_trajectory, synthetic::sample_flight_csv, ColumnMap, PointOutput, Sample, Summary,
-    TrajectoryOptions,
-};
-use trajectory_common::{a320, cruise, exact_cruise_fuel_kg, M0};
+use psmodel::trajectory::{run_trajectory, PointOutput, Sample, Summary, TrajectoryOptions};
+use trajectory_common::{a320, cruise, exact_cruise_fuel_kg, sample_flight_samples, M0};
 
 fn run(s: Vec<Sample>, smoothing_window_s: f64) -> (Vec<PointOutput>, Summary) {
     let o = TrajectoryOptions {
@@ -139,18 +136,7 @@ fn a_change_of_sampling_rate_marks_only_its_first_intervals() {
 fn the_sample_flight_keeps_its_one_gap_and_its_numbers() {
     // Default options: only the 31-s dropout (06:44:35 to 06:45:06, row 2677) is a gap,
     // as before the rule changed; the statuses and masses do not depend on it.
-    let text = sample_flight_csv();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let map = ColumnMap::from_header(&refs).unwrap();
-    let samples: Vec<Sample> = reader
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            map.parse_row(|i| r.get(i))
-        })
-        .collect();
+    let samples = sample_flight_samples();
     let start = samples[0].time_s;
     let (out, s) = run_trajectory(a320(), 69_000.0, samples, TrajectoryOptions::default()).unwrap();
     let gaps: Vec<usize> = (0..out.len())

@@ -7,12 +7,12 @@
 //! bent the smoothed rate of climb or acceleration of its neighbours.
 
 mod trajectory_common;
-use psmodel::trajectory::synthetic::sample_flight_csv;
 use psmodel::trajectory::{
-    run_trajectory, BadData, ColumnMap, PointOutput, Sample, Speed, StatusKind, Summary,
-    TrajectoryOptions,
+    run_trajectory, BadData, PointOutput, Sample, Speed, StatusKind, Summary, TrajectoryOptions,
 };
-use trajectory_common::{a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, M0};
+use trajectory_common::{
+    a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, sample_flight_samples, M0,
+};
 
 /// The smoothed rates of the good rows: exactly 0 on this steady record unless a spike
 /// got into a window (before the fix, a 12-FL spike in the first row gave row 1 a rate
@@ -202,18 +202,7 @@ fn without_smoothing_the_sample_flights_spike_is_still_caught() {
     // The spike test looks at least ±15 s around a row whatever the smoothing window.
     // Before, with --smoothing-s 0 it had no neighbours: the FL 382 spike (row 3650)
     // was integrated and its neighbours' ±184 m/s rates of climb were model_rejected.
-    let text = sample_flight_csv();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let map = ColumnMap::from_header(&refs).unwrap();
-    let samples: Vec<Sample> = reader
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            map.parse_row(|i| r.get(i))
-        })
-        .collect();
+    let samples = sample_flight_samples();
     let o = TrajectoryOptions {
         smoothing_window_s: 0.0,
         ..TrajectoryOptions::default()

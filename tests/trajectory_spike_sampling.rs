@@ -10,12 +10,12 @@
 
 mod trajectory_common;
 use psmodel::trajectory::process::{SPIKE_MAX_HALF_WINDOW_S, SPIKE_WINDOW_INTERVALS};
-use psmodel::trajectory::synthetic::sample_flight_csv;
 use psmodel::trajectory::{
-    run_trajectory, BadData, ColumnMap, PointOutput, Sample, Speed, StatusKind, Summary,
-    TrajectoryOptions,
+    run_trajectory, BadData, PointOutput, Sample, Speed, StatusKind, Summary, TrajectoryOptions,
 };
-use trajectory_common::{a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, TAS_M_S};
+use trajectory_common::{
+    a320, bridged_rows, cruise, exact_cruise_fuel_kg, run, sample_flight_samples, TAS_M_S,
+};
 
 /// Every `step_s` from `t0` to `t1` (inclusive).
 fn every(step_s: f64, t0: f64, t1: f64) -> impl Iterator<Item = f64> {
@@ -190,18 +190,7 @@ fn the_sample_flight_every_10_30_and_60_s() {
     // The sample flight (1 Hz, recorder noise, a 1,200-ft spike at row 3650) thinned to
     // every 10th, 30th and 60th row: no row is unchecked or wrongly bridged; the spike
     // is in the 10-s record and caught there. Before: every row spike_unchecked.
-    let text = sample_flight_csv();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let map = ColumnMap::from_header(&refs).unwrap();
-    let samples: Vec<Sample> = reader
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            map.parse_row(|i| r.get(i))
-        })
-        .collect();
+    let samples = sample_flight_samples();
     let run_every = |n: usize| {
         let thinned: Vec<Sample> = samples.iter().step_by(n).copied().collect();
         run_trajectory(a320(), 69_000.0, thinned, TrajectoryOptions::default()).unwrap()
