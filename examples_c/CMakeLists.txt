@@ -1,7 +1,7 @@
 # The C and C++ examples of libpsmodel, registered as CTest tests, plus the install
 # rules for C users (header, libraries, psmodel.pc, CMake package config).
 #
-# After `cargo build --release` in the repository:
+# After `cargo build --release` (or `cargo build --release -p psmodel-capi`) in the repository:
 #   cmake -S examples_c -B build/c && cmake --build build/c && ctest --test-dir build/c
 #   cmake --install build/c --prefix /some/prefix     # header, libs, .pc, CMake config
 #
@@ -64,8 +64,8 @@ else()
   set(PSMODEL_NATIVE_LIBS "")
 endif()
 
-# On ELF systems build.rs gives libpsmodel.so the SONAME libpsmodel.so.<major> (same
-# list of systems as build.rs): programs linked with it record that name, not
+# On ELF systems capi/build.rs gives libpsmodel.so the SONAME libpsmodel.so.<major> (same
+# list of systems as capi/build.rs): programs linked with it record that name, not
 # libpsmodel.so, and the loader looks for it. Cargo writes only libpsmodel.so, so the
 # build tree gets a libpsmodel.so.<major> symlink to it in PSMODEL_RUNTIME_DIR (the
 # examples' rpath), and the install is the usual libpsmodel.so.X.Y.Z with the symlinks

@@ -26,21 +26,26 @@ else
 fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 
-echo "== cargo build --release (libpsmodel.so, libpsmodel.a)"
-cargo build --release
-# The same libraries built without the rlib crate type: rustc can then internalise
-# everything but the C API, which makes the C calls ~20 % faster and libpsmodel.a a
-# third of the size. These are the ones tested and installed below.
-cargo rustc --release --lib --crate-type cdylib,staticlib
+echo "== cargo build --release -p psmodel-capi (libpsmodel.so, libpsmodel.a)"
+cargo build --release -p psmodel-capi
 libdir="${CARGO_TARGET_DIR:-$root/target}/release"
-version="$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)"
-soname="libpsmodel.so.${version%%.*}"   # build.rs: libpsmodel.so.<major>
+version="$(sed -n 's/^version = "\(.*\)"/\1/p' capi/Cargo.toml | head -1)"
+soname="libpsmodel.so.${version%%.*}"   # capi/build.rs: libpsmodel.so.<major>
 # Every function of the header is exported, and nothing else with the prefix.
 diff <(grep -oE '^[A-Za-z].*[ *](psm_[a-z_0-9]+)\(' include/psmodel.h \
          | grep -oE 'psm_[a-z_0-9]+' | sort) \
      <(nm -D --defined-only "$libdir/libpsmodel.so" | grep -oE ' psm_[a-z_0-9]+$' \
          | tr -d ' ' | sort) \
   || { echo "header and libpsmodel.so exports differ" >&2; exit 1; }
+
+echo "== linking by hand against the build tree (the commands of examples_c/README.md)"
+# As a new user would: no symlink made by hand, run straight from the build tree.
+cc -std=c99 examples_c/point.c -I"$root/include" -L"$libdir" -lpsmodel \
+   -Wl,-rpath,"$libdir" -lm -o "$work/point_by_hand"
+"$work/point_by_hand" >/dev/null
+cc -std=c99 examples_c/point.c -I"$root/include" "$libdir/libpsmodel.a" \
+   -lpthread -ldl -lm -lrt -lutil -lgcc_s -o "$work/point_by_hand_static"
+"$work/point_by_hand_static" >/dev/null
 
 echo "== CMake: configure, build, CTest (shared + static, valgrind memcheck)"
 cmake -S examples_c -B "$work/build" -DPSMODEL_MEMCHECK=ON -DPSMODEL_LIBRARY_DIR="$libdir"

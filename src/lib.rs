@@ -21,7 +21,6 @@ pub mod batch;
 pub mod constants;
 pub mod engine;
 pub mod error;
-pub mod ffi;
 pub mod flags;
 pub mod flight_idle;
 pub mod gravity;

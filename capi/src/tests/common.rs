@@ -1,7 +1,7 @@
 //! Helpers shared by the tests of the C ABI.
 #![allow(dead_code)]
 
-use psmodel::ffi::*;
+use crate::*;
 use std::ffi::{c_char, CStr, CString};
 
 /// The last error message of this thread.

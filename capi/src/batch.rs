@@ -14,11 +14,11 @@ use super::point::{
     set_speed, with_result_fields, PsmFlightState, PsmOptions, PsmPointResult, PsmSpeedKind,
 };
 use super::status::{guard, Failure, PsmStatus};
-use crate::aircraft::Aircraft;
-use crate::batch::{evaluate_rows, BatchRows, Chunk};
-use crate::lanes::{PointLanes, LANES};
-use crate::limits::check_state;
-use crate::performance::{AirTemperature, FlightState, GroundTrack};
+use psmodel::aircraft::Aircraft;
+use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
+use psmodel::lanes::{PointLanes, LANES};
+use psmodel::limits::check_state;
+use psmodel::performance::{AirTemperature, FlightState, GroundTrack};
 
 /// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
 ///

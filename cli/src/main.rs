@@ -3,7 +3,15 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-mod cli;
+// The subcommands: thin adapters over the library (no physics here).
+mod aircraft;
+mod batch;
+mod common;
+mod envelope;
+mod flight;
+mod limits;
+mod plot;
+mod point;
 
 #[derive(Parser)]
 #[command(
@@ -19,17 +27,17 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// List the aircraft types in the database with key data.
-    Aircraft(cli::aircraft::Args),
+    Aircraft(aircraft::Args),
     /// Evaluate one flight point and show every intermediate quantity.
-    Point(cli::point::Args),
+    Point(point::Args),
     /// Evaluate every row of a CSV file (one output row per input row).
-    Batch(cli::batch::Args),
+    Batch(batch::Args),
     /// Operating-envelope figures for an aircraft and mass.
-    Limits(cli::limits::Args),
+    Limits(limits::Args),
     /// Fuel, thrust and efficiency along a recorded or planned trajectory.
-    Flight(cli::flight::Args),
+    Flight(flight::Args),
     /// Draw the operating envelope (flight level against Mach) as SVG.
-    Envelope(cli::envelope::Args),
+    Envelope(envelope::Args),
 }
 
 fn main() -> ExitCode {
@@ -42,12 +50,12 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Aircraft(a) => cli::aircraft::run(a),
-        Command::Point(a) => cli::point::run(a),
-        Command::Batch(a) => cli::batch::run(a),
-        Command::Limits(a) => cli::limits::run(a),
-        Command::Flight(a) => cli::flight::run(a),
-        Command::Envelope(a) => cli::envelope::run(a),
+        Command::Aircraft(a) => aircraft::run(a),
+        Command::Point(a) => point::run(a),
+        Command::Batch(a) => batch::run(a),
+        Command::Limits(a) => limits::run(a),
+        Command::Flight(a) => flight::run(a),
+        Command::Envelope(a) => envelope::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,12 +3,12 @@
 use super::aircraft::{handle, PsmAircraft};
 use super::args::output;
 use super::status::{guard, PsmStatus};
-use crate::flight_idle::flight_idle_fuel_flow_kg_s;
-use crate::lto::{
+use psmodel::flight_idle::flight_idle_fuel_flow_kg_s;
+use psmodel::lto::{
     lto_airborne_fuel_kg, mode_fuel_flow_kg_s, mode_fuel_kg, mode_thrust_n, LtoMode, APPROACH,
     CLIMB_OUT, TAKE_OFF,
 };
-use crate::performance::{validate_state, FlightState};
+use psmodel::performance::{validate_state, FlightState};
 
 /// Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with
 /// Table 1, kg/s.
@@ -65,7 +65,7 @@ pub struct PsmLto {
     pub airborne_fuel_kg: f64,
 }
 
-fn mode(a: &crate::aircraft::Aircraft, m: &LtoMode) -> PsmLtoMode {
+fn mode(a: &psmodel::aircraft::Aircraft, m: &LtoMode) -> PsmLtoMode {
     PsmLtoMode {
         thrust_fraction: m.thrust_fraction,
         fuel_flow_fraction: m.fuel_flow_fraction,

@@ -2,9 +2,8 @@
 //! every row equals the single-point call, optional columns work, failed rows are
 //! marked and filled with NaN, and bad arguments write nothing.
 
-mod ffi_common;
-use ffi_common::*;
-use psmodel::ffi::*;
+use super::common::*;
+use crate::*;
 use std::ptr::{null, null_mut};
 
 /// Columns of n points spanning climb, cruise and descent (all valid).

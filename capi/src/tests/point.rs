@@ -1,11 +1,10 @@
 //! psm_evaluate, psm_flight_state_steady and psm_options_default: the C path gives the
 //! core's numbers exactly, every input selector works, and every bad input is a status.
 
-mod ffi_common;
-use ffi_common::*;
+use super::common::*;
+use crate::*;
 use psmodel::air_data::{cas_from_mach_m_s, eas_from_mach_m_s};
 use psmodel::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
-use psmodel::ffi::*;
 use psmodel::{evaluate, AirTemperature, AircraftDatabase, FlightState, GroundTrack, ModelOptions};
 use std::ptr::{null, null_mut};
 

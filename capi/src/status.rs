@@ -3,7 +3,7 @@
 //! Every exported function runs inside [`guard`] (or [`guard_value`]): a Rust panic is
 //! caught there and becomes `PSM_ERR_INTERNAL`, so nothing unwinds into C.
 
-use crate::error::{MessageValue, ModelError};
+use psmodel::error::{MessageValue, ModelError};
 use std::cell::RefCell;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};

@@ -2,7 +2,7 @@
 //! `LimitFlags` are the source of truth: the compile-time assertions below fail if a
 //! value here differs, and a test checks that every core flag has a C name.
 
-use crate::flags::{LimitFlags, ModelFlags};
+use psmodel::flags::{LimitFlags, ModelFlags};
 
 /// Bits of `PsmPointResult.model_flags`: out-of-model conditions (a result is still
 /// given).

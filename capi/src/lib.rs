@@ -1,7 +1,9 @@
-//! The C ABI of libpsmodel (`include/psmodel.h`, generated from this module by cbindgen).
+//! The C ABI of libpsmodel (`include/psmodel.h`, generated from this crate by cbindgen).
 //!
-//! A thin adapter: it checks what C passes in, converts it, calls the core and maps the
-//! result or error back. No equation lives here.
+//! A thin adapter over the `psmodel` crate: it checks what C passes in, converts it,
+//! calls the core and maps the result or error back. No equation lives here. It is its
+//! own package, so the `psm_` symbols are in `libpsmodel.so`/`.a` only: the core, the
+//! CLI and the FMU link none of them.
 //!
 //! Conventions (repeated in the header):
 //! * every symbol starts with `psm_` (functions) or `Psm` / `PSM_` (types, constants);
@@ -50,3 +52,6 @@ pub use status::{
     last_error, psm_last_error_message, psm_status_string, PsmStatus, LAST_ERROR_CAPACITY,
 };
 pub use version::*;
+
+#[cfg(test)]
+mod tests;

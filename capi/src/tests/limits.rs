@@ -1,10 +1,9 @@
 //! Operating limits, envelope, climb capability, flight idle, LTO and air data through
 //! the C ABI: the core's numbers, and a status for every bad input.
 
-mod ffi_common;
-use ffi_common::*;
+use super::common::*;
+use crate::*;
 use psmodel::atmosphere::{pressure_from_flight_level, Atmosphere};
-use psmodel::ffi::*;
 use psmodel::limits::{check_state, Envelope};
 use psmodel::{evaluate, AircraftDatabase, FlightState, LimitFlags, ModelOptions};
 use std::ptr::{null, null_mut};
@@ -379,23 +378,22 @@ fn airspeed_conversions_round_trip_and_match_standard_values() {
 
 #[test]
 fn envelope_names_an_isa_deviation_out_of_range() {
-    let mut e = std::mem::MaybeUninit::<psmodel::ffi::limits::PsmEnvelope>::uninit();
+    let mut e = std::mem::MaybeUninit::<crate::limits::PsmEnvelope>::uninit();
     let h = {
         let mut h = std::ptr::null_mut();
         let code = std::ffi::CString::new("A320").unwrap();
         // SAFETY: valid pointers.
         assert_eq!(
-            unsafe { psmodel::ffi::aircraft::psm_aircraft_new(code.as_ptr(), &mut h) },
-            psmodel::ffi::status::PsmStatus::PsmOk
+            unsafe { crate::aircraft::psm_aircraft_new(code.as_ptr(), &mut h) },
+            crate::status::PsmStatus::PsmOk
         );
         h
     };
     // SAFETY: valid handle and output.
-    let st =
-        unsafe { psmodel::ffi::limits::psm_envelope(h, 65_000.0, -80.0, 0, 0.78, e.as_mut_ptr()) };
-    assert_ne!(st, psmodel::ffi::status::PsmStatus::PsmOk);
+    let st = unsafe { crate::limits::psm_envelope(h, 65_000.0, -80.0, 0, 0.78, e.as_mut_ptr()) };
+    assert_ne!(st, crate::status::PsmStatus::PsmOk);
     // SAFETY: the message is a valid C string.
-    let msg = unsafe { std::ffi::CStr::from_ptr(psmodel::ffi::status::psm_last_error_message()) }
+    let msg = unsafe { std::ffi::CStr::from_ptr(crate::status::psm_last_error_message()) }
         .to_string_lossy()
         .into_owned();
     assert!(
@@ -403,5 +401,5 @@ fn envelope_names_an_isa_deviation_out_of_range() {
         "{msg}"
     );
     // SAFETY: handle from psm_aircraft_new.
-    unsafe { psmodel::ffi::aircraft::psm_aircraft_free(h) };
+    unsafe { crate::aircraft::psm_aircraft_free(h) };
 }

@@ -2,9 +2,8 @@
 //! trajectory module's results; bad rows are bridged and reported; bad arguments are
 //! statuses with nothing written.
 
-mod ffi_common;
-use ffi_common::*;
-use psmodel::ffi::*;
+use super::common::*;
+use crate::*;
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
 use psmodel::trajectory::{
     run_trajectory, BadData, ColumnMap, Phase, Sample, Speed, StatusKind, TrajectoryOptions,
@@ -13,7 +12,7 @@ use psmodel::trajectory::{
 use psmodel::{AirTemperature, AircraftDatabase};
 use std::ptr::{null, null_mut};
 
-const SAMPLE: &str = include_str!("../data/sample_flight.csv");
+const SAMPLE: &str = include_str!("../../../data/sample_flight.csv");
 
 fn samples() -> Vec<Sample> {
     let mut reader = csv::Reader::from_reader(SAMPLE.as_bytes());
@@ -286,8 +285,8 @@ fn bad_rows_are_bridged_with_their_reason() {
 
 #[test]
 fn codes_are_the_cores_names() {
-    let h =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/include/psmodel.h")).unwrap();
+    let h = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../include/psmodel.h"))
+        .unwrap();
     for p in Phase::ALL {
         let line = format!("PSM_PHASE_{} = {},", p.name().to_uppercase(), p.index());
         assert!(h.contains(&line), "{line}");

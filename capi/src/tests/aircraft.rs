@@ -1,9 +1,8 @@
 //! Aircraft handles and the embedded database through the C ABI; status strings, the
 //! last-error message, the panic boundary and the version.
 
-mod ffi_common;
-use ffi_common::*;
-use psmodel::ffi::*;
+use super::common::*;
+use crate::*;
 use psmodel::AircraftDatabase;
 use std::ffi::c_char;
 use std::ptr::{null, null_mut};
@@ -208,23 +207,23 @@ fn last_error_is_per_thread_and_kept_across_successes() {
 #[test]
 fn long_messages_are_truncated_safely() {
     let long = "é".repeat(2000);
-    psmodel::ffi::status::set_last_error("f", &long);
+    crate::status::set_last_error("f", &long);
     let m = message();
     assert!(m.len() < LAST_ERROR_CAPACITY && m.len() > LAST_ERROR_CAPACITY - 4);
     assert!(m.starts_with("f: éé"));
-    psmodel::ffi::status::set_last_error("f", "a\0b");
+    crate::status::set_last_error("f", "a\0b");
     assert_eq!(message(), "f: a?b");
 }
 
 #[test]
 fn a_panic_becomes_an_internal_error() {
-    let st = psmodel::ffi::status::guard("psm_test", || panic!("boom"));
+    let st = crate::status::guard("psm_test", || panic!("boom"));
     assert_failed(
         st,
         PsmStatus::PsmErrInternal,
         &["psm_test", "Rust panic", "boom"],
     );
-    let v = psmodel::ffi::status::guard_value("psm_test", 7, || -> i32 { panic!("bang") });
+    let v = crate::status::guard_value("psm_test", 7, || -> i32 { panic!("bang") });
     assert_eq!(v, 7);
     assert!(message().contains("bang"));
 }

@@ -6,16 +6,16 @@
 
 use super::args::{output, positive};
 use super::status::{guard, Failure, PsmStatus};
-use crate::air_data::{
+use psmodel::air_data::{
     dynamic_pressure_pa, impact_pressure_pa, mach_from_cas, mach_from_eas, mach_from_true_airspeed,
     Airspeeds,
 };
-use crate::atmosphere::{
+use psmodel::atmosphere::{
     density_kg_m3, dynamic_viscosity_pa_s, flight_level_from_pressure, isa_temperature_k,
     pressure_from_flight_level, speed_of_sound_m_s,
 };
-use crate::error::MessageValue;
-use crate::performance::{validate_state, AirTemperature, FlightState};
+use psmodel::error::MessageValue;
+use psmodel::performance::{validate_state, AirTemperature, FlightState};
 
 fn check_flight_level(flight_level: f64) -> Result<(), Failure> {
     validate_state(&FlightState::steady(1.0, 0.5, flight_level)).map_err(Failure::from)

@@ -5,9 +5,9 @@ use super::aircraft::{handle, PsmAircraft};
 use super::args::{flag, input, output};
 use super::point::{PsmFlightState, PsmOptions};
 use super::status::{guard, PsmStatus};
-use crate::atmosphere::Atmosphere;
-use crate::limits::{check_state, design_optimum, Envelope};
-use crate::performance::{evaluate, validate_state, AirTemperature, FlightState};
+use psmodel::atmosphere::Atmosphere;
+use psmodel::limits::{check_state, design_optimum, Envelope};
+use psmodel::performance::{evaluate, validate_state, AirTemperature, FlightState};
 
 /// Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
 /// relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
@@ -102,8 +102,8 @@ fn check_condition(
     isa_deviation_k: f64,
     mach: f64,
     flight_level: f64,
-) -> Result<(), crate::error::ModelError> {
-    crate::limits::check_envelope_isa_deviation(isa_deviation_k)?;
+) -> Result<(), psmodel::error::ModelError> {
+    psmodel::limits::check_envelope_isa_deviation(isa_deviation_k)?;
     let mut s = FlightState::steady(mass_kg, mach, flight_level);
     s.temperature = AirTemperature::IsaDeviation(isa_deviation_k);
     validate_state(&s)

@@ -1,18 +1,24 @@
-//! The committed C header is exactly what cbindgen generates from src/ffi/ now, and its
+//! The committed C header is exactly what cbindgen generates from capi/src/ now, and its
 //! version macros match Cargo.toml.
 
 use std::path::PathBuf;
 
-fn root() -> PathBuf {
+/// The `capi` package.
+fn package() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The repository (the header lives in its `include/`).
+fn root() -> PathBuf {
+    package().join("..")
+}
+
 fn generate() -> String {
-    let config = cbindgen::Config::from_file(root().join("cbindgen.toml"))
+    let config = cbindgen::Config::from_file(package().join("cbindgen.toml"))
         .expect("cbindgen.toml is readable");
-    // Only src/ffi/ is parsed, so nothing of the core leaks into the header.
+    // Only this package is parsed, so nothing of the core leaks into the header.
     let bindings = cbindgen::Builder::new()
-        .with_src(root().join("src/ffi/mod.rs"))
+        .with_src(package().join("src/lib.rs"))
         .with_config(config)
         .generate()
         .expect("cbindgen generates the header");
@@ -38,7 +44,7 @@ fn committed_header_is_up_to_date() {
             + 1;
         panic!(
             "include/psmodel.h is out of date (first difference at line {line}); regenerate \
-             it with `cargo test --test ffi_header -- --ignored regenerate`"
+             it with `cargo test -p psmodel-capi regenerate -- --ignored`"
         );
     }
 }
@@ -80,10 +86,7 @@ fn version_macros_match_cargo_toml() {
         define(&h, "PSM_VERSION_STRING"),
         format!("\"{}\"", env!("CARGO_PKG_VERSION"))
     );
-    assert_eq!(
-        psmodel::ffi::version::VERSION_NUMBER,
-        psmodel::ffi::psm_version_number()
-    );
+    assert_eq!(crate::version::VERSION_NUMBER, crate::psm_version_number());
 }
 
 /// The field names of `typedef struct NAME { ... } NAME;` in the header.
@@ -151,7 +154,7 @@ fn flag_names_and_bits_are_the_cores() {
         );
     }
     let status = enum_values(&h, "PsmStatus");
-    assert_eq!(status.len(), psmodel::ffi::PsmStatus::ALL.len());
+    assert_eq!(status.len(), crate::PsmStatus::ALL.len());
     assert!(status.contains(&("PSM_OK".into(), 0)));
     assert!(status.contains(&("PSM_ERR_INTERNAL".into(), 99)));
 }

@@ -11,8 +11,8 @@ use super::aircraft::{handle, PsmAircraft};
 use super::args::{array, flag, input, optional_array, optional_array_mut, output};
 use super::point::PsmOptions;
 use super::status::{guard, guard_value, Failure, PsmStatus};
-use crate::performance::AirTemperature;
-use crate::trajectory::{
+use psmodel::performance::AirTemperature;
+use psmodel::trajectory::{
     BadData, FlightProcessor, Phase, PointOutput, Sample, Speed, StatusKind, Summary,
     TrajectoryOptions, Vertical, Wind,
 };

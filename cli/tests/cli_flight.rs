@@ -33,7 +33,7 @@ fn temp_dir(name: &str) -> PathBuf {
 }
 
 fn fixture() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/flight_excerpt.csv")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data/flight_excerpt.csv")
 }
 
 #[test]

@@ -8,10 +8,10 @@
 use super::aircraft::{handle, PsmAircraft};
 use super::args::{flag, input, output, positive};
 use super::status::{guard, guard_value, Failure, PsmStatus};
-use crate::air_data::{mach_from_cas, mach_from_eas, mach_from_true_airspeed};
-use crate::atmosphere::pressure_from_flight_level;
-use crate::error::ModelError;
-use crate::performance::{
+use psmodel::air_data::{mach_from_cas, mach_from_eas, mach_from_true_airspeed};
+use psmodel::atmosphere::pressure_from_flight_level;
+use psmodel::error::ModelError;
+use psmodel::performance::{
     evaluate, validate_state, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
 };
 

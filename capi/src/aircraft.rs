@@ -3,8 +3,8 @@
 
 use super::args::{input, output, string};
 use super::status::{guard, guard_value, Failure, PsmStatus};
-use crate::aircraft::{Aircraft, AircraftDatabase};
-use crate::limits::max_operating_eas_m_s;
+use psmodel::aircraft::{Aircraft, AircraftDatabase};
+use psmodel::limits::max_operating_eas_m_s;
 use std::ffi::{c_char, CString};
 use std::sync::OnceLock;
 
@@ -136,7 +136,7 @@ pub unsafe extern "C" fn psm_aircraft_from_csv(
 ) -> PsmStatus {
     guard("psm_aircraft_from_csv", || {
         if path.is_null() {
-            return Err(crate::ffi::status::Failure::null("path"));
+            return Err(crate::status::Failure::null("path"));
         }
         // A POSIX path is bytes, not necessarily UTF-8.
         // SAFETY: non-NULL; NUL termination is the caller's contract.
