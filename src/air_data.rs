@@ -110,14 +110,52 @@ pub fn mach_from_impact_pressure_approx(impact_pressure_pa: f64, static_pressure
     (2.0 * ((2.0 / GAMMA * impact_pressure_pa / static_pressure_pa + 1.0).sqrt() - 1.0)).sqrt()
 }
 
-/// One speed, given in any of the four ways the air data system reports it.
+/// One airspeed, given in any of the four ways the air data system reports it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Speed {
+pub enum Airspeed {
     Mach(f64),
     TrueAirspeedMS(f64),
     CalibratedAirspeedMS(f64),
     EquivalentAirspeedMS(f64),
 }
+
+impl Airspeed {
+    /// The Mach number of this airspeed at a static pressure and air temperature
+    /// (Eq. B4 for TAS, B5 and B2 for CAS, B7 for EAS).
+    #[inline]
+    pub fn mach(self, static_pressure_pa: f64, air_temperature_k: f64) -> f64 {
+        match self {
+            Airspeed::Mach(m) => m,
+            Airspeed::TrueAirspeedMS(v) => mach_from_true_airspeed(v, air_temperature_k),
+            Airspeed::CalibratedAirspeedMS(v) => mach_from_cas(v, static_pressure_pa),
+            Airspeed::EquivalentAirspeedMS(v) => mach_from_eas(v, static_pressure_pa),
+        }
+    }
+
+    /// The value as given (Mach, or m/s).
+    pub fn value(self) -> f64 {
+        match self {
+            Airspeed::Mach(v)
+            | Airspeed::TrueAirspeedMS(v)
+            | Airspeed::CalibratedAirspeedMS(v)
+            | Airspeed::EquivalentAirspeedMS(v) => v,
+        }
+    }
+
+    /// The input's name: `mach`, `true_airspeed_m_s`, `calibrated_airspeed_m_s` or
+    /// `equivalent_airspeed_m_s`.
+    pub fn field(self) -> &'static str {
+        match self {
+            Airspeed::Mach(_) => "mach",
+            Airspeed::TrueAirspeedMS(_) => "true_airspeed_m_s",
+            Airspeed::CalibratedAirspeedMS(_) => "calibrated_airspeed_m_s",
+            Airspeed::EquivalentAirspeedMS(_) => "equivalent_airspeed_m_s",
+        }
+    }
+}
+
+/// The name this type had before (`Airspeed`).
+pub type Speed = Airspeed;
 
 /// All four speeds of one flight condition, m/s and Mach.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,13 +178,8 @@ impl Airspeeds {
     }
 
     /// Every airspeed from any one of them at a static pressure and air temperature.
-    pub fn from_speed(speed: Speed, static_pressure_pa: f64, air_temperature_k: f64) -> Self {
-        let mach = match speed {
-            Speed::Mach(m) => m,
-            Speed::TrueAirspeedMS(v) => mach_from_true_airspeed(v, air_temperature_k),
-            Speed::CalibratedAirspeedMS(v) => mach_from_cas(v, static_pressure_pa),
-            Speed::EquivalentAirspeedMS(v) => mach_from_eas(v, static_pressure_pa),
-        };
+    pub fn from_speed(speed: Airspeed, static_pressure_pa: f64, air_temperature_k: f64) -> Self {
+        let mach = speed.mach(static_pressure_pa, air_temperature_k);
         Self::from_mach(mach, static_pressure_pa, air_temperature_k)
     }
 }
@@ -201,9 +234,9 @@ mod tests {
         let t = 230.0;
         let a = Airspeeds::from_mach(0.8, p, t);
         for s in [
-            Speed::TrueAirspeedMS(a.true_airspeed_m_s),
-            Speed::CalibratedAirspeedMS(a.calibrated_airspeed_m_s),
-            Speed::EquivalentAirspeedMS(a.equivalent_airspeed_m_s),
+            Airspeed::TrueAirspeedMS(a.true_airspeed_m_s),
+            Airspeed::CalibratedAirspeedMS(a.calibrated_airspeed_m_s),
+            Airspeed::EquivalentAirspeedMS(a.equivalent_airspeed_m_s),
         ] {
             let b = Airspeeds::from_speed(s, p, t);
             assert!((b.mach - 0.8).abs() < 1e-12, "{s:?}");

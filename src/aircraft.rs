@@ -168,17 +168,35 @@ impl Aircraft {
         &self.record.icao
     }
 
-    /// Checks that a mass is possible for this type: between 0.2 and 1.5 MTOM (operating
-    /// empty masses are ~0.5 MTOM; anything outside is a unit or data error).
+    /// The masses possible for this type, kg: 0.2 to 1.5 MTOM (operating empty masses
+    /// are ~0.5 MTOM; anything outside is a unit or data error).
     #[inline]
-    pub fn check_mass(&self, mass_kg: f64) -> Result<f64, ModelError> {
-        crate::error::check_range(
-            "mass_kg",
-            mass_kg,
+    pub fn mass_range_kg(&self) -> (f64, f64) {
+        (
             MIN_MASS_FRACTION * self.mtom_kg,
             MAX_MASS_FRACTION * self.mtom_kg,
-            "0.2 to 1.5 times the type's MTOM",
         )
+    }
+
+    /// Checks that a mass is possible for this type (`mass_range_kg`); the error names
+    /// the type, its MTOM and the range in kg.
+    #[inline]
+    pub fn check_mass(&self, mass_kg: f64) -> Result<f64, ModelError> {
+        let (min, max) = self.mass_range_kg();
+        if mass_kg.is_finite() && mass_kg >= min && mass_kg <= max {
+            Ok(mass_kg)
+        } else {
+            Err(self.mass_error(mass_kg))
+        }
+    }
+
+    #[cold]
+    fn mass_error(&self, mass_kg: f64) -> ModelError {
+        ModelError::MassOutOfRange {
+            value: mass_kg,
+            aircraft: self.icao().to_string(),
+            mtom_kg: self.mtom_kg,
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Many points in one call, each with its own outcome.
 //!
 //! Rows are checked one by one (`check_point`), evaluated [`LANES`] at a time by
-//! `lanes::evaluate_lanes`, and handed back in order; a failed row never stops the
+//! `performance::evaluate_points`, and handed back in order; a failed row never stops the
 //! others. On x86-64 the loop runs in a copy compiled for AVX-512 or AVX2 when the
 //! processor has them (chosen at run time, once per call), else in the baseline (SSE2)
 //! copy. The numbers are bit-for-bit those of the baseline copy and of `evaluate`:
@@ -11,8 +11,9 @@
 
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
-use crate::lanes::{evaluate_lanes, PointLanes, StateLanes, LANES};
-use crate::performance::{check_point, FlightState, ModelOptions, PointResult};
+use crate::lanes::{PointLanes, StateLanes, LANES};
+use crate::performance::evaluate_points;
+use crate::point::{check_point, FlightState, ModelOptions, PointResult};
 
 /// One group of up to [`LANES`] consecutive rows after evaluation.
 pub struct Chunk {
@@ -37,6 +38,17 @@ pub trait BatchRows {
     /// with wide loads from narrow stores, which stalls the loop (measured: 13 % of the
     /// batch time in a C program).
     fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), Self::Error>;
+    /// The error for `row`, whose `state` the model's checks rejected with `error`
+    /// (default: that error). A reader that derived part of the state (a Mach number
+    /// from an airspeed) can say which input was wrong.
+    #[cold]
+    fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Self::Error
+    where
+        Self::Error: From<ModelError>,
+    {
+        let _ = (row, state);
+        error.into()
+    }
     /// `row` failed (from `read_state` or from the model's checks).
     fn failed(&mut self, row: usize, error: Self::Error);
     /// The rows of `chunk` are evaluated: write them out. Called in row order, after
@@ -137,12 +149,14 @@ fn evaluate_rows_portable<R>(
             }
             let row = start + k;
             let state = &mut chunk.states[k];
-            let checked = rows
-                .read_state(row, state)
-                .and_then(|()| check_point(aircraft, state).map_err(R::Error::from));
+            let checked = match rows.read_state(row, state) {
+                Ok(()) => check_point(aircraft, state, options)
+                    .map_err(|error| rows.rejected(row, state, error)),
+                Err(error) => Err(error),
+            };
             match checked {
-                Ok(()) => {
-                    lanes.set(k, state, options);
+                Ok(point) => {
+                    lanes.set(k, &point);
                     chunk.ok[k] = true;
                     first_ok.get_or_insert(k);
                 }
@@ -159,7 +173,7 @@ fn evaluate_rows_portable<R>(
                     chunk.states[k] = chunk.states[good];
                 }
             }
-            evaluate_lanes(aircraft, options, &lanes, &mut chunk.points);
+            evaluate_points(aircraft, options, &lanes, &mut chunk.points);
         }
         rows.evaluated(&chunk);
         start += len;
@@ -218,7 +232,8 @@ pub fn evaluate_batch(
 mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
-    use crate::performance::{evaluate, AirTemperature, GroundTrack};
+    use crate::performance::evaluate;
+    use crate::point::{AirTemperature, GroundTrack};
 
     /// A spread of states over the envelope and beyond it, some invalid.
     fn states(code: &str) -> Vec<FlightState> {

@@ -14,6 +14,15 @@ pub enum ModelError {
         value: f64,
         allowed: &'static str,
     },
+    /// A mass outside the type's range, 0.2 to 1.5 times its MTOM
+    /// (`Aircraft::mass_range_kg`); the field is `mass_kg`.
+    MassOutOfRange {
+        value: f64,
+        /// ICAO type code.
+        aircraft: String,
+        /// The type's maximum take-off mass, Eq. (49), kg.
+        mtom_kg: f64,
+    },
     /// No aircraft with this ICAO type code; `suggestions` holds the nearest known codes.
     UnknownAircraft {
         code: String,
@@ -77,6 +86,26 @@ impl fmt::Display for ModelError {
                 "{field} = {} is invalid (allowed: {allowed})",
                 MessageValue(*value)
             ),
+            ModelError::MassOutOfRange {
+                value,
+                aircraft,
+                mtom_kg,
+            } => {
+                // Whole kilograms, rounded inwards so that every mass shown is accepted.
+                let min = (crate::aircraft::MIN_MASS_FRACTION * mtom_kg).ceil();
+                let max = (crate::aircraft::MAX_MASS_FRACTION * mtom_kg).floor();
+                write!(
+                    f,
+                    "mass_kg = {} is invalid (allowed for the {aircraft}: {} to {} kg, {} to {} \
+                     times its MTOM of {} kg)",
+                    MessageValue(*value),
+                    MessageValue(min),
+                    MessageValue(max),
+                    crate::aircraft::MIN_MASS_FRACTION,
+                    crate::aircraft::MAX_MASS_FRACTION,
+                    MessageValue(mtom_kg.round()),
+                )
+            }
             ModelError::UnknownAircraft { code, suggestions } => {
                 write!(f, "unknown aircraft type '{code}'")?;
                 if !suggestions.is_empty() {
@@ -101,6 +130,17 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+impl ModelError {
+    /// The input a value error is about (`InvalidInput` and `MassOutOfRange`).
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            ModelError::InvalidInput { field, .. } => Some(field),
+            ModelError::MassOutOfRange { .. } => Some("mass_kg"),
+            _ => None,
+        }
+    }
+}
+
 /// Checks that `value` is finite and within `[min, max]`; the error names the field.
 #[inline]
 pub(crate) fn check_range(
@@ -111,25 +151,6 @@ pub(crate) fn check_range(
     allowed: &'static str,
 ) -> Result<f64, ModelError> {
     if value.is_finite() && value >= min && value <= max {
-        Ok(value)
-    } else {
-        Err(ModelError::InvalidInput {
-            field,
-            value,
-            allowed,
-        })
-    }
-}
-
-/// Checks that `value` is finite and strictly positive (up to `max`).
-#[inline]
-pub(crate) fn check_positive(
-    field: &'static str,
-    value: f64,
-    max: f64,
-    allowed: &'static str,
-) -> Result<f64, ModelError> {
-    if value.is_finite() && value > 0.0 && value <= max {
         Ok(value)
     } else {
         Err(ModelError::InvalidInput {
@@ -203,7 +224,7 @@ mod tests {
 
     #[test]
     fn a_huge_mass_gives_a_short_message_naming_the_field() {
-        let e = check_positive("mass_kg", 1e300, 2.0e6, "0 < mass_kg <= 2e6").unwrap_err();
+        let e = crate::ranges::MASS_KG.check(1e300).unwrap_err();
         let s = e.to_string();
         assert_eq!(
             s,
@@ -216,7 +237,7 @@ mod tests {
         let e = check_range("mach", f64::NAN, 0.0, 1.0, "0 < mach < 1").unwrap_err();
         let s = e.to_string();
         assert!(s.contains("mach") && s.contains("NaN") && s.contains("0 < mach < 1"));
-        assert!(check_positive("mass_kg", -1.0, 1e6, "> 0").is_err());
-        assert_eq!(check_positive("mass_kg", 5.0, 1e6, "> 0"), Ok(5.0));
+        assert!(crate::ranges::MASS_KG.check(-1.0).is_err());
+        assert_eq!(crate::ranges::MASS_KG.check(5.0), Ok(5.0));
     }
 }

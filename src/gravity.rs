@@ -1,6 +1,7 @@
 //! Gravity: local g from latitude and height (Appendix A) and the Eötvös/Coriolis
 //! correction for an aircraft moving over the rotating Earth (Eq. 7).
 
+use crate::atmosphere::{geometric_from_geopotential_m, pressure_altitude_m};
 use crate::constants::*;
 
 /// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
@@ -23,6 +24,46 @@ pub fn gravity_m_s2(latitude_deg: f64, geometric_height_m: f64) -> f64 {
     let r = earth_radius_m(latitude_deg);
     let ratio = r / (r + geometric_height_m);
     sea_level_gravity_m_s2(latitude_deg) * ratio * ratio
+}
+
+/// Geometric height of a flight level at a latitude: the pressure altitude (Eqs 50–51)
+/// as a geopotential height, converted with the local radius (A8, A4), m.
+#[inline]
+pub fn geometric_height_at_flight_level_m(latitude_deg: f64, flight_level: f64) -> f64 {
+    geometric_from_geopotential_m(
+        pressure_altitude_m(flight_level),
+        earth_radius_m(latitude_deg),
+    )
+}
+
+/// Local gravity g at a latitude and flight level, Eqs (A2)–(A5) at the geometric
+/// height of A8, m/s². The one local-gravity function of the point model and the
+/// trajectory.
+#[inline]
+pub fn gravity_at_flight_level_m_s2(latitude_deg: f64, flight_level: f64) -> f64 {
+    gravity_m_s2(
+        latitude_deg,
+        geometric_height_at_flight_level_m(latitude_deg, flight_level),
+    )
+}
+
+/// The net vertical acceleration g_n of Eqs (8)–(9) at a latitude and flight level:
+/// local g, with the Eötvös term of Eq. (7) when a ground speed and track (degrees)
+/// are given, m/s².
+#[inline]
+pub fn vertical_acceleration_m_s2(
+    latitude_deg: f64,
+    flight_level: f64,
+    ground_track: Option<(f64, f64)>,
+) -> f64 {
+    let h = geometric_height_at_flight_level_m(latitude_deg, flight_level);
+    let g = gravity_m_s2(latitude_deg, h);
+    match ground_track {
+        Some((groundspeed_m_s, track_deg)) => {
+            net_gravity_m_s2(g, latitude_deg, h, groundspeed_m_s, track_deg)
+        }
+        None => g,
+    }
 }
 
 /// Net vertical acceleration g_n including the Eötvös effect, Eq. (7), m/s².

@@ -31,6 +31,8 @@ pub mod limits;
 pub mod lto;
 pub mod math;
 pub mod performance;
+pub mod point;
+pub mod ranges;
 pub mod trajectory;
 
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
@@ -38,6 +40,5 @@ pub use atmosphere::Atmosphere;
 pub use batch::evaluate_batch;
 pub use error::ModelError;
 pub use flags::{LimitFlags, ModelFlags};
-pub use performance::{
-    evaluate, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
-};
+pub use performance::evaluate;
+pub use point::{AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult};

@@ -1,322 +1,303 @@
-//! One flight point: required thrust, L/D, engine efficiency and fuel flow
-//! (Sections 2, 6 and 7; Eqs 4, 7–9, 13, 16–19, 65, 66).
+//! The point model's equations (Sections 2, 6 and 7): climb gradient (Eq. 4), lift
+//! and lift coefficient (Eqs 8–9, 16), required thrust with the mass-loss term solved
+//! self-consistently (Eq. 13), thrust coefficient (17–18), engine efficiency (24),
+//! fuel flow (19), deterioration (66) and the flight-idle floor (65).
 //!
-//! This is the hot path: it allocates nothing and returns every intermediate quantity
-//! in a plain struct.
+//! One implementation, [`evaluate_points`], for N points at a time: [`evaluate`] runs
+//! it for one point, the batch paths (`batch`) for [`LANES`](crate::lanes::LANES). It
+//! takes only points that passed `point::check_point`, so it cannot fail. This is the
+//! hot path: it allocates nothing.
 
-use crate::aerodynamics::DragPolar;
+use crate::aerodynamics::{drag_polar, reynolds_number};
 use crate::aircraft::Aircraft;
-use crate::atmosphere::{
-    geometric_from_geopotential_m, isa_temperature_k, pressure_altitude_m, speed_of_sound_m_s,
+use crate::atmosphere::{density_kg_m3, dynamic_viscosity_pa_s, pressure_from_flight_level};
+use crate::constants::GAMMA;
+use crate::engine::{
+    normalised_efficiency_with_slope, EngineAtMach, EQ24_MAX_NORMALISED_THRUST,
+    EQ24_MIN_NORMALISED_THRUST, MIN_ENGINE_MACH,
 };
-use crate::constants::*;
-use crate::engine::Efficiency;
-use crate::error::{check_positive, check_range, ModelError};
+use crate::error::ModelError;
 use crate::flags::ModelFlags;
-use crate::gravity::{earth_radius_m, gravity_m_s2, net_gravity_m_s2};
-use crate::lanes::{evaluate_lanes, PointLanes, StateLanes};
-use serde::{Deserialize, Serialize};
+use crate::flight_idle::flight_idle_fuel_flow_kg_s;
+use crate::lanes::{PointLanes, StateLanes};
+pub use crate::point::{
+    check_point, validate_state, AirTemperature, CheckedPoint, FlightState, GroundTrack,
+    ModelOptions, PointResult,
+};
 
 /// Lowest flight level of the clean configuration (Section 5.1, Appendix D: FL 30).
 pub const CLEAN_CONFIGURATION_MIN_FL: f64 = 30.0;
 /// Low-speed maximum usable lift ratio (C_L)_mu/(C_L)_DO, Eq. (D5).
 pub const LOW_SPEED_MAX_LIFT_RATIO: f64 = 1.8;
 
-/// How the air temperature of a point is given.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub enum AirTemperature {
-    /// The ISA temperature at the flight level.
-    #[default]
-    Isa,
-    /// ISA plus a deviation, K.
-    IsaDeviation(f64),
-    /// A measured or forecast static air temperature, K.
-    Kelvin(f64),
-}
-
-impl AirTemperature {
-    /// The static air temperature at a flight level, K.
-    #[inline]
-    pub fn at_flight_level(self, flight_level: f64) -> f64 {
-        match self {
-            AirTemperature::Isa => isa_temperature_k(flight_level),
-            AirTemperature::IsaDeviation(d) => isa_temperature_k(flight_level) + d,
-            AirTemperature::Kelvin(t) => t,
-        }
-    }
-}
-
-/// Ground speed and track, for the Eötvös term of Eq. (7).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GroundTrack {
-    pub groundspeed_m_s: f64,
-    /// Ground track β_t from true North, degrees.
-    pub track_deg: f64,
-}
-
-/// The state of the aircraft at one instant: everything Section 6 lists as input.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FlightState {
-    /// Instantaneous total aircraft mass m, kg.
-    pub mass_kg: f64,
-    /// Flight Mach number M∞.
-    pub mach: f64,
-    /// Flight level FL (pressure altitude in hundreds of feet).
-    pub flight_level: f64,
-    /// Static air temperature.
-    pub temperature: AirTemperature,
-    /// True (geometric) rate of climb dh/dt, m/s (negative in descent).
-    pub rate_of_climb_m_s: f64,
-    /// Rate of change of true airspeed dV∞/dt, m/s².
-    pub true_airspeed_rate_m_s2: f64,
-    /// Tail-wind component V_tw along the heading, Eq. (12), m/s.
-    pub tailwind_m_s: f64,
-    /// Rate of change of the tail-wind component dV_w/dt, m/s² (Eq. 13).
-    pub tailwind_rate_m_s2: f64,
-    /// Geodetic latitude, degrees; `None` uses the constant (g_SL)_ISA.
-    pub latitude_deg: Option<f64>,
-    /// Ground speed and track for the Eötvös correction (used with a latitude).
-    pub ground_track: Option<GroundTrack>,
-}
-
-impl FlightState {
-    /// Steady, level, still-air flight in ISA with constant g.
-    pub fn steady(mass_kg: f64, mach: f64, flight_level: f64) -> Self {
-        FlightState {
-            mass_kg,
-            mach,
-            flight_level,
-            temperature: AirTemperature::Isa,
-            rate_of_climb_m_s: 0.0,
-            true_airspeed_rate_m_s2: 0.0,
-            tailwind_m_s: 0.0,
-            tailwind_rate_m_s2: 0.0,
-            latitude_deg: None,
-            ground_track: None,
-        }
-    }
-}
-
-/// Choices the paper leaves open, with the defaults an aerodynamicist would pick.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ModelOptions {
-    /// In-service multiplier on η_o, Eq. (66) (default 0.975: 2.5 % deterioration).
-    pub deterioration_factor: f64,
-    /// Lower calorific value of the fuel, J/kg (default 43.13 MJ/kg, Jet A-1).
-    pub lower_calorific_value_j_kg: f64,
-    /// Raise the fuel flow to flight idle when descending (Section 7). Default true.
-    pub flight_idle_floor: bool,
-    /// Ignore the latitude and use g = (g_SL)_ISA everywhere. Default false.
-    pub constant_gravity: bool,
-}
-
-impl Default for ModelOptions {
-    fn default() -> Self {
-        ModelOptions {
-            deterioration_factor: DEFAULT_DETERIORATION_FACTOR,
-            lower_calorific_value_j_kg: LCV_JET_A1_J_KG,
-            flight_idle_floor: true,
-            constant_gravity: false,
-        }
-    }
-}
-
-impl ModelOptions {
-    /// Checks the option values (each names itself in the error).
-    pub fn validate(&self) -> Result<(), ModelError> {
-        check_range(
-            "deterioration_factor",
-            self.deterioration_factor,
-            0.5,
-            1.0,
-            "0.5 to 1",
-        )?;
-        check_range(
-            "lower_calorific_value_j_kg",
-            self.lower_calorific_value_j_kg,
-            3.0e7,
-            1.5e8,
-            "3e7 to 1.5e8 J/kg",
-        )?;
-        Ok(())
-    }
-}
-
-/// Everything computed at one point (SI units).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct PointResult {
-    /// Static pressure p∞ from the flight level, Pa.
-    pub static_pressure_pa: f64,
-    /// Static air temperature T∞, K.
-    pub air_temperature_k: f64,
-    /// Air density ρ∞, kg/m³.
-    pub density_kg_m3: f64,
-    /// Speed of sound a∞, m/s.
-    pub speed_of_sound_m_s: f64,
-    /// Dynamic viscosity μ∞, Pa·s.
-    pub dynamic_viscosity_pa_s: f64,
-    /// True airspeed V∞, m/s.
-    pub true_airspeed_m_s: f64,
-    /// Net vertical acceleration g_n used in Eqs (8)–(9), m/s².
-    pub gravity_m_s2: f64,
-    /// Climb gradient θ, rad (Eq. 4).
-    pub climb_angle_rad: f64,
-    /// Aircraft Reynolds number R^ac, Eq. (34).
-    pub reynolds_number: f64,
-    /// Drag polar quantities, Eqs (32)–(45).
-    pub polar: DragPolar,
-    /// Lift coefficient C_L, Eqs (9) and (16).
-    pub lift_coefficient: f64,
-    /// Drag coefficient Cd, Eq. (39).
-    pub drag_coefficient: f64,
-    /// Lift-to-drag ratio, Eq. (45).
-    pub lift_to_drag: f64,
-    /// Total required net thrust n·F_n, Eq. (13), N.
-    pub thrust_n: f64,
-    /// Total thrust coefficient C_T, Eq. (17).
-    pub thrust_coefficient: f64,
-    /// Engine efficiency quantities, Eqs (22)–(29).
-    pub efficiency: Efficiency,
-    /// η_o before deterioration (Eq. 24 or C1; consistent with Eq. 1 at flight idle).
-    pub overall_efficiency: f64,
-    /// In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
-    pub overall_efficiency_in_service: f64,
-    /// Total fuel mass flow ṁ_f, Eq. (19) (or flight idle), kg/s.
-    pub fuel_flow_kg_s: f64,
-    /// Flight-idle fuel flow at this flight level, Eq. (65), kg/s.
-    pub flight_idle_fuel_flow_kg_s: f64,
-    /// True when the fuel flow was set to flight idle.
-    pub flight_idle: bool,
-    /// Out-of-model conditions.
-    pub flags: ModelFlags,
-    /// Iterations of the mass-loss term of Eq. (13).
-    pub iterations: u32,
-}
-
-/// Checks one flight state; every error names the field, the value and the range.
-pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
-    check_positive("mass_kg", state.mass_kg, 2.0e6, "0 < mass_kg <= 2e6")?;
-    // Below Mach 0.001 (0.34 m/s) the aircraft is standing still and M² heads for
-    // underflow (C_L = inf, NaN fuel flow): an input error, not a flagged point.
-    check_range("mach", state.mach, 1e-3, 0.99, "0.001 to 0.99")?;
-    check_range(
-        "flight_level",
-        state.flight_level,
-        -20.0,
-        650.0,
-        "-20 to 650",
-    )?;
-    match state.temperature {
-        AirTemperature::Isa => {}
-        AirTemperature::IsaDeviation(d) => {
-            check_range("isa_deviation_k", d, -80.0, 80.0, "-80 to 80 K")?;
-        }
-        AirTemperature::Kelvin(t) => {
-            check_range("air_temperature_k", t, 150.0, 350.0, "150 to 350 K")?;
-        }
-    }
-    let t = state.temperature.at_flight_level(state.flight_level);
-    check_range("air_temperature_k", t, 150.0, 350.0, "150 to 350 K")?;
-    check_range(
-        "rate_of_climb_m_s",
-        state.rate_of_climb_m_s,
-        -150.0,
-        150.0,
-        "-150 to 150 m/s",
-    )?;
-    check_range(
-        "true_airspeed_rate_m_s2",
-        state.true_airspeed_rate_m_s2,
-        -30.0,
-        30.0,
-        "-30 to 30 m/s2",
-    )?;
-    check_range(
-        "tailwind_m_s",
-        state.tailwind_m_s,
-        -250.0,
-        250.0,
-        "-250 to 250 m/s",
-    )?;
-    check_range(
-        "tailwind_rate_m_s2",
-        state.tailwind_rate_m_s2,
-        -30.0,
-        30.0,
-        "-30 to 30 m/s2",
-    )?;
-    if let Some(lat) = state.latitude_deg {
-        check_range("latitude_deg", lat, -90.0, 90.0, "-90 to 90 deg")?;
-    }
-    if let Some(g) = state.ground_track {
-        check_range(
-            "groundspeed_m_s",
-            g.groundspeed_m_s,
-            0.0,
-            600.0,
-            "0 to 600 m/s",
-        )?;
-        check_range("track_deg", g.track_deg, -360.0, 720.0, "-360 to 720 deg")?;
-    }
-    Ok(())
-}
-
-/// Checks a state for the point model: every field in range (`validate_state`), the
-/// mass within the type's range, and the climb angle of Eq. (4) below 30°.
-pub fn check_point(aircraft: &Aircraft, state: &FlightState) -> Result<(), ModelError> {
-    validate_state(state)?;
-    aircraft.check_mass(state.mass_kg)?;
-    let v = state.mach * speed_of_sound_m_s(state.temperature.at_flight_level(state.flight_level));
-    if (state.rate_of_climb_m_s / v).abs() >= 0.5 {
-        return Err(ModelError::InvalidInput {
-            field: "rate_of_climb_m_s",
-            value: state.rate_of_climb_m_s,
-            allowed: "|rate of climb| below half the true airspeed (climb angle < 30 deg)",
-        });
-    }
-    Ok(())
-}
-
-/// The net vertical acceleration g_n of Eqs (8)–(9): the constant (g_SL)_ISA, or the
-/// local g at the latitude and height (A2–A5) with the Eötvös term (Eq. 7).
-#[inline]
-pub fn vertical_acceleration_m_s2(state: &FlightState, options: &ModelOptions) -> f64 {
-    match (state.latitude_deg, options.constant_gravity) {
-        (Some(lat), false) => {
-            let fl = state.flight_level;
-            let h = geometric_from_geopotential_m(pressure_altitude_m(fl), earth_radius_m(lat));
-            let g = gravity_m_s2(lat, h);
-            match state.ground_track {
-                Some(gt) => net_gravity_m_s2(g, lat, h, gt.groundspeed_m_s, gt.track_deg),
-                None => g,
-            }
-        }
-        _ => G_ISA_M_S2,
-    }
-}
-
-/// Evaluates one flight point (Section 6 scheme, Section 7 flight idle).
-///
-/// The equations are in `lanes::evaluate_lanes`, shared with the batch paths; this runs
-/// them for one point after checking it.
+/// Evaluates one flight point (Section 6 scheme, Section 7 flight idle) after checking
+/// the options and the state.
 pub fn evaluate(
     aircraft: &Aircraft,
     state: &FlightState,
     options: &ModelOptions,
 ) -> Result<PointResult, ModelError> {
     options.validate()?;
-    check_point(aircraft, state)?;
+    let point = check_point(aircraft, state, options)?;
+    Ok(evaluate_checked(aircraft, &point, options))
+}
+
+/// Evaluates one point that passed `check_point` with these `options` (already
+/// validated): for callers that check once and evaluate a point several times (at
+/// several masses, `CheckedPoint::with_mass`).
+#[inline]
+pub fn evaluate_checked(
+    aircraft: &Aircraft,
+    point: &CheckedPoint,
+    options: &ModelOptions,
+) -> PointResult {
     let mut lanes = StateLanes::<1>::zeroed();
-    lanes.set(0, state, options);
+    lanes.set(0, point);
     let mut out = PointLanes::<1>::zeroed();
-    evaluate_lanes(aircraft, options, &lanes, &mut out);
-    Ok(out.result(0))
+    evaluate_points(aircraft, options, &lanes, &mut out);
+    out.result(0)
+}
+
+/// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
+/// model's own accuracy (a few per cent); 2–3 Newton steps, rarely 4 (measured over
+/// 2.8 M random states of all 67 types).
+pub const MASS_LOSS_TOLERANCE: f64 = 1e-10;
+/// Iterations after which a point is flagged `MASS_LOSS_NOT_CONVERGED`.
+pub const MASS_LOSS_MAX_ITERATIONS: u32 = 20;
+
+/// `bit` when `condition`, else 0 (a select, not a branch).
+#[inline(always)]
+fn flag_if(condition: bool, bit: ModelFlags) -> u32 {
+    if condition {
+        bit.bits()
+    } else {
+        0
+    }
+}
+
+/// Evaluates N checked points (Section 6 scheme, Section 7 flight idle; `options`
+/// checked too). Every lane of `out` is written.
+///
+/// Each stage is a loop over the lanes with no branches (the equations' cases become
+/// selects) and no library calls (`math::exp`/`math::ln`), so the compiler turns it
+/// into SIMD code; the points are independent, so the Newton iteration of one hides
+/// the division latency of another.
+#[inline(always)]
+pub fn evaluate_points<const N: usize>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    s: &StateLanes<N>,
+    out: &mut PointLanes<N>,
+) {
+    let r = &aircraft.record;
+    let det = options.deterioration_factor;
+    let lcv = options.lower_calorific_value_j_kg;
+
+    // Terms of Eq. (13), thrust = A − B ṁ_f, and the per-point constants of the
+    // iteration.
+    let mut a_term = [0.0; N];
+    let mut b_term = [0.0; N];
+    let mut flow_per_watt = [0.0; N];
+    let mut tau_per_newton = [0.0; N];
+    let mut q_s = [0.0; N];
+    let mut per_q_s = [0.0; N];
+    let per_watt = 1.0 / (det * lcv);
+    let mut sigma = [0.0; N];
+
+    for k in 0..N {
+        // Air: pressure from the flight level by definition; temperature, speed of
+        // sound and true airspeed as the checks resolved them.
+        let fl = s.flight_level[k];
+        let p = pressure_from_flight_level(fl);
+        let t = s.air_temperature_k[k];
+        let a = s.speed_of_sound_m_s[k];
+        let mu = dynamic_viscosity_pa_s(t);
+        let mach = s.mach[k];
+        let v = s.true_airspeed_m_s[k];
+
+        // Eq. (4): climb gradient (|sin θ| < ½ checked by `check_point`).
+        let sin_theta = s.rate_of_climb_m_s[k] / v;
+        let cos_theta = (1.0 - sin_theta * sin_theta).sqrt();
+
+        // Eq. (9) lift, Eq. (16) lift coefficient, Eq. (34) Reynolds number, Eqs (30)–(45).
+        let m = s.mass_kg[k];
+        let g_n = s.gravity_m_s2[k];
+        // Eq. (16) with 1/(q S) computed once: C_L, C_T and τ all divide by it.
+        q_s[k] = 0.5 * GAMMA * p * mach * mach * r.wing_area_m2;
+        per_q_s[k] = 1.0 / q_s[k];
+        let c_l = m * g_n * cos_theta * per_q_s[k];
+        let re = reynolds_number(aircraft.reference_length_m, mach, p, a, mu);
+        let polar = drag_polar(aircraft, c_l, mach, re);
+
+        // Eq. (13) without the mass-loss term; cos θ/(L/D) written as cos θ Cd/C_L: one
+        // division on the critical path, not two.
+        a_term[k] = m * g_n * (cos_theta * polar.drag_coefficient / c_l + sin_theta)
+            + m * s.true_airspeed_rate_m_s2[k]
+            + m * cos_theta * s.tailwind_rate_m_s2[k];
+        b_term[k] = v + cos_theta * s.tailwind_m_s[k];
+        let engine = EngineAtMach::new(aircraft, mach);
+        // Divisions by quantities fixed for the point, done once, off the iteration's
+        // critical path.
+        flow_per_watt[k] = v * per_watt;
+        tau_per_newton[k] = per_q_s[k] / engine.thrust_coefficient_at_best_efficiency;
+        sigma[k] = engine.sigma;
+
+        out.mach[k] = mach;
+        out.static_pressure_pa[k] = p;
+        out.air_temperature_k[k] = t;
+        out.density_kg_m3[k] = density_kg_m3(p, t);
+        out.speed_of_sound_m_s[k] = a;
+        out.dynamic_viscosity_pa_s[k] = mu;
+        out.true_airspeed_m_s[k] = v;
+        out.gravity_m_s2[k] = g_n;
+        out.sin_climb_angle[k] = sin_theta;
+        out.reynolds_number[k] = re;
+        out.skin_friction_coefficient[k] = polar.skin_friction_coefficient;
+        out.zero_lift_drag_coefficient[k] = polar.zero_lift_drag_coefficient;
+        out.oswald_factor[k] = polar.oswald_factor;
+        out.lift_dependent_drag_factor[k] = polar.lift_dependent_drag_factor;
+        out.crest_critical_mach[k] = polar.crest_critical_mach;
+        out.wave_drag_variable[k] = polar.wave_drag_variable;
+        out.wave_drag_coefficient[k] = polar.wave_drag_coefficient;
+        out.lift_coefficient[k] = c_l;
+        out.drag_coefficient[k] = polar.drag_coefficient;
+        out.lift_to_drag[k] = polar.lift_to_drag;
+        out.best_efficiency[k] = engine.best_efficiency;
+        out.thrust_coefficient_at_best_efficiency[k] = engine.thrust_coefficient_at_best_efficiency;
+        out.flight_idle_fuel_flow_kg_s[k] = flight_idle_fuel_flow_kg_s(aircraft, fl);
+        out.flags[k] = flag_if(
+            fl < CLEAN_CONFIGURATION_MIN_FL,
+            ModelFlags::BELOW_CLEAN_ALTITUDE,
+        ) | flag_if(mach < MIN_ENGINE_MACH, ModelFlags::MACH_BELOW_RANGE)
+            | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO)
+            | flag_if(
+                c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do,
+                ModelFlags::LIFT_ABOVE_MAXIMUM,
+            );
+    }
+
+    // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
+    // Newton's method with the exact slope g' = −B (g/T)(1 − τ η'/η), η' = dη/dτ from
+    // Eq. (24) or (C1): quadratic convergence, 2–3 iterations from ṁ = 0 (rarely 4),
+    // and no stalling where η varies steeply with thrust (Appendix C region),
+    // which a slope taken at fixed η suffers. A lane that has converged keeps its
+    // values while the others finish; the last iterate reports g itself, so thrust, η
+    // and ṁ satisfy Eq. (19) exactly.
+    let mut fuel_flow = [0.0; N];
+    let mut thrust = a_term;
+    let mut normalised_thrust = [0.0; N];
+    let mut map_efficiency = [0.0; N];
+    let mut done = [false; N];
+    let mut iterations = [0u32; N];
+    for _ in 0..MASS_LOSS_MAX_ITERATIONS {
+        for k in 0..N {
+            let active = !done[k];
+            let ff = fuel_flow[k];
+            let th = a_term[k] - b_term[k] * ff;
+            let not_positive = th <= 0.0;
+            let tau = th * tau_per_newton[k];
+            let (h0, slope) = normalised_efficiency_with_slope(tau, sigma[k]);
+            let best = out.best_efficiency[k];
+            let eta = best * h0;
+            let eta_slope = best * slope;
+            // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
+            // g' = −B c (η − τ η')/η², over the common denominator: one division.
+            let c = flow_per_watt[k];
+            let step =
+                (th * c - ff * eta) * eta / (eta * eta + b_term[k] * c * (eta - tau * eta_slope));
+            let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
+            let update = active && !not_positive;
+            iterations[k] += u32::from(active);
+            thrust[k] = if active { th } else { thrust[k] };
+            normalised_thrust[k] = if update { tau } else { normalised_thrust[k] };
+            map_efficiency[k] = if update { eta } else { map_efficiency[k] };
+            fuel_flow[k] = if update && small {
+                th * c / eta
+            } else if update {
+                ff + step
+            } else {
+                ff
+            };
+            done[k] = done[k] || not_positive || small;
+        }
+        if done.iter().all(|&d| d) {
+            break;
+        }
+    }
+
+    for k in 0..N {
+        let idle = out.flight_idle_fuel_flow_kg_s[k];
+        let converged_thrust = thrust[k];
+        // Section 7: flight idle whenever thrust is not positive, and as the floor in
+        // descent.
+        let descending = s.rate_of_climb_m_s[k] < 0.0;
+        let not_positive = converged_thrust <= 0.0;
+        let flight_idle =
+            not_positive || (options.flight_idle_floor && descending && fuel_flow[k] < idle);
+        let ff = if flight_idle { idle } else { fuel_flow[k] };
+        let idle_thrust = a_term[k] - b_term[k] * idle;
+        let th = if flight_idle {
+            idle_thrust
+        } else {
+            converged_thrust
+        };
+        let engine = EngineAtMach {
+            best_efficiency: out.best_efficiency[k],
+            thrust_coefficient_at_best_efficiency: out.thrust_coefficient_at_best_efficiency[k],
+            sigma: sigma[k],
+        };
+        let at_idle = engine.efficiency(if idle_thrust > 0.0 {
+            idle_thrust * per_q_s[k]
+        } else {
+            0.0
+        });
+        let tau = if flight_idle {
+            at_idle.normalised_thrust
+        } else {
+            normalised_thrust[k]
+        };
+        let eta_map = if flight_idle {
+            at_idle.overall_efficiency
+        } else {
+            map_efficiency[k]
+        };
+        let c_t = th * per_q_s[k];
+        // Eq. (1) defines η_o from thrust and fuel flow; at flight idle that is the
+        // honest efficiency (the engine map of Eq. 24 does not set the fuel flow there).
+        let v = out.true_airspeed_m_s[k];
+        let eta_in_service = if flight_idle {
+            (th.max(0.0) * v) / (ff * lcv)
+        } else {
+            det * eta_map
+        };
+        out.flags[k] |= flag_if(!done[k], ModelFlags::MASS_LOSS_NOT_CONVERGED)
+            | flag_if(not_positive, ModelFlags::THRUST_NOT_POSITIVE)
+            | flag_if(flight_idle, ModelFlags::FLIGHT_IDLE)
+            | flag_if(
+                c_t > 0.0 && tau < EQ24_MIN_NORMALISED_THRUST,
+                ModelFlags::THRUST_BELOW_EQ24_RANGE,
+            )
+            | flag_if(
+                tau >= EQ24_MAX_NORMALISED_THRUST,
+                ModelFlags::THRUST_ABOVE_EQ24_RANGE,
+            );
+        out.thrust_n[k] = th;
+        out.thrust_coefficient[k] = c_t;
+        out.normalised_thrust[k] = tau;
+        out.map_overall_efficiency[k] = eta_map;
+        out.overall_efficiency[k] = eta_in_service / det;
+        out.overall_efficiency_in_service[k] = eta_in_service;
+        out.fuel_flow_kg_s[k] = ff;
+        out.flight_idle[k] = flight_idle;
+        out.iterations[k] = iterations[k];
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
+    use crate::constants::{G_ISA_M_S2, LCV_JET_A1_J_KG};
     use crate::flight_idle::flight_idle_fuel_flow_kg_s;
 
     fn a320() -> &'static Aircraft {
@@ -455,7 +436,7 @@ mod tests {
         ];
         for (field, s) in cases {
             match evaluate(a320(), &s, &opts) {
-                Err(ModelError::InvalidInput { field: f, .. }) => assert_eq!(f, field),
+                Err(e) => assert_eq!(e.field(), Some(field), "{e}"),
                 other => panic!("{field}: {other:?}"),
             }
         }

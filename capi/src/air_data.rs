@@ -15,16 +15,16 @@ use psmodel::atmosphere::{
     pressure_from_flight_level, speed_of_sound_m_s,
 };
 use psmodel::error::MessageValue;
-use psmodel::performance::{validate_state, AirTemperature, FlightState};
+use psmodel::ranges;
 
 fn check_flight_level(flight_level: f64) -> Result<(), Failure> {
-    validate_state(&FlightState::steady(1.0, 0.5, flight_level)).map_err(Failure::from)
+    ranges::FLIGHT_LEVEL.check(flight_level)?;
+    Ok(())
 }
 
 fn check_temperature(air_temperature_k: f64) -> Result<(), Failure> {
-    let mut s = FlightState::steady(1.0, 0.5, 0.0);
-    s.temperature = AirTemperature::Kelvin(air_temperature_k);
-    validate_state(&s).map_err(Failure::from)
+    ranges::AIR_TEMPERATURE_K.check(air_temperature_k)?;
+    Ok(())
 }
 
 fn check_pressure(static_pressure_pa: f64) -> Result<(), Failure> {

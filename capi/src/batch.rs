@@ -11,14 +11,16 @@
 use super::aircraft::{handle, PsmAircraft};
 use super::args::{array, array_mut, flag, input, optional_array, optional_array_mut};
 use super::point::{
-    set_speed, with_result_fields, PsmFlightState, PsmOptions, PsmPointResult, PsmSpeedKind,
+    set_speed, speed_error, with_result_fields, PsmFlightState, PsmOptions, PsmPointResult,
+    PsmSpeedKind,
 };
 use super::status::{guard, Failure, PsmStatus};
 use psmodel::aircraft::Aircraft;
 use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
+use psmodel::error::ModelError;
 use psmodel::lanes::{PointLanes, LANES};
 use psmodel::limits::check_state;
-use psmodel::performance::{AirTemperature, FlightState, GroundTrack};
+use psmodel::point::{AirTemperature, FlightState, GroundTrack};
 
 /// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
 ///
@@ -450,6 +452,12 @@ impl BatchRows for ColumnRows<'_> {
         set_speed(state, self.columns.speed_kind, speed)
     }
 
+    fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Failure {
+        // SAFETY: as above.
+        let speed = unsafe { self.columns.speed.add(row).read() };
+        speed_error(state, self.columns.speed_kind, speed, error)
+    }
+
     fn failed(&mut self, row: usize, failure: Failure) {
         // SAFETY: as above.
         unsafe { self.status.add(row).write(failure.status as u32) };
@@ -533,6 +541,14 @@ impl BatchRows for StructRows {
         // SAFETY: row < count (see the struct's comment).
         *state = unsafe { &*self.states.add(row) }.to_core()?;
         Ok(())
+    }
+
+    fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Failure {
+        // SAFETY: as above.
+        match unsafe { &*self.states.add(row) }.speed() {
+            Ok((kind, value)) => speed_error(state, kind, value, error),
+            Err(failure) => failure,
+        }
     }
 
     fn failed(&mut self, row: usize, failure: Failure) {

@@ -8,7 +8,7 @@ use psmodel::lto::{
     lto_airborne_fuel_kg, mode_fuel_flow_kg_s, mode_fuel_kg, mode_thrust_n, LtoMode, APPROACH,
     CLIMB_OUT, TAKE_OFF,
 };
-use psmodel::performance::{validate_state, FlightState};
+use psmodel::ranges;
 
 /// Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with
 /// Table 1, kg/s.
@@ -25,8 +25,7 @@ pub unsafe extern "C" fn psm_flight_idle_fuel_flow(
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         let out = output(fuel_flow_kg_s, "fuel_flow_kg_s")?;
-        // The flight level is checked with the point model's range.
-        validate_state(&FlightState::steady(a.mtom_kg, 0.5, flight_level))?;
+        ranges::FLIGHT_LEVEL.check(flight_level)?;
         // SAFETY: checked non-NULL and aligned.
         unsafe { out.write(flight_idle_fuel_flow_kg_s(a, flight_level)) };
         Ok(())

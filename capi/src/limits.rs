@@ -5,9 +5,10 @@ use super::aircraft::{handle, PsmAircraft};
 use super::args::{flag, input, output};
 use super::point::{PsmFlightState, PsmOptions};
 use super::status::{guard, PsmStatus};
+use psmodel::atmosphere::isa_temperature_k;
 use psmodel::atmosphere::Atmosphere;
 use psmodel::limits::{check_state, design_optimum, Envelope};
-use psmodel::performance::{evaluate, validate_state, AirTemperature, FlightState};
+use psmodel::ranges;
 
 /// Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
 /// relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
@@ -28,12 +29,12 @@ pub unsafe extern "C" fn psm_check_limits(
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
-        let s = unsafe { input(state, "state") }?.to_core()?;
+        let state = unsafe { input(state, "state") }?;
         // SAFETY: forwarded contract.
         let o = unsafe { input(options, "options") }?.to_core()?;
         let relaxed = flag(relaxed, "relaxed")?;
         let out = output(limit_flags, "limit_flags")?;
-        let point = evaluate(a, &s, &o)?;
+        let (s, point) = state.evaluate(a, &o)?;
         let bits = check_state(a, &s, &point, relaxed).bits();
         // SAFETY: checked non-NULL and aligned.
         unsafe { out.write(bits) };
@@ -96,7 +97,8 @@ pub struct PsmEnvelope {
     pub design_optimum_flight_level: f64,
 }
 
-/// Checks mass, Mach and flight level with the core's ranges, and the ISA deviation.
+/// Checks mass, Mach and flight level with the core's ranges, and the ISA deviation
+/// (the envelope's own range, and the air temperature it gives).
 fn check_condition(
     mass_kg: f64,
     isa_deviation_k: f64,
@@ -104,9 +106,12 @@ fn check_condition(
     flight_level: f64,
 ) -> Result<(), psmodel::error::ModelError> {
     psmodel::limits::check_envelope_isa_deviation(isa_deviation_k)?;
-    let mut s = FlightState::steady(mass_kg, mach, flight_level);
-    s.temperature = AirTemperature::IsaDeviation(isa_deviation_k);
-    validate_state(&s)
+    ranges::MASS_KG.check(mass_kg)?;
+    ranges::MACH.check(mach)?;
+    ranges::FLIGHT_LEVEL.check(flight_level)?;
+    ranges::ISA_DEVIATION_K.check(isa_deviation_k)?;
+    ranges::AIR_TEMPERATURE_K.check(isa_temperature_k(flight_level) + isa_deviation_k)?;
+    Ok(())
 }
 
 /// The envelope at a mass (kg), a constant ISA deviation (K, −60 to 60) and a Mach number

@@ -8,11 +8,12 @@
 use super::aircraft::{handle, PsmAircraft};
 use super::args::{flag, input, output, positive};
 use super::status::{guard, guard_value, Failure, PsmStatus};
-use psmodel::air_data::{mach_from_cas, mach_from_eas, mach_from_true_airspeed};
+use psmodel::air_data::Airspeed;
 use psmodel::atmosphere::pressure_from_flight_level;
 use psmodel::error::ModelError;
-use psmodel::performance::{
-    evaluate, validate_state, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+use psmodel::performance::evaluate;
+use psmodel::point::{
+    validate_state, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
 };
 
 /// Which speed field of `PsmFlightState` gives the airspeed.
@@ -325,13 +326,23 @@ impl PsmSpeedKind {
             PsmSpeedKind::EquivalentAirspeed => "equivalent_airspeed_m_s",
         }
     }
+
+    /// The core's airspeed of this kind.
+    pub fn airspeed(self, value: f64) -> Airspeed {
+        match self {
+            PsmSpeedKind::Mach => Airspeed::Mach(value),
+            PsmSpeedKind::TrueAirspeed => Airspeed::TrueAirspeedMS(value),
+            PsmSpeedKind::CalibratedAirspeed => Airspeed::CalibratedAirspeedMS(value),
+            PsmSpeedKind::EquivalentAirspeed => Airspeed::EquivalentAirspeedMS(value),
+        }
+    }
 }
 
-/// Sets `state.mach` from a speed of the given kind.
+/// Sets `state.mach` from a speed of the given kind (the rest of the state as read).
 ///
-/// For an airspeed the rest of the state is checked first (with a stand-in Mach), so
-/// that a bad flight level or temperature is reported as such and not as a bad speed;
-/// a Mach number out of range is reported against the airspeed the caller gave.
+/// The state is not checked here: the core's checks (`check_point`) do that once, and
+/// [`speed_error`] turns their verdict on a Mach number from an airspeed into one
+/// about the airspeed the caller gave.
 #[inline(always)]
 pub(crate) fn set_speed(
     state: &mut FlightState,
@@ -348,34 +359,87 @@ pub(crate) fn set_speed(
 /// `set_speed` for the three airspeeds (out of line: the Mach case is the hot one).
 #[inline(never)]
 fn set_airspeed(state: &mut FlightState, kind: PsmSpeedKind, value: f64) -> Result<(), Failure> {
-    let name = kind.field();
-    positive(name, value, 1.0e3, "0 < airspeed <= 1000 m/s")?;
-    state.mach = 0.5;
-    validate_state(state)?;
+    positive(kind.field(), value, 1.0e3, "0 < airspeed <= 1000 m/s")?;
     let fl = state.flight_level;
-    state.mach = match kind {
-        PsmSpeedKind::TrueAirspeed => {
-            mach_from_true_airspeed(value, state.temperature.at_flight_level(fl))
-        }
-        PsmSpeedKind::CalibratedAirspeed => mach_from_cas(value, pressure_from_flight_level(fl)),
-        _ => mach_from_eas(value, pressure_from_flight_level(fl)),
+    // NaN or nonsense for a bad flight level or temperature: `speed_error` reports
+    // those as such.
+    state.mach = kind.airspeed(value).mach(
+        pressure_from_flight_level(fl),
+        state.temperature.at_flight_level(fl),
+    );
+    Ok(())
+}
+
+/// The failure for a state whose speed was given as `kind` and `value` and that the
+/// core's checks rejected with `error`.
+///
+/// For an airspeed, a bad flight level or temperature is reported as such and not as
+/// a bad speed (the rest of the state is checked with a stand-in Mach), and a Mach
+/// number out of range is reported against the airspeed the caller gave.
+#[cold]
+pub(crate) fn speed_error(
+    state: &FlightState,
+    kind: PsmSpeedKind,
+    value: f64,
+    error: ModelError,
+) -> Failure {
+    let ModelError::InvalidInput {
+        field: "mach",
+        value: mach,
+        allowed,
+    } = error
+    else {
+        return error.into();
     };
-    match validate_state(state) {
-        Err(ModelError::InvalidInput {
-            field: "mach",
-            value: mach,
-            allowed,
-        }) => Err(Failure::out_of_range(
-            name,
-            value,
-            &format!("a speed whose Mach number ({mach}) is in {allowed}"),
-        )),
-        other => other.map_err(Failure::from),
+    if kind == PsmSpeedKind::Mach {
+        return error.into();
     }
+    let stand_in = FlightState {
+        mach: 0.5,
+        ..*state
+    };
+    if let Err(other) = validate_state(&stand_in) {
+        return other.into();
+    }
+    Failure::out_of_range(
+        kind.field(),
+        value,
+        &format!("a speed whose Mach number ({mach}) is in {allowed}"),
+    )
 }
 
 impl PsmFlightState {
-    /// The core flight state (selectors and flags checked; values checked by the core).
+    /// The speed kind and the value of the selected speed field.
+    #[inline(always)]
+    pub(crate) fn speed(&self) -> Result<(PsmSpeedKind, f64), Failure> {
+        let kind = speed_kind(self.speed_kind, "state.speed_kind")?;
+        let value = match kind {
+            PsmSpeedKind::Mach => self.mach,
+            PsmSpeedKind::TrueAirspeed => self.true_airspeed_m_s,
+            PsmSpeedKind::CalibratedAirspeed => self.calibrated_airspeed_m_s,
+            PsmSpeedKind::EquivalentAirspeed => self.equivalent_airspeed_m_s,
+        };
+        Ok((kind, value))
+    }
+
+    /// Evaluates this state: `psm_evaluate`'s work, shared with `psm_check_limits`.
+    pub(crate) fn evaluate(
+        &self,
+        aircraft: &psmodel::Aircraft,
+        options: &ModelOptions,
+    ) -> Result<(FlightState, PointResult), Failure> {
+        let s = self.to_core()?;
+        match evaluate(aircraft, &s, options) {
+            Ok(r) => Ok((s, r)),
+            Err(e) => {
+                let (kind, value) = self.speed()?;
+                Err(speed_error(&s, kind, value, e))
+            }
+        }
+    }
+
+    /// The core flight state (selectors and flags checked; values checked by the core,
+    /// whose errors `speed_error` refines).
     #[inline(always)]
     pub fn to_core(&self) -> Result<FlightState, Failure> {
         let temperature = match self.temperature_kind {
@@ -389,7 +453,7 @@ impl PsmFlightState {
                 )))
             }
         };
-        let kind = speed_kind(self.speed_kind, "state.speed_kind")?;
+        let (kind, speed) = self.speed()?;
         let latitude_deg = if flag(self.has_latitude, "state.has_latitude")? {
             Some(self.latitude_deg)
         } else {
@@ -420,12 +484,6 @@ impl PsmFlightState {
             tailwind_rate_m_s2: self.tailwind_rate_m_s2,
             latitude_deg,
             ground_track,
-        };
-        let speed = match kind {
-            PsmSpeedKind::Mach => self.mach,
-            PsmSpeedKind::TrueAirspeed => self.true_airspeed_m_s,
-            PsmSpeedKind::CalibratedAirspeed => self.calibrated_airspeed_m_s,
-            PsmSpeedKind::EquivalentAirspeed => self.equivalent_airspeed_m_s,
         };
         set_speed(&mut state, kind, speed)?;
         Ok(state)
@@ -492,18 +550,13 @@ pub unsafe extern "C" fn psm_evaluate(
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
-        let s = unsafe { input(state, "state") }?.to_core()?;
+        let state = unsafe { input(state, "state") }?;
         // SAFETY: forwarded contract.
         let o = unsafe { input(options, "options") }?.to_core()?;
         let out = output(result, "result")?;
-        // Read the result where evaluate wrote it (no copy of the whole struct).
-        match &evaluate(a, &s, &o) {
-            Ok(r) => {
-                // SAFETY: checked non-NULL and aligned.
-                unsafe { out.write(PsmPointResult::from_core(r, s.mach)) };
-                Ok(())
-            }
-            Err(e) => Err(e.clone().into()),
-        }
+        let (s, r) = state.evaluate(a, &o)?;
+        // SAFETY: checked non-NULL and aligned.
+        unsafe { out.write(PsmPointResult::from_core(&r, s.mach)) };
+        Ok(())
     })
 }

@@ -114,7 +114,9 @@ impl Failure {
 /// The status a core error maps to.
 pub fn status_of(error: &ModelError) -> PsmStatus {
     match error {
-        ModelError::InvalidInput { .. } => PsmStatus::PsmErrOutOfRange,
+        ModelError::InvalidInput { .. } | ModelError::MassOutOfRange { .. } => {
+            PsmStatus::PsmErrOutOfRange
+        }
         ModelError::UnknownAircraft { .. } => PsmStatus::PsmErrUnknownAircraft,
         ModelError::Database { .. } => PsmStatus::PsmErrBadData,
         ModelError::Io { .. } => PsmStatus::PsmErrIo,

@@ -67,7 +67,9 @@ pub fn substeps(step_s: f64, max_substep_s: f64) -> u32 {
 /// The `model_status` code of an evaluation error.
 pub fn error_code(error: &ModelError) -> i32 {
     match error {
-        ModelError::InvalidInput { .. } => MODEL_STATUS_INVALID_INPUT,
+        ModelError::InvalidInput { .. } | ModelError::MassOutOfRange { .. } => {
+            MODEL_STATUS_INVALID_INPUT
+        }
         ModelError::NoSolution { .. } => MODEL_STATUS_NO_SOLUTION,
         _ => MODEL_STATUS_OTHER_ERROR,
     }

@@ -1,0 +1,336 @@
+//! The vocabulary of one flight point: the state (Section 6's inputs), the options the
+//! paper leaves open, the result, and the checks that turn a state into a
+//! [`CheckedPoint`], the only thing the equations (`performance`) accept.
+
+use crate::aerodynamics::DragPolar;
+use crate::aircraft::Aircraft;
+use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
+use crate::constants::*;
+use crate::engine::Efficiency;
+use crate::error::ModelError;
+use crate::flags::ModelFlags;
+use crate::gravity::vertical_acceleration_m_s2;
+use crate::ranges;
+use serde::{Deserialize, Serialize};
+
+/// How the air temperature of a point is given.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum AirTemperature {
+    /// The ISA temperature at the flight level.
+    #[default]
+    Isa,
+    /// ISA plus a deviation, K.
+    IsaDeviation(f64),
+    /// A measured or forecast static air temperature, K.
+    Kelvin(f64),
+}
+
+impl AirTemperature {
+    /// The static air temperature at a flight level, K.
+    #[inline]
+    pub fn at_flight_level(self, flight_level: f64) -> f64 {
+        match self {
+            AirTemperature::Isa => isa_temperature_k(flight_level),
+            AirTemperature::IsaDeviation(d) => isa_temperature_k(flight_level) + d,
+            AirTemperature::Kelvin(t) => t,
+        }
+    }
+}
+
+/// Ground speed and track, for the Eötvös term of Eq. (7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GroundTrack {
+    pub groundspeed_m_s: f64,
+    /// Ground track β_t from true North, degrees.
+    pub track_deg: f64,
+}
+
+/// The state of the aircraft at one instant: everything Section 6 lists as input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FlightState {
+    /// Instantaneous total aircraft mass m, kg.
+    pub mass_kg: f64,
+    /// Flight Mach number M∞.
+    pub mach: f64,
+    /// Flight level FL (pressure altitude in hundreds of feet).
+    pub flight_level: f64,
+    /// Static air temperature.
+    pub temperature: AirTemperature,
+    /// True (geometric) rate of climb dh/dt, m/s (negative in descent).
+    pub rate_of_climb_m_s: f64,
+    /// Rate of change of true airspeed dV∞/dt, m/s².
+    pub true_airspeed_rate_m_s2: f64,
+    /// Tail-wind component V_tw along the heading, Eq. (12), m/s.
+    pub tailwind_m_s: f64,
+    /// Rate of change of the tail-wind component dV_w/dt, m/s² (Eq. 13).
+    pub tailwind_rate_m_s2: f64,
+    /// Geodetic latitude, degrees; `None` uses the constant (g_SL)_ISA.
+    pub latitude_deg: Option<f64>,
+    /// Ground speed and track for the Eötvös correction (used with a latitude).
+    pub ground_track: Option<GroundTrack>,
+}
+
+impl FlightState {
+    /// Steady, level, still-air flight in ISA with constant g.
+    pub fn steady(mass_kg: f64, mach: f64, flight_level: f64) -> Self {
+        FlightState {
+            mass_kg,
+            mach,
+            flight_level,
+            temperature: AirTemperature::Isa,
+            rate_of_climb_m_s: 0.0,
+            true_airspeed_rate_m_s2: 0.0,
+            tailwind_m_s: 0.0,
+            tailwind_rate_m_s2: 0.0,
+            latitude_deg: None,
+            ground_track: None,
+        }
+    }
+}
+
+/// Choices the paper leaves open, with the defaults an aerodynamicist would pick.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ModelOptions {
+    /// In-service multiplier on η_o, Eq. (66) (default 0.975: 2.5 % deterioration).
+    pub deterioration_factor: f64,
+    /// Lower calorific value of the fuel, J/kg (default 43.13 MJ/kg, Jet A-1).
+    pub lower_calorific_value_j_kg: f64,
+    /// Raise the fuel flow to flight idle when descending (Section 7). Default true.
+    pub flight_idle_floor: bool,
+    /// Ignore the latitude and use g = (g_SL)_ISA everywhere. Default false.
+    pub constant_gravity: bool,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            deterioration_factor: DEFAULT_DETERIORATION_FACTOR,
+            lower_calorific_value_j_kg: LCV_JET_A1_J_KG,
+            flight_idle_floor: true,
+            constant_gravity: false,
+        }
+    }
+}
+
+impl ModelOptions {
+    /// Checks the option values (each names itself in the error).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        ranges::DETERIORATION_FACTOR.check(self.deterioration_factor)?;
+        ranges::LOWER_CALORIFIC_VALUE_J_KG.check(self.lower_calorific_value_j_kg)?;
+        Ok(())
+    }
+}
+
+/// Everything computed at one point (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PointResult {
+    /// Static pressure p∞ from the flight level, Pa.
+    pub static_pressure_pa: f64,
+    /// Static air temperature T∞, K.
+    pub air_temperature_k: f64,
+    /// Air density ρ∞, kg/m³.
+    pub density_kg_m3: f64,
+    /// Speed of sound a∞, m/s.
+    pub speed_of_sound_m_s: f64,
+    /// Dynamic viscosity μ∞, Pa·s.
+    pub dynamic_viscosity_pa_s: f64,
+    /// True airspeed V∞, m/s.
+    pub true_airspeed_m_s: f64,
+    /// Net vertical acceleration g_n used in Eqs (8)–(9), m/s².
+    pub gravity_m_s2: f64,
+    /// Climb gradient θ, rad (Eq. 4).
+    pub climb_angle_rad: f64,
+    /// Aircraft Reynolds number R^ac, Eq. (34).
+    pub reynolds_number: f64,
+    /// Drag polar quantities, Eqs (32)–(45).
+    pub polar: DragPolar,
+    /// Lift coefficient C_L, Eqs (9) and (16).
+    pub lift_coefficient: f64,
+    /// Drag coefficient Cd, Eq. (39).
+    pub drag_coefficient: f64,
+    /// Lift-to-drag ratio, Eq. (45).
+    pub lift_to_drag: f64,
+    /// Total required net thrust n·F_n, Eq. (13), N.
+    pub thrust_n: f64,
+    /// Total thrust coefficient C_T, Eq. (17).
+    pub thrust_coefficient: f64,
+    /// Engine efficiency quantities, Eqs (22)–(29).
+    pub efficiency: Efficiency,
+    /// η_o before deterioration (Eq. 24 or C1; consistent with Eq. 1 at flight idle).
+    pub overall_efficiency: f64,
+    /// In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
+    pub overall_efficiency_in_service: f64,
+    /// Total fuel mass flow ṁ_f, Eq. (19) (or flight idle), kg/s.
+    pub fuel_flow_kg_s: f64,
+    /// Flight-idle fuel flow at this flight level, Eq. (65), kg/s.
+    pub flight_idle_fuel_flow_kg_s: f64,
+    /// True when the fuel flow was set to flight idle.
+    pub flight_idle: bool,
+    /// Out-of-model conditions.
+    pub flags: ModelFlags,
+    /// Iterations of the mass-loss term of Eq. (13).
+    pub iterations: u32,
+}
+
+/// Checks one flight state; every error names the field, the value and the range
+/// (`ranges`), the first failing field in the order of the struct.
+pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
+    validated_temperature_k(state).map(|_| ())
+}
+
+/// `validate_state`, returning the static air temperature it resolved, K.
+#[inline]
+fn validated_temperature_k(state: &FlightState) -> Result<f64, ModelError> {
+    ranges::MASS_KG.check(state.mass_kg)?;
+    ranges::MACH.check(state.mach)?;
+    ranges::FLIGHT_LEVEL.check(state.flight_level)?;
+    match state.temperature {
+        AirTemperature::Isa => {}
+        AirTemperature::IsaDeviation(d) => {
+            ranges::ISA_DEVIATION_K.check(d)?;
+        }
+        AirTemperature::Kelvin(t) => {
+            ranges::AIR_TEMPERATURE_K.check(t)?;
+        }
+    }
+    let t = state.temperature.at_flight_level(state.flight_level);
+    ranges::AIR_TEMPERATURE_K.check(t)?;
+    ranges::RATE_OF_CLIMB_M_S.check(state.rate_of_climb_m_s)?;
+    ranges::TRUE_AIRSPEED_RATE_M_S2.check(state.true_airspeed_rate_m_s2)?;
+    ranges::TAILWIND_M_S.check(state.tailwind_m_s)?;
+    ranges::TAILWIND_RATE_M_S2.check(state.tailwind_rate_m_s2)?;
+    if let Some(lat) = state.latitude_deg {
+        ranges::LATITUDE_DEG.check(lat)?;
+    }
+    if let Some(g) = state.ground_track {
+        ranges::GROUNDSPEED_M_S.check(g.groundspeed_m_s)?;
+        ranges::TRACK_DEG.check(g.track_deg)?;
+    }
+    Ok(t)
+}
+
+/// A flight state that passed [`check_point`], with what the checks computed: the air
+/// temperature, speed of sound and true airspeed (Eq. B4) and the net vertical
+/// acceleration g_n of Eqs (8)–(9). The equations take only this, so they cannot fail
+/// and nothing is resolved twice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedPoint {
+    state: FlightState,
+    air_temperature_k: f64,
+    speed_of_sound_m_s: f64,
+    true_airspeed_m_s: f64,
+    gravity_m_s2: f64,
+}
+
+impl CheckedPoint {
+    /// The state as given.
+    #[inline]
+    pub fn state(&self) -> &FlightState {
+        &self.state
+    }
+    /// Static air temperature T∞, K.
+    #[inline]
+    pub fn air_temperature_k(&self) -> f64 {
+        self.air_temperature_k
+    }
+    /// Speed of sound a∞, m/s.
+    #[inline]
+    pub fn speed_of_sound_m_s(&self) -> f64 {
+        self.speed_of_sound_m_s
+    }
+    /// True airspeed V∞ = M a∞, m/s.
+    #[inline]
+    pub fn true_airspeed_m_s(&self) -> f64 {
+        self.true_airspeed_m_s
+    }
+    /// Net vertical acceleration g_n, m/s² (depends on `ModelOptions::constant_gravity`).
+    #[inline]
+    pub fn gravity_m_s2(&self) -> f64 {
+        self.gravity_m_s2
+    }
+
+    /// The same point at another mass, checked against the type's range (the rest of
+    /// the state, and all it resolved, stays valid).
+    pub fn with_mass(&self, aircraft: &Aircraft, mass_kg: f64) -> Result<CheckedPoint, ModelError> {
+        ranges::MASS_KG.check(mass_kg)?;
+        aircraft.check_mass(mass_kg)?;
+        let mut p = *self;
+        p.state.mass_kg = mass_kg;
+        Ok(p)
+    }
+
+    /// A point whose checks were done lane by lane (`batch`); the caller guarantees that
+    /// `check_point` accepts `state` and gives these values.
+    #[inline(always)]
+    pub(crate) fn from_parts(
+        state: FlightState,
+        air_temperature_k: f64,
+        speed_of_sound_m_s: f64,
+        true_airspeed_m_s: f64,
+        gravity_m_s2: f64,
+    ) -> CheckedPoint {
+        CheckedPoint {
+            state,
+            air_temperature_k,
+            speed_of_sound_m_s,
+            true_airspeed_m_s,
+            gravity_m_s2,
+        }
+    }
+}
+
+/// The largest |sin θ| of Eq. (4) accepted: climb angles below 30°.
+pub const MAX_SIN_CLIMB_ANGLE: f64 = 0.5;
+
+/// Checks a state for the point model: every field in range (`validate_state`), the
+/// mass within the type's range, and the climb angle of Eq. (4) below 30°; resolves T,
+/// a, V and g_n on the way.
+#[inline]
+pub fn check_point(
+    aircraft: &Aircraft,
+    state: &FlightState,
+    options: &ModelOptions,
+) -> Result<CheckedPoint, ModelError> {
+    let t = validated_temperature_k(state)?;
+    aircraft.check_mass(state.mass_kg)?;
+    let a = speed_of_sound_m_s(t);
+    let v = state.mach * a;
+    if !climb_angle_accepted(state.rate_of_climb_m_s, v) {
+        return Err(climb_angle_error(state.rate_of_climb_m_s));
+    }
+    Ok(CheckedPoint {
+        state: *state,
+        air_temperature_k: t,
+        speed_of_sound_m_s: a,
+        true_airspeed_m_s: v,
+        gravity_m_s2: gravity_for(state, options),
+    })
+}
+
+/// Whether a rate of climb at a true airspeed gives a climb angle below 30° (Eq. 4).
+#[inline(always)]
+pub(crate) fn climb_angle_accepted(rate_of_climb_m_s: f64, true_airspeed_m_s: f64) -> bool {
+    (rate_of_climb_m_s / true_airspeed_m_s).abs() < MAX_SIN_CLIMB_ANGLE
+}
+
+#[cold]
+pub(crate) fn climb_angle_error(rate_of_climb_m_s: f64) -> ModelError {
+    ModelError::InvalidInput {
+        field: "rate_of_climb_m_s",
+        value: rate_of_climb_m_s,
+        allowed: "|rate of climb| below half the true airspeed (climb angle < 30 deg)",
+    }
+}
+
+/// The net vertical acceleration g_n of Eqs (8)–(9) for a state: the constant
+/// (g_SL)_ISA without a latitude or with `constant_gravity`, else the local value.
+#[inline]
+pub(crate) fn gravity_for(state: &FlightState, options: &ModelOptions) -> f64 {
+    match (state.latitude_deg, options.constant_gravity) {
+        (Some(lat), false) => {
+            let track = state.ground_track.map(|g| (g.groundspeed_m_s, g.track_deg));
+            vertical_acceleration_m_s2(lat, state.flight_level, track)
+        }
+        _ => G_ISA_M_S2,
+    }
+}
