@@ -55,3 +55,53 @@ fn huge_and_tiny_values_checked_by_the_c_abi_are_short_too() {
         &["static_pressure_pa = 123456.5 is"],
     );
 }
+
+#[test]
+fn a_mass_outside_the_types_range_names_the_type_its_mtom_and_the_range_in_kg() {
+    // Issue 11: "mass_kg = 19999.999999999996 is invalid (allowed: 0.2 to 1.5 times the
+    // type's MTOM)" left the caller to look up the MTOM. The bounds are shown in whole
+    // kg, rounded inwards, so that every mass in the range shown is accepted.
+    let core = psmodel::AircraftDatabase::embedded().get("A320").unwrap();
+    let (min, max) = ((0.2 * core.mtom_kg).ceil(), (1.5 * core.mtom_kg).floor());
+    let mtom = core.mtom_kg.round();
+    let expected = format!(
+        "mass_kg = 12345.678 is invalid (allowed for the A320: {min} to {max} kg, \
+         0.2 to 1.5 times its MTOM of {mtom} kg)"
+    );
+    let h = aircraft("A320");
+    let o = psm_options_default();
+    for mass_kg in [12_345.678, 1.6 * core.mtom_kg] {
+        let s = PsmFlightState {
+            mass_kg,
+            ..cruise()
+        };
+        let mut r = PsmPointResult::default();
+        // SAFETY: valid handle, state, options and result.
+        let st = unsafe { psm_evaluate(h, &s, &o, &mut r) };
+        assert_failed(
+            st,
+            PsmStatus::PsmErrOutOfRange,
+            &["A320", "kg", &format!("{mtom} kg")],
+        );
+        if mass_kg < 2e4 {
+            assert_eq!(message(), format!("psm_evaluate: {expected}"));
+        }
+    }
+    // The range shown is inside the accepted one (an A320: MTOM 73.5–78 t).
+    assert!(min >= 0.2 * core.mtom_kg && max <= 1.5 * core.mtom_kg);
+    assert!((14_000.0..16_000.0).contains(&min) && (105_000.0..120_000.0).contains(&max));
+    for mass_kg in [min, max] {
+        let s = PsmFlightState {
+            mass_kg,
+            ..cruise()
+        };
+        let mut r = PsmPointResult::default();
+        // SAFETY: as above.
+        assert_eq!(
+            unsafe { psm_evaluate(h, &s, &o, &mut r) },
+            PsmStatus::PsmOk,
+            "{mass_kg}"
+        );
+    }
+    free(h);
+}
