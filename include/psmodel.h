@@ -1714,6 +1714,23 @@ PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
                              const struct PsmBatchOutput *output);
 
 /**
+ * `psm_evaluate_batch` on several threads: the rows are split into `threads`
+ * contiguous parts (0: one per available core; fewer when a part would have fewer
+ * than 4096 rows), each evaluated on its own thread, which returns before this call
+ * does. Statuses, outputs and the returned status and message are those of
+ * `psm_evaluate_batch`, bit for bit, for any number of threads.
+ *
+ * # Safety
+ * As for `psm_evaluate_batch`.
+ */
+PsmStatus psm_evaluate_batch_parallel(const struct PsmAircraft *aircraft,
+                                      const struct PsmOptions *options,
+                                      size_t count,
+                                      const struct PsmBatchInput *input,
+                                      const struct PsmBatchOutput *output,
+                                      size_t threads);
+
+/**
  * Evaluates `count` points given as an array of `PsmFlightState` into an array of
  * `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
  * fail get NaN in every double field and 0 in every integer field. Returns as

@@ -69,26 +69,79 @@ where
     R::Error: From<ModelError>,
 {
     options.validate()?;
-    #[cfg(target_arch = "x86_64")]
-    {
-        let avx2 = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
-        if avx2
-            && std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl")
+    match SimdCopy::selected() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `selected` picks a copy only when the processor has its features.
+        SimdCopy::Avx512 => unsafe { evaluate_rows_avx512(aircraft, options, count, rows) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        SimdCopy::Avx2 => unsafe { evaluate_rows_avx2(aircraft, options, count, rows) },
+        _ => evaluate_rows_portable(aircraft, options, count, rows),
+    }
+    Ok(())
+}
+
+/// The compiled copies of the batch loop, slowest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum SimdCopy {
+    /// Baseline instructions (SSE2 on x86-64).
+    Portable,
+    /// AVX2 and FMA: four f64 per instruction.
+    Avx2,
+    /// AVX-512 (F, DQ, VL) with AVX2 and FMA: eight f64 per instruction.
+    Avx512,
+}
+
+/// The environment variable that caps the copy the batch uses: `portable`, `avx2` or
+/// `avx512` (for benchmarks and tests on a machine that has the faster ones; a copy
+/// the processor lacks is never chosen).
+pub const COPY_ENV: &str = "PSMODEL_SIMD";
+
+impl SimdCopy {
+    /// The copies this processor can run, slowest first.
+    pub fn available() -> Vec<SimdCopy> {
+        let mut copies = vec![SimdCopy::Portable];
+        #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: the processor has the features the copy was compiled for.
-            unsafe { evaluate_rows_avx512(aircraft, options, count, rows) };
-            return Ok(());
+            let avx2 =
+                std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+            if avx2 {
+                copies.push(SimdCopy::Avx2);
+            }
+            if avx2
+                && std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512dq")
+                && std::is_x86_feature_detected!("avx512vl")
+            {
+                copies.push(SimdCopy::Avx512);
+            }
         }
-        if avx2 {
-            // SAFETY: as above.
-            unsafe { evaluate_rows_avx2(aircraft, options, count, rows) };
-            return Ok(());
+        copies
+    }
+
+    /// The copy batches use: the fastest available, capped by `PSMODEL_SIMD` (read
+    /// once per process).
+    pub fn selected() -> SimdCopy {
+        static SELECTED: std::sync::OnceLock<SimdCopy> = std::sync::OnceLock::new();
+        *SELECTED.get_or_init(|| {
+            let best = *SimdCopy::available().last().unwrap_or(&SimdCopy::Portable);
+            let cap = match std::env::var(COPY_ENV).as_deref() {
+                Ok("portable") => SimdCopy::Portable,
+                Ok("avx2") => SimdCopy::Avx2,
+                _ => SimdCopy::Avx512,
+            };
+            best.min(cap)
+        })
+    }
+
+    /// The copy's name as `PSMODEL_SIMD` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdCopy::Portable => "portable",
+            SimdCopy::Avx2 => "avx2",
+            SimdCopy::Avx512 => "avx512",
         }
     }
-    evaluate_rows_portable(aircraft, options, count, rows);
-    Ok(())
 }
 
 /// Declares a copy of `evaluate_rows_portable` compiled for the given target features.
@@ -226,6 +279,47 @@ pub fn evaluate_batch(
         states.len(),
         &mut Slices { states, results },
     )
+}
+
+/// `evaluate_batch` on several threads: the rows are split into `threads` contiguous
+/// parts (0: one per available core; fewer when the parts would be small), each
+/// evaluated by `evaluate_batch` on its own scoped thread. The results are those of
+/// `evaluate_batch`, bit for bit, whatever the number of threads.
+pub fn evaluate_batch_parallel(
+    aircraft: &Aircraft,
+    states: &[FlightState],
+    options: &ModelOptions,
+    results: &mut [Result<PointResult, ModelError>],
+    threads: usize,
+) -> Result<(), ModelError> {
+    if results.len() != states.len() {
+        return evaluate_batch(aircraft, states, options, results);
+    }
+    options.validate()?;
+    let parts = thread_count(threads, states.len());
+    if parts <= 1 {
+        return evaluate_batch(aircraft, states, options, results);
+    }
+    let per_part = states.len().div_ceil(parts);
+    std::thread::scope(|scope| {
+        for (states, results) in states.chunks(per_part).zip(results.chunks_mut(per_part)) {
+            scope.spawn(move || evaluate_batch(aircraft, states, options, results));
+        }
+    });
+    Ok(())
+}
+
+/// Rows below which a part is not worth a thread of its own (~0.1 ms of work).
+pub const MIN_ROWS_PER_THREAD: usize = 4096;
+
+/// The threads to use for `rows` rows when `requested` (0: the available cores).
+pub fn thread_count(requested: usize, rows: usize) -> usize {
+    let wanted = if requested == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        requested
+    };
+    wanted.min(rows.div_ceil(MIN_ROWS_PER_THREAD)).max(1)
 }
 
 #[cfg(test)]
@@ -390,6 +484,27 @@ mod tests {
         copies_run.dedup();
         // Shown with --nocapture: which copies this machine could check.
         println!("compiled copies checked: {}", copies_run.join(", "));
+    }
+
+    #[test]
+    fn the_parallel_batch_gives_the_serial_batchs_bits_on_any_number_of_threads() {
+        let options = ModelOptions::default();
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        // Enough rows for several threads, with the invalid rows of `states`.
+        let states: Vec<FlightState> = (0..40).flat_map(|_| states("A320")).collect();
+        assert!(states.len() > 2 * MIN_ROWS_PER_THREAD);
+        let mut serial = vec![Ok(PointResult::default()); states.len()];
+        evaluate_batch(a, &states, &options, &mut serial).unwrap();
+        let text = |r: &[Result<PointResult, ModelError>]| format!("{r:?}");
+        for threads in [0, 1, 2, 3, 7] {
+            let mut parallel = vec![Ok(PointResult::default()); states.len()];
+            evaluate_batch_parallel(a, &states, &options, &mut parallel, threads).unwrap();
+            assert_eq!(text(&parallel), text(&serial), "{threads} threads");
+        }
+        assert_eq!(thread_count(2, 10), 1);
+        assert_eq!(thread_count(2, 3 * MIN_ROWS_PER_THREAD), 2);
+        let mut short = vec![Ok(PointResult::default()); 1];
+        assert!(evaluate_batch_parallel(a, &states, &options, &mut short, 2).is_err());
     }
 
     #[test]

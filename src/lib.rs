@@ -37,7 +37,7 @@ pub mod trajectory;
 
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
 pub use atmosphere::Atmosphere;
-pub use batch::evaluate_batch;
+pub use batch::{evaluate_batch, evaluate_batch_parallel};
 pub use error::ModelError;
 pub use flags::{LimitFlags, ModelFlags};
 pub use performance::evaluate;

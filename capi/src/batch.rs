@@ -20,6 +20,7 @@ use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
 use psmodel::error::ModelError;
 use psmodel::lanes::{PointLanes, LANES};
 use psmodel::limits::check_state;
+use psmodel::point::ModelOptions;
 use psmodel::point::{AirTemperature, FlightState, GroundTrack};
 
 /// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
@@ -355,12 +356,15 @@ impl InputColumns {
 struct RowFailures {
     count: usize,
     first: Option<String>,
+    /// The caller's number of row 0 (a part of `psm_evaluate_batch_parallel`).
+    first_row: usize,
 }
 
 impl RowFailures {
     fn add(&mut self, row: usize, failure: &Failure) {
         self.count += 1;
         if self.first.is_none() {
+            let row = self.first_row + row;
             self.first = Some(format!("row {row}: {}", failure.message));
         }
     }
@@ -407,24 +411,205 @@ pub unsafe extern "C" fn psm_evaluate_batch(
         let inp = unsafe { super::args::input(input, "input") }?;
         // SAFETY: forwarded contract.
         let out = unsafe { super::args::input(output, "output") }?;
-        let columns = InputColumns::new(inp, count)?;
-        let status = array_mut(out.status, count, "output->status")?;
-        let limit_flags = optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
-        let relaxed = flag(inp.relaxed_limits, "input->relaxed_limits")?;
-        let wanted = Columns::new(out, count)?;
-        let mut rows = ColumnRows {
-            aircraft: a,
-            columns,
-            wanted,
-            status,
-            limit_flags,
-            relaxed,
-            failures: RowFailures::default(),
-        };
-        evaluate_rows(a, &o, count, &mut rows)?;
-        rows.failures.finish(count)
+        let failures = evaluate_columns(a, &o, count, inp, out, 0)?;
+        failures.finish(count)
     })
 }
+
+/// `psm_evaluate_batch`'s work for rows `0..count` of the columns, whose rows are rows
+/// `first_row..` of the caller's (for the messages).
+fn evaluate_columns(
+    a: &Aircraft,
+    o: &ModelOptions,
+    count: usize,
+    inp: &PsmBatchInput,
+    out: &PsmBatchOutput,
+    first_row: usize,
+) -> Result<RowFailures, Failure> {
+    let columns = InputColumns::new(inp, count)?;
+    let status = array_mut(out.status, count, "output->status")?;
+    let limit_flags = optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
+    let relaxed = flag(inp.relaxed_limits, "input->relaxed_limits")?;
+    let wanted = Columns::new(out, count)?;
+    let mut rows = ColumnRows {
+        aircraft: a,
+        columns,
+        wanted,
+        status,
+        limit_flags,
+        relaxed,
+        failures: RowFailures {
+            first_row,
+            ..RowFailures::default()
+        },
+    };
+    evaluate_rows(a, o, count, &mut rows)?;
+    Ok(rows.failures)
+}
+
+/// `psm_evaluate_batch` on several threads: the rows are split into `threads`
+/// contiguous parts (0: one per available core; fewer when a part would have fewer
+/// than 4096 rows), each evaluated on its own thread, which returns before this call
+/// does. Statuses, outputs and the returned status and message are those of
+/// `psm_evaluate_batch`, bit for bit, for any number of threads.
+///
+/// # Safety
+/// As for `psm_evaluate_batch`.
+#[no_mangle]
+pub unsafe extern "C" fn psm_evaluate_batch_parallel(
+    aircraft: *const PsmAircraft,
+    options: *const PsmOptions,
+    count: usize,
+    input: *const PsmBatchInput,
+    output: *const PsmBatchOutput,
+    threads: usize,
+) -> PsmStatus {
+    guard("psm_evaluate_batch_parallel", || {
+        // SAFETY: forwarded contract.
+        let a = unsafe { handle(aircraft) }?;
+        // SAFETY: forwarded contract.
+        let o = unsafe { super::args::input(options, "options") }?.to_core_checked()?;
+        // SAFETY: forwarded contract.
+        let inp = unsafe { super::args::input(input, "input") }?;
+        // SAFETY: forwarded contract.
+        let out = unsafe { super::args::input(output, "output") }?;
+        // Every argument checked once for the whole range, before any thread starts.
+        InputColumns::new(inp, count)?;
+        array_mut(out.status, count, "output->status")?;
+        optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
+        flag(inp.relaxed_limits, "input->relaxed_limits")?;
+        Columns::new(out, count)?;
+        let parts = psmodel::batch::thread_count(threads, count);
+        if parts <= 1 {
+            return evaluate_columns(a, &o, count, inp, out, 0)?.finish(count);
+        }
+        let per_part = count.div_ceil(parts);
+        let results: Vec<Result<RowFailures, Failure>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..count)
+                .step_by(per_part)
+                .map(|start| {
+                    let part = Part {
+                        // SAFETY: start < count, within every column.
+                        input: unsafe { inp.shifted(start) },
+                        // SAFETY: as above.
+                        output: unsafe { out.shifted(start) },
+                        start,
+                        len: per_part.min(count - start),
+                    };
+                    let o = &o;
+                    scope.spawn(move || {
+                        let part = part;
+                        evaluate_columns(a, o, part.len, &part.input, &part.output, part.start)
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+                .collect()
+        });
+        let mut all = RowFailures::default();
+        for part in results {
+            let part = part?;
+            all.count += part.count;
+            if all.first.is_none() {
+                all.first = part.first;
+            }
+        }
+        all.finish(count)
+    })
+}
+
+/// One thread's rows of `psm_evaluate_batch_parallel`: the caller's columns from row
+/// `start` on.
+struct Part {
+    input: PsmBatchInput,
+    output: PsmBatchOutput,
+    start: usize,
+    len: usize,
+}
+
+// SAFETY: the parts cover disjoint rows of the caller's columns (inputs only read),
+// and the scope joins every thread before `psm_evaluate_batch_parallel` returns.
+unsafe impl Send for Part {}
+
+/// `p + start` when `p` is not NULL.
+///
+/// # Safety
+/// A non-NULL `p` must point to at least `start` values.
+unsafe fn shift<T>(p: *const T, start: usize) -> *const T {
+    if p.is_null() {
+        p
+    } else {
+        // SAFETY: caller's contract.
+        unsafe { p.add(start) }
+    }
+}
+
+/// `shift` for output columns.
+///
+/// # Safety
+/// As for `shift`.
+unsafe fn shift_mut<T>(p: *mut T, start: usize) -> *mut T {
+    if p.is_null() {
+        p
+    } else {
+        // SAFETY: caller's contract.
+        unsafe { p.add(start) }
+    }
+}
+
+impl PsmBatchInput {
+    /// Every column from row `start` on.
+    ///
+    /// # Safety
+    /// Every non-NULL column must hold at least `start` values.
+    unsafe fn shifted(&self, start: usize) -> PsmBatchInput {
+        // SAFETY: caller's contract, column by column.
+        unsafe {
+            PsmBatchInput {
+                mass_kg: shift(self.mass_kg, start),
+                flight_level: shift(self.flight_level, start),
+                mach: shift(self.mach, start),
+                true_airspeed_m_s: shift(self.true_airspeed_m_s, start),
+                calibrated_airspeed_m_s: shift(self.calibrated_airspeed_m_s, start),
+                equivalent_airspeed_m_s: shift(self.equivalent_airspeed_m_s, start),
+                isa_deviation_k: shift(self.isa_deviation_k, start),
+                air_temperature_k: shift(self.air_temperature_k, start),
+                rate_of_climb_m_s: shift(self.rate_of_climb_m_s, start),
+                true_airspeed_rate_m_s2: shift(self.true_airspeed_rate_m_s2, start),
+                tailwind_m_s: shift(self.tailwind_m_s, start),
+                tailwind_rate_m_s2: shift(self.tailwind_rate_m_s2, start),
+                latitude_deg: shift(self.latitude_deg, start),
+                groundspeed_m_s: shift(self.groundspeed_m_s, start),
+                track_deg: shift(self.track_deg, start),
+                relaxed_limits: self.relaxed_limits,
+            }
+        }
+    }
+}
+
+macro_rules! shifted_output {
+    (; $($ty:ident $name:ident = $value:expr, $lane:expr;)*) => {
+        impl PsmBatchOutput {
+            /// Every column from row `start` on.
+            ///
+            /// # Safety
+            /// Every non-NULL column must have room for at least `start` values.
+            unsafe fn shifted(&self, start: usize) -> PsmBatchOutput {
+                // SAFETY: caller's contract, column by column.
+                unsafe {
+                    PsmBatchOutput {
+                        status: shift_mut(self.status, start),
+                        limit_flags: shift_mut(self.limit_flags, start),
+                        $($name: shift_mut(self.$name, start),)*
+                    }
+                }
+            }
+        }
+    };
+}
+with_result_fields!(shifted_output!());
 
 /// The rows of `psm_evaluate_batch`: read from the input columns, written to the
 /// wanted output columns.

@@ -525,3 +525,63 @@ fn array_of_structs_equals_single_calls() {
     }
     free(h);
 }
+
+#[test]
+fn the_parallel_batch_gives_the_serial_batchs_outputs_status_and_message() {
+    let h = aircraft("A320");
+    let n = 20_000;
+    let mut p = points(n);
+    // Failed rows in several parts: the message must name the first by its row number.
+    for i in [9_000, 9_001, 15_000, 19_999] {
+        p.mass[i] = f64::NAN;
+    }
+    p.fl[12_345] = 900.0;
+    let run = |threads: Option<usize>| {
+        let mut status = vec![u32::MAX; n];
+        let mut fuel = vec![-1.0; n];
+        let mut thrust = vec![-1.0; n];
+        let mut flags = vec![u32::MAX; n];
+        let mut o = empty_output(&mut status);
+        o.fuel_flow_kg_s = fuel.as_mut_ptr();
+        o.thrust_n = thrust.as_mut_ptr();
+        o.model_flags = flags.as_mut_ptr();
+        let inp = input(&p);
+        let opts = psm_options_default();
+        // SAFETY: every column holds n values.
+        let st = unsafe {
+            match threads {
+                None => psm_evaluate_batch(h, &opts, n, &inp, &o),
+                Some(t) => psm_evaluate_batch_parallel(h, &opts, n, &inp, &o, t),
+            }
+        };
+        let m = message();
+        let bits: Vec<u64> = fuel.iter().chain(&thrust).map(|x| x.to_bits()).collect();
+        (
+            st,
+            m.replace("psm_evaluate_batch_parallel", "psm_evaluate_batch"),
+            status,
+            bits,
+            flags,
+        )
+    };
+    let serial = run(None);
+    assert_eq!(serial.0, PsmStatus::PsmErrRowsFailed);
+    assert!(
+        serial.1.contains("5 of 20000 rows failed; first: row 9000"),
+        "{}",
+        serial.1
+    );
+    for threads in [0, 1, 2, 3, 8] {
+        assert!(run(Some(threads)) == serial, "{threads} threads");
+    }
+    // A bad argument is reported before any thread starts, and nothing is written.
+    let mut status = vec![u32::MAX; n];
+    let o = empty_output(&mut status);
+    let mut inp = input(&p);
+    inp.mass_kg = null();
+    // SAFETY: the NULL column is the error under test.
+    let st = unsafe { psm_evaluate_batch_parallel(h, &psm_options_default(), n, &inp, &o, 2) };
+    assert_eq!(st, PsmStatus::PsmErrNullPointer, "{}", message());
+    assert!(status.iter().all(|&s| s == u32::MAX));
+    free(h);
+}
