@@ -258,25 +258,6 @@ impl CheckedPoint {
         p.state.mass_kg = mass_kg;
         Ok(p)
     }
-
-    /// A point whose checks were done lane by lane (`batch`); the caller guarantees that
-    /// `check_point` accepts `state` and gives these values.
-    #[inline(always)]
-    pub(crate) fn from_parts(
-        state: FlightState,
-        air_temperature_k: f64,
-        speed_of_sound_m_s: f64,
-        true_airspeed_m_s: f64,
-        gravity_m_s2: f64,
-    ) -> CheckedPoint {
-        CheckedPoint {
-            state,
-            air_temperature_k,
-            speed_of_sound_m_s,
-            true_airspeed_m_s,
-            gravity_m_s2,
-        }
-    }
 }
 
 /// The largest |sin θ| of Eq. (4) accepted: climb angles below 30°.

@@ -5,6 +5,8 @@
 //! `status`.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
+
+mod fast;
 use psmodel::{evaluate, AirTemperature, AircraftDatabase, FlightState, ModelOptions, PointResult};
 use std::io::{Read, Write};
 use std::path::PathBuf;
@@ -66,43 +68,69 @@ pub fn run(args: &Args) -> Result<(), String> {
 }
 
 /// Streams `input` to `output`; returns (rows, rows ok).
+///
+/// Plain lines (no quotes, no lone carriage return, valid UTF-8) are read in blocks of
+/// about a mebibyte without the CSV reader, evaluated through the batch kernel and
+/// written with a shortest-round-trip formatter, on every core for a large input; from
+/// the first block that is not plain on, the CSV reader takes over (positions in its
+/// messages continued), so the output is the same bytes either way.
 pub fn process(
     db: &AircraftDatabase,
     options: &ModelOptions,
     input: impl Read,
     output: impl Write,
 ) -> Result<(usize, usize), String> {
+    fast::process(db, options, input, output)
+}
+
+/// `process` with the CSV reader for every row (the reference the fast path is tested
+/// against).
+#[cfg(test)]
+pub fn process_records(
+    db: &AircraftDatabase,
+    options: &ModelOptions,
+    input: impl Read,
+    output: impl Write,
+) -> Result<(usize, usize), String> {
+    process_from(db, options, input, output, None)
+}
+
+/// `process_records`, optionally continuing after a header and `position` (the
+/// header bytes are in `input`; see `fast::process`).
+fn process_from<R: Read>(
+    db: &AircraftDatabase,
+    options: &ModelOptions,
+    input: R,
+    output: impl Write,
+    resume: Option<(csv::Position, usize, usize)>,
+) -> Result<(usize, usize), String> {
     let mut reader = csv::ReaderBuilder::new()
         .flexible(true)
         .trim(csv::Trim::All)
-        .from_reader(input);
+        .from_reader(fast::NoSeek(input));
     let headers = reader
         .headers()
         .map_err(|e| format!("input header: {e}"))?
         .clone();
-    for name in REQUIRED {
-        if !headers.iter().any(|h| h == name) {
-            return Err(format!("input is missing the required column '{name}'"));
-        }
-    }
-    let index = |name: &str| headers.iter().position(|h| h == name);
-    let columns = Columns {
-        aircraft: index("aircraft").unwrap_or(0),
-        mass: index("mass_kg").unwrap_or(0),
-        mach: index("mach").unwrap_or(0),
-        flight_level: index("flight_level").unwrap_or(0),
-        temperature: index("air_temperature_k"),
-        climb: index("rate_of_climb_m_s"),
-        tas_rate: index("tas_rate_m_s2"),
-        latitude: index("latitude_deg"),
-    };
+    let columns = Columns::of(&headers)?;
     let mut writer = csv::WriterBuilder::new().flexible(true).from_writer(output);
-    let mut out_header: Vec<&str> = headers.iter().collect();
-    out_header.extend(OUTPUT_COLUMNS);
-    writer
-        .write_record(&out_header)
-        .map_err(|e| e.to_string())?;
-    let (mut rows, mut ok) = (0, 0);
+    let (mut rows, mut ok) = match resume {
+        None => {
+            let mut out_header: Vec<&str> = headers.iter().collect();
+            out_header.extend(OUTPUT_COLUMNS);
+            writer
+                .write_record(&out_header)
+                .map_err(|e| e.to_string())?;
+            (0, 0)
+        }
+        Some((position, rows, ok)) => {
+            // The header line is read again (above); go on where the fast path stopped.
+            reader
+                .seek_raw(std::io::SeekFrom::Current(0), position)
+                .map_err(|e| format!("input: {e}"))?;
+            (rows, ok)
+        }
+    };
     let width = headers.len();
     for record in reader.records() {
         rows += 1;
@@ -167,9 +195,39 @@ struct Columns {
 }
 
 impl Columns {
+    /// The columns of a header, or the error for a missing required one.
+    fn of(headers: &csv::StringRecord) -> Result<Columns, String> {
+        for name in REQUIRED {
+            if !headers.iter().any(|h| h == name) {
+                return Err(format!("input is missing the required column '{name}'"));
+            }
+        }
+        let index = |name: &str| headers.iter().position(|h| h == name);
+        Ok(Columns {
+            aircraft: index("aircraft").unwrap_or(0),
+            mass: index("mass_kg").unwrap_or(0),
+            mach: index("mach").unwrap_or(0),
+            flight_level: index("flight_level").unwrap_or(0),
+            temperature: index("air_temperature_k"),
+            climb: index("rate_of_climb_m_s"),
+            tas_rate: index("tas_rate_m_s2"),
+            latitude: index("latitude_deg"),
+        })
+    }
+
     fn state(&self, r: &csv::StringRecord) -> Result<(String, FlightState), String> {
+        self.state_of(|i| r.get(i))
+            .map(|(code, s)| (code.to_string(), s))
+    }
+
+    /// The aircraft code and state of a row whose field `i` is `get(i)`.
+    fn state_of<'a>(
+        &self,
+        get: impl Fn(usize) -> Option<&'a str>,
+    ) -> Result<(&'a str, FlightState), String> {
+        let r = &get;
         let required = |i: usize, name: &str| -> Result<f64, String> {
-            let s = r.get(i).unwrap_or("");
+            let s = r(i).unwrap_or("");
             if s.is_empty() {
                 return Err(format!("{name} is empty"));
             }
@@ -177,7 +235,7 @@ impl Columns {
                 .map_err(|_| format!("{name} = '{s}' is not a number"))
         };
         let optional = |i: Option<usize>, name: &str| -> Result<Option<f64>, String> {
-            match i.and_then(|i| r.get(i)).unwrap_or("") {
+            match i.and_then(r).unwrap_or("") {
                 "" => Ok(None),
                 s => s
                     .parse::<f64>()
@@ -185,7 +243,7 @@ impl Columns {
                     .map_err(|_| format!("{name} = '{s}' is not a number")),
             }
         };
-        let code = r.get(self.aircraft).unwrap_or("").to_string();
+        let code = r(self.aircraft).unwrap_or("");
         if code.is_empty() {
             return Err("aircraft is empty".into());
         }
@@ -203,5 +261,74 @@ impl Columns {
             ground_track: None,
         };
         Ok((code, state))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `process` (fast path, then the CSV reader from the first block that is not
+    /// plain) against `process_records` (the CSV reader throughout).
+    fn same_bytes(input: &[u8]) {
+        let db = AircraftDatabase::embedded();
+        let options = ModelOptions::default();
+        let (mut fast, mut slow) = (Vec::new(), Vec::new());
+        let a = process(db, &options, input, &mut fast);
+        let b = process_records(db, &options, input, &mut slow);
+        assert_eq!(a, b);
+        assert!(fast == slow, "outputs differ");
+    }
+
+    fn rows(n: usize, salt: usize) -> String {
+        let mut s = String::new();
+        for i in 0..n {
+            let x = ((i * 7919 + salt) % 1000) as f64 / 1000.0;
+            match i % 97 {
+                0 => s.push_str("A320,abc,0.7,300\n"),
+                1 => s.push('\n'),
+                2 => s.push_str(" B738 , 60000 , 0.7 ,  310 ,\r\n"),
+                3 => s.push_str("A320,60000\n"),
+                4 => s.push_str("XXXX,60000,0.7,300\n"),
+                5 => s.push_str("A320,1e7,0.7,300\n"),
+                _ => s.push_str(&format!(
+                    "A320,{},{},{}\n",
+                    40_000.0 + 40_000.0 * x,
+                    0.3 + 0.5 * x,
+                    400.0 * x
+                )),
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn the_fast_path_writes_the_csv_readers_bytes() {
+        let header = "aircraft,mass_kg,mach,flight_level\n";
+        // Plain throughout, over several blocks (two rounds of two blocks).
+        let plain = format!("{header}{}", rows(200_000, 1));
+        assert!(plain.len() > 3 * fast::BLOCK_BYTES);
+        same_bytes(plain.as_bytes());
+        // A quoted field, then invalid UTF-8, in the third block: the CSV reader takes
+        // over there (its messages name positions counted from the start).
+        let mut late = format!("{header}{}", rows(120_000, 2)).into_bytes();
+        late.extend_from_slice(b"\"A320\",\"60000\",0.7,300\nA320,6\xff0000,0.7,300\n");
+        late.extend_from_slice(rows(1_000, 3).as_bytes());
+        same_bytes(&late);
+        let mut bad_utf8 = format!("{header}{}", rows(120_000, 4)).into_bytes();
+        bad_utf8.extend_from_slice(b"A320,6\xff0000,0.7,300\nA320\r60000,0.7,300\n");
+        bad_utf8.extend_from_slice(rows(1_000, 5).as_bytes());
+        same_bytes(&bad_utf8);
+        // Special headers go to the CSV reader whole; small inputs.
+        for input in [
+            "",
+            "\n",
+            header,
+            "\u{feff}aircraft,mass_kg,mach,flight_level\nA320,60000,0.7,300\n",
+            "\"aircraft\",mass_kg,mach,flight_level\nA320,60000,0.7,300",
+            "aircraft,mass_kg,mach\nA320,60000,0.7\n",
+        ] {
+            same_bytes(input.as_bytes());
+        }
     }
 }
