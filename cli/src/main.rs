@@ -10,6 +10,7 @@ mod common;
 mod envelope;
 mod flight;
 mod limits;
+mod number;
 mod plot;
 mod point;
 

@@ -3,6 +3,7 @@
 //! the CSV reader and writer give (tested against `process_records`).
 
 use super::{process_from, Columns, OUTPUT_COLUMNS};
+use crate::number::write_f64;
 use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
 use psmodel::{Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions};
 use std::io::{BufRead, BufReader, Cursor, Read, Write};
@@ -109,6 +110,7 @@ pub fn process(
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut blocks: Vec<Vec<u8>> = (0..threads).map(|_| Vec::new()).collect();
     let mut outs: Vec<Vec<u8>> = (0..threads).map(|_| Vec::new()).collect();
+    let mut scratch: Vec<Scratch> = (0..threads).map(|_| Scratch::default()).collect();
     let mut total = Counts::default();
     let mut byte = header.len() as u64;
     loop {
@@ -128,11 +130,16 @@ pub fn process(
         }
         let plain_blocks = stop_at.unwrap_or(filled);
         let counts: Vec<Counts> = std::thread::scope(|scope| {
-            let work = blocks[..plain_blocks].iter().zip(outs.iter_mut());
+            let work = blocks[..plain_blocks]
+                .iter()
+                .zip(outs.iter_mut())
+                .zip(scratch.iter_mut());
             let handles: Vec<_> = work
-                .map(|(block, out)| {
+                .map(|((block, out), scratch)| {
                     let columns = &columns;
-                    scope.spawn(move || evaluate_block(db, options, columns, width, block, out))
+                    scope.spawn(move || {
+                        evaluate_block(db, options, columns, width, block, out, scratch)
+                    })
                 })
                 .collect();
             handles
@@ -178,7 +185,7 @@ pub fn process(
 /// two), or the row's error message.
 struct Written<'a> {
     states: &'a [FlightState],
-    values: Vec<Result<([f64; 7], bool), String>>,
+    values: &'a mut Vec<Result<([f64; 7], bool), String>>,
     /// Index in `values` of `states[0]`.
     offset: usize,
 }
@@ -221,6 +228,18 @@ struct Row {
     outcome: Result<usize, String>,
 }
 
+/// The work space of one thread, kept from block to block (no allocation per block).
+#[derive(Default)]
+pub(super) struct Scratch {
+    /// Byte ranges of the trimmed fields in the block.
+    fields: Vec<(usize, usize)>,
+    rows: Vec<Row>,
+    states: Vec<FlightState>,
+    /// The address of each state's aircraft (in the database of the call).
+    aircraft: Vec<usize>,
+    values: Vec<Result<([f64; 7], bool), String>>,
+}
+
 /// Evaluates the plain lines of `block` into `out`; returns the rows, the rows ok and
 /// the lines (line feeds) read.
 fn evaluate_block(
@@ -230,6 +249,7 @@ fn evaluate_block(
     width: usize,
     block: &[u8],
     out: &mut Vec<u8>,
+    scratch: &mut Scratch,
 ) -> Counts {
     out.clear();
     // `plain` checked the block is UTF-8.
@@ -238,11 +258,20 @@ fn evaluate_block(
         lines: block.iter().filter(|&&b| b == b'\n').count() as u64,
         ..Counts::default()
     };
-    let mut fields: Vec<&str> = Vec::new();
-    let mut rows: Vec<Row> = Vec::new();
-    let mut states: Vec<FlightState> = Vec::new();
-    let mut aircraft: Vec<*const Aircraft> = Vec::new();
+    let Scratch {
+        fields,
+        rows,
+        states,
+        aircraft,
+        values,
+    } = scratch;
+    fields.clear();
+    rows.clear();
+    states.clear();
+    aircraft.clear();
     let mut last: Option<(&str, &Aircraft)> = None;
+    let base = text.as_ptr() as usize;
+    let field = |range: &(usize, usize)| &text[range.0..range.1];
     for line in text.split_terminator('\n') {
         let line = line.strip_suffix('\r').unwrap_or(line);
         if line.is_empty() {
@@ -250,13 +279,17 @@ fn evaluate_block(
             continue;
         }
         let start = fields.len();
-        fields.extend(line.split(',').map(str::trim));
+        fields.extend(line.split(',').map(|f| {
+            let f = f.trim();
+            let at = f.as_ptr() as usize - base;
+            (at, at + f.len())
+        }));
         let row = &fields[start..];
         let outcome = if row.len() != width {
             Err(format!("row has {} fields, header has {width}", row.len()))
         } else {
             columns
-                .state_of(|i| row.get(i).copied())
+                .state_of(|i| row.get(i).map(field))
                 .and_then(|(code, state)| {
                     let ac = match last {
                         Some((c, a)) if c == code => a,
@@ -267,7 +300,7 @@ fn evaluate_block(
                         }
                     };
                     states.push(state);
-                    aircraft.push(ac);
+                    aircraft.push(ac as *const Aircraft as usize);
                     Ok(states.len() - 1)
                 })
         };
@@ -278,30 +311,33 @@ fn evaluate_block(
     }
     // The states in runs of one aircraft through the batch kernel (the numbers and
     // messages of `evaluate`, bit for bit).
+    values.clear();
+    values.resize(states.len(), Ok(([0.0; 7], false)));
     let mut results = Written {
         states: &[],
-        values: vec![Ok(([0.0; 7], false)); states.len()],
+        values,
         offset: 0,
     };
     let mut i = 0;
     while i < states.len() {
         let mut j = i + 1;
-        while j < states.len() && std::ptr::eq(aircraft[j], aircraft[i]) {
+        while j < states.len() && aircraft[j] == aircraft[i] {
             j += 1;
         }
-        // SAFETY: the pointers come from `db`, borrowed for this whole function.
-        let ac = unsafe { &*aircraft[i] };
+        // SAFETY: the address is that of an aircraft of `db`, borrowed for this whole
+        // function.
+        let ac = unsafe { &*(aircraft[i] as *const Aircraft) };
         results.states = &states[i..j];
         results.offset = i;
         // Options were validated when read, so the call itself cannot fail.
         let _ = evaluate_rows(ac, options, j - i, &mut results);
         i = j;
     }
-    let results = results.values;
+    let results = &*values;
     for Row {
         fields: range,
         outcome,
-    } in &rows
+    } in rows.iter()
     {
         counts.rows += 1;
         let row_fields = &fields[range.clone()];
@@ -309,7 +345,7 @@ fn evaluate_block(
             if k > 0 {
                 out.push(b',');
             }
-            out.extend_from_slice(row_fields.get(k).copied().unwrap_or("").as_bytes());
+            out.extend_from_slice(row_fields.get(k).map_or("", field).as_bytes());
         }
         let outcome = match outcome {
             Ok(i) => results[*i].as_ref().map_err(|e| e.clone()),
@@ -321,8 +357,8 @@ fn evaluate_block(
                 for &x in values {
                     out.push(b',');
                     if x.is_finite() {
-                        // Rust's shortest round-trip text, as `csv_number` writes it.
-                        let _ = write!(out, "{x}");
+                        // The text of `csv_number` (`{}`), faster.
+                        write_f64(out, x);
                     }
                 }
                 out.extend_from_slice(if *flight_idle {
