@@ -50,7 +50,7 @@ pub fn write_f64(out: &mut Vec<u8>, x: f64) {
     if is_tie_above(x.abs(), digits, power) {
         digits += 1;
     }
-    while digits % 10 == 0 {
+    while digits.is_multiple_of(10) {
         digits /= 10;
         power += 1;
     }
@@ -142,6 +142,8 @@ mod tests {
     }
 
     #[test]
+    // The ties are written as their exact values, which take more than 17 digits.
+    #[allow(clippy::excessive_precision)]
     fn the_same_text_as_display_for_chosen_values() {
         for x in [
             0.0,
