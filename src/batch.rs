@@ -10,10 +10,15 @@
 //! nothing (a row that fails may, to describe its error).
 
 use crate::aircraft::Aircraft;
+use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
+use crate::constants::G_ISA_M_S2;
 use crate::error::ModelError;
 use crate::lanes::{PointLanes, StateLanes, LANES};
 use crate::performance::evaluate_points;
-use crate::point::{check_point, FlightState, ModelOptions, PointResult};
+use crate::point::{
+    check_point, climb_angle_accepted, AirTemperature, FlightState, ModelOptions, PointResult,
+};
+use crate::ranges;
 
 /// One group of up to [`LANES`] consecutive rows after evaluation.
 pub struct Chunk {
@@ -191,29 +196,101 @@ fn evaluate_rows_portable<R>(
         states: [FlightState::steady(0.0, 0.0, 0.0); LANES],
         points: PointLanes::zeroed(),
     };
+    let mut read_errors: [Option<R::Error>; LANES] = std::array::from_fn(|_| None);
+    let mut temperature = [(0u8, 0.0f64); LANES];
+    let mut local_gravity = [false; LANES];
+    let (min_mass_kg, max_mass_kg) = aircraft.mass_range_kg();
     let mut start = 0;
     while start < count {
         let len = LANES.min(count - start);
         let mut first_ok = None;
+        // Read every row of the chunk into the lanes.
+        for k in 0..len {
+            let state = &mut chunk.states[k];
+            read_errors[k] = rows.read_state(start + k, state).err();
+            lanes.mass_kg[k] = state.mass_kg;
+            lanes.mach[k] = state.mach;
+            lanes.flight_level[k] = state.flight_level;
+            lanes.rate_of_climb_m_s[k] = state.rate_of_climb_m_s;
+            lanes.true_airspeed_rate_m_s2[k] = state.true_airspeed_rate_m_s2;
+            lanes.tailwind_m_s[k] = state.tailwind_m_s;
+            lanes.tailwind_rate_m_s2[k] = state.tailwind_rate_m_s2;
+            temperature[k] = match state.temperature {
+                AirTemperature::Isa => (0, 0.0),
+                AirTemperature::IsaDeviation(d) => (1, d),
+                AirTemperature::Kelvin(t) => (2, t),
+            };
+            // (A latitude or ground track: `check_point` checks them and resolves g.)
+            local_gravity[k] = state.latitude_deg.is_some() || state.ground_track.is_some();
+        }
+        // The checks of `check_point`, lane by lane without branches: every range,
+        // the type's mass range and the climb angle; T, a and V on the way.
+        let mut passed = [false; LANES];
+        for k in 0..LANES {
+            let (kind, value) = temperature[k];
+            let fl = lanes.flight_level[k];
+            let isa = isa_temperature_k(fl);
+            let t = if kind == 0 {
+                isa
+            } else if kind == 1 {
+                isa + value
+            } else {
+                value
+            };
+            let given_ok = if kind == 1 {
+                ranges::ISA_DEVIATION_K.contains(value)
+            } else {
+                ranges::AIR_TEMPERATURE_K.contains(value) | (kind == 0)
+            };
+            let a = speed_of_sound_m_s(t);
+            let v = lanes.mach[k] * a;
+            let m = lanes.mass_kg[k];
+            passed[k] = ranges::MASS_KG.contains(m)
+                & ranges::MACH.contains(lanes.mach[k])
+                & ranges::FLIGHT_LEVEL.contains(fl)
+                & given_ok
+                & ranges::AIR_TEMPERATURE_K.contains(t)
+                & ranges::RATE_OF_CLIMB_M_S.contains(lanes.rate_of_climb_m_s[k])
+                & ranges::TRUE_AIRSPEED_RATE_M_S2.contains(lanes.true_airspeed_rate_m_s2[k])
+                & ranges::TAILWIND_M_S.contains(lanes.tailwind_m_s[k])
+                & ranges::TAILWIND_RATE_M_S2.contains(lanes.tailwind_rate_m_s2[k])
+                & (m >= min_mass_kg)
+                & (m <= max_mass_kg)
+                & climb_angle_accepted(lanes.rate_of_climb_m_s[k], v);
+            lanes.air_temperature_k[k] = t;
+            lanes.speed_of_sound_m_s[k] = a;
+            lanes.true_airspeed_m_s[k] = v;
+            lanes.gravity_m_s2[k] = G_ISA_M_S2;
+        }
+        // Row by row, in order, only where the lanes could not decide: a row that
+        // failed to read, failed a check (the scalar checks give the message) or
+        // needs the local gravity.
         for k in 0..LANES {
             chunk.ok[k] = false;
             if k >= len {
                 continue;
             }
             let row = start + k;
-            let state = &mut chunk.states[k];
-            let checked = match rows.read_state(row, state) {
-                Ok(()) => check_point(aircraft, state, options)
-                    .map_err(|error| rows.rejected(row, state, error)),
-                Err(error) => Err(error),
-            };
-            match checked {
+            if let Some(error) = read_errors[k].take() {
+                rows.failed(row, error);
+                continue;
+            }
+            if passed[k] & !local_gravity[k] {
+                chunk.ok[k] = true;
+                first_ok.get_or_insert(k);
+                continue;
+            }
+            let state = &chunk.states[k];
+            match check_point(aircraft, state, options) {
                 Ok(point) => {
                     lanes.set(k, &point);
                     chunk.ok[k] = true;
                     first_ok.get_or_insert(k);
                 }
-                Err(error) => rows.failed(row, error),
+                Err(error) => {
+                    let error = rows.rejected(row, state, error);
+                    rows.failed(row, error);
+                }
             }
         }
         chunk.start = start;
@@ -327,7 +404,7 @@ mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
     use crate::performance::evaluate;
-    use crate::point::{AirTemperature, GroundTrack};
+    use crate::point::GroundTrack;
 
     /// A spread of states over the envelope and beyond it, some invalid.
     fn states(code: &str) -> Vec<FlightState> {
