@@ -61,7 +61,7 @@ def psmodel_exe() -> Path:
     env = os.environ.get("PSMODEL_CLI")
     if env:
         return Path(env)
-    return _cargo_executable("psmodel", "psmodel", release=False)
+    return _cargo_executable("psmodel-cli", "psmodel", release=False)
 
 
 @pytest.fixture(scope="session")
