@@ -22,6 +22,7 @@ pub mod constants;
 pub mod engine;
 pub mod error;
 pub mod flags;
+pub mod fleet;
 pub mod flight_idle;
 pub mod gravity;
 pub mod integration;
