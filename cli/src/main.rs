@@ -8,10 +8,12 @@ mod aircraft;
 mod batch;
 mod common;
 mod envelope;
+mod fleet;
 mod flight;
 mod limits;
 mod plot;
 mod point;
+mod table_input;
 
 #[derive(Parser)]
 #[command(
@@ -36,6 +38,8 @@ enum Command {
     Limits(limits::Args),
     /// Fuel, thrust and efficiency along a recorded or planned trajectory.
     Flight(flight::Args),
+    /// Fuel and emissions inventory of many flights (rows of many aircraft).
+    Fleet(fleet::Args),
     /// Draw the operating envelope (flight level against Mach) as SVG.
     Envelope(envelope::Args),
 }
@@ -55,6 +59,7 @@ fn main() -> ExitCode {
         Command::Batch(a) => batch::run(a),
         Command::Limits(a) => limits::run(a),
         Command::Flight(a) => flight::run(a),
+        Command::Fleet(a) => fleet::run(a),
         Command::Envelope(a) => envelope::run(a),
     };
     match result {

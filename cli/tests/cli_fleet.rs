@@ -1,0 +1,196 @@
+//! `psmodel fleet` end to end: interleaved rows of four aircraft (tests/data/fleet_sample.*,
+//! made by tools/make_fleet_sample.py from the sample flight), as CSV, gzip and Parquet,
+//! with one and two worker threads.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/data")
+        .join(name)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("psmodel-cli-fleet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Runs `psmodel fleet` and returns (flights CSV, points CSV, inventory JSON).
+fn fleet(input: &Path, extra: &[&str], tag: &str) -> (String, String, serde_json::Value) {
+    let (flights, points, json) = (
+        tmp(&format!("{tag}-flights.csv")),
+        tmp(&format!("{tag}-points.csv")),
+        tmp(&format!("{tag}-inventory.json")),
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_psmodel"))
+        .arg("fleet")
+        .arg(input)
+        .args(["-o", flights.to_str().unwrap()])
+        .args(["--points", points.to_str().unwrap()])
+        .args(["--summary-json", json.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (
+        std::fs::read_to_string(flights).unwrap(),
+        std::fs::read_to_string(points).unwrap(),
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap(),
+    )
+}
+
+/// The flights table as (header → value) maps.
+fn rows(csv_text: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut r = csv::Reader::from_reader(csv_text.as_bytes());
+    let h: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            h.iter()
+                .cloned()
+                .zip(rec.iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn gzip(path: &Path) -> PathBuf {
+    use std::io::Write;
+    let out = tmp("fleet_sample.csv.gz");
+    let mut e = flate2::write::GzEncoder::new(
+        std::fs::File::create(&out).unwrap(),
+        flate2::Compression::default(),
+    );
+    e.write_all(&std::fs::read(path).unwrap()).unwrap();
+    e.finish().unwrap();
+    out
+}
+
+#[test]
+fn flights_are_told_apart_typed_and_computed_like_psmodel_flight() {
+    let (flights, points, inventory) = fleet(
+        &data("fleet_sample.csv"),
+        &["--initial-mass-fraction", "0.8", "--threads", "1"],
+        "csv",
+    );
+    let f = rows(&flights);
+    assert_eq!(f.len(), 4, "{flights}");
+    let by = |icao24: &str| f.iter().find(|r| r["icao24"] == icao24).unwrap();
+    let a320 = by("3c6444");
+    assert_eq!(
+        (a320["aircraft"].as_str(), a320["type_resolution"].as_str()),
+        ("A320", "modelled")
+    );
+    assert_eq!(a320["status"], "computed");
+    assert_eq!(a320["flight_id"], "3c6444-DLH4AB");
+    let neo = by("4ca7b3");
+    assert_eq!(
+        (neo["typecode"].as_str(), neo["aircraft"].as_str()),
+        ("A19N", "A20N")
+    );
+    assert_eq!(neo["type_resolution"], "synonym");
+    assert_eq!(by("39856a")["status"], "not_modelled");
+    assert!(by("39856a")["reason"].contains("turboprop"));
+    assert_eq!(by("400a1f")["status"], "unknown_type");
+    // Emissions are fuel × index.
+    let fuel: f64 = a320["trip_fuel_kg"].parse().unwrap();
+    let co2: f64 = a320["co2_kg"].parse().unwrap();
+    assert_eq!(co2, 3.16 * fuel);
+    // The same flight through `psmodel flight`: same trip fuel.
+    let alone = tmp("a320-alone.csv");
+    let mut w = csv::Writer::from_path(&alone).unwrap();
+    let mut r = csv::Reader::from_path(data("fleet_sample.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    w.write_record(h.iter().skip(3)).unwrap();
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        if &rec[0] == "3c6444" {
+            w.write_record(rec.iter().skip(3)).unwrap();
+        }
+    }
+    w.flush().unwrap();
+    let json = tmp("a320-alone.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_psmodel"))
+        .args(["flight", alone.to_str().unwrap(), "--aircraft", "A320"])
+        .args(["--initial-mass-fraction", "0.8"])
+        .args(["--summary-json", json.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    assert_eq!(s["trip_fuel_kg"].as_f64().unwrap(), fuel);
+    // Points: every row of the computed flights, once.
+    assert_eq!(
+        points.lines().count() - 1,
+        2 * 223,
+        "{}",
+        points.lines().count()
+    );
+    // The inventory adds up.
+    assert_eq!(inventory["flights"], 4);
+    assert_eq!(inventory["flights_computed"], 2);
+    assert_eq!(inventory["flights_skipped"]["not_modelled"], 1);
+    let total = inventory["total"]["trip_fuel_kg"].as_f64().unwrap();
+    let neo_fuel: f64 = neo["trip_fuel_kg"].parse().unwrap();
+    assert!((total - (fuel + neo_fuel)).abs() < 1e-9 * total);
+}
+
+#[test]
+fn csv_gzip_and_parquet_give_the_same_bytes_with_any_thread_count() {
+    let (f1, p1, _) = fleet(&data("fleet_sample.csv"), &["--threads", "1"], "t1");
+    let (f2, p2, _) = fleet(&data("fleet_sample.csv"), &["--threads", "2"], "t2");
+    assert_eq!(f1, f2);
+    assert_eq!(p1, p2);
+    let (fg, pg, _) = fleet(&gzip(&data("fleet_sample.csv")), &["--threads", "2"], "gz");
+    assert_eq!(f1, fg);
+    assert_eq!(p1, pg);
+    let (fp, pp, _) = fleet(&data("fleet_sample.parquet"), &["--threads", "2"], "pq");
+    assert_eq!(f1, fp);
+    assert_eq!(p1, pp);
+    // The estimated masses (the default) are within the types' limits.
+    for r in rows(&f1).iter().filter(|r| r["status"] == "computed") {
+        let m: f64 = r["initial_mass_kg"].parse().unwrap();
+        assert!((50_000.0..80_000.0).contains(&m), "{r:?}");
+        assert_eq!(r["mass_source"], "estimate");
+    }
+}
+
+#[test]
+fn bad_arguments_are_named() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_psmodel"))
+            .arg("fleet")
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let sample = data("fleet_sample.csv");
+    let s = sample.to_str().unwrap();
+    let (code, err) = run(&[s, "--flight-id", "nope"]);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("--flight-id: no column 'nope'"), "{err}");
+    let (_, err) = run(&[s, "--initial-mass-fraction", "7"]);
+    assert!(
+        err.contains("--initial-mass-fraction = 7 is invalid"),
+        "{err}"
+    );
+    let (_, err) = run(&[s, "--aircraft-column", "type", "--threads", "1"]);
+    assert!(err.contains("no type column 'type'"), "{err}");
+    let (_, err) = run(&["/nonexistent/file.parquet"]);
+    assert!(err.contains("/nonexistent/file.parquet"), "{err}");
+}
