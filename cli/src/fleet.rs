@@ -9,6 +9,7 @@
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
 use super::flight::{output_fields, OUTPUT_COLUMNS};
 use super::table_input::Table;
+use super::table_output::{Kind, TableSink};
 use psmodel::error::MessageValue;
 use psmodel::fleet::assemble::{DEFAULT_MAX_ROWS_BEHIND, DEFAULT_SILENCE_S};
 use psmodel::fleet::{
@@ -18,7 +19,7 @@ use psmodel::fleet::{
 use psmodel::trajectory::{ColumnMap, Sample, TrajectoryOptions};
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -110,30 +111,47 @@ Flights table columns:
   points_bridged, status, reason
 See docs/fleet.md for the method, the mass estimate and the emission indices.";
 
-/// Columns of the flights table.
-pub const FLIGHT_COLUMNS: [&str; 21] = [
-    "flight_id",
-    "icao24",
-    "callsign",
-    "typecode",
-    "aircraft",
-    "type_resolution",
-    "start_time",
-    "end_time",
-    "duration_s",
-    "distance_km",
-    "initial_mass_kg",
-    "mass_source",
-    "trip_fuel_kg",
-    "co2_kg",
-    "h2o_kg",
-    "so2_kg",
-    "points",
-    "points_computed",
-    "points_bridged",
-    "status",
-    "reason",
+/// Columns of the flights table, with their kinds (for Parquet output).
+pub const FLIGHT_COLUMNS: [(&str, Kind); 21] = [
+    ("flight_id", Kind::Text),
+    ("icao24", Kind::Text),
+    ("callsign", Kind::Text),
+    ("typecode", Kind::Text),
+    ("aircraft", Kind::Text),
+    ("type_resolution", Kind::Text),
+    ("start_time", Kind::Text),
+    ("end_time", Kind::Text),
+    ("duration_s", Kind::Number),
+    ("distance_km", Kind::Number),
+    ("initial_mass_kg", Kind::Number),
+    ("mass_source", Kind::Text),
+    ("trip_fuel_kg", Kind::Number),
+    ("co2_kg", Kind::Number),
+    ("h2o_kg", Kind::Number),
+    ("so2_kg", Kind::Number),
+    ("points", Kind::Integer),
+    ("points_computed", Kind::Integer),
+    ("points_bridged", Kind::Integer),
+    ("status", Kind::Text),
+    ("reason", Kind::Text),
 ];
+
+/// Columns of the points table: the flight's identity, the time and flight level, then
+/// the output columns of `psmodel flight` (numbers but for the last three).
+fn point_columns() -> Vec<(&'static str, Kind)> {
+    let mut c = vec![
+        ("flight_id", Kind::Text),
+        ("icao24", Kind::Text),
+        ("callsign", Kind::Text),
+        ("time_s", Kind::Number),
+        ("flight_level", Kind::Number),
+    ];
+    c.extend(OUTPUT_COLUMNS.iter().map(|&name| {
+        let text = matches!(name, "phase" | "limits" | "status");
+        (name, if text { Kind::Text } else { Kind::Number })
+    }));
+    c
+}
 
 /// Where the identifying columns of a file are.
 struct IdColumns {
@@ -455,14 +473,6 @@ fn flight_fields(ids: &[String; 4], r: &FlightResult) -> Vec<String> {
     ]
 }
 
-fn create(path: &PathBuf) -> Result<Box<dyn Write + Send>, String> {
-    if path.as_os_str() == "-" {
-        return Ok(Box::new(std::io::BufWriter::new(std::io::stdout())));
-    }
-    let f = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(Box::new(std::io::BufWriter::new(f)))
-}
-
 pub fn run(args: &Args) -> Result<(), String> {
     let db = args.database.load()?;
     let types = TypeTable::embedded();
@@ -482,22 +492,14 @@ pub fn run(args: &Args) -> Result<(), String> {
     };
     let keep_points = args.points.is_some();
     let mut flights_out = match &args.output {
-        Some(p) => Some(csv::Writer::from_writer(create(p)?)),
+        Some(p) => Some(TableSink::create(p, &FLIGHT_COLUMNS)?),
         None => None,
     };
     let mut points_out = match &args.points {
-        Some(p) => Some(csv::Writer::from_writer(create(p)?)),
+        Some(p) => Some(TableSink::create(p, &point_columns())?),
         None => None,
     };
-    let werr = |e: csv::Error| format!("writing the output: {e}");
-    if let Some(w) = flights_out.as_mut() {
-        w.write_record(FLIGHT_COLUMNS).map_err(werr)?;
-    }
-    if let Some(w) = points_out.as_mut() {
-        let mut h = vec!["flight_id", "icao24", "callsign", "time_s", "flight_level"];
-        h.extend(OUTPUT_COLUMNS);
-        w.write_record(&h).map_err(werr)?;
-    }
+    let werr = |e: String| format!("writing the output: {e}");
     let progress = std::io::stderr().is_terminal();
     let started = Instant::now();
 
@@ -552,7 +554,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                     next += 1;
                     inventory.add(&done.job_ids[3], &done.result);
                     if let Some(w) = flights_out.as_mut() {
-                        w.write_record(flight_fields(&done.job_ids, &done.result))
+                        w.write_row(&flight_fields(&done.job_ids, &done.result))
                             .map_err(werr)?;
                     }
                     if let Some(w) = points_out.as_mut() {
@@ -565,7 +567,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                                 csv_number(o.flight_level),
                             ];
                             row.extend(output_fields(o));
-                            w.write_record(&row).map_err(werr)?;
+                            w.write_row(&row).map_err(werr)?;
                         }
                     }
                     if progress && last_report.elapsed().as_millis() >= 500 {
@@ -580,11 +582,8 @@ pub fn run(args: &Args) -> Result<(), String> {
                     }
                 }
             }
-            for w in [flights_out.as_mut(), points_out.as_mut()]
-                .into_iter()
-                .flatten()
-            {
-                w.flush().map_err(|e| format!("writing the output: {e}"))?;
+            for w in [flights_out, points_out].into_iter().flatten() {
+                w.finish().map_err(werr)?;
             }
             Ok(inventory)
         });

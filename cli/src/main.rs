@@ -14,6 +14,7 @@ mod limits;
 mod plot;
 mod point;
 mod table_input;
+mod table_output;
 
 #[derive(Parser)]
 #[command(

@@ -194,3 +194,71 @@ fn bad_arguments_are_named() {
     let (_, err) = run(&["/nonexistent/file.parquet"]);
     assert!(err.contains("/nonexistent/file.parquet"), "{err}");
 }
+
+#[test]
+fn parquet_output_holds_the_csv_values() {
+    let (f_csv, p_csv, _) = fleet(
+        &data("fleet_sample.csv"),
+        &["--initial-mass-fraction", "0.8"],
+        "out-csv",
+    );
+    let (flights, points) = (tmp("out-flights.parquet"), tmp("out-points.parquet"));
+    let out = Command::new(env!("CARGO_BIN_EXE_psmodel"))
+        .arg("fleet")
+        .arg(data("fleet_sample.csv"))
+        .args(["--initial-mass-fraction", "0.8"])
+        .args(["-o", flights.to_str().unwrap()])
+        .args(["--points", points.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Read back through `psmodel fleet`'s own Parquet reader: the flights table as
+    // input of a fleet run is not meaningful, so compare cell by cell with a small
+    // reader of the record API instead.
+    for (parquet_path, csv_text) in [(&flights, &f_csv), (&points, &p_csv)] {
+        use parquet::file::reader::{FileReader, SerializedFileReader};
+        let reader = SerializedFileReader::new(std::fs::File::open(parquet_path).unwrap()).unwrap();
+        let mut expected = csv::Reader::from_reader(csv_text.as_bytes());
+        let header: Vec<String> = expected
+            .headers()
+            .unwrap()
+            .iter()
+            .map(String::from)
+            .collect();
+        let fields = reader
+            .metadata()
+            .file_metadata()
+            .schema_descr()
+            .root_schema()
+            .get_fields()
+            .to_vec();
+        assert_eq!(
+            fields
+                .iter()
+                .map(|f| f.name().to_string())
+                .collect::<Vec<_>>(),
+            header
+        );
+        let mut n = 0;
+        for (row, want) in reader.get_row_iter(None).unwrap().zip(expected.records()) {
+            let (row, want) = (row.unwrap(), want.unwrap());
+            for ((_, field), cell) in row.get_column_iter().zip(want.iter()) {
+                use parquet::record::Field;
+                let got = match field {
+                    Field::Null => String::new(),
+                    Field::Str(s) => s.clone(),
+                    Field::Long(x) => x.to_string(),
+                    Field::Double(x) => format!("{x}"),
+                    other => panic!("{other:?}"),
+                };
+                assert_eq!(got, cell);
+            }
+            n += 1;
+        }
+        assert_eq!(n, csv_text.lines().count() - 1);
+    }
+}
