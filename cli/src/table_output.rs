@@ -26,7 +26,7 @@ const ROWS_PER_GROUP: usize = 65_536;
 
 /// A table being written.
 pub enum TableSink {
-    Csv(csv::Writer<Box<dyn Write + Send>>),
+    Csv(Box<csv::Writer<Box<dyn Write + Send>>>),
     Parquet(Box<ParquetTable>),
 }
 
@@ -49,7 +49,7 @@ impl TableSink {
         let mut w = csv::Writer::from_writer(out);
         w.write_record(columns.iter().map(|c| c.0))
             .map_err(|e| format!("{name}: {e}"))?;
-        Ok(TableSink::Csv(w))
+        Ok(TableSink::Csv(Box::new(w)))
     }
 
     /// Writes one row (as many cells as columns).
