@@ -167,8 +167,7 @@ typedef uint32_t PsmTemperatureKind;
 #endif // __cplusplus
 
 /**
- * Bits of `PsmPointResult.model_flags`: out-of-model conditions (a result is still
- * given).
+ * Bits of `PsmPointResult.model_flags`: out-of-model conditions (a result is still given).
  */
 enum PsmModelFlag
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -237,7 +236,7 @@ enum PsmLimitFlag
      */
     PSM_LIMIT_FLAG_THRUST = (1 << 1),
     /**
-     * Above the service ceiling (300 ft/min residual climb, Eq. E2).
+     * Above the service ceiling for this Mach number (300 ft/min residual climb, Eq. E2).
      */
     PSM_LIMIT_FLAG_SERVICE_CEILING = (1 << 2),
     /**
@@ -245,7 +244,7 @@ enum PsmLimitFlag
      */
     PSM_LIMIT_FLAG_CABIN_PRESSURE = (1 << 3),
     /**
-     * Faster than the maximum operating equivalent airspeed, Eqs (59)–(63).
+     * Faster than the maximum operating equivalent airspeed (V_EAS)_MO, Eqs (59)–(63).
      */
     PSM_LIMIT_FLAG_MAX_EAS = (1 << 4),
     /**

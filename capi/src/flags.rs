@@ -1,11 +1,10 @@
-//! The bits of `model_flags` and `limit_flags`, as C enums. The core's `ModelFlags` and
-//! `LimitFlags` are the source of truth: the compile-time assertions below fail if a
-//! value here differs, and a test checks that every core flag has a C name.
+//! The bits of `model_flags` and `limit_flags`, as C enums. Generated from the core's
+//! flag tables (`psmodel::flags`) by `capi/src/tests/flags_mirror.rs`; do not edit:
+//! regenerate with `cargo test -p psmodel-capi regenerate -- --ignored`.
 
 use psmodel::flags::{LimitFlags, ModelFlags};
 
-/// Bits of `PsmPointResult.model_flags`: out-of-model conditions (a result is still
-/// given).
+/// Bits of `PsmPointResult.model_flags`: out-of-model conditions (a result is still given).
 #[repr(u32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PsmModelFlag {
@@ -27,27 +26,6 @@ pub enum PsmModelFlag {
     MassLossNotConverged = 1 << 7,
     /// Lift coefficient above the low-speed maximum usable value 1.8 (C_L)_DO (Eq. D5).
     LiftAboveMaximum = 1 << 8,
-}
-
-/// Bits of a limit-flags value: the operating limits (Section 5) a point violates.
-#[repr(u32)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PsmLimitFlag {
-    /// Above the 1.3 g manoeuvre (buffet) boundary, Eq. (47) with Appendix D.
-    Manoeuvre = 1 << 0,
-    /// Required thrust above the maximum continuous climb thrust, Eq. (E6).
-    Thrust = 1 << 1,
-    /// Above the service ceiling (300 ft/min residual climb, Eq. E2).
-    ServiceCeiling = 1 << 2,
-    /// Above the maximum certified flight level (FL)_MO, Eq. (58).
-    CabinPressure = 1 << 3,
-    /// Faster than the maximum operating equivalent airspeed, Eqs (59)–(63).
-    MaxEas = 1 << 4,
-    /// Faster than M_MO (Table 2).
-    MaxMach = 1 << 5,
-    /// Faster than 250 kt CAS below FL100, Eq. (64).
-    #[allow(non_camel_case_types)]
-    Atc_250_Kt = 1 << 6,
 }
 
 impl PsmModelFlag {
@@ -74,19 +52,6 @@ impl PsmModelFlag {
     ];
 }
 
-impl PsmLimitFlag {
-    /// Every C flag with the core flag's short name.
-    pub const ALL: [(PsmLimitFlag, &'static str); 7] = [
-        (PsmLimitFlag::Manoeuvre, "manoeuvre"),
-        (PsmLimitFlag::Thrust, "thrust"),
-        (PsmLimitFlag::ServiceCeiling, "service_ceiling"),
-        (PsmLimitFlag::CabinPressure, "cabin_pressure"),
-        (PsmLimitFlag::MaxEas, "max_eas"),
-        (PsmLimitFlag::MaxMach, "max_mach"),
-        (PsmLimitFlag::Atc_250_Kt, "atc_250_kt"),
-    ];
-}
-
 const _: () = {
     assert!(PsmModelFlag::MachBelowRange as u32 == ModelFlags::MACH_BELOW_RANGE.bits());
     assert!(PsmModelFlag::MachAboveMmo as u32 == ModelFlags::MACH_ABOVE_MMO.bits());
@@ -104,6 +69,43 @@ const _: () = {
     );
     assert!(PsmModelFlag::LiftAboveMaximum as u32 == ModelFlags::LIFT_ABOVE_MAXIMUM.bits());
     assert!(PsmModelFlag::ALL.len() == ModelFlags::ALL.len());
+};
+
+/// Bits of a limit-flags value: the operating limits (Section 5) a point violates.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmLimitFlag {
+    /// Above the 1.3 g manoeuvre (buffet) boundary, Eq. (47) with Appendix D.
+    Manoeuvre = 1 << 0,
+    /// Required thrust above the maximum continuous climb thrust, Eq. (E6).
+    Thrust = 1 << 1,
+    /// Above the service ceiling for this Mach number (300 ft/min residual climb, Eq. E2).
+    ServiceCeiling = 1 << 2,
+    /// Above the maximum certified flight level (FL)_MO, Eq. (58).
+    CabinPressure = 1 << 3,
+    /// Faster than the maximum operating equivalent airspeed (V_EAS)_MO, Eqs (59)–(63).
+    MaxEas = 1 << 4,
+    /// Faster than M_MO (Table 2).
+    MaxMach = 1 << 5,
+    /// Faster than 250 kt CAS below FL100, Eq. (64).
+    #[allow(non_camel_case_types)]
+    Atc_250_Kt = 1 << 6,
+}
+
+impl PsmLimitFlag {
+    /// Every C flag with the core flag's short name (the C name is its upper case).
+    pub const ALL: [(PsmLimitFlag, &'static str); 7] = [
+        (PsmLimitFlag::Manoeuvre, "manoeuvre"),
+        (PsmLimitFlag::Thrust, "thrust"),
+        (PsmLimitFlag::ServiceCeiling, "service_ceiling"),
+        (PsmLimitFlag::CabinPressure, "cabin_pressure"),
+        (PsmLimitFlag::MaxEas, "max_eas"),
+        (PsmLimitFlag::MaxMach, "max_mach"),
+        (PsmLimitFlag::Atc_250_Kt, "atc_250_kt"),
+    ];
+}
+
+const _: () = {
     assert!(PsmLimitFlag::Manoeuvre as u32 == LimitFlags::MANOEUVRE.bits());
     assert!(PsmLimitFlag::Thrust as u32 == LimitFlags::THRUST.bits());
     assert!(PsmLimitFlag::ServiceCeiling as u32 == LimitFlags::SERVICE_CEILING.bits());

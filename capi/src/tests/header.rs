@@ -53,6 +53,8 @@ fn committed_header_is_up_to_date() {
 #[test]
 #[ignore]
 fn regenerate() {
+    // The generated Rust mirror first: the header is generated from the source files.
+    super::flags_mirror::write_flags_source();
     std::fs::write(root().join("include/psmodel.h"), generate()).unwrap();
 }
 

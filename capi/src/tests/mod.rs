@@ -6,6 +6,7 @@
 mod aircraft;
 mod batch;
 mod common;
+mod flags_mirror;
 mod flight;
 mod header;
 mod limits;
