@@ -62,7 +62,7 @@ fn main() -> std::io::Result<()> {
     let mut rows_written = 0u64;
     let micros = |t: f64| (t * 1e6).round() as u64;
     loop {
-        let next_start = (next_flight < flights).then(|| next_flight as f64 * stagger_s);
+        let next_start = (next_flight < flights).then_some(next_flight as f64 * stagger_s);
         let heap_min = heap.peek().map(|Reverse((t, _, _))| *t);
         match (next_start, heap_min) {
             (Some(s), m) if m.is_none_or(|m| micros(s) <= m) => {
