@@ -41,41 +41,44 @@ pub enum PsmStatus {
     PsmErrInternal = 99,
 }
 
-impl PsmStatus {
-    /// Every status, for tests and `psm_status_string`.
-    pub const ALL: [PsmStatus; 10] = [
-        PsmStatus::PsmOk,
-        PsmStatus::PsmErrNullPointer,
-        PsmStatus::PsmErrInvalidArgument,
-        PsmStatus::PsmErrOutOfRange,
-        PsmStatus::PsmErrUnknownAircraft,
-        PsmStatus::PsmErrBadData,
-        PsmStatus::PsmErrIo,
-        PsmStatus::PsmErrNoSolution,
-        PsmStatus::PsmErrRowsFailed,
-        PsmStatus::PsmErrInternal,
-    ];
+/// The statuses' descriptions, one row per variant: the table gives `ALL`,
+/// `description` and `from_code`. `description` is an exhaustive match built from the
+/// same rows as `ALL`, so a variant missing here does not compile, and `ALL` cannot
+/// miss one. (The enum itself is written out above for cbindgen, which does not expand
+/// macros.)
+macro_rules! status_table {
+    ($($variant:ident => $text:literal,)*) => {
+        impl PsmStatus {
+            /// Every status, for tests and `psm_status_string`.
+            pub const ALL: [PsmStatus; [$(PsmStatus::$variant),*].len()] =
+                [$(PsmStatus::$variant),*];
 
-    /// A short, static description.
-    pub const fn description(self) -> &'static CStr {
-        match self {
-            PsmStatus::PsmOk => c"success",
-            PsmStatus::PsmErrNullPointer => c"a required pointer argument is NULL",
-            PsmStatus::PsmErrInvalidArgument => c"invalid argument",
-            PsmStatus::PsmErrOutOfRange => c"input value NaN, infinite or out of range",
-            PsmStatus::PsmErrUnknownAircraft => c"unknown aircraft type code",
-            PsmStatus::PsmErrBadData => c"malformed aircraft data",
-            PsmStatus::PsmErrIo => c"file could not be read",
-            PsmStatus::PsmErrNoSolution => c"no solution found",
-            PsmStatus::PsmErrRowsFailed => c"one or more batch rows failed",
-            PsmStatus::PsmErrInternal => c"internal error in libpsmodel",
+            /// A short, static description.
+            pub const fn description(self) -> &'static CStr {
+                match self {
+                    $(PsmStatus::$variant => $text,)*
+                }
+            }
+
+            /// The status for a numeric code, if it is one.
+            pub fn from_code(code: u32) -> Option<PsmStatus> {
+                PsmStatus::ALL.into_iter().find(|s| *s as u32 == code)
+            }
         }
-    }
+    };
+}
 
-    /// The status for a numeric code, if it is one.
-    pub fn from_code(code: u32) -> Option<PsmStatus> {
-        PsmStatus::ALL.into_iter().find(|s| *s as u32 == code)
-    }
+status_table! {
+    PsmOk => c"success",
+    PsmErrNullPointer => c"a required pointer argument is NULL",
+    PsmErrInvalidArgument => c"invalid argument",
+    PsmErrOutOfRange => c"input value NaN, infinite or out of range",
+    PsmErrUnknownAircraft => c"unknown aircraft type code",
+    PsmErrBadData => c"malformed aircraft data",
+    PsmErrIo => c"file could not be read",
+    PsmErrNoSolution => c"no solution found",
+    PsmErrRowsFailed => c"one or more batch rows failed",
+    PsmErrInternal => c"internal error in libpsmodel",
 }
 
 /// Why a call failed: a status and the text for `psm_last_error_message`.
