@@ -1,7 +1,8 @@
 /*
  * Points per second through the C API: single-point calls (psm_evaluate), the struct-
  * of-arrays batch (psm_evaluate_batch, fuel flow and status only, and all columns) and
- * the array-of-structs batch (psm_evaluate_array), on one thread.
+ * the array-of-structs batch (psm_evaluate_array), on one thread (thread CPU time), and
+ * psm_evaluate_batch_parallel on every core against the serial call (wall time).
  *
  * Usage: benchmark [POINTS] [REPEATS]   (defaults 1000000 and 5; the best repeat counts)
  * Prints the rates; checks only that the three paths give identical fuel flows, so it
@@ -12,6 +13,18 @@
 #include <time.h>
 
 #include "example_check.h"
+
+static double wall_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double process_cpu_s(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 static double now_s(void) {
     struct timespec t;
@@ -124,6 +137,21 @@ int main(int argc, char **argv) {
         best_every = t3 - t2 < best_every ? t3 - t2 : best_every;
         best_array = t4 - t3 < best_array ? t4 - t3 : best_array;
     }
+    /* Every core: wall and process CPU time of the parallel call against the serial one
+       (the speed-up needs an idle machine to show). */
+    double best_wall_serial = 1e30, best_wall_parallel = 1e30, cpu_parallel = 0.0;
+    for (int rep = 0; rep < repeats; rep++) {
+        double w0 = wall_s();
+        CHECK_OK(psm_evaluate_batch(a, &o, n, &in, &few));
+        double w1 = wall_s(), c1 = process_cpu_s();
+        CHECK_OK(psm_evaluate_batch_parallel(a, &o, n, &in, &few, 0));
+        double w2 = wall_s(), c2 = process_cpu_s();
+        best_wall_serial = w1 - w0 < best_wall_serial ? w1 - w0 : best_wall_serial;
+        if (w2 - w1 < best_wall_parallel) {
+            best_wall_parallel = w2 - w1;
+            cpu_parallel = c2 - c1;
+        }
+    }
     for (size_t i = 0; i < n; i++) {
         if (fuel[i] != fuel_single[i] || results[i].fuel_flow_kg_s != fuel_single[i] ||
             every.fuel_flow_kg_s[i] != fuel_single[i]) {
@@ -140,6 +168,9 @@ int main(int argc, char **argv) {
            n / best_every / 1e6, best_every / n * 1e9);
     printf("  psm_evaluate_array (array of structs)  %7.2f M points/s  %6.1f ns/point\n",
            n / best_array / 1e6, best_array / n * 1e9);
+    printf("  psm_evaluate_batch_parallel (all cores) %5.2f x the serial call by wall time "
+           "(process CPU %.1f ms for %.1f ms wall)\n",
+           best_wall_serial / best_wall_parallel, cpu_parallel * 1e3, best_wall_parallel * 1e3);
     free(mass);
     free(mach);
     free(fl);
