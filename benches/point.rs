@@ -1,12 +1,16 @@
-//! Points per second of the core: `evaluate` one point per call, and `evaluate_batch`
-//! (the SIMD kernel, 16 points at a time). One thread. The C calls are measured by
+//! Points per second of the core: `evaluate` one point per call, `evaluate_batch`
+//! (the SIMD kernel, 16 points at a time, one thread) and `evaluate_batch_parallel`
+//! (every core). `PSMODEL_SIMD=avx2|portable` caps the compiled copy. The C calls are measured by
 //! `examples_c/benchmark.c` (the C library is its own package, `capi/`, with no Rust
 //! library to bench against).
 //!
 //! `cargo bench --bench point`; criterion prints "thrpt" in elements (points) per second.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use psmodel::{evaluate, evaluate_batch, AircraftDatabase, FlightState, ModelOptions, PointResult};
+use psmodel::{
+    evaluate, evaluate_batch, evaluate_batch_parallel, AircraftDatabase, FlightState, ModelOptions,
+    PointResult,
+};
 use std::time::Duration;
 
 /// Cruise-like points: 55–70 t, M0.70–0.78, FL300–380 (as examples_c/benchmark.c).
@@ -52,7 +56,22 @@ fn batch(c: &mut Criterion) {
     g.bench_with_input(BenchmarkId::new("rust_evaluate_batch", n), &n, |b, _| {
         b.iter(|| evaluate_batch(a320, black_box(&states), &options, &mut results))
     });
+    // Every core (wall clock: the scaling needs an idle machine to show).
+    let big = states_big();
+    let mut results = vec![Ok(PointResult::default()); big.len()];
+    g.throughput(Throughput::Elements(big.len() as u64));
+    g.bench_function("rust_evaluate_batch_serial_200k", |b| {
+        b.iter(|| evaluate_batch(a320, black_box(&big), &options, &mut results))
+    });
+    g.bench_function("rust_evaluate_batch_parallel_200k", |b| {
+        b.iter(|| evaluate_batch_parallel(a320, black_box(&big), &options, &mut results, 0))
+    });
     g.finish();
+}
+
+/// Enough points for the parallel call to use every core.
+fn states_big() -> Vec<FlightState> {
+    states(200_000)
 }
 
 criterion_group! {

@@ -3,9 +3,11 @@
 
 use super::common::DatabaseArgs;
 use super::plot::{draw_envelope, Curve, EnvelopeCurves, Line};
+use psmodel::aircraft::{MAX_MASS_FRACTION, MIN_MASS_FRACTION};
 use psmodel::error::MessageValue;
 use psmodel::limits::{design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL};
 use psmodel::performance::CLEAN_CONFIGURATION_MIN_FL;
+use psmodel::ranges;
 use psmodel::Atmosphere;
 use std::path::PathBuf;
 
@@ -43,10 +45,11 @@ pub fn run(args: &Args) -> Result<(), String> {
         (Some(m), _) => {
             ac.check_mass(m).map_err(|_| {
                 let m = MessageValue(m);
+                let (min, max) = ac.mass_range_kg();
                 format!(
-                    "--mass-kg = {m} is invalid (allowed: {:.0} to {:.0} kg, 0.2 to 1.5 times the {} MTOM)",
-                    0.2 * ac.mtom_kg,
-                    1.5 * ac.mtom_kg,
+                    "--mass-kg = {m} is invalid (allowed: {min:.0} to {max:.0} kg, {} to {} times the {} MTOM)",
+                    MIN_MASS_FRACTION,
+                    MAX_MASS_FRACTION,
                     ac.icao()
                 )
             })?;
@@ -97,7 +100,8 @@ pub fn run(args: &Args) -> Result<(), String> {
     let ceiling: Vec<(f64, f64)> = machs
         .iter()
         .filter_map(|&m| env.service_ceiling_flight_level(m).map(|fl| (m, fl)))
-        .filter(|(_, fl)| within(*fl) && *fl < 650.0)
+        // (The top of the model's range means "climbs everywhere": no ceiling drawn.)
+        .filter(|(_, fl)| within(*fl) && *fl < ranges::FLIGHT_LEVEL.max)
         .collect();
     let cabin = env.cabin_pressure_flight_level();
     // Maximum speed: (V_EAS)_MO below the crossover, M_MO above it (vertical line).
