@@ -1,0 +1,434 @@
+"""ctypes declarations of the libpsmodel C ABI (include/psmodel.h), loaded by path.
+
+Every structure mirrors the header field for field; tests/test_abi.py compiles the
+header and checks each size and offset against these. Nothing here computes anything:
+it only describes the C functions and loads the library bundled in the package.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import pathlib
+import sys
+from ctypes import POINTER, c_char, c_char_p, c_double, c_size_t, c_uint32, c_uint64
+
+_SUFFIX = {"darwin": ".dylib", "win32": ".dll"}.get(sys.platform, ".so")
+
+
+def library_path() -> pathlib.Path:
+    """The libpsmodel this package uses: $PSMODEL_LIBRARY, else the bundled copy."""
+    override = os.environ.get("PSMODEL_LIBRARY")
+    if override:
+        return pathlib.Path(override)
+    return pathlib.Path(__file__).resolve().parent / ("libpsmodel" + _SUFFIX)
+
+
+# Loaded by its full path, so the loader never looks for the SONAME libpsmodel.so.0.
+# ctypes.CDLL (not PyDLL) releases the GIL for the duration of every foreign call.
+lib = ctypes.CDLL(str(library_path()))
+
+# Status codes (PsmStatus), fixed forever by the ABI.
+PSM_OK = 0
+PSM_ERR_NULL_POINTER = 1
+PSM_ERR_INVALID_ARGUMENT = 2
+PSM_ERR_OUT_OF_RANGE = 3
+PSM_ERR_UNKNOWN_AIRCRAFT = 4
+PSM_ERR_BAD_DATA = 5
+PSM_ERR_IO = 6
+PSM_ERR_NO_SOLUTION = 7
+PSM_ERR_ROWS_FAILED = 8
+PSM_ERR_INTERNAL = 99
+
+PSM_SPEED_KIND_MACH = 0
+PSM_SPEED_KIND_TRUE_AIRSPEED = 1
+PSM_SPEED_KIND_CALIBRATED_AIRSPEED = 2
+PSM_SPEED_KIND_EQUIVALENT_AIRSPEED = 3
+
+PSM_TEMPERATURE_KIND_ISA = 0
+PSM_TEMPERATURE_KIND_ISA_DEVIATION = 1
+PSM_TEMPERATURE_KIND_STATIC_AIR_TEMPERATURE = 2
+
+
+class PsmAircraft(ctypes.Structure):
+    """Opaque handle."""
+
+
+class PsmAircraftInfo(ctypes.Structure):
+    _fields_ = [
+        ("first_flight_year", c_uint32),
+        ("winglets", c_uint32),
+        ("nominal_opr", c_double),
+        ("nominal_bpr", c_double),
+        ("max_takeoff_thrust_kn", c_double),
+        ("max_takeoff_fuel_flow_kg_s", c_double),
+        ("flight_idle_fuel_flow_kg_s", c_double),
+        ("m_ec", c_double),
+        ("tr_ec", c_double),
+        ("eta_o_do", c_double),
+        ("eta_1", c_double),
+        ("c_t_do", c_double),
+        ("tet_mcc_k", c_double),
+        ("wing_area_m2", c_double),
+        ("wing_span_m", c_double),
+        ("fuselage_width_m", c_double),
+        ("sweep_deg", c_double),
+        ("psi_0", c_double),
+        ("psi_6", c_double),
+        ("m_do", c_double),
+        ("reynolds_do", c_double),
+        ("c_l_do", c_double),
+        ("m_tf", c_double),
+        ("j_1", c_double),
+        ("j_2", c_double),
+        ("fl_mo", c_double),
+        ("m_mo", c_double),
+        ("mtom_kg", c_double),
+        ("aspect_ratio", c_double),
+        ("reference_length_m", c_double),
+        ("max_operating_eas_m_s", c_double),
+    ]
+
+
+class PsmFlightState(ctypes.Structure):
+    _fields_ = [
+        ("mass_kg", c_double),
+        ("flight_level", c_double),
+        ("speed_kind", c_uint32),
+        ("temperature_kind", c_uint32),
+        ("mach", c_double),
+        ("true_airspeed_m_s", c_double),
+        ("calibrated_airspeed_m_s", c_double),
+        ("equivalent_airspeed_m_s", c_double),
+        ("isa_deviation_k", c_double),
+        ("air_temperature_k", c_double),
+        ("rate_of_climb_m_s", c_double),
+        ("true_airspeed_rate_m_s2", c_double),
+        ("tailwind_m_s", c_double),
+        ("tailwind_rate_m_s2", c_double),
+        ("has_latitude", c_uint32),
+        ("has_ground_track", c_uint32),
+        ("latitude_deg", c_double),
+        ("groundspeed_m_s", c_double),
+        ("track_deg", c_double),
+    ]
+
+
+class PsmOptions(ctypes.Structure):
+    _fields_ = [
+        ("deterioration_factor", c_double),
+        ("lower_calorific_value_j_kg", c_double),
+        ("flight_idle_floor", c_uint32),
+        ("constant_gravity", c_uint32),
+    ]
+
+
+class PsmPointResult(ctypes.Structure):
+    _fields_ = [
+        ("mach", c_double),
+        ("static_pressure_pa", c_double),
+        ("air_temperature_k", c_double),
+        ("density_kg_m3", c_double),
+        ("speed_of_sound_m_s", c_double),
+        ("dynamic_viscosity_pa_s", c_double),
+        ("true_airspeed_m_s", c_double),
+        ("gravity_m_s2", c_double),
+        ("climb_angle_rad", c_double),
+        ("reynolds_number", c_double),
+        ("skin_friction_coefficient", c_double),
+        ("zero_lift_drag_coefficient", c_double),
+        ("oswald_factor", c_double),
+        ("lift_dependent_drag_factor", c_double),
+        ("crest_critical_mach", c_double),
+        ("wave_drag_variable", c_double),
+        ("wave_drag_coefficient", c_double),
+        ("lift_coefficient", c_double),
+        ("drag_coefficient", c_double),
+        ("lift_to_drag", c_double),
+        ("thrust_n", c_double),
+        ("thrust_coefficient", c_double),
+        ("best_overall_efficiency", c_double),
+        ("thrust_coefficient_at_best_efficiency", c_double),
+        ("normalised_thrust", c_double),
+        ("map_overall_efficiency", c_double),
+        ("overall_efficiency", c_double),
+        ("overall_efficiency_in_service", c_double),
+        ("fuel_flow_kg_s", c_double),
+        ("flight_idle_fuel_flow_kg_s", c_double),
+        ("flight_idle", c_uint32),
+        ("model_flags", c_uint32),
+        ("iterations", c_uint32),
+    ]
+
+
+class PsmBatchInput(ctypes.Structure):
+    _fields_ = [
+        ("mass_kg", POINTER(c_double)),
+        ("flight_level", POINTER(c_double)),
+        ("mach", POINTER(c_double)),
+        ("true_airspeed_m_s", POINTER(c_double)),
+        ("calibrated_airspeed_m_s", POINTER(c_double)),
+        ("equivalent_airspeed_m_s", POINTER(c_double)),
+        ("isa_deviation_k", POINTER(c_double)),
+        ("air_temperature_k", POINTER(c_double)),
+        ("rate_of_climb_m_s", POINTER(c_double)),
+        ("true_airspeed_rate_m_s2", POINTER(c_double)),
+        ("tailwind_m_s", POINTER(c_double)),
+        ("tailwind_rate_m_s2", POINTER(c_double)),
+        ("latitude_deg", POINTER(c_double)),
+        ("groundspeed_m_s", POINTER(c_double)),
+        ("track_deg", POINTER(c_double)),
+        ("relaxed_limits", c_uint32),
+    ]
+
+
+class PsmBatchOutput(ctypes.Structure):
+    _fields_ = [
+        ("status", POINTER(c_uint32)),
+        ("limit_flags", POINTER(c_uint32)),
+        ("mach", POINTER(c_double)),
+        ("static_pressure_pa", POINTER(c_double)),
+        ("air_temperature_k", POINTER(c_double)),
+        ("density_kg_m3", POINTER(c_double)),
+        ("speed_of_sound_m_s", POINTER(c_double)),
+        ("dynamic_viscosity_pa_s", POINTER(c_double)),
+        ("true_airspeed_m_s", POINTER(c_double)),
+        ("gravity_m_s2", POINTER(c_double)),
+        ("climb_angle_rad", POINTER(c_double)),
+        ("reynolds_number", POINTER(c_double)),
+        ("skin_friction_coefficient", POINTER(c_double)),
+        ("zero_lift_drag_coefficient", POINTER(c_double)),
+        ("oswald_factor", POINTER(c_double)),
+        ("lift_dependent_drag_factor", POINTER(c_double)),
+        ("crest_critical_mach", POINTER(c_double)),
+        ("wave_drag_variable", POINTER(c_double)),
+        ("wave_drag_coefficient", POINTER(c_double)),
+        ("lift_coefficient", POINTER(c_double)),
+        ("drag_coefficient", POINTER(c_double)),
+        ("lift_to_drag", POINTER(c_double)),
+        ("thrust_n", POINTER(c_double)),
+        ("thrust_coefficient", POINTER(c_double)),
+        ("best_overall_efficiency", POINTER(c_double)),
+        ("thrust_coefficient_at_best_efficiency", POINTER(c_double)),
+        ("normalised_thrust", POINTER(c_double)),
+        ("map_overall_efficiency", POINTER(c_double)),
+        ("overall_efficiency", POINTER(c_double)),
+        ("overall_efficiency_in_service", POINTER(c_double)),
+        ("fuel_flow_kg_s", POINTER(c_double)),
+        ("flight_idle_fuel_flow_kg_s", POINTER(c_double)),
+        ("flight_idle", POINTER(c_uint32)),
+        ("model_flags", POINTER(c_uint32)),
+        ("iterations", POINTER(c_uint32)),
+    ]
+
+
+class PsmEnvelope(ctypes.Structure):
+    _fields_ = [
+        ("manoeuvre_min_pressure_pa", c_double),
+        ("manoeuvre_max_flight_level", c_double),
+        ("aerodynamic_ceiling_mach", c_double),
+        ("aerodynamic_ceiling_flight_level", c_double),
+        ("aerodynamic_ceiling_approx_mach", c_double),
+        ("aerodynamic_ceiling_approx_flight_level", c_double),
+        ("has_service_ceiling", c_uint32),
+        ("has_service_ceiling_approx", c_uint32),
+        ("service_ceiling_flight_level", c_double),
+        ("service_ceiling_approx_flight_level", c_double),
+        ("cabin_pressure_flight_level", c_double),
+        ("max_eas_m_s", c_double),
+        ("has_max_speed_min_flight_level", c_uint32),
+        ("reserved", c_uint32),
+        ("max_speed_min_flight_level", c_double),
+        ("crossover_mach", c_double),
+        ("crossover_flight_level", c_double),
+        ("atc_min_flight_level", c_double),
+        ("design_optimum_mass_kg", c_double),
+        ("design_optimum_mach", c_double),
+        ("design_optimum_pressure_pa", c_double),
+        ("design_optimum_flight_level", c_double),
+    ]
+
+
+class PsmLtoMode(ctypes.Structure):
+    _fields_ = [
+        ("thrust_fraction", c_double),
+        ("fuel_flow_fraction", c_double),
+        ("time_s", c_double),
+        ("thrust_n", c_double),
+        ("fuel_flow_kg_s", c_double),
+        ("fuel_kg", c_double),
+    ]
+
+
+class PsmLto(ctypes.Structure):
+    _fields_ = [
+        ("take_off", PsmLtoMode),
+        ("climb_out", PsmLtoMode),
+        ("approach", PsmLtoMode),
+        ("airborne_fuel_kg", c_double),
+    ]
+
+
+class PsmAirProperties(ctypes.Structure):
+    _fields_ = [
+        ("density_kg_m3", c_double),
+        ("speed_of_sound_m_s", c_double),
+        ("dynamic_viscosity_pa_s", c_double),
+    ]
+
+
+class PsmAirspeeds(ctypes.Structure):
+    _fields_ = [
+        ("mach", c_double),
+        ("true_airspeed_m_s", c_double),
+        ("calibrated_airspeed_m_s", c_double),
+        ("equivalent_airspeed_m_s", c_double),
+        ("impact_pressure_pa", c_double),
+        ("dynamic_pressure_pa", c_double),
+    ]
+
+
+class PsmFlightOptions(ctypes.Structure):
+    _fields_ = [
+        ("model", PsmOptions),
+        ("smoothing_window_s", c_double),
+        ("lto", c_uint32),
+        ("filter_envelope", c_uint32),
+        ("taxi_fuel", c_uint32),
+        ("reserved", c_uint32),
+    ]
+
+
+class PsmFlightInput(ctypes.Structure):
+    _fields_ = [
+        ("time_s", POINTER(c_double)),
+        ("flight_level", POINTER(c_double)),
+        ("mach", POINTER(c_double)),
+        ("true_airspeed_m_s", POINTER(c_double)),
+        ("calibrated_airspeed_m_s", POINTER(c_double)),
+        ("groundspeed_m_s", POINTER(c_double)),
+        ("air_temperature_k", POINTER(c_double)),
+        ("isa_deviation_k", POINTER(c_double)),
+        ("rate_of_climb_m_s", POINTER(c_double)),
+        ("vertical_rate_ft_min", POINTER(c_double)),
+        ("wind_speed_m_s", POINTER(c_double)),
+        ("wind_from_deg", POINTER(c_double)),
+        ("latitude_deg", POINTER(c_double)),
+        ("heading_deg", POINTER(c_double)),
+        ("track_deg", POINTER(c_double)),
+    ]
+
+
+class PsmFlightOutput(ctypes.Structure):
+    _fields_ = [
+        ("point_status", POINTER(c_uint32)),
+        ("bad_data", POINTER(c_uint32)),
+        ("phase", POINTER(c_uint32)),
+        ("model_flags", POINTER(c_uint32)),
+        ("limit_flags", POINTER(c_uint32)),
+        ("after_gap", POINTER(c_uint32)),
+        ("spike_unchecked", POINTER(c_uint32)),
+        ("flight_level", POINTER(c_double)),
+        ("air_temperature_k", POINTER(c_double)),
+        ("mach", POINTER(c_double)),
+        ("true_airspeed_m_s", POINTER(c_double)),
+        ("rate_of_climb_m_s", POINTER(c_double)),
+        ("true_airspeed_rate_m_s2", POINTER(c_double)),
+        ("tailwind_m_s", POINTER(c_double)),
+        ("tailwind_rate_m_s2", POINTER(c_double)),
+        ("lift_coefficient", POINTER(c_double)),
+        ("drag_coefficient", POINTER(c_double)),
+        ("lift_to_drag", POINTER(c_double)),
+        ("thrust_n", POINTER(c_double)),
+        ("overall_efficiency", POINTER(c_double)),
+        ("fuel_flow_kg_s", POINTER(c_double)),
+        ("mass_kg", POINTER(c_double)),
+        ("fuel_burned_kg", POINTER(c_double)),
+    ]
+
+
+class PsmFlightSummary(ctypes.Structure):
+    _fields_ = [
+        ("initial_mass_kg", c_double),
+        ("final_mass_kg", c_double),
+        ("trip_fuel_kg", c_double),
+        ("duration_s", c_double),
+        ("longest_interval_s", c_double),
+        ("cruise_mean_overall_efficiency", c_double),
+        ("cruise_mean_lift_to_drag", c_double),
+        ("cruise_mean_fuel_flow_kg_s", c_double),
+        ("lto_added_fuel_kg", c_double),
+        ("lto_added_time_s", c_double),
+        ("points", c_uint64),
+        ("points_bridged", c_uint64),
+        ("points_filtered", c_uint64),
+        ("points_computed", c_uint64),
+        ("points_lto", c_uint64),
+        ("points_ground", c_uint64),
+        ("points_outside_envelope", c_uint64),
+        ("points_spike_unchecked", c_uint64),
+        ("phase_fuel_kg", c_double * 7),
+        ("phase_time_s", c_double * 7),
+        ("phase_points", c_uint64 * 7),
+        ("bridged_by_reason", c_uint64 * 15),
+        ("warning_count", c_uint64),
+        ("warnings", c_char * 512),
+    ]
+
+
+def _declare(name: str, restype, *argtypes) -> None:
+    function = getattr(lib, name)
+    function.restype = restype
+    function.argtypes = list(argtypes)
+
+
+_A = POINTER(PsmAircraft)
+_D = POINTER(c_double)
+_U = POINTER(c_uint32)
+
+_declare("psm_status_string", c_char_p, c_uint32)
+_declare("psm_last_error_message", c_char_p)
+_declare("psm_version", c_char_p)
+_declare("psm_version_number", c_uint32)
+_declare("psm_database_count", c_size_t)
+_declare("psm_database_code", c_uint32, c_size_t, POINTER(c_char_p))
+_declare("psm_aircraft_new", c_uint32, c_char_p, POINTER(_A))
+_declare("psm_aircraft_from_csv", c_uint32, c_char_p, c_char_p, POINTER(_A))
+_declare("psm_aircraft_free", None, _A)
+_declare("psm_aircraft_code", c_uint32, _A, POINTER(c_char_p))
+_declare("psm_aircraft_info", c_uint32, _A, POINTER(PsmAircraftInfo))
+_declare("psm_flight_state_steady", PsmFlightState, c_double, c_double, c_double)
+_declare("psm_options_default", PsmOptions)
+_declare(
+    "psm_evaluate", c_uint32, _A, POINTER(PsmFlightState), POINTER(PsmOptions),
+    POINTER(PsmPointResult),
+)
+_declare(
+    "psm_evaluate_batch", c_uint32, _A, POINTER(PsmOptions), c_size_t,
+    POINTER(PsmBatchInput), POINTER(PsmBatchOutput),
+)
+_declare(
+    "psm_check_limits", c_uint32, _A, POINTER(PsmFlightState), POINTER(PsmOptions),
+    c_uint32, _U,
+)
+_declare(
+    "psm_envelope", c_uint32, _A, c_double, c_double, c_uint32, c_double,
+    POINTER(PsmEnvelope),
+)
+_declare(
+    "psm_climb_capability", c_uint32, _A, c_double, c_double, c_uint32, c_double, c_double,
+    _D, _D,
+)
+_declare("psm_flight_idle_fuel_flow", c_uint32, _A, c_double, _D)
+_declare("psm_lto", c_uint32, _A, POINTER(PsmLto))
+_declare("psm_flight_options_default", PsmFlightOptions)
+_declare(
+    "psm_flight_run", c_uint32, _A, POINTER(PsmFlightOptions), c_double, c_size_t,
+    POINTER(PsmFlightInput), POINTER(PsmFlightOutput), POINTER(PsmFlightSummary),
+)
+
+STRUCTURES = (
+    PsmAircraftInfo, PsmFlightState, PsmOptions, PsmPointResult, PsmBatchInput,
+    PsmBatchOutput, PsmEnvelope, PsmLtoMode, PsmLto, PsmAirProperties, PsmAirspeeds,
+    PsmFlightOptions, PsmFlightInput, PsmFlightOutput, PsmFlightSummary,
+)
