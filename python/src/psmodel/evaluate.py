@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import ctypes
-from typing import Dict, Iterable, Optional, Sequence, Union
+from typing import Dict, Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import pandas as pd
@@ -28,7 +28,7 @@ ArrayLike = Union[float, int, np.ndarray, Sequence[float], pd.Series]
 ALL_COLUMNS = tuple(
     name for name, _ in _capi.PsmBatchOutput._fields_ if name not in ("status", "limit_flags")
 )
-_UINT32_COLUMNS = frozenset({"flight_idle", "model_flags", "iterations", "limit_flags"})
+_UINT32_COLUMNS = frozenset({"flight_idle", "model_flags", "iterations", "limit_flags", "status"})
 
 #: The columns returned by default (those of `psmodel batch`, plus the model flags).
 DEFAULT_COLUMNS = (
@@ -87,6 +87,7 @@ def evaluate(
     flight_idle_floor: Optional[bool] = None,
     constant_gravity: Optional[bool] = None,
     output: str = "pandas",
+    out: Optional[Mapping[str, np.ndarray]] = None,
 ) -> Union[pd.DataFrame, Dict[str, np.ndarray]]:
     """Evaluates the Poll-Schumann point model (Sections 2-7) at many points at once.
 
@@ -123,6 +124,12 @@ def evaluate(
         True, False).
     output : ``"pandas"`` (a DataFrame, inputs of at most one dimension) or ``"numpy"``
         (a dict of arrays shaped like the broadcast inputs).
+    out : result arrays to write into instead of new ones, by column name (e.g. the
+        dict of a previous ``output="numpy"`` call): C-contiguous, writable, of the
+        broadcast shape, float64 (uint32 for ``status``, ``limit_flags``,
+        ``flight_idle``, ``model_flags``, ``iterations``). Columns not in ``out`` are
+        allocated. Reusing buffers saves the page faults of fresh memory, which cost
+        more than the model itself when many columns are wanted.
 
     Returns
     -------
@@ -211,17 +218,19 @@ def evaluate(
     batch_in.relaxed_limits = 1 if relaxed_limits else 0
     results = {}
     batch_out = _capi.PsmBatchOutput()
-    for name in wanted + (("limit_flags",) if limits else ()):
+    for name in wanted + (("limit_flags",) if limits else ()) + ("status",):
         dtype = np.uint32 if name in _UINT32_COLUMNS else np.float64
-        results[name] = np.empty(count, dtype=dtype)
+        results[name] = _output_array(name, dtype, shape, out)
         setattr(
             batch_out,
             name,
             uint32_pointer(results[name]) if dtype == np.uint32 else pointer(results[name]),
         )
-    status = np.empty(count, dtype=np.uint32)
-    results["status"] = status
-    batch_out.status = uint32_pointer(status)
+    if out is not None:
+        for name, result in results.items():
+            for k, a in inputs.items():
+                if np.may_share_memory(result, a):
+                    raise ValueError(f"out[{name!r}] overlaps the input {k}")
     options = model_options(
         deterioration_factor, lower_calorific_value_j_kg, flight_idle_floor, constant_gravity
     )
@@ -244,6 +253,22 @@ def evaluate(
     frame = pd.DataFrame(results, index=index, copy=False)
     frame.attrs["first_error"] = first_error
     return frame
+
+
+def _output_array(name: str, dtype, shape: tuple, out) -> np.ndarray:
+    """A flat result column: the caller's array from `out` (checked), or a new one."""
+    count = int(np.prod(shape, dtype=np.int64))
+    if out is None or name not in out:
+        return np.empty(count, dtype=dtype)
+    given = out[name]
+    if not isinstance(given, np.ndarray) or given.dtype != dtype:
+        raise TypeError(f"out[{name!r}] must be a numpy array of dtype {np.dtype(dtype).name}")
+    if given.shape != shape or not given.flags.c_contiguous or not given.flags.writeable:
+        raise ValueError(
+            f"out[{name!r}] must be C-contiguous and writable with shape {shape} "
+            f"(got shape {given.shape})"
+        )
+    return given.reshape(-1)
 
 
 def _common_index(raw: dict, speed, rates: dict, shape: tuple):

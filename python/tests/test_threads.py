@@ -1,0 +1,78 @@
+"""Threads calling the library at once get the serial results, and the GIL is released
+during the C call (so that threads run in parallel)."""
+
+from __future__ import annotations
+
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pandas as pd
+
+import psmodel
+from psmodel import _capi
+from conftest import SAMPLE_FLIGHT
+
+
+def inputs(seed, n):
+    rng = np.random.default_rng(seed)
+    mach = rng.uniform(0.6, 0.8, n)
+    mach[::97] = np.nan  # some rows fail, each with its own status and message
+    return rng.uniform(55000, 75000, n), mach, rng.uniform(250, 390, n)
+
+
+def test_concurrent_calls_equal_serial_calls():
+    codes = ["A320", "B738", "A333", "B77W"]
+    jobs = [(codes[i % 4], *inputs(i, 20_000)) for i in range(16)]
+
+    def run(job):
+        code, mass, mach, fl = job
+        r = psmodel.evaluate(code, mass, mach=mach, flight_level=fl, columns="all")
+        return r, r.attrs["first_error"]
+
+    serial = [run(j) for j in jobs]
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        parallel = list(pool.map(run, jobs))
+    for (a, ea), (b, eb) in zip(serial, parallel):
+        pd.testing.assert_frame_equal(a, b, check_exact=True)
+        assert ea == eb and "row 0" in ea  # the per-thread error message is not mixed up
+
+    df = pd.read_csv(SAMPLE_FLIGHT)
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        flights = list(pool.map(lambda m: psmodel.flight(df, "A320", m), [64000.0, 69000.0] * 2))
+    assert flights[0][1] == flights[2][1] and flights[1][1] == flights[3][1]
+    assert flights[0][1]["trip_fuel_kg"] < flights[1][1]["trip_fuel_kg"]
+
+
+def test_the_gil_is_released_during_the_c_call(monkeypatch):
+    # While one thread is inside psm_evaluate_batch (3 million points, ~0.2-0.5 s), the
+    # main thread keeps running Python code: it records the time in a loop, and some of
+    # those times fall in the middle of the C call. With the GIL held during the call it
+    # could not run at all between the call's start and end.
+    mass, mach, fl = inputs(7, 3_000_000)
+    original = _capi.lib.psm_evaluate_batch
+    call = {}
+
+    def timed(*args):
+        call["start"] = time.perf_counter()
+        status = original(*args)
+        call["end"] = time.perf_counter()
+        return status
+
+    monkeypatch.setattr(_capi.lib, "psm_evaluate_batch", timed)
+    done = threading.Event()
+
+    def work():
+        psmodel.evaluate("A320", mass, mach=mach, flight_level=fl, columns="all")
+        done.set()
+
+    ticks = []
+    thread = threading.Thread(target=work)
+    thread.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+    thread.join()
+    start, end = call["start"], call["end"]
+    middle = [t for t in ticks if start + 0.25 * (end - start) < t < end - 0.25 * (end - start)]
+    assert len(middle) > 1000, (end - start, len(ticks))
