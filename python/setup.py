@@ -18,6 +18,7 @@ import sys
 
 from setuptools import setup
 from setuptools.command.build_py import build_py
+from setuptools.dist import Distribution
 
 try:  # setuptools >= 70 ships bdist_wheel itself
     from setuptools.command.bdist_wheel import bdist_wheel
@@ -78,16 +79,22 @@ class BuildPyWithCargo(build_py):
         shutil.copyfile(library, destination)
 
 
+class NativeDistribution(Distribution):
+    """A distribution with native code (the bundled library), so the wheel is not pure."""
+
+    def has_ext_modules(self):
+        return True
+
+
 class PlatformWheel(bdist_wheel):
     """Tags the wheel py3-none-<platform>: native code, but no Python ABI."""
-
-    def finalize_options(self):
-        super().finalize_options()
-        self.root_is_pure = False
 
     def get_tag(self):
         _, _, platform = super().get_tag()
         return "py3", "none", platform
 
 
-setup(cmdclass={"build_py": BuildPyWithCargo, "bdist_wheel": PlatformWheel})
+setup(
+    distclass=NativeDistribution,
+    cmdclass={"build_py": BuildPyWithCargo, "bdist_wheel": PlatformWheel},
+)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of the project: Rust (fmt, clippy, unit, integration, doc), the C
-# examples with CTest (and valgrind), and the FMU tests with fmpy.
+# examples with CTest (and valgrind), the FMU tests with fmpy, and the Python package
+# (python/) with pytest.
 # Needs: cargo; for the C part cmake, a C/C++ compiler, valgrind; for the FMU part
 # python3 with venv. `.ci/run` installs all of them on a fresh machine.
 set -euo pipefail
@@ -13,7 +14,7 @@ cargo clippy --workspace --all-targets -- -D warnings
 echo "== cargo test"
 cargo test --workspace
 
-for part in scripts/test-c.sh scripts/test-fmu.sh; do
+for part in scripts/test-c.sh scripts/test-fmu.sh scripts/test-python.sh; do
   echo "== $part"
   "$part"
 done

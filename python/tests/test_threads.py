@@ -46,11 +46,11 @@ def test_concurrent_calls_equal_serial_calls():
 
 
 def test_the_gil_is_released_during_the_c_call(monkeypatch):
-    # While one thread is inside psm_evaluate_batch (3 million points, ~0.2-0.5 s), the
+    # While one thread is inside psm_evaluate_batch (2 million points, ~0.1 s), the
     # main thread keeps running Python code: it records the time in a loop, and some of
     # those times fall in the middle of the C call. With the GIL held during the call it
     # could not run at all between the call's start and end.
-    mass, mach, fl = inputs(7, 3_000_000)
+    mass, mach, fl = inputs(7, 2_000_000)
     original = _capi.lib.psm_evaluate_batch
     call = {}
 
@@ -64,7 +64,7 @@ def test_the_gil_is_released_during_the_c_call(monkeypatch):
     done = threading.Event()
 
     def work():
-        psmodel.evaluate("A320", mass, mach=mach, flight_level=fl, columns="all")
+        psmodel.evaluate("A320", mass, mach=mach, flight_level=fl, columns="fuel_flow_kg_s")
         done.set()
 
     ticks = []
@@ -75,4 +75,5 @@ def test_the_gil_is_released_during_the_c_call(monkeypatch):
     thread.join()
     start, end = call["start"], call["end"]
     middle = [t for t in ticks if start + 0.25 * (end - start) < t < end - 0.25 * (end - start)]
+    # (With ctypes.PyDLL, which keeps the GIL, `middle` is empty.)
     assert len(middle) > 1000, (end - start, len(ticks))
