@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
 from typing import Optional
 
 import numpy as np
@@ -11,9 +10,6 @@ import pandas as pd
 from . import _capi
 
 KNOT_M_S = 1852.0 / 3600.0  # the international knot, as the CLI's constant
-
-_DOUBLE_P = ctypes.POINTER(ctypes.c_double)
-_UINT32_P = ctypes.POINTER(ctypes.c_uint32)
 
 
 def numeric_array(name: str, value) -> np.ndarray:
@@ -54,17 +50,15 @@ def column(array: np.ndarray, shape: tuple) -> np.ndarray:
     return np.ascontiguousarray(array, dtype=np.float64).reshape(-1)
 
 
-def pointer(array: Optional[np.ndarray]):
-    """A `double *` to the array's data, or NULL for None."""
+def pointer(array: Optional[np.ndarray]) -> Optional[int]:
+    """The address of the array's data for a column pointer field, or NULL for None."""
     if array is None:
         return None
-    return array.ctypes.data_as(_DOUBLE_P)
+    return array.ctypes.data
 
 
-def uint32_pointer(array: Optional[np.ndarray]):
-    if array is None:
-        return None
-    return array.ctypes.data_as(_UINT32_P)
+# The columns' element type is set by the dtype the caller allocated (float64 or uint32).
+uint32_pointer = pointer
 
 
 def is_scalar_zero(value) -> bool:

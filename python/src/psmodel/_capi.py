@@ -1,7 +1,9 @@
 """ctypes declarations of the libpsmodel C ABI (include/psmodel.h), loaded by path.
 
 Every structure mirrors the header field for field; tests/test_abi.py compiles the
-header and checks each size and offset against these. Nothing here computes anything:
+header and checks each size and offset against these. The column pointers of the batch
+and flight structures (`const double *`, `uint32_t *` in C) are declared `c_void_p`
+and set to numpy arrays' addresses: the same layout, and no ctypes cast per column. Nothing here computes anything:
 it only describes the C functions and loads the library bundled in the package.
 """
 
@@ -11,7 +13,7 @@ import ctypes
 import os
 import pathlib
 import sys
-from ctypes import POINTER, c_char, c_char_p, c_double, c_size_t, c_uint32, c_uint64
+from ctypes import POINTER, c_char, c_char_p, c_double, c_size_t, c_uint32, c_uint64, c_void_p
 
 _SUFFIX = {"darwin": ".dylib", "win32": ".dll"}.get(sys.platform, ".so")
 
@@ -163,62 +165,62 @@ class PsmPointResult(ctypes.Structure):
 
 class PsmBatchInput(ctypes.Structure):
     _fields_ = [
-        ("mass_kg", POINTER(c_double)),
-        ("flight_level", POINTER(c_double)),
-        ("mach", POINTER(c_double)),
-        ("true_airspeed_m_s", POINTER(c_double)),
-        ("calibrated_airspeed_m_s", POINTER(c_double)),
-        ("equivalent_airspeed_m_s", POINTER(c_double)),
-        ("isa_deviation_k", POINTER(c_double)),
-        ("air_temperature_k", POINTER(c_double)),
-        ("rate_of_climb_m_s", POINTER(c_double)),
-        ("true_airspeed_rate_m_s2", POINTER(c_double)),
-        ("tailwind_m_s", POINTER(c_double)),
-        ("tailwind_rate_m_s2", POINTER(c_double)),
-        ("latitude_deg", POINTER(c_double)),
-        ("groundspeed_m_s", POINTER(c_double)),
-        ("track_deg", POINTER(c_double)),
+        ("mass_kg", c_void_p),
+        ("flight_level", c_void_p),
+        ("mach", c_void_p),
+        ("true_airspeed_m_s", c_void_p),
+        ("calibrated_airspeed_m_s", c_void_p),
+        ("equivalent_airspeed_m_s", c_void_p),
+        ("isa_deviation_k", c_void_p),
+        ("air_temperature_k", c_void_p),
+        ("rate_of_climb_m_s", c_void_p),
+        ("true_airspeed_rate_m_s2", c_void_p),
+        ("tailwind_m_s", c_void_p),
+        ("tailwind_rate_m_s2", c_void_p),
+        ("latitude_deg", c_void_p),
+        ("groundspeed_m_s", c_void_p),
+        ("track_deg", c_void_p),
         ("relaxed_limits", c_uint32),
     ]
 
 
 class PsmBatchOutput(ctypes.Structure):
     _fields_ = [
-        ("status", POINTER(c_uint32)),
-        ("limit_flags", POINTER(c_uint32)),
-        ("mach", POINTER(c_double)),
-        ("static_pressure_pa", POINTER(c_double)),
-        ("air_temperature_k", POINTER(c_double)),
-        ("density_kg_m3", POINTER(c_double)),
-        ("speed_of_sound_m_s", POINTER(c_double)),
-        ("dynamic_viscosity_pa_s", POINTER(c_double)),
-        ("true_airspeed_m_s", POINTER(c_double)),
-        ("gravity_m_s2", POINTER(c_double)),
-        ("climb_angle_rad", POINTER(c_double)),
-        ("reynolds_number", POINTER(c_double)),
-        ("skin_friction_coefficient", POINTER(c_double)),
-        ("zero_lift_drag_coefficient", POINTER(c_double)),
-        ("oswald_factor", POINTER(c_double)),
-        ("lift_dependent_drag_factor", POINTER(c_double)),
-        ("crest_critical_mach", POINTER(c_double)),
-        ("wave_drag_variable", POINTER(c_double)),
-        ("wave_drag_coefficient", POINTER(c_double)),
-        ("lift_coefficient", POINTER(c_double)),
-        ("drag_coefficient", POINTER(c_double)),
-        ("lift_to_drag", POINTER(c_double)),
-        ("thrust_n", POINTER(c_double)),
-        ("thrust_coefficient", POINTER(c_double)),
-        ("best_overall_efficiency", POINTER(c_double)),
-        ("thrust_coefficient_at_best_efficiency", POINTER(c_double)),
-        ("normalised_thrust", POINTER(c_double)),
-        ("map_overall_efficiency", POINTER(c_double)),
-        ("overall_efficiency", POINTER(c_double)),
-        ("overall_efficiency_in_service", POINTER(c_double)),
-        ("fuel_flow_kg_s", POINTER(c_double)),
-        ("flight_idle_fuel_flow_kg_s", POINTER(c_double)),
-        ("flight_idle", POINTER(c_uint32)),
-        ("model_flags", POINTER(c_uint32)),
-        ("iterations", POINTER(c_uint32)),
+        ("status", c_void_p),
+        ("limit_flags", c_void_p),
+        ("mach", c_void_p),
+        ("static_pressure_pa", c_void_p),
+        ("air_temperature_k", c_void_p),
+        ("density_kg_m3", c_void_p),
+        ("speed_of_sound_m_s", c_void_p),
+        ("dynamic_viscosity_pa_s", c_void_p),
+        ("true_airspeed_m_s", c_void_p),
+        ("gravity_m_s2", c_void_p),
+        ("climb_angle_rad", c_void_p),
+        ("reynolds_number", c_void_p),
+        ("skin_friction_coefficient", c_void_p),
+        ("zero_lift_drag_coefficient", c_void_p),
+        ("oswald_factor", c_void_p),
+        ("lift_dependent_drag_factor", c_void_p),
+        ("crest_critical_mach", c_void_p),
+        ("wave_drag_variable", c_void_p),
+        ("wave_drag_coefficient", c_void_p),
+        ("lift_coefficient", c_void_p),
+        ("drag_coefficient", c_void_p),
+        ("lift_to_drag", c_void_p),
+        ("thrust_n", c_void_p),
+        ("thrust_coefficient", c_void_p),
+        ("best_overall_efficiency", c_void_p),
+        ("thrust_coefficient_at_best_efficiency", c_void_p),
+        ("normalised_thrust", c_void_p),
+        ("map_overall_efficiency", c_void_p),
+        ("overall_efficiency", c_void_p),
+        ("overall_efficiency_in_service", c_void_p),
+        ("fuel_flow_kg_s", c_void_p),
+        ("flight_idle_fuel_flow_kg_s", c_void_p),
+        ("flight_idle", c_void_p),
+        ("model_flags", c_void_p),
+        ("iterations", c_void_p),
     ]
 
 
@@ -301,49 +303,49 @@ class PsmFlightOptions(ctypes.Structure):
 
 class PsmFlightInput(ctypes.Structure):
     _fields_ = [
-        ("time_s", POINTER(c_double)),
-        ("flight_level", POINTER(c_double)),
-        ("mach", POINTER(c_double)),
-        ("true_airspeed_m_s", POINTER(c_double)),
-        ("calibrated_airspeed_m_s", POINTER(c_double)),
-        ("groundspeed_m_s", POINTER(c_double)),
-        ("air_temperature_k", POINTER(c_double)),
-        ("isa_deviation_k", POINTER(c_double)),
-        ("rate_of_climb_m_s", POINTER(c_double)),
-        ("vertical_rate_ft_min", POINTER(c_double)),
-        ("wind_speed_m_s", POINTER(c_double)),
-        ("wind_from_deg", POINTER(c_double)),
-        ("latitude_deg", POINTER(c_double)),
-        ("heading_deg", POINTER(c_double)),
-        ("track_deg", POINTER(c_double)),
+        ("time_s", c_void_p),
+        ("flight_level", c_void_p),
+        ("mach", c_void_p),
+        ("true_airspeed_m_s", c_void_p),
+        ("calibrated_airspeed_m_s", c_void_p),
+        ("groundspeed_m_s", c_void_p),
+        ("air_temperature_k", c_void_p),
+        ("isa_deviation_k", c_void_p),
+        ("rate_of_climb_m_s", c_void_p),
+        ("vertical_rate_ft_min", c_void_p),
+        ("wind_speed_m_s", c_void_p),
+        ("wind_from_deg", c_void_p),
+        ("latitude_deg", c_void_p),
+        ("heading_deg", c_void_p),
+        ("track_deg", c_void_p),
     ]
 
 
 class PsmFlightOutput(ctypes.Structure):
     _fields_ = [
-        ("point_status", POINTER(c_uint32)),
-        ("bad_data", POINTER(c_uint32)),
-        ("phase", POINTER(c_uint32)),
-        ("model_flags", POINTER(c_uint32)),
-        ("limit_flags", POINTER(c_uint32)),
-        ("after_gap", POINTER(c_uint32)),
-        ("spike_unchecked", POINTER(c_uint32)),
-        ("flight_level", POINTER(c_double)),
-        ("air_temperature_k", POINTER(c_double)),
-        ("mach", POINTER(c_double)),
-        ("true_airspeed_m_s", POINTER(c_double)),
-        ("rate_of_climb_m_s", POINTER(c_double)),
-        ("true_airspeed_rate_m_s2", POINTER(c_double)),
-        ("tailwind_m_s", POINTER(c_double)),
-        ("tailwind_rate_m_s2", POINTER(c_double)),
-        ("lift_coefficient", POINTER(c_double)),
-        ("drag_coefficient", POINTER(c_double)),
-        ("lift_to_drag", POINTER(c_double)),
-        ("thrust_n", POINTER(c_double)),
-        ("overall_efficiency", POINTER(c_double)),
-        ("fuel_flow_kg_s", POINTER(c_double)),
-        ("mass_kg", POINTER(c_double)),
-        ("fuel_burned_kg", POINTER(c_double)),
+        ("point_status", c_void_p),
+        ("bad_data", c_void_p),
+        ("phase", c_void_p),
+        ("model_flags", c_void_p),
+        ("limit_flags", c_void_p),
+        ("after_gap", c_void_p),
+        ("spike_unchecked", c_void_p),
+        ("flight_level", c_void_p),
+        ("air_temperature_k", c_void_p),
+        ("mach", c_void_p),
+        ("true_airspeed_m_s", c_void_p),
+        ("rate_of_climb_m_s", c_void_p),
+        ("true_airspeed_rate_m_s2", c_void_p),
+        ("tailwind_m_s", c_void_p),
+        ("tailwind_rate_m_s2", c_void_p),
+        ("lift_coefficient", c_void_p),
+        ("drag_coefficient", c_void_p),
+        ("lift_to_drag", c_void_p),
+        ("thrust_n", c_void_p),
+        ("overall_efficiency", c_void_p),
+        ("fuel_flow_kg_s", c_void_p),
+        ("mass_kg", c_void_p),
+        ("fuel_burned_kg", c_void_p),
     ]
 
 

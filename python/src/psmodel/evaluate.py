@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import math
 from typing import Dict, Iterable, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -210,7 +211,7 @@ def evaluate(
     inputs = {k: column(a, shape) for k, a in arrays.items()}
     if speed_name == "calibrated_airspeed_kt":
         inputs[speed_field] = inputs[speed_field] * KNOT_M_S
-    count = int(np.prod(shape, dtype=np.int64))
+    count = math.prod(shape)
 
     batch_in = _capi.PsmBatchInput()
     for k, a in inputs.items():
@@ -257,7 +258,7 @@ def evaluate(
 
 def _output_array(name: str, dtype, shape: tuple, out) -> np.ndarray:
     """A flat result column: the caller's array from `out` (checked), or a new one."""
-    count = int(np.prod(shape, dtype=np.int64))
+    count = math.prod(shape)
     if out is None or name not in out:
         return np.empty(count, dtype=dtype)
     given = out[name]
