@@ -28,10 +28,10 @@ except ImportError:  # pragma: no cover - older setuptools with the wheel packag
 HERE = pathlib.Path(__file__).resolve().parent
 REPO = HERE.parent
 
-# The cargo command that builds the C library (cdylib) at the repository root. Only the
-# C crate types, so rustc can internalise the Rust API (examples_c/README.md, "The faster
-# library"); the same command as scripts/test-c.sh, so the two share one build.
-CARGO_COMMAND = ["rustc", "--release", "--lib", "--crate-type", "cdylib,staticlib"]
+# The cargo command that builds the C library at the repository root: the C ABI package
+# capi/ (library name psmodel; crate types cdylib and staticlib only). The same command
+# as scripts/test-c.sh, so the two share one build.
+CARGO_COMMAND = ["build", "--release", "-p", "psmodel-capi"]
 
 if sys.platform == "darwin":
     LIBRARY_FILE = "libpsmodel.dylib"

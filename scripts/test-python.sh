@@ -23,8 +23,8 @@ fi
 echo "== pip install ./python (cargo builds libpsmodel.so into the package)"
 "$py" -m pip install -q --no-deps --no-build-isolation --force-reinstall ./python
 
-echo "== cargo build --release --bin psmodel (the CLI the tests compare with)"
-cargo build --release -q --bin psmodel
+echo "== cargo build --release -p psmodel-cli (the CLI the tests compare with)"
+cargo build --release -q -p psmodel-cli
 export PSMODEL_CLI="${CARGO_TARGET_DIR:-$root/target}/release/psmodel"
 
 echo "== pytest python/tests (from outside python/, on the installed package)"

@@ -23,6 +23,6 @@ def cli() -> pathlib.Path:
     path = os.environ.get("PSMODEL_CLI")
     if path:
         return pathlib.Path(path)
-    subprocess.run(["cargo", "build", "--release", "--bin", "psmodel"], cwd=REPO, check=True)
+    subprocess.run(["cargo", "build", "--release", "-p", "psmodel-cli"], cwd=REPO, check=True)
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
     return target / "release" / "psmodel"
