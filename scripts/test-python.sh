@@ -15,10 +15,15 @@ if [ ! -x "$py" ]; then
   echo "== creating .venv"
   python3 -m venv .venv
 fi
-if ! "$py" -c 'import pytest, pycontrails, dask.dataframe, matplotlib, pyarrow, setuptools' 2>/dev/null; then
+if ! "$py" -c 'import pytest, pycontrails, dask.dataframe, matplotlib, pyarrow, setuptools' 2>/dev/null \
+   || [ ! -x "$root/.venv/bin/ruff" ]; then
   echo "== installing python/[test] into .venv"
   "$py" -m pip install -q "./python[test]"
 fi
+
+echo "== ruff check / format --check python/"
+"$root/.venv/bin/ruff" check python
+"$root/.venv/bin/ruff" format --check python
 
 echo "== pip install ./python (cargo builds libpsmodel.so into the package)"
 "$py" -m pip install -q --no-deps --no-build-isolation --force-reinstall ./python

@@ -37,14 +37,18 @@ def write_dataset(root: pathlib.Path, points_per_type: int, seed: int = 1) -> No
     frames = []
     for code in TYPES:
         n = points_per_type
-        frames.append(pd.DataFrame({
-            "aircraft": code,
-            "mass_kg": db.loc[code, "mtom_kg"] * rng.uniform(0.6, 0.9, n),
-            "mach": rng.uniform(0.70, 0.80, n),
-            "flight_level": rng.uniform(300, 400, n),
-            "isa_deviation_k": rng.uniform(-10, 10, n),
-            "duration_s": np.full(n, 60.0),  # each point stands for a minute of flight
-        }))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "aircraft": code,
+                    "mass_kg": db.loc[code, "mtom_kg"] * rng.uniform(0.6, 0.9, n),
+                    "mach": rng.uniform(0.70, 0.80, n),
+                    "flight_level": rng.uniform(300, 400, n),
+                    "isa_deviation_k": rng.uniform(-10, 10, n),
+                    "duration_s": np.full(n, 60.0),  # each point stands for a minute of flight
+                }
+            )
+        )
     ddf = dd.from_pandas(pd.concat(frames, ignore_index=True), npartitions=8)
     ddf.to_parquet(root, partition_on=["aircraft"], write_index=False)
 
@@ -53,9 +57,14 @@ def evaluate_partition(part: pd.DataFrame) -> pd.DataFrame:
     """psmodel.evaluate for each aircraft type in a partition (one C call per type)."""
     out = []
     for code, rows in part.groupby("aircraft", observed=True):
-        r = psmodel.evaluate(str(code), rows.mass_kg, mach=rows.mach,
-                             flight_level=rows.flight_level,
-                             isa_deviation_k=rows.isa_deviation_k, columns=list(OUTPUT)[:-1])
+        r = psmodel.evaluate(
+            str(code),
+            rows.mass_kg,
+            mach=rows.mach,
+            flight_level=rows.flight_level,
+            isa_deviation_k=rows.isa_deviation_k,
+            columns=list(OUTPUT)[:-1],
+        )
         out.append(rows.join(r))
     if not out:
         return part.assign(**{k: pd.Series(dtype=v) for k, v in OUTPUT.items()})
@@ -73,14 +82,20 @@ def main() -> None:
         ddf = dd.read_parquet(root)
         meta = evaluate_partition(ddf._meta)
         result = ddf.map_partitions(evaluate_partition, meta=meta)
-        result = result.assign(fuel_kg=result.fuel_flow_kg_s * result.duration_s,
-                               failed=result.status != 0)
+        result = result.assign(
+            fuel_kg=result.fuel_flow_kg_s * result.duration_s, failed=result.status != 0
+        )
         with dask.config.set(scheduler="threads"):
-            totals = result.groupby("aircraft", observed=True).agg(
-                points=("fuel_kg", "size"), fuel_kg=("fuel_kg", "sum"),
-                failed=("failed", "sum"),
-                mean_lift_to_drag=("lift_to_drag", "mean"),
-            ).compute()
+            totals = (
+                result.groupby("aircraft", observed=True)
+                .agg(
+                    points=("fuel_kg", "size"),
+                    fuel_kg=("fuel_kg", "sum"),
+                    failed=("failed", "sum"),
+                    mean_lift_to_drag=("lift_to_drag", "mean"),
+                )
+                .compute()
+            )
         print(f"{ddf.npartitions} partitions, {int(totals.points.sum())} points")
         print(totals.to_string(float_format=lambda x: f"{x:,.2f}"))
 

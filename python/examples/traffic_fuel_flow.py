@@ -49,16 +49,22 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 def sample_as_traffic() -> pd.DataFrame:
     """The repository's sample flight with traffic's column names and dtypes."""
     df = pd.read_csv(REPO / "data" / "sample_flight.csv")
-    return pd.DataFrame({
-        "timestamp": pd.to_datetime(df.timestamp, utc=True),
-        "icao24": "3c6444", "callsign": "DLH4AB",
-        "latitude": df.latitude_deg, "longitude": df.longitude_deg,
-        "altitude": df.pressure_altitude_ft, "groundspeed": df.groundspeed_kt,
-        "track": df.track_deg,
-        # Weather along the track (e.g. interpolated from a forecast): psmodel's names.
-        "air_temperature_k": df.air_temperature_k,
-        "wind_speed_m_s": df.wind_speed_m_s, "wind_direction_deg": df.wind_direction_deg,
-    })
+    return pd.DataFrame(
+        {
+            "timestamp": pd.to_datetime(df.timestamp, utc=True),
+            "icao24": "3c6444",
+            "callsign": "DLH4AB",
+            "latitude": df.latitude_deg,
+            "longitude": df.longitude_deg,
+            "altitude": df.pressure_altitude_ft,
+            "groundspeed": df.groundspeed_kt,
+            "track": df.track_deg,
+            # Weather along the track (e.g. interpolated from a forecast): psmodel's names.
+            "air_temperature_k": df.air_temperature_k,
+            "wind_speed_m_s": df.wind_speed_m_s,
+            "wind_direction_deg": df.wind_direction_deg,
+        }
+    )
 
 
 def fuel_flow_from_traffic(data: pd.DataFrame, aircraft: str, initial_mass_kg: float):
@@ -72,12 +78,13 @@ def plot(data: pd.DataFrame, points: pd.DataFrame, summary: dict, aircraft: str,
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(9, 6))
     top.plot(minutes, points.flight_level, color="tab:blue")
     top.set_ylabel("flight level")
-    top.set_title(f"{aircraft}: trip fuel {summary['trip_fuel_kg']:.0f} kg "
-                  f"over {summary['duration_s'] / 3600:.2f} h (psmodel {psmodel.__version__})")
+    top.set_title(
+        f"{aircraft}: trip fuel {summary['trip_fuel_kg']:.0f} kg "
+        f"over {summary['duration_s'] / 3600:.2f} h (psmodel {psmodel.__version__})"
+    )
     bottom.plot(minutes, points.fuel_flow_kg_s * 3600.0, color="tab:red", linewidth=0.8)
     bridged = points.point_status == "bridged"
-    bottom.plot(minutes[bridged], [0.0] * int(bridged.sum()), "kx",
-                label="bridged rows (bad data)")
+    bottom.plot(minutes[bridged], [0.0] * int(bridged.sum()), "kx", label="bridged rows (bad data)")
     bottom.set_ylabel("fuel flow, kg/h")
     bottom.set_xlabel("minutes from first point")
     bottom.legend(loc="upper right")
@@ -101,8 +108,10 @@ def main() -> None:
         data = pd.read_csv(args.flight, parse_dates=["timestamp"])
     points, summary = fuel_flow_from_traffic(data, args.aircraft, args.initial_mass_kg)
     plot(data, points, summary, args.aircraft, args.output)
-    print(f"{args.aircraft}: {len(points)} points, trip fuel {summary['trip_fuel_kg']:.1f} kg, "
-          f"{summary['points_bridged']} bridged; plot: {args.output}")
+    print(
+        f"{args.aircraft}: {len(points)} points, trip fuel {summary['trip_fuel_kg']:.1f} kg, "
+        f"{summary['points_bridged']} bridged; plot: {args.output}"
+    )
 
 
 if __name__ == "__main__":

@@ -27,8 +27,12 @@ def test_every_structure_matches_the_header_layout(repo, tmp_path):
     cc = shutil.which("cc")
     if cc is None:
         pytest.fail("a C compiler (cc) is needed to check the ABI layout")
-    lines = ['#include <stdio.h>', '#include <stddef.h>', '#include "psmodel.h"',
-             "int main(void) {"]
+    lines = [
+        "#include <stdio.h>",
+        "#include <stddef.h>",
+        '#include "psmodel.h"',
+        "int main(void) {",
+    ]
     expected = []
     for struct in _capi.STRUCTURES:
         name = struct.__name__
@@ -41,10 +45,16 @@ def test_every_structure_matches_the_header_layout(repo, tmp_path):
     source = tmp_path / "layout.c"
     source.write_text("\n".join(lines))
     exe = tmp_path / "layout"
-    subprocess.run([cc, "-std=c99", "-Wall", "-Werror", f"-I{repo / 'include'}", str(source),
-                    "-o", str(exe)], check=True)
-    measured = [int(x) for x in subprocess.run([str(exe)], capture_output=True, text=True,
-                                                check=True).stdout.split()]
+    subprocess.run(
+        [cc, "-std=c99", "-Wall", "-Werror", f"-I{repo / 'include'}", str(source), "-o", str(exe)],
+        check=True,
+    )
+    measured = [
+        int(x)
+        for x in subprocess.run(
+            [str(exe)], capture_output=True, text=True, check=True
+        ).stdout.split()
+    ]
     assert measured == expected
 
 
@@ -52,7 +62,8 @@ def test_each_struct_has_every_header_field(repo):
     # The converse of the offsets test: a field in the header that ctypes lacks.
     header = re.sub(r"/\*.*?\*/", "", (repo / "include" / "psmodel.h").read_text(), flags=re.S)
     for struct in _capi.STRUCTURES:
-        body = re.search(r"typedef struct %s \{(.*?)\} %s;" % (struct.__name__, struct.__name__),
-                         header, re.S).group(1)
+        body = re.search(
+            r"typedef struct %s \{(.*?)\} %s;" % (struct.__name__, struct.__name__), header, re.S
+        ).group(1)
         names = re.findall(r"(\w+)(?:\[\d+\])?;", body)
         assert names == [f for f, _ in struct._fields_], struct.__name__

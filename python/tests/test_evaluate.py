@@ -21,10 +21,26 @@ CASES = pd.DataFrame(
     {
         "aircraft": ["A320"] * 6 + ["B738"] * 6,
         "group": ["isa"] * 3 + ["met"] * 3 + ["isa"] * 3 + ["met"] * 3,
-        "mass_kg": [65000, 72000, 58000, 61000, 70000, 64000, 70000, 62000, 55000, 74000, 60000, 68000],
+        "mass_kg": [
+            65000,
+            72000,
+            58000,
+            61000,
+            70000,
+            64000,
+            70000,
+            62000,
+            55000,
+            74000,
+            60000,
+            68000,
+        ],
         "mach": [0.78, 0.74, 0.70, 0.45, 0.60, 0.78, 0.785, 0.62, 0.72, 0.79, 0.50, 0.76],
         "flight_level": [350, 330, 250, 100, 180, 390, 370, 150, 300, 410, 120, 340],
-        "air_temperature_k": [np.nan] * 3 + [280.0, 250.5, 205.0] + [np.nan] * 3 + [270.0, 265.0, 222.0],
+        "air_temperature_k": [np.nan] * 3
+        + [280.0, 250.5, 205.0]
+        + [np.nan] * 3
+        + [270.0, 265.0, 222.0],
         "rate_of_climb_m_s": [0.0, 5.0, -8.0, 10.0, 12.5, 0.0, 0.0, -12.0, 2.0, 1.0, 9.0, -4.0],
         "tas_rate_m_s2": [0.0, 0.2, -0.1, 0.5, 0.0, 0.0, -0.05, 0.0, 0.3, 0.0, 0.4, -0.2],
         "latitude_deg": [np.nan] * 3 + [50.0, 10.0, 45.0] + [np.nan] * 3 + [60.0, -35.0, 0.0],
@@ -39,8 +55,17 @@ def handle(code):
     return _AIRCRAFT[code]
 
 
-def c_point(code, mass_kg, mach, flight_level, air_temperature_k=np.nan,
-            rate_of_climb_m_s=0.0, tas_rate_m_s2=0.0, latitude_deg=np.nan, options=None):
+def c_point(
+    code,
+    mass_kg,
+    mach,
+    flight_level,
+    air_temperature_k=np.nan,
+    rate_of_climb_m_s=0.0,
+    tas_rate_m_s2=0.0,
+    latitude_deg=np.nan,
+    options=None,
+):
     """One point through psm_evaluate (the C single-point call): (status, result)."""
     state = _capi.lib.psm_flight_state_steady(mass_kg, mach, flight_level)
     if not np.isnan(air_temperature_k):
@@ -53,8 +78,9 @@ def c_point(code, mass_kg, mach, flight_level, air_temperature_k=np.nan,
         state.latitude_deg = latitude_deg
     opts = options if options is not None else _capi.lib.psm_options_default()
     result = _capi.PsmPointResult()
-    status = _capi.lib.psm_evaluate(handle(code)._handle, ctypes.byref(state),
-                                    ctypes.byref(opts), ctypes.byref(result))
+    status = _capi.lib.psm_evaluate(
+        handle(code)._handle, ctypes.byref(state), ctypes.byref(opts), ctypes.byref(result)
+    )
     return status, result
 
 
@@ -64,9 +90,16 @@ def evaluate_group(cases, **kw):
     extra = {}
     if group == "met":
         extra = {"air_temperature_k": cases.air_temperature_k, "latitude_deg": cases.latitude_deg}
-    return psmodel.evaluate(code, cases.mass_kg, mach=cases.mach, flight_level=cases.flight_level,
-                            rate_of_climb_m_s=cases.rate_of_climb_m_s,
-                            tas_rate_m_s2=cases.tas_rate_m_s2, **extra, **kw)
+    return psmodel.evaluate(
+        code,
+        cases.mass_kg,
+        mach=cases.mach,
+        flight_level=cases.flight_level,
+        rate_of_climb_m_s=cases.rate_of_climb_m_s,
+        tas_rate_m_s2=cases.tas_rate_m_s2,
+        **extra,
+        **kw,
+    )
 
 
 def bits(x):
@@ -88,15 +121,24 @@ def test_a320_cruise_is_physical():
     np.testing.assert_allclose(r.lift_coefficient, cl, rtol=1e-12)
 
 
-@pytest.mark.parametrize("key", [("A320", "isa"), ("A320", "met"), ("B738", "isa"), ("B738", "met")])
+@pytest.mark.parametrize(
+    "key", [("A320", "isa"), ("A320", "met"), ("B738", "isa"), ("B738", "met")]
+)
 def test_batch_equals_the_single_point_c_call_bit_for_bit(key):
     cases = CASES[(CASES.aircraft == key[0]) & (CASES.group == key[1])]
     r = evaluate_group(cases, columns="all", limits=True)
     assert list(r.index) == list(cases.index)  # a Series' index is kept
     for i, row in enumerate(cases.itertuples()):
-        status, ref = c_point(row.aircraft, row.mass_kg, row.mach, row.flight_level,
-                              row.air_temperature_k, row.rate_of_climb_m_s, row.tas_rate_m_s2,
-                              row.latitude_deg)
+        status, ref = c_point(
+            row.aircraft,
+            row.mass_kg,
+            row.mach,
+            row.flight_level,
+            row.air_temperature_k,
+            row.rate_of_climb_m_s,
+            row.tas_rate_m_s2,
+            row.latitude_deg,
+        )
         assert status == 0 and r.status.iloc[i] == 0
         for name in psmodel.ALL_COLUMNS:
             mine, theirs = r[name].iloc[i], getattr(ref, name)
@@ -109,22 +151,29 @@ def test_batch_equals_the_single_point_c_call_bit_for_bit(key):
 def test_batch_equals_the_cli_batch_bit_for_bit(cli, tmp_path):
     path = tmp_path / "in.csv"
     CASES.drop(columns="group").to_csv(path, index=False, na_rep="")
-    out = subprocess.run([str(cli), "batch", str(path)], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(
+        [str(cli), "batch", str(path)], capture_output=True, text=True, check=True
+    ).stdout
     # Text to float as Python parses it: the CLI writes the shortest round-trip form.
     ref = pd.read_csv(io.StringIO(out), dtype=str, keep_default_na=False)
     assert (ref.status == "ok").all() and len(ref) == len(CASES)
-    pairs = {"lift_coefficient": "lift_coefficient", "drag_coefficient": "drag_coefficient",
-             "lift_to_drag": "lift_to_drag", "thrust_n": "thrust_n",
-             "thrust_coefficient": "thrust_coefficient",
-             "overall_efficiency_in_service": "overall_efficiency",
-             "fuel_flow_kg_s": "fuel_flow_kg_s"}
+    pairs = {
+        "lift_coefficient": "lift_coefficient",
+        "drag_coefficient": "drag_coefficient",
+        "lift_to_drag": "lift_to_drag",
+        "thrust_n": "thrust_n",
+        "thrust_coefficient": "thrust_coefficient",
+        "overall_efficiency_in_service": "overall_efficiency",
+        "fuel_flow_kg_s": "fuel_flow_kg_s",
+    }
     for _, cases in CASES.groupby(["aircraft", "group"]):
         r = evaluate_group(cases)
         expected = ref.loc[cases.index]
         for mine, theirs in pairs.items():
             assert (bits(r[mine]) == bits(expected[theirs].map(float))).all(), mine
-        assert ((r.flight_idle == 1).to_numpy() == (expected.flight_idle == "true").to_numpy()).all()
+        assert (
+            (r.flight_idle == 1).to_numpy() == (expected.flight_idle == "true").to_numpy()
+        ).all()
 
 
 def test_a_bad_row_fails_alone_with_its_status():
@@ -154,15 +203,21 @@ def test_float32_and_strided_inputs_give_the_float64_contiguous_values():
     # float32 inputs are widened exactly: equal to float64 inputs holding the same values.
     m32, fl32 = mass.astype(np.float32), fl.astype(np.float32)
     r32 = psmodel.evaluate("A320", m32, mach=mach, flight_level=fl32, output="numpy")
-    r64 = psmodel.evaluate("A320", m32.astype(np.float64), mach=mach,
-                           flight_level=fl32.astype(np.float64), output="numpy")
+    r64 = psmodel.evaluate(
+        "A320",
+        m32.astype(np.float64),
+        mach=mach,
+        flight_level=fl32.astype(np.float64),
+        output="numpy",
+    )
     assert (bits(r32["fuel_flow_kg_s"]) == bits(r64["fuel_flow_kg_s"])).all()
     # Strided views (every other element of a longer array, a column of a 2-D array).
     wide = np.repeat(mass, 2)
     table = np.ascontiguousarray(np.stack([mach, fl], axis=1))  # columns are strided
     assert not table[:, 0].flags.c_contiguous
-    rs = psmodel.evaluate("A320", wide[::2], mach=table[:, 0], flight_level=table[:, 1],
-                          output="numpy")
+    rs = psmodel.evaluate(
+        "A320", wide[::2], mach=table[:, 0], flight_level=table[:, 1], output="numpy"
+    )
     assert (bits(rs["fuel_flow_kg_s"]) == bits(ref["fuel_flow_kg_s"])).all()
     # Integer inputs.
     ri = psmodel.evaluate("A320", 65000, mach=0.78, flight_level=350)
@@ -210,8 +265,14 @@ def test_bad_calls_raise():
     with pytest.raises(ValueError, match="exactly one speed"):
         psmodel.evaluate("A320", 65000.0, mach=0.78, true_airspeed_m_s=230.0, flight_level=350.0)
     with pytest.raises(ValueError, match="at most one of air_temperature_k"):
-        psmodel.evaluate("A320", 65000.0, mach=0.78, flight_level=350.0,
-                         air_temperature_k=220.0, isa_deviation_k=5.0)
+        psmodel.evaluate(
+            "A320",
+            65000.0,
+            mach=0.78,
+            flight_level=350.0,
+            air_temperature_k=220.0,
+            isa_deviation_k=5.0,
+        )
     with pytest.raises(ValueError, match="unknown result column"):
         psmodel.evaluate("A320", 65000.0, mach=0.78, flight_level=350.0, columns=["fuel"])
     with pytest.raises(TypeError, match="ICAO type code"):
@@ -240,38 +301,55 @@ def test_model_options_are_those_of_the_c_call():
     options.flight_idle_floor = 0
     status, ref = c_point("A320", 60000.0, 0.70, 250.0, rate_of_climb_m_s=-10.0, options=options)
     assert status == 0
-    r = psmodel.evaluate("A320", 60000.0, mach=0.70, flight_level=250.0, rate_of_climb_m_s=-10.0,
-                         deterioration_factor=0.95, lower_calorific_value_j_kg=43.0e6,
-                         flight_idle_floor=False)
+    r = psmodel.evaluate(
+        "A320",
+        60000.0,
+        mach=0.70,
+        flight_level=250.0,
+        rate_of_climb_m_s=-10.0,
+        deterioration_factor=0.95,
+        lower_calorific_value_j_kg=43.0e6,
+        flight_idle_floor=False,
+    )
     assert bits(r.fuel_flow_kg_s[0]) == bits(ref.fuel_flow_kg_s)
     # 0.95 instead of 0.975 (Eq. 66) raises the fuel flow by 0.975/0.95 at the same eta map.
-    d = psmodel.evaluate("A320", 60000.0, mach=0.78, flight_level=350.0,
-                         deterioration_factor=0.95, columns="all")
+    d = psmodel.evaluate(
+        "A320", 60000.0, mach=0.78, flight_level=350.0, deterioration_factor=0.95, columns="all"
+    )
     n = psmodel.evaluate("A320", 60000.0, mach=0.78, flight_level=350.0, columns="all")
     np.testing.assert_allclose(d.fuel_flow_kg_s / n.fuel_flow_kg_s, 0.975 / 0.95, rtol=1e-3)
 
 
 def test_airspeeds_in_knots_and_metres_per_second_agree():
     cas_kt = np.array([250.0, 280.0, 300.0])
-    a = psmodel.evaluate("A320", 65000.0, calibrated_airspeed_kt=cas_kt, flight_level=200.0,
-                         columns="all")
-    b = psmodel.evaluate("A320", 65000.0, calibrated_airspeed_m_s=cas_kt * (1852.0 / 3600.0),
-                         flight_level=200.0, columns="all")
+    a = psmodel.evaluate(
+        "A320", 65000.0, calibrated_airspeed_kt=cas_kt, flight_level=200.0, columns="all"
+    )
+    b = psmodel.evaluate(
+        "A320",
+        65000.0,
+        calibrated_airspeed_m_s=cas_kt * (1852.0 / 3600.0),
+        flight_level=200.0,
+        columns="all",
+    )
     assert (bits(a.fuel_flow_kg_s) == bits(b.fuel_flow_kg_s)).all()
     assert KNOT_M_S == 1852.0 / 3600.0
     # 250 kt CAS at FL100 is M0.4523 (examples_c/limits.c, Appendix B).
-    c = psmodel.evaluate("A320", 65000.0, calibrated_airspeed_kt=250.0, flight_level=100.0,
-                         columns=["mach"])
+    c = psmodel.evaluate(
+        "A320", 65000.0, calibrated_airspeed_kt=250.0, flight_level=100.0, columns=["mach"]
+    )
     assert abs(c.mach[0] - 0.4523) < 5e-5
-    t = psmodel.evaluate("A320", 65000.0, true_airspeed_m_s=a.true_airspeed_m_s,
-                         flight_level=200.0, columns="all")
+    t = psmodel.evaluate(
+        "A320", 65000.0, true_airspeed_m_s=a.true_airspeed_m_s, flight_level=200.0, columns="all"
+    )
     np.testing.assert_allclose(t.mach, a.mach, rtol=1e-13)
 
 
 def test_limit_flags_and_the_envelope():
     # FL430 is above the A320's certified FL410 (Eq. 58): the cabin-pressure flag.
-    r = psmodel.evaluate("A320", 60000.0, mach=0.78, flight_level=np.array([350.0, 430.0]),
-                         limits=True)
+    r = psmodel.evaluate(
+        "A320", 60000.0, mach=0.78, flight_level=np.array([350.0, 430.0]), limits=True
+    )
     assert r.limit_flags[0] & psmodel.LimitFlag.CABIN_PRESSURE == 0
     assert r.limit_flags[1] & psmodel.LimitFlag.CABIN_PRESSURE
     env = psmodel.limits("A320", 65000.0)

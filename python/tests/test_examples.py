@@ -9,9 +9,9 @@ import sys
 
 import pandas as pd
 import pytest
+from conftest import SAMPLE_FLIGHT
 
 import psmodel
-from conftest import SAMPLE_FLIGHT
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[1] / "examples"
 
@@ -26,8 +26,14 @@ def needs(*modules):
 
 def run(script, *args, cwd):
     env = dict(os.environ, MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, str(EXAMPLES / script), *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, check=True).stdout
+    return subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
 
 
 def test_traffic_example_plots_the_sample(tmp_path):
@@ -44,8 +50,14 @@ def test_traffic_example_plots_the_sample(tmp_path):
 
 def test_dask_example_over_partitioned_parquet(tmp_path):
     needs("dask", "pyarrow")
-    out = run("dask_parquet.py", "--points-per-type", "20000", "--dir",
-              str(tmp_path / "points.parquet"), cwd=tmp_path)
+    out = run(
+        "dask_parquet.py",
+        "--points-per-type",
+        "20000",
+        "--dir",
+        str(tmp_path / "points.parquet"),
+        cwd=tmp_path,
+    )
     assert "8 partitions, 80000 points" in out
     parts = sorted(p.name for p in (tmp_path / "points.parquet").iterdir() if p.is_dir())
     assert parts == ["aircraft=A320", "aircraft=A333", "aircraft=B738", "aircraft=B77W"]

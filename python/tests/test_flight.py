@@ -9,14 +9,24 @@ import subprocess
 import numpy as np
 import pandas as pd
 import pytest
-
-import psmodel
 from conftest import SAMPLE_FLIGHT
 
+import psmodel
+
 # The model's numeric output columns of `psmodel flight -o` and of psmodel.flight.
-NUMBERS = ("mach", "true_airspeed_m_s", "rate_of_climb_m_s", "lift_coefficient",
-           "drag_coefficient", "lift_to_drag", "thrust_n", "overall_efficiency",
-           "fuel_flow_kg_s", "mass_kg", "fuel_burned_kg")
+NUMBERS = (
+    "mach",
+    "true_airspeed_m_s",
+    "rate_of_climb_m_s",
+    "lift_coefficient",
+    "drag_coefficient",
+    "lift_to_drag",
+    "thrust_n",
+    "overall_efficiency",
+    "fuel_flow_kg_s",
+    "mass_kg",
+    "fuel_burned_kg",
+)
 LTO_MODES = {"take_off", "climb_out", "approach"}
 
 
@@ -27,10 +37,23 @@ def bits(x):
 @pytest.fixture(scope="module")
 def cli_run(cli, tmp_path_factory):
     out = tmp_path_factory.mktemp("cli")
-    subprocess.run([str(cli), "flight", str(SAMPLE_FLIGHT), "--aircraft", "A320",
-                    "--initial-mass-kg", "69000", "-o", str(out / "points.csv"),
-                    "--summary-json", str(out / "summary.json")],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [
+            str(cli),
+            "flight",
+            str(SAMPLE_FLIGHT),
+            "--aircraft",
+            "A320",
+            "--initial-mass-kg",
+            "69000",
+            "-o",
+            str(out / "points.csv"),
+            "--summary-json",
+            str(out / "summary.json"),
+        ],
+        check=True,
+        capture_output=True,
+    )
     # As text: the CLI writes the shortest round-trip form, which float() reads exactly.
     points = pd.read_csv(out / "points.csv", dtype=str, keep_default_na=False)
     # The sample has its own `mach` column, so the model's is the second (`mach.1`).
@@ -52,7 +75,8 @@ def test_points_equal_the_cli_bit_for_bit(cli_run, py_run):
         assert (bits(points[name]) == bits(expected)).all(), name
     assert (points.phase.astype(str).to_numpy() == ref.phase.to_numpy()).all()
     limits = points.limit_flags.map(
-        lambda f: "|".join(x.name.lower() for x in psmodel.LimitFlag if f & x))
+        lambda f: "|".join(x.name.lower() for x in psmodel.LimitFlag if f & x)
+    )
     assert (limits.to_numpy() == ref.limits.to_numpy()).all()
 
 
@@ -85,12 +109,26 @@ def test_statuses_equal_the_cli(cli_run, py_run):
 def test_summary_equals_the_cli(cli_run, py_run):
     _, ref = cli_run
     _, summary = py_run
-    for key in ("initial_mass_kg", "final_mass_kg", "trip_fuel_kg", "duration_s", "points",
-                "points_bridged", "points_filtered", "points_computed", "points_lto",
-                "points_ground", "points_outside_envelope", "points_spike_unchecked",
-                "longest_interval_s", "cruise_mean_overall_efficiency",
-                "cruise_mean_lift_to_drag", "cruise_mean_fuel_flow_kg_s",
-                "lto_added_fuel_kg", "lto_added_time_s"):
+    for key in (
+        "initial_mass_kg",
+        "final_mass_kg",
+        "trip_fuel_kg",
+        "duration_s",
+        "points",
+        "points_bridged",
+        "points_filtered",
+        "points_computed",
+        "points_lto",
+        "points_ground",
+        "points_outside_envelope",
+        "points_spike_unchecked",
+        "longest_interval_s",
+        "cruise_mean_overall_efficiency",
+        "cruise_mean_lift_to_drag",
+        "cruise_mean_fuel_flow_kg_s",
+        "lto_added_fuel_kg",
+        "lto_added_time_s",
+    ):
         assert summary[key] == ref[key], key
     for phase, values in ref["phases"].items():
         assert summary["phases"][phase] == values, phase
@@ -104,12 +142,29 @@ def test_summary_equals_the_cli(cli_run, py_run):
 
 def test_the_options_reach_the_c_call(cli, tmp_path):
     df = pd.read_csv(SAMPLE_FLIGHT)
-    points, summary = psmodel.flight(df, "A320", 69000.0, lto=True, smoothing_window_s=10.0,
-                                     deterioration_factor=0.95)
-    subprocess.run([str(cli), "flight", str(SAMPLE_FLIGHT), "--aircraft", "A320",
-                    "--initial-mass-kg", "69000", "--lto", "--smoothing-s", "10",
-                    "--deterioration-factor", "0.95", "--summary-json",
-                    str(tmp_path / "s.json")], check=True, capture_output=True)
+    points, summary = psmodel.flight(
+        df, "A320", 69000.0, lto=True, smoothing_window_s=10.0, deterioration_factor=0.95
+    )
+    subprocess.run(
+        [
+            str(cli),
+            "flight",
+            str(SAMPLE_FLIGHT),
+            "--aircraft",
+            "A320",
+            "--initial-mass-kg",
+            "69000",
+            "--lto",
+            "--smoothing-s",
+            "10",
+            "--deterioration-factor",
+            "0.95",
+            "--summary-json",
+            str(tmp_path / "s.json"),
+        ],
+        check=True,
+        capture_output=True,
+    )
     ref = json.loads((tmp_path / "s.json").read_text())
     assert summary["trip_fuel_kg"] == ref["trip_fuel_kg"]
     assert summary["points_lto"] == ref["points_lto"] > 21
@@ -122,10 +177,17 @@ def test_column_variants_and_bad_rows():
     dt = df.assign(timestamp=pd.to_datetime(df.timestamp, utc=True))
     points, _ = psmodel.flight(dt, "A320", 69000.0)
     assert (bits(points.mass_kg) == bits(base.mass_kg)).all()
-    # time_s and flight_level give the same flight.
     t = pd.to_datetime(df.timestamp, utc=True)
-    alt = df.assign(time_s=(t - t.iloc[0]).dt.total_seconds(),
-                    flight_level=df.pressure_altitude_ft / 100.0)
+    # Unix seconds as text in the timestamp column, as the CLI reads them.
+    unix = df.assign(
+        timestamp=((t - pd.Timestamp(0, tz="UTC")) // pd.Timedelta(1, "s")).astype(str)
+    )
+    points, _ = psmodel.flight(unix, "A320", 69000.0)
+    assert (bits(points.mass_kg) == bits(base.mass_kg)).all()
+    # time_s and flight_level give the same flight.
+    alt = df.assign(
+        time_s=(t - t.iloc[0]).dt.total_seconds(), flight_level=df.pressure_altitude_ft / 100.0
+    )
     alt = alt.drop(columns=["timestamp", "pressure_altitude_ft"])
     points, summary = psmodel.flight(alt, "A320", 69000.0)
     np.testing.assert_allclose(points.fuel_flow_kg_s, base.fuel_flow_kg_s, rtol=1e-9)
@@ -144,8 +206,9 @@ def test_column_variants_and_bad_rows():
 def test_bad_flights_raise():
     df = pd.read_csv(SAMPLE_FLIGHT)
     with pytest.raises(ValueError, match="no speed column"):
-        psmodel.flight(df.drop(columns=["mach", "calibrated_airspeed_kt", "groundspeed_kt"]),
-                       "A320", 69000.0)
+        psmodel.flight(
+            df.drop(columns=["mach", "calibrated_airspeed_kt", "groundspeed_kt"]), "A320", 69000.0
+        )
     with pytest.raises(ValueError, match="no altitude column"):
         psmodel.flight(df.drop(columns=["pressure_altitude_ft"]), "A320", 69000.0)
     with pytest.raises(ValueError, match="wind_speed_m_s and wind_direction_deg"):

@@ -16,16 +16,16 @@ import warnings
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import SAMPLE_FLIGHT
 
 import psmodel
-from conftest import SAMPLE_FLIGHT
 
 if os.environ.get("PSMODEL_TEST_ALL"):
     import pycontrails  # noqa: F401  (CI: a missing extra is a failure, not a skip)
 else:
     pytest.importorskip("pycontrails")
 
-from pycontrails import Flight  # noqa: E402
+from pycontrails import Fleet, Flight  # noqa: E402
 from pycontrails.models.ps_model import PSFlight as PycontrailsPSFlight  # noqa: E402
 
 from psmodel.pycontrails import PSFlight, PSModelFlight  # noqa: E402
@@ -38,15 +38,23 @@ def synthetic_flight(dt_s: float = 10.0) -> tuple:
     t = np.arange(0.0, 5700.0 + dt_s, dt_s)
     fl = np.interp(t, [0, 900, 4500, 5700], [50, 350, 350, 50])
     mach = np.interp(t, [0, 900, 4500, 5700], [0.45, 0.78, 0.78, 0.45])
-    air = psmodel.evaluate("A320", 65000.0, mach=mach, flight_level=fl,
-                           columns=["air_temperature_k", "true_airspeed_m_s"])
-    data = pd.DataFrame({
-        "longitude": np.linspace(8.0, 20.0, len(t)), "latitude": np.full(len(t), 50.0),
-        "altitude_ft": fl * 100.0,
-        "time": pd.Timestamp("2024-05-14T06:00:00") + pd.to_timedelta(t, unit="s"),
-        "air_temperature": air.air_temperature_k.to_numpy(),
-        "true_airspeed": air.true_airspeed_m_s.to_numpy(),
-    })
+    air = psmodel.evaluate(
+        "A320",
+        65000.0,
+        mach=mach,
+        flight_level=fl,
+        columns=["air_temperature_k", "true_airspeed_m_s"],
+    )
+    data = pd.DataFrame(
+        {
+            "longitude": np.linspace(8.0, 20.0, len(t)),
+            "latitude": np.full(len(t), 50.0),
+            "altitude_ft": fl * 100.0,
+            "time": pd.Timestamp("2024-05-14T06:00:00") + pd.to_timedelta(t, unit="s"),
+            "air_temperature": air.air_temperature_k.to_numpy(),
+            "true_airspeed": air.true_airspeed_m_s.to_numpy(),
+        }
+    )
     return data, t
 
 
@@ -79,7 +87,9 @@ def test_cruise_differs_by_the_mass_loss_term_of_eq_13(clean_pair):
     # Efficiency: pycontrails' eta/(1 + 0.025) is psmodel's eta * 1/1.025 at ~the same C_T.
     ratio = mine["engine_efficiency"][cruise] / theirs["engine_efficiency"][cruise]
     assert np.all(np.abs(ratio - 1) < 2e-3)
-    assert np.all(np.abs(mine["aircraft_mass"][cruise] / theirs["aircraft_mass"][cruise] - 1) < 1e-3)
+    assert np.all(
+        np.abs(mine["aircraft_mass"][cruise] / theirs["aircraft_mass"][cruise] - 1) < 1e-3
+    )
 
 
 def test_whole_clean_flight_agrees_within_two_percent(clean_pair):
@@ -106,23 +116,38 @@ def test_the_sample_record_equals_psmodel_flight():
     df = pd.read_csv(SAMPLE_FLIGHT)
     points, summary = psmodel.flight(df, "A320", 69000.0)
     time = pd.to_datetime(df.timestamp, utc=True).dt.tz_localize(None)
-    data = pd.DataFrame({"longitude": df.longitude_deg, "latitude": df.latitude_deg,
-                         "altitude_ft": df.pressure_altitude_ft, "time": time,
-                         "air_temperature": df.air_temperature_k,
-                         "true_airspeed": points.true_airspeed_m_s.to_numpy()})
+    data = pd.DataFrame(
+        {
+            "longitude": df.longitude_deg,
+            "latitude": df.latitude_deg,
+            "altitude_ft": df.pressure_altitude_ft,
+            "time": time,
+            "air_temperature": df.air_temperature_k,
+            "true_airspeed": points.true_airspeed_m_s.to_numpy(),
+        }
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fl = Flight(data, attrs={"aircraft_type": "A320", "takeoff_mass": 69000.0})
-        mine = PSFlight(lower_calorific_value_j_kg=43.13e6, engine_deterioration_factor=0.025,
-                        ).eval(fl.copy())
+        mine = PSFlight(
+            lower_calorific_value_j_kg=43.13e6,
+            engine_deterioration_factor=0.025,
+        ).eval(fl.copy())
         theirs = PycontrailsPSFlight().eval(fl.copy())
     # The drop-in is psmodel.flight on (time, FL, TAS, T) with pycontrails' deterioration.
     ref, ref_summary = psmodel.flight(
-        pd.DataFrame({"time_s": data.time.astype("datetime64[ns]").astype("int64") * 1e-9,
-                      "flight_level": df.pressure_altitude_ft / 100.0,
-                      "true_airspeed_m_s": data.true_airspeed,
-                      "air_temperature_k": df.air_temperature_k}),
-        "A320", 69000.0, deterioration_factor=1 / 1.025)
+        pd.DataFrame(
+            {
+                "time_s": data.time.astype("datetime64[ns]").astype("int64") * 1e-9,
+                "flight_level": df.pressure_altitude_ft / 100.0,
+                "true_airspeed_m_s": data.true_airspeed,
+                "air_temperature_k": df.air_temperature_k,
+            }
+        ),
+        "A320",
+        69000.0,
+        deterioration_factor=1 / 1.025,
+    )
     np.testing.assert_array_equal(mine["fuel_flow"], ref.fuel_flow_kg_s.to_numpy())
     np.testing.assert_array_equal(mine["aircraft_mass"], ref.mass_kg.to_numpy())
     assert mine.attrs["total_fuel_burn"] == ref_summary["trip_fuel_kg"]
@@ -131,3 +156,20 @@ def test_the_sample_record_equals_psmodel_flight():
     # size of the difference is documented in python/README.md; here only its sign and
     # that both are in the A320's range for a 1.9-h flight.
     assert 3500 < mine.attrs["total_fuel_burn"] < theirs.attrs["total_fuel_burn"] < 6000
+
+
+def test_a_fleet_is_evaluated_flight_by_flight():
+    data, _ = synthetic_flight()
+    flights = [
+        Flight(data, attrs={"aircraft_type": code, "takeoff_mass": mass, "flight_id": code})
+        for code, mass in (("A320", 68000.0), ("B738", 70000.0))
+    ]
+    mine = PSFlight().eval(Fleet.from_seq(flights)).dataframe.groupby("flight_id").fuel_flow.mean()
+    theirs = (
+        PycontrailsPSFlight()
+        .eval(Fleet.from_seq(flights))
+        .dataframe.groupby("flight_id")
+        .fuel_flow.mean()
+    )
+    assert list(mine.index) == ["A320", "B738"]
+    np.testing.assert_allclose(mine, theirs, rtol=0.02)

@@ -9,10 +9,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pandas as pd
+from conftest import SAMPLE_FLIGHT
 
 import psmodel
 from psmodel import _capi
-from conftest import SAMPLE_FLIGHT
 
 
 def inputs(seed, n):

@@ -27,8 +27,21 @@ def test_installed_package_is_the_one_tested():
 
 def test_wheel_builds_installs_and_imports_in_a_clean_venv(tmp_path):
     dist = tmp_path / "dist"
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                    "-q", "-w", str(dist), str(PACKAGE)], check=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(dist),
+            str(PACKAGE),
+        ],
+        check=True,
+    )
     (wheel,) = dist.glob("psmodel-*.whl")
     # Native code but no Python ABI: py3-none-<platform>.
     assert wheel.name.startswith("psmodel-0.1.0-py3-none-") and "any" not in wheel.name
@@ -50,8 +63,14 @@ def test_wheel_builds_installs_and_imports_in_a_clean_venv(tmp_path):
         " 'ff': r.fuel_flow_kg_s[0].hex(), 'version': psmodel.library_version}))\n"
     )
     clean_env = {k: v for k, v in os.environ.items() if not k.startswith(("PSMODEL", "PYTHON"))}
-    out = subprocess.run([str(python), "-c", code], cwd=elsewhere, env=clean_env,
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [str(python), "-c", code],
+        cwd=elsewhere,
+        env=clean_env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     got = json.loads(out)
     assert got["file"].startswith(str(env_dir)) and got["lib"].startswith(str(env_dir))
     here = psmodel.evaluate("A320", 65000.0, mach=0.78, flight_level=350.0)

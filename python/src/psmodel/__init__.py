@@ -32,8 +32,7 @@ if library_version != __version__:  # a PSMODEL_LIBRARY override of another vers
     import warnings
 
     warnings.warn(
-        f"psmodel {__version__} loaded libpsmodel {library_version} from "
-        f"{_capi.library_path()}",
+        f"psmodel {__version__} loaded libpsmodel {library_version} from {_capi.library_path()}",
         RuntimeWarning,
         stacklevel=2,
     )

@@ -3,8 +3,9 @@
 Every structure mirrors the header field for field; tests/test_abi.py compiles the
 header and checks each size and offset against these. The column pointers of the batch
 and flight structures (`const double *`, `uint32_t *` in C) are declared `c_void_p`
-and set to numpy arrays' addresses: the same layout, and no ctypes cast per column. Nothing here computes anything:
-it only describes the C functions and loads the library bundled in the package.
+and set to numpy arrays' addresses: the same layout, and no ctypes cast per column.
+Nothing here computes anything: it only describes the C functions and loads the
+library bundled in the package.
 """
 
 from __future__ import annotations
@@ -402,35 +403,82 @@ _declare("psm_aircraft_info", c_uint32, _A, POINTER(PsmAircraftInfo))
 _declare("psm_flight_state_steady", PsmFlightState, c_double, c_double, c_double)
 _declare("psm_options_default", PsmOptions)
 _declare(
-    "psm_evaluate", c_uint32, _A, POINTER(PsmFlightState), POINTER(PsmOptions),
+    "psm_evaluate",
+    c_uint32,
+    _A,
+    POINTER(PsmFlightState),
+    POINTER(PsmOptions),
     POINTER(PsmPointResult),
 )
 _declare(
-    "psm_evaluate_batch", c_uint32, _A, POINTER(PsmOptions), c_size_t,
-    POINTER(PsmBatchInput), POINTER(PsmBatchOutput),
+    "psm_evaluate_batch",
+    c_uint32,
+    _A,
+    POINTER(PsmOptions),
+    c_size_t,
+    POINTER(PsmBatchInput),
+    POINTER(PsmBatchOutput),
 )
 _declare(
-    "psm_check_limits", c_uint32, _A, POINTER(PsmFlightState), POINTER(PsmOptions),
-    c_uint32, _U,
+    "psm_check_limits",
+    c_uint32,
+    _A,
+    POINTER(PsmFlightState),
+    POINTER(PsmOptions),
+    c_uint32,
+    _U,
 )
 _declare(
-    "psm_envelope", c_uint32, _A, c_double, c_double, c_uint32, c_double,
+    "psm_envelope",
+    c_uint32,
+    _A,
+    c_double,
+    c_double,
+    c_uint32,
+    c_double,
     POINTER(PsmEnvelope),
 )
 _declare(
-    "psm_climb_capability", c_uint32, _A, c_double, c_double, c_uint32, c_double, c_double,
-    _D, _D,
+    "psm_climb_capability",
+    c_uint32,
+    _A,
+    c_double,
+    c_double,
+    c_uint32,
+    c_double,
+    c_double,
+    _D,
+    _D,
 )
 _declare("psm_flight_idle_fuel_flow", c_uint32, _A, c_double, _D)
 _declare("psm_lto", c_uint32, _A, POINTER(PsmLto))
 _declare("psm_flight_options_default", PsmFlightOptions)
 _declare(
-    "psm_flight_run", c_uint32, _A, POINTER(PsmFlightOptions), c_double, c_size_t,
-    POINTER(PsmFlightInput), POINTER(PsmFlightOutput), POINTER(PsmFlightSummary),
+    "psm_flight_run",
+    c_uint32,
+    _A,
+    POINTER(PsmFlightOptions),
+    c_double,
+    c_size_t,
+    POINTER(PsmFlightInput),
+    POINTER(PsmFlightOutput),
+    POINTER(PsmFlightSummary),
 )
 
 STRUCTURES = (
-    PsmAircraftInfo, PsmFlightState, PsmOptions, PsmPointResult, PsmBatchInput,
-    PsmBatchOutput, PsmEnvelope, PsmLtoMode, PsmLto, PsmAirProperties, PsmAirspeeds,
-    PsmFlightOptions, PsmFlightInput, PsmFlightOutput, PsmFlightSummary,
+    PsmAircraftInfo,
+    PsmFlightState,
+    PsmOptions,
+    PsmPointResult,
+    PsmBatchInput,
+    PsmBatchOutput,
+    PsmEnvelope,
+    PsmLtoMode,
+    PsmLto,
+    PsmAirProperties,
+    PsmAirspeeds,
+    PsmFlightOptions,
+    PsmFlightInput,
+    PsmFlightOutput,
+    PsmFlightSummary,
 )

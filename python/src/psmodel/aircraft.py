@@ -38,9 +38,7 @@ class Aircraft:
         """The aircraft `code` from a CSV file with the columns of data/aircraft.csv."""
         handle = ctypes.POINTER(_capi.PsmAircraft)()
         check(
-            _capi.lib.psm_aircraft_from_csv(
-                os.fsencode(path), code.encode(), ctypes.byref(handle)
-            )
+            _capi.lib.psm_aircraft_from_csv(os.fsencode(path), code.encode(), ctypes.byref(handle))
         )
         self = cls.__new__(cls)
         self._adopt(handle)
@@ -63,7 +61,7 @@ class Aircraft:
 
     def __del__(self) -> None:
         handle = getattr(self, "_handle", None)
-        if handle:
+        if handle and _capi is not None and _capi.lib is not None:  # not at shutdown
             _capi.lib.psm_aircraft_free(handle)
             self._handle = None
 

@@ -106,8 +106,8 @@ def evaluate(
     aircraft : ICAO type code (``"A320"``) or :class:`psmodel.Aircraft`.
     mass_kg : total aircraft mass, kg.
     flight_level : flight level (FL, -20 to 650).
-    mach, true_airspeed_m_s, calibrated_airspeed_kt, calibrated_airspeed_m_s, equivalent_airspeed_m_s :
-        the airspeed: give exactly one (CAS and EAS use the point's pressure,
+    mach, true_airspeed_m_s, calibrated_airspeed_kt, calibrated_airspeed_m_s,
+    equivalent_airspeed_m_s : the airspeed: give exactly one (CAS and EAS use the point's pressure,
         Appendix B; knots are converted with 1 kt = 1852/3600 m/s).
     air_temperature_k, isa_deviation_k : static air temperature, or the deviation from
         ISA; at most one (neither: ISA).
@@ -165,9 +165,7 @@ def evaluate(
     }
     given = [k for k, v in speeds.items() if v is not None]
     if len(given) != 1:
-        raise ValueError(
-            f"give exactly one speed of {list(speeds)} (got {given or 'none'})"
-        )
+        raise ValueError(f"give exactly one speed of {list(speeds)} (got {given or 'none'})")
     if air_temperature_k is not None and isa_deviation_k is not None:
         raise ValueError("give at most one of air_temperature_k and isa_deviation_k")
     if (groundspeed_m_s is None) != (track_deg is None):
@@ -187,7 +185,9 @@ def evaluate(
         "track_deg": track_deg,
     }
     speed_name = given[0]
-    speed_field = "calibrated_airspeed_m_s" if speed_name == "calibrated_airspeed_kt" else speed_name
+    speed_field = (
+        "calibrated_airspeed_m_s" if speed_name == "calibrated_airspeed_kt" else speed_name
+    )
     optional_rates = {
         "rate_of_climb_m_s": rate_of_climb_m_s,
         "true_airspeed_rate_m_s2": tas_rate_m_s2,
@@ -239,7 +239,10 @@ def evaluate(
     first_error = ""
     if count > 0:
         code = _capi.lib.psm_evaluate_batch(
-            handle._handle, ctypes.byref(options), count, ctypes.byref(batch_in),
+            handle._handle,
+            ctypes.byref(options),
+            count,
+            ctypes.byref(batch_in),
             ctypes.byref(batch_out),
         )
         if code == _capi.PSM_ERR_ROWS_FAILED:
@@ -316,12 +319,21 @@ def limits(
     envelope = _capi.PsmEnvelope()
     check(
         _capi.lib.psm_envelope(
-            handle._handle, float(mass_kg), float(isa_deviation_k), 1 if relaxed else 0,
-            float(mach), ctypes.byref(envelope),
+            handle._handle,
+            float(mass_kg),
+            float(isa_deviation_k),
+            1 if relaxed else 0,
+            float(mach),
+            ctypes.byref(envelope),
         )
     )
-    out = {"aircraft": handle.code, "mass_kg": float(mass_kg), "mach": float(mach),
-           "isa_deviation_k": float(isa_deviation_k), "relaxed": bool(relaxed)}
+    out = {
+        "aircraft": handle.code,
+        "mass_kg": float(mass_kg),
+        "mach": float(mach),
+        "isa_deviation_k": float(isa_deviation_k),
+        "relaxed": bool(relaxed),
+    }
     has = {
         "service_ceiling_flight_level": envelope.has_service_ceiling,
         "service_ceiling_approx_flight_level": envelope.has_service_ceiling_approx,

@@ -21,10 +21,21 @@ PHASES = ("ground", "take_off", "climb", "cruise", "descent", "approach", "unkno
 POINT_STATUSES = ("ok", "lto", "ground", "filtered", "bridged")
 #: Names of the PsmBadData values (0: not bridged for bad data).
 BAD_DATA = (
-    "", "invalid_time", "duplicate_time", "time_not_monotonic", "invalid_altitude",
-    "invalid_speed", "invalid_track", "invalid_temperature", "invalid_vertical_rate",
-    "invalid_wind", "invalid_latitude", "invalid_heading", "spike_altitude",
-    "spike_speed", "model_rejected",
+    "",
+    "invalid_time",
+    "duplicate_time",
+    "time_not_monotonic",
+    "invalid_altitude",
+    "invalid_speed",
+    "invalid_track",
+    "invalid_temperature",
+    "invalid_vertical_rate",
+    "invalid_wind",
+    "invalid_latitude",
+    "invalid_heading",
+    "spike_altitude",
+    "spike_speed",
+    "model_rejected",
 )
 
 # The recognised input columns, first present wins in each group (as `psmodel flight`,
@@ -45,11 +56,16 @@ _SPEED = {
 _TEMPERATURE = ("air_temperature_k", "isa_deviation_k")
 _VERTICAL = ("rate_of_climb_m_s", "vertical_rate_ft_min")
 
-_UINT32_OUT = ("point_status", "bad_data", "phase", "model_flags", "limit_flags",
-               "after_gap", "spike_unchecked")
-_FLOAT_OUT = tuple(
-    name for name, _ in _capi.PsmFlightOutput._fields_ if name not in _UINT32_OUT
+_UINT32_OUT = (
+    "point_status",
+    "bad_data",
+    "phase",
+    "model_flags",
+    "limit_flags",
+    "after_gap",
+    "spike_unchecked",
 )
+_FLOAT_OUT = tuple(name for name, _ in _capi.PsmFlightOutput._fields_ if name not in _UINT32_OUT)
 
 
 def _first(df: pd.DataFrame, group) -> Optional[str]:
@@ -62,14 +78,22 @@ def _first(df: pd.DataFrame, group) -> Optional[str]:
 def time_seconds(values: pd.Series) -> np.ndarray:
     """Seconds from a time column: numbers as they are, datetimes and ISO 8601 strings
     as Unix seconds (nanoseconds x 1e-9, as `psmodel flight` computes them)."""
-    if pd.api.types.is_numeric_dtype(values.dtype) and not pd.api.types.is_bool_dtype(
-        values.dtype
-    ):
+    if pd.api.types.is_numeric_dtype(values.dtype) and not pd.api.types.is_bool_dtype(values.dtype):
         return numeric_array("time_s", values).astype(np.float64, copy=False)
-    times = pd.to_datetime(values, utc=True, errors="coerce", format="ISO8601")
+    if pd.api.types.is_datetime64_any_dtype(values.dtype):
+        times = pd.to_datetime(values, utc=True)
+    else:  # text: ISO 8601 (no offset: UTC), or Unix seconds written as a number
+        text = values.astype("string").str.strip()
+        numbers = pd.to_numeric(text, errors="coerce")
+        times = pd.to_datetime(
+            text.where(numbers.isna()), utc=True, errors="coerce", format="ISO8601"
+        )
     ns = times.dt.as_unit("ns").to_numpy(dtype="datetime64[ns]").view(np.int64)
     seconds = ns.astype(np.float64) * 1e-9
     seconds[times.isna().to_numpy()] = np.nan
+    if not pd.api.types.is_datetime64_any_dtype(values.dtype):
+        given = numbers.notna().to_numpy()
+        seconds[given] = numbers.to_numpy(dtype=np.float64, na_value=np.nan)[given]
     return seconds
 
 
@@ -149,8 +173,11 @@ def flight(
     time_name = _first(df, _TIME)
     altitude_name = _first(df, _ALTITUDE)
     speed_name = _first(df, _SPEED)
-    for what, name, group in (("time", time_name, _TIME), ("altitude", altitude_name, _ALTITUDE),
-                              ("speed", speed_name, _SPEED)):
+    for what, name, group in (
+        ("time", time_name, _TIME),
+        ("altitude", altitude_name, _ALTITUDE),
+        ("speed", speed_name, _SPEED),
+    ):
         if name is None:
             raise ValueError(
                 f"no {what} column: expected one of {list(group)} (found: {list(df.columns)})"
@@ -163,7 +190,9 @@ def flight(
     speed = _float_column(df, speed_name)
     columns[field] = speed * factor if factor is not None else speed
     if speed_name == "groundspeed_kt" and "track_deg" not in df.columns:
-        raise ValueError("groundspeed_kt needs a track_deg column (ground track, deg from true North)")
+        raise ValueError(
+            "groundspeed_kt needs a track_deg column (ground track, deg from true North)"
+        )
     temperature = _first(df, _TEMPERATURE)
     if temperature:
         columns[temperature] = _float_column(df, temperature)
@@ -209,22 +238,23 @@ def flight(
     summary = _capi.PsmFlightSummary()
     check(
         _capi.lib.psm_flight_run(
-            handle._handle, ctypes.byref(options), float(initial_mass_kg), count,
-            ctypes.byref(flight_in), ctypes.byref(flight_out), ctypes.byref(summary),
+            handle._handle,
+            ctypes.byref(options),
+            float(initial_mass_kg),
+            count,
+            ctypes.byref(flight_in),
+            ctypes.byref(flight_out),
+            ctypes.byref(summary),
         )
     )
     del columns
 
-    points = pd.DataFrame(
-        {name: results[name] for name in _FLOAT_OUT}, index=df.index, copy=False
-    )
+    points = pd.DataFrame({name: results[name] for name in _FLOAT_OUT}, index=df.index, copy=False)
     points["phase"] = pd.Categorical.from_codes(results["phase"].astype(np.int64), PHASES)
     points["point_status"] = pd.Categorical.from_codes(
         results["point_status"].astype(np.int64), POINT_STATUSES
     )
-    points["bad_data"] = pd.Categorical.from_codes(
-        results["bad_data"].astype(np.int64), BAD_DATA
-    )
+    points["bad_data"] = pd.Categorical.from_codes(results["bad_data"].astype(np.int64), BAD_DATA)
     points["model_flags"] = results["model_flags"]
     points["limit_flags"] = results["limit_flags"]
     points["after_gap"] = results["after_gap"].astype(bool)
@@ -236,8 +266,14 @@ def summary_dict(summary: _capi.PsmFlightSummary) -> dict:
     """A PsmFlightSummary as a plain dict (per-phase and per-reason values by name)."""
     out = {}
     for name, _ in _capi.PsmFlightSummary._fields_:
-        if name in ("phase_fuel_kg", "phase_time_s", "phase_points", "bridged_by_reason",
-                    "warnings", "warning_count"):
+        if name in (
+            "phase_fuel_kg",
+            "phase_time_s",
+            "phase_points",
+            "bridged_by_reason",
+            "warnings",
+            "warning_count",
+        ):
             continue
         out[name] = getattr(summary, name)
     out["phases"] = {

@@ -181,15 +181,30 @@ class PSModelFlight(AircraftPerformance):
                 rocd, altitude_ft, points["fuel_flow_kg_s"].to_numpy(), burn
             )
             masses = jet.update_aircraft_mass(
-                amass_oew=oew, amass_mtow=mtow, payload=payload, fuel_burn=burn,
-                total_reserve_fuel=reserve, takeoff_mass=None,
+                amass_oew=oew,
+                amass_mtow=mtow,
+                payload=payload,
+                fuel_burn=burn,
+                total_reserve_fuel=reserve,
+                takeoff_mass=None,
             )
             mass = float(masses[0])
         return mass
 
     def calculate_aircraft_performance(
-        self, *, aircraft_type, altitude_ft, air_temperature, time, true_airspeed,
-        aircraft_mass, engine_efficiency, fuel_flow, thrust, q_fuel, **kwargs,
+        self,
+        *,
+        aircraft_type,
+        altitude_ft,
+        air_temperature,
+        time,
+        true_airspeed,
+        aircraft_mass,
+        engine_efficiency,
+        fuel_flow,
+        thrust,
+        q_fuel,
+        **kwargs,
     ) -> AircraftPerformanceData:
         """Point-wise performance at given masses (pycontrails' array interface).
 
@@ -204,15 +219,24 @@ class PSModelFlight(AircraftPerformance):
                 "thrust/efficiency/fuel flow; use eval() for whole flights"
             )
         aircraft = self.psmodel_aircraft(aircraft_type)
-        deterioration = kwargs.get("engine_deterioration_factor",
-                                   self.params["engine_deterioration_factor"])
+        deterioration = kwargs.get(
+            "engine_deterioration_factor", self.params["engine_deterioration_factor"]
+        )
         r = evaluate(
-            aircraft, aircraft_mass, flight_level=np.asarray(altitude_ft) / 100.0,
-            true_airspeed_m_s=true_airspeed, air_temperature_k=air_temperature,
-            columns=["fuel_flow_kg_s", "thrust_n", "overall_efficiency_in_service",
-                     "true_airspeed_m_s"],
+            aircraft,
+            aircraft_mass,
+            flight_level=np.asarray(altitude_ft) / 100.0,
+            true_airspeed_m_s=true_airspeed,
+            air_temperature_k=air_temperature,
+            columns=[
+                "fuel_flow_kg_s",
+                "thrust_n",
+                "overall_efficiency_in_service",
+                "true_airspeed_m_s",
+            ],
             deterioration_factor=1.0 / (1.0 + deterioration),
-            lower_calorific_value_j_kg=q_fuel, output="numpy",
+            lower_calorific_value_j_kg=q_fuel,
+            output="numpy",
         )
         shape = r["fuel_flow_kg_s"].shape
         return AircraftPerformanceData(
