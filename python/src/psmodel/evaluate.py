@@ -103,11 +103,12 @@ def evaluate(
 
     Parameters
     ----------
-    aircraft : ICAO type code (``"A320"``) or :class:`psmodel.Aircraft`.
+    aircraft : ICAO type code (``"A320"``) or :class:`psmodel.Aircraft`; one type per
+        call (group a mixed fleet by type, as examples/dask_parquet.py does).
     mass_kg : total aircraft mass, kg.
     flight_level : flight level (FL, -20 to 650).
-    mach, true_airspeed_m_s, calibrated_airspeed_kt, calibrated_airspeed_m_s,
-    equivalent_airspeed_m_s : the airspeed: give exactly one (CAS and EAS use the point's pressure,
+    mach | true_airspeed_m_s | calibrated_airspeed_kt | calibrated_airspeed_m_s | ... :
+        the airspeed (... = equivalent_airspeed_m_s): give exactly one (CAS and EAS use the point's pressure,
         Appendix B; knots are converted with 1 kt = 1852/3600 m/s).
     air_temperature_k, isa_deviation_k : static air temperature, or the deviation from
         ISA; at most one (neither: ISA).
@@ -116,8 +117,12 @@ def evaluate(
     tailwind_m_s, tailwind_rate_m_s2 : tail-wind component and its rate (Eqs 12-13).
     latitude_deg : geodetic latitude for local gravity (Appendix A); None: constant g.
     groundspeed_m_s, track_deg : both or neither, with latitude_deg: Eotvos term (Eq. 7).
-    columns : result columns, default :data:`DEFAULT_COLUMNS`; ``"all"`` for every one
-        of :data:`ALL_COLUMNS`, or a list. Fewer columns run faster.
+    columns : result columns, default :data:`DEFAULT_COLUMNS` (lift_coefficient,
+        drag_coefficient, lift_to_drag, thrust_n, thrust_coefficient,
+        overall_efficiency_in_service, fuel_flow_kg_s, flight_idle, model_flags);
+        ``"all"`` for every one of :data:`ALL_COLUMNS` (static_pressure_pa,
+        true_airspeed_m_s, reynolds_number, wave_drag_coefficient, ...), or a list.
+        Fewer columns run faster.
     limits : also return ``limit_flags`` (:class:`psmodel.LimitFlag` bits, Section 5);
         ``relaxed_limits`` applies footnote 12's 20 % relaxation.
     deterioration_factor, lower_calorific_value_j_kg, flight_idle_floor, constant_gravity :
