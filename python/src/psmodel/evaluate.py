@@ -108,8 +108,8 @@ def evaluate(
     mass_kg : total aircraft mass, kg.
     flight_level : flight level (FL, -20 to 650).
     mach | true_airspeed_m_s | calibrated_airspeed_kt | calibrated_airspeed_m_s | ... :
-        the airspeed (... = equivalent_airspeed_m_s): give exactly one (CAS and EAS use the point's pressure,
-        Appendix B; knots are converted with 1 kt = 1852/3600 m/s).
+        the airspeed (... = equivalent_airspeed_m_s): give exactly one (CAS and EAS
+        use the point's pressure, Appendix B; 1 kt = 1852/3600 m/s).
     air_temperature_k, isa_deviation_k : static air temperature, or the deviation from
         ISA; at most one (neither: ISA).
     rate_of_climb_m_s : true rate of climb dh/dt, m/s (default 0).
