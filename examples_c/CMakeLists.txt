@@ -187,9 +187,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endforeach()
 endif()
 
-# The FMU's own C test, when its directory is there.
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fmu/CMakeLists.txt")
-  add_subdirectory(fmu)
+# The FMU's own C test (fmu/tests/c), when its directory is there.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../fmu/tests/c/CMakeLists.txt")
+  add_subdirectory("${CMAKE_CURRENT_SOURCE_DIR}/../fmu/tests/c" fmu)
 endif()
 
 # Installation for C users: cmake --install <build> --prefix <prefix>.

@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
 # FMU tests: builds PollSchumann.fmu with the documented command, validates it with
 # fmpy and fmutool (fmu-manipulation-toolbox), runs the fmpy test suite
-# (tests/python) and the C state-machine test (examples_c/fmu, with CTest).
+# (fmu/tests/python) and the C state-machine test (fmu/tests/c, with CTest).
 # Needs: cargo, python3 with venv (the venv .venv is created from
-# tests/python/requirements.txt when missing); for the C test cmake and a C compiler
+# fmu/tests/python/requirements.txt when missing); for the C test cmake and a C compiler
 # (skipped with a message when absent; valgrind is used when present).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ ! -x .venv/bin/python ]; then
-  echo "== creating .venv from tests/python/requirements.txt"
+  echo "== creating .venv from fmu/tests/python/requirements.txt"
   python3 -m venv .venv
-  .venv/bin/pip install -q -r tests/python/requirements.txt
+  .venv/bin/pip install -q -r fmu/tests/python/requirements.txt
 fi
 
 FMU=target/fmu/PollSchumann.fmu
@@ -25,13 +25,13 @@ echo "== fmutool -check"
 # Exit status = number of errors found.
 .venv/bin/fmutool -input "$FMU" -check
 
-echo "== pytest tests/python (fmpy)"
-PSMODEL_FMU="$PWD/$FMU" .venv/bin/python -m pytest tests/python -q
+echo "== pytest fmu/tests/python (fmpy)"
+PSMODEL_FMU="$PWD/$FMU" .venv/bin/python -m pytest fmu/tests/python -q
 
-echo "== C state-machine test (examples_c/fmu)"
+echo "== C state-machine test (fmu/tests/c)"
 if command -v cmake >/dev/null 2>&1 && command -v cc >/dev/null 2>&1; then
   build=target/fmu/ctest
-  cmake -S examples_c/fmu -B "$build" -DPSMODEL_FMU="$PWD/$FMU" >/dev/null
+  cmake -S fmu/tests/c -B "$build" -DPSMODEL_FMU="$PWD/$FMU" >/dev/null
   cmake --build "$build" >/dev/null
   ctest --test-dir "$build" --output-on-failure
 else

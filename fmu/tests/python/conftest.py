@@ -2,7 +2,7 @@
 
 Both are taken from the environment when scripts/test-fmu.sh sets them
 (PSMODEL_FMU, PSMODEL_FMU_REFERENCE); otherwise they are built with cargo, so that
-`pytest tests/python` also works on its own.
+`pytest fmu/tests/python` also works on its own.
 """
 
 import json
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 
 
 def _cargo_executable(package: str, binary: str, release: bool = True) -> Path:

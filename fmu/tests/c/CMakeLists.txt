@@ -2,7 +2,7 @@
 # PollSchumann.fmu and drives the FMI 2.0 state machine (fmu_state_machine.c).
 #
 # Use from a parent project with add_subdirectory(fmu), or on its own:
-#   cmake -S examples_c/fmu -B build/fmu && cmake --build build/fmu && ctest --test-dir build/fmu
+#   cmake -S fmu/tests/c -B build/fmu && cmake --build build/fmu && ctest --test-dir build/fmu
 #
 # Cache variables:
 #   PSMODEL_FMU          a built PollSchumann.fmu; empty (default): build it at build time
@@ -18,7 +18,7 @@ set(PSMODEL_FMU "" CACHE FILEPATH
     "PollSchumann.fmu to test (empty: build it with cargo at build time)")
 option(PSMODEL_FMU_VALGRIND "Also run the FMU C test under valgrind if found" ON)
 
-get_filename_component(_psm_fmu_repo "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+get_filename_component(_psm_fmu_repo "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 set(_psm_fmu_dir "${CMAKE_CURRENT_BINARY_DIR}/PollSchumann")
 
 add_executable(fmu_state_machine fmu_state_machine.c)
@@ -74,6 +74,6 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     add_test(NAME fmu_no_soname
              COMMAND ${CMAKE_COMMAND} -DDUMP=${PSMODEL_FMU_DUMP}
                      -DLIBRARY=${_psm_fmu_dir}/binaries/linux64/PollSchumann.so -DSONAME=
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/../check_soname.cmake)
+                     -P ${_psm_fmu_repo}/examples_c/check_soname.cmake)
   endif()
 endif()
