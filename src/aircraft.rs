@@ -1,25 +1,135 @@
 //! The aircraft database: the 67 types of Tables 1 and 2, one record each.
 //!
-//! The CSV in `data/aircraft.csv` is embedded at compile time, so the default needs no
-//! file; a user's CSV with the same columns can be loaded instead. Every value is
-//! range-checked on load, and an error names the row, the column and the value.
+//! The CSV in `data/aircraft.csv` is turned into a constant table by `build.rs`, so the
+//! default needs no file, no parsing and no heap (a library that is loaded and unloaded
+//! many times leaves nothing behind); a user's CSV with the same columns can be loaded
+//! instead. Every value is range-checked, and an error names the row, the column and
+//! the value.
 
 use crate::constants::{GAMMA, G_ISA_M_S2, P_TP_ISA_PA};
 use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+use std::ffi::CStr;
+use std::fmt;
 use std::sync::OnceLock;
 
 /// The embedded database text (Tables 1 and 2 of the paper).
 pub const EMBEDDED_CSV: &str = include_str!("../data/aircraft.csv");
 
+/// Longest ICAO type code, bytes.
+pub const MAX_ICAO_LEN: usize = 8;
+
+/// An ICAO type designator of 1 to 8 bytes, stored inline (with a terminating NUL, so
+/// that C callers can be handed a pointer): an [`Aircraft`] owns no heap memory.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+pub struct IcaoCode {
+    /// The code, then NUL bytes.
+    bytes: [u8; MAX_ICAO_LEN + 1],
+}
+
+impl IcaoCode {
+    /// The code `s` (at most 8 bytes, no NUL; checked at compile time in constants).
+    pub const fn from_ascii(s: &str) -> IcaoCode {
+        let src = s.as_bytes();
+        assert!(
+            src.len() <= MAX_ICAO_LEN,
+            "an ICAO code has at most 8 bytes"
+        );
+        let mut bytes = [0u8; MAX_ICAO_LEN + 1];
+        let mut i = 0;
+        while i < src.len() {
+            assert!(src[i] != 0, "an ICAO code has no NUL byte");
+            bytes[i] = src[i];
+            i += 1;
+        }
+        IcaoCode { bytes }
+    }
+
+    /// The code, or `None` when it is longer than 8 bytes or holds a NUL.
+    pub fn new(s: &str) -> Option<IcaoCode> {
+        (s.len() <= MAX_ICAO_LEN && !s.as_bytes().contains(&0)).then(|| Self::from_ascii(s))
+    }
+
+    fn len(&self) -> usize {
+        self.bytes
+            .iter()
+            .position(|&b| b == 0)
+            .unwrap_or(MAX_ICAO_LEN)
+    }
+
+    pub fn as_str(&self) -> &str {
+        // Built from a &str cut at its end: valid UTF-8.
+        std::str::from_utf8(&self.bytes[..self.len()]).unwrap_or_default()
+    }
+
+    /// The code as a NUL-terminated C string that lives as long as `self`.
+    pub fn as_c_str(&self) -> &CStr {
+        CStr::from_bytes_until_nul(&self.bytes).unwrap_or_default()
+    }
+}
+
+impl std::ops::Deref for IcaoCode {
+    type Target = str;
+    fn deref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl fmt::Display for IcaoCode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl fmt::Debug for IcaoCode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self.as_str(), f)
+    }
+}
+
+impl PartialEq<str> for IcaoCode {
+    fn eq(&self, other: &str) -> bool {
+        self.as_str() == other
+    }
+}
+
+impl PartialEq<&str> for IcaoCode {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+impl PartialEq<IcaoCode> for &str {
+    fn eq(&self, other: &IcaoCode) -> bool {
+        *self == other.as_str()
+    }
+}
+
+impl Serialize for IcaoCode {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for IcaoCode {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let s = Cow::<'de, str>::deserialize(deserializer)?;
+        IcaoCode::new(&s).ok_or_else(|| serde::de::Error::custom(ICAO_RULE))
+    }
+}
+
+/// What a valid `icao` cell is (for messages).
+const ICAO_RULE: &str = "must be a type code of 1 to 8 characters";
+
 /// One row of the CSV, exactly as written (units in the column names).
 ///
 /// Table 1 (engines; thrust and fuel flows are total-aircraft values) and Table 2
 /// (airframe and design optimum).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AircraftRecord {
     /// ICAO aircraft type designator, e.g. "A320".
-    pub icao: String,
+    pub icao: IcaoCode,
     /// Year of first flight of the type.
     pub first_flight_year: u16,
     /// Nominal engine overall pressure ratio (OPR).
@@ -116,7 +226,7 @@ pub const MAX_MASS_FRACTION: f64 = 1.5;
 pub const WINGLET_OSWALD_FACTOR: f64 = 1.075;
 
 /// An aircraft ready for evaluation: the record plus quantities derived once.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aircraft {
     pub record: AircraftRecord,
     /// Maximum take-off mass from ψ₆, Eq. (49), kg.
@@ -165,7 +275,12 @@ impl Aircraft {
 
     /// ICAO type code.
     pub fn icao(&self) -> &str {
-        &self.record.icao
+        self.record.icao.as_str()
+    }
+
+    /// ICAO type code as a NUL-terminated C string that lives as long as `self`.
+    pub fn icao_c_str(&self) -> &CStr {
+        self.record.icao.as_c_str()
     }
 
     /// Checks that a mass is possible for this type: between 0.2 and 1.5 MTOM (operating
@@ -222,12 +337,8 @@ fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
         value,
         reason,
     };
-    if r.icao.trim().is_empty() || r.icao.len() > 8 {
-        return Err(bad(
-            "icao",
-            r.icao.clone(),
-            "must be a type code of 1 to 8 characters".into(),
-        ));
+    if r.icao.trim().is_empty() {
+        return Err(bad("icao", r.icao.to_string(), ICAO_RULE.into()));
     }
     let values: [(&str, f64); 27] = [
         ("first_flight_year", r.first_flight_year as f64),
@@ -303,19 +414,36 @@ fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
 /// Largest aircraft CSV file read, bytes.
 const MAX_CSV_BYTES: u64 = 16 * 1024 * 1024;
 
+// The rows of data/aircraft.csv as `const EMBEDDED_RECORDS: [AircraftRecord; N]`.
+include!(concat!(env!("OUT_DIR"), "/aircraft_table.rs"));
+
+/// Number of aircraft in the embedded database.
+pub const EMBEDDED_COUNT: usize = EMBEDDED_RECORDS.len();
+
 /// A set of aircraft, looked up by ICAO code.
 #[derive(Debug, Clone)]
 pub struct AircraftDatabase {
-    aircraft: Vec<Aircraft>,
+    /// Borrowed from a static for the embedded database, owned for a user's file.
+    aircraft: Cow<'static, [Aircraft]>,
 }
 
 impl AircraftDatabase {
-    /// The embedded database (parsed once, on first use).
+    /// The embedded database. Its aircraft are derived from the constant records on
+    /// first use into static storage: no parsing and no heap, so nothing is left
+    /// behind when a shared library holding it is unloaded.
     pub fn embedded() -> &'static AircraftDatabase {
+        static AIRCRAFT: OnceLock<[Aircraft; EMBEDDED_COUNT]> = OnceLock::new();
         static DB: OnceLock<AircraftDatabase> = OnceLock::new();
         DB.get_or_init(|| {
-            AircraftDatabase::from_csv_str(EMBEDDED_CSV)
-                .expect("the embedded aircraft database is valid (checked by tests)")
+            let aircraft = AIRCRAFT.get_or_init(|| {
+                std::array::from_fn(|i| {
+                    Aircraft::from_record(EMBEDDED_RECORDS[i], i + 1)
+                        .expect("the embedded aircraft database is valid (checked by tests)")
+                })
+            });
+            AircraftDatabase {
+                aircraft: Cow::Borrowed(aircraft),
+            }
         })
     }
 
@@ -363,7 +491,7 @@ impl AircraftDatabase {
                 return Err(ModelError::Database {
                     row,
                     column: "icao".into(),
-                    value: parsed.icao.clone(),
+                    value: parsed.icao.to_string(),
                     reason: "duplicate aircraft type".into(),
                 });
             }
@@ -377,7 +505,9 @@ impl AircraftDatabase {
                 reason: "no aircraft rows".into(),
             });
         }
-        Ok(AircraftDatabase { aircraft })
+        Ok(AircraftDatabase {
+            aircraft: Cow::Owned(aircraft),
+        })
     }
 
     /// Reads and parses a CSV file.
@@ -449,6 +579,14 @@ impl AircraftDatabase {
         self.aircraft.is_empty()
     }
 
+    /// The position of the aircraft with this ICAO code (case-insensitive), if any.
+    pub fn position(&self, code: &str) -> Option<usize> {
+        let wanted = code.trim();
+        self.aircraft
+            .iter()
+            .position(|a| a.record.icao.eq_ignore_ascii_case(wanted))
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &Aircraft> {
         self.aircraft.iter()
     }
@@ -467,6 +605,10 @@ fn describe_field_error(
     row: usize,
 ) -> ModelError {
     let field = match error.kind() {
+        // A code that is too long is reported by IcaoCode without a field position.
+        csv::ErrorKind::Deserialize { err, .. } if err.to_string().contains(ICAO_RULE) => {
+            headers.iter().position(|h| h == "icao").map(|i| i as u64)
+        }
         csv::ErrorKind::Deserialize { err, .. } => err.field(),
         _ => None,
     };
@@ -477,7 +619,11 @@ fn describe_field_error(
                 row,
                 column: headers.get(index).unwrap_or("").to_string(),
                 value: record.get(index).unwrap_or("").to_string(),
-                reason: "not a valid number".into(),
+                reason: if headers.get(index) == Some("icao") {
+                    ICAO_RULE.into()
+                } else {
+                    "not a valid number".into()
+                },
             }
         }
         None => ModelError::Database {
@@ -513,6 +659,43 @@ mod tests {
         let db = AircraftDatabase::embedded();
         assert_eq!(db.len(), 67);
         assert_eq!(db.iter().filter(|a| a.record.winglets == 1).count(), 14);
+    }
+
+    /// The table build.rs generated is the CSV as serde reads it, row for row.
+    #[test]
+    fn generated_table_equals_the_parsed_csv() {
+        let parsed = AircraftDatabase::from_csv_str(EMBEDDED_CSV).unwrap();
+        let embedded = AircraftDatabase::embedded();
+        assert_eq!(parsed.len(), EMBEDDED_COUNT);
+        for (a, b) in parsed.iter().zip(embedded.iter()) {
+            assert_eq!(a, b, "{}", a.icao());
+        }
+        assert!(matches!(embedded.aircraft, Cow::Borrowed(_)));
+        assert_eq!(
+            embedded.position("b738"),
+            Some(embedded.iter().position(|a| a.icao() == "B738").unwrap())
+        );
+        assert_eq!(embedded.get("A320").unwrap().icao_c_str(), c"A320");
+    }
+
+    #[test]
+    fn icao_codes_are_1_to_8_bytes() {
+        assert_eq!(IcaoCode::new("B77W").unwrap(), "B77W");
+        assert_eq!(IcaoCode::new("ABCDEFGH").unwrap().as_c_str(), c"ABCDEFGH");
+        assert!(IcaoCode::new("ABCDEFGHI").is_none());
+        assert!(IcaoCode::new("A\0").is_none());
+        let text = format!(
+            "{}\n{}\n",
+            header(),
+            A320_ROW.replacen("A320", "A320NEOXX", 1)
+        );
+        let e = AircraftDatabase::from_csv_str(&text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("icao") && e.contains("A320NEOXX") && e.contains("1 to 8"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -6,7 +6,6 @@ use super::status::{guard, guard_value, Failure, PsmStatus};
 use crate::aircraft::{Aircraft, AircraftDatabase};
 use crate::limits::max_operating_eas_m_s;
 use std::ffi::{c_char, CString};
-use std::sync::OnceLock;
 
 /// An aircraft ready for evaluation (one row of Tables 1 and 2 plus the quantities
 /// derived from it). Opaque; create it with `psm_aircraft_new` or
@@ -50,16 +49,6 @@ pub(crate) unsafe fn handle<'a>(ptr: *const PsmAircraft) -> Result<&'a Aircraft,
     unsafe { input(ptr, "aircraft") }.map(|h| &h.aircraft)
 }
 
-fn embedded_codes() -> &'static [CString] {
-    static CODES: OnceLock<Vec<CString>> = OnceLock::new();
-    CODES.get_or_init(|| {
-        AircraftDatabase::embedded()
-            .iter()
-            .map(|a| CString::new(a.icao()).unwrap_or_default())
-            .collect()
-    })
-}
-
 /// Number of aircraft types in the embedded database (Tables 1 and 2: 67).
 #[no_mangle]
 pub extern "C" fn psm_database_count() -> usize {
@@ -79,15 +68,16 @@ pub extern "C" fn psm_database_count() -> usize {
 pub unsafe extern "C" fn psm_database_code(index: usize, code: *mut *const c_char) -> PsmStatus {
     guard("psm_database_code", || {
         let out = output(code, "code")?;
-        let codes = embedded_codes();
-        let c = codes.get(index).ok_or_else(|| {
+        // The embedded database lives in static storage (no heap): the code is static.
+        let db = AircraftDatabase::embedded();
+        let a = db.by_index(index).ok_or_else(|| {
             Failure::argument(format!(
                 "index = {index} is invalid (allowed: 0 to {})",
-                codes.len().saturating_sub(1)
+                db.len().saturating_sub(1)
             ))
         })?;
         // SAFETY: checked non-NULL and aligned.
-        unsafe { out.write(c.as_ptr()) };
+        unsafe { out.write(a.icao_c_str().as_ptr()) };
         Ok(())
     })
 }
