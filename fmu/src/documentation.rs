@@ -5,7 +5,7 @@ use crate::model::{
     MODEL_STATUS_INVALID_INPUT, MODEL_STATUS_NO_SOLUTION, MODEL_STATUS_OTHER_ERROR,
 };
 use crate::model_description::{guid, DEFAULT_STEP_SIZE_S, DEFAULT_STOP_TIME_S, VERSION};
-use crate::variables::{Causality, Start, VARIABLES};
+use crate::variables::{Causality, Start, VarType, ENUM_TYPES, VARIABLES};
 use psmodel::{LimitFlags, ModelFlags};
 use std::fmt::Write;
 
@@ -34,9 +34,11 @@ fn variables_table(out: &mut String, causality: Causality) {
             Start::Real(x) => format!("{x}"),
             Start::Boolean(b) => b.to_string(),
             Start::String(s) => format!("\"{s}\""),
+            Start::Item(name) => name.to_string(),
         };
-        let range = match (v.min, v.max) {
-            (Some(a), Some(b)) => format!("{a} … {b}"),
+        let range = match (v.var_type, v.min, v.max) {
+            (VarType::Enumeration(t), _, _) => format!("{} (below)", t.name()),
+            (_, Some(a), Some(b)) => format!("{a} … {b}"),
             _ => String::new(),
         };
         let _ = writeln!(
@@ -96,8 +98,12 @@ pub fn index_html() -> String {
          <li>Before initialisation ends the outputs are computed with \
          <code>mass = initial_mass</code>; <code>fmi2ExitInitializationMode</code> fails with \
          fmi2Error if that first point cannot be evaluated.</li>\n\
-         <li>Temperature: <code>air_temperature</code> wins when it is &gt; 0; when it is 0 (the \
-         start value) the temperature is ISA + <code>isa_deviation</code>.</li>\n\
+         <li>Aircraft: the Enumeration <code>aircraft</code> (one item per type of the \
+         database) unless the String <code>aircraft_type</code> is set to a type code, which \
+         then wins; setting it back to \"\" returns to <code>aircraft</code>.</li>\n\
+         <li>Temperature: the parameter <code>temperature_input</code> says which input gives \
+         it: <code>isa_deviation</code> (ISA + that deviation, the start) or \
+         <code>air_temperature</code>.</li>\n\
          <li>Gravity: g(latitude, height) of the paper's Appendix A unless \
          <code>constant_gravity</code> is true (then 9.80665 m/s², latitude ignored).</li>\n\
          <li>Inputs are checked by fmi2SetReal (finite, within the ranges below: fmi2Error \
@@ -142,10 +148,29 @@ pub fn index_html() -> String {
         let _ = writeln!(o, "<tr><td>{}</td><td>{name}</td></tr>", flag.bits());
     }
     o.push_str("</table>\n");
+    for t in ENUM_TYPES {
+        let _ = write!(
+            o,
+            "<h2>Enumeration <code>{}</code></h2>\n<p>{}</p>\n<table>\n\
+             <tr><th>value</th><th>item</th><th>description</th></tr>\n",
+            t.name(),
+            escape(t.description())
+        );
+        for item in t.items() {
+            let _ = writeln!(
+                o,
+                "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>",
+                item.value,
+                escape(item.name),
+                escape(&item.description)
+            );
+        }
+        o.push_str("</table>\n");
+    }
     o.push_str(
-        "<h2>Log categories</h2>\n<p>Warnings, discards, errors and fatal errors are always \
-         logged. <code>logCalls</code> (enabled by loggingOn or fmi2SetDebugLogging) traces the \
-         state-changing calls.</p>\n</body>\n</html>\n",
+        "<h2>Log categories</h2>\n<p>Warnings, discards, errors and fatal errors are \
+         logged from the start (whatever loggingOn says). <code>logCalls</code> traces the \
+         state-changing calls, only when named in fmi2SetDebugLogging.</p>\n</body>\n</html>\n",
     );
     o
 }

@@ -8,7 +8,9 @@
 #![allow(non_snake_case)]
 
 use crate::fmi2::*;
-use crate::instance::{deserialize, log_to, serialize, serialized_size, Instance, SavedState};
+use crate::instance::Instance;
+use crate::logging::log_to;
+use crate::snapshot::{deserialize, serialize, serialized_size, SavedState};
 use crate::model_description::guid;
 use crate::variables::MODEL_IDENTIFIER;
 use std::any::Any;
@@ -131,7 +133,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _fmuResourceLocation: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
-    loggingOn: fmi2Boolean,
+    _loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
@@ -169,7 +171,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
             None => return refuse("fmi2Instantiate: fmuGUID is NULL"),
         }
-        let instance = Instance::new(name, logger, env, loggingOn != FMI2_FALSE);
+        // loggingOn is not used: see Logger::new (quiet by default, errors always).
+        let instance = Instance::new(name, logger, env);
         Box::into_raw(Box::new(instance)) as fmi2Component
     }));
     result.unwrap_or(ptr::null_mut())
@@ -584,7 +587,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         with_instance(c, F, |i| {
             i.unsupported(
                 F,
-                crate::instance::allowed::DERIVATIVES,
+                crate::mode::allowed::DERIVATIVES,
                 "not provided (providesDirectionalDerivative = false)",
             )
         })
@@ -634,7 +637,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
         with_instance(c, F, |i| {
             i.unsupported(
                 F,
-                crate::instance::allowed::GET,
+                crate::mode::allowed::GET,
                 "not provided (maxOutputDerivativeOrder = 0)",
             )
         })

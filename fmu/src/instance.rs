@@ -1,277 +1,28 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the variable values,
-//! Get/Set dispatch through the variable table, the mass integration of fmi2DoStep,
-//! FMU-state snapshots and their serialisation. Safe Rust: `export` turns the C
-//! pointers into slices and calls these methods.
+//! One FMU instance as the master sees it: the FMI 2.0 call layer. Each function checks
+//! the state machine ([`crate::mode`]), its arguments and value references, reports
+//! what is wrong through the logger ([`crate::logging`]), and leaves the values and the
+//! computation to the model ([`crate::model`]); FMU states are in [`crate::snapshot`].
+//! Safe Rust: `export` turns the C pointers into slices and calls these methods.
 
 use crate::fmi2::*;
-use crate::model;
+use crate::logging::Logger;
+use crate::mode::{allowed, Mode};
+use crate::model::{error_code, ModelData};
 use crate::variables::*;
-use psmodel::error::MessageValue;
-use psmodel::integration::integrate_mass;
-use psmodel::{evaluate, Aircraft, AircraftDatabase};
-use std::ffi::{c_int, CStr, CString};
-
-/// The states of FMI 2.0 section 4.2.4 (synchronous DoStep: no stepInProgress or
-/// stepCanceled). Each is one bit so that a function's allowed states are a mask.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-pub enum Mode {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepComplete = 4,
-    StepFailed = 8,
-    Terminated = 16,
-    Error = 32,
-    Fatal = 64,
-}
-
-impl Mode {
-    const ALL: [Mode; 7] = [
-        Mode::Instantiated,
-        Mode::InitializationMode,
-        Mode::StepComplete,
-        Mode::StepFailed,
-        Mode::Terminated,
-        Mode::Error,
-        Mode::Fatal,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Instantiated => "Instantiated",
-            Mode::InitializationMode => "InitializationMode",
-            Mode::StepComplete => "StepComplete",
-            Mode::StepFailed => "StepFailed",
-            Mode::Terminated => "Terminated",
-            Mode::Error => "Error",
-            Mode::Fatal => "Fatal",
-        }
-    }
-
-    fn from_code(code: u8) -> Option<Mode> {
-        Mode::ALL.into_iter().find(|m| *m as u8 == code)
-    }
-}
-
-/// Allowed-state masks, one per function (FMI 2.0 section 4.2.4 table).
-pub mod allowed {
-    use super::Mode::*;
-    const fn m(modes: &[super::Mode]) -> u8 {
-        let mut mask = 0;
-        let mut i = 0;
-        while i < modes.len() {
-            mask |= modes[i] as u8;
-            i += 1;
-        }
-        mask
-    }
-    pub const SETUP_EXPERIMENT: u8 = m(&[Instantiated]);
-    pub const ENTER_INITIALIZATION: u8 = m(&[Instantiated]);
-    pub const EXIT_INITIALIZATION: u8 = m(&[InitializationMode]);
-    pub const DO_STEP: u8 = m(&[StepComplete]);
-    pub const TERMINATE: u8 = m(&[StepComplete, StepFailed]);
-    pub const RESET: u8 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        Terminated,
-        Error,
-    ]);
-    pub const GET: u8 = m(&[
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        Terminated,
-        Error,
-    ]);
-    pub const SET: u8 = m(&[Instantiated, InitializationMode, StepComplete]);
-    pub const GET_FMU_STATE: u8 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        Terminated,
-    ]);
-    pub const FMU_STATE: u8 = RESET;
-    pub const DEBUG_LOGGING: u8 = RESET;
-    pub const STATUS: u8 = m(&[StepComplete, StepFailed, Terminated]);
-    pub const DERIVATIVES: u8 = m(&[InitializationMode, StepComplete]);
-    pub const CANCEL_STEP: u8 = m(&[StepComplete, StepFailed]);
-}
-
-/// Everything an FMU state snapshot holds (and Reset restores): mode, time, all values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelData {
-    pub mode: Mode,
-    pub start_time: f64,
-    pub stop_time: Option<f64>,
-    /// The communication point the next fmi2DoStep must start at.
-    pub time: f64,
-    pub last_successful_time: f64,
-    /// Set when a DoStep was discarded: the FMU asks the master to stop.
-    pub terminated: bool,
-    /// The outputs are f(inputs, mass, parameters) for the current values.
-    pub outputs_current: bool,
-    pub aircraft: &'static Aircraft,
-    pub real: [f64; N_VARIABLES],
-    pub integer: [i32; N_VARIABLES],
-    pub boolean: [bool; N_VARIABLES],
-    /// First time derivatives of the Real inputs (fmi2SetRealInputDerivatives, order
-    /// 1), valid for the next fmi2DoStep only.
-    pub input_derivatives: [f64; N_VARIABLES],
-}
-
-/// The aircraft of the `aircraft_type` start value.
-fn default_aircraft() -> &'static Aircraft {
-    let code = match by_value_reference(VR_AIRCRAFT_TYPE).map(|v| v.start) {
-        Some(Start::String(s)) => s,
-        _ => "A320",
-    };
-    AircraftDatabase::embedded()
-        .get(code)
-        .expect("the default aircraft_type is in the embedded database (tested)")
-}
-
-impl ModelData {
-    /// The values right after fmi2Instantiate: every variable at its start value.
-    pub fn initial() -> ModelData {
-        let mut d = ModelData {
-            mode: Mode::Instantiated,
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-            last_successful_time: 0.0,
-            terminated: false,
-            outputs_current: false,
-            aircraft: default_aircraft(),
-            real: [0.0; N_VARIABLES],
-            integer: [0; N_VARIABLES],
-            boolean: [false; N_VARIABLES],
-            input_derivatives: [0.0; N_VARIABLES],
-        };
-        for v in &VARIABLES {
-            let i = v.value_reference as usize;
-            match v.start {
-                Start::Real(x) => d.real[i] = x,
-                Start::Boolean(b) => d.boolean[i] = b,
-                Start::String(_) | Start::None => {}
-            }
-        }
-        d.real[VR_MASS as usize] = d.real[VR_INITIAL_MASS as usize];
-        d
-    }
-
-    fn options(&self) -> psmodel::ModelOptions {
-        model::options(&self.real, &self.boolean)
-    }
-
-    /// Recomputes the outputs for the current values (mass: `initial_mass` before
-    /// initialisation ends, the integrated mass afterwards).
-    fn refresh_outputs(&mut self) -> Result<(), psmodel::ModelError> {
-        if self.outputs_current {
-            return Ok(());
-        }
-        let mass = match self.mode {
-            Mode::Instantiated | Mode::InitializationMode => {
-                self.real[VR_FUEL_BURNED as usize] = 0.0;
-                self.real[VR_MASS as usize] = self.real[VR_INITIAL_MASS as usize];
-                self.real[VR_INITIAL_MASS as usize]
-            }
-            _ => self.real[VR_MASS as usize],
-        };
-        let state = model::flight_state(&self.real, mass);
-        let options = self.options();
-        match evaluate(self.aircraft, &state, &options) {
-            Ok(point) => {
-                model::write_outputs(
-                    self.aircraft,
-                    &state,
-                    &point,
-                    self.boolean[VR_RELAXED_LIMITS as usize],
-                    &mut self.real,
-                    &mut self.integer,
-                    &mut self.boolean,
-                );
-                self.outputs_current = true;
-                Ok(())
-            }
-            Err(e) => {
-                self.integer[VR_MODEL_STATUS as usize] = model::error_code(&e);
-                Err(e)
-            }
-        }
-    }
-}
-
-/// Log category indices (positions in `LOG_CATEGORIES`).
-const CAT_WARNING: usize = 0;
-const CAT_DISCARD: usize = 1;
-const CAT_ERROR: usize = 2;
-const CAT_FATAL: usize = 3;
-const CAT_CALLS: usize = 4;
-const ALL_CATEGORIES: u32 = (1 << LOG_CATEGORIES.len()) - 1;
+use psmodel::error::MessageValue as V;
+use psmodel::AircraftDatabase;
+use std::ffi::{CStr, CString};
+use std::fmt;
 
 const INSTANCE_MAGIC: u64 = 0x5053_4d5f_464d_5532; // "PSM_FMU2"
-const STATE_MAGIC: u64 = 0x5053_4d5f_5354_4154; // "PSM_STAT"
-
-/// A boxed FMU state as handed to the master (`fmi2FMUstate`).
-#[derive(Debug, Clone)]
-pub struct SavedState {
-    magic: u64,
-    pub data: ModelData,
-}
-
-impl SavedState {
-    pub fn new(data: ModelData) -> SavedState {
-        SavedState {
-            magic: STATE_MAGIC,
-            data,
-        }
-    }
-    pub fn is_valid(&self) -> bool {
-        self.magic == STATE_MAGIC
-    }
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
-    }
-}
 
 /// One FMU instance (`fmi2Component` is a `Box<Instance>`).
 pub struct Instance {
     magic: u64,
-    name: CString,
-    logger: Option<fmi2CallbackLogger>,
-    environment: fmi2ComponentEnvironment,
-    log_mask: u32,
-    log_mask_at_instantiation: u32,
-    /// NUL-terminated copy of the aircraft code that fmi2GetString hands out.
+    pub logger: Logger,
+    /// NUL-terminated copy of `aircraft_type` that fmi2GetString hands out.
     aircraft_type: CString,
     pub data: ModelData,
-}
-
-/// Text of a status for a message: "fmi2X: ..." is the convention.
-fn category_of(status: Status) -> usize {
-    match status {
-        Status::Ok | Status::Pending => CAT_CALLS,
-        Status::Warning => CAT_WARNING,
-        Status::Discard => CAT_DISCARD,
-        Status::Error => CAT_ERROR,
-        Status::Fatal => CAT_FATAL,
-    }
-}
-
-/// Replaces `%` by `%%` (the logger's message is a printf format) and NUL by a space.
-pub fn escape_for_printf(message: &str) -> CString {
-    let mut s = String::with_capacity(message.len() + 8);
-    for c in message.chars() {
-        match c {
-            '%' => s.push_str("%%"),
-            '\0' => s.push(' '),
-            c => s.push(c),
-        }
-    }
-    CString::new(s).unwrap_or_default()
 }
 
 /// Whether two communication points are the same (FMI masters compute times in
@@ -282,27 +33,48 @@ pub fn is_close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 8.0 * f64::EPSILON * a.abs().max(b.abs()) + 1e-12
 }
 
+/// "a" or "an" before a type name.
+fn article(word: &str) -> &'static str {
+    match word.as_bytes().first() {
+        Some(b'A' | b'E' | b'I' | b'O' | b'U' | b'a' | b'e' | b'i' | b'o' | b'u') => "an",
+        _ => "a",
+    }
+}
+
+/// The allowed values of a variable, for messages: "1 to 67 (items of AircraftType)",
+/// "0.001 to 0.99", "finite".
+struct Allowed<'a>(&'a Variable);
+
+impl fmt::Display for Allowed<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        match (v.var_type, v.min, v.max) {
+            (VarType::Enumeration(t), _, _) => {
+                write!(f, "1 to {}, the items of {}", t.len(), t.name())
+            }
+            (_, Some(a), Some(b)) => write!(f, "{} to {}{unit}", V(a), V(b)),
+            _ => write!(f, "finite"),
+        }
+    }
+}
+
 impl Instance {
-    /// A new instance at the start values. `name` must be non-empty (checked by the caller).
+    /// A new instance at the start values. `name` must be non-empty (checked by the
+    /// caller). `loggingOn` of fmi2Instantiate does not matter (see [`Logger::new`]).
     pub fn new(
         name: &CStr,
         logger: Option<fmi2CallbackLogger>,
         environment: fmi2ComponentEnvironment,
-        logging_on: bool,
     ) -> Instance {
-        let mask = if logging_on { ALL_CATEGORIES } else { 0 };
-        let data = ModelData::initial();
-        let aircraft_type = CString::new(data.aircraft.icao()).unwrap_or_default();
-        Instance {
+        let mut i = Instance {
             magic: INSTANCE_MAGIC,
-            name: name.to_owned(),
-            logger,
-            environment,
-            log_mask: mask,
-            log_mask_at_instantiation: mask,
-            aircraft_type,
-            data,
-        }
+            logger: Logger::new(logger, environment, name),
+            aircraft_type: CString::default(),
+            data: ModelData::initial(),
+        };
+        i.sync_aircraft_type();
+        i
     }
 
     pub fn is_valid(&self) -> bool {
@@ -313,52 +85,32 @@ impl Instance {
         self.magic = 0;
     }
 
-    /// Sends a message to the logger: always for non-OK statuses, for OK only when the
-    /// `logCalls` category is on.
-    pub fn log(&self, status: Status, message: &str) {
-        let category = category_of(status);
-        if status == Status::Ok && self.log_mask & (1 << category) == 0 {
-            return;
-        }
-        log_to(
-            self.logger,
-            self.environment,
-            &self.name,
-            status,
-            LOG_CATEGORIES[category].0,
-            message,
-        );
+    /// Traces a call when `logCalls` is on (formatted only then).
+    #[inline]
+    fn trace(&self, message: fmt::Arguments) {
+        self.logger.log(Status::Ok, message);
     }
 
-    fn trace(&self, message: impl FnOnce() -> String) {
-        if self.log_mask & (1 << CAT_CALLS) != 0 {
-            self.log(Status::Ok, &message());
-        }
-    }
-
-    /// Logs and returns `status`.
-    fn fail(&self, status: Status, function: &str, message: &str) -> Status {
-        self.log(status, &format!("{function}: {message}"));
+    /// Logs "function: message" and returns `status`.
+    fn fail(&self, status: Status, function: &str, message: fmt::Arguments) -> Status {
+        self.logger
+            .log(status, format_args!("{function}: {message}"));
         status
     }
 
     /// Error unless the current mode is in `mask`.
+    #[inline]
     fn check_mode(&self, function: &str, mask: u8) -> Result<(), Status> {
-        if self.data.mode as u8 & mask != 0 {
+        if self.data.mode.is_in(mask) {
             return Ok(());
         }
-        let allowed: Vec<&str> = Mode::ALL
-            .iter()
-            .filter(|m| **m as u8 & mask != 0)
-            .map(|m| m.name())
-            .collect();
         Err(self.fail(
             Status::Error,
             function,
-            &format!(
+            format_args!(
                 "illegal call sequence: not allowed in state {} (allowed in: {})",
                 self.data.mode.name(),
-                allowed.join(", ")
+                Mode::names_of(mask)
             ),
         ))
     }
@@ -377,9 +129,10 @@ impl Instance {
     /// Called after a panic was caught: the instance is unusable.
     pub fn fatal(&mut self, function: &str, what: &str) {
         self.data.mode = Mode::Fatal;
-        self.log(
+        self.fail(
             Status::Fatal,
-            &format!("{function}: internal error ({what}); the instance is unusable"),
+            function,
+            format_args!("internal error ({what}); the instance is unusable"),
         );
     }
 
@@ -390,36 +143,10 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::DEBUG_LOGGING) {
             return s;
         }
-        if categories.is_empty() {
-            self.log_mask = if on { ALL_CATEGORIES } else { 0 };
-            return Status::Ok;
+        match self.logger.set_categories(on, categories) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail(Status::Error, F, format_args!("{e}")),
         }
-        // On with a list: exactly the listed categories (FMI 2.0 section 2.1.5); off with
-        // a list: those are switched off, the others stay.
-        let mut mask = if on { 0 } else { self.log_mask };
-        for c in categories {
-            let Some(c) = c else {
-                return self.fail(Status::Error, F, "NULL category name");
-            };
-            let name = c.to_string_lossy();
-            match LOG_CATEGORIES.iter().position(|(n, _)| *n == name) {
-                Some(i) if on => mask |= 1 << i,
-                Some(i) => mask &= !(1 << i),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return self.fail(
-                        Status::Error,
-                        F,
-                        &format!(
-                            "unknown log category '{name}' (known: {})",
-                            known.join(", ")
-                        ),
-                    );
-                }
-            }
-        }
-        self.log_mask = mask;
-        Status::Ok
     }
 
     // ---- life cycle -----------------------------------------------------------------
@@ -433,7 +160,7 @@ impl Instance {
             return self.fail(
                 Status::Error,
                 F,
-                &format!("startTime = {start_time} must be finite"),
+                format_args!("startTime = {} must be finite", V(start_time)),
             );
         }
         if let Some(stop) = stop_time {
@@ -441,11 +168,25 @@ impl Instance {
                 return self.fail(
                     Status::Error,
                     F,
-                    &format!("stopTime = {stop} must be finite and >= startTime = {start_time}"),
+                    format_args!(
+                        "stopTime = {} must be finite and >= startTime = {}",
+                        V(stop),
+                        V(start_time)
+                    ),
                 );
             }
         }
-        self.trace(|| format!("{F}: startTime = {start_time}, stopTime = {stop_time:?}"));
+        match stop_time {
+            Some(stop) => self.trace(format_args!(
+                "{F}: startTime = {} s, stopTime = {} s",
+                V(start_time),
+                V(stop)
+            )),
+            None => self.trace(format_args!(
+                "{F}: startTime = {} s, no stopTime",
+                V(start_time)
+            )),
+        }
         self.data.start_time = start_time;
         self.data.stop_time = stop_time;
         self.data.time = start_time;
@@ -458,7 +199,7 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::ENTER_INITIALIZATION) {
             return s;
         }
-        self.trace(|| F.to_string());
+        self.trace(format_args!("{F}"));
         self.data.mode = Mode::InitializationMode;
         self.data.outputs_current = false;
         Status::Ok
@@ -469,7 +210,7 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::EXIT_INITIALIZATION) {
             return s;
         }
-        self.trace(|| F.to_string());
+        self.trace(format_args!("{F}"));
         let d = &mut self.data;
         d.mode = Mode::StepComplete;
         d.real[VR_MASS as usize] = d.real[VR_INITIAL_MASS as usize];
@@ -482,7 +223,10 @@ impl Instance {
             return self.fail(
                 Status::Error,
                 F,
-                &format!("the initial point cannot be evaluated: {e}"),
+                format_args!(
+                    "the initial point cannot be evaluated for the {}: {e}",
+                    self.data.aircraft.icao()
+                ),
             );
         }
         Status::Ok
@@ -493,7 +237,7 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::TERMINATE) {
             return s;
         }
-        self.trace(|| F.to_string());
+        self.trace(format_args!("{F}"));
         self.data.mode = Mode::Terminated;
         Status::Ok
     }
@@ -503,46 +247,52 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::RESET) {
             return s;
         }
-        self.trace(|| F.to_string());
+        self.trace(format_args!("{F}"));
         self.data = ModelData::initial();
-        self.log_mask = self.log_mask_at_instantiation;
+        self.logger.reset();
         self.sync_aircraft_type();
         Status::Ok
     }
 
     fn sync_aircraft_type(&mut self) {
-        self.aircraft_type = CString::new(self.data.aircraft.icao()).unwrap_or_default();
+        let code = self.data.aircraft_by_code.map_or(c"", |a| a.icao_c_str());
+        if self.aircraft_type.as_c_str() != code {
+            self.aircraft_type = code.to_owned();
+        }
     }
 
     // ---- Get ------------------------------------------------------------------------
 
-    /// Checks the value references of a Get or Set: known and of the right type.
+    /// Checks the value references of a Get or Set: known and of the right type
+    /// (Enumerations are accessed as Integers).
+    #[inline]
     fn check_refs(&self, function: &str, vrs: &[u32], ty: VarType) -> Result<(), Status> {
         for &vr in vrs {
             match by_value_reference(vr) {
+                Some(v) if v.var_type.access_type() == ty => {}
                 None => {
                     return Err(self.fail(
                         Status::Error,
                         function,
-                        &format!(
+                        format_args!(
                             "unknown value reference {vr} (valid: 0 to {})",
                             N_VARIABLES - 1
                         ),
                     ))
                 }
-                Some(v) if v.var_type != ty => {
+                Some(v) => {
+                    let (is, wanted) = (v.var_type.xml_name(), ty.xml_name());
                     return Err(self.fail(
                         Status::Error,
                         function,
-                        &format!(
-                            "value reference {vr} is '{}', a {} variable, not {}",
+                        format_args!(
+                            "value reference {vr} is '{}', {} {is} variable, not {} {wanted} one",
                             v.name,
-                            v.var_type.xml_name(),
-                            ty.xml_name()
+                            article(is),
+                            article(wanted)
                         ),
-                    ))
+                    ));
                 }
-                Some(_) => {}
             }
         }
         Ok(())
@@ -559,10 +309,12 @@ impl Instance {
                 .any(|v| v.causality == Causality::Output && pred(v))
         };
         // Terminated too: inputs set just before fmi2Terminate must show in the outputs.
-        if !matches!(
-            self.data.mode,
-            Mode::InitializationMode | Mode::StepComplete | Mode::Terminated
-        ) || !wants(&|_| true)
+        if self.data.outputs_current
+            || !matches!(
+                self.data.mode,
+                Mode::InitializationMode | Mode::StepComplete | Mode::Terminated
+            )
+            || !wants(&|_| true)
         {
             return Ok(());
         }
@@ -578,7 +330,7 @@ impl Instance {
                 return Err(self.fail(
                     Status::Discard,
                     function,
-                    &format!("outputs unavailable, the point cannot be evaluated: {e}"),
+                    format_args!("outputs unavailable, the point cannot be evaluated: {e}"),
                 ));
             }
         }
@@ -619,8 +371,8 @@ impl Instance {
         Status::Ok
     }
 
-    /// The only String variable is `aircraft_type`; the pointer stays valid until the
-    /// next call that changes it.
+    /// The only String variable is `aircraft_type` (its database spelling, or ""); the
+    /// pointer stays valid until the next call that changes it.
     pub fn get_string(&mut self, vrs: &[u32], values: &mut [fmi2String]) -> Status {
         if let Err(s) = self.prepare_get("fmi2GetString", vrs, VarType::String) {
             return s;
@@ -635,28 +387,45 @@ impl Instance {
 
     /// Checks mode, references, types and settability of every element before any
     /// value is written (a failing Set changes nothing).
+    #[inline]
     fn check_set(&self, function: &str, vrs: &[u32], ty: VarType) -> Result<(), Status> {
         self.check_mode(function, allowed::SET)?;
         self.check_refs(function, vrs, ty)?;
+        let initialising = matches!(
+            self.data.mode,
+            Mode::Instantiated | Mode::InitializationMode
+        );
         for &vr in vrs {
             let v = &VARIABLES[vr as usize];
-            let reason = match (v.causality, self.data.mode) {
-                (Causality::Output, _) => Some("it is an output"),
-                (Causality::Parameter, Mode::Instantiated | Mode::InitializationMode) => None,
-                (Causality::Parameter, _) => {
-                    Some("it is a fixed parameter, settable only before fmi2ExitInitializationMode")
+            let reason = match v.causality {
+                Causality::Input => continue,
+                Causality::Parameter if initialising => continue,
+                Causality::Output => "it is an output",
+                Causality::Parameter => {
+                    "it is a fixed parameter, settable only before fmi2ExitInitializationMode"
                 }
-                (Causality::Input, _) => None,
             };
-            if let Some(reason) = reason {
-                return Err(self.fail(
-                    Status::Error,
-                    function,
-                    &format!("cannot set '{}' (value reference {vr}): {reason}", v.name),
-                ));
-            }
+            return Err(self.fail(
+                Status::Error,
+                function,
+                format_args!("cannot set '{}' (value reference {vr}): {reason}", v.name),
+            ));
         }
         Ok(())
+    }
+
+    /// Refuses a value outside its variable's declared range (= the accepted range).
+    fn refuse(&self, function: &str, v: &Variable, value: f64) -> Status {
+        self.fail(
+            Status::Error,
+            function,
+            format_args!(
+                "{} = {} is invalid (allowed: {}); no value was set",
+                v.name,
+                V(value),
+                Allowed(v)
+            ),
+        )
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
@@ -666,24 +435,8 @@ impl Instance {
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = &VARIABLES[vr as usize];
-            if !in_range(v, x) {
-                let range = match (v.min, v.max) {
-                    _ if vr == VR_AIR_TEMPERATURE => {
-                        format!("0 (ISA + isa_deviation) or {AIR_TEMPERATURE_MIN_K} to 350")
-                    }
-                    (Some(a), Some(b)) => format!("{a} to {b}"),
-                    _ => "finite".to_string(),
-                };
-                let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
-                let x = MessageValue(x);
-                return self.fail(
-                    Status::Error,
-                    F,
-                    &format!(
-                        "{} = {x} is invalid (allowed: {range}{unit}); no value was set",
-                        v.name
-                    ),
-                );
+            if !v.accepts(x) {
+                return self.refuse(F, v, x);
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -713,24 +466,22 @@ impl Instance {
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let v = &VARIABLES[vr as usize];
             let problem = if v.causality != Causality::Input {
-                Some(format!("'{}' is not an input", v.name))
+                format!("'{}' is not an input", v.name)
             } else if order != 1 {
-                Some(format!(
+                format!(
                     "order {order} for '{}': only first derivatives (order 1) are used",
                     v.name
-                ))
+                )
             } else if !x.is_finite() {
-                Some(format!("derivative of '{}' = {x} is not finite", v.name))
+                format!("derivative of '{}' = {} is not finite", v.name, V(x))
             } else {
-                None
+                continue;
             };
-            if let Some(problem) = problem {
-                return self.fail(
-                    Status::Error,
-                    F,
-                    &format!("value reference {vr}: {problem}; no derivative was set"),
-                );
-            }
+            return self.fail(
+                Status::Error,
+                F,
+                format_args!("value reference {vr}: {problem}; no derivative was set"),
+            );
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             self.data.input_derivatives[vr as usize] = x;
@@ -738,10 +489,26 @@ impl Instance {
         Status::Ok
     }
 
-    pub fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Status {
-        // No Integer variable is settable (both are outputs): check_set reports it.
-        if let Err(s) = self.check_set("fmi2SetInteger", vrs, VarType::Integer) {
+    /// The Integer-valued parameters are the Enumerations `aircraft` and
+    /// `temperature_input`; a value that is not an item is refused.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        const F: &str = "fmi2SetInteger";
+        if let Err(s) = self.check_set(F, vrs, VarType::Integer) {
             return s;
+        }
+        for (&vr, &n) in vrs.iter().zip(values) {
+            let v = &VARIABLES[vr as usize];
+            if let VarType::Enumeration(t) = v.var_type {
+                if !t.contains(n) {
+                    return self.refuse(F, v, n as f64);
+                }
+            }
+        }
+        for (&vr, &n) in vrs.iter().zip(values) {
+            self.data.integer[vr as usize] = n;
+        }
+        if !vrs.is_empty() {
+            self.data.select_aircraft();
         }
         Status::Ok
     }
@@ -759,7 +526,8 @@ impl Instance {
         Status::Ok
     }
 
-    /// `values[i]` is `None` for a NULL string pointer.
+    /// `values[i]` is `None` for a NULL string pointer. `aircraft_type`: an embedded
+    /// code (case-insensitive), which then wins over `aircraft`, or "" for `aircraft`.
     pub fn set_string(&mut self, vrs: &[u32], values: &[Option<&CStr>]) -> Status {
         const F: &str = "fmi2SetString";
         if let Err(s) = self.check_set(F, vrs, VarType::String) {
@@ -768,25 +536,31 @@ impl Instance {
         let mut chosen = None;
         for value in values {
             let Some(value) = value else {
-                return self.fail(Status::Error, F, "aircraft_type: NULL string");
+                return self.fail(Status::Error, F, format_args!("aircraft_type: NULL string"));
             };
             let Ok(code) = value.to_str() else {
-                return self.fail(Status::Error, F, "aircraft_type: not valid UTF-8");
+                return self.fail(Status::Error, F, format_args!("aircraft_type: not valid UTF-8"));
             };
+            if code.trim().is_empty() {
+                chosen = Some(None);
+                continue;
+            }
             match AircraftDatabase::embedded().get(code) {
-                Ok(a) => chosen = Some(a),
+                Ok(a) => chosen = Some(Some(a)),
                 Err(e) => {
                     return self.fail(
                         Status::Error,
                         F,
-                        &format!("aircraft_type: {e}; no value was set"),
+                        format_args!(
+                            "aircraft_type: {e}; no value was set (\"\" selects the aircraft parameter)"
+                        ),
                     )
                 }
             }
         }
         if let Some(a) = chosen {
-            self.data.aircraft = a;
-            self.data.outputs_current = false;
+            self.data.aircraft_by_code = a;
+            self.data.select_aircraft();
             self.sync_aircraft_type();
         }
         Status::Ok
@@ -794,9 +568,8 @@ impl Instance {
 
     // ---- DoStep ---------------------------------------------------------------------
 
-    /// Integrates the mass from `t` to `t + h` with the inputs varying linearly from
-    /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
-    /// were set) and sets the outputs at `t + h` for the inputs extrapolated to `t + h`.
+    /// Integrates the mass from `t` to `t + h` ([`ModelData::step`]) after checking the
+    /// communication point and the step size.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         const F: &str = "fmi2DoStep";
         if let Err(s) = self.check_mode(F, allowed::DO_STEP) {
@@ -806,16 +579,17 @@ impl Instance {
             return self.fail(
                 Status::Error,
                 F,
-                &format!("communicationStepSize = {h} must be finite and > 0"),
+                format_args!("communicationStepSize = {} s must be finite and > 0", V(h)),
             );
         }
         if !(t.is_finite() && is_close(t, self.data.time)) {
             return self.fail(
                 Status::Error,
                 F,
-                &format!(
-                    "currentCommunicationPoint = {t} but the last communication point is {}",
-                    self.data.time
+                format_args!(
+                    "currentCommunicationPoint = {} s but the last communication point is {} s",
+                    V(t),
+                    V(self.data.time)
                 ),
             );
         }
@@ -825,56 +599,35 @@ impl Instance {
                 return self.fail(
                     Status::Error,
                     F,
-                    &format!("the step to {end} passes stopTime = {stop}"),
+                    format_args!(
+                        "the step to {} s passes stopTime = {} s",
+                        V(end),
+                        V(stop)
+                    ),
                 );
             }
         }
-        self.trace(|| format!("{F}: t = {t}, h = {h}"));
-        let d = &mut self.data;
-        let mass = d.real[VR_MASS as usize];
-        let state = model::flight_state(&d.real, mass);
-        // Inputs at t + h: extrapolated linearly with the input derivatives (0 unless
-        // set for this step), as the trajectory module interpolates between points.
-        let mut end_real = d.real;
-        for (x, dx) in end_real.iter_mut().zip(d.input_derivatives) {
-            *x += h * dx;
-        }
-        d.input_derivatives = [0.0; N_VARIABLES];
-        let end_inputs = model::flight_state(&end_real, mass);
-        let options = d.options();
-        let n = model::substeps(h, d.real[VR_MAX_SUBSTEP as usize]);
-        match integrate_mass(d.aircraft, &state, &end_inputs, h, mass, &options, n) {
-            Ok(step) => {
-                let end_state = psmodel::FlightState {
-                    mass_kg: step.final_mass_kg,
-                    ..end_inputs
-                };
-                model::write_outputs(
-                    d.aircraft,
-                    &end_state,
-                    &step.end_point,
-                    d.boolean[VR_RELAXED_LIMITS as usize],
-                    &mut d.real,
-                    &mut d.integer,
-                    &mut d.boolean,
-                );
-                d.real[VR_FUEL_BURNED as usize] += step.fuel_burned_kg;
-                d.outputs_current = true;
-                d.time = end;
-                d.last_successful_time = end;
+        self.trace(format_args!("{F}: t = {} s, h = {} s", V(t), V(h)));
+        match self.data.step(h) {
+            Ok(()) => {
+                self.data.time = end;
+                self.data.last_successful_time = end;
                 Status::Ok
             }
             Err(e) => {
+                let d = &mut self.data;
                 d.mode = Mode::StepFailed;
                 d.terminated = true;
                 d.last_successful_time = t;
-                d.integer[VR_MODEL_STATUS as usize] = model::error_code(&e);
+                d.integer[VR_MODEL_STATUS as usize] = error_code(&e);
                 self.fail(
                     Status::Discard,
                     F,
-                    &format!(
-                        "step from t = {t} s discarded, the model cannot be evaluated: {e}; \
-                         the FMU requests termination (last successful time {t} s)"
+                    format_args!(
+                        "step from t = {} s discarded, the model cannot be evaluated: {e}; \
+                         the FMU requests termination (last successful time {} s)",
+                        V(t),
+                        V(t)
                     ),
                 )
             }
@@ -889,7 +642,7 @@ impl Instance {
         self.fail(
             Status::Error,
             F,
-            "no step is pending (fmi2DoStep is synchronous)",
+            format_args!("no step is pending (fmi2DoStep is synchronous)"),
         )
     }
 
@@ -902,7 +655,7 @@ impl Instance {
         self.fail(
             Status::Discard,
             function,
-            &format!("status kind {kind} is not provided by this FMU"),
+            format_args!("status kind {kind} is not provided by this FMU"),
         )
     }
 
@@ -940,7 +693,7 @@ impl Instance {
         if let Err(s) = self.check_mode(function, mask) {
             return s;
         }
-        self.fail(Status::Error, function, what)
+        self.fail(Status::Error, function, format_args!("{what}"))
     }
 
     // ---- FMU state --------------------------------------------------------------------
@@ -959,227 +712,22 @@ impl Instance {
     }
 
     pub fn log_error(&self, function: &str, message: &str) -> Status {
-        self.fail(Status::Error, function, message)
+        self.fail(Status::Error, function, format_args!("{message}"))
     }
-}
-
-/// Sends one message to an FMI logger (also used before an instance exists).
-pub(crate) fn log_to(
-    logger: Option<fmi2CallbackLogger>,
-    environment: fmi2ComponentEnvironment,
-    instance_name: &CStr,
-    status: Status,
-    category: &str,
-    message: &str,
-) {
-    let Some(logger) = logger else { return };
-    let message = escape_for_printf(message);
-    let category = CString::new(category).unwrap_or_default();
-    // SAFETY: the logger was given by the master for this purpose; every string is a
-    // valid NUL-terminated C string that outlives the call; no variadic arguments are
-    // passed and the message contains no conversion specification (all `%` doubled).
-    unsafe {
-        logger(
-            environment,
-            instance_name.as_ptr(),
-            status as c_int,
-            category.as_ptr(),
-            message.as_ptr(),
-        )
-    };
-}
-
-/// Whether fmi2SetReal accepts `x` for `v`: finite, within min/max, and an
-/// `air_temperature` either 0 (not given) or one the core evaluates.
-fn in_range(v: &Variable, x: f64) -> bool {
-    let gap = v.value_reference == VR_AIR_TEMPERATURE && x > 0.0 && x < AIR_TEMPERATURE_MIN_K;
-    x.is_finite() && !v.min.is_some_and(|m| x < m) && !v.max.is_some_and(|m| x > m) && !gap
-}
-
-// ---- serialisation ------------------------------------------------------------------
-
-const SERIAL_MAGIC: &[u8; 8] = b"PSFMUST1";
-
-/// The byte form of a state: magic, GUID, times, flags, aircraft code, all values
-/// (little-endian). A state of another build (other GUID) is refused.
-pub fn serialize(data: &ModelData) -> Vec<u8> {
-    let guid = crate::model_description::guid().as_bytes();
-    let icao = data.aircraft.icao().as_bytes();
-    let mut b = Vec::with_capacity(serialized_size(data));
-    b.extend_from_slice(SERIAL_MAGIC);
-    b.push(guid.len() as u8);
-    b.extend_from_slice(guid);
-    b.push(data.mode as u8);
-    b.extend_from_slice(&data.start_time.to_le_bytes());
-    b.push(data.stop_time.is_some() as u8);
-    b.extend_from_slice(&data.stop_time.unwrap_or(0.0).to_le_bytes());
-    b.extend_from_slice(&data.time.to_le_bytes());
-    b.extend_from_slice(&data.last_successful_time.to_le_bytes());
-    b.push(data.terminated as u8);
-    b.push(data.outputs_current as u8);
-    b.push(icao.len() as u8);
-    b.extend_from_slice(icao);
-    for x in data.real {
-        b.extend_from_slice(&x.to_le_bytes());
-    }
-    for x in data.integer {
-        b.extend_from_slice(&x.to_le_bytes());
-    }
-    for x in data.boolean {
-        b.push(x as u8);
-    }
-    for x in data.input_derivatives {
-        b.extend_from_slice(&x.to_le_bytes());
-    }
-    b
-}
-
-/// Size of `serialize(data)` in bytes.
-pub fn serialized_size(data: &ModelData) -> usize {
-    // magic, GUID length + GUID, mode, start time, stop flag + stop time, time, last
-    // successful time, two flags, aircraft code length + code, the value arrays.
-    8 + 1
-        + crate::model_description::guid().len()
-        + 1
-        + 8
-        + 1
-        + 8
-        + 8
-        + 8
-        + 2
-        + 1
-        + data.aircraft.icao().len()
-        + N_VARIABLES * (8 + 4 + 1 + 8)
-}
-
-struct ByteReader<'a> {
-    bytes: &'a [u8],
-}
-
-impl<'a> ByteReader<'a> {
-    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        if self.bytes.len() < n {
-            return Err("the byte vector is too short".into());
-        }
-        let (head, tail) = self.bytes.split_at(n);
-        self.bytes = tail;
-        Ok(head)
-    }
-    fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.take(1)?[0])
-    }
-    fn bool(&mut self) -> Result<bool, String> {
-        match self.u8()? {
-            0 => Ok(false),
-            1 => Ok(true),
-            x => Err(format!("invalid boolean byte {x}")),
-        }
-    }
-    fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(
-            self.take(8)?.try_into().map_err(|_| "short")?,
-        ))
-    }
-    /// A time: must be finite (values are restored as written; inputs are checked
-    /// again by the model when used).
-    fn time(&mut self) -> Result<f64, String> {
-        let x = self.f64()?;
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(format!("non-finite time {x}"))
-        }
-    }
-    fn i32(&mut self) -> Result<i32, String> {
-        Ok(i32::from_le_bytes(
-            self.take(4)?.try_into().map_err(|_| "short")?,
-        ))
-    }
-}
-
-/// Parses `serialize`'s output; every field is checked.
-pub fn deserialize(bytes: &[u8]) -> Result<ModelData, String> {
-    let mut r = ByteReader { bytes };
-    if r.take(8)? != SERIAL_MAGIC {
-        return Err("not a serialized PollSchumann FMU state".into());
-    }
-    let n = r.u8()? as usize;
-    let guid = r.take(n)?;
-    if guid != crate::model_description::guid().as_bytes() {
-        return Err("the state was serialized by another build of the FMU (GUID differs)".into());
-    }
-    let code = r.u8()?;
-    let mode = Mode::from_code(code).ok_or_else(|| format!("invalid mode code {code}"))?;
-    if mode == Mode::Fatal {
-        return Err("the state is in the Fatal mode, from which nothing may continue".into());
-    }
-    let start_time = r.time()?;
-    let has_stop = r.bool()?;
-    let stop = r.time()?;
-    let time = r.time()?;
-    let last_successful_time = r.time()?;
-    let terminated = r.bool()?;
-    let outputs_current = r.bool()?;
-    let n = r.u8()? as usize;
-    let icao = std::str::from_utf8(r.take(n)?).map_err(|_| "aircraft code is not UTF-8")?;
-    let aircraft = AircraftDatabase::embedded()
-        .get(icao)
-        .map_err(|e| e.to_string())?;
-    let mut data = ModelData {
-        mode,
-        start_time,
-        stop_time: has_stop.then_some(stop),
-        time,
-        last_successful_time,
-        terminated,
-        outputs_current,
-        aircraft,
-        real: [0.0; N_VARIABLES],
-        integer: [0; N_VARIABLES],
-        boolean: [false; N_VARIABLES],
-        input_derivatives: [0.0; N_VARIABLES],
-    };
-    for x in data.real.iter_mut() {
-        *x = r.f64()?;
-    }
-    for x in data.integer.iter_mut() {
-        *x = r.i32()?;
-    }
-    for x in data.boolean.iter_mut() {
-        *x = r.bool()?;
-    }
-    for x in data.input_derivatives.iter_mut() {
-        *x = r.f64()?;
-        if !x.is_finite() {
-            return Err(format!("non-finite input derivative {x}"));
-        }
-    }
-    if !r.bytes.is_empty() {
-        return Err(format!("{} unexpected trailing bytes", r.bytes.len()));
-    }
-    // The values fmi2SetReal would have refused are refused here too.
-    for v in VARIABLES.iter().filter(|v| {
-        v.var_type == VarType::Real
-            && matches!(v.causality, Causality::Input | Causality::Parameter)
-    }) {
-        let x = data.real[v.value_reference as usize];
-        if !in_range(v, x) {
-            let x = MessageValue(x);
-            return Err(format!("{} = {x} is outside its allowed range", v.name));
-        }
-    }
-    Ok(data)
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn instance() -> Instance {
-        Instance::new(c"test", None, std::ptr::null_mut(), false)
+    use crate::model::MODEL_STATUS_INVALID_INPUT;
+    use psmodel::integration::integrate_mass;
+
+    pub(crate) fn instance() -> Instance {
+        Instance::new(c"test", None, std::ptr::null_mut())
     }
 
-    fn initialised() -> Instance {
+    pub(crate) fn initialised() -> Instance {
         let mut i = instance();
         assert_eq!(i.setup_experiment(0.0, Some(7200.0)), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
@@ -1210,6 +758,11 @@ mod tests {
                     let mut out = [std::ptr::null()];
                     assert_eq!(i.get_string(&[vr], &mut out), Status::Ok);
                     assert_eq!(unsafe { CStr::from_ptr(out[0]) }.to_str().unwrap(), s);
+                }
+                Start::Item(_) => {
+                    let mut out = [-1];
+                    assert_eq!(i.get_integer(&[vr], &mut out), Status::Ok);
+                    assert_eq!(Some(out[0]), start_item_value(v), "{}", v.name);
                 }
                 Start::None => {}
             }
@@ -1350,40 +903,6 @@ mod tests {
     }
 
     #[test]
-    fn debug_logging_with_categories_enables_exactly_those() {
-        let mut i = Instance::new(c"test", None, std::ptr::null_mut(), true);
-        assert_eq!(i.log_mask, ALL_CATEGORIES);
-        assert_eq!(
-            i.set_debug_logging(true, &[Some(c"logStatusError")]),
-            Status::Ok
-        );
-        assert_eq!(i.log_mask, 1 << CAT_ERROR);
-        assert_eq!(i.set_debug_logging(true, &[Some(c"logCalls")]), Status::Ok);
-        assert_eq!(i.log_mask, 1 << CAT_CALLS);
-        assert_eq!(i.set_debug_logging(true, &[]), Status::Ok);
-        assert_eq!(i.set_debug_logging(false, &[Some(c"logCalls")]), Status::Ok);
-        assert_eq!(i.log_mask, ALL_CATEGORIES & !(1 << CAT_CALLS));
-        // An unknown name changes nothing.
-        assert_eq!(
-            i.set_debug_logging(true, &[Some(c"logCalls"), Some(c"x")]),
-            Status::Error
-        );
-        assert_eq!(i.log_mask, ALL_CATEGORIES & !(1 << CAT_CALLS));
-    }
-
-    #[test]
-    fn air_temperature_is_zero_or_evaluable() {
-        let mut i = initialised();
-        for bad in [1.0, 149.9] {
-            assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[bad]), Status::Error);
-            i = initialised();
-        }
-        assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[150.0]), Status::Ok);
-        assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[0.0]), Status::Ok);
-        assert_eq!(i.data.real[VR_AIR_TEMPERATURE as usize], 0.0);
-    }
-
-    #[test]
     fn illegal_calls_are_errors_and_enter_the_error_state() {
         let mut i = instance();
         assert_eq!(i.do_step(0.0, 1.0), Status::Error);
@@ -1455,7 +974,7 @@ mod tests {
         assert_eq!(i.get_real(&[VR_THRUST], &mut x), Status::Discard);
         let mut code = [0];
         assert_eq!(i.get_integer(&[VR_MODEL_STATUS], &mut code), Status::Ok);
-        assert_eq!(code[0], model::MODEL_STATUS_INVALID_INPUT);
+        assert_eq!(code[0], MODEL_STATUS_INVALID_INPUT);
         assert_eq!(i.do_step(10.0, 10.0), Status::Discard);
         assert_eq!(i.data.mode, Mode::StepFailed);
         let mut t = 0.0;
@@ -1468,43 +987,6 @@ mod tests {
         assert_eq!((t, term), (10.0, 1));
         assert_eq!(real(&mut i, VR_MASS), mass);
         assert_eq!(i.terminate(), Status::Ok);
-    }
-
-    #[test]
-    fn serialization_round_trips_and_rejects_garbage() {
-        let mut i = initialised();
-        i.do_step(0.0, 100.0);
-        let bytes = serialize(&i.data);
-        assert_eq!(bytes.len(), serialized_size(&i.data));
-        assert_eq!(deserialize(&bytes).unwrap(), i.data);
-        assert!(deserialize(&bytes[..bytes.len() - 1]).is_err());
-        let mut longer = bytes.clone();
-        longer.push(0);
-        assert!(deserialize(&longer).is_err());
-        let mut bad = bytes.clone();
-        bad[0] = b'X';
-        assert!(deserialize(&bad).is_err());
-        assert!(deserialize(&[]).is_err());
-        // Values SetReal would refuse, and the Fatal mode, are refused.
-        let at =
-            |vr: u32| serialized_size(&i.data) - N_VARIABLES * (8 + 4 + 1 + 8) + 8 * vr as usize;
-        for (vr, x) in [(VR_MACH, f64::NAN), (VR_MACH, 1.5), (VR_INITIAL_MASS, -1.0)] {
-            let mut bad = bytes.clone();
-            bad[at(vr)..at(vr) + 8].copy_from_slice(&x.to_le_bytes());
-            let e = deserialize(&bad).unwrap_err();
-            assert!(e.contains(VARIABLES[vr as usize].name), "{e}");
-        }
-        let mut fatal = i.data.clone();
-        fatal.mode = Mode::Fatal;
-        assert!(deserialize(&serialize(&fatal))
-            .unwrap_err()
-            .contains("Fatal"));
-    }
-
-    #[test]
-    fn printf_escaping() {
-        assert_eq!(escape_for_printf("100% %s").to_str().unwrap(), "100%% %%s");
-        assert_eq!(escape_for_printf("a\0b").to_str().unwrap(), "a b");
     }
 
     #[test]
@@ -1541,5 +1023,82 @@ mod tests {
         past.data = i.data.clone();
         assert_eq!(past.do_step(t0 + 1.0, 99.001), Status::Error);
         assert_eq!(i.do_step(t0 + 1.0, 99.0), Status::Ok);
+    }
+
+    /// Every value inside a declared range is accepted by fmi2SetReal (no sentinel):
+    /// the bounds and points across the range, for every Real input and parameter; a
+    /// value just outside is refused with the range in the message.
+    #[test]
+    fn every_declared_range_is_the_accepted_range() {
+        for v in VARIABLES.iter().filter(|v| {
+            v.var_type == VarType::Real && v.causality != Causality::Output
+        }) {
+            let (lo, hi) = (v.min.unwrap(), v.max.unwrap());
+            for k in 0..=10 {
+                let x = if k == 10 { hi } else { lo + (hi - lo) * k as f64 / 10.0 };
+                let mut i = instance();
+                assert_eq!(i.set_real(&[v.value_reference], &[x]), Status::Ok, "{} = {x}", v.name);
+                assert_eq!(i.data.real[v.value_reference as usize], x);
+            }
+            for x in [lo - 1e-9 * lo.abs().max(1e-3), hi + 1e-9 * hi.abs().max(1.0)] {
+                let mut i = instance();
+                assert_eq!(i.set_real(&[v.value_reference], &[x]), Status::Error, "{} = {x}", v.name);
+            }
+        }
+        // Enumerations: every item value, and nothing else.
+        for (vr, n) in [(VR_AIRCRAFT, 67), (VR_TEMPERATURE_INPUT, 2)] {
+            for k in 1..=n {
+                assert_eq!(instance().set_integer(&[vr], &[k]), Status::Ok);
+            }
+            assert_eq!(instance().set_integer(&[vr], &[0]), Status::Error);
+            assert_eq!(instance().set_integer(&[vr], &[n + 1]), Status::Error);
+        }
+        // The whole air_temperature range steps in the air_temperature mode (FL350,
+        // M0.78: 150 K and 350 K are both evaluable).
+        for t in [150.0, 216.65, 288.15, 350.0] {
+            let mut i = instance();
+            assert_eq!(i.set_integer(&[VR_TEMPERATURE_INPUT], &[TEMPERATURE_FROM_AIR_TEMPERATURE]), Status::Ok);
+            assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
+            assert_eq!(i.enter_initialization_mode(), Status::Ok);
+            assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[t]), Status::Ok);
+            assert_eq!(i.exit_initialization_mode(), Status::Ok, "{t}");
+            assert_eq!(i.do_step(0.0, 1.0), Status::Ok);
+            assert_eq!(real(&mut i, VR_STATIC_AIR_TEMPERATURE), t);
+        }
+    }
+
+    /// The Enumeration picks the aircraft when aircraft_type is empty (its start); a
+    /// non-empty aircraft_type wins; setting it back to "" returns to the Enumeration.
+    #[test]
+    fn aircraft_enumeration_and_string_precedence() {
+        let db = AircraftDatabase::embedded();
+        let item = |code: &str| db.position(code).unwrap() as i32 + 1;
+        let mut i = instance();
+        assert_eq!(i.data.aircraft.icao(), "A320");
+        assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("B77W")]), Status::Ok);
+        assert_eq!(i.data.aircraft.icao(), "B77W");
+        assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"e190")]), Status::Ok);
+        assert_eq!(i.data.aircraft.icao(), "E190");
+        assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("A388")]), Status::Ok);
+        assert_eq!(i.data.aircraft.icao(), "E190");
+        let mut s = [std::ptr::null()];
+        i.enter_initialization_mode();
+        assert_eq!(i.get_string(&[VR_AIRCRAFT_TYPE], &mut s), Status::Ok);
+        assert_eq!(unsafe { CStr::from_ptr(s[0]) }, c"E190");
+        assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"")]), Status::Ok);
+        assert_eq!(i.data.aircraft.icao(), "A388");
+        assert_eq!(i.get_string(&[VR_AIRCRAFT_TYPE], &mut s), Status::Ok);
+        assert_eq!(unsafe { CStr::from_ptr(s[0]) }, c"");
+        let mut n = [0];
+        assert_eq!(i.get_integer(&[VR_AIRCRAFT], &mut n), Status::Ok);
+        assert_eq!(n[0], item("A388"));
+        // After initialisation both are fixed.
+        assert_eq!(i.exit_initialization_mode(), Status::Error); // A388 at 65 t: too light
+        let mut i = instance();
+        i.set_integer(&[VR_AIRCRAFT], &[item("B738")]);
+        assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("A320")]), Status::Error);
     }
 }

@@ -1,10 +1,16 @@
-//! The adapter between the FMU's variables and the core model: builds the flight state
-//! and the options from the variable values and writes a point's results back. No
-//! equation lives here.
+//! The model of one instance: the variable values (everything an FMU state holds) and
+//! the adapter to the core — the flight state and options from the variables, the mass
+//! integration of a step, the outputs written back. No equation lives here, and no FMI
+//! call rule (those are in `instance`).
 
+use crate::mode::Mode;
 use crate::variables::*;
+use psmodel::integration::integrate_mass;
 use psmodel::limits::check_state;
-use psmodel::{AirTemperature, Aircraft, FlightState, ModelError, ModelOptions, PointResult};
+use psmodel::{
+    evaluate, AirTemperature, Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions,
+    PointResult,
+};
 
 /// Most RK4 sub-steps in one fmi2DoStep (a 100-day step at the default 60 s sub-step);
 /// longer steps use longer sub-steps rather than looping without bound.
@@ -17,38 +23,199 @@ pub const MODEL_STATUS_NO_SOLUTION: i32 = -2;
 /// `model_status` for any other evaluation failure.
 pub const MODEL_STATUS_OTHER_ERROR: i32 = -3;
 
-/// The core's flight state from the input values, with mass `mass_kg`.
-///
-/// Temperature: `air_temperature` wins when > 0, else ISA + `isa_deviation`. The
-/// latitude is always given; `constant_gravity` (an option) decides whether it is used.
-pub fn flight_state(real: &[f64; N_VARIABLES], mass_kg: f64) -> FlightState {
-    let air_temperature = real[VR_AIR_TEMPERATURE as usize];
-    let temperature = if air_temperature > 0.0 {
-        AirTemperature::Kelvin(air_temperature)
-    } else {
-        AirTemperature::IsaDeviation(real[VR_ISA_DEVIATION as usize])
-    };
-    FlightState {
-        mass_kg,
-        mach: real[VR_MACH as usize],
-        flight_level: real[VR_FLIGHT_LEVEL as usize],
-        temperature,
-        rate_of_climb_m_s: real[VR_RATE_OF_CLIMB as usize],
-        true_airspeed_rate_m_s2: real[VR_TRUE_AIRSPEED_RATE as usize],
-        tailwind_m_s: real[VR_TAILWIND as usize],
-        tailwind_rate_m_s2: real[VR_TAILWIND_RATE as usize],
-        latitude_deg: Some(real[VR_LATITUDE as usize]),
-        ground_track: None,
-    }
+/// Everything an FMU state snapshot holds (and Reset restores): mode, time, all values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelData {
+    pub mode: Mode,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The communication point the next fmi2DoStep must start at.
+    pub time: f64,
+    pub last_successful_time: f64,
+    /// Set when a DoStep was discarded: the FMU asks the master to stop.
+    pub terminated: bool,
+    /// The outputs are f(inputs, mass, parameters) for the current values.
+    pub outputs_current: bool,
+    /// The aircraft used: `aircraft_type` when it is not empty, else the `aircraft` item.
+    pub aircraft: &'static Aircraft,
+    /// The value of the `aircraft_type` String parameter (`None`: empty).
+    pub aircraft_by_code: Option<&'static Aircraft>,
+    pub real: [f64; N_VARIABLES],
+    /// Integer and Enumeration values.
+    pub integer: [i32; N_VARIABLES],
+    pub boolean: [bool; N_VARIABLES],
+    /// First time derivatives of the Real inputs (fmi2SetRealInputDerivatives, order
+    /// 1), valid for the next fmi2DoStep only.
+    pub input_derivatives: [f64; N_VARIABLES],
 }
 
-/// The core's options from the parameter values.
-pub fn options(real: &[f64; N_VARIABLES], boolean: &[bool; N_VARIABLES]) -> ModelOptions {
-    ModelOptions {
-        deterioration_factor: real[VR_DETERIORATION_FACTOR as usize],
-        lower_calorific_value_j_kg: real[VR_LOWER_CALORIFIC_VALUE as usize],
-        flight_idle_floor: boolean[VR_FLIGHT_IDLE_FLOOR as usize],
-        constant_gravity: boolean[VR_CONSTANT_GRAVITY as usize],
+/// The aircraft of an `aircraft` item value (valid values only: checked on Set).
+fn aircraft_of_item(value: i32) -> &'static Aircraft {
+    let db = AircraftDatabase::embedded();
+    db.by_index(value as usize - 1)
+        .or_else(|| db.by_index(0))
+        .expect("the embedded database is not empty")
+}
+
+impl ModelData {
+    /// The values right after fmi2Instantiate: every variable at its start value.
+    pub fn initial() -> ModelData {
+        let mut d = ModelData {
+            mode: Mode::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            terminated: false,
+            outputs_current: false,
+            aircraft: aircraft_of_item(1),
+            aircraft_by_code: None,
+            real: [0.0; N_VARIABLES],
+            integer: [0; N_VARIABLES],
+            boolean: [false; N_VARIABLES],
+            input_derivatives: [0.0; N_VARIABLES],
+        };
+        for v in &VARIABLES {
+            let i = v.value_reference as usize;
+            match v.start {
+                Start::Real(x) => d.real[i] = x,
+                Start::Boolean(b) => d.boolean[i] = b,
+                Start::Item(_) => d.integer[i] = start_item_value(v).unwrap_or(1),
+                Start::String(code) => {
+                    d.aircraft_by_code = AircraftDatabase::embedded().get(code).ok()
+                }
+                Start::None => {}
+            }
+        }
+        d.real[VR_MASS as usize] = d.real[VR_INITIAL_MASS as usize];
+        d.select_aircraft();
+        d
+    }
+
+    /// Applies the precedence: a non-empty `aircraft_type` wins over `aircraft`.
+    pub fn select_aircraft(&mut self) {
+        self.aircraft = self
+            .aircraft_by_code
+            .unwrap_or_else(|| aircraft_of_item(self.integer[VR_AIRCRAFT as usize]));
+        self.outputs_current = false;
+    }
+
+    pub fn options(&self) -> ModelOptions {
+        ModelOptions {
+            deterioration_factor: self.real[VR_DETERIORATION_FACTOR as usize],
+            lower_calorific_value_j_kg: self.real[VR_LOWER_CALORIFIC_VALUE as usize],
+            flight_idle_floor: self.boolean[VR_FLIGHT_IDLE_FLOOR as usize],
+            constant_gravity: self.boolean[VR_CONSTANT_GRAVITY as usize],
+        }
+    }
+
+    /// The core's flight state from the input values `real`, with mass `mass_kg`. The
+    /// temperature is the input that `temperature_input` names; the latitude is always
+    /// given (`constant_gravity`, an option, decides whether it is used).
+    pub fn flight_state(&self, real: &[f64; N_VARIABLES], mass_kg: f64) -> FlightState {
+        let temperature = match self.integer[VR_TEMPERATURE_INPUT as usize] {
+            TEMPERATURE_FROM_AIR_TEMPERATURE => {
+                AirTemperature::Kelvin(real[VR_AIR_TEMPERATURE as usize])
+            }
+            _ => AirTemperature::IsaDeviation(real[VR_ISA_DEVIATION as usize]),
+        };
+        FlightState {
+            mass_kg,
+            mach: real[VR_MACH as usize],
+            flight_level: real[VR_FLIGHT_LEVEL as usize],
+            temperature,
+            rate_of_climb_m_s: real[VR_RATE_OF_CLIMB as usize],
+            true_airspeed_rate_m_s2: real[VR_TRUE_AIRSPEED_RATE as usize],
+            tailwind_m_s: real[VR_TAILWIND as usize],
+            tailwind_rate_m_s2: real[VR_TAILWIND_RATE as usize],
+            latitude_deg: Some(real[VR_LATITUDE as usize]),
+            ground_track: None,
+        }
+    }
+
+    /// Recomputes the outputs for the current values (mass: `initial_mass` before
+    /// initialisation ends, the integrated mass afterwards).
+    pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
+        if self.outputs_current {
+            return Ok(());
+        }
+        let mass = match self.mode {
+            Mode::Instantiated | Mode::InitializationMode => {
+                self.real[VR_FUEL_BURNED as usize] = 0.0;
+                self.real[VR_MASS as usize] = self.real[VR_INITIAL_MASS as usize];
+                self.real[VR_INITIAL_MASS as usize]
+            }
+            _ => self.real[VR_MASS as usize],
+        };
+        let state = self.flight_state(&self.real, mass);
+        match evaluate(self.aircraft, &state, &self.options()) {
+            Ok(point) => {
+                self.write_outputs(&state, &point);
+                self.outputs_current = true;
+                Ok(())
+            }
+            Err(e) => {
+                self.integer[VR_MODEL_STATUS as usize] = error_code(&e);
+                Err(e)
+            }
+        }
+    }
+
+    /// Integrates the mass over `[t, t + h]` with the inputs varying linearly from
+    /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
+    /// were set; the rates are used up) and sets the outputs at `t + h` for the inputs
+    /// extrapolated to `t + h`, as the trajectory module interpolates between points.
+    /// On an error nothing but `model_status` changes.
+    pub fn step(&mut self, h: f64) -> Result<(), ModelError> {
+        let mass = self.real[VR_MASS as usize];
+        let start = self.flight_state(&self.real, mass);
+        let end = if self.input_derivatives.iter().all(|&dx| dx == 0.0) {
+            start
+        } else {
+            let mut end_real = self.real;
+            for (x, dx) in end_real.iter_mut().zip(self.input_derivatives) {
+                *x += h * dx;
+            }
+            self.input_derivatives = [0.0; N_VARIABLES];
+            self.flight_state(&end_real, mass)
+        };
+        let n = substeps(h, self.real[VR_MAX_SUBSTEP as usize]);
+        match integrate_mass(self.aircraft, &start, &end, h, mass, &self.options(), n) {
+            Ok(step) => {
+                let end_state = FlightState {
+                    mass_kg: step.final_mass_kg,
+                    ..end
+                };
+                self.write_outputs(&end_state, &step.end_point);
+                self.real[VR_FUEL_BURNED as usize] += step.fuel_burned_kg;
+                self.outputs_current = true;
+                Ok(())
+            }
+            Err(e) => {
+                self.integer[VR_MODEL_STATUS as usize] = error_code(&e);
+                Err(e)
+            }
+        }
+    }
+
+    /// Writes a point's results into the output variables.
+    fn write_outputs(&mut self, state: &FlightState, point: &PointResult) {
+        let real = &mut self.real;
+        real[VR_THRUST as usize] = point.thrust_n;
+        real[VR_OVERALL_EFFICIENCY as usize] = point.overall_efficiency_in_service;
+        real[VR_FUEL_FLOW as usize] = point.fuel_flow_kg_s;
+        real[VR_MASS as usize] = state.mass_kg;
+        real[VR_LIFT_TO_DRAG as usize] = point.lift_to_drag;
+        real[VR_LIFT_COEFFICIENT as usize] = point.lift_coefficient;
+        real[VR_DRAG_COEFFICIENT as usize] = point.drag_coefficient;
+        real[VR_THRUST_COEFFICIENT as usize] = point.thrust_coefficient;
+        real[VR_TRUE_AIRSPEED as usize] = point.true_airspeed_m_s;
+        real[VR_STATIC_AIR_TEMPERATURE as usize] = point.air_temperature_k;
+        self.boolean[VR_FLIGHT_IDLE as usize] = point.flight_idle;
+        let relaxed = self.boolean[VR_RELAXED_LIMITS as usize];
+        let limits = check_state(self.aircraft, state, point, relaxed);
+        self.integer[VR_ENVELOPE_STATUS as usize] = limits.bits() as i32;
+        self.integer[VR_MODEL_STATUS as usize] = point.flags.bits() as i32;
     }
 }
 
@@ -73,31 +240,18 @@ pub fn error_code(error: &ModelError) -> i32 {
     }
 }
 
-/// Writes a point's results into the output variables.
-#[allow(clippy::too_many_arguments)]
-pub fn write_outputs(
-    aircraft: &Aircraft,
-    state: &FlightState,
-    point: &PointResult,
-    relaxed_limits: bool,
-    real: &mut [f64; N_VARIABLES],
-    integer: &mut [i32; N_VARIABLES],
-    boolean: &mut [bool; N_VARIABLES],
-) {
-    real[VR_THRUST as usize] = point.thrust_n;
-    real[VR_OVERALL_EFFICIENCY as usize] = point.overall_efficiency_in_service;
-    real[VR_FUEL_FLOW as usize] = point.fuel_flow_kg_s;
-    real[VR_MASS as usize] = state.mass_kg;
-    real[VR_LIFT_TO_DRAG as usize] = point.lift_to_drag;
-    real[VR_LIFT_COEFFICIENT as usize] = point.lift_coefficient;
-    real[VR_DRAG_COEFFICIENT as usize] = point.drag_coefficient;
-    real[VR_THRUST_COEFFICIENT as usize] = point.thrust_coefficient;
-    real[VR_TRUE_AIRSPEED as usize] = point.true_airspeed_m_s;
-    real[VR_STATIC_AIR_TEMPERATURE as usize] = point.air_temperature_k;
-    boolean[VR_FLIGHT_IDLE as usize] = point.flight_idle;
-    let limits = check_state(aircraft, state, point, relaxed_limits);
-    integer[VR_ENVELOPE_STATUS as usize] = limits.bits() as i32;
-    integer[VR_MODEL_STATUS as usize] = point.flags.bits() as i32;
+/// Every bit `envelope_status` can have.
+pub fn envelope_status_bits() -> i32 {
+    psmodel::LimitFlags::ALL
+        .iter()
+        .fold(0u32, |a, (f, _)| a | f.bits()) as i32
+}
+
+/// Every bit a non-negative `model_status` can have.
+pub fn model_status_bits() -> i32 {
+    psmodel::ModelFlags::ALL
+        .iter()
+        .fold(0u32, |a, (f, _)| a | f.bits()) as i32
 }
 
 #[cfg(test)]
@@ -115,18 +269,35 @@ mod tests {
     }
 
     #[test]
-    fn air_temperature_wins_over_isa_deviation_when_positive() {
-        let mut real = [0.0; N_VARIABLES];
-        real[VR_ISA_DEVIATION as usize] = 10.0;
+    fn temperature_input_chooses_the_temperature() {
+        let mut d = ModelData::initial();
+        d.real[VR_ISA_DEVIATION as usize] = 10.0;
+        d.real[VR_AIR_TEMPERATURE as usize] = 230.0;
         assert_eq!(
-            flight_state(&real, 1.0).temperature,
+            d.flight_state(&d.real, 1.0).temperature,
             AirTemperature::IsaDeviation(10.0)
         );
-        real[VR_AIR_TEMPERATURE as usize] = 230.0;
+        d.integer[VR_TEMPERATURE_INPUT as usize] = TEMPERATURE_FROM_AIR_TEMPERATURE;
         assert_eq!(
-            flight_state(&real, 1.0).temperature,
+            d.flight_state(&d.real, 1.0).temperature,
             AirTemperature::Kelvin(230.0)
         );
+    }
+
+    #[test]
+    fn a_non_empty_aircraft_type_wins_over_the_enumeration() {
+        let db = AircraftDatabase::embedded();
+        let mut d = ModelData::initial();
+        assert_eq!(d.aircraft.icao(), "A320");
+        d.integer[VR_AIRCRAFT as usize] = db.position("B77W").unwrap() as i32 + 1;
+        d.select_aircraft();
+        assert_eq!(d.aircraft.icao(), "B77W");
+        d.aircraft_by_code = Some(db.get("E190").unwrap());
+        d.select_aircraft();
+        assert_eq!(d.aircraft.icao(), "E190");
+        d.aircraft_by_code = None;
+        d.select_aircraft();
+        assert_eq!(d.aircraft.icao(), "B77W");
     }
 
     #[test]
@@ -138,13 +309,6 @@ mod tests {
         };
         assert_eq!(error_code(&e), -1);
         assert_eq!(error_code(&ModelError::NoSolution { what: "x" }), -2);
-        let all = psmodel::ModelFlags::ALL
-            .iter()
-            .fold(0u32, |a, (f, _)| a | f.bits());
-        assert!(all <= i32::MAX as u32);
-        let all = psmodel::LimitFlags::ALL
-            .iter()
-            .fold(0u32, |a, (f, _)| a | f.bits());
-        assert!(all <= i32::MAX as u32);
+        assert!(model_status_bits() > 0 && envelope_status_bits() > 0);
     }
 }

@@ -5,8 +5,8 @@
 //! computes the same hash) refuses an XML of another build at fmi2Instantiate.
 
 use crate::variables::{
-    Causality, Start, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES,
-    VR_FUEL_BURNED, VR_INITIAL_MASS, VR_MASS,
+    start_item_value, Causality, Start, VarType, ENUM_TYPES, LOG_CATEGORIES, MODEL_IDENTIFIER,
+    MODEL_NAME, UNITS, VARIABLES, VR_FUEL_BURNED, VR_INITIAL_MASS, VR_MASS,
 };
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -21,13 +21,20 @@ pub const DEFAULT_START_TIME_S: f64 = 0.0;
 pub const DEFAULT_STOP_TIME_S: f64 = 3600.0;
 pub const DEFAULT_STEP_SIZE_S: f64 = 10.0;
 
-/// The GUID of this build (computed once).
+/// Length of a GUID string, `{8-4-4-4-12}`.
+const GUID_LEN: usize = 38;
+
+/// The GUID of this build (computed once, kept in static storage: no heap, so nothing
+/// is left behind when the library is unloaded).
 pub fn guid() -> &'static str {
-    static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| {
+    static GUID: OnceLock<[u8; GUID_LEN]> = OnceLock::new();
+    let bytes = GUID.get_or_init(|| {
         let text = write_xml("").expect("writing XML to memory cannot fail");
-        format_guid(fnv1a_128(text.as_bytes()))
-    })
+        let mut out = [0; GUID_LEN];
+        out.copy_from_slice(format_guid(fnv1a_128(text.as_bytes())).as_bytes());
+        out
+    });
+    std::str::from_utf8(bytes).unwrap_or_default()
 }
 
 /// The complete modelDescription.xml of this build.
@@ -93,6 +100,7 @@ fn write_xml(guid: &str) -> io::Result<String> {
         .write_inner_content(|w| {
             write_co_simulation(w)?;
             write_units(w)?;
+            write_type_definitions(w)?;
             write_log_categories(w)?;
             w.create_element("DefaultExperiment")
                 .with_attributes([
@@ -160,6 +168,35 @@ fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
+/// One `<SimpleType>` per Enumeration, its items from their source (the aircraft from
+/// the embedded database).
+fn write_type_definitions(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("TypeDefinitions").write_inner_content(|w| {
+        for t in ENUM_TYPES {
+            w.create_element("SimpleType")
+                .with_attributes([("name", t.name()), ("description", t.description())])
+                .write_inner_content(|w| {
+                    w.create_element("Enumeration").write_inner_content(|w| {
+                        for item in t.items() {
+                            let value = item.value.to_string();
+                            w.create_element("Item")
+                                .with_attributes([
+                                    ("name", item.name),
+                                    ("value", value.as_str()),
+                                    ("description", item.description.as_str()),
+                                ])
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+                    Ok(())
+                })?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
 fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
         for (name, description) in LOG_CATEGORIES {
@@ -189,6 +226,9 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                 }
                 el.write_inner_content(|w| {
                     let mut attrs: Vec<(&str, String)> = Vec::new();
+                    if let VarType::Enumeration(t) = v.var_type {
+                        attrs.push(("declaredType", t.name().to_string()));
+                    }
                     if let Some(u) = v.unit {
                         attrs.push(("unit", u.to_string()));
                     }
@@ -200,6 +240,10 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                         Start::Real(x) => attrs.push(("start", real(x))),
                         Start::Boolean(b) => attrs.push(("start", boolean(b).to_string())),
                         Start::String(s) => attrs.push(("start", s.to_string())),
+                        Start::Item(_) => {
+                            let value = start_item_value(v).expect("start item exists (tested)");
+                            attrs.push(("start", value.to_string()))
+                        }
                     }
                     if let Some(m) = v.min {
                         attrs.push(("min", real(m)));
@@ -312,6 +356,8 @@ mod tests {
         let mut section = String::new();
         let mut root = HashMap::new();
         let mut units = Vec::new();
+        let mut items: Vec<(String, String, String)> = Vec::new();
+        let mut simple_type = String::new();
         loop {
             match reader.read_event().unwrap() {
                 Event::Eof => break,
@@ -321,8 +367,16 @@ mod tests {
                     match name.as_str() {
                         "fmiModelDescription" => root = a,
                         "Unit" => units.push(a["name"].clone()),
+                        "SimpleType" => simple_type = a["name"].clone(),
+                        "Item" => items.push((
+                            simple_type.clone(),
+                            a["name"].clone(),
+                            a["value"].clone(),
+                        )),
                         "ScalarVariable" => current = Some(a),
-                        "Real" | "Integer" | "Boolean" | "String" => {
+                        "Real" | "Integer" | "Boolean" | "String" | "Enumeration"
+                            if current.is_some() =>
+                        {
                             let sv = current.take().expect("type element inside ScalarVariable");
                             seen.push((name, sv, a));
                         }
@@ -349,6 +403,14 @@ mod tests {
         assert_eq!(root["guid"], guid());
         assert_eq!(seen.len(), N_VARIABLES);
         assert_eq!(units.len(), UNITS.len());
+        // The Enumeration items are the database's aircraft in its order, 1, 2, …
+        let db = psmodel::AircraftDatabase::embedded();
+        let aircraft: Vec<_> = items.iter().filter(|i| i.0 == "AircraftType").collect();
+        assert_eq!(aircraft.len(), db.len());
+        for (k, (item, a)) in aircraft.iter().zip(db.iter()).enumerate() {
+            assert_eq!((item.1.as_str(), item.2.clone()), (a.icao(), (k + 1).to_string()));
+        }
+        assert_eq!(items.len(), db.len() + 2);
         for (i, (ty, sv, el)) in seen.iter().enumerate() {
             let v = by_name(&sv["name"]).expect("variable in the table");
             assert_eq!(v.value_reference as usize, i);
@@ -365,6 +427,13 @@ mod tests {
                 Start::Real(x) => assert_eq!(el["start"].parse::<f64>().unwrap(), x),
                 Start::Boolean(b) => assert_eq!(el["start"], boolean(b)),
                 Start::String(s) => assert_eq!(el["start"], s),
+                Start::Item(_) => {
+                    assert_eq!(el["start"], start_item_value(v).unwrap().to_string());
+                    match v.var_type {
+                        VarType::Enumeration(t) => assert_eq!(el["declaredType"], t.name()),
+                        _ => panic!("{}", v.name),
+                    }
+                }
             }
             assert_eq!(el.get("min").map(|m| m.parse::<f64>().unwrap()), v.min);
             assert_eq!(el.get("max").map(|m| m.parse::<f64>().unwrap()), v.max);

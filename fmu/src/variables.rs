@@ -3,7 +3,11 @@
 //! `modelDescription.xml`, the documentation page, the Get/Set dispatch and the start
 //! values restored by `fmi2Reset` are all produced from [`VARIABLES`], so they cannot
 //! disagree. The value reference of a variable is its index in the table (checked by a
-//! test), which makes the dispatch a bounds-checked array access.
+//! test), which makes the dispatch a bounds-checked array access. The two Enumeration
+//! types ([`EnumType`]) take their items from the same places: the aircraft from the
+//! embedded database, the temperature choice from [`TEMPERATURE_INPUT_ITEMS`].
+
+use psmodel::AircraftDatabase;
 
 /// The FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,6 +16,8 @@ pub enum VarType {
     Integer,
     Boolean,
     String,
+    /// An Integer-valued variable of a declared Enumeration type (fmi2Get/SetInteger).
+    Enumeration(EnumType),
 }
 
 impl VarType {
@@ -22,9 +28,132 @@ impl VarType {
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
             VarType::String => "String",
+            VarType::Enumeration(_) => "Enumeration",
+        }
+    }
+
+    /// The type of the fmi2Get/Set functions that access it (Enumerations are Integers).
+    pub fn access_type(self) -> VarType {
+        match self {
+            VarType::Enumeration(_) => VarType::Integer,
+            t => t,
         }
     }
 }
+
+/// An Enumeration type of modelDescription.xml (`<SimpleType>`). Item values are 1, 2, …
+/// in item order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnumType {
+    /// One item per aircraft of the embedded database, in database order.
+    Aircraft,
+    /// Which temperature input is used.
+    TemperatureInput,
+}
+
+/// One item of an Enumeration type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumItem {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: String,
+}
+
+/// Item value of `temperature_input`: ISA at the flight level plus `isa_deviation`.
+pub const TEMPERATURE_FROM_ISA_DEVIATION: i32 = 1;
+/// Item value of `temperature_input`: `air_temperature` as given.
+pub const TEMPERATURE_FROM_AIR_TEMPERATURE: i32 = 2;
+
+/// The items of `TemperatureInput` (name, description), values 1, 2.
+pub const TEMPERATURE_INPUT_ITEMS: [(&str, &str); 2] = [
+    (
+        "isa_deviation",
+        "ISA temperature at the flight level plus the isa_deviation input",
+    ),
+    ("air_temperature", "The air_temperature input as given"),
+];
+
+impl EnumType {
+    /// The SimpleType name.
+    pub fn name(self) -> &'static str {
+        match self {
+            EnumType::Aircraft => "AircraftType",
+            EnumType::TemperatureInput => "TemperatureInput",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            EnumType::Aircraft => {
+                "Aircraft type of the embedded database (Tables 1 and 2 of the paper), by ICAO code"
+            }
+            EnumType::TemperatureInput => "Which input gives the static air temperature",
+        }
+    }
+
+    /// Number of items; the valid values are 1 to this.
+    pub fn len(self) -> usize {
+        match self {
+            EnumType::Aircraft => AircraftDatabase::embedded().len(),
+            EnumType::TemperatureInput => TEMPERATURE_INPUT_ITEMS.len(),
+        }
+    }
+
+    /// Whether `value` is the value of an item.
+    #[inline]
+    pub fn contains(self, value: i32) -> bool {
+        value >= 1 && value as usize <= self.len()
+    }
+
+    /// The item name of `value`, if it is one.
+    pub fn item_name(self, value: i32) -> Option<&'static str> {
+        if !self.contains(value) {
+            return None;
+        }
+        let i = value as usize - 1;
+        Some(match self {
+            EnumType::Aircraft => AircraftDatabase::embedded().by_index(i)?.icao(),
+            EnumType::TemperatureInput => TEMPERATURE_INPUT_ITEMS[i].0,
+        })
+    }
+
+    /// The value of the item called `name` (exactly), if any.
+    pub fn value_of(self, name: &str) -> Option<i32> {
+        (1..=self.len() as i32).find(|&v| self.item_name(v) == Some(name))
+    }
+
+    /// Every item, in value order, with its description (for the XML and the docs).
+    pub fn items(self) -> Vec<EnumItem> {
+        match self {
+            EnumType::Aircraft => AircraftDatabase::embedded()
+                .iter()
+                .enumerate()
+                .map(|(i, a)| EnumItem {
+                    name: a.icao(),
+                    value: i as i32 + 1,
+                    description: format!(
+                        "{} (first flight {}, MTOM {:.0} kg)",
+                        a.icao(),
+                        a.record.first_flight_year,
+                        a.mtom_kg
+                    ),
+                })
+                .collect(),
+            EnumType::TemperatureInput => TEMPERATURE_INPUT_ITEMS
+                .iter()
+                .enumerate()
+                .map(|(i, (name, description))| EnumItem {
+                    name,
+                    value: i as i32 + 1,
+                    description: description.to_string(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Every Enumeration type, in the order of `<TypeDefinitions>`.
+pub const ENUM_TYPES: [EnumType; 2] = [EnumType::Aircraft, EnumType::TemperatureInput];
 
 /// FMI causality (only the ones this FMU uses).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,6 +201,8 @@ pub enum Start {
     Real(f64),
     Boolean(bool),
     String(&'static str),
+    /// An Enumeration's start, by item name (its value is looked up).
+    Item(&'static str),
 }
 
 /// One scalar variable.
@@ -85,8 +216,9 @@ pub struct Variable {
     pub start: Start,
     /// Unit name (defined in [`UNITS`]); `None` for dimensionless quantities.
     pub unit: Option<&'static str>,
-    /// Inclusive bounds checked by fmi2SetReal (Real only). The core model may reject a
-    /// combination of values inside them (e.g. a climb angle above 30°) at evaluation.
+    /// Inclusive bounds checked by fmi2SetReal (Real only): every value inside is
+    /// accepted. The core model may reject a combination of values inside them (e.g. a
+    /// climb angle above 30°, a mass outside 0.2–1.5 MTOM of the type) at evaluation.
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub description: &'static str,
@@ -97,6 +229,13 @@ impl Variable {
     /// units (K to °C) does not apply the offset.
     pub fn relative_quantity(&self) -> bool {
         self.value_reference == VR_ISA_DEVIATION
+    }
+
+    /// Whether fmi2SetReal accepts `x` (Real variables): finite and inside the declared
+    /// range, which is the whole accepted range (no sentinel values inside it).
+    #[inline]
+    pub fn accepts(&self, x: f64) -> bool {
+        x.is_finite() && !self.min.is_some_and(|m| x < m) && !self.max.is_some_and(|m| x > m)
     }
 
     /// The FMI `initial` attribute: exact for parameters, calculated for outputs,
@@ -203,8 +342,6 @@ pub const VR_MACH: u32 = 8;
 pub const VR_FLIGHT_LEVEL: u32 = 9;
 pub const VR_ISA_DEVIATION: u32 = 10;
 pub const VR_AIR_TEMPERATURE: u32 = 11;
-/// Lowest positive `air_temperature` the core evaluates (0 means "use isa_deviation").
-pub const AIR_TEMPERATURE_MIN_K: f64 = 150.0;
 pub const VR_RATE_OF_CLIMB: u32 = 12;
 pub const VR_TRUE_AIRSPEED_RATE: u32 = 13;
 pub const VR_TAILWIND: u32 = 14;
@@ -224,9 +361,11 @@ pub const VR_STATIC_AIR_TEMPERATURE: u32 = 27;
 pub const VR_FLIGHT_IDLE: u32 = 28;
 pub const VR_ENVELOPE_STATUS: u32 = 29;
 pub const VR_MODEL_STATUS: u32 = 30;
+pub const VR_AIRCRAFT: u32 = 31;
+pub const VR_TEMPERATURE_INPUT: u32 = 32;
 
 /// Number of variables (= one past the largest value reference).
-pub const N_VARIABLES: usize = 31;
+pub const N_VARIABLES: usize = 33;
 
 const fn parameter(
     name: &'static str,
@@ -307,10 +446,10 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         "aircraft_type",
         VR_AIRCRAFT_TYPE,
         VarType::String,
-        Start::String("A320"),
+        Start::String(""),
         None,
         (None, None),
-        "ICAO type designator of one of the 67 aircraft of the embedded database (case-insensitive)",
+        "ICAO type code of an aircraft of the embedded database (case-insensitive); when not empty it wins over the aircraft parameter",
     ),
     parameter(
         "initial_mass",
@@ -318,8 +457,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VarType::Real,
         Start::Real(65_000.0),
         Some("kg"),
-        (Some(0.0), Some(2.0e6)),
-        "Aircraft mass at the start time (must be > 0)",
+        (Some(1.0), Some(2.0e6)),
+        "Aircraft mass at the start time (the model needs 0.2 to 1.5 times the type's MTOM)",
     ),
     parameter(
         "deterioration_factor",
@@ -380,9 +519,9 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_MACH,
         0.78,
         None,
-        0.0,
+        0.001,
         0.99,
-        "Flight Mach number (must be > 0)",
+        "Flight Mach number",
     ),
     input(
         "flight_level",
@@ -400,16 +539,16 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         Some("K"),
         -80.0,
         80.0,
-        "Static air temperature minus the ISA temperature; used only when air_temperature is 0",
+        "Static air temperature minus the ISA temperature; used when temperature_input = isa_deviation",
     ),
     input(
         "air_temperature",
         VR_AIR_TEMPERATURE,
-        0.0,
+        288.15,
         Some("K"),
-        0.0,
+        150.0,
         350.0,
-        "Static air temperature; when > 0 (then 150 to 350 K) it wins over isa_deviation, 0 means ISA + isa_deviation",
+        "Static air temperature; used when temperature_input = air_temperature",
     ),
     input(
         "rate_of_climb",
@@ -554,6 +693,24 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         None,
         "0 ok; > 0 bit-set of out-of-model conditions (see documentation); < 0 the point could not be evaluated: -1 invalid input, -2 no solution, -3 other error",
     ),
+    parameter(
+        "aircraft",
+        VR_AIRCRAFT,
+        VarType::Enumeration(EnumType::Aircraft),
+        Start::Item("A320"),
+        None,
+        (None, None),
+        "Aircraft type of the embedded database (used when aircraft_type is empty)",
+    ),
+    parameter(
+        "temperature_input",
+        VR_TEMPERATURE_INPUT,
+        VarType::Enumeration(EnumType::TemperatureInput),
+        Start::Item("isa_deviation"),
+        None,
+        (None, None),
+        "Which input gives the static air temperature: isa_deviation or air_temperature",
+    ),
 ];
 
 /// The variable with this value reference, if any.
@@ -570,6 +727,14 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
 /// The unit definition with this name, if any.
 pub fn unit(name: &str) -> Option<&'static UnitDef> {
     UNITS.iter().find(|u| u.name == name)
+}
+
+/// The value of an Enumeration start value (`None` for other kinds).
+pub fn start_item_value(v: &Variable) -> Option<i32> {
+    match (v.var_type, v.start) {
+        (VarType::Enumeration(t), Start::Item(name)) => t.value_of(name),
+        _ => None,
+    }
 }
 
 /// Log categories declared in modelDescription.xml, in bit order.
@@ -644,6 +809,9 @@ mod tests {
                 }
                 (VarType::Boolean, Start::Boolean(_), Causality::Parameter) => {}
                 (VarType::String, Start::String(_), Causality::Parameter) => {}
+                (VarType::Enumeration(t), Start::Item(name), Causality::Parameter) => {
+                    assert!(t.value_of(name).is_some(), "{}: {name}", v.name)
+                }
                 other => panic!("{}: {other:?}", v.name),
             }
             if v.var_type != VarType::Real {
@@ -651,6 +819,30 @@ mod tests {
                 assert_ne!(v.variability, Variability::Continuous, "{}", v.name);
             }
         }
+    }
+
+    /// The aircraft items are the database, in its order; the temperature items are
+    /// numbered 1, 2 as the constants say.
+    #[test]
+    fn enumeration_items_come_from_their_sources() {
+        let db = AircraftDatabase::embedded();
+        let items = EnumType::Aircraft.items();
+        assert_eq!(items.len(), db.len());
+        for (item, a) in items.iter().zip(db.iter()) {
+            assert_eq!(item.name, a.icao());
+            assert_eq!(EnumType::Aircraft.value_of(a.icao()), Some(item.value));
+            assert!(item.description.starts_with(a.icao()));
+        }
+        assert_eq!(
+            db.by_index(start_item_value(&VARIABLES[VR_AIRCRAFT as usize]).unwrap() as usize - 1)
+                .unwrap()
+                .icao(),
+            "A320"
+        );
+        let t = EnumType::TemperatureInput;
+        assert_eq!(t.value_of("isa_deviation"), Some(TEMPERATURE_FROM_ISA_DEVIATION));
+        assert_eq!(t.value_of("air_temperature"), Some(TEMPERATURE_FROM_AIR_TEMPERATURE));
+        assert!(!t.contains(0) && !t.contains(3) && !EnumType::Aircraft.contains(68));
     }
 
     #[test]
@@ -705,17 +897,11 @@ mod tests {
                 v.name
             );
             assert!(validate_state(&with(vr, hi)).is_ok(), "{} at max", v.name);
-            if vr == VR_AIR_TEMPERATURE {
-                let t = AIR_TEMPERATURE_MIN_K;
-                assert!(validate_state(&with(vr, t)).is_ok());
-                assert!(validate_state(&with(vr, t - 1e-9)).is_err());
-            }
-            // Mach, mass and air temperature: 0 is the table's bound but the core needs
-            // > 0 (air temperature 0 means "not given" in the FMU and is never passed on).
-            if matches!(vr, VR_MACH | VR_INITIAL_MASS | VR_AIR_TEMPERATURE) {
-                assert!(validate_state(&with(vr, lo)).is_err(), "{} at 0", v.name);
-            } else {
-                assert!(validate_state(&with(vr, lo)).is_ok(), "{} at min", v.name);
+            assert!(validate_state(&with(vr, lo)).is_ok(), "{} at min", v.name);
+            // The initial mass is accepted down to 1 kg (the type's 0.2 MTOM floor is a
+            // combination checked at evaluation); every input's minimum is the core's.
+            if vr != VR_INITIAL_MASS {
+                let eps = 1e-9 * lo.abs().max(1e-3);
                 assert!(
                     validate_state(&with(vr, lo - eps)).is_err(),
                     "{} below",

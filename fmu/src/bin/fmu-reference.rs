@@ -3,7 +3,8 @@
 //!
 //! stdin: a JSON object with `aircraft_type`, `initial_mass`, optional
 //! `deterioration_factor`, `lower_calorific_value`, `flight_idle_floor`,
-//! `constant_gravity`, `relaxed_limits`, `max_substep` (s), `mode` ("hold" or
+//! `constant_gravity`, `relaxed_limits`, `max_substep` (s), `temperature_input`
+//! ("isa_deviation", the default, or "air_temperature"), `mode` ("hold" or
 //! "linear"), `times` (n + 1 communication points) and `inputs` (each FMU input name →
 //! n + 1 values, the value at each point; missing inputs take the FMU's start values).
 //!
@@ -42,7 +43,7 @@ const INPUTS: [(&str, f64); 9] = [
     ("mach", 0.78),
     ("flight_level", 350.0),
     ("isa_deviation", 0.0),
-    ("air_temperature", 0.0),
+    ("air_temperature", 288.15),
     ("rate_of_climb", 0.0),
     ("true_airspeed_rate", 0.0),
     ("tailwind", 0.0),
@@ -50,10 +51,10 @@ const INPUTS: [(&str, f64); 9] = [
     ("latitude", 45.0),
 ];
 
-fn state_at(inputs: &[Vec<f64>], k: usize, mass_kg: f64) -> FlightState {
+fn state_at(inputs: &[Vec<f64>], k: usize, mass_kg: f64, air_temperature: bool) -> FlightState {
     let u = |i: usize| inputs[i][k];
-    // The FMU's documented rule: air_temperature wins when > 0.
-    let temperature = if u(3) > 0.0 {
+    // The FMU's documented rule: temperature_input names the input used.
+    let temperature = if air_temperature {
         AirTemperature::Kelvin(u(3))
     } else {
         AirTemperature::IsaDeviation(u(2))
@@ -95,6 +96,11 @@ fn run() -> Result<Value, String> {
     };
     let relaxed = flag(&spec, "relaxed_limits", false)?;
     let max_substep = number(&spec, "max_substep", 60.0)?;
+    let air = match spec["temperature_input"].as_str().unwrap_or("isa_deviation") {
+        "isa_deviation" => false,
+        "air_temperature" => true,
+        other => return Err(format!("temperature_input '{other}' is not an item")),
+    };
     let linear = match spec["mode"].as_str().unwrap_or("hold") {
         "hold" => false,
         "linear" => true,
@@ -174,12 +180,12 @@ fn run() -> Result<Value, String> {
 
     let initial_mass = number(&spec, "initial_mass", 65_000.0)?;
     let mut mass = initial_mass;
-    record(&state_at(&inputs, 0, mass), 0.0)?;
+    record(&state_at(&inputs, 0, mass, air), 0.0)?;
     for k in 0..n - 1 {
         let h = times[k + 1] - times[k];
-        let start = state_at(&inputs, k, mass);
+        let start = state_at(&inputs, k, mass, air);
         let end = if linear {
-            state_at(&inputs, k + 1, mass)
+            state_at(&inputs, k + 1, mass, air)
         } else {
             start
         };
@@ -188,9 +194,9 @@ fn run() -> Result<Value, String> {
             .map_err(|e| format!("step {k} at t = {}: {e}", times[k]))?;
         mass = step.final_mass_kg;
         let at_end = if linear {
-            state_at(&inputs, k + 1, mass)
+            state_at(&inputs, k + 1, mass, air)
         } else {
-            state_at(&inputs, k, mass)
+            state_at(&inputs, k, mass, air)
         };
         record(&at_end, initial_mass - mass)?;
     }
