@@ -51,12 +51,20 @@ add_dependencies(fmu_state_machine psmodel_fmu_unpacked)
 
 add_test(NAME fmu_state_machine COMMAND fmu_state_machine ${_psm_fmu_dir})
 
+# Not a test: the step benchmark (fmu/README.md, "Performance").
+add_executable(fmu_step_benchmark fmu_step_benchmark.c)
+set_target_properties(fmu_step_benchmark PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                    C_EXTENSIONS OFF)
+target_compile_options(fmu_step_benchmark PRIVATE -O2 -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(fmu_step_benchmark PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(fmu_step_benchmark psmodel_fmu_unpacked)
+
 find_program(PSMODEL_VALGRIND valgrind)
 if(PSMODEL_FMU_VALGRIND AND PSMODEL_VALGRIND)
   add_test(NAME fmu_state_machine_valgrind
            COMMAND ${PSMODEL_VALGRIND} --error-exitcode=1 --leak-check=full
-                   --errors-for-leak-kinds=definite --quiet
-                   $<TARGET_FILE:fmu_state_machine> ${_psm_fmu_dir} --keep-loaded)
+                   --errors-for-leak-kinds=definite,indirect --quiet
+                   $<TARGET_FILE:fmu_state_machine> ${_psm_fmu_dir} 100)
 endif()
 
 # The FMU binary has no SONAME. libpsmodel.so gets one (libpsmodel.so.<major>) from the

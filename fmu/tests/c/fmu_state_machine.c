@@ -5,12 +5,11 @@
  * value references, NULL arrays, invalid values, a discarded step, FMU state
  * save/restore/serialisation and two independent instances.
  *
- * Usage: fmu_state_machine UNPACKED_FMU_DIR [--keep-loaded]
+ * Usage: fmu_state_machine UNPACKED_FMU_DIR [CYCLES]
  * The GUID and value references are read from the directory's modelDescription.xml.
- * Without --keep-loaded the library is also unloaded, reloaded, used and unloaded
- * again. Under valgrind pass --keep-loaded: the library's process-wide statics (the
- * parsed aircraft database, ~40 kB, made once per load) are unmapped by dlclose and
- * would be reported as lost.
+ * At the end the library is unloaded, then loaded, instantiated, stepped, freed and
+ * unloaded CYCLES times (default 100): under valgrind (CTest runs it so, without
+ * suppressions) nothing may be lost, since a tool that sweeps over FMUs does that.
  * Prints one line per failed check and "N passed, N failed" at the end; exit status 0
  * only when nothing failed.
  */
@@ -64,6 +63,8 @@ typedef fmi2Status (*SetupExperimentFn)(fmi2Component, fmi2Boolean, fmi2Real, fm
 typedef fmi2Status (*GetRealFn)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]);
 typedef fmi2Status (*SetRealFn)(fmi2Component, const fmi2ValueReference[], size_t,
                                 const fmi2Real[]);
+typedef fmi2Status (*SetIntegerFn)(fmi2Component, const fmi2ValueReference[], size_t,
+                                   const fmi2Integer[]);
 typedef fmi2Status (*GetIntegerFn)(fmi2Component, const fmi2ValueReference[], size_t,
                                    fmi2Integer[]);
 typedef fmi2Status (*GetBooleanFn)(fmi2Component, const fmi2ValueReference[], size_t,
@@ -109,6 +110,7 @@ static struct {
     GetBooleanFn getBoolean;
     GetStringValFn getString;
     SetRealFn setReal;
+    SetIntegerFn setInteger;
     SetStringFn setString;
     GetStateFn getState;
     SetStateFn setState;
@@ -269,6 +271,7 @@ static int load(void *lib) {
     LOAD(getBoolean, "fmi2GetBoolean");
     LOAD(getString, "fmi2GetString");
     LOAD(setReal, "fmi2SetReal");
+    LOAD(setInteger, "fmi2SetInteger");
     LOAD(setString, "fmi2SetString");
     LOAD(getState, "fmi2GetFMUstate");
     LOAD(setState, "fmi2SetFMUstate");
@@ -287,7 +290,8 @@ static int load(void *lib) {
 /* ---- the tests ------------------------------------------------------------------ */
 
 static fmi2ValueReference VR_MASS, VR_FUEL_BURNED, VR_FUEL_FLOW, VR_THRUST, VR_MACH,
-    VR_TRUE_AIRSPEED, VR_RATE_OF_CLIMB, VR_INITIAL_MASS, VR_AIRCRAFT, VR_MODEL_STATUS, VR_FLIGHT_IDLE;
+    VR_TRUE_AIRSPEED, VR_RATE_OF_CLIMB, VR_INITIAL_MASS, VR_AIRCRAFT, VR_MODEL_STATUS, VR_FLIGHT_IDLE,
+    VR_AIRCRAFT_ITEM;
 
 static void test_instantiation(void) {
     fmi2Component c;
@@ -554,7 +558,7 @@ static void test_independent_instances(void) {
     {
         fmi2String out = NULL;
         CHECK(fmi.getString(b, &VR_AIRCRAFT, 1, &out) == fmi2OK && strcmp(out, "B738") == 0);
-        CHECK(fmi.getString(a, &VR_AIRCRAFT, 1, &out) == fmi2OK && strcmp(out, "A320") == 0);
+        CHECK(fmi.getString(a, &VR_AIRCRAFT, 1, &out) == fmi2OK && strcmp(out, "") == 0);
     }
     CHECK(fmi.getBoolean(a, &VR_FLIGHT_IDLE, 1, &idle) == fmi2OK && idle == 0);
     fmi.freeInstance(a);
@@ -563,29 +567,63 @@ static void test_independent_instances(void) {
     fmi.freeInstance(solo);
 }
 
-/* dlclose, dlopen again and use the fresh copy: nothing may depend on having been
- * loaded once (no stale global state). */
-static void *test_reload(void *lib, const char *path) {
-    fmi2Component c;
+/* The value of the AircraftType item named `code` (its `value` attribute). */
+static int aircraft_item(const char *code) {
+    char key[64];
+    const char *p, *v;
+    snprintf(key, sizeof key, "<Item name=\"%s\" value=\"", code);
+    p = strstr(xml, key);
+    v = p ? p + strlen(key) : NULL;
+    return v ? atoi(v) : -1;
+}
+
+/* The aircraft Enumeration through fmi2SetInteger: the B738 item gives the B738 (as
+ * the String does), a value that is no item is refused, and the String wins. */
+static void test_aircraft_enumeration(void) {
+    fmi2Component by_item = instantiate("item"), by_code = instantiate("code");
+    fmi2Integer b738 = aircraft_item("B738"), a320 = aircraft_item("A320"), bad = 0;
+    fmi2String code = "B738";
+    CHECK(by_item && by_code && b738 > 0 && a320 > 0 && b738 != a320);
+    if (!by_item || !by_code) return;
+    CHECK(fmi.setInteger(by_item, &VR_AIRCRAFT_ITEM, 1, &bad) == fmi2Error);
+    fmi.reset(by_item);
+    CHECK(fmi.setInteger(by_item, &VR_AIRCRAFT_ITEM, 1, &b738) == fmi2OK);
+    CHECK(fmi.setInteger(by_code, &VR_AIRCRAFT_ITEM, 1, &a320) == fmi2OK);
+    CHECK(fmi.setString(by_code, &VR_AIRCRAFT, 1, &code) == fmi2OK);
+    CHECK(initialise(by_item, 0.0) && initialise(by_code, 0.0));
+    CHECK(fmi.doStep(by_item, 0.0, 60.0, 0) == fmi2OK && fmi.doStep(by_code, 0.0, 60.0, 0) == fmi2OK);
+    CHECK(get1(by_item, VR_FUEL_FLOW) == get1(by_code, VR_FUEL_FLOW));
+    CHECK(get1(by_item, VR_MASS) == get1(by_code, VR_MASS));
+    fmi.freeInstance(by_item);
+    fmi.freeInstance(by_code);
+}
+
+/* dlclose, then `cycles` times dlopen, instantiate, step, free, dlclose: nothing may
+ * depend on having been loaded before, and (under valgrind) nothing may be left. */
+static void test_load_unload_cycles(void *lib, const char *path, int cycles) {
+    int k, ok = 1;
     dlclose(lib);
-    lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    CHECK(lib != NULL);
-    if (!lib || !load(lib)) return NULL;
-    c = instantiate("reloaded");
-    CHECK(c != NULL && initialise(c, 0.0));
-    CHECK(fmi.doStep(c, 0.0, 60.0, 0) == fmi2OK);
-    CHECK(get1(c, VR_MASS) < start_of("initial_mass"));
-    fmi.freeInstance(c);
-    return lib;
+    for (k = 0; k < cycles && ok; k++) {
+        fmi2Component c;
+        lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+        ok = lib != NULL && load(lib);
+        if (!ok) break;
+        c = instantiate("cycle");
+        ok = c != NULL && initialise(c, 0.0) && fmi.doStep(c, 0.0, 60.0, 0) == fmi2OK &&
+             get1(c, VR_MASS) < start_of("initial_mass");
+        fmi.freeInstance(c);
+        dlclose(lib);
+    }
+    CHECK(ok && k == cycles);
 }
 
 int main(int argc, char **argv) {
     char path[4096];
     const char *g, *e;
     void *lib;
-    int keep_loaded = argc == 3 && strcmp(argv[2], "--keep-loaded") == 0;
-    if (argc != 2 && !keep_loaded) {
-        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [--keep-loaded]\n", argv[0]);
+    int cycles = argc == 3 ? atoi(argv[2]) : 100;
+    if (argc != 2 && argc != 3) {
+        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [CYCLES]\n", argv[0]);
         return 2;
     }
     snprintf(path, sizeof path, "%s/modelDescription.xml", argv[1]);
@@ -620,6 +658,7 @@ int main(int argc, char **argv) {
     VR_RATE_OF_CLIMB = vr_of("rate_of_climb");
     VR_INITIAL_MASS = vr_of("initial_mass");
     VR_AIRCRAFT = vr_of("aircraft_type");
+    VR_AIRCRAFT_ITEM = vr_of("aircraft");
     VR_MODEL_STATUS = vr_of("model_status");
     VR_FLIGHT_IDLE = vr_of("flight_idle");
 
@@ -631,12 +670,9 @@ int main(int argc, char **argv) {
     test_discarded_step();
     test_fmu_state();
     test_independent_instances();
+    test_aircraft_enumeration();
     CHECK(log_calls > 0);
-
-    if (!keep_loaded) {
-        lib = test_reload(lib, path);
-        if (lib) dlclose(lib);
-    }
+    test_load_unload_cycles(lib, path, cycles);
     free(xml);
     printf("%d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;

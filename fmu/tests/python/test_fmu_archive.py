@@ -14,6 +14,8 @@ from fmpy.validation import validate_fmu
 
 from fmu_helpers import Log, open_slave, vrs
 
+REPO = Path(__file__).resolve().parents[3]
+
 # The 34 functions of FMI 2.0 Co-Simulation (common + CS API), from the standard.
 FMI2_CS_FUNCTIONS = """
 fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
@@ -68,8 +70,8 @@ def test_documentation_lists_every_variable(fmu_path, model_description):
 
 def test_interface_names_are_the_documented_ones(model_description):
     by_name = {v.name: v for v in model_description.modelVariables}
-    parameters = {"aircraft_type", "initial_mass", "deterioration_factor", "flight_idle_floor",
-                  "constant_gravity"}
+    parameters = {"aircraft", "aircraft_type", "temperature_input", "initial_mass",
+                  "deterioration_factor", "flight_idle_floor", "constant_gravity"}
     inputs = {"mach", "flight_level", "isa_deviation", "air_temperature", "rate_of_climb",
               "true_airspeed_rate", "tailwind", "latitude"}
     outputs = {"thrust", "overall_efficiency", "fuel_flow", "mass", "fuel_burned",
@@ -79,7 +81,9 @@ def test_interface_names_are_the_documented_ones(model_description):
         for n in names:
             assert by_name[n].causality == causality, n
     assert by_name["aircraft_type"].type == "String"
-    assert by_name["aircraft_type"].start == "A320"
+    assert by_name["aircraft_type"].start == ""
+    assert by_name["aircraft"].type == "Enumeration"
+    assert by_name["temperature_input"].type == "Enumeration"
     assert by_name["flight_idle"].type == "Boolean"
     assert by_name["envelope_status"].type == "Integer"
     assert by_name["model_status"].type == "Integer"
@@ -95,6 +99,27 @@ def test_interface_names_are_the_documented_ones(model_description):
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canInterpolateInputs and not cs.providesDirectionalDerivative
     assert model_description.modelExchange is None
+
+
+def test_aircraft_enumeration_is_the_database(model_description):
+    """One item per row of data/aircraft.csv (the source of truth), in its order, values
+    1, 2, …; the start is the A320; every declared range holds its start value."""
+    rows = [line.split(",")[0] for line in
+            (REPO / "data" / "aircraft.csv").read_text().splitlines()
+            if line.strip() and not line.startswith("#")][1:]
+    by_name = {v.name: v for v in model_description.modelVariables}
+    aircraft = by_name["aircraft"]
+    items = aircraft.declaredType.items
+    assert [i.name for i in items] == rows and len(rows) == 67
+    assert [int(i.value) for i in items] == list(range(1, 68))
+    assert all(i.description.startswith(i.name) for i in items)
+    assert int(aircraft.start) == rows.index("A320") + 1
+    temperature = by_name["temperature_input"].declaredType.items
+    assert [(i.name, int(i.value)) for i in temperature] == [("isa_deviation", 1),
+                                                              ("air_temperature", 2)]
+    for v in model_description.modelVariables:
+        if v.type == "Real" and v.start is not None and v.min is not None:
+            assert float(v.min) <= float(v.start) <= float(v.max), v.name
 
 
 def test_model_structure_dependencies(model_description):
@@ -149,7 +174,8 @@ def test_binary_serves_the_start_values_of_the_xml(unzipped, model_description):
         slave.enterInitializationMode()
         for v in md.modelVariables:
             get = {"Real": slave.getReal, "Integer": slave.getInteger,
-                   "Boolean": slave.getBoolean, "String": slave.getString}[v.type]
+                   "Enumeration": slave.getInteger, "Boolean": slave.getBoolean,
+                   "String": slave.getString}[v.type]
             (value,) = get([v.valueReference])
             if v.start is None:
                 assert v.causality == "output", v.name
@@ -162,6 +188,8 @@ def test_binary_serves_the_start_values_of_the_xml(unzipped, model_description):
                 assert value == (v.start in ("true", True, "1")), v.name
             elif v.type == "String":
                 assert value.decode() == v.start, v.name
+            elif v.type == "Enumeration":
+                assert value == int(v.start), v.name
         # Before initialisation ends the mass output is the initial mass.
         by = vrs(md)
         assert slave.getReal([by["mass"]]) == [float(

@@ -106,7 +106,7 @@ def test_nan_and_out_of_range_inputs_are_rejected(slave, V):
         initialise(slave)
         expect(ERROR, slave.setReal, [V["mach"]], [value])
         message = last(slave)[2]
-        assert "mach" in message and shown in message.lower() and "0 to 0.99" in message
+        assert "mach" in message and shown in message.lower() and "0.001 to 0.99" in message
         assert slave.getReal([V["mach"]]) == mach  # nothing was set
     slave.reset()
     initialise(slave)
@@ -128,6 +128,108 @@ def test_unknown_aircraft_is_an_error_and_percent_is_not_a_format(slave, V):
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
     assert slave.getString([V["aircraft_type"]]) == [b"B738"]
+
+
+def item(model_description, name, code):
+    """The value of the Enumeration item `code` of variable `name`."""
+    v = next(v for v in model_description.modelVariables if v.name == name)
+    return next(int(i.value) for i in v.declaredType.items if i.name == code)
+
+
+def test_aircraft_enumeration_and_the_string_precedence(unzipped, model_description, V):
+    """fmi2SetInteger of the `aircraft` item gives that aircraft; a non-empty
+    aircraft_type wins over it; "" gives the item back; a value that is no item is
+    refused. Compared on the fuel flow of the first point (B738 vs A320: 5 % apart)."""
+    def first_fuel_flow(setup):
+        s = open_slave(unzipped, model_description)
+        try:
+            setup(s)
+            initialise(s)
+            return s.getReal([V["fuel_flow"]])[0]
+        finally:
+            s.freeInstance()
+    b738, a320 = item(model_description, "aircraft", "B738"), item(model_description, "aircraft", "A320")
+    by_item = first_fuel_flow(lambda s: s.setInteger([V["aircraft"]], [b738]))
+    by_code = first_fuel_flow(lambda s: s.setString([V["aircraft_type"]], ["B738"]))
+    default = first_fuel_flow(lambda s: None)
+    assert by_item == by_code and abs(by_item / default - 1) > 0.01
+    assert first_fuel_flow(lambda s: (s.setInteger([V["aircraft"]], [a320]),
+                                      s.setString([V["aircraft_type"]], ["B738"]))) == by_code
+    assert first_fuel_flow(lambda s: (s.setString([V["aircraft_type"]], ["B738"]),
+                                      s.setString([V["aircraft_type"]], [""]))) == default
+    s = open_slave(unzipped, model_description)
+    try:
+        for bad in (0, 68, -1):
+            expect(ERROR, s.setInteger, [V["aircraft"]], [bad])
+            assert "aircraft" in last(s)[2] and "1 to 67" in last(s)[2]
+            s.reset()
+    finally:
+        s.freeInstance()
+
+
+def test_every_declared_range_is_accepted(unzipped, model_description, V):
+    """A generic probe: every Real input and parameter set to its min, its max and the
+    middle, every Enumeration to each item: fmi2OK (no sentinel inside a range)."""
+    s = open_slave(unzipped, model_description)
+    try:
+        for v in model_description.modelVariables:
+            if v.causality not in ("input", "parameter"):
+                continue
+            s.setupExperiment(startTime=0.0)
+            s.enterInitializationMode()
+            if v.type == "Real":
+                lo, hi = float(v.min), float(v.max)
+                for x in (lo, (lo + hi) / 2, hi):
+                    s.setReal([v.valueReference], [x])
+                    assert s.getReal([v.valueReference]) == [x], v.name
+            elif v.type == "Enumeration":
+                for i in v.declaredType.items:
+                    s.setInteger([v.valueReference], [int(i.value)])
+            s.reset()
+            assert not [m for m in s._test_log.messages if m[0] >= 2], v.name
+    finally:
+        s.freeInstance()
+
+
+def test_quiet_by_default_and_messages_are_plain(unzipped, model_description, V):
+    """loggingOn = true (as OMSimulator and libcosim pass it) gives no message for a
+    normal run; logCalls only when named; numbers short, no Rust debug formatting."""
+    s = open_slave(unzipped, model_description, logging_on=True)
+    try:
+        initialise(s, stop_time=1e300)
+        for k in range(3):
+            s.doStep(float(k), 1.0)
+        assert s._test_log.messages == []
+        s.reset()
+        s.setDebugLogging(True, ["logCalls", "logStatusError"])
+        s.setupExperiment(startTime=0.0, stopTime=1e300)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.doStep(0.0, 1e-7 / 3)
+        text = s._test_log.text()
+        assert "stopTime = 1e300 s" in text and "Some(" not in text and "None" not in text
+        assert "h = 3.3333333333333334e-8 s" in text, text
+        assert max(len(m) for _, _, m in s._test_log.messages) < 120
+        s._test_log.clear()
+        expect(ERROR, s.getInteger, [V["mach"]])
+        assert "'mach', a Real variable, not an Integer one" in last(s)[2]
+    finally:
+        s.freeInstance()
+
+
+def test_corrupted_serialized_state_is_refused(slave, V):
+    """A flipped byte in a serialised state: fmi2Error with the reason (checksum), and
+    the instance keeps working after a Reset."""
+    initialise(slave)
+    slave.doStep(0.0, 60.0)
+    state = slave.getFMUstate()
+    data = bytearray(slave.serializeFMUstate(state))
+    slave.freeFMUstate(state)
+    good = slave.deSerializeFMUstate(bytes(data))
+    slave.freeFMUstate(good)
+    data[len(data) // 2] ^= 1
+    expect(ERROR, slave.deSerializeFMUstate, bytes(data))
+    assert "checksum" in last(slave)[2]
 
 
 def test_step_size_and_communication_point_checks(slave, V):
@@ -152,10 +254,12 @@ def test_step_size_and_communication_point_checks(slave, V):
 
 def test_invalid_initial_point_fails_initialisation(slave, V):
     slave.setupExperiment(startTime=0.0)
-    slave.setReal([V["initial_mass"]], [0.0])
+    # Inside the declared range (1 kg to 2e6 kg) but below 0.2 MTOM of the A320 (14.7 t):
+    # a combination the model refuses when the first point is evaluated.
+    slave.setReal([V["initial_mass"]], [10_000.0])
     slave.enterInitializationMode()
     expect(ERROR, slave.exitInitializationMode)
-    assert "mass_kg = 0" in last(slave)[2]
+    assert "mass_kg = 10000" in last(slave)[2] and "A320" in last(slave)[2]
 
 
 def test_unevaluable_step_is_discarded_and_fmpy_stops_cleanly(fmu_path):
@@ -223,6 +327,9 @@ def test_debug_logging_categories(unzipped, model_description, V):
         s._test_log.clear()
         s.doStep(1.0, 1.0)
         assert s._test_log.messages == []
+        expect(ERROR, s.doStep, 0.0, 1.0)  # all categories off: not even errors
+        assert s._test_log.messages == []
+        s.reset()  # back to the categories of fmi2Instantiate: the status ones
         expect(ERROR, s.setDebugLogging, True, ["noSuchCategory"])
         assert "unknown log category" in last(s)[2]
     finally:

@@ -251,11 +251,12 @@ def test_parameters_take_effect(fmu_path, reference_exe):
     assert relaxed["envelope_status"] & ~strict["envelope_status"] == 0
 
 
-def test_air_temperature_wins_over_isa_deviation(fmu_path):
+def test_temperature_input_chooses_the_temperature(fmu_path):
     isa_fl350 = 288.15 - 0.0065 * 350 * 30.48  # troposphere: FL350 = 10 668 m < 11 km
-    dev = first_point(fmu_path, isa_deviation=10.0)
+    dev = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0)
     assert dev["static_air_temperature"] == pytest.approx(isa_fl350 + 10.0, abs=1e-9)
-    both = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0)
+    both = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0,
+                       temperature_input=2)
     assert both["static_air_temperature"] == 230.0
     # Same Mach, warmer air: faster, so more fuel per second (same C_L).
     assert both["true_airspeed"] / dev["true_airspeed"] == pytest.approx(
@@ -333,8 +334,9 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
                "isa_deviation": u["isa_deviation"], "latitude": u["latitude"],
                # fmpy 0.3.32 keeps the derivatives in a buffer of 9 (Input.__init__):
                # with set_input_derivatives it needs exactly 9 Real inputs, so all are
-               # given; 0 K = "use isa_deviation".
-               "air_temperature": np.zeros_like(times), "tailwind": np.zeros_like(times),
+               # given (air_temperature is not used: temperature_input = isa_deviation).
+               "air_temperature": np.full_like(times, 288.15),
+               "tailwind": np.zeros_like(times),
                "tailwind_rate": np.zeros_like(times)}
     fmu = simulate_fmu(str(fmu_path), stop_time=STOP, output_interval=STEP,
                        input=forward_slope_signals(times, columns),
