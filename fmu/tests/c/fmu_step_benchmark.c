@@ -40,14 +40,15 @@ typedef fmi2Status (*DoStepFn)(fmi2Component, double, double, int);
 static unsigned long messages;
 static void logger(void *env, const char *name, fmi2Status status, const char *category,
                    const char *message, ...) {
-    (void)env, (void)name, (void)status, (void)category, (void)message;
+    (void)env, (void)name, (void)category;
+    if (status >= 2) fprintf(stderr, "%s\n", message);
     messages++;
 }
 
 /* The value of attribute `attr` of the ScalarVariable named `name` in the XML text. */
 static long attribute_of(const char *xml, const char *name, const char *attr) {
     char key[128];
-    snprintf(key, sizeof key, "name=\"%s\"", name);
+    snprintf(key, sizeof key, "<ScalarVariable name=\"%s\"", name);
     const char *p = strstr(xml, key);
     if (!p) return -1;
     snprintf(key, sizeof key, "%s=\"", attr);
