@@ -430,13 +430,32 @@ impl Instance {
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
-        if let Err(s) = self.check_set(F, vrs, VarType::Real) {
+        if let Err(s) = self.check_mode(F, allowed::SET) {
             return s;
         }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = &VARIABLES[vr as usize];
-            if !v.accepts(x) {
-                return self.refuse(F, v, x);
+        // One pass over the values (this is on every step of a master); when anything
+        // is wrong the full checks below find it and say what.
+        let initialising = matches!(
+            self.data.mode,
+            Mode::Instantiated | Mode::InitializationMode
+        );
+        let all_fine = vrs.iter().zip(values).all(|(&vr, &x)| {
+            by_value_reference(vr).is_some_and(|v| {
+                v.var_type == VarType::Real
+                    && (v.causality == Causality::Input
+                        || (initialising && v.causality == Causality::Parameter))
+                    && v.accepts(x)
+            })
+        });
+        if !all_fine {
+            if let Err(s) = self.check_set(F, vrs, VarType::Real) {
+                return s;
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = &VARIABLES[vr as usize];
+                if !v.accepts(x) {
+                    return self.refuse(F, v, x);
+                }
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
