@@ -126,7 +126,7 @@ const ICAO_RULE: &str = "must be a type code of 1 to 8 characters";
 ///
 /// Table 1 (engines; thrust and fuel flows are total-aircraft values) and Table 2
 /// (airframe and design optimum).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AircraftRecord {
     /// ICAO aircraft type designator, e.g. "A320".
     pub icao: IcaoCode,
@@ -226,7 +226,7 @@ pub const MAX_MASS_FRACTION: f64 = 1.5;
 pub const WINGLET_OSWALD_FACTOR: f64 = 1.075;
 
 /// An aircraft ready for evaluation: the record plus quantities derived once.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Aircraft {
     pub record: AircraftRecord,
     /// Maximum take-off mass from ψ₆, Eq. (49), kg.
@@ -437,7 +437,7 @@ impl AircraftDatabase {
         DB.get_or_init(|| {
             let aircraft = AIRCRAFT.get_or_init(|| {
                 std::array::from_fn(|i| {
-                    Aircraft::from_record(EMBEDDED_RECORDS[i], i + 1)
+                    Aircraft::from_record(EMBEDDED_RECORDS[i].clone(), i + 1)
                         .expect("the embedded aircraft database is valid (checked by tests)")
                 })
             });

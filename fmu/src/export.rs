@@ -10,8 +10,8 @@
 use crate::fmi2::*;
 use crate::instance::Instance;
 use crate::logging::log_to;
-use crate::snapshot::{deserialize, serialize, serialized_size, SavedState};
 use crate::model_description::guid;
+use crate::snapshot::{deserialize, serialize, serialized_size, SavedState};
 use crate::variables::MODEL_IDENTIFIER;
 use std::any::Any;
 use std::ffi::{c_char, CStr};

@@ -51,7 +51,7 @@ impl fmt::Display for Allowed<'_> {
         let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
         match (v.var_type, v.min, v.max) {
             (VarType::Enumeration(t), _, _) => {
-                write!(f, "1 to {}, the items of {}", t.len(), t.name())
+                write!(f, "1 to {}, the items of {}", t.item_count(), t.name())
             }
             (_, Some(a), Some(b)) => write!(f, "{} to {}{unit}", V(a), V(b)),
             _ => write!(f, "finite"),
@@ -558,7 +558,11 @@ impl Instance {
                 return self.fail(Status::Error, F, format_args!("aircraft_type: NULL string"));
             };
             let Ok(code) = value.to_str() else {
-                return self.fail(Status::Error, F, format_args!("aircraft_type: not valid UTF-8"));
+                return self.fail(
+                    Status::Error,
+                    F,
+                    format_args!("aircraft_type: not valid UTF-8"),
+                );
             };
             if code.trim().is_empty() {
                 chosen = Some(None);
@@ -618,11 +622,7 @@ impl Instance {
                 return self.fail(
                     Status::Error,
                     F,
-                    format_args!(
-                        "the step to {} s passes stopTime = {} s",
-                        V(end),
-                        V(stop)
-                    ),
+                    format_args!("the step to {} s passes stopTime = {} s", V(end), V(stop)),
                 );
             }
         }
@@ -1049,19 +1049,37 @@ pub(crate) mod tests {
     /// value just outside is refused with the range in the message.
     #[test]
     fn every_declared_range_is_the_accepted_range() {
-        for v in VARIABLES.iter().filter(|v| {
-            v.var_type == VarType::Real && v.causality != Causality::Output
-        }) {
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.var_type == VarType::Real && v.causality != Causality::Output)
+        {
             let (lo, hi) = (v.min.unwrap(), v.max.unwrap());
             for k in 0..=10 {
-                let x = if k == 10 { hi } else { lo + (hi - lo) * k as f64 / 10.0 };
+                let x = if k == 10 {
+                    hi
+                } else {
+                    lo + (hi - lo) * k as f64 / 10.0
+                };
                 let mut i = instance();
-                assert_eq!(i.set_real(&[v.value_reference], &[x]), Status::Ok, "{} = {x}", v.name);
+                assert_eq!(
+                    i.set_real(&[v.value_reference], &[x]),
+                    Status::Ok,
+                    "{} = {x}",
+                    v.name
+                );
                 assert_eq!(i.data.real[v.value_reference as usize], x);
             }
-            for x in [lo - 1e-9 * lo.abs().max(1e-3), hi + 1e-9 * hi.abs().max(1.0)] {
+            for x in [
+                lo - 1e-9 * lo.abs().max(1e-3),
+                hi + 1e-9 * hi.abs().max(1.0),
+            ] {
                 let mut i = instance();
-                assert_eq!(i.set_real(&[v.value_reference], &[x]), Status::Error, "{} = {x}", v.name);
+                assert_eq!(
+                    i.set_real(&[v.value_reference], &[x]),
+                    Status::Error,
+                    "{} = {x}",
+                    v.name
+                );
             }
         }
         // Enumerations: every item value, and nothing else.
@@ -1076,7 +1094,10 @@ pub(crate) mod tests {
         // M0.78: 150 K and 350 K are both evaluable).
         for t in [150.0, 216.65, 288.15, 350.0] {
             let mut i = instance();
-            assert_eq!(i.set_integer(&[VR_TEMPERATURE_INPUT], &[TEMPERATURE_FROM_AIR_TEMPERATURE]), Status::Ok);
+            assert_eq!(
+                i.set_integer(&[VR_TEMPERATURE_INPUT], &[TEMPERATURE_FROM_AIR_TEMPERATURE]),
+                Status::Ok
+            );
             assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
             assert_eq!(i.enter_initialization_mode(), Status::Ok);
             assert_eq!(i.set_real(&[VR_AIR_TEMPERATURE], &[t]), Status::Ok);
@@ -1096,7 +1117,10 @@ pub(crate) mod tests {
         assert_eq!(i.data.aircraft.icao(), "A320");
         assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("B77W")]), Status::Ok);
         assert_eq!(i.data.aircraft.icao(), "B77W");
-        assert_eq!(i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"e190")]), Status::Ok);
+        assert_eq!(
+            i.set_string(&[VR_AIRCRAFT_TYPE], &[Some(c"e190")]),
+            Status::Ok
+        );
         assert_eq!(i.data.aircraft.icao(), "E190");
         assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("A388")]), Status::Ok);
         assert_eq!(i.data.aircraft.icao(), "E190");
@@ -1118,6 +1142,9 @@ pub(crate) mod tests {
         assert_eq!(i.setup_experiment(0.0, None), Status::Ok);
         assert_eq!(i.enter_initialization_mode(), Status::Ok);
         assert_eq!(i.exit_initialization_mode(), Status::Ok);
-        assert_eq!(i.set_integer(&[VR_AIRCRAFT], &[item("A320")]), Status::Error);
+        assert_eq!(
+            i.set_integer(&[VR_AIRCRAFT], &[item("A320")]),
+            Status::Error
+        );
     }
 }

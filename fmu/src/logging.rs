@@ -207,9 +207,8 @@ mod tests {
         }
         // SAFETY: a function pointer of another signature, never called: the test
         // only needs a logger to be present for `enabled` to look at the mask.
-        let sink: fmi2CallbackLogger = unsafe {
-            std::mem::transmute::<extern "C" fn(), fmi2CallbackLogger>(never_called)
-        };
+        let sink: fmi2CallbackLogger =
+            unsafe { std::mem::transmute::<extern "C" fn(), fmi2CallbackLogger>(never_called) };
         let mut l = Logger::new(Some(sink), std::ptr::null_mut(), c"test");
         assert!(!l.enabled(Status::Ok) && l.enabled(Status::Error));
         l.log(Status::Ok, format_args!("{}", Bomb));

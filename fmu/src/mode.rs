@@ -117,7 +117,10 @@ mod tests {
             assert_eq!(Mode::from_code(m as u8), Some(m));
         }
         assert_eq!(Mode::from_code(3), None);
-        assert_eq!(Mode::names_of(allowed::TERMINATE), "StepComplete, StepFailed");
+        assert_eq!(
+            Mode::names_of(allowed::TERMINATE),
+            "StepComplete, StepFailed"
+        );
         assert!(!Mode::Error.is_in(allowed::SET));
     }
 }

@@ -171,29 +171,30 @@ fn write_units(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
 /// One `<SimpleType>` per Enumeration, its items from their source (the aircraft from
 /// the embedded database).
 fn write_type_definitions(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    w.create_element("TypeDefinitions").write_inner_content(|w| {
-        for t in ENUM_TYPES {
-            w.create_element("SimpleType")
-                .with_attributes([("name", t.name()), ("description", t.description())])
-                .write_inner_content(|w| {
-                    w.create_element("Enumeration").write_inner_content(|w| {
-                        for item in t.items() {
-                            let value = item.value.to_string();
-                            w.create_element("Item")
-                                .with_attributes([
-                                    ("name", item.name),
-                                    ("value", value.as_str()),
-                                    ("description", item.description.as_str()),
-                                ])
-                                .write_empty()?;
-                        }
+    w.create_element("TypeDefinitions")
+        .write_inner_content(|w| {
+            for t in ENUM_TYPES {
+                w.create_element("SimpleType")
+                    .with_attributes([("name", t.name()), ("description", t.description())])
+                    .write_inner_content(|w| {
+                        w.create_element("Enumeration").write_inner_content(|w| {
+                            for item in t.items() {
+                                let value = item.value.to_string();
+                                w.create_element("Item")
+                                    .with_attributes([
+                                        ("name", item.name),
+                                        ("value", value.as_str()),
+                                        ("description", item.description.as_str()),
+                                    ])
+                                    .write_empty()?;
+                            }
+                            Ok(())
+                        })?;
                         Ok(())
                     })?;
-                    Ok(())
-                })?;
-        }
-        Ok(())
-    })?;
+            }
+            Ok(())
+        })?;
     Ok(())
 }
 
@@ -368,11 +369,9 @@ mod tests {
                         "fmiModelDescription" => root = a,
                         "Unit" => units.push(a["name"].clone()),
                         "SimpleType" => simple_type = a["name"].clone(),
-                        "Item" => items.push((
-                            simple_type.clone(),
-                            a["name"].clone(),
-                            a["value"].clone(),
-                        )),
+                        "Item" => {
+                            items.push((simple_type.clone(), a["name"].clone(), a["value"].clone()))
+                        }
                         "ScalarVariable" => current = Some(a),
                         "Real" | "Integer" | "Boolean" | "String" | "Enumeration"
                             if current.is_some() =>
@@ -408,7 +407,10 @@ mod tests {
         let aircraft: Vec<_> = items.iter().filter(|i| i.0 == "AircraftType").collect();
         assert_eq!(aircraft.len(), db.len());
         for (k, (item, a)) in aircraft.iter().zip(db.iter()).enumerate() {
-            assert_eq!((item.1.as_str(), item.2.clone()), (a.icao(), (k + 1).to_string()));
+            assert_eq!(
+                (item.1.as_str(), item.2.clone()),
+                (a.icao(), (k + 1).to_string())
+            );
         }
         assert_eq!(items.len(), db.len() + 2);
         for (i, (ty, sv, el)) in seen.iter().enumerate() {

@@ -229,24 +229,45 @@ pub fn validate(d: &ModelData) -> Result<(), String> {
         }
     }
     if d.time < d.start_time || d.last_successful_time < d.start_time {
-        return bad("time", d.time.min(d.last_successful_time), "is before startTime");
+        return bad(
+            "time",
+            d.time.min(d.last_successful_time),
+            "is before startTime",
+        );
     }
     if d.last_successful_time > d.time {
-        return bad("last successful time", d.last_successful_time, "is after the time");
+        return bad(
+            "last successful time",
+            d.last_successful_time,
+            "is after the time",
+        );
     }
-    let initialised = d.mode.is_in(Mode::StepComplete as u8 | Mode::StepFailed as u8 | Mode::Terminated as u8);
+    let initialised = d
+        .mode
+        .is_in(Mode::StepComplete as u8 | Mode::StepFailed as u8 | Mode::Terminated as u8);
     for v in &VARIABLES {
         let i = v.value_reference as usize;
-        let (x, n, b, dx) = (d.real[i], d.integer[i], d.boolean[i], d.input_derivatives[i]);
+        let (x, n, b, dx) = (
+            d.real[i],
+            d.integer[i],
+            d.boolean[i],
+            d.input_derivatives[i],
+        );
         let name = v.name;
         if v.var_type != VarType::Real && x != 0.0 {
             return bad(name, x, "is stored as a Real, but the variable is not one");
         }
         if !matches!(v.var_type, VarType::Integer | VarType::Enumeration(_)) && n != 0 {
-            return bad(name, n as f64, "is stored as an Integer, but the variable is not one");
+            return bad(
+                name,
+                n as f64,
+                "is stored as an Integer, but the variable is not one",
+            );
         }
         if v.var_type != VarType::Boolean && b {
-            return Err(format!("{name} is stored as a Boolean, but the variable is not one"));
+            return Err(format!(
+                "{name} is stored as a Boolean, but the variable is not one"
+            ));
         }
         if !(dx.is_finite() && (dx == 0.0 || v.causality == Causality::Input)) {
             return bad(name, dx, "is not a possible input derivative");
@@ -331,7 +352,9 @@ mod tests {
         }
         let mut fatal = data.clone();
         fatal.mode = Mode::Fatal;
-        assert!(deserialize(&serialize(&fatal)).unwrap_err().contains("Fatal"));
+        assert!(deserialize(&serialize(&fatal))
+            .unwrap_err()
+            .contains("Fatal"));
     }
 
     /// A state with a right checksum but an impossible value is refused, naming it:
@@ -381,7 +404,12 @@ mod tests {
         d.last_successful_time = d.time + 1.0;
         assert!(deserialize(&serialize(&d)).is_err());
         // The unaltered state still passes.
-        assert_eq!(deserialize(&with_real(&bytes, &data, VR_MACH, 0.7)).unwrap().real[VR_MACH as usize], 0.7);
+        assert_eq!(
+            deserialize(&with_real(&bytes, &data, VR_MACH, 0.7))
+                .unwrap()
+                .real[VR_MACH as usize],
+            0.7
+        );
     }
 
     #[test]

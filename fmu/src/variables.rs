@@ -92,7 +92,7 @@ impl EnumType {
     }
 
     /// Number of items; the valid values are 1 to this.
-    pub fn len(self) -> usize {
+    pub fn item_count(self) -> usize {
         match self {
             EnumType::Aircraft => AircraftDatabase::embedded().len(),
             EnumType::TemperatureInput => TEMPERATURE_INPUT_ITEMS.len(),
@@ -102,7 +102,7 @@ impl EnumType {
     /// Whether `value` is the value of an item.
     #[inline]
     pub fn contains(self, value: i32) -> bool {
-        value >= 1 && value as usize <= self.len()
+        value >= 1 && value as usize <= self.item_count()
     }
 
     /// The item name of `value`, if it is one.
@@ -119,7 +119,7 @@ impl EnumType {
 
     /// The value of the item called `name` (exactly), if any.
     pub fn value_of(self, name: &str) -> Option<i32> {
-        (1..=self.len() as i32).find(|&v| self.item_name(v) == Some(name))
+        (1..=self.item_count() as i32).find(|&v| self.item_name(v) == Some(name))
     }
 
     /// Every item, in value order, with its description (for the XML and the docs).
@@ -840,8 +840,14 @@ mod tests {
             "A320"
         );
         let t = EnumType::TemperatureInput;
-        assert_eq!(t.value_of("isa_deviation"), Some(TEMPERATURE_FROM_ISA_DEVIATION));
-        assert_eq!(t.value_of("air_temperature"), Some(TEMPERATURE_FROM_AIR_TEMPERATURE));
+        assert_eq!(
+            t.value_of("isa_deviation"),
+            Some(TEMPERATURE_FROM_ISA_DEVIATION)
+        );
+        assert_eq!(
+            t.value_of("air_temperature"),
+            Some(TEMPERATURE_FROM_AIR_TEMPERATURE)
+        );
         assert!(!t.contains(0) && !t.contains(3) && !EnumType::Aircraft.contains(68));
     }
 

@@ -96,7 +96,10 @@ fn run() -> Result<Value, String> {
     };
     let relaxed = flag(&spec, "relaxed_limits", false)?;
     let max_substep = number(&spec, "max_substep", 60.0)?;
-    let air = match spec["temperature_input"].as_str().unwrap_or("isa_deviation") {
+    let air = match spec["temperature_input"]
+        .as_str()
+        .unwrap_or("isa_deviation")
+    {
         "isa_deviation" => false,
         "air_temperature" => true,
         other => return Err(format!("temperature_input '{other}' is not an item")),
