@@ -3,6 +3,7 @@ integration (fmu-reference: psmodel::integration::integrate_mass driven directly
 conservation, and the effect of every parameter."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -210,6 +211,12 @@ def test_parameters_take_effect(fmu_path, reference_exe):
                                         "initial_mass": 65_000.0})
     assert b738["fuel_flow"] == pytest.approx(ref["fuel_flow"][0], rel=1e-12)
     assert abs(b738["fuel_flow"] / base["fuel_flow"] - 1) > 0.01
+    # aircraft (the Enumeration) as a simulate_fmu start value: the same B738.
+    codes = [line.split(",")[0] for line in
+             (Path(__file__).resolve().parents[3] / "data" / "aircraft.csv").read_text()
+             .splitlines() if line.strip() and not line.startswith("#")][1:]
+    by_item = first_point(fmu_path, aircraft=codes.index("B738") + 1)
+    assert by_item["fuel_flow"] == b738["fuel_flow"]
     # initial_mass: heavier needs more lift, more thrust, more fuel.
     heavy = first_point(fmu_path, initial_mass=75_000.0)
     assert heavy["mass"] == 75_000.0
