@@ -81,9 +81,11 @@ impl ModelData {
                 Start::Real(x) => d.real[i] = x,
                 Start::Boolean(b) => d.boolean[i] = b,
                 Start::Item(_) => d.integer[i] = start_item_value(v).unwrap_or(1),
-                Start::String(code) => {
+                // The start is "" (the Enumeration decides): no look-up then.
+                Start::String(code) if !code.is_empty() => {
                     d.aircraft_by_code = AircraftDatabase::embedded().get(code).ok()
                 }
+                Start::String(_) => {}
                 Start::None => {}
             }
         }
