@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # FMU tests: builds PollSchumann.fmu with the documented command, validates it with
-# fmpy and fmutool (fmu-manipulation-toolbox), runs the fmpy test suite
+# fmpy and fmutool (fmu-manipulation-toolbox), builds and validates the FMI 3.0 build,
+# runs the fmpy/libcosim test suite
 # (fmu/tests/python) and the C state-machine test (fmu/tests/c, with CTest).
 # Needs: cargo, python3 with venv (the venv .venv is created from
 # fmu/tests/python/requirements.txt when missing); for the C test cmake and a C compiler
@@ -25,8 +26,13 @@ echo "== fmutool -check"
 # Exit status = number of errors found.
 .venv/bin/fmutool -input "$FMU" -check
 
-echo "== pytest fmu/tests/python (fmpy)"
-PSMODEL_FMU="$PWD/$FMU" .venv/bin/python -m pytest fmu/tests/python -q
+FMU3=target/fmu/PollSchumann-fmi3.fmu
+echo "== build $FMU3 (FMI 3.0) and fmpy validate"
+cargo run --release -q -p psmodel-fmu --bin build-fmu -- --fmi-version 3 -o "$FMU3"
+.venv/bin/fmpy validate "$FMU3"
+
+echo "== pytest fmu/tests/python (fmpy, libcosim)"
+PSMODEL_FMU="$PWD/$FMU" PSMODEL_FMU3="$PWD/$FMU3" .venv/bin/python -m pytest fmu/tests/python -q
 
 echo "== C state-machine test (fmu/tests/c)"
 if command -v cmake >/dev/null 2>&1 && command -v cc >/dev/null 2>&1; then

@@ -33,7 +33,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by fmi2Instantiate and not yet freed.
-unsafe fn with_instance(
+pub(crate) unsafe fn with_instance(
     c: fmi2Component,
     function: &'static str,
     f: impl FnOnce(&mut Instance) -> Status,
@@ -60,7 +60,7 @@ unsafe fn with_instance(
 ///
 /// # Safety
 /// A non-NULL `ptr` must point to `n` valid elements.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
@@ -75,7 +75,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// A non-NULL `ptr` must point to `n` valid, writable elements.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
@@ -86,7 +86,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null_array(instance: &Instance, function: &str) -> Status {
+pub(crate) fn null_array(instance: &Instance, function: &str) -> Status {
     instance.log_error(function, "NULL array with nvr > 0")
 }
 
@@ -94,7 +94,7 @@ fn null_array(instance: &Instance, function: &str) -> Status {
 ///
 /// # Safety
 /// A non-NULL `p` must be a NUL-terminated string.
-unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
     if p.is_null() {
         None
     } else {

@@ -77,6 +77,17 @@ impl Instance {
         i
     }
 
+    /// An instance for an FMI 3.0 master (same model, same call layer).
+    pub fn new_fmi3(
+        name: &CStr,
+        logger: Option<crate::fmi3::fmi3LogMessageCallback>,
+        environment: fmi2ComponentEnvironment,
+    ) -> Instance {
+        let mut i = Instance::new(name, None, environment);
+        i.logger = Logger::new_fmi3(logger, environment, name);
+        i
+    }
+
     pub fn is_valid(&self) -> bool {
         self.magic == INSTANCE_MAGIC
     }
@@ -91,10 +102,17 @@ impl Instance {
         self.logger.log(Status::Ok, message);
     }
 
-    /// Logs "function: message" and returns `status`.
+    /// Logs "function: message" and returns `status` (the FMI 3.0 name of the function
+    /// for an FMI 3.0 master).
     fn fail(&self, status: Status, function: &str, message: fmt::Arguments) -> Status {
-        self.logger
-            .log(status, format_args!("{function}: {message}"));
+        if self.logger.is_fmi3() {
+            let function = crate::export3::fmi3_name(function);
+            self.logger
+                .log(status, format_args!("{function}: {message}"));
+        } else {
+            self.logger
+                .log(status, format_args!("{function}: {message}"));
+        }
         status
     }
 

@@ -15,7 +15,9 @@
 
 pub mod documentation;
 pub mod export;
+pub mod export3;
 pub mod fmi2;
+pub mod fmi3;
 pub mod instance;
 pub mod logging;
 pub mod mode;

@@ -7,6 +7,7 @@
 //! its category is on and a logger was given.
 
 use crate::fmi2::*;
+use crate::fmi3::fmi3LogMessageCallback;
 use crate::variables::LOG_CATEGORIES;
 use std::ffi::{c_int, CStr, CString};
 use std::fmt;
@@ -34,9 +35,17 @@ fn category_of(status: Status) -> usize {
     }
 }
 
+/// The master's logging function: FMI 2.0 (variadic, printf format, instance name) or
+/// FMI 3.0 (plain text).
+#[derive(Clone, Copy)]
+pub enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
 /// The logger of one instance and its enabled categories.
 pub struct Logger {
-    callback: Option<fmi2CallbackLogger>,
+    callback: Option<Callback>,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     /// Bit i: category `LOG_CATEGORIES[i]` is on.
@@ -52,11 +61,30 @@ impl Logger {
         instance_name: &CStr,
     ) -> Logger {
         Logger {
-            callback,
+            callback: callback.map(Callback::Fmi2),
             environment,
             instance_name: instance_name.to_owned(),
             mask: STATUS_CATEGORIES,
         }
+    }
+
+    /// A logger for an FMI 3.0 instance.
+    pub fn new_fmi3(
+        callback: Option<fmi3LogMessageCallback>,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &CStr,
+    ) -> Logger {
+        Logger {
+            callback: callback.map(Callback::Fmi3),
+            environment,
+            instance_name: instance_name.to_owned(),
+            mask: STATUS_CATEGORIES,
+        }
+    }
+
+    /// Whether the master speaks FMI 3.0 (for the function names in messages).
+    pub fn is_fmi3(&self) -> bool {
+        matches!(self.callback, Some(Callback::Fmi3(_)))
     }
 
     /// The categories of fmi2Instantiate again (fmi2Reset).
@@ -72,15 +100,34 @@ impl Logger {
 
     /// Sends a message if its category is on; formats it only then.
     pub fn log(&self, status: Status, message: fmt::Arguments) {
-        if self.enabled(status) {
-            log_to(
-                self.callback,
+        if !self.enabled(status) {
+            return;
+        }
+        let category = LOG_CATEGORIES[category_of(status)].0;
+        match self.callback {
+            Some(Callback::Fmi2(f)) => log_to(
+                Some(f),
                 self.environment,
                 &self.instance_name,
                 status,
-                LOG_CATEGORIES[category_of(status)].0,
+                category,
                 &message.to_string(),
-            );
+            ),
+            Some(Callback::Fmi3(f)) => {
+                let text = CString::new(message.to_string().replace('\0', " ")).unwrap_or_default();
+                let category = CString::new(category).unwrap_or_default();
+                // SAFETY: the callback was given by the master for this purpose; both
+                // strings are valid NUL-terminated C strings that outlive the call.
+                unsafe {
+                    f(
+                        self.environment,
+                        status as c_int,
+                        category.as_ptr(),
+                        text.as_ptr(),
+                    )
+                };
+            }
+            None => {}
         }
     }
 

@@ -323,6 +323,222 @@ fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
+// ---- FMI 3.0 ------------------------------------------------------------------------
+
+/// Value reference of the FMI 3.0 description's independent variable `time` (FMI 3.0
+/// requires one; value references are one space there, so it follows the table's).
+pub const VR_TIME_FMI3: u32 = VARIABLES.len() as u32;
+
+/// The FMI 3.0 `instantiationToken` of this build: the same hash over the FMI 3.0
+/// description written without it (static storage, no heap).
+pub fn instantiation_token() -> &'static str {
+    static TOKEN: OnceLock<[u8; GUID_LEN]> = OnceLock::new();
+    let bytes = TOKEN.get_or_init(|| {
+        let text = write_xml3("").expect("writing XML to memory cannot fail");
+        let mut out = [0; GUID_LEN];
+        out.copy_from_slice(format_guid(fnv1a_128(text.as_bytes())).as_bytes());
+        out
+    });
+    std::str::from_utf8(bytes).unwrap_or_default()
+}
+
+/// The complete FMI 3.0 modelDescription.xml of this build, from the same table.
+pub fn model_description_xml3() -> String {
+    write_xml3(instantiation_token()).expect("writing XML to memory cannot fail")
+}
+
+/// The FMI 3.0 element name of a variable's type.
+fn xml3_type(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "Float64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
+        VarType::Enumeration(_) => "Enumeration",
+    }
+}
+
+fn write_xml3(token: &str) -> io::Result<String> {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let description = format!(
+        "Poll-Schumann aircraft performance model (Aeronautical Journal 2025, part 3): \
+         thrust, engine efficiency and fuel flow from the flight state, with the mass \
+         integrated over the simulation (psmodel {VERSION})"
+    );
+    let tool = format!("psmodel-fmu {VERSION}");
+    w.create_element("fmiModelDescription")
+        .with_attributes([
+            ("fmiVersion", "3.0"),
+            ("modelName", MODEL_NAME),
+            ("instantiationToken", token),
+            ("description", description.as_str()),
+            ("version", VERSION),
+            ("license", "MIT OR Apache-2.0"),
+            ("generationTool", tool.as_str()),
+            ("variableNamingConvention", "flat"),
+        ])
+        .write_inner_content(|w| {
+            w.create_element("CoSimulation")
+                .with_attributes([
+                    ("modelIdentifier", MODEL_IDENTIFIER),
+                    ("needsExecutionTool", "false"),
+                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                    ("canGetAndSetFMUState", "true"),
+                    ("canSerializeFMUState", "true"),
+                    ("providesDirectionalDerivatives", "false"),
+                    ("providesAdjointDerivatives", "false"),
+                    ("canHandleVariableCommunicationStepSize", "true"),
+                    ("maxOutputDerivativeOrder", "0"),
+                    ("providesIntermediateUpdate", "false"),
+                    ("canReturnEarlyAfterIntermediateUpdate", "false"),
+                    ("hasEventMode", "false"),
+                    ("providesEvaluateDiscreteStates", "false"),
+                ])
+                .write_empty()?;
+            write_units(w)?;
+            w.create_element("TypeDefinitions")
+                .write_inner_content(|w| {
+                    for t in ENUM_TYPES {
+                        w.create_element("EnumerationType")
+                            .with_attributes([("name", t.name()), ("description", t.description())])
+                            .write_inner_content(|w| {
+                                for item in t.items() {
+                                    let value = item.value.to_string();
+                                    w.create_element("Item")
+                                        .with_attributes([
+                                            ("name", item.name),
+                                            ("value", value.as_str()),
+                                            ("description", item.description.as_str()),
+                                        ])
+                                        .write_empty()?;
+                                }
+                                Ok(())
+                            })?;
+                    }
+                    Ok(())
+                })?;
+            write_log_categories(w)?;
+            w.create_element("DefaultExperiment")
+                .with_attributes([
+                    ("startTime", real(DEFAULT_START_TIME_S).as_str()),
+                    ("stopTime", real(DEFAULT_STOP_TIME_S).as_str()),
+                    ("stepSize", real(DEFAULT_STEP_SIZE_S).as_str()),
+                ])
+                .write_empty()?;
+            write_variables3(w)?;
+            write_structure3(w)
+        })?;
+    let mut bytes = w.into_inner();
+    bytes.push(b'\n');
+    String::from_utf8(bytes).map_err(io::Error::other)
+}
+
+fn write_variables3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("ModelVariables")
+        .write_inner_content(|w| {
+            let time_vr = VR_TIME_FMI3.to_string();
+            w.create_element("Float64")
+                .with_attributes([
+                    ("name", "time"),
+                    ("valueReference", time_vr.as_str()),
+                    ("description", "Simulation time"),
+                    ("causality", "independent"),
+                    ("variability", "continuous"),
+                    ("unit", "s"),
+                ])
+                .write_empty()?;
+            for v in &VARIABLES {
+                let mut attrs: Vec<(&str, String)> = vec![
+                    ("name", v.name.to_string()),
+                    ("valueReference", v.value_reference.to_string()),
+                    ("description", v.description.to_string()),
+                    ("causality", v.causality.xml_name().to_string()),
+                    ("variability", v.variability.xml_name().to_string()),
+                ];
+                if let Some(initial) = v.initial() {
+                    attrs.push(("initial", initial.to_string()));
+                }
+                if let VarType::Enumeration(t) = v.var_type {
+                    attrs.push(("declaredType", t.name().to_string()));
+                }
+                if let Some(u) = v.unit {
+                    attrs.push(("unit", u.to_string()));
+                }
+                if v.relative_quantity() {
+                    attrs.push(("relativeQuantity", "true".to_string()));
+                }
+                if let Some(m) = v.min {
+                    attrs.push(("min", real(m)));
+                }
+                if let Some(m) = v.max {
+                    attrs.push(("max", real(m)));
+                }
+                match v.start {
+                    Start::None | Start::String(_) => {}
+                    Start::Real(x) => attrs.push(("start", real(x))),
+                    Start::Boolean(b) => attrs.push(("start", boolean(b).to_string())),
+                    Start::Item(_) => {
+                        let value = start_item_value(v).expect("start item exists (tested)");
+                        attrs.push(("start", value.to_string()))
+                    }
+                }
+                let el = w
+                    .create_element(xml3_type(v.var_type))
+                    .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())));
+                match v.start {
+                    // FMI 3.0 gives a String's start as a child element.
+                    Start::String(s) => {
+                        el.write_inner_content(|w| {
+                            w.create_element("Start")
+                                .with_attribute(("value", s))
+                                .write_empty()?;
+                            Ok(())
+                        })?;
+                    }
+                    _ => {
+                        el.write_empty()?;
+                    }
+                }
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+/// FMI 3.0 ModelStructure: as the FMI 2.0 one, with value references instead of
+/// indices.
+fn write_structure3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    let outputs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.value_reference)
+        .collect();
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
+                for &vr in &outputs {
+                    let vr_text = vr.to_string();
+                    let mut attrs = vec![("valueReference", vr_text)];
+                    let deps = match (initial, vr) {
+                        (true, VR_MASS) => Some((VR_INITIAL_MASS.to_string(), "constant".into())),
+                        (_, VR_MASS | VR_FUEL_BURNED) => Some((String::new(), String::new())),
+                        _ => None,
+                    };
+                    if let Some((d, k)) = deps {
+                        attrs.push(("dependencies", d));
+                        attrs.push(("dependenciesKind", k));
+                    }
+                    w.create_element(element)
+                        .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
+                        .write_empty()?;
+                }
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -496,5 +712,51 @@ mod tests {
         assert_eq!(fnv1a_128(b""), 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d);
         // Published test vector: FNV-1a-128("a").
         assert_eq!(fnv1a_128(b"a"), 0xd228_cb69_6f1a_8caf_7891_2b70_4e4a_8964);
+    }
+
+    /// The FMI 3.0 description lists every variable of the table under its value
+    /// reference and FMI 3.0 type, plus the independent `time`, and its token is the
+    /// hash of the description written without it.
+    #[test]
+    fn fmi3_description_agrees_with_the_table() {
+        let xml = model_description_xml3();
+        let mut reader = Reader::from_str(&xml);
+        let mut seen = Vec::new();
+        let mut root = HashMap::new();
+        let mut outputs = 0;
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Eof => break,
+                Event::Start(e) | Event::Empty(e) => {
+                    let name = e.name().0.to_string();
+                    let a = attrs(&e);
+                    match name.as_str() {
+                        "fmiModelDescription" => root = a,
+                        "Float64" | "Int32" | "Boolean" | "String" | "Enumeration" => {
+                            seen.push((name, a))
+                        }
+                        "Output" => outputs += 1,
+                        _ => {}
+                    }
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(root["fmiVersion"], "3.0");
+        assert_eq!(root["instantiationToken"], instantiation_token());
+        assert_ne!(instantiation_token(), guid());
+        assert_eq!(seen.len(), N_VARIABLES + 1);
+        assert_eq!(seen[0].1["name"], "time");
+        assert_eq!(seen[0].1["valueReference"], VR_TIME_FMI3.to_string());
+        for (ty, a) in &seen[1..] {
+            let v = by_name(&a["name"]).unwrap();
+            assert_eq!(a["valueReference"], v.value_reference.to_string());
+            assert_eq!(ty, xml3_type(v.var_type));
+        }
+        let n_outputs = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        assert_eq!(outputs, n_outputs);
     }
 }

@@ -3,11 +3,15 @@
 //! `binaries/linux64/PollSchumann.so` (cargo's `libpsmodel_fmu.so`, renamed: FMI wants
 //! the model identifier without a `lib` prefix) and `documentation/index.html`.
 //!
+//! With `--fmi-version 3` the same binary is packed as an FMI 3.0 Co-Simulation FMU:
+//! the FMI 3.0 description of the same variable table and
+//! `binaries/x86_64-linux/PollSchumann.so`.
+//!
 //! Usage: `cargo run --release -p psmodel-fmu --bin build-fmu -- [-o OUT.fmu]
-//! [--library PATH.so] [--extract DIR]`
+//! [--fmi-version 2|3] [--library PATH.so] [--extract DIR]`
 
 use psmodel_fmu::documentation::index_html;
-use psmodel_fmu::model_description::model_description_xml;
+use psmodel_fmu::model_description::{model_description_xml, model_description_xml3};
 use psmodel_fmu::variables::MODEL_IDENTIFIER;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -15,13 +19,16 @@ use std::process::{Command, ExitCode, Stdio};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-const USAGE: &str = "usage: build-fmu [-o OUT.fmu] [--library LIB.so] [--extract DIR]
+const USAGE: &str =
+    "usage: build-fmu [-o OUT.fmu] [--fmi-version 2|3] [--library LIB.so] [--extract DIR]
   -o, --output PATH   the FMU to write (default: target/fmu/PollSchumann.fmu)
+  --fmi-version N     2 (default): FMI 2.0 Co-Simulation; 3: FMI 3.0 Co-Simulation
   --library PATH      pack this shared library instead of building it with cargo
   --extract DIR       also write the unpacked FMU tree into DIR";
 
 struct Args {
     output: PathBuf,
+    fmi3: bool,
     library: Option<PathBuf>,
     extract: Option<PathBuf>,
 }
@@ -31,6 +38,7 @@ fn parse_args() -> Result<Args, String> {
         output: PathBuf::from("target/fmu").join(format!("{MODEL_IDENTIFIER}.fmu")),
         library: None,
         extract: None,
+        fmi3: false,
     };
     let mut it = std::env::args_os().skip(1);
     while let Some(a) = it.next() {
@@ -43,6 +51,13 @@ fn parse_args() -> Result<Args, String> {
             Some("-o" | "--output") => args.output = value("--output")?,
             Some("--library") => args.library = Some(value("--library")?),
             Some("--extract") => args.extract = Some(value("--extract")?),
+            Some("--fmi-version") => {
+                args.fmi3 = match value("--fmi-version")?.to_str() {
+                    Some("2") => false,
+                    Some("3") => true,
+                    _ => return Err(format!("--fmi-version is 2 or 3\n{USAGE}")),
+                }
+            }
             Some("-h" | "--help") => {
                 println!("{USAGE}");
                 std::process::exit(0);
@@ -101,13 +116,15 @@ fn build_library() -> Result<PathBuf, String> {
 }
 
 /// The files of the FMU: (path inside the archive, contents, unix mode).
-fn entries(library: &[u8], platform: &str) -> Vec<(String, Vec<u8>, u32)> {
+fn entries(library: &[u8], platform: &str, fmi3: bool) -> Vec<(String, Vec<u8>, u32)> {
+    let (xml, platform) = if fmi3 {
+        // FMI 3.0 names platforms by architecture-OS tuples.
+        (model_description_xml3(), "x86_64-linux")
+    } else {
+        (model_description_xml(), platform)
+    };
     vec![
-        (
-            "modelDescription.xml".to_string(),
-            model_description_xml().into_bytes(),
-            0o644,
-        ),
+        ("modelDescription.xml".to_string(), xml.into_bytes(), 0o644),
         (
             format!("binaries/{platform}/{MODEL_IDENTIFIER}.so"),
             library.to_vec(),
@@ -182,7 +199,7 @@ fn run() -> Result<PathBuf, String> {
     };
     let library =
         std::fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
-    let files = entries(&library, platform);
+    let files = entries(&library, platform, args.fmi3);
     write_zip(&args.output, &files)?;
     if let Some(dir) = &args.extract {
         extract(dir, &files)?;

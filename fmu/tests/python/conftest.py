@@ -48,6 +48,23 @@ def fmu_path(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def fmu3_path(tmp_path_factory) -> Path:
+    """The same model packed as FMI 3.0 (`build-fmu --fmi-version 3`)."""
+    env = os.environ.get("PSMODEL_FMU3")
+    if env:
+        path = Path(env)
+        assert path.is_file(), f"PSMODEL_FMU3={env} does not exist"
+        return path
+    path = tmp_path_factory.mktemp("fmu3") / "PollSchumann.fmu"
+    subprocess.run(
+        ["cargo", "run", "--release", "-q", "-p", "psmodel-fmu", "--bin", "build-fmu",
+         "--", "--fmi-version", "3", "-o", str(path)],
+        cwd=REPO, check=True,
+    )
+    return path
+
+
+@pytest.fixture(scope="session")
 def reference_exe() -> Path:
     env = os.environ.get("PSMODEL_FMU_REFERENCE")
     if env:
