@@ -151,8 +151,9 @@ def test_binary_exports_all_34_functions(unzipped):
 
 
 def test_binary_exports_nothing_else(unzipped):
-    """Only the fmi2* functions are visible: the core's C API (psm_*) linked in from the
-    psmodel rlib is hidden (fmu/build.rs)."""
+    """Only the FMI functions are visible (the core has no C API since the workspace
+    split): the 34 of FMI 2.0 CS, and the fmi3* functions of the FMI 3.0 build, which
+    the same binary carries (every function of FMI 3.0, as fmpy binds them all)."""
     import shutil
     nm = shutil.which("nm")
     if nm is None:
@@ -161,7 +162,11 @@ def test_binary_exports_nothing_else(unzipped):
                           str(unzipped / "binaries" / "linux64" / "PollSchumann.so")],
                          check=True, stdout=subprocess.PIPE, text=True).stdout
     exported = sorted(line.split()[-1] for line in out.splitlines() if line.strip())
-    assert exported == sorted(FMI2_CS_FUNCTIONS)
+    assert [f for f in exported if f.startswith("fmi2")] == sorted(FMI2_CS_FUNCTIONS)
+    others = [f for f in exported if not f.startswith("fmi2")]
+    assert others and all(f.startswith("fmi3") for f in others), others
+    assert {"fmi3InstantiateCoSimulation", "fmi3DoStep", "fmi3GetFloat64",
+            "fmi3SetInt64", "fmi3DeserializeFMUState"} <= set(others)
 
 
 def test_binary_serves_the_start_values_of_the_xml(unzipped, model_description):
