@@ -36,7 +36,7 @@ PSMODEL_FMU="$PWD/$FMU" PSMODEL_FMU3="$PWD/$FMU3" .venv/bin/python -m pytest fmu
 
 echo "== C state-machine test (fmu/tests/c)"
 if command -v cmake >/dev/null 2>&1 && command -v cc >/dev/null 2>&1; then
-  build=target/fmu/ctest
+  build=target/fmu/tests-c
   cmake -S fmu/tests/c -B "$build" -DPSMODEL_FMU="$PWD/$FMU" >/dev/null
   cmake --build "$build" >/dev/null
   ctest --test-dir "$build" --output-on-failure
