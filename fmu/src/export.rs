@@ -8,8 +8,10 @@
 #![allow(non_snake_case)]
 
 use crate::fmi2::*;
-use crate::instance::{deserialize, log_to, serialize, serialized_size, Instance, SavedState};
+use crate::instance::Instance;
+use crate::logging::log_to;
 use crate::model_description::guid;
+use crate::snapshot::{deserialize, serialize, serialized_size, SavedState};
 use crate::variables::MODEL_IDENTIFIER;
 use std::any::Any;
 use std::ffi::{c_char, CStr};
@@ -31,7 +33,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by fmi2Instantiate and not yet freed.
-unsafe fn with_instance(
+pub(crate) unsafe fn with_instance(
     c: fmi2Component,
     function: &'static str,
     f: impl FnOnce(&mut Instance) -> Status,
@@ -58,7 +60,7 @@ unsafe fn with_instance(
 ///
 /// # Safety
 /// A non-NULL `ptr` must point to `n` valid elements.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
@@ -73,7 +75,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// A non-NULL `ptr` must point to `n` valid, writable elements.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if ptr.is_null() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
@@ -84,7 +86,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null_array(instance: &Instance, function: &str) -> Status {
+pub(crate) fn null_array(instance: &Instance, function: &str) -> Status {
     instance.log_error(function, "NULL array with nvr > 0")
 }
 
@@ -92,7 +94,7 @@ fn null_array(instance: &Instance, function: &str) -> Status {
 ///
 /// # Safety
 /// A non-NULL `p` must be a NUL-terminated string.
-unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a CStr> {
     if p.is_null() {
         None
     } else {
@@ -131,7 +133,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _fmuResourceLocation: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
-    loggingOn: fmi2Boolean,
+    _loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
@@ -169,7 +171,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
             None => return refuse("fmi2Instantiate: fmuGUID is NULL"),
         }
-        let instance = Instance::new(name, logger, env, loggingOn != FMI2_FALSE);
+        // loggingOn is not used: see Logger::new (quiet by default, errors always).
+        let instance = Instance::new(name, logger, env);
         Box::into_raw(Box::new(instance)) as fmi2Component
     }));
     result.unwrap_or(ptr::null_mut())
@@ -584,7 +587,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         with_instance(c, F, |i| {
             i.unsupported(
                 F,
-                crate::instance::allowed::DERIVATIVES,
+                crate::mode::allowed::DERIVATIVES,
                 "not provided (providesDirectionalDerivative = false)",
             )
         })
@@ -634,7 +637,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
         with_instance(c, F, |i| {
             i.unsupported(
                 F,
-                crate::instance::allowed::GET,
+                crate::mode::allowed::GET,
                 "not provided (maxOutputDerivativeOrder = 0)",
             )
         })

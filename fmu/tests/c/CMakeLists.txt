@@ -2,7 +2,7 @@
 # PollSchumann.fmu and drives the FMI 2.0 state machine (fmu_state_machine.c).
 #
 # Use from a parent project with add_subdirectory(fmu), or on its own:
-#   cmake -S examples_c/fmu -B build/fmu && cmake --build build/fmu && ctest --test-dir build/fmu
+#   cmake -S fmu/tests/c -B build/fmu && cmake --build build/fmu && ctest --test-dir build/fmu
 #
 # Cache variables:
 #   PSMODEL_FMU          a built PollSchumann.fmu; empty (default): build it at build time
@@ -18,7 +18,7 @@ set(PSMODEL_FMU "" CACHE FILEPATH
     "PollSchumann.fmu to test (empty: build it with cargo at build time)")
 option(PSMODEL_FMU_VALGRIND "Also run the FMU C test under valgrind if found" ON)
 
-get_filename_component(_psm_fmu_repo "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
+get_filename_component(_psm_fmu_repo "${CMAKE_CURRENT_SOURCE_DIR}/../../.." ABSOLUTE)
 set(_psm_fmu_dir "${CMAKE_CURRENT_BINARY_DIR}/PollSchumann")
 
 add_executable(fmu_state_machine fmu_state_machine.c)
@@ -51,12 +51,20 @@ add_dependencies(fmu_state_machine psmodel_fmu_unpacked)
 
 add_test(NAME fmu_state_machine COMMAND fmu_state_machine ${_psm_fmu_dir})
 
+# Not a test: the step benchmark (fmu/README.md, "Performance").
+add_executable(fmu_step_benchmark fmu_step_benchmark.c)
+set_target_properties(fmu_step_benchmark PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                    C_EXTENSIONS OFF)
+target_compile_options(fmu_step_benchmark PRIVATE -O2 -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(fmu_step_benchmark PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(fmu_step_benchmark psmodel_fmu_unpacked)
+
 find_program(PSMODEL_VALGRIND valgrind)
 if(PSMODEL_FMU_VALGRIND AND PSMODEL_VALGRIND)
   add_test(NAME fmu_state_machine_valgrind
            COMMAND ${PSMODEL_VALGRIND} --error-exitcode=1 --leak-check=full
-                   --errors-for-leak-kinds=definite --quiet
-                   $<TARGET_FILE:fmu_state_machine> ${_psm_fmu_dir} --keep-loaded)
+                   --errors-for-leak-kinds=definite,indirect --quiet
+                   $<TARGET_FILE:fmu_state_machine> ${_psm_fmu_dir} 100)
 endif()
 
 # The FMU binary has no SONAME. libpsmodel.so gets one (libpsmodel.so.<major>) from the
@@ -74,6 +82,6 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     add_test(NAME fmu_no_soname
              COMMAND ${CMAKE_COMMAND} -DDUMP=${PSMODEL_FMU_DUMP}
                      -DLIBRARY=${_psm_fmu_dir}/binaries/linux64/PollSchumann.so -DSONAME=
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/../check_soname.cmake)
+                     -P ${_psm_fmu_repo}/examples_c/check_soname.cmake)
   endif()
 endif()

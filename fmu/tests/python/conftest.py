@@ -2,7 +2,7 @@
 
 Both are taken from the environment when scripts/test-fmu.sh sets them
 (PSMODEL_FMU, PSMODEL_FMU_REFERENCE); otherwise they are built with cargo, so that
-`pytest tests/python` also works on its own.
+`pytest fmu/tests/python` also works on its own.
 """
 
 import json
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 
 
 def _cargo_executable(package: str, binary: str, release: bool = True) -> Path:
@@ -42,6 +42,23 @@ def fmu_path(tmp_path_factory) -> Path:
     subprocess.run(
         ["cargo", "run", "--release", "-q", "-p", "psmodel-fmu", "--bin", "build-fmu",
          "--", "-o", str(path)],
+        cwd=REPO, check=True,
+    )
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(tmp_path_factory) -> Path:
+    """The same model packed as FMI 3.0 (`build-fmu --fmi-version 3`)."""
+    env = os.environ.get("PSMODEL_FMU3")
+    if env:
+        path = Path(env)
+        assert path.is_file(), f"PSMODEL_FMU3={env} does not exist"
+        return path
+    path = tmp_path_factory.mktemp("fmu3") / "PollSchumann.fmu"
+    subprocess.run(
+        ["cargo", "run", "--release", "-q", "-p", "psmodel-fmu", "--bin", "build-fmu",
+         "--", "--fmi-version", "3", "-o", str(path)],
         cwd=REPO, check=True,
     )
     return path
