@@ -199,6 +199,13 @@ pub enum PsmBadData {
     SpikeSpeed = 13,
     /// The point model refused the derived state (e.g. climb steeper than 30°).
     ModelRejected = 14,
+    /// Part of an altitude burst: away from the last trusted altitude faster than any
+    /// transport climbs or descends (any number of rows).
+    AltitudeBurst = 15,
+    /// Above the type's (FL)MO by more than 2,000 ft.
+    AboveCeiling = 16,
+    /// Airborne but far below any flight speed at that level.
+    BelowMinimumSpeed = 17,
 }
 
 /// Flight phase of a row; also the index of the `phase_*` arrays of the summary.
@@ -225,7 +232,7 @@ pub enum PsmPhase {
 /// are written with the literal, which cbindgen needs, and checked below).
 const PHASES: usize = 7;
 /// Number of `PsmBadData` values, `PSM_BAD_DATA_NONE` included.
-const BAD_DATA_KINDS: usize = 15;
+const BAD_DATA_KINDS: usize = 18;
 /// Capacity of `PsmFlightSummary.warnings`, bytes including the terminating NUL.
 const WARNINGS_CAPACITY: usize = 512;
 
@@ -233,7 +240,7 @@ const _: () = {
     assert!(Phase::ALL.len() == PHASES);
     assert!(BadData::ALL.len() + 1 == BAD_DATA_KINDS);
     assert!(PsmPhase::Unknown as usize == PHASES - 1);
-    assert!(PsmBadData::ModelRejected as usize == BAD_DATA_KINDS - 1);
+    assert!(PsmBadData::BelowMinimumSpeed as usize == BAD_DATA_KINDS - 1);
 };
 
 /// The flight's totals, filled by `psm_flight_run`.
@@ -283,7 +290,7 @@ pub struct PsmFlightSummary {
     /// Integrated rows by phase, indexed by `PsmPhase`.
     pub phase_points: [u64; 7],
     /// Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
-    pub bridged_by_reason: [u64; 15],
+    pub bridged_by_reason: [u64; 18],
     /// Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
     pub warning_count: u64,
     /// Plain-language warnings, NUL-terminated ("" when none).
@@ -481,6 +488,7 @@ impl Columns {
             latitude_deg: self.latitude_deg.map(at),
             heading_deg: self.heading_deg.map(at),
             track_deg: self.track_deg.map(at),
+            on_ground: None,
         }
     }
 }

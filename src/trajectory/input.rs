@@ -1,7 +1,10 @@
 //! What one trajectory point says, and how a CSV header and row are read into it.
 //!
-//! Columns are recognised by name, with the unit in the name; everything is converted
-//! to SI (and flight level) here, so the rest of the module never sees a knot or a foot.
+//! Columns are recognised by name, with the unit in the name, or by the names of the
+//! ADS-B exports (`traffic`, OpenSky, pyopensky: `altitude` in ft, `groundspeed` in kt,
+//! …, see `SOURCE_ALIASES`), or as the user maps them (`ColumnMap::with_roles`);
+//! everything is converted to SI (and flight level) here, so the rest of the module
+//! never sees a knot or a foot.
 
 use crate::constants::{FOOT_M, KNOT_M_S};
 use crate::performance::AirTemperature;
@@ -59,6 +62,8 @@ pub struct Sample {
     pub heading_deg: Option<f64>,
     /// Ground track, deg from true North (required with `Speed::Ground`).
     pub track_deg: Option<f64>,
+    /// The source's on-ground flag (`None`: no flag, or an empty or unreadable cell).
+    pub on_ground: Option<bool>,
 }
 
 impl Sample {
@@ -74,6 +79,7 @@ impl Sample {
             latitude_deg: None,
             heading_deg: None,
             track_deg: None,
+            on_ground: None,
         }
     }
 }
@@ -134,6 +140,54 @@ pub const SPEED_COLUMNS: [&str; 5] = [
 ];
 pub const TEMPERATURE_COLUMNS: [&str; 2] = ["air_temperature_k", "isa_deviation_k"];
 pub const VERTICAL_COLUMNS: [&str; 2] = ["rate_of_climb_m_s", "vertical_rate_ft_min"];
+/// The on-ground flag: `true`/`false`, `True`/`False`, `1`/`0`.
+pub const ON_GROUND_COLUMN: &str = "on_ground";
+
+/// The names of ADS-B exports (`traffic`'s and pyopensky's DataFrames, OpenSky state
+/// vectors as `traffic` writes them) and the column each stands for, with its unit. A
+/// unit-suffixed name present in the same file wins (the alias is then carried through
+/// only).
+pub const SOURCE_ALIASES: [(&str, &str); 8] = [
+    // Barometric (pressure) altitude, ft. `geoaltitude` is geometric: carried through.
+    ("altitude", "pressure_altitude_ft"),
+    ("groundspeed", "groundspeed_kt"),
+    ("track", "track_deg"),
+    // Barometric vertical rate, ft/min.
+    ("vertical_rate", "vertical_rate_ft_min"),
+    ("onground", ON_GROUND_COLUMN),
+    ("heading", "heading_deg"),
+    ("latitude", "latitude_deg"),
+    ("longitude", "longitude_deg"),
+];
+
+/// Columns of ADS-B exports that could be taken for inputs but are carried through
+/// unused, with why (`callsign`, `icao24` and the rest are carried through silently).
+const KNOWN_UNUSED: [(&str, &str); 2] = [
+    ("geoaltitude", "geometric altitude, not pressure altitude"),
+    ("typecode", "the type is the one given with --aircraft"),
+];
+
+/// Every name a column can be mapped to with `ColumnMap::with_roles`.
+pub fn roles() -> Vec<&'static str> {
+    let mut r: Vec<&'static str> = Vec::new();
+    r.extend(TIME_COLUMNS);
+    r.extend(ALTITUDE_COLUMNS);
+    r.extend(SPEED_COLUMNS);
+    r.extend(TEMPERATURE_COLUMNS);
+    r.extend(VERTICAL_COLUMNS);
+    r.extend([
+        "wind_speed_m_s",
+        "wind_direction_deg",
+        "wind_u_m_s",
+        "wind_v_m_s",
+        "latitude_deg",
+        "longitude_deg",
+        "heading_deg",
+        "track_deg",
+        ON_GROUND_COLUMN,
+    ]);
+    r
+}
 
 /// Where each recognised quantity is in a CSV row.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,6 +201,7 @@ pub struct ColumnMap {
     wind: Option<WindColumns>,
     latitude: Option<usize>,
     heading: Option<usize>,
+    on_ground: Option<usize>,
     /// Which column of each group is used, and which were present but ignored.
     pub notes: Vec<String>,
 }
@@ -180,7 +235,86 @@ fn first_of(
 impl ColumnMap {
     /// Recognises the columns of a header; fails only if a required group is missing.
     pub fn from_header(names: &[&str]) -> Result<ColumnMap, ColumnError> {
+        Self::with_roles(names, &[])
+    }
+
+    /// Like `from_header`, with `roles` (`(NAME, ROLE)`: the column called NAME is read
+    /// as the recognised column ROLE, e.g. `("alt", "pressure_altitude_ft")`) applied
+    /// first; then the source names of `SOURCE_ALIASES` stand for their columns unless
+    /// the file has that column itself. The notes say which names were read as what.
+    pub fn with_roles(
+        header: &[&str],
+        roles: &[(String, String)],
+    ) -> Result<ColumnMap, ColumnError> {
         let mut notes = Vec::new();
+        let known = self::roles();
+        for (name, role) in roles {
+            if !known.contains(&role.as_str()) {
+                return Err(ColumnError(format!(
+                    "--column {name}={role}: unknown role '{role}' (allowed: {})",
+                    known.join(", ")
+                )));
+            }
+            if find(header, name).is_none() {
+                return Err(ColumnError(format!(
+                    "--column {name}={role}: the file has no column '{name}' (found: {})",
+                    header.join(", ")
+                )));
+            }
+        }
+        let mut resolved: Vec<String> = header.iter().map(|h| h.trim().to_string()).collect();
+        for (name, role) in roles {
+            for r in resolved.iter_mut() {
+                if r == role {
+                    // The mapped column takes the role; the original is carried through.
+                    *r = format!("{role} (replaced by --column)");
+                }
+            }
+            if let Some(i) = find(header, name) {
+                resolved[i] = role.clone();
+                notes.push(format!("reading {name} as {role} (--column)"));
+            }
+        }
+        for (alias, canonical) in SOURCE_ALIASES
+            .iter()
+            .copied()
+            .chain([("on_ground", ON_GROUND_COLUMN)])
+        {
+            let Some(i) = resolved.iter().position(|r| r == alias) else {
+                continue;
+            };
+            // A unit-suffixed column of the same group wins.
+            let group: &[&str] = [
+                &ALTITUDE_COLUMNS[..],
+                &SPEED_COLUMNS[..],
+                &VERTICAL_COLUMNS[..],
+            ]
+            .into_iter()
+            .find(|g| g.contains(&canonical))
+            .unwrap_or(&[]);
+            let winner = std::iter::once(canonical)
+                .chain(group.iter().copied())
+                .find(|c| resolved.iter().any(|r| r == c));
+            if let Some(winner) = winner {
+                if alias != canonical {
+                    notes.push(format!(
+                        "{alias}: carried through only ({winner} is present and wins)"
+                    ));
+                }
+                continue;
+            }
+            resolved[i] = canonical.to_string();
+            if alias != canonical {
+                notes.push(format!("reading {alias} as {canonical}"));
+            }
+        }
+        for (name, why) in KNOWN_UNUSED {
+            if find(header, name).is_some() {
+                notes.push(format!("{name}: carried through only ({why})"));
+            }
+        }
+        let refs: Vec<&str> = resolved.iter().map(String::as_str).collect();
+        let names = &refs[..];
         let missing = |what: &str, group: &[&str]| {
             ColumnError(format!(
                 "no {what} column: expected one of {} (found: {})",
@@ -257,6 +391,7 @@ impl ColumnMap {
             wind,
             latitude: find(names, "latitude_deg"),
             heading,
+            on_ground: find(names, ON_GROUND_COLUMN),
             notes,
         })
     }
@@ -321,12 +456,32 @@ impl ColumnMap {
             latitude_deg: self.latitude.map(num),
             heading_deg: self.heading.map(num),
             track_deg: self.track.map(num),
+            on_ground: self
+                .on_ground
+                .and_then(|i| field(i).and_then(parse_on_ground)),
         }
     }
 }
 
-/// Seconds from a timestamp: Unix seconds (a plain number) or ISO 8601 / RFC 3339
-/// (`2024-05-14T08:00:00Z`, with an offset, or without one meaning UTC). NaN if neither.
+/// An on-ground flag: `true`/`false`, `True`/`False`, `TRUE`/`FALSE`, `1`/`0`; `None`
+/// for anything else (empty, unreadable).
+pub fn parse_on_ground(text: &str) -> Option<bool> {
+    match text.trim() {
+        "true" | "True" | "TRUE" | "1" | "1.0" => Some(true),
+        "false" | "False" | "FALSE" | "0" | "0.0" => Some(false),
+        _ => None,
+    }
+}
+
+/// A plain-number timestamp at or above this is in milliseconds (Unix ms, as in
+/// `traffic`'s JSON and OpenSky's Trino exports): 1e11 s is the year 5138, 1e11 ms
+/// is 1973-03-03, so no record of this century is ambiguous.
+pub const MILLISECOND_TIMESTAMP_FROM: f64 = 1e11;
+
+/// Seconds from a timestamp: Unix seconds or milliseconds (a plain number; from
+/// `MILLISECOND_TIMESTAMP_FROM` on, milliseconds) or ISO 8601 / RFC 3339
+/// (`2024-05-14T08:00:00Z`, with an offset, or without one meaning UTC; a space for the
+/// `T`). NaN if neither.
 pub fn parse_timestamp_s(text: &str) -> f64 {
     use time::format_description::well_known::{Iso8601, Rfc3339};
     let s = text.trim();
@@ -334,17 +489,24 @@ pub fn parse_timestamp_s(text: &str) -> f64 {
         return f64::NAN;
     }
     if let Ok(x) = s.parse::<f64>() {
-        return x;
+        return if x.abs() >= MILLISECOND_TIMESTAMP_FROM {
+            x * 1e-3
+        } else {
+            x
+        };
     }
     let to_s = |t: time::OffsetDateTime| t.unix_timestamp_nanos() as f64 * 1e-9;
-    if let Ok(t) = time::OffsetDateTime::parse(s, &Rfc3339) {
-        return to_s(t);
-    }
-    if let Ok(t) = time::OffsetDateTime::parse(s, &Iso8601::DEFAULT) {
-        return to_s(t);
-    }
-    // No offset: UTC. A space instead of the 'T' is common in exports.
+    // A space instead of the 'T' is common in exports (`2021-10-07 13:45:04+00:00`).
     let t_form = s.replacen(' ', "T", 1);
+    for form in [s, t_form.as_str()] {
+        if let Ok(t) = time::OffsetDateTime::parse(form, &Rfc3339) {
+            return to_s(t);
+        }
+        if let Ok(t) = time::OffsetDateTime::parse(form, &Iso8601::DEFAULT) {
+            return to_s(t);
+        }
+    }
+    // No offset: UTC.
     if let Ok(t) = time::PrimitiveDateTime::parse(&t_form, &Iso8601::DEFAULT) {
         return to_s(t.assume_utc());
     }
@@ -366,6 +528,14 @@ mod tests {
         assert_eq!(parse_timestamp_s("2024-05-14T08:00:00"), 1_715_673_600.0);
         assert_eq!(parse_timestamp_s("2024-05-14 08:00:01.5"), 1_715_673_601.5);
         assert!(parse_timestamp_s("yesterday").is_nan());
+        // traffic's CSV export and its JSON's Unix milliseconds.
+        assert_eq!(
+            parse_timestamp_s("2021-10-07 13:45:04+00:00"),
+            1_633_614_304.0
+        );
+        assert_eq!(parse_timestamp_s("1633614304000"), 1_633_614_304.0);
+        assert_eq!(parse_timestamp_s("1633614304500"), 1_633_614_304.5);
+        assert_eq!(parse_timestamp_s("99999999999"), 99_999_999_999.0);
         assert!(parse_timestamp_s("").is_nan());
     }
 
@@ -406,6 +576,84 @@ mod tests {
         let s = map.parse_row(|i| ["1", "3048", ""].get(i).copied());
         assert!((s.flight_level - 100.0).abs() < 1e-9);
         assert!(matches!(s.speed, Speed::Mach(m) if m.is_nan()));
+    }
+
+    #[test]
+    fn traffic_export_names() {
+        // The header of a `traffic` Flight written with to_csv().
+        let names = [
+            "timestamp",
+            "icao24",
+            "callsign",
+            "latitude",
+            "longitude",
+            "altitude",
+            "geoaltitude",
+            "groundspeed",
+            "track",
+            "vertical_rate",
+            "onground",
+        ];
+        let map = ColumnMap::from_header(&names).unwrap();
+        let text = map.notes.join("; ");
+        for expected in [
+            "reading altitude as pressure_altitude_ft",
+            "reading groundspeed as groundspeed_kt",
+            "reading vertical_rate as vertical_rate_ft_min",
+            "reading onground as on_ground",
+            "geoaltitude: carried through only",
+        ] {
+            assert!(text.contains(expected), "{text}");
+        }
+        let row = [
+            "2021-10-07 13:45:04+00:00",
+            "4400ec",
+            "EJU53MF",
+            "48.72",
+            "2.38",
+            "2525",
+            "2700",
+            "151",
+            "265",
+            "-768",
+            "False",
+        ];
+        let s = map.parse_row(|i| row.get(i).copied());
+        assert_eq!(s.time_s, 1_633_614_304.0);
+        assert_eq!(s.flight_level, 25.25);
+        assert_eq!(s.speed, Speed::Ground(151.0 * KNOT_M_S));
+        assert_eq!(s.track_deg, Some(265.0));
+        assert_eq!(s.vertical, Vertical::PressureAltitudeRate(-768.0));
+        assert_eq!(s.latitude_deg, Some(48.72));
+        assert_eq!(s.on_ground, Some(false));
+        for (text, flag) in [
+            ("True", Some(true)),
+            ("1", Some(true)),
+            ("0", Some(false)),
+            ("", None),
+            ("x", None),
+        ] {
+            assert_eq!(parse_on_ground(text), flag);
+        }
+        // A unit-suffixed column wins over the source name, which is carried through.
+        let map = ColumnMap::from_header(&["time_s", "altitude", "flight_level", "mach"]).unwrap();
+        let s = map.parse_row(|i| ["0", "35000", "340", "0.78"].get(i).copied());
+        assert_eq!(s.flight_level, 340.0);
+        assert!(map
+            .notes
+            .iter()
+            .any(|n| n.contains("altitude: carried through only")));
+        // --column maps any name; an unknown role or a missing column is named.
+        let roles = [("alt_m".to_string(), "pressure_altitude_m".to_string())];
+        let map = ColumnMap::with_roles(&["time_s", "alt_m", "mach"], &roles).unwrap();
+        let s = map.parse_row(|i| ["0", "3048", "0.5"].get(i).copied());
+        assert!((s.flight_level - 100.0).abs() < 1e-9);
+        let bad = [("alt_m".to_string(), "height".to_string())];
+        let e = ColumnMap::with_roles(&["time_s", "alt_m", "mach"], &bad).unwrap_err();
+        assert!(e.0.contains("unknown role 'height'"), "{e}");
+        let bad = [("alt".to_string(), "flight_level".to_string())];
+        let e = ColumnMap::with_roles(&["time_s", "alt_m", "mach"], &bad).unwrap_err();
+        assert!(e.0.contains("no column 'alt'"), "{e}");
     }
 
     #[test]

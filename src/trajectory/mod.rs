@@ -17,21 +17,27 @@
 //! bridged points get the mass interpolated linearly in time.
 //!
 //! Memory: `FlightProcessor` keeps about one smoothing window of points; it never holds
-//! the record (see `process`).
+//! the record (see `process`, which drives the stages: `timing`, `garbage`, `spike`,
+//! `rates`, `integrate`, `summary`).
 
 pub mod air;
+pub mod garbage;
 pub mod input;
+pub mod integrate;
 pub mod phases;
 pub mod process;
+pub mod rates;
 pub mod smoothing;
+pub mod spike;
 pub mod status;
 pub mod summary;
 pub mod synthetic;
+pub mod timing;
 
 pub use input::{ColumnError, ColumnMap, Sample, Speed, Vertical, Wind};
 pub use phases::Phase;
 pub use process::{
     run_trajectory, FlightProcessor, PointOutput, TrajectoryOptions, DEFAULT_SMOOTHING_WINDOW_S,
 };
-pub use status::{BadData, Status, StatusKind};
-pub use summary::{PhaseTotals, Summary};
+pub use status::{BadData, GroundReason, Status, StatusKind};
+pub use summary::{FlightStart, FlightSummary, PhaseTotals, Summary};

@@ -39,10 +39,17 @@ pub enum BadData {
     SpikeSpeed,
     /// The point model refused the derived state (e.g. climb steeper than 30°).
     ModelRejected,
+    /// Part of an altitude burst: the altitude left the last trusted one faster than any
+    /// transport climbs or descends (`garbage`).
+    AltitudeBurst,
+    /// Above the type's (FL)MO by more than the margin (`garbage`).
+    AboveCeiling,
+    /// Airborne but far below any flight speed at that level (`garbage`).
+    BelowMinimumSpeed,
 }
 
 impl BadData {
-    pub const ALL: [BadData; 14] = [
+    pub const ALL: [BadData; 17] = [
         BadData::InvalidTime,
         BadData::DuplicateTime,
         BadData::TimeNotMonotonic,
@@ -57,6 +64,9 @@ impl BadData {
         BadData::SpikeAltitude,
         BadData::SpikeSpeed,
         BadData::ModelRejected,
+        BadData::AltitudeBurst,
+        BadData::AboveCeiling,
+        BadData::BelowMinimumSpeed,
     ];
 
     pub fn name(self) -> &'static str {
@@ -75,6 +85,9 @@ impl BadData {
             BadData::SpikeAltitude => "spike_altitude",
             BadData::SpikeSpeed => "spike_speed",
             BadData::ModelRejected => "model_rejected",
+            BadData::AltitudeBurst => "altitude_burst",
+            BadData::AboveCeiling => "above_ceiling",
+            BadData::BelowMinimumSpeed => "below_minimum_speed",
         }
     }
 }
@@ -105,6 +118,11 @@ pub enum Context {
     /// Farther than `allowed` from the robust local line through the neighbours, whose
     /// value at the point is `fit`.
     Spike { fit: f64, allowed: f64 },
+    /// Outside `lo..hi` (limits that depend on the type or the point).
+    Range(f64, f64),
+    /// An altitude burst: away from the trusted flight level `from`, `dt_s` earlier,
+    /// faster than any transport climbs or descends.
+    Burst { from: f64, dt_s: f64 },
 }
 
 impl Detail {
@@ -167,6 +185,44 @@ impl fmt::Display for Detail {
             Context::Spike { fit, allowed } => {
                 write!(f, " (local fit {} ±{})", short(fit), short(allowed))
             }
+            Context::Range(lo, hi) => write!(f, " (allowed {}..{})", short(lo), short(hi)),
+            Context::Burst { from, dt_s } => write!(
+                f,
+                " (flight level {} {} s before: beyond {} ft/min)",
+                short(from),
+                short(dt_s),
+                short(super::garbage::MAX_VERTICAL_RATE_FT_MIN)
+            ),
+        }
+    }
+}
+
+/// Why a point is on the ground although its airspeed alone would not say so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GroundReason {
+    /// The source's on-ground flag says so (its altitude and speed are not used).
+    OnGroundFlag,
+    /// No altitude (an ADS-B surface position), next to ground rows or to a touchdown
+    /// or lift-off at low altitude.
+    NoAltitude,
+    /// On the ground after a touchdown with the speed of the touchdown still repeated
+    /// (a stale ground speed).
+    StaleSpeed,
+}
+
+impl GroundReason {
+    pub const ALL: [GroundReason; 3] = [
+        GroundReason::OnGroundFlag,
+        GroundReason::NoAltitude,
+        GroundReason::StaleSpeed,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            GroundReason::OnGroundFlag => "on_ground_flag",
+            GroundReason::NoAltitude => "ground_no_altitude",
+            GroundReason::StaleSpeed => "stale_speed",
         }
     }
 }
@@ -208,6 +264,10 @@ pub struct Status {
     /// The integrated mass would have dropped below `MASS_FLOOR_FRACTION` of MTOM: it
     /// is held there and no more fuel is counted.
     pub mass_floor: bool,
+    /// Why a `Ground` point is on the ground, when its airspeed alone does not say so.
+    pub ground: Option<GroundReason>,
+    /// The first row of a flight after a ground stop (flights 2, 3, …).
+    pub new_flight: bool,
 }
 
 impl Status {
@@ -220,6 +280,8 @@ impl Status {
             spike_unchecked: false,
             long_interval: false,
             mass_floor: false,
+            ground: None,
+            new_flight: false,
         }
     }
 
@@ -243,14 +305,20 @@ pub fn lto_token(mode: &LtoMode) -> &'static str {
 
 impl fmt::Display for Status {
     /// `ok`, `ok|flight_idle|below_clean_altitude`, `lto|climb_out`, `ground`,
-    /// `filtered`, `bridged|invalid_altitude:flight_level=35000 (allowed -20..650)`,
-    /// each followed by `|after_gap`, `|spike_unchecked`, `|long_interval`,
-    /// `|mass_floor` when they apply.
+    /// `ground|on_ground_flag`, `filtered`,
+    /// `bridged|invalid_altitude:flight_level=35000 (allowed -20..650)`, each followed
+    /// by `|after_gap`, `|spike_unchecked`, `|long_interval`, `|mass_floor`,
+    /// `|new_flight` when they apply.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.kind {
             StatusKind::Ok => f.write_str("ok")?,
             StatusKind::Lto(mode) => write!(f, "lto|{mode}")?,
-            StatusKind::Ground => f.write_str("ground")?,
+            StatusKind::Ground => {
+                f.write_str("ground")?;
+                if let Some(g) = self.ground {
+                    write!(f, "|{}", g.name())?;
+                }
+            }
             StatusKind::Filtered => f.write_str("filtered")?,
             StatusKind::Bridged(b) => {
                 write!(f, "bridged|{}", b.name())?;
@@ -267,6 +335,7 @@ impl fmt::Display for Status {
             (self.spike_unchecked, "spike_unchecked"),
             (self.long_interval, "long_interval"),
             (self.mass_floor, "mass_floor"),
+            (self.new_flight, "new_flight"),
         ] {
             if on {
                 write!(f, "|{name}")?;

@@ -1,9 +1,70 @@
-//! The summary of a flight: trip fuel, fuel and time by phase, cruise averages, and
-//! what was bridged or filtered.
+//! The summary of a record and of each flight in it: trip fuel, fuel and time by
+//! phase, cruise averages, and what was bridged, filtered or put on the ground.
+//!
+//! Phases, reasons and ground reasons are counted in arrays indexed by their enums
+//! (`Totals`, `FlightSummary::phase_totals`); the maps by name are filled once, when
+//! the summary is written out.
 
 use super::phases::Phase;
+use super::status::{BadData, GroundReason};
 use serde::Serialize;
 use std::collections::BTreeMap;
+
+/// Why a flight starts where it does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FlightStart {
+    /// The first row of the record.
+    #[default]
+    RecordStart,
+    /// The departure after a ground stop (on the ground longer than
+    /// `GROUND_STOP_S`, or a gap that starts on or near the ground).
+    GroundStop,
+    /// After an interval no flight can have (`MAX_FLIGHT_INTERVAL_S`).
+    LongInterval,
+}
+
+/// One flight of a record: from its first row to the departure of the next (a record
+/// split at its ground stops), at the initial mass the user gave.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightSummary {
+    /// 1, 2, …
+    pub flight: u32,
+    pub start_reason: FlightStart,
+    /// Time of the first and last integrated point, s (the record's time base; Unix
+    /// seconds for ISO 8601 timestamps).
+    pub start_time_s: f64,
+    pub end_time_s: f64,
+    pub duration_s: f64,
+    pub initial_mass_kg: f64,
+    pub final_mass_kg: f64,
+    /// Initial minus final mass, kg; the flight's phase fuels add up to it.
+    pub trip_fuel_kg: f64,
+    /// Input rows of the flight.
+    pub points: u64,
+    pub points_bridged: u64,
+    pub points_filtered: u64,
+    pub points_computed: u64,
+    pub points_lto: u64,
+    pub points_ground: u64,
+    pub lto_added_fuel_kg: f64,
+    pub lto_added_time_s: f64,
+    /// By phase name (ground, take_off, climb, cruise, descent, approach).
+    pub phases: BTreeMap<String, PhaseTotals>,
+    #[serde(skip)]
+    pub phase_totals: [PhaseTotals; 7],
+}
+
+/// Per-flight counts, added up as rows come out.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct FlightCounts {
+    pub points: u64,
+    pub bridged: u64,
+    pub filtered: u64,
+    pub computed: u64,
+    pub lto: u64,
+    pub ground: u64,
+}
 
 /// Fuel and time of one phase.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
@@ -39,6 +100,9 @@ pub struct Summary {
     pub points_outside_envelope: u64,
     /// Bridged points by reason.
     pub bridged_by_reason: BTreeMap<String, u64>,
+    /// Ground points whose airspeed alone would not say so, by reason
+    /// (`on_ground_flag`, `ground_no_altitude`, `stale_speed`).
+    pub ground_by_reason: BTreeMap<String, u64>,
     /// Longest interval the integration had to span (gaps and bridged runs), s.
     pub longest_interval_s: f64,
     /// Integration intervals longer than `LONG_INTERVAL_S` (status `long_interval`).
@@ -60,6 +124,10 @@ pub struct Summary {
     pub lto_added_time_s: f64,
     /// Plain-language warnings (e.g. most points bridged: check the units).
     pub warnings: Vec<String>,
+    /// The flights of the record, in order (one for a record without a ground stop).
+    /// The fields above are totals over them: `trip_fuel_kg`, `duration_s`, the phases
+    /// and the counts are sums, `final_mass_kg` is the last flight's.
+    pub flights: Vec<FlightSummary>,
 }
 
 /// Running sums behind the summary.
@@ -70,7 +138,6 @@ pub(crate) struct Totals {
     pub cruise_eta_s: f64,
     pub cruise_ld_s: f64,
     pub cruise_ff_s: f64,
-    pub bridged: BTreeMap<&'static str, u64>,
     pub first_time_s: Option<f64>,
     pub last_time_s: Option<f64>,
 }
@@ -90,11 +157,20 @@ impl Totals {
     }
 
     pub fn phase_map(&self) -> BTreeMap<String, PhaseTotals> {
-        Phase::ALL
-            .iter()
-            .filter(|p| **p != Phase::Unknown)
-            .map(|p| (p.name().to_string(), self.phases[p.index()]))
-            .collect()
+        phase_map(&self.phases)
+    }
+
+    /// Adds another flight's sums (phases and cruise sums) into these.
+    pub fn merge(&mut self, other: &Totals) {
+        for (a, b) in self.phases.iter_mut().zip(other.phases.iter()) {
+            a.fuel_kg += b.fuel_kg;
+            a.time_s += b.time_s;
+            a.points += b.points;
+        }
+        self.cruise_weight_s += other.cruise_weight_s;
+        self.cruise_eta_s += other.cruise_eta_s;
+        self.cruise_ld_s += other.cruise_ld_s;
+        self.cruise_ff_s += other.cruise_ff_s;
     }
 
     pub fn cruise_means(&self) -> (f64, f64, f64) {
@@ -111,28 +187,66 @@ impl Totals {
     }
 }
 
+/// The phases by name, for writing out.
+pub fn phase_map(phases: &[PhaseTotals; 7]) -> BTreeMap<String, PhaseTotals> {
+    Phase::ALL
+        .iter()
+        .filter(|p| **p != Phase::Unknown)
+        .map(|p| (p.name().to_string(), phases[p.index()]))
+        .collect()
+}
+
+/// Counts by reason, for writing out (reasons with no point left out).
+pub fn reason_map(bridged: &[u64; BadData::ALL.len()]) -> BTreeMap<String, u64> {
+    BadData::ALL
+        .iter()
+        .zip(bridged.iter())
+        .filter(|(_, n)| **n > 0)
+        .map(|(b, n)| (b.name().to_string(), *n))
+        .collect()
+}
+
+/// Ground reasons by name, for writing out.
+pub fn ground_map(ground: &[u64; GroundReason::ALL.len()]) -> BTreeMap<String, u64> {
+    GroundReason::ALL
+        .iter()
+        .zip(ground.iter())
+        .filter(|(_, n)| **n > 0)
+        .map(|(g, n)| (g.name().to_string(), *n))
+        .collect()
+}
+
+/// A duration as h:mm:ss; beyond 10,000 h in seconds with an exponent, like the
+/// messages' numbers (`psmodel::error::MessageValue`).
+pub fn hours_minutes_seconds(x: f64) -> String {
+    if !(x.is_finite() && x.abs() < 3.6e7) {
+        return format!("{} s", crate::error::MessageValue(x));
+    }
+    let sign = if x < 0.0 { "-" } else { "" };
+    let x = x.abs();
+    format!(
+        "{sign}{:>2}:{:02}:{:02}",
+        (x / 3600.0) as u64,
+        ((x % 3600.0) / 60.0) as u64,
+        (x % 60.0) as u64
+    )
+}
+
 impl Summary {
     /// The summary as an aligned text table.
     pub fn to_table(&self) -> String {
         use std::fmt::Write;
         let mut s = String::new();
         let _ = writeln!(s, "Flight summary ({})", self.aircraft);
-        let h = |x: f64| {
-            format!(
-                "{:>2}:{:02}:{:02}",
-                (x / 3600.0) as u64,
-                ((x % 3600.0) / 60.0) as u64,
-                (x % 60.0) as u64
-            )
-        };
+        let h = hours_minutes_seconds;
         let _ = writeln!(s, "  initial mass        {:>10.0} kg", self.initial_mass_kg);
         let _ = writeln!(s, "  final mass          {:>10.0} kg", self.final_mass_kg);
         let _ = writeln!(s, "  trip fuel           {:>10.0} kg", self.trip_fuel_kg);
         let _ = writeln!(
             s,
-            "  duration            {:>10}   ({:.0} s)",
+            "  duration            {:>10}   ({} s)",
             h(self.duration_s),
-            self.duration_s
+            crate::error::MessageValue(self.duration_s.round())
         );
         if self.lto_added_time_s > 0.0 {
             let _ = writeln!(
@@ -196,11 +310,39 @@ impl Summary {
                 .collect();
             let _ = writeln!(s, "  bridged: {}", list.join(", "));
         }
+        if !self.ground_by_reason.is_empty() {
+            let list: Vec<String> = self
+                .ground_by_reason
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect();
+            let _ = writeln!(s, "  on the ground by: {}", list.join(", "));
+        }
         let _ = writeln!(
             s,
-            "  longest interval integrated: {:.0} s",
-            self.longest_interval_s
+            "  longest interval integrated: {} s",
+            crate::error::MessageValue(self.longest_interval_s.round())
         );
+        if self.flights.len() > 1 {
+            let _ = writeln!(
+                s,
+                "  flight  start (s)        duration    trip fuel kg  initial kg  final kg  points  bridged"
+            );
+            for f in &self.flights {
+                let _ = writeln!(
+                    s,
+                    "  {:>6}  {:<15}  {:>10}  {:>12.0}  {:>10.0}  {:>8.0}  {:>6}  {:>7}",
+                    f.flight,
+                    crate::error::MessageValue(f.start_time_s).to_string(),
+                    h(f.duration_s),
+                    f.trip_fuel_kg,
+                    f.initial_mass_kg,
+                    f.final_mass_kg,
+                    f.points,
+                    f.points_bridged
+                );
+            }
+        }
         for w in &self.warnings {
             let _ = writeln!(s, "  warning: {w}");
         }

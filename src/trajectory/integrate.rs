@@ -1,0 +1,995 @@
+//! The integration stage: ground rows and touchdowns, the take-off roll, ground stops
+//! and flights, the phase, the point model, the envelope and the mass integration.
+//!
+//! **Ground rows.** A row is on the ground when its airspeed is below 50 m/s (as
+//! always), when the source's on-ground flag says so (its altitude and speed are then
+//! not used: surface rows carry stale or garbage values), when it has no altitude and
+//! follows a ground row or a touchdown (an airborne point near the field, not
+//! climbing) — or starts a flight whose first point is on the ground or taking off —,
+//! and, after a touchdown, when its speed still repeats the speed of the first ground
+//! row exactly (a ground speed gone stale: ADS-B exports repeat the last airborne
+//! value through the taxi).
+//!
+//! **Flights.** After a landing, a ground stop — on the ground for `GROUND_STOP_S`, or
+//! an interval of `GROUND_STOP_S` that starts on or near the ground — makes the next
+//! departure a new flight: it starts again at the initial mass, with its own phases
+//! and summary. The stop itself burns no fuel (not even with `taxi_fuel`: the aircraft
+//! is parked). An interval longer than `MAX_FLIGHT_INTERVAL_S` always starts a new
+//! flight. Airborne gaps (coverage holes) are bridged as before: the aircraft flew.
+
+use super::air::AirPoint;
+use super::input::Vertical;
+use super::phases::{is_climbing, is_descending, Phase, PhaseTracker, GROUND_SPEED_LIMIT_M_S};
+use super::process::{
+    is_time_reason, PointOutput, TrajectoryOptions, LONG_INTERVAL_S, MASS_FLOOR_FRACTION,
+    MAX_INTEGRATION_STEP_S, MAX_PENDING_POINTS, ROLL_MIN_ACCELERATION_M_S2,
+};
+use super::rates::Rates;
+use super::spike::{SPIKE_MAX_HALF_WINDOW_S, SPIKE_WINDOW_INTERVALS};
+use super::status::{lto_token, BadData, BadPoint, Detail, GroundReason, Status, StatusKind};
+use super::summary::{
+    ground_map, phase_map, reason_map, FlightCounts, FlightStart, FlightSummary, Summary, Totals,
+};
+use crate::aircraft::Aircraft;
+use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
+use crate::constants::G_ISA_M_S2;
+use crate::error::{MessageValue, ModelError};
+use crate::integration::integrate_mass;
+use crate::limits::check_state;
+use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
+use crate::performance::{
+    evaluate, AirTemperature, FlightState, PointResult, CLEAN_CONFIGURATION_MIN_FL,
+};
+use std::collections::VecDeque;
+
+/// Longest stretch of accelerating ground points held while waiting for the lift-off;
+/// longer, and they are taxi, s.
+const ROLL_MAX_S: f64 = 90.0;
+/// On the ground this long after a landing (or an interval this long that starts on
+/// or near the ground), the next departure is a new flight, s. Taxi-in and taxi-out
+/// together are shorter at most airports only when the aircraft turns round at once;
+/// a turnaround takes 25 minutes or more.
+pub const GROUND_STOP_S: f64 = 600.0;
+/// Longest interval within one flight, s: no aircraft is in the air for a day, so a
+/// longer interval always starts a new flight.
+pub const MAX_FLIGHT_INTERVAL_S: f64 = 86_400.0;
+/// A touchdown is near the field: within this many flight levels above the field
+/// level when the record has one (the flight level of its latest ground row with an
+/// altitude, or of its latest lift-off), and below `TOUCHDOWN_MAX_FL` otherwise.
+pub const TOUCHDOWN_ABOVE_FIELD_FL: f64 = 5.0;
+pub const TOUCHDOWN_MAX_FL: f64 = 10.0;
+/// Share of a flight's rows bridged above which the summary warns.
+pub const BRIDGED_SHARE_WARNING: f64 = 0.2;
+
+/// What a row says about being on the ground, besides its air state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Hint {
+    /// The source's on-ground flag is set.
+    pub on_ground_flag: bool,
+    /// The altitude cell is empty or unreadable.
+    pub no_altitude: bool,
+    /// The speed as given (SI or Mach; NaN when missing), for the stale-speed test.
+    pub speed: f64,
+}
+
+/// A point with its derived rates, on its way to the integration.
+pub(super) struct Derived<T> {
+    pub tag: T,
+    pub time_s: f64,
+    pub air: Result<AirPoint, BadPoint>,
+    pub rates: Option<Rates>,
+    pub after_gap: bool,
+    pub spike_unchecked: bool,
+    pub hint: Hint,
+}
+
+impl<T> Derived<T> {
+    /// A ground point accelerating like a take-off roll.
+    fn is_roll_candidate(&self) -> bool {
+        !self.hint.on_ground_flag
+            && matches!((&self.air, &self.rates), (Ok(_), Some(r))
+            if r.true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S
+                && r.roll_acceleration_m_s2 >= ROLL_MIN_ACCELERATION_M_S2)
+    }
+}
+
+/// How the fuel flow of an integrated point is found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Clean,
+    Lto(LtoMode),
+    Ground,
+}
+
+/// The last integrated point.
+#[derive(Debug, Clone, Copy)]
+struct Anchor {
+    time_s: f64,
+    state: FlightState,
+    kind: Kind,
+    fuel_flow_kg_s: f64,
+    phase: Phase,
+    flight_level: f64,
+    rate_of_climb_m_s: f64,
+    /// (η_o, L/D, ṁ) of a computed cruise point, for the cruise means.
+    cruise: Option<(f64, f64, f64)>,
+}
+
+impl Anchor {
+    /// On the ground, or airborne below FL 30 and not climbing (an approach, a landing).
+    fn near_ground(&self) -> bool {
+        self.phase == Phase::Ground
+            || (self.flight_level < CLEAN_CONFIGURATION_MIN_FL
+                && !is_climbing(self.rate_of_climb_m_s))
+    }
+}
+
+/// The flight under way: its totals, counts and ground state.
+#[derive(Debug, Default)]
+struct Flight {
+    number: u32,
+    start: FlightStart,
+    totals: Totals,
+    counts: FlightCounts,
+    lto_added_fuel_kg: f64,
+    lto_added_time_s: f64,
+    /// A non-ground point has been integrated.
+    airborne: bool,
+    /// Time of the first ground point after the latest airborne one.
+    ground_since_s: Option<f64>,
+    /// A ground stop after a landing: the next departure is a new flight.
+    stopped: bool,
+}
+
+/// Integrates the points in order, one flight after the other.
+pub(super) struct Integrator<'a, T> {
+    aircraft: &'a Aircraft,
+    options: TrajectoryOptions,
+    initial_mass_kg: f64,
+    mass_floor_kg: f64,
+    spike_min_half_s: f64,
+    /// Accelerating ground points (and anything after them) waiting to see whether a
+    /// lift-off follows.
+    held: Vec<Derived<T>>,
+    tracker: PhaseTracker,
+    anchor: Option<Anchor>,
+    pending: Vec<(PointOutput, T)>,
+    out: VecDeque<(PointOutput, T)>,
+    departure_start_s: Option<f64>,
+    last_phase: Option<Phase>,
+    /// The speed of the first ground row after a touchdown while it repeats (NaN once
+    /// it has changed).
+    frozen_speed: f64,
+    /// Flight level of the field: of the latest ground row with an altitude or lift-off.
+    field_level: Option<f64>,
+    flight: Flight,
+    /// Totals over the finished flights.
+    all: Totals,
+    bridged: [u64; BadData::ALL.len()],
+    ground: [u64; GroundReason::ALL.len()],
+    summary: Summary,
+}
+
+impl<'a, T> Integrator<'a, T> {
+    pub fn new(
+        aircraft: &'a Aircraft,
+        initial_mass_kg: f64,
+        options: TrajectoryOptions,
+        spike_min_half_s: f64,
+    ) -> Self {
+        let mtom = aircraft.mtom_kg;
+        let mut summary = Summary {
+            aircraft: aircraft.icao().to_string(),
+            initial_mass_kg,
+            ..Summary::default()
+        };
+        if initial_mass_kg > mtom * 1.001 {
+            summary.warnings.push(format!(
+                "initial mass {initial_mass_kg:.0} kg is above the MTOM of {mtom:.0} kg (Eq. 49)"
+            ));
+        }
+        Integrator {
+            aircraft,
+            options,
+            initial_mass_kg,
+            mass_floor_kg: MASS_FLOOR_FRACTION * mtom,
+            spike_min_half_s,
+            held: Vec::new(),
+            tracker: PhaseTracker::default(),
+            anchor: None,
+            pending: Vec::new(),
+            out: VecDeque::new(),
+            departure_start_s: None,
+            last_phase: None,
+            frozen_speed: f64::NAN,
+            field_level: None,
+            flight: Flight {
+                number: 1,
+                ..Flight::default()
+            },
+            all: Totals::default(),
+            bridged: [0; BadData::ALL.len()],
+            ground: [0; GroundReason::ALL.len()],
+            summary,
+        }
+    }
+
+    pub fn count_row(&mut self) {
+        self.summary.points += 1;
+    }
+
+    pub fn next_output(&mut self) -> Option<(PointOutput, T)> {
+        self.out.pop_front()
+    }
+
+    pub fn buffered_points(&self) -> usize {
+        self.held.len() + self.pending.len() + self.out.len()
+    }
+
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+
+    /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
+    /// was; everything else goes straight to the integration.
+    pub fn route(&mut self, d: Derived<T>) {
+        let candidate = d.is_roll_candidate();
+        if self.held.is_empty() && !candidate {
+            return self.commit(d, false);
+        }
+        match (&d.air, &d.rates) {
+            (Ok(_), Some(r)) if !candidate && !d.hint.on_ground_flag => {
+                let lift_off = r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S;
+                self.release_held(lift_off);
+                self.commit(d, false);
+            }
+            _ => {
+                // A candidate, or a bad point within the roll.
+                let t0 = self.held.first().map_or(d.time_s, |h| h.time_s);
+                let too_long = d.time_s - t0 > ROLL_MAX_S || self.held.len() >= MAX_PENDING_POINTS;
+                self.held.push(d);
+                if too_long {
+                    self.release_held(false);
+                }
+            }
+        }
+    }
+
+    /// Integrates the held points: the accelerating ones as the take-off roll if
+    /// `roll`, as ground points otherwise.
+    fn release_held(&mut self, roll: bool) {
+        for d in std::mem::take(&mut self.held) {
+            let is_roll = roll && d.is_roll_candidate();
+            self.commit(d, is_roll);
+        }
+    }
+
+    /// Hands a finished row out, counting it for the record and its flight.
+    fn emit(&mut self, mut o: PointOutput, tag: T) {
+        o.flight = self.flight.number;
+        let s = &mut self.summary;
+        let c = &mut self.flight.counts;
+        c.points += 1;
+        match o.status.kind {
+            StatusKind::Ok => {
+                s.points_computed += 1;
+                c.computed += 1;
+            }
+            StatusKind::Lto(_) => {
+                s.points_lto += 1;
+                c.lto += 1;
+            }
+            StatusKind::Ground => {
+                s.points_ground += 1;
+                c.ground += 1;
+                if let Some(g) = o.status.ground {
+                    self.ground[g as usize] += 1;
+                }
+            }
+            StatusKind::Filtered => {
+                s.points_filtered += 1;
+                c.filtered += 1;
+            }
+            StatusKind::Bridged(b) => {
+                s.points_bridged += 1;
+                c.bridged += 1;
+                self.bridged[b as usize] += 1;
+            }
+        }
+        if o.status.spike_unchecked {
+            s.points_spike_unchecked += 1;
+        }
+        if !o.limits.is_empty() {
+            s.points_outside_envelope += 1;
+        }
+        if o.status.mass_floor {
+            s.points_at_mass_floor += 1;
+        }
+        if o.status.long_interval {
+            s.long_intervals += 1;
+        }
+        self.out.push_back((o, tag));
+    }
+
+    fn bridged(
+        &mut self,
+        tag: T,
+        time_s: f64,
+        bad: BadPoint,
+        after_gap: bool,
+        air: Option<(AirPoint, Rates)>,
+    ) {
+        let mut status = Status::new(StatusKind::Bridged(bad.reason));
+        status.detail = Some(bad.detail);
+        status.after_gap = after_gap;
+        let mut o = PointOutput::blank(time_s, status);
+        if let Some((a, r)) = air {
+            fill_air(&mut o, &a, &r);
+        }
+        self.park(o, tag);
+    }
+
+    /// Keeps a bridged or filtered point for the next good one (which gives its mass).
+    fn park(&mut self, o: PointOutput, tag: T) {
+        self.pending.push((o, tag));
+        if self.pending.len() >= MAX_PENDING_POINTS {
+            self.flush_pending(None);
+        }
+    }
+
+    fn lto_fuel_flow(&self, mode: &LtoMode) -> f64 {
+        mode_fuel_flow_kg_s(self.aircraft, mode)
+    }
+
+    /// Fuel and time of the departure part of the LTO cycle before a record that starts
+    /// airborne: all of take-off, and the share of climb-out below the first point;
+    /// never more fuel than the initial mass has above the mass floor.
+    fn missing_departure(&self, flight_level: f64) -> (f64, f64) {
+        let share = (flight_level / CLEAN_CONFIGURATION_MIN_FL).clamp(0.0, 1.0);
+        let t_climb = CLIMB_OUT.time_s * share;
+        let fuel = self.lto_fuel_flow(&TAKE_OFF) * TAKE_OFF.time_s
+            + self.lto_fuel_flow(&CLIMB_OUT) * t_climb;
+        let fuel = fuel.min(self.initial_mass_kg - self.mass_floor_kg).max(0.0);
+        (fuel, TAKE_OFF.time_s + t_climb)
+    }
+
+    /// Whether an airborne point at `flight_level` is near the field (a touchdown).
+    fn near_field(&self, flight_level: f64) -> bool {
+        match self.field_level {
+            Some(f) => flight_level <= f + TOUCHDOWN_ABOVE_FIELD_FL,
+            None => flight_level <= TOUCHDOWN_MAX_FL,
+        }
+    }
+
+    /// The air state standing in for a ground row without a usable one: level at the
+    /// field (or the last known level), at rest, ISA.
+    fn ground_air(&self) -> (AirPoint, Rates) {
+        let fl = self
+            .anchor
+            .map(|a| a.flight_level)
+            .or(self.field_level)
+            .unwrap_or(0.0)
+            .clamp(-20.0, 650.0);
+        let t = isa_temperature_k(fl);
+        let a = AirPoint {
+            flight_level: fl,
+            temperature: AirTemperature::Isa,
+            air_temperature_k: t,
+            static_pressure_pa: pressure_from_flight_level(fl),
+            speed_m_s: 0.0,
+            horizontal: false,
+            tailwind_m_s: 0.0,
+            wind_east_m_s: 0.0,
+            wind_north_m_s: 0.0,
+            heading_deg: None,
+            vertical: Vertical::Derive,
+            latitude_deg: None,
+            ground_track: None,
+            gravity_m_s2: G_ISA_M_S2,
+        };
+        let r = Rates {
+            rate_of_climb_m_s: 0.0,
+            true_airspeed_m_s: 0.0,
+            true_airspeed_rate_m_s2: 0.0,
+            tailwind_rate_m_s2: 0.0,
+            roll_acceleration_m_s2: 0.0,
+        };
+        (a, r)
+    }
+
+    /// Phase, fuel flow and mass of one point; it becomes the new anchor unless bad
+    /// or filtered. `roll`: a ground point that is part of the take-off roll.
+    fn commit(&mut self, d: Derived<T>, roll: bool) {
+        let Derived {
+            tag,
+            time_s,
+            air,
+            rates,
+            after_gap,
+            spike_unchecked,
+            hint,
+        } = d;
+        let on_ground = self.last_phase == Some(Phase::Ground);
+        let touchdown = self.anchor.is_some_and(|an| {
+            an.phase != Phase::Ground
+                && self.near_field(an.flight_level)
+                && !is_climbing(an.rate_of_climb_m_s)
+        });
+        let (a, r, forced) = match (air, rates) {
+            (Err(bad), _) if is_time_reason(&bad) => {
+                return self.bridged(tag, time_s, bad, after_gap, None)
+            }
+            (_, _) if hint.on_ground_flag => {
+                let (a, r) = self.ground_air();
+                (a, r, Some(GroundReason::OnGroundFlag))
+            }
+            (Err(bad), _)
+                if hint.no_altitude
+                    && bad.reason == BadData::InvalidAltitude
+                    && (on_ground || touchdown) =>
+            {
+                let (a, r) = self.ground_air();
+                (a, r, Some(GroundReason::NoAltitude))
+            }
+            (Err(bad), _) => return self.bridged(tag, time_s, bad, after_gap, None),
+            // Rates are computed for every good point; keep the row if that ever fails.
+            (Ok(_), None) => {
+                let bad = BadPoint::new(BadData::ModelRejected, "rates", f64::NAN, "derived");
+                return self.bridged(tag, time_s, bad, after_gap, None);
+            }
+            (Ok(a), Some(r)) => {
+                let stale = on_ground
+                    && r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S
+                    && hint.speed == self.frozen_speed;
+                (a, r, stale.then_some(GroundReason::StaleSpeed))
+            }
+        };
+        if on_ground && hint.speed.is_finite() && hint.speed != self.frozen_speed {
+            self.frozen_speed = f64::NAN;
+        }
+        let classify = |tracker: &mut PhaseTracker| {
+            if forced.is_some() {
+                tracker.classify(a.flight_level, 0.0, 0.0)
+            } else if roll {
+                tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s);
+                Phase::TakeOff
+            } else {
+                tracker.classify(a.flight_level, r.true_airspeed_m_s, r.rate_of_climb_m_s)
+            }
+        };
+        let mut tracker = self.tracker;
+        let mut phase = classify(&mut tracker);
+
+        // Ground stops and flights.
+        let interval = self.anchor.map(|an| time_s - an.time_s);
+        let stop_interval = self
+            .anchor
+            .is_some_and(|an| an.near_ground() && time_s - an.time_s >= GROUND_STOP_S);
+        let beyond_flight = interval.is_some_and(|dt| dt > MAX_FLIGHT_INTERVAL_S);
+        let departs = phase != Phase::Ground;
+        let new_flight = beyond_flight
+            || (self.flight.airborne && departs && (self.flight.stopped || stop_interval));
+        if new_flight {
+            let start = if beyond_flight {
+                FlightStart::LongInterval
+            } else {
+                FlightStart::GroundStop
+            };
+            self.flush_pending(None);
+            self.close_flight();
+            self.start_flight(start);
+            tracker = PhaseTracker::default();
+            phase = classify(&mut tracker);
+        }
+        let stop_interval = stop_interval && !new_flight;
+
+        let starts_departure =
+            phase != Phase::Ground && matches!(self.last_phase, None | Some(Phase::Ground));
+        let mut departure_start = self.departure_start_s;
+        let mut added = (0.0, 0.0);
+        if starts_departure {
+            departure_start = Some(time_s);
+            // The record starts airborne in a climb: its take-off is missing.
+            if self.anchor.is_none()
+                && self.options.lto
+                && !roll
+                && is_climbing(r.rate_of_climb_m_s)
+            {
+                added = self.missing_departure(a.flight_level);
+                departure_start = Some(time_s - added.1);
+            }
+        }
+        let departure_mode = || {
+            if time_s - departure_start.unwrap_or(time_s) < TAKE_OFF.time_s {
+                TAKE_OFF
+            } else {
+                CLIMB_OUT
+            }
+        };
+        let kind = if roll {
+            // Take-off thrust from brake release; the clean model cannot describe the
+            // roll, and no fuel would lose ~50 kg for an A320.
+            Kind::Lto(if self.options.lto {
+                departure_mode()
+            } else {
+                TAKE_OFF
+            })
+        } else if phase == Phase::Ground {
+            Kind::Ground
+        } else if self.options.lto && phase.is_lto() {
+            Kind::Lto(if phase == Phase::Approach {
+                APPROACH
+            } else {
+                departure_mode()
+            })
+        } else {
+            Kind::Clean
+        };
+        let state = FlightState {
+            mass_kg: self.initial_mass_kg,
+            mach: r.true_airspeed_m_s / speed_of_sound_m_s(a.air_temperature_k),
+            flight_level: a.flight_level,
+            temperature: a.temperature,
+            rate_of_climb_m_s: r.rate_of_climb_m_s,
+            true_airspeed_rate_m_s2: r.true_airspeed_rate_m_s2,
+            tailwind_m_s: a.tailwind_m_s,
+            tailwind_rate_m_s2: r.tailwind_rate_m_s2,
+            latitude_deg: a.latitude_deg,
+            ground_track: a.ground_track,
+        };
+        let opts = self.options.model;
+        let eval = |m: f64| {
+            evaluate(
+                self.aircraft,
+                &FlightState {
+                    mass_kg: m,
+                    ..state
+                },
+                &opts,
+            )
+        };
+        let rate_of = |kind: Kind| match kind {
+            Kind::Ground if self.options.taxi_fuel => {
+                self.aircraft.record.flight_idle_fuel_flow_kg_s
+            }
+            Kind::Ground => 0.0,
+            Kind::Lto(mode) => self.lto_fuel_flow(&mode),
+            Kind::Clean => f64::NAN,
+        };
+        let floor = self.mass_floor_kg;
+
+        // Mass here: from the anchor over the interval, or the initial mass.
+        let start_mass = self.initial_mass_kg - added.0;
+        let (mass, result): (f64, Option<PointResult>) = match (&self.anchor, kind) {
+            (None, Kind::Clean) => match eval(start_mass.max(floor)) {
+                Ok(p) => (start_mass, Some(p)),
+                Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+            },
+            (None, _) => (start_mass, None),
+            // A ground stop: parked, no fuel.
+            (Some(an), _) if stop_interval => (an.state.mass_kg, None),
+            (Some(an), Kind::Clean) => {
+                let dt = time_s - an.time_s;
+                let m0 = an.state.mass_kg;
+                let guess = match eval((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
+                    Ok(p) => p,
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                };
+                let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
+                let rk4 = if an.kind == Kind::Clean {
+                    integrate_mass(self.aircraft, &an.state, &state, dt, m0, &opts, steps).ok()
+                } else {
+                    None
+                };
+                match rk4 {
+                    Some(step) => (step.final_mass_kg, Some(step.end_point)),
+                    // Mixed interval (or RK4 refused an interior state): trapezoid.
+                    None => (
+                        m0 - 0.5 * dt * (an.fuel_flow_kg_s + guess.fuel_flow_kg_s),
+                        None,
+                    ),
+                }
+            }
+            (Some(an), k) => {
+                let dt = time_s - an.time_s;
+                let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
+                (m, None)
+            }
+        };
+        // Below the floor: hold the mass there and count no more fuel.
+        let at_floor = mass < floor;
+        let mass = mass.max(floor);
+        // The point model at the mass of the point (RK4 gives it, unless clamped).
+        let result = match (kind, result) {
+            (Kind::Clean, Some(p)) if !at_floor => Some(p),
+            (Kind::Clean, _) => match eval(mass) {
+                Ok(p) => Some(p),
+                Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+            },
+            _ => None,
+        };
+
+        // Output of this point.
+        let state = FlightState {
+            mass_kg: mass,
+            ..state
+        };
+        let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
+        fill_air(&mut o, &a, &r);
+        o.mach = state.mach;
+        o.phase = phase;
+        o.status.after_gap = after_gap;
+        o.status.spike_unchecked = spike_unchecked;
+        o.status.new_flight = new_flight;
+        let fuel_flow = match (kind, &result) {
+            (Kind::Clean, Some(p)) => {
+                o.lift_coefficient = p.lift_coefficient;
+                o.drag_coefficient = p.drag_coefficient;
+                o.lift_to_drag = p.lift_to_drag;
+                o.thrust_n = p.thrust_n;
+                o.overall_efficiency = p.overall_efficiency_in_service;
+                o.status.model_flags = p.flags;
+                o.point = Some(*p);
+                o.limits = check_state(self.aircraft, &state, p, true);
+                p.fuel_flow_kg_s
+            }
+            (Kind::Lto(mode), _) => {
+                o.status.kind = StatusKind::Lto(lto_token(&mode));
+                o.thrust_n = mode_thrust_n(self.aircraft, &mode);
+                // C_L does not depend on the configuration; C_D and L/D of the clean polar
+                // would be wrong with flaps out, so they are left empty.
+                if let Ok(p) = eval(mass) {
+                    o.lift_coefficient = p.lift_coefficient;
+                }
+                rate_of(kind)
+            }
+            _ => {
+                o.status.kind = StatusKind::Ground;
+                o.status.ground = forced;
+                if forced.is_some() {
+                    // No air state of its own: nothing to show but the fuel and mass.
+                    for x in [
+                        &mut o.flight_level,
+                        &mut o.air_temperature_k,
+                        &mut o.mach,
+                        &mut o.true_airspeed_m_s,
+                        &mut o.rate_of_climb_m_s,
+                        &mut o.true_airspeed_rate_m_s2,
+                        &mut o.tailwind_m_s,
+                        &mut o.tailwind_rate_m_s2,
+                    ] {
+                        *x = f64::NAN;
+                    }
+                }
+                rate_of(kind)
+            }
+        };
+        o.fuel_flow_kg_s = fuel_flow;
+        if self.options.filter_envelope && !o.limits.is_empty() {
+            o.status.kind = StatusKind::Filtered;
+            self.park(o, tag);
+            return;
+        }
+
+        // Commit: this point becomes the anchor; bridged points between get their mass.
+        self.tracker = tracker;
+        self.departure_start_s = departure_start;
+        if phase == Phase::Ground {
+            if !on_ground {
+                self.frozen_speed = hint.speed;
+                if self.flight.airborne {
+                    self.flight.ground_since_s = Some(time_s);
+                }
+            }
+            if forced.is_none() || forced == Some(GroundReason::StaleSpeed) {
+                self.field_level = Some(a.flight_level);
+            }
+            let parked = self
+                .flight
+                .ground_since_s
+                .is_some_and(|g| time_s - g >= GROUND_STOP_S);
+            if self.flight.airborne && (parked || stop_interval) {
+                self.flight.stopped = true;
+            }
+        } else {
+            if starts_departure {
+                self.field_level = Some(a.flight_level);
+            }
+            self.flight.airborne = true;
+            self.flight.ground_since_s = None;
+        }
+        self.last_phase = Some(phase);
+        if added.1 > 0.0 {
+            self.flight.totals.add(Phase::TakeOff, added.0, added.1);
+            self.flight.lto_added_fuel_kg += added.0;
+            self.flight.lto_added_time_s += added.1;
+        }
+        if at_floor {
+            o.status.mass_floor = true;
+            if self.summary.points_at_mass_floor == 0 && !self.floor_warned() {
+                self.summary.warnings.push(format!(
+                    "at t = {} s the mass would drop below {floor:.0} kg ({MASS_FLOOR_FRACTION} MTOM): \
+                     it is held there and later fuel is not counted (initial mass too low, or a wrong record)",
+                    MessageValue(time_s)
+                ));
+            }
+        }
+        let totals = &mut self.flight.totals;
+        totals.phases[phase.index()].points += 1;
+        let cruise = match (&result, kind, phase) {
+            (Some(p), Kind::Clean, Phase::Cruise) => Some((
+                p.overall_efficiency_in_service,
+                p.lift_to_drag,
+                p.fuel_flow_kg_s,
+            )),
+            _ => None,
+        };
+        let (t0, m0) = match &self.anchor {
+            Some(an) => {
+                let dt = time_s - an.time_s;
+                let fuel = an.state.mass_kg - mass;
+                if stop_interval {
+                    totals.add(Phase::Ground, 0.0, dt);
+                } else {
+                    totals.add(an.phase, 0.5 * fuel, 0.5 * dt);
+                    totals.add(phase, 0.5 * fuel, 0.5 * dt);
+                    if let Some((e, l, f)) = an.cruise {
+                        totals.add_cruise(0.5 * dt, e, l, f);
+                    }
+                    if let Some((e, l, f)) = cruise {
+                        totals.add_cruise(0.5 * dt, e, l, f);
+                    }
+                    self.summary.longest_interval_s = self.summary.longest_interval_s.max(dt);
+                    if dt > LONG_INTERVAL_S {
+                        o.status.long_interval = true;
+                    }
+                }
+                (an.time_s, an.state.mass_kg)
+            }
+            None => {
+                totals.first_time_s = Some(time_s);
+                (time_s, mass)
+            }
+        };
+        totals.last_time_s = Some(time_s);
+        // Rows without an altitude waiting at the start of a flight whose first point is
+        // on the ground or taking off were surface rows.
+        let surface_before = self.anchor.is_none()
+            && (phase == Phase::Ground
+                || (self.near_field(a.flight_level) && !is_descending(r.rate_of_climb_m_s)));
+        if surface_before {
+            self.pending_to_ground();
+        }
+        self.flush_pending(Some((t0, m0, time_s, mass)));
+        o.mass_kg = mass;
+        o.fuel_burned_kg = self.initial_mass_kg - mass;
+        self.emit(o, tag);
+        self.anchor = Some(Anchor {
+            time_s,
+            state,
+            kind,
+            fuel_flow_kg_s: fuel_flow,
+            phase,
+            flight_level: a.flight_level,
+            rate_of_climb_m_s: r.rate_of_climb_m_s,
+            cruise,
+        });
+    }
+
+    /// Whether the mass-floor warning has been given.
+    fn floor_warned(&self) -> bool {
+        self.summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("the mass would drop below"))
+    }
+
+    /// The waiting rows without an altitude (and a usable time) become ground rows.
+    fn pending_to_ground(&mut self) {
+        for (o, _) in self.pending.iter_mut() {
+            let no_altitude =
+                matches!(o.status.kind, StatusKind::Bridged(BadData::InvalidAltitude))
+                    && o.status.detail.is_some_and(|d| d.value.is_nan());
+            if no_altitude {
+                let mut s = Status::new(StatusKind::Ground);
+                s.ground = Some(GroundReason::NoAltitude);
+                s.after_gap = o.status.after_gap;
+                o.status = s;
+                o.phase = Phase::Ground;
+                o.fuel_flow_kg_s = 0.0;
+            }
+        }
+    }
+
+    fn rejected(
+        &mut self,
+        tag: T,
+        time_s: f64,
+        e: ModelError,
+        after_gap: bool,
+        a: AirPoint,
+        r: Rates,
+    ) {
+        let detail = match e {
+            ModelError::InvalidInput {
+                field,
+                value,
+                allowed,
+            } => Detail::allowed(field, value, allowed),
+            ModelError::NoSolution { what } => Detail::allowed(what, f64::NAN, "a solution"),
+            _ => Detail::allowed("model", f64::NAN, "a valid state"),
+        };
+        let bad = BadPoint {
+            reason: BadData::ModelRejected,
+            detail,
+        };
+        self.bridged(tag, time_s, bad, after_gap, Some((a, r)));
+    }
+
+    /// Gives the waiting points their mass: linear in time between the two good points
+    /// around them (by the fraction of the interval, so no product of times can
+    /// overflow); a point whose time is unusable (missing, repeated, out of order)
+    /// takes the mass of the row before it, so the mass column never rises.
+    fn flush_pending(&mut self, span: Option<(f64, f64, f64, f64)>) {
+        let mut last = self
+            .anchor
+            .map_or(self.initial_mass_kg, |an| an.state.mass_kg);
+        for (mut o, tag) in std::mem::take(&mut self.pending) {
+            let time_usable = !matches!(
+                o.status.kind,
+                StatusKind::Bridged(
+                    BadData::InvalidTime | BadData::DuplicateTime | BadData::TimeNotMonotonic
+                )
+            );
+            let m = match span {
+                Some((t0, m0, t1, m1))
+                    if time_usable && t1 > t0 && o.time_s >= t0 && o.time_s <= t1 =>
+                {
+                    let fraction = (o.time_s - t0) / (t1 - t0);
+                    (m0 + (m1 - m0) * fraction).min(last)
+                }
+                _ => last,
+            };
+            last = m;
+            o.mass_kg = m;
+            o.fuel_burned_kg = self.initial_mass_kg - m;
+            self.emit(o, tag);
+        }
+    }
+
+    fn start_flight(&mut self, start: FlightStart) {
+        self.flight = Flight {
+            number: self.flight.number + 1,
+            start,
+            ..Flight::default()
+        };
+        self.anchor = None;
+        self.tracker = PhaseTracker::default();
+        self.departure_start_s = None;
+        self.last_phase = None;
+        self.frozen_speed = f64::NAN;
+    }
+
+    /// Closes the flight under way: the LTO approach it lacks, its summary, the totals.
+    fn close_flight(&mut self) {
+        let mut final_mass = self
+            .anchor
+            .map_or(self.initial_mass_kg, |a| a.state.mass_kg);
+        if self.options.lto {
+            if let Some(an) = self.anchor {
+                if an.phase != Phase::Ground && is_descending(an.rate_of_climb_m_s) {
+                    // The flight ends airborne on the way down: the rest of the approach
+                    // (Section 8).
+                    let share = (an.flight_level / CLEAN_CONFIGURATION_MIN_FL).clamp(0.0, 1.0);
+                    let t = APPROACH.time_s * share;
+                    let fuel = (self.lto_fuel_flow(&APPROACH) * t)
+                        .min(final_mass - self.mass_floor_kg)
+                        .max(0.0);
+                    self.flight.totals.add(Phase::Approach, fuel, t);
+                    self.flight.lto_added_fuel_kg += fuel;
+                    self.flight.lto_added_time_s += t;
+                    final_mass -= fuel;
+                }
+            }
+        }
+        let f = &self.flight;
+        let (start, end) = match (f.totals.first_time_s, f.totals.last_time_s) {
+            (Some(a), Some(b)) => (a, b),
+            _ => (f64::NAN, f64::NAN),
+        };
+        let duration = if start.is_finite() { end - start } else { 0.0 };
+        let c = f.counts;
+        let summary = FlightSummary {
+            flight: f.number,
+            start_reason: f.start,
+            start_time_s: start,
+            end_time_s: end,
+            duration_s: duration,
+            initial_mass_kg: self.initial_mass_kg,
+            final_mass_kg: final_mass,
+            trip_fuel_kg: self.initial_mass_kg - final_mass,
+            points: c.points,
+            points_bridged: c.bridged,
+            points_filtered: c.filtered,
+            points_computed: c.computed,
+            points_lto: c.lto,
+            points_ground: c.ground,
+            lto_added_fuel_kg: f.lto_added_fuel_kg,
+            lto_added_time_s: f.lto_added_time_s,
+            phases: phase_map(&f.totals.phases),
+            phase_totals: f.totals.phases,
+        };
+        if c.points > 0 && c.bridged as f64 > BRIDGED_SHARE_WARNING * c.points as f64 {
+            self.summary.warnings.push(format!(
+                "flight {}: {} of its {} rows ({:.0} %) were bridged (bad data): its fuel rests on \
+                 interpolation (see bridged_by_reason and the status column)",
+                f.number,
+                c.bridged,
+                c.points,
+                100.0 * c.bridged as f64 / c.points as f64
+            ));
+        }
+        self.all.merge(&f.totals);
+        let s = &mut self.summary;
+        s.trip_fuel_kg += summary.trip_fuel_kg;
+        s.final_mass_kg = final_mass;
+        s.duration_s += duration;
+        s.lto_added_fuel_kg += summary.lto_added_fuel_kg;
+        s.lto_added_time_s += summary.lto_added_time_s;
+        s.flights.push(summary);
+    }
+
+    /// Processes what is held and closes the summary.
+    pub fn finish(&mut self) {
+        self.release_held(false);
+        self.flush_pending(None);
+        self.close_flight();
+        let s = &mut self.summary;
+        s.phases = self.all.phase_map();
+        let (e, l, f) = self.all.cruise_means();
+        s.cruise_mean_overall_efficiency = e;
+        s.cruise_mean_lift_to_drag = l;
+        s.cruise_mean_fuel_flow_kg_s = f;
+        s.bridged_by_reason = reason_map(&self.bridged);
+        s.ground_by_reason = ground_map(&self.ground);
+        if s.points > 0 && s.points_bridged * 2 > s.points {
+            s.warnings.push(format!(
+                "{} of {} points were bridged: check the column units (see the status column)",
+                s.points_bridged, s.points
+            ));
+        }
+        if s.points_spike_unchecked > 0 {
+            let n = s.points_spike_unchecked;
+            s.warnings.push(format!(
+                "{n} point{} could not be checked for spikes (too few neighbours in \
+                 the spike window, ±{:.0} s or {SPIKE_WINDOW_INTERVALS} sampling intervals up to \
+                 ±{SPIKE_MAX_HALF_WINDOW_S:.0} s; status spike_unchecked): used as recorded",
+                if n == 1 { "" } else { "s" },
+                self.spike_min_half_s
+            ));
+        }
+        if s.long_intervals > 0 {
+            s.warnings.push(format!(
+                "{} integration intervals are longer than {LONG_INTERVAL_S:.0} s (longest {} s): \
+                 the state is interpolated linearly across them (status long_interval)",
+                s.long_intervals,
+                MessageValue(s.longest_interval_s.round())
+            ));
+        }
+        if s.points_computed + s.points_lto == 0 && s.points > 0 {
+            s.warnings
+                .push("no airborne point could be computed".into());
+        }
+    }
+}
+
+fn fill_air(o: &mut PointOutput, a: &AirPoint, r: &Rates) {
+    o.flight_level = a.flight_level;
+    o.air_temperature_k = a.air_temperature_k;
+    o.true_airspeed_m_s = r.true_airspeed_m_s;
+    o.mach = r.true_airspeed_m_s / speed_of_sound_m_s(a.air_temperature_k);
+    o.rate_of_climb_m_s = r.rate_of_climb_m_s;
+    o.true_airspeed_rate_m_s2 = r.true_airspeed_rate_m_s2;
+    o.tailwind_m_s = a.tailwind_m_s;
+    o.tailwind_rate_m_s2 = r.tailwind_rate_m_s2;
+}

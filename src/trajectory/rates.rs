@@ -1,0 +1,393 @@
+//! The rates each point lacks, from its neighbours: the rate of climb from the smoothed
+//! flight-level slope (Eq. 15), dV/dt and the wind rate of Eq. (13), and the short-window
+//! acceleration that finds the take-off roll.
+//!
+//! Each slope is the least-squares line over the points within ±w/2 of the point
+//! (`smoothing`), kept as running sums over a sliding window (`SlidingLine`): a point
+//! enters the sums once when the window reaches it and leaves once, so the cost per
+//! point does not grow with the window (the sums were recomputed over the whole window
+//! for every point before: 18.8 s for the sample flight with `--smoothing-s 3600`).
+
+use super::air::AirPoint;
+use super::input::Vertical;
+use super::process::{Entry, Window, MAX_PENDING_POINTS};
+use crate::atmosphere::isa_temperature_k;
+use crate::kinematics::rate_of_climb_from_flight_level_rate;
+use std::collections::VecDeque;
+
+/// Half-width of the window for the roll's acceleration (at most the smoothing
+/// window's), s.
+pub const ROLL_HALF_WINDOW_S: f64 = 5.0;
+
+/// Derived rates of one point.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Rates {
+    pub rate_of_climb_m_s: f64,
+    pub true_airspeed_m_s: f64,
+    pub true_airspeed_rate_m_s2: f64,
+    pub tailwind_rate_m_s2: f64,
+    /// dV/dt over at most ±`ROLL_HALF_WINDOW_S`, for the take-off roll test: a wide
+    /// smoothing window would spread the roll's acceleration over the taxi around it.
+    pub roll_acceleration_m_s2: f64,
+}
+
+/// The least-squares line through `K` series sampled at the same times, over a window
+/// of ±`half_s` that slides forward: sums about a moving origin, updated as points
+/// enter and leave, and recomputed from the points kept when the centre has moved more
+/// than a half window from the origin (so the sums stay small and rounding does not
+/// accumulate; amortised O(1) per point).
+#[derive(Debug)]
+pub(super) struct SlidingLine<const K: usize> {
+    half_s: f64,
+    items: VecDeque<(f64, [f64; K])>,
+    origin_t: f64,
+    origin_x: [f64; K],
+    s0: f64,
+    s1: f64,
+    s2: f64,
+    sx: [f64; K],
+    stx: [f64; K],
+    /// The next window index to offer (each point is offered once).
+    next_index: u64,
+}
+
+impl<const K: usize> SlidingLine<K> {
+    pub fn new(half_s: f64) -> Self {
+        SlidingLine {
+            half_s,
+            items: VecDeque::new(),
+            origin_t: f64::NAN,
+            origin_x: [0.0; K],
+            s0: 0.0,
+            s1: 0.0,
+            s2: 0.0,
+            sx: [0.0; K],
+            stx: [0.0; K],
+            next_index: 0,
+        }
+    }
+
+    fn add(&mut self, t: f64, x: [f64; K], sign: f64) {
+        let u = t - self.origin_t;
+        self.s0 += sign;
+        self.s1 += sign * u;
+        self.s2 += sign * u * u;
+        for k in 0..K {
+            let y = x[k] - self.origin_x[k];
+            self.sx[k] += sign * y;
+            self.stx[k] += sign * u * y;
+        }
+    }
+
+    fn rebase(&mut self, c: f64) {
+        self.origin_t = c;
+        self.origin_x = self.items.front().map_or([0.0; K], |p| p.1);
+        (self.s0, self.s1, self.s2) = (0.0, 0.0, 0.0);
+        self.sx = [0.0; K];
+        self.stx = [0.0; K];
+        for k in 0..self.items.len() {
+            let (t, x) = self.items[k];
+            self.add(t, x, 1.0);
+        }
+    }
+
+    /// Moves the window to centre `c` (never backwards): offers the window's points
+    /// from the last one offered up to `limit` (exclusive) while they are within
+    /// `c + half_s`, taking those `pick` gives values for, and lets go of those before
+    /// `c − half_s`.
+    pub fn slide<T>(
+        &mut self,
+        c: f64,
+        w: &Window<T>,
+        limit: u64,
+        pick: impl Fn(&Entry<T>) -> Option<[f64; K]>,
+    ) {
+        if !(self.origin_t.is_finite() && (c - self.origin_t).abs() <= self.half_s.max(1.0)) {
+            while self.items.front().is_some_and(|p| c - p.0 > self.half_s) {
+                self.items.pop_front();
+            }
+            self.rebase(c);
+        }
+        let mut j = self.next_index.max(w.base);
+        while j < limit.min(w.end()) {
+            let e = w.entry(j);
+            if e.t_order - c > self.half_s {
+                break;
+            }
+            if let Some(x) = pick(e) {
+                self.items.push_back((e.t_order, x));
+                self.add(e.t_order, x, 1.0);
+            }
+            j += 1;
+        }
+        self.next_index = j;
+        while let Some(&(t, x)) = self.items.front() {
+            if c - t <= self.half_s {
+                break;
+            }
+            self.items.pop_front();
+            self.add(t, x, -1.0);
+        }
+    }
+
+    /// Slope of series `k` at centre `c`, or `None` with fewer than two distinct times
+    /// (as `LineFit::slope`).
+    pub fn slope(&self, c: f64, k: usize) -> Option<f64> {
+        let d = c - self.origin_t;
+        let n = self.s0;
+        let s1 = self.s1 - n * d;
+        let s2 = self.s2 - 2.0 * d * self.s1 + n * d * d;
+        let stx = self.stx[k] - d * self.sx[k];
+        let det = n * s2 - s1 * s1;
+        if n > 0.0 && det > 1e-12 * n * s2.max(1e-300) {
+            Some((n * stx - s1 * self.sx[k]) / det)
+        } else {
+            None
+        }
+    }
+}
+
+/// The last usable point dropped from the window (for the secant fallback).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Dropped {
+    pub t_order: f64,
+    pub air: AirPoint,
+    pub true_airspeed_m_s: f64,
+}
+
+/// A neighbour for the secant: (time, air state, true airspeed).
+type Neighbour = (f64, AirPoint, f64);
+
+/// The rate stages' sliding windows.
+pub(super) struct RateStage {
+    half_s: f64,
+    flight_level: SlidingLine<1>,
+    /// True airspeed, wind east, wind north.
+    speed: SlidingLine<3>,
+    roll: SlidingLine<1>,
+    pub dropped_good: Option<Dropped>,
+}
+
+impl RateStage {
+    pub fn new(smoothing_window_s: f64) -> Self {
+        let half_s = 0.5 * smoothing_window_s;
+        RateStage {
+            half_s,
+            flight_level: SlidingLine::new(half_s),
+            speed: SlidingLine::new(half_s),
+            roll: SlidingLine::new(half_s.min(ROLL_HALF_WINDOW_S)),
+            dropped_good: None,
+        }
+    }
+
+    /// Rate of climb at entry `i` (given, or from the smoothed flight-level slope by
+    /// Eq. 15) and its true airspeed (√(V_h² + (dh/dt)²) from a horizontal speed).
+    /// Every point within the window ahead has passed the spike test.
+    pub fn vertical<T>(&mut self, w: &Window<T>, i: u64, a: AirPoint) -> (f64, f64) {
+        let t = w.entry(i).t_order;
+        self.flight_level
+            .slide(t, w, w.next_spike, |e| e.usable().map(|b| [b.flight_level]));
+        let fl_rate = self.flight_level.slope(t, 0).unwrap_or_else(|| {
+            let (prev, next) = self.neighbours(w, i, w.next_spike, |_| true);
+            secant(t, a.flight_level, prev, next, |(_, b, _)| b.flight_level)
+        });
+        let isa = isa_temperature_k(a.flight_level);
+        let roc = match a.vertical {
+            Vertical::RateOfClimb(r) => r,
+            Vertical::PressureAltitudeRate(ft_min) => rate_of_climb_from_flight_level_rate(
+                ft_min / 6000.0,
+                a.air_temperature_k,
+                isa,
+                a.gravity_m_s2,
+            ),
+            Vertical::Derive => rate_of_climb_from_flight_level_rate(
+                fl_rate,
+                a.air_temperature_k,
+                isa,
+                a.gravity_m_s2,
+            ),
+        };
+        let tas = if a.horizontal {
+            a.speed_m_s.hypot(roc)
+        } else {
+            a.speed_m_s
+        };
+        (roc, tas)
+    }
+
+    /// Smoothed slopes of true airspeed and tail wind at entry `i`. Every point within
+    /// the window ahead has its true airspeed.
+    pub fn rates<T>(&mut self, w: &Window<T>, i: u64, a: AirPoint) -> Rates {
+        let e = w.entry(i);
+        let t = e.t_order;
+        let limit = if a.horizontal {
+            w.next_vertical
+        } else {
+            w.next_spike
+        };
+        fn with_tas<T>(e: &Entry<T>) -> Option<&AirPoint> {
+            e.usable().filter(|_| e.true_airspeed_m_s.is_finite())
+        }
+        self.speed.slide(t, w, limit, |e| {
+            with_tas(e).map(|b| [e.true_airspeed_m_s, b.wind_east_m_s, b.wind_north_m_s])
+        });
+        self.roll
+            .slide(t, w, limit, |e| with_tas(e).map(|_| [e.true_airspeed_m_s]));
+        let (prev, next) =
+            self.neighbours(w, i, w.next_vertical, |e| e.true_airspeed_m_s.is_finite());
+        let tas = e.true_airspeed_m_s;
+        let v_secant = || secant(t, tas, prev, next, |(_, _, v)| v);
+        let v_rate = self.speed.slope(t, 0).unwrap_or_else(v_secant);
+        let roll_acceleration_m_s2 = self.roll.slope(t, 0).unwrap_or_else(v_secant);
+        // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
+        // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
+        // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise
+        // thrust, in a rate-one turn with 43 m/s of wind), though a uniform wind exerts
+        // no force on a turning aircraft.
+        let tw_rate = match a.heading_deg {
+            Some(h) => {
+                let de = self.speed.slope(t, 1).unwrap_or_else(|| {
+                    secant(t, a.wind_east_m_s, prev, next, |(_, b, _)| b.wind_east_m_s)
+                });
+                let dn = self.speed.slope(t, 2).unwrap_or_else(|| {
+                    secant(t, a.wind_north_m_s, prev, next, |(_, b, _)| {
+                        b.wind_north_m_s
+                    })
+                });
+                de * h.to_radians().sin() + dn * h.to_radians().cos()
+            }
+            None => 0.0,
+        };
+        Rates {
+            rate_of_climb_m_s: e.rate_of_climb_m_s,
+            true_airspeed_m_s: tas,
+            true_airspeed_rate_m_s2: v_rate,
+            tailwind_rate_m_s2: tw_rate,
+            roll_acceleration_m_s2,
+        }
+    }
+
+    /// Whether entry `i`'s derivative can be taken now as far as the secant fallback
+    /// goes: its window (±`half_s`) holds another usable point with a value for `ok` (a
+    /// fit, no secant), or the first usable point after it with one is before `limit`
+    /// (through the stage it needs, its spike verdict final), or more than
+    /// `MAX_PENDING_POINTS` points wait after it (bounded memory: the secant is then
+    /// one-sided).
+    pub fn secant_ready<T>(
+        &self,
+        w: &Window<T>,
+        i: u64,
+        limit: u64,
+        ok: impl Fn(&Entry<T>) -> bool,
+    ) -> bool {
+        let idx = (i - w.base) as usize;
+        let t = w.queue[idx].t_order;
+        let half = self.half_s;
+        let usable = |e: &&Entry<T>| e.usable().is_some() && ok(e);
+        let in_window = |e: &&Entry<T>| (e.t_order - t).abs() <= half && e.t_order != t;
+        let before = w.queue.range(..idx).rev();
+        let fit = before
+            .take_while(|e| e.t_order >= t - half)
+            .filter(usable)
+            .any(|e| in_window(&e));
+        let lim = ((limit.max(i + 1) - w.base) as usize).min(w.queue.len());
+        fit || w.queue.range(idx + 1..lim).any(|e| usable(&e))
+            || limit.saturating_sub(i) > MAX_PENDING_POINTS as u64
+    }
+
+    /// The nearest usable neighbours of entry `i` with a value for `ok`, before it and
+    /// after it (before `limit`: through the stage it needs), for the secant fallback.
+    fn neighbours<T>(
+        &self,
+        w: &Window<T>,
+        i: u64,
+        limit: u64,
+        ok: impl Fn(&Entry<T>) -> bool,
+    ) -> (Option<Neighbour>, Option<Neighbour>) {
+        let idx = (i - w.base) as usize;
+        let pick = |e: &Entry<T>| {
+            e.usable()
+                .filter(|_| ok(e))
+                .map(|a| (e.t_order, *a, e.true_airspeed_m_s))
+        };
+        let prev = w.queue.range(..idx).rev().find_map(pick).or_else(|| {
+            self.dropped_good
+                .map(|d| (d.t_order, d.air, d.true_airspeed_m_s))
+        });
+        let lim = ((limit.max(i + 1) - w.base) as usize).min(w.queue.len());
+        let next = w.queue.range(idx + 1..lim).find_map(pick);
+        (prev, next)
+    }
+}
+
+/// Slope through the nearest neighbours when the window holds fewer than two points.
+fn secant(
+    t: f64,
+    x: f64,
+    prev: Option<Neighbour>,
+    next: Option<Neighbour>,
+    f: impl Fn(Neighbour) -> f64,
+) -> f64 {
+    match (prev, next) {
+        (Some(p), Some(n)) => (f(n) - f(p)) / (n.0 - p.0),
+        (Some(p), None) => (x - f(p)) / (t - p.0),
+        (None, Some(n)) => (f(n) - x) / (n.0 - t),
+        (None, None) => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::smoothing::LineFit;
+
+    /// The sliding sums give the slope of a fit recomputed over the window, to rounding,
+    /// over a long uneven series with a large time origin.
+    #[test]
+    fn sliding_sums_match_the_fit_recomputed_each_time() {
+        let times: Vec<f64> = (0..3000)
+            .map(|k| 1.7e9 + k as f64 + 0.3 * ((k * 7919) % 13) as f64 / 13.0)
+            .collect();
+        let x = |t: f64| 350.0 + 0.01 * (t - 1.7e9) + ((t * 3.1).sin() * 0.25).round();
+        for half in [0.0, 2.5, 15.0, 1800.0] {
+            let mut line = SlidingLine::<1>::new(half);
+            let mut next = 0;
+            let mut worst: f64 = 0.0;
+            for &c in &times {
+                while next < times.len() && times[next] - c <= half {
+                    line.items.push_back((times[next], [x(times[next])]));
+                    if line.origin_t.is_finite() {
+                        line.add(times[next], [x(times[next])], 1.0);
+                    }
+                    next += 1;
+                }
+                // Same steps as `slide` without a window of entries.
+                if !(line.origin_t.is_finite() && (c - line.origin_t).abs() <= half.max(1.0)) {
+                    while line.items.front().is_some_and(|p| c - p.0 > half) {
+                        line.items.pop_front();
+                    }
+                    line.rebase(c);
+                }
+                while let Some(&(t, v)) = line.items.front() {
+                    if c - t <= half {
+                        break;
+                    }
+                    line.items.pop_front();
+                    line.add(t, v, -1.0);
+                }
+                let mut fit = LineFit::default();
+                for &t in &times {
+                    if (t - c).abs() <= half {
+                        fit.add(t - c, x(t), 1.0);
+                    }
+                }
+                match (fit.slope(), line.slope(c, 0)) {
+                    (Some(a), Some(b)) => worst = worst.max((a - b).abs()),
+                    (None, None) => {}
+                    (a, b) => panic!("half {half} at {c}: {a:?} vs {b:?}"),
+                }
+            }
+            assert!(worst < 1e-9, "half {half}: {worst}");
+        }
+    }
+}
