@@ -374,6 +374,19 @@ enum PsmBadData
      * The point model refused the derived state (e.g. climb steeper than 30°).
      */
     PSM_BAD_DATA_MODEL_REJECTED = 14,
+    /**
+     * Part of an altitude burst: away from the last trusted altitude faster than any
+     * transport climbs or descends (any number of rows).
+     */
+    PSM_BAD_DATA_ALTITUDE_BURST = 15,
+    /**
+     * Above the type's (FL)MO by more than 2,000 ft.
+     */
+    PSM_BAD_DATA_ABOVE_CEILING = 16,
+    /**
+     * Airborne but far below any flight speed at that level.
+     */
+    PSM_BAD_DATA_BELOW_MINIMUM_SPEED = 17,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -1351,6 +1364,12 @@ typedef struct PsmFlightInput {
      * Ground track, degrees true.
      */
     const double *track_deg;
+    /**
+     * The source's on-ground flag: 1 on the ground, 0 not, any other value unknown.
+     * A row flagged on the ground burns no airborne fuel whatever its altitude and
+     * speed (ADS-B surface rows carry stale or garbage values).
+     */
+    const uint8_t *on_ground;
 } PsmFlightInput;
 
 /**
@@ -1550,7 +1569,7 @@ typedef struct PsmFlightSummary {
     /**
      * Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
      */
-    uint64_t bridged_by_reason[15];
+    uint64_t bridged_by_reason[18];
     /**
      * Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
      */
@@ -1560,6 +1579,60 @@ typedef struct PsmFlightSummary {
      */
     char warnings[512];
 } PsmFlightSummary;
+
+/**
+ * One flight of a record (a record is split at its ground stops; each flight starts
+ * at the initial mass given), filled by `psm_flight_run_flights`.
+ */
+typedef struct PsmRecordFlight {
+    /**
+     * 1, 2, … (the `flight` output column's value for its rows).
+     */
+    uint32_t flight;
+    /**
+     * Why it starts there (`PsmFlightStart`).
+     */
+    uint32_t start_reason;
+    /**
+     * Time of its first and last integrated row, s (the input's time base).
+     */
+    double start_time_s;
+    double end_time_s;
+    double duration_s;
+    double initial_mass_kg;
+    double final_mass_kg;
+    /**
+     * Initial minus final mass, kg; the phase fuels add up to it.
+     */
+    double trip_fuel_kg;
+    /**
+     * Section 8 fuel and time added for parts of the LTO cycle the flight lacks.
+     */
+    double lto_added_fuel_kg;
+    double lto_added_time_s;
+    /**
+     * Input rows of the flight, and how many of them were bridged, filtered,
+     * computed with the clean model, with Section 8, on the ground.
+     */
+    uint64_t points;
+    uint64_t points_bridged;
+    uint64_t points_filtered;
+    uint64_t points_computed;
+    uint64_t points_lto;
+    uint64_t points_ground;
+    /**
+     * Fuel by phase, kg, indexed by `PsmPhase`.
+     */
+    double phase_fuel_kg[7];
+    /**
+     * Time by phase, s, indexed by `PsmPhase`.
+     */
+    double phase_time_s[7];
+    /**
+     * Integrated rows by phase, indexed by `PsmPhase`.
+     */
+    uint64_t phase_points[7];
+} PsmRecordFlight;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1907,6 +1980,31 @@ PsmStatus psm_flight_run(const struct PsmAircraft *aircraft,
                          const struct PsmFlightInput *input,
                          const struct PsmFlightOutput *output,
                          struct PsmFlightSummary *summary);
+
+/**
+ * Like `psm_flight_run`, for a record that may hold several flights (an arrival, a
+ * ground stop and the next departure, as ADS-B records often do): `*summary` gets
+ * the totals over the flights (`trip_fuel_kg` their sum, `final_mass_kg` the last
+ * one's), `flight` (NULL: not wanted; else room for `count` values) each row's flight
+ * number, and `flights` the first `flights_capacity` flights' own summaries, each
+ * starting at `initial_mass_kg`; `*flight_count` is set to the number of flights
+ * (more than `flights_capacity`: the rest were not written). `flights` may be NULL
+ * with a capacity of 0 to ask for the count.
+ *
+ * # Safety
+ * As `psm_flight_run`; `flights` must have room for `flights_capacity` values.
+ */
+PsmStatus psm_flight_run_flights(const struct PsmAircraft *aircraft,
+                                 const struct PsmFlightOptions *options,
+                                 double initial_mass_kg,
+                                 size_t count,
+                                 const struct PsmFlightInput *input,
+                                 const struct PsmFlightOutput *output,
+                                 uint32_t *flight,
+                                 struct PsmFlightSummary *summary,
+                                 struct PsmRecordFlight *flights,
+                                 size_t flights_capacity,
+                                 size_t *flight_count);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::Command;
 
-const OUTPUT_COLUMNS: [&str; 14] = [
+const OUTPUT_COLUMNS: [&str; 15] = [
     "mach",
     "true_airspeed_m_s",
     "rate_of_climb_m_s",
@@ -17,6 +17,7 @@ const OUTPUT_COLUMNS: [&str; 14] = [
     "fuel_flow_kg_s",
     "mass_kg",
     "fuel_burned_kg",
+    "flight",
     "phase",
     "limits",
     "status",
@@ -140,7 +141,7 @@ fn output_csv_summary_json_and_plot() {
         String::from_utf8_lossy(&out.stderr)
     );
 
-    // Header: the input's own columns, then the 14 output columns.
+    // Header: the input's own columns, then the 15 output columns.
     let input_text = std::fs::read_to_string(fixture()).unwrap();
     let mut input = csv::Reader::from_reader(input_text.as_bytes());
     let in_header: Vec<String> = input.headers().unwrap().iter().map(String::from).collect();

@@ -97,24 +97,24 @@ fn every_input_cell_is_carried_through_verbatim() {
         .unwrap();
     let header = reader.byte_headers().unwrap().clone();
     assert_eq!(&header[1], b" flight_level ");
-    assert_eq!(header.len(), 4 + 14);
+    assert_eq!(header.len(), 4 + 15);
     let rows: Vec<csv::ByteRecord> = reader.byte_records().map(Result::unwrap).collect();
     assert_eq!(rows.len(), 80);
-    let status = |r: &csv::ByteRecord| String::from_utf8_lossy(&r[17]).into_owned();
+    let status = |r: &csv::ByteRecord| String::from_utf8_lossy(&r[18]).into_owned();
     // Spaces and a quoted comma survive; the model read " 350 " as FL 350.
     assert_eq!(&rows[0][1], b" 350 ");
     assert_eq!(&rows[0][3], b"a, b");
     assert!(status(&rows[0]).starts_with("ok"), "{}", status(&rows[0]));
     // The short row is padded, and says so.
-    assert_eq!(rows[40].len(), 18);
+    assert_eq!(rows[40].len(), 19);
     assert_eq!(&rows[40][3], b"");
     assert_eq!(status(&rows[40]), "ok|field_count=3 (header 4)");
     // The extra fields come after the status column.
-    assert_eq!(rows[41].len(), 20);
+    assert_eq!(rows[41].len(), 21);
     assert_eq!(&rows[41][3], b"x");
     assert_eq!(status(&rows[41]), "ok|field_count=6 (header 4)");
     assert_eq!(
-        (&rows[41][18], &rows[41][19]),
+        (&rows[41][19], &rows[41][20]),
         (&b"extra1"[..], &b"extra2"[..])
     );
     // Non-UTF-8 bytes are copied as they are; in a number they make it unreadable.

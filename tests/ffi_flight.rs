@@ -569,3 +569,109 @@ fn gap_and_spike_unchecked_bits_and_count_are_the_cores() {
     );
     free(h);
 }
+
+#[test]
+fn a_record_of_two_flights_is_reported_flight_by_flight() {
+    // The sample flight twice, an hour apart on the ground: two flights, each the
+    // sample's own numbers, the rows numbered 1 and 2, and the on-ground flag read.
+    let one = samples();
+    let end = one.last().unwrap().time_s;
+    let mut two = one.clone();
+    two.extend(one.iter().map(|x| Sample {
+        time_s: x.time_s + (end - one[0].time_s) + 3600.0,
+        ..*x
+    }));
+    let c = columns(&two);
+    let n = two.len();
+    let mut on_ground = vec![2u8; n];
+    on_ground[100] = 1; // taxi-out row flagged: ground anyway
+    let mut inp = input(&c);
+    inp.on_ground = on_ground.as_ptr();
+    let h = aircraft("A320");
+    let mut flight = vec![0u32; n];
+    let mut mass = vec![0.0; n];
+    let mut out = empty_output();
+    out.mass_kg = mass.as_mut_ptr();
+    let mut sum = empty_summary();
+    let mut flights: [PsmRecordFlight; 3] = unsafe { std::mem::zeroed() };
+    let mut count = 0usize;
+    let opts = psm_flight_options_default();
+    // SAFETY: columns of n values, room for n outputs and 3 flights.
+    let st = unsafe {
+        psm_flight_run_flights(
+            h,
+            &opts,
+            SAMPLE_INITIAL_MASS_KG,
+            n,
+            &inp,
+            &out,
+            flight.as_mut_ptr(),
+            &mut sum,
+            flights.as_mut_ptr(),
+            3,
+            &mut count,
+        )
+    };
+    assert_eq!(st, PsmStatus::PsmOk);
+    assert_eq!(count, 2);
+    let (_, core) = run_trajectory(
+        a320(),
+        SAMPLE_INITIAL_MASS_KG,
+        one.clone(),
+        TrajectoryOptions::default(),
+    )
+    .unwrap();
+    for (k, f) in flights[..2].iter().enumerate() {
+        assert_eq!(f.flight, k as u32 + 1);
+        assert!((f.trip_fuel_kg - core.trip_fuel_kg).abs() < 1e-6 * core.trip_fuel_kg);
+        assert_eq!(f.initial_mass_kg, SAMPLE_INITIAL_MASS_KG);
+        let phases: f64 = f.phase_fuel_kg.iter().sum();
+        assert!((phases - f.trip_fuel_kg).abs() < 1e-6);
+    }
+    assert_eq!(flights[1].start_reason, PsmFlightStart::GroundStop as u32);
+    assert!((sum.trip_fuel_kg - 2.0 * core.trip_fuel_kg).abs() < 1e-5 * core.trip_fuel_kg);
+    assert!(flight[..one.len()].iter().all(|f| *f == 1));
+    assert_eq!(flight[n - 1], 2);
+    // The count alone, with no room for flights.
+    let mut count = 0usize;
+    // SAFETY: as above, no flights wanted.
+    let st = unsafe {
+        psm_flight_run_flights(
+            h,
+            &opts,
+            SAMPLE_INITIAL_MASS_KG,
+            n,
+            &inp,
+            &empty_output(),
+            null_mut(),
+            &mut sum,
+            null_mut(),
+            0,
+            &mut count,
+        )
+    };
+    assert_eq!((st, count), (PsmStatus::PsmOk, 2));
+    // A capacity without room is a NULL-pointer error.
+    // SAFETY: as above.
+    let st = unsafe {
+        psm_flight_run_flights(
+            h,
+            &opts,
+            SAMPLE_INITIAL_MASS_KG,
+            n,
+            &inp,
+            &empty_output(),
+            null_mut(),
+            &mut sum,
+            null_mut(),
+            2,
+            &mut count,
+        )
+    };
+    assert_eq!(st, PsmStatus::PsmErrNullPointer);
+    free(h);
+}
+
+fn a320() -> &'static psmodel::Aircraft {
+    AircraftDatabase::embedded().get("A320").unwrap()
+}

@@ -9,7 +9,7 @@ mod trajectory_common;
 use psmodel::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use psmodel::trajectory::{
     run_trajectory, BadData, FlightProcessor, Phase, PointOutput, Sample, Speed, StatusKind,
-    Summary, TrajectoryOptions,
+    Summary, TrajectoryOptions, Vertical,
 };
 use psmodel::{evaluate, FlightState, ModelOptions};
 use trajectory_common::a320;
@@ -346,10 +346,13 @@ fn a_mass_that_would_go_below_the_floor_is_held_there() {
     // Two Section 8 points 40,000 s apart: the trapezoid would burn 78 t of a 70-t
     // aircraft. The mass stops at 0.3 MTOM, with a status and a warning.
     let a = a320();
-    let s = vec![
-        Sample::new(0.0, 10.0, Speed::TrueAirspeed(80.0)),
-        Sample::new(40_000.0, 10.2, Speed::TrueAirspeed(80.0)),
-    ];
+    // Climbing at 5 m/s (given): a long interval that starts low and level or
+    // descending would be a ground stop (no fuel, a new flight).
+    let climbing = |t: f64, fl: f64| Sample {
+        vertical: Vertical::RateOfClimb(5.0),
+        ..Sample::new(t, fl, Speed::TrueAirspeed(80.0))
+    };
+    let s = vec![climbing(0.0, 10.0), climbing(40_000.0, 10.2)];
     let (out, s) = run(s, 70_000.0, lto());
     let floor = 0.3 * a.mtom_kg;
     assert!(
@@ -373,8 +376,8 @@ fn a_mass_that_would_go_below_the_floor_is_held_there() {
         "{:?}",
         s.warnings
     );
-    // Level at the first point: no take-off is added before it.
-    assert_eq!(s.lto_added_fuel_kg, 0.0);
+    // Climbing at the first point: the take-off before it is added, within the mass.
+    assert!(s.lto_added_fuel_kg > 0.0 && s.lto_added_fuel_kg <= 70_000.0 - floor);
 }
 
 #[test]
@@ -484,7 +487,13 @@ fn spikes_in_a_climb_are_caught_one_by_one() {
     s[501].flight_level += 10.0;
     let (out, s) = run(s, 68_000.0, TrajectoryOptions::default());
     assert_eq!(s.points_bridged, 3, "{:?}", s.bridged_by_reason);
-    for i in [300, 500, 501] {
+    // The 30,000-ft jump within a second is garbage (`altitude_burst`); the 1,000-ft
+    // spikes are the spike test's.
+    assert_eq!(
+        out[300].status.kind,
+        StatusKind::Bridged(BadData::AltitudeBurst)
+    );
+    for i in [500, 501] {
         assert_eq!(
             out[i].status.kind,
             StatusKind::Bridged(BadData::SpikeAltitude),

@@ -144,11 +144,14 @@ fn each_record_is_two_flights_with_the_fuel_of_its_cleaned_pieces() {
                 after.iter().all(|m| *m == after[0]),
                 "{name}: fuel on the ground"
             );
-            assert_eq!(s.phases["ground"].fuel_kg, 0.0);
-            // Flight 2 starts at the departure with the initial mass again.
+            // Nothing on the ground but half of the touchdown's and the roll's first
+            // intervals.
+            assert!(s.phases["ground"].fuel_kg < 2.0, "{:?}", s.phases);
+            // Flight 2 starts at the departure with the initial mass again (less the
+            // interval from the last ground row).
             let two = out.iter().find(|o| o.flight == 2).unwrap();
             assert!(two.status.new_flight && two.phase != Phase::Ground);
-            assert_eq!(two.mass_kg, s.initial_mass_kg);
+            assert!(s.initial_mass_kg - two.mass_kg < 3.0, "{}", two.mass_kg);
             // Surface rows are ground rows, not bridged as flight.
             let no_altitude = s.ground_by_reason.get("ground_no_altitude").copied();
             let flagged = s.ground_by_reason.get("on_ground_flag").copied();
@@ -212,13 +215,16 @@ fn injected_garbage_gets_its_status_and_changes_nothing() {
     let (_, base) = run(&h, &r);
     let mut dirty = r.clone();
     let mut marked = Vec::new();
-    let mut at = 300;
+    let mut surface = Vec::new();
     for len in 1..=10 {
-        for k in 0..len {
-            dirty[at + k][alt] = if k % 2 == 0 { "35000.0" } else { "27000.0" }.into();
-            marked.push(at + k);
+        // In the descent (rows 0-600, the 10 minutes before the touchdown) and among
+        // the surface rows after it.
+        for (at, list) in [(20 + 55 * len, &mut marked), (700 + 60 * len, &mut surface)] {
+            for k in 0..len {
+                dirty[at + k][alt] = if k % 2 == 0 { "35000.0" } else { "27000.0" }.into();
+                list.push(at + k);
+            }
         }
-        at += 97;
     }
     let (out, s) = run(&h, &dirty);
     for &i in &marked {
@@ -229,7 +235,19 @@ fn injected_garbage_gets_its_status_and_changes_nothing() {
             out[i].status
         );
     }
-    assert_eq!(s.bridged_by_reason["altitude_burst"], marked.len() as u64);
+    // Among surface rows without an altitude the trusted one may be minutes old, so a
+    // burst can be within reach: such a row is still on the ground (a stale speed) or
+    // bridged, never flown.
+    for &i in &surface {
+        assert!(
+            matches!(
+                out[i].status.kind,
+                StatusKind::Ground | StatusKind::Bridged(_)
+            ),
+            "row {i}: {}",
+            out[i].status
+        );
+    }
     assert_eq!(s.flights.len(), 2);
     let off = (s.trip_fuel_kg - base.trip_fuel_kg) / base.trip_fuel_kg;
     assert!(

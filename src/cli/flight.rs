@@ -61,6 +61,10 @@ pub struct Args {
     /// Write the summary as JSON.
     #[arg(long, value_name = "FILE")]
     pub summary_json: Option<PathBuf>,
+    /// Read the column NAME as the recognised column ROLE (e.g. --column
+    /// alt=pressure_altitude_ft, --column gs=groundspeed_kt); repeatable.
+    #[arg(long = "column", value_name = "NAME=ROLE")]
+    pub columns: Vec<String>,
     /// Draw altitude, Mach, fuel flow, efficiency and mass against time (SVG).
     #[arg(long, value_name = "SVG")]
     pub plot: Option<PathBuf>,
@@ -72,7 +76,8 @@ pub struct Args {
 
 const COLUMNS_HELP: &str = "\
 Input columns (recognised by name, units in the names; others are carried through):
-  time:        time_s (s) | timestamp (ISO 8601, e.g. 2024-05-14T06:00:00Z, or Unix s)
+  time:        time_s (s) | timestamp (ISO 8601, e.g. 2024-05-14T06:00:00Z or
+               2021-10-07 13:45:04+00:00, or Unix s, or Unix ms from 1e11 on)
   altitude:    flight_level | pressure_altitude_ft | pressure_altitude_m
   speed:       mach | true_airspeed_m_s | true_airspeed_kt | calibrated_airspeed_kt |
                groundspeed_kt (needs track_deg; with the wind, Eq. 14)
@@ -81,18 +86,23 @@ Input columns (recognised by name, units in the names; others are carried throug
                Eq. 15) (default: derived from the altitude series);
                wind_speed_m_s + wind_direction_deg (from) | wind_u_m_s + wind_v_m_s;
                latitude_deg (local gravity, Eotvos); heading_deg; track_deg
+               on_ground (true/false, True/False, 1/0: ground rows burn no airborne fuel)
+  ADS-B export names (traffic, OpenSky, pyopensky): altitude (barometric ft),
+  groundspeed (kt), track, vertical_rate (ft/min), onground, heading, latitude,
+  longitude; geoaltitude is carried through. --column NAME=ROLE maps any other name.
   When a group has several columns, the first in the order above is used.
 Output columns (after the input columns):
   mach, true_airspeed_m_s, rate_of_climb_m_s, lift_coefficient, drag_coefficient,
   lift_to_drag, thrust_n, overall_efficiency (in service, Eq. 66), fuel_flow_kg_s,
-  mass_kg, fuel_burned_kg (cumulative), phase, limits, status
+  mass_kg, fuel_burned_kg (cumulative in the flight), flight (1, 2, ...: a record is
+  split at its ground stops), phase, limits, status
   Input cells are copied as they are. A row with fewer fields than the header is
   padded with empty cells, extra fields are kept after the status column; either way
   its status ends in |field_count=N (header M).
 See docs/flight.md for the statuses, the phases and the smoothing.";
 
 /// Output columns appended after the input columns.
-pub const OUTPUT_COLUMNS: [&str; 14] = [
+pub const OUTPUT_COLUMNS: [&str; 15] = [
     "mach",
     "true_airspeed_m_s",
     "rate_of_climb_m_s",
@@ -104,13 +114,14 @@ pub const OUTPUT_COLUMNS: [&str; 14] = [
     "fuel_flow_kg_s",
     "mass_kg",
     "fuel_burned_kg",
+    "flight",
     "phase",
     "limits",
     "status",
 ];
 
 /// The output values of one point, in `OUTPUT_COLUMNS` order.
-pub fn output_fields(o: &PointOutput) -> [String; 14] {
+pub fn output_fields(o: &PointOutput) -> [String; 15] {
     [
         csv_number(o.mach),
         csv_number(o.true_airspeed_m_s),
@@ -123,6 +134,7 @@ pub fn output_fields(o: &PointOutput) -> [String; 14] {
         csv_number(o.fuel_flow_kg_s),
         csv_number(o.mass_kg),
         csv_number(o.fuel_burned_kg),
+        o.flight.to_string(),
         o.phase.to_string(),
         o.limits.to_string(),
         o.status.to_string(),
@@ -199,11 +211,32 @@ pub fn run(args: &Args) -> Result<(), String> {
         .plot
         .as_ref()
         .map(|_| super::plot::ProfileSeries::default());
-    let summary = process(aircraft, initial_mass_kg, options, input, output, |o| {
-        if let Some(p) = plot.as_mut() {
-            p.push(o);
+    let mut roles = Vec::new();
+    for c in &args.columns {
+        match c.split_once('=') {
+            Some((name, role)) if !name.trim().is_empty() => {
+                roles.push((name.trim().to_string(), role.trim().to_string()))
+            }
+            _ => {
+                return Err(format!(
+                    "--column {c}: expected NAME=ROLE, e.g. alt=pressure_altitude_ft"
+                ))
+            }
         }
-    })?;
+    }
+    let summary = process(
+        aircraft,
+        initial_mass_kg,
+        options,
+        &roles,
+        input,
+        output,
+        |o| {
+            if let Some(p) = plot.as_mut() {
+                p.push(o);
+            }
+        },
+    )?;
     if let Some(p) = &args.summary_json {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
         std::fs::write(p, text + "\n").map_err(|e| format!("{}: {e}", p.display()))?;
@@ -236,6 +269,7 @@ pub fn process(
     aircraft: &psmodel::Aircraft,
     initial_mass_kg: f64,
     options: TrajectoryOptions,
+    roles: &[(String, String)],
     input: impl Read,
     output: Option<impl Write>,
     mut each: impl FnMut(&PointOutput),
@@ -250,7 +284,7 @@ pub fn process(
         .map(|h| String::from_utf8_lossy(h).into_owned())
         .collect();
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let map = ColumnMap::from_header(&refs).map_err(|e| e.to_string())?;
+    let map = ColumnMap::with_roles(&refs, roles).map_err(|e| e.to_string())?;
     for note in &map.notes {
         eprintln!("psmodel flight: {note}");
     }
@@ -284,7 +318,8 @@ pub fn process(
             }
             let mut fields = output_fields(&o);
             if record.len() != width {
-                fields[13].push_str(&format!("|field_count={} (header {width})", record.len()));
+                fields[OUTPUT_COLUMNS.len() - 1]
+                    .push_str(&format!("|field_count={} (header {width})", record.len()));
             }
             // Input cells as read (padded to the header's width), the results, then any
             // fields beyond the header's.
@@ -363,6 +398,7 @@ mod tests {
             a320,
             SAMPLE_INITIAL_MASS_KG,
             TrajectoryOptions::default(),
+            &[],
             SAMPLE_FLIGHT_CSV.as_bytes(),
             Some(ClosedAfter { room: 3000 }),
             |_| seen += 1,

@@ -5,7 +5,9 @@
 //! Within a column, NaN marks a missing or unreadable sample of a recorded trajectory:
 //! that row gets a bridged status (`PSM_FLIGHT_POINT_STATUS_BRIDGED` and its `PsmBadData`
 //! reason) and the integration spans it; nothing is silently dropped. Which columns
-//! exist is chosen by NULL / non-NULL, as in `psm_evaluate_batch`.
+//! exist is chosen by NULL / non-NULL, as in `psm_evaluate_batch`. A record with
+//! several flights (ground stops) is reported flight by flight by
+//! `psm_flight_run_flights`.
 
 use super::aircraft::{handle, PsmAircraft};
 use super::args::{array, flag, input, optional_array, optional_array_mut, output};
@@ -13,8 +15,8 @@ use super::point::PsmOptions;
 use super::status::{guard, guard_value, Failure, PsmStatus};
 use crate::performance::AirTemperature;
 use crate::trajectory::{
-    BadData, FlightProcessor, Phase, PointOutput, Sample, Speed, StatusKind, Summary,
-    TrajectoryOptions, Vertical, Wind,
+    BadData, FlightProcessor, FlightStart, FlightSummary, Phase, PointOutput, Sample, Speed,
+    StatusKind, Summary, TrajectoryOptions, Vertical, Wind,
 };
 use std::ffi::c_char;
 
@@ -83,6 +85,10 @@ pub struct PsmFlightInput {
     pub heading_deg: *const f64,
     /// Ground track, degrees true.
     pub track_deg: *const f64,
+    /// The source's on-ground flag: 1 on the ground, 0 not, any other value unknown.
+    /// A row flagged on the ground burns no airborne fuel whatever its altitude and
+    /// speed (ADS-B surface rows carry stale or garbage values).
+    pub on_ground: *const u8,
 }
 
 /// Output columns of `psm_flight_run`: each a pointer to room for `count` values, or
@@ -353,6 +359,7 @@ struct Columns {
     latitude_deg: Column,
     heading_deg: Column,
     track_deg: Column,
+    on_ground: Option<*const u8>,
 }
 
 /// The one non-NULL column of a group, or an error naming the group's columns.
@@ -453,7 +460,9 @@ impl Columns {
                 "input->groundspeed_m_s needs input->track_deg (Eq. 14)",
             ));
         }
+        let on_ground = (!i.on_ground.is_null()).then_some(i.on_ground);
         Ok(Columns {
+            on_ground,
             time_s,
             flight_level,
             speed: (speed.0, speed.1),
@@ -488,7 +497,14 @@ impl Columns {
             latitude_deg: self.latitude_deg.map(at),
             heading_deg: self.heading_deg.map(at),
             track_deg: self.track_deg.map(at),
-            on_ground: None,
+            // SAFETY: as above.
+            on_ground: self
+                .on_ground
+                .and_then(|p| match unsafe { p.add(i).read() } {
+                    0 => Some(false),
+                    1 => Some(true),
+                    _ => None,
+                }),
         }
     }
 }
@@ -629,17 +645,13 @@ fn summary(s: &Summary) -> PsmFlightSummary {
         warnings: [0; WARNINGS_CAPACITY],
     };
     for phase in Phase::ALL {
-        if let Some(t) = s.phases.get(phase.name()) {
-            let k = phase.index();
-            out.phase_fuel_kg[k] = t.fuel_kg;
-            out.phase_time_s[k] = t.time_s;
-            out.phase_points[k] = t.points;
-        }
+        let (k, t) = (phase.index(), s.phase_totals[phase.index()]);
+        out.phase_fuel_kg[k] = t.fuel_kg;
+        out.phase_time_s[k] = t.time_s;
+        out.phase_points[k] = t.points;
     }
     for b in BadData::ALL {
-        if let Some(n) = s.bridged_by_reason.get(b.name()) {
-            out.bridged_by_reason[bad_data_code(b) as usize] = *n;
-        }
+        out.bridged_by_reason[bad_data_code(b) as usize] = s.bridged_counts[b as usize];
     }
     let text = s.warnings.join("; ");
     let mut end = text.len().min(WARNINGS_CAPACITY - 1);
@@ -702,6 +714,171 @@ pub unsafe extern "C" fn psm_flight_run(
         }
         // SAFETY: checked non-NULL and aligned.
         unsafe { summary_out.write(self::summary(processor.summary())) };
+        Ok(())
+    })
+}
+
+/// Why a flight of a record starts where it does.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmFlightStart {
+    /// The first row of the record.
+    RecordStart = 0,
+    /// The departure after a ground stop (on the ground for 10 minutes after a
+    /// landing, or a gap of 10 minutes that starts on or near the ground).
+    GroundStop = 1,
+    /// After an interval longer than a day.
+    LongInterval = 2,
+}
+
+/// One flight of a record (a record is split at its ground stops; each flight starts
+/// at the initial mass given), filled by `psm_flight_run_flights`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct PsmRecordFlight {
+    /// 1, 2, … (the `flight` output column's value for its rows).
+    pub flight: u32,
+    /// Why it starts there (`PsmFlightStart`).
+    pub start_reason: u32,
+    /// Time of its first and last integrated row, s (the input's time base).
+    pub start_time_s: f64,
+    pub end_time_s: f64,
+    pub duration_s: f64,
+    pub initial_mass_kg: f64,
+    pub final_mass_kg: f64,
+    /// Initial minus final mass, kg; the phase fuels add up to it.
+    pub trip_fuel_kg: f64,
+    /// Section 8 fuel and time added for parts of the LTO cycle the flight lacks.
+    pub lto_added_fuel_kg: f64,
+    pub lto_added_time_s: f64,
+    /// Input rows of the flight, and how many of them were bridged, filtered,
+    /// computed with the clean model, with Section 8, on the ground.
+    pub points: u64,
+    pub points_bridged: u64,
+    pub points_filtered: u64,
+    pub points_computed: u64,
+    pub points_lto: u64,
+    pub points_ground: u64,
+    /// Fuel by phase, kg, indexed by `PsmPhase`.
+    pub phase_fuel_kg: [f64; 7],
+    /// Time by phase, s, indexed by `PsmPhase`.
+    pub phase_time_s: [f64; 7],
+    /// Integrated rows by phase, indexed by `PsmPhase`.
+    pub phase_points: [u64; 7],
+}
+
+fn record_flight(f: &FlightSummary) -> PsmRecordFlight {
+    let mut out = PsmRecordFlight {
+        flight: f.flight,
+        start_reason: match f.start_reason {
+            FlightStart::RecordStart => PsmFlightStart::RecordStart,
+            FlightStart::GroundStop => PsmFlightStart::GroundStop,
+            FlightStart::LongInterval => PsmFlightStart::LongInterval,
+        } as u32,
+        start_time_s: f.start_time_s,
+        end_time_s: f.end_time_s,
+        duration_s: f.duration_s,
+        initial_mass_kg: f.initial_mass_kg,
+        final_mass_kg: f.final_mass_kg,
+        trip_fuel_kg: f.trip_fuel_kg,
+        lto_added_fuel_kg: f.lto_added_fuel_kg,
+        lto_added_time_s: f.lto_added_time_s,
+        points: f.points,
+        points_bridged: f.points_bridged,
+        points_filtered: f.points_filtered,
+        points_computed: f.points_computed,
+        points_lto: f.points_lto,
+        points_ground: f.points_ground,
+        phase_fuel_kg: [0.0; PHASES],
+        phase_time_s: [0.0; PHASES],
+        phase_points: [0; PHASES],
+    };
+    for (k, t) in f.phase_totals.iter().enumerate() {
+        out.phase_fuel_kg[k] = t.fuel_kg;
+        out.phase_time_s[k] = t.time_s;
+        out.phase_points[k] = t.points;
+    }
+    out
+}
+
+/// Like `psm_flight_run`, for a record that may hold several flights (an arrival, a
+/// ground stop and the next departure, as ADS-B records often do): `*summary` gets
+/// the totals over the flights (`trip_fuel_kg` their sum, `final_mass_kg` the last
+/// one's), `flight` (NULL: not wanted; else room for `count` values) each row's flight
+/// number, and `flights` the first `flights_capacity` flights' own summaries, each
+/// starting at `initial_mass_kg`; `*flight_count` is set to the number of flights
+/// (more than `flights_capacity`: the rest were not written). `flights` may be NULL
+/// with a capacity of 0 to ask for the count.
+///
+/// # Safety
+/// As `psm_flight_run`; `flights` must have room for `flights_capacity` values.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn psm_flight_run_flights(
+    aircraft: *const PsmAircraft,
+    options: *const PsmFlightOptions,
+    initial_mass_kg: f64,
+    count: usize,
+    input: *const PsmFlightInput,
+    output: *const PsmFlightOutput,
+    flight: *mut u32,
+    summary: *mut PsmFlightSummary,
+    flights: *mut PsmRecordFlight,
+    flights_capacity: usize,
+    flight_count: *mut usize,
+) -> PsmStatus {
+    guard("psm_flight_run_flights", || {
+        // SAFETY: forwarded contract.
+        let a = unsafe { handle(aircraft) }?;
+        // SAFETY: forwarded contract.
+        let o = unsafe { self::input(options, "options") }?.core_options()?;
+        // SAFETY: forwarded contract.
+        let columns = Columns::new(unsafe { self::input(input, "input") }?, count)?;
+        // SAFETY: forwarded contract.
+        let outputs = Outputs::new(unsafe { self::input(output, "output") }?, count)?;
+        let flight_column = optional_array_mut(flight, count, "flight")?;
+        let flights_out = match (flights.is_null(), flights_capacity) {
+            (true, 0) => None,
+            (true, _) => return Err(Failure::null("flights")),
+            (false, _) if !flights.is_aligned() => {
+                return Err(Failure::argument("flights is misaligned"))
+            }
+            (false, _) => Some(flights),
+        };
+        let count_out = super::args::output(flight_count, "flight_count")?;
+        let summary_out = output_ptr(summary)?;
+        let mut processor = FlightProcessor::new(a, initial_mass_kg, o)?;
+        let write = |p: &PointOutput, row: usize| {
+            // SAFETY: row < count (tags are input rows).
+            unsafe { outputs.write(row, p) };
+            if let Some(f) = flight_column {
+                // SAFETY: room for `count` values.
+                unsafe { f.add(row).write(p.flight) };
+            }
+        };
+        for i in 0..count {
+            // SAFETY: i < count.
+            processor.push(unsafe { columns.sample(i) }, i);
+            while let Some((p, row)) = processor.next_output() {
+                write(&p, row);
+            }
+        }
+        processor.finish();
+        while let Some((p, row)) = processor.next_output() {
+            write(&p, row);
+        }
+        let s = processor.summary();
+        if let Some(dst) = flights_out {
+            for (k, f) in s.flights.iter().take(flights_capacity).enumerate() {
+                // SAFETY: k < flights_capacity.
+                unsafe { dst.add(k).write(record_flight(f)) };
+            }
+        }
+        // SAFETY: checked non-NULL and aligned.
+        unsafe {
+            count_out.write(s.flights.len());
+            summary_out.write(self::summary(s));
+        }
         Ok(())
     })
 }

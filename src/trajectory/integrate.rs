@@ -477,7 +477,14 @@ impl<'a, T> Integrator<'a, T> {
             };
             self.flush_pending(None);
             self.close_flight();
-            self.start_flight(start);
+            // After a ground stop with data up to the departure, the interval from the
+            // last ground row to the departure belongs to the new flight, from its
+            // initial mass (as for a record that starts with the taxi).
+            let keep = (!beyond_flight && !stop_interval)
+                .then_some(self.anchor)
+                .flatten()
+                .filter(|an| an.phase == Phase::Ground);
+            self.start_flight(start, keep);
             tracker = PhaseTracker::default();
             phase = classify(&mut tracker);
         }
@@ -692,7 +699,8 @@ impl<'a, T> Integrator<'a, T> {
                 self.flight.stopped = true;
             }
         } else {
-            if starts_departure {
+            if starts_departure && self.anchor.is_some_and(|an| an.phase == Phase::Ground) {
+                // A lift-off (or the start of the roll) from the ground: the field.
                 self.field_level = Some(a.flight_level);
             }
             self.flight.airborne = true;
@@ -857,16 +865,25 @@ impl<'a, T> Integrator<'a, T> {
         }
     }
 
-    fn start_flight(&mut self, start: FlightStart) {
+    /// Starts the next flight; `keep`: the last ground row, the start of its first
+    /// interval (at the initial mass).
+    fn start_flight(&mut self, start: FlightStart, keep: Option<Anchor>) {
         self.flight = Flight {
             number: self.flight.number + 1,
             start,
             ..Flight::default()
         };
-        self.anchor = None;
+        self.anchor = keep.map(|an| Anchor {
+            state: FlightState {
+                mass_kg: self.initial_mass_kg,
+                ..an.state
+            },
+            ..an
+        });
+        self.flight.totals.first_time_s = keep.map(|an| an.time_s);
         self.tracker = PhaseTracker::default();
         self.departure_start_s = None;
-        self.last_phase = None;
+        self.last_phase = keep.map(|an| an.phase);
         self.frozen_speed = f64::NAN;
     }
 
@@ -952,6 +969,9 @@ impl<'a, T> Integrator<'a, T> {
         s.cruise_mean_fuel_flow_kg_s = f;
         s.bridged_by_reason = reason_map(&self.bridged);
         s.ground_by_reason = ground_map(&self.ground);
+        s.phase_totals = self.all.phases;
+        s.bridged_counts = self.bridged;
+        s.ground_counts = self.ground;
         if s.points > 0 && s.points_bridged * 2 > s.points {
             s.warnings.push(format!(
                 "{} of {} points were bridged: check the column units (see the status column)",

@@ -124,6 +124,15 @@ pub struct Summary {
     pub lto_added_time_s: f64,
     /// Plain-language warnings (e.g. most points bridged: check the units).
     pub warnings: Vec<String>,
+    /// The phases, bridged reasons and ground reasons indexed by their enums
+    /// (`Phase::index`, `BadData as usize`, `GroundReason as usize`): the maps above
+    /// are these, written out by name.
+    #[serde(skip)]
+    pub phase_totals: [PhaseTotals; 7],
+    #[serde(skip)]
+    pub bridged_counts: [u64; BadData::ALL.len()],
+    #[serde(skip)]
+    pub ground_counts: [u64; GroundReason::ALL.len()],
     /// The flights of the record, in order (one for a record without a ground stop).
     /// The fields above are totals over them: `trip_fuel_kg`, `duration_s`, the phases
     /// and the counts are sums, `final_mass_kg` is the last flight's.
