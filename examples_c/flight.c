@@ -3,7 +3,8 @@
  * (data/sample_flight.csv: ISO 8601 time, pressure altitude in feet, Mach, static air
  * temperature, wind, latitude, heading, track; 1 Hz, 1 h 51 min) read here in C,
  * converted to the API's units and processed by psm_flight_run, with and without the
- * Section 8 LTO fuel flows below FL 30.
+ * Section 8 LTO fuel flows below FL 30; then the sample twice in one record (a
+ * ground stop between) through psm_flight_run_flights, flight by flight.
  *
  * Usage: flight SAMPLE_FLIGHT_CSV
  */
@@ -241,6 +242,74 @@ int main(int argc, char **argv) {
     CHECK(status[n / 2] == PSM_FLIGHT_POINT_STATUS_BRIDGED, "%u", (unsigned)status[n / 2]);
     CHECK(s.bridged_by_reason[PSM_BAD_DATA_INVALID_SPEED] >= 1, "%llu",
           (unsigned long long)s.bridged_by_reason[PSM_BAD_DATA_INVALID_SPEED]);
+
+    /* The sample flown twice, an hour apart on the ground, with the on-ground flag of
+       the second copy's first taxi rows set: psm_flight_run_flights reports two
+       flights, each from the initial mass, each with the single flight's trip fuel. */
+    {
+        size_t n2 = 2 * n;
+        double *cols[NCOLS];
+        double *fl2 = malloc(n2 * sizeof *fl2);
+        uint32_t *flight = malloc(n2 * sizeof *flight);
+        uint8_t *on_ground = malloc(n2);
+        int ok = fl2 && flight && on_ground;
+        for (int c = 0; c < NCOLS; c++) {
+            cols[c] = malloc(n2 * sizeof *cols[c]);
+            ok = ok && cols[c];
+        }
+        if (!ok) {
+            return 1;
+        }
+        double shift = t.col[COL_TIME][n - 1] - t.col[COL_TIME][0] + 3600.0;
+        for (size_t i = 0; i < n2; i++) {
+            size_t k = i % n;
+            for (int c = 0; c < NCOLS; c++) {
+                cols[c][i] = t.col[c][k] + (c == COL_TIME && i >= n ? shift : 0.0);
+            }
+            fl2[i] = fl[k];
+            on_ground[i] = (i >= n && k < 60) ? 1 : 2; /* 2: unknown */
+        }
+        PsmFlightInput in2 = in;
+        in2.time_s = cols[COL_TIME];
+        in2.flight_level = fl2;
+        in2.mach = cols[COL_MACH];
+        in2.air_temperature_k = cols[COL_TEMP];
+        in2.wind_speed_m_s = cols[COL_WIND];
+        in2.wind_from_deg = cols[COL_WIND_DIR];
+        in2.latitude_deg = cols[COL_LAT];
+        in2.heading_deg = cols[COL_HEADING];
+        in2.track_deg = cols[COL_TRACK];
+        in2.on_ground = on_ground;
+        PsmFlightOutput none = {0};
+        PsmFlightSummary one, total;
+        PsmRecordFlight flights[4];
+        size_t count = 0;
+        CHECK_OK(psm_flight_run(a320, &options, initial_mass_kg, n, &in, &none, &one));
+        CHECK_OK(psm_flight_run_flights(a320, &options, initial_mass_kg, n2, &in2, &none,
+                                        flight, &total, flights, 4, &count));
+        printf("the sample twice, an hour apart: %zu flights, trip fuel %.1f + %.1f kg\n", count,
+               count > 0 ? flights[0].trip_fuel_kg : 0.0,
+               count > 1 ? flights[1].trip_fuel_kg : 0.0);
+        CHECK(count == 2, "%zu flights", count);
+        for (size_t f = 0; f < count && f < 4; f++) {
+            CHECK(flights[f].flight == f + 1, "%u", (unsigned)flights[f].flight);
+            CHECK(flights[f].initial_mass_kg == initial_mass_kg, "%g", flights[f].initial_mass_kg);
+            CHECK(fabs(flights[f].trip_fuel_kg - one.trip_fuel_kg) < 1e-6 * one.trip_fuel_kg,
+                  "flight %zu: %g vs %g", f + 1, flights[f].trip_fuel_kg, one.trip_fuel_kg);
+        }
+        CHECK(count < 2 || flights[1].start_reason == PSM_FLIGHT_START_GROUND_STOP, "%u",
+              (unsigned)flights[1].start_reason);
+        CHECK(fabs(total.trip_fuel_kg - 2.0 * one.trip_fuel_kg) < 1e-5 * one.trip_fuel_kg, "%g",
+              total.trip_fuel_kg);
+        CHECK(flight[0] == 1 && flight[n2 - 1] == 2, "%u %u", (unsigned)flight[0],
+              (unsigned)flight[n2 - 1]);
+        for (int c = 0; c < NCOLS; c++) {
+            free(cols[c]);
+        }
+        free(fl2);
+        free(flight);
+        free(on_ground);
+    }
 
     for (int c = 0; c < NCOLS; c++) {
         free(t.col[c]);

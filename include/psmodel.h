@@ -442,6 +442,36 @@ typedef uint32_t PsmPhase;
 #endif // __cplusplus
 
 /**
+ * Why a flight of a record starts where it does.
+ */
+enum PsmFlightStart
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * The first row of the record.
+     */
+    PSM_FLIGHT_START_RECORD_START = 0,
+    /**
+     * The departure after a ground stop (on the ground for 10 minutes after a
+     * landing, or a gap of 10 minutes that starts on or near the ground).
+     */
+    PSM_FLIGHT_START_GROUND_STOP = 1,
+    /**
+     * After an interval longer than a day.
+     */
+    PSM_FLIGHT_START_LONG_INTERVAL = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmFlightStart PsmFlightStart;
+#else
+typedef uint32_t PsmFlightStart;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An aircraft ready for evaluation (one row of Tables 1 and 2 plus the quantities
  * derived from it). Opaque; create it with `psm_aircraft_new` or
  * `psm_aircraft_from_csv`, release it with `psm_aircraft_free`.

@@ -11,7 +11,6 @@ use psmodel::trajectory::{
     TrajectoryOptions,
 };
 use psmodel::AircraftDatabase;
-use std::io::Read;
 
 const RECORDS: [&str; 3] = [
     "ezy_orly_turnaround.csv.gz",
@@ -22,13 +21,12 @@ const RECORDS: [&str; 3] = [
 /// The CSV text of an excerpt (gzip, decompressed by the system's gzip).
 fn record(name: &str) -> String {
     let path = format!("{}/tests/data/adsb/{name}", env!("CARGO_MANIFEST_DIR"));
-    let child = std::process::Command::new("gzip")
+    let out = std::process::Command::new("gzip")
         .args(["-dc", &path])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
+        .output()
         .expect("gzip");
-    let mut text = String::new();
-    child.stdout.unwrap().read_to_string(&mut text).unwrap();
+    assert!(out.status.success(), "gzip -dc {path}");
+    let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.len() > 100_000, "{name}: {} bytes", text.len());
     text
 }

@@ -72,8 +72,8 @@ impl<const K: usize> SlidingLine<K> {
         self.s0 += sign;
         self.s1 += sign * u;
         self.s2 += sign * u * u;
-        for k in 0..K {
-            let y = x[k] - self.origin_x[k];
+        for (k, xk) in x.iter().enumerate() {
+            let y = xk - self.origin_x[k];
             self.sx[k] += sign * y;
             self.stx[k] += sign * u * y;
         }
