@@ -4,6 +4,7 @@
 //! file; a user's CSV with the same columns can be loaded instead. Every value is
 //! range-checked on load, and an error names the row, the column and the value.
 
+use crate::csv_rows::CsvRows;
 use crate::constants::{GAMMA, G_ISA_M_S2, P_TP_ISA_PA};
 use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
@@ -321,63 +322,7 @@ impl AircraftDatabase {
 
     /// Parses a CSV text with the columns of `COLUMNS` ('#' lines are comments).
     pub fn from_csv_str(text: &str) -> Result<AircraftDatabase, ModelError> {
-        let mut reader = csv::ReaderBuilder::new()
-            .comment(Some(b'#'))
-            .trim(csv::Trim::All)
-            .from_reader(text.as_bytes());
-        let headers = reader
-            .headers()
-            .map_err(|e| ModelError::Database {
-                row: 0,
-                column: String::new(),
-                value: String::new(),
-                reason: format!("unreadable header: {e}"),
-            })?
-            .clone();
-        for column in COLUMNS {
-            if !headers.iter().any(|h| h == column) {
-                return Err(ModelError::Database {
-                    row: 0,
-                    column: column.to_string(),
-                    value: String::new(),
-                    reason: "missing column in the header".into(),
-                });
-            }
-        }
-        let mut aircraft: Vec<Aircraft> = Vec::new();
-        for (i, result) in reader.records().enumerate() {
-            let row = i + 1;
-            let record = result.map_err(|e| ModelError::Database {
-                row,
-                column: String::new(),
-                value: String::new(),
-                reason: format!("unreadable row: {e}"),
-            })?;
-            let parsed: AircraftRecord = record
-                .deserialize(Some(&headers))
-                .map_err(|e| describe_field_error(&e, &record, &headers, row))?;
-            if aircraft
-                .iter()
-                .any(|a| a.record.icao.eq_ignore_ascii_case(&parsed.icao))
-            {
-                return Err(ModelError::Database {
-                    row,
-                    column: "icao".into(),
-                    value: parsed.icao.clone(),
-                    reason: "duplicate aircraft type".into(),
-                });
-            }
-            aircraft.push(Aircraft::from_record(parsed, row)?);
-        }
-        if aircraft.is_empty() {
-            return Err(ModelError::Database {
-                row: 0,
-                column: String::new(),
-                value: String::new(),
-                reason: "no aircraft rows".into(),
-            });
-        }
-        Ok(AircraftDatabase { aircraft })
+        Self::parse(text, None)
     }
 
     /// Reads and parses a CSV file.
@@ -397,17 +342,79 @@ impl AircraftDatabase {
             &mut bytes,
         )
         .map_err(io)?;
-        let bad = |reason: &str| ModelError::Database {
-            row: 0,
-            column: String::new(),
-            value: path.display().to_string(),
-            reason: reason.to_string(),
+        let source = path.display().to_string();
+        let bad = |reason: String| ModelError::DatabaseFile {
+            source: Some(source.clone()),
+            reason,
         };
         if bytes.len() as u64 > MAX_CSV_BYTES {
-            return Err(bad("file larger than 16 MiB: not an aircraft database"));
+            return Err(bad(format!(
+                "the file is larger than {} MiB: not an aircraft database",
+                MAX_CSV_BYTES >> 20
+            )));
         }
-        let text = String::from_utf8(bytes).map_err(|_| bad("file is not UTF-8 text"))?;
-        Self::from_csv_str(&text)
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
+            bad(format!("the file is not UTF-8 text (line {line}, byte {at})"))
+        })?;
+        Self::parse(&text, Some(&source))
+    }
+
+    /// Parses `text`; `source` (the file, if any) is named in file-level errors.
+    fn parse(text: &str, source: Option<&str>) -> Result<AircraftDatabase, ModelError> {
+        let bad = |reason: String| ModelError::DatabaseFile {
+            source: source.map(str::to_string),
+            reason,
+        };
+        let mut reader = CsvRows::new(text.as_bytes())
+            .comment(Some(b'#'))
+            .trim(true);
+        let unreadable = |e: std::io::Error| bad(format!("unreadable: {e}"));
+        let mut headers = csv::StringRecord::new();
+        match reader.next_text_row(&mut headers).map_err(unreadable)? {
+            None => return Err(bad("it is empty: no header row and no aircraft rows".into())),
+            Some(Err(e)) => return Err(bad(format!("unreadable header: {e}"))),
+            Some(Ok(_)) => {}
+        }
+        if let Some(missing) = COLUMNS.iter().find(|c| !headers.iter().any(|h| h == **c)) {
+            return Err(bad(format!("the header has no column '{missing}'")));
+        }
+        let mut aircraft: Vec<Aircraft> = Vec::new();
+        let mut record = csv::StringRecord::new();
+        let mut row = 0;
+        while let Some(read) = reader.next_text_row(&mut record).map_err(unreadable)? {
+            row += 1;
+            let span = read.map_err(|e| bad(format!("row {row} is unreadable: {e}")))?;
+            if record.len() != headers.len() {
+                let hint = span.quote_warning().map_or(String::new(), |w| format!(" ({w})"));
+                return Err(bad(format!(
+                    "row {row} ({}) has {} fields, the header has {}{hint}",
+                    span.describe(),
+                    record.len(),
+                    headers.len()
+                )));
+            }
+            let parsed: AircraftRecord = record
+                .deserialize(Some(&headers))
+                .map_err(|e| describe_field_error(&e, &record, &headers, row))?;
+            if aircraft
+                .iter()
+                .any(|a| a.record.icao.eq_ignore_ascii_case(&parsed.icao))
+            {
+                return Err(ModelError::Database {
+                    row,
+                    column: "icao".into(),
+                    value: parsed.icao.clone(),
+                    reason: "duplicate aircraft type".into(),
+                });
+            }
+            aircraft.push(Aircraft::from_record(parsed, row)?);
+        }
+        if aircraft.is_empty() {
+            return Err(bad("it has a header but no aircraft rows".into()));
+        }
+        Ok(AircraftDatabase { aircraft })
     }
 
     /// The aircraft with this ICAO code (case-insensitive), or an error with suggestions.
@@ -555,7 +562,7 @@ mod tests {
         let e = AircraftDatabase::from_csv_str(&text)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("psi_6") && e.contains("missing"), "{e}");
+        assert_eq!(e, "aircraft CSV text: the header has no column 'psi_6'");
         // Not a number.
         let text = format!("{}\n{}\n", header(), A320_ROW.replace(",8.40,", ",eight,"));
         let e = AircraftDatabase::from_csv_str(&text)
@@ -601,6 +608,55 @@ mod tests {
         assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
         let e = AircraftDatabase::from_csv_path("/nonexistent/x.csv").unwrap_err();
         assert!(matches!(e, ModelError::Io { .. }));
+    }
+
+    #[test]
+    fn file_level_errors_name_the_file_and_the_problem_not_a_cell() {
+        let dir = std::env::temp_dir().join(format!("psm_db_errors_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let load = |name: &str, bytes: &[u8]| {
+            let path = dir.join(name);
+            std::fs::write(&path, bytes).unwrap();
+            let e = AircraftDatabase::from_csv_path(&path).unwrap_err();
+            assert!(matches!(e, ModelError::DatabaseFile { .. }), "{e:?}");
+            let text = e.to_string();
+            let prefix = format!("aircraft file '{}': ", path.display());
+            assert!(text.starts_with(&prefix), "{text}");
+            assert!(!text.contains("row 0") && !text.contains("column ''"), "{text}");
+            text[prefix.len()..].to_string()
+        };
+        let row = format!("{}\n{}\n", header(), A320_ROW);
+        let mut latin1 = row.clone().into_bytes();
+        latin1.extend(b"# caf\xe9\n");
+        assert_eq!(
+            load("latin1.csv", &latin1),
+            format!("the file is not UTF-8 text (line 3, byte {})", row.len() + 5)
+        );
+        assert_eq!(
+            load("empty.csv", b""),
+            "it is empty: no header row and no aircraft rows"
+        );
+        assert_eq!(
+            load("header.csv", header().as_bytes()),
+            "it has a header but no aircraft rows"
+        );
+        // A stray quote on line 3 merges the rows after it: the error says where.
+        let mut text = format!("{}\n{}\n\"{}\n", header(), A320_ROW, A320_ROW);
+        for _ in 0..5 {
+            text.push_str(A320_ROW);
+            text.push('\n');
+        }
+        let e = load("quote.csv", text.as_bytes());
+        assert!(
+            e.starts_with("row 2 (lines 3 to 8) has 1 fields, the header has 28")
+                && e.contains("a quoted field opened on line 3"),
+            "{e}"
+        );
+        // A cell beyond 1 MiB is a row error, not memory for it.
+        let huge = format!("{}\n{},{}\n", header(), "A".repeat(2 << 20), &A320_ROW[5..]);
+        let e = load("huge.csv", huge.as_bytes());
+        assert!(e.starts_with("row 1 is unreadable: the row on line 2 is"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

@@ -26,6 +26,13 @@ pub enum ModelError {
         value: String,
         reason: String,
     },
+    /// An aircraft CSV as a whole is unusable (not one cell of it): too large, not
+    /// UTF-8 text, no header, no rows, or a row that cannot be split into its cells.
+    /// `source` is the file's path (`None` for CSV text given directly).
+    DatabaseFile {
+        source: Option<String>,
+        reason: String,
+    },
     /// A file could not be read.
     Io { path: String, message: String },
     /// An iterative solution did not converge (reported, never hidden).
@@ -93,6 +100,10 @@ impl fmt::Display for ModelError {
                 f,
                 "aircraft data row {row}, column '{column}', value '{value}': {reason}"
             ),
+            ModelError::DatabaseFile { source, reason } => match source {
+                Some(path) => write!(f, "aircraft file '{path}': {reason}"),
+                None => write!(f, "aircraft CSV text: {reason}"),
+            },
             ModelError::Io { path, message } => write!(f, "{path}: {message}"),
             ModelError::NoSolution { what } => write!(f, "no solution found for {what}"),
         }

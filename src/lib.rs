@@ -19,6 +19,7 @@ pub mod aircraft;
 pub mod atmosphere;
 pub mod batch;
 pub mod constants;
+pub mod csv_rows;
 pub mod engine;
 pub mod error;
 pub mod flags;

@@ -116,7 +116,7 @@ pub fn status_of(error: &ModelError) -> PsmStatus {
     match error {
         ModelError::InvalidInput { .. } => PsmStatus::PsmErrOutOfRange,
         ModelError::UnknownAircraft { .. } => PsmStatus::PsmErrUnknownAircraft,
-        ModelError::Database { .. } => PsmStatus::PsmErrBadData,
+        ModelError::Database { .. } | ModelError::DatabaseFile { .. } => PsmStatus::PsmErrBadData,
         ModelError::Io { .. } => PsmStatus::PsmErrIo,
         ModelError::NoSolution { .. } => PsmStatus::PsmErrNoSolution,
     }

@@ -5,6 +5,7 @@
 //! `status`.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use psmodel::csv_rows::{cell_number, CsvRows};
 use psmodel::{evaluate, AirTemperature, AircraftDatabase, FlightState, ModelOptions, PointResult};
 use std::io::{Read, Write};
 use std::path::PathBuf;
@@ -72,14 +73,22 @@ pub fn process(
     input: impl Read,
     output: impl Write,
 ) -> Result<(usize, usize), String> {
-    let mut reader = csv::ReaderBuilder::new()
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(input);
-    let headers = reader
-        .headers()
-        .map_err(|e| format!("input header: {e}"))?
-        .clone();
+    // Bounded rows: a huge or stray-quoted row is a row error or a warning, never an
+    // abort or memory grown to the longest row.
+    let mut reader = CsvRows::new(std::io::BufReader::new(input)).trim(true);
+    let read_error = |e: std::io::Error| format!("reading the input: {e}");
+    let mut headers = csv::StringRecord::new();
+    match reader.next_text_row(&mut headers).map_err(read_error)? {
+        None => {
+            return Err(format!(
+                "the input is empty: it has no header row (the first row names the \
+                 columns; required: {})",
+                REQUIRED.join(", ")
+            ))
+        }
+        Some(Err(e)) => return Err(format!("input header: {e}")),
+        Some(Ok(_)) => {}
+    }
     for name in REQUIRED {
         if !headers.iter().any(|h| h == name) {
             return Err(format!("input is missing the required column '{name}'"));
@@ -104,8 +113,13 @@ pub fn process(
         .map_err(|e| e.to_string())?;
     let (mut rows, mut ok) = (0, 0);
     let width = headers.len();
-    for record in reader.records() {
+    let mut record = csv::StringRecord::new();
+    while let Some(read) = reader.next_text_row(&mut record).map_err(read_error)? {
         rows += 1;
+        if let Some(warning) = read.as_ref().ok().and_then(|span| span.quote_warning()) {
+            eprintln!("psmodel batch: warning: row {rows}: {warning}");
+        }
+        let record = read.map(|_| &record);
         let (fields, outcome): (Vec<String>, Result<PointResult, String>) = match record {
             Ok(r) => {
                 let mut fields: Vec<String> = r.iter().map(str::to_string).collect();
@@ -123,10 +137,7 @@ pub fn process(
                 fields.resize(width, String::new());
                 (fields, outcome)
             }
-            Err(e) => (
-                vec![String::new(); width],
-                Err(format!("unreadable row: {e}")),
-            ),
+            Err(e) => (vec![String::new(); width], Err(e.to_string())),
         };
         let mut out = fields;
         match outcome {
@@ -173,16 +184,12 @@ impl Columns {
             if s.is_empty() {
                 return Err(format!("{name} is empty"));
             }
-            s.parse::<f64>()
-                .map_err(|_| format!("{name} = '{s}' is not a number"))
+            cell_number(name, s)
         };
         let optional = |i: Option<usize>, name: &str| -> Result<Option<f64>, String> {
             match i.and_then(|i| r.get(i)).unwrap_or("") {
                 "" => Ok(None),
-                s => s
-                    .parse::<f64>()
-                    .map(Some)
-                    .map_err(|_| format!("{name} = '{s}' is not a number")),
+                s => cell_number(name, s).map(Some),
             }
         };
         let code = r.get(self.aircraft).unwrap_or("").to_string();
