@@ -417,7 +417,8 @@ impl AircraftDatabase {
         Ok(AircraftDatabase { aircraft })
     }
 
-    /// The aircraft with this ICAO code (case-insensitive), or an error with suggestions.
+    /// The aircraft with this ICAO code (case-insensitive), or an error with suggestions
+    /// (none for an empty code).
     pub fn get(&self, code: &str) -> Result<&Aircraft, ModelError> {
         let wanted = code.trim();
         self.aircraft
@@ -425,19 +426,29 @@ impl AircraftDatabase {
             .find(|a| a.record.icao.eq_ignore_ascii_case(wanted))
             .ok_or_else(|| ModelError::UnknownAircraft {
                 code: code.to_string(),
-                suggestions: self.suggest(wanted),
+                suggestions: if wanted.is_empty() {
+                    Vec::new()
+                } else {
+                    self.suggest(wanted)
+                },
             })
     }
 
-    /// The three known codes nearest to `code` (edit distance, then alphabetical).
+    /// The three known codes nearest to `code` (edit distance, then alphabetical). Only
+    /// the first [`SUGGESTION_CHARS`] characters of `code` are compared, so that the
+    /// work is bounded however long the code is.
     pub fn suggest(&self, code: &str) -> Vec<String> {
-        let wanted = code.to_ascii_uppercase();
+        let wanted: Vec<char> = code
+            .chars()
+            .take(SUGGESTION_CHARS)
+            .map(|c| c.to_ascii_uppercase())
+            .collect();
         let mut scored: Vec<(usize, &str)> = self
             .aircraft
             .iter()
             .map(|a| {
                 let icao = a.record.icao.as_str();
-                (edit_distance(&wanted, &icao.to_ascii_uppercase()), icao)
+                (edit_distance(&wanted, icao), icao)
             })
             .collect();
         scored.sort();
@@ -496,17 +507,23 @@ fn describe_field_error(
     }
 }
 
-/// Levenshtein distance between two short ASCII strings.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
+/// Characters of an unknown code compared for suggestions: twice the longest code a
+/// database may hold (8), so that a near miss is still found.
+pub const SUGGESTION_CHARS: usize = 16;
+
+/// Levenshtein distance between `a` (upper case) and a known code `b` (compared in upper
+/// case); O(len(a) · len(b)) with two rows of memory.
+fn edit_distance(a: &[char], b: &str) -> usize {
+    let b: Vec<char> = b.chars().map(|c| c.to_ascii_uppercase()).collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
+    let mut cur = vec![0; b.len() + 1];
+    for (i, &ca) in a.iter().enumerate() {
+        cur[0] = i + 1;
         for (j, &cb) in b.iter().enumerate() {
             let cost = usize::from(ca != cb);
             cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
         }
-        prev = cur;
+        std::mem::swap(&mut prev, &mut cur);
     }
     prev[b.len()]
 }
@@ -611,6 +628,36 @@ mod tests {
     }
 
     #[test]
+    fn an_empty_code_says_so_and_a_huge_one_costs_and_shows_little() {
+        let db = AircraftDatabase::embedded();
+        for empty in ["", "   "] {
+            let e = db.get(empty).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                "the aircraft type code is empty (expected an ICAO type designator such as \
+                 A320)"
+            );
+        }
+        // A million characters: only the first 16 are compared, and the message shows
+        // the code shortened with its length.
+        let huge = format!("A32O{}", "X".repeat(999_996));
+        let e = db.get(&huge).unwrap_err();
+        let ModelError::UnknownAircraft { suggestions, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(suggestions, &db.suggest(&huge[..16]));
+        assert_eq!(suggestions[0], "A320");
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "unknown aircraft type 'A32O{}…' (1000000 characters); did you mean {}?",
+                "X".repeat(20),
+                suggestions.join(", ")
+            )
+        );
+    }
+
+    #[test]
     fn file_level_errors_name_the_file_and_the_problem_not_a_cell() {
         let dir = std::env::temp_dir().join(format!("psm_db_errors_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -661,8 +708,11 @@ mod tests {
 
     #[test]
     fn edit_distance_basics() {
-        assert_eq!(edit_distance("A320", "A320"), 0);
-        assert_eq!(edit_distance("A32O", "A320"), 1);
-        assert_eq!(edit_distance("B77", "B77W"), 1);
+        let d = |a: &str, b: &str| edit_distance(&a.chars().collect::<Vec<_>>(), b);
+        assert_eq!(d("A320", "a320"), 0);
+        assert_eq!(d("A32O", "A320"), 1);
+        assert_eq!(d("B77", "B77W"), 1);
+        assert_eq!(d("KITTEN", "SITTING"), 3);
+        assert_eq!(d("", "E190"), 4);
     }
 }

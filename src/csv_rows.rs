@@ -17,6 +17,7 @@
 //! mark is dropped; optionally lines starting with a comment byte are skipped and fields
 //! are trimmed of ASCII white space.
 
+use crate::error::shown_text;
 use std::fmt;
 use std::io::{self, BufRead};
 
@@ -138,31 +139,18 @@ impl fmt::Display for RowError {
 
 impl std::error::Error for RowError {}
 
-/// A cell as an error message shows it: as written when short, else its first 24
-/// characters and its length (a message never echoes a megabyte).
-pub fn shown_cell(text: &str) -> String {
-    const SHOWN: usize = 24;
-    match text.char_indices().nth(SHOWN + 8) {
-        None => format!("'{text}'"),
-        Some(_) => {
-            let cut = text.char_indices().nth(SHOWN).map_or(text.len(), |(i, _)| i);
-            format!("'{}…' ({} characters)", &text[..cut], text.chars().count())
-        }
-    }
-}
-
 /// Reads the cell `text` of column `name` as a number. The error names the column and
-/// shows the cell ([`shown_cell`]); a number beyond the range of `f64` (which `parse`
+/// shows the cell ([`shown_text`]); a number beyond the range of `f64` (which `parse`
 /// would turn into infinity) is an error of its own. "inf" and "NaN" written out read as
 /// such: the model's checks reject them with the allowed range.
 pub fn cell_number(name: &str, text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(x) if x.is_infinite() && !is_infinity_literal(text) => Err(format!(
             "{name} = {} is too large to be represented (beyond ±1.8e308)",
-            shown_cell(text)
+            shown_text(text)
         )),
         Ok(x) => Ok(x),
-        Err(_) => Err(format!("{name} = {} is not a number", shown_cell(text))),
+        Err(_) => Err(format!("{name} = {} is not a number", shown_text(text))),
     }
 }
 

@@ -72,6 +72,19 @@ impl fmt::Display for MessageValue {
     }
 }
 
+/// A text (a cell, a code) as an error message shows it: as written when short, else its first 24
+/// characters and its length (a message never echoes a megabyte).
+pub fn shown_text(text: &str) -> String {
+    const SHOWN: usize = 24;
+    match text.char_indices().nth(SHOWN + 8) {
+        None => format!("'{text}'"),
+        Some(_) => {
+            let cut = text.char_indices().nth(SHOWN).map_or(text.len(), |(i, _)| i);
+            format!("'{}…' ({} characters)", &text[..cut], text.chars().count())
+        }
+    }
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -84,8 +97,13 @@ impl fmt::Display for ModelError {
                 "{field} = {} is invalid (allowed: {allowed})",
                 MessageValue(*value)
             ),
+            ModelError::UnknownAircraft { code, .. } if code.trim().is_empty() => write!(
+                f,
+                "the aircraft type code is empty (expected an ICAO type designator such as \
+                 A320)"
+            ),
             ModelError::UnknownAircraft { code, suggestions } => {
-                write!(f, "unknown aircraft type '{code}'")?;
+                write!(f, "unknown aircraft type {}", shown_text(code))?;
                 if !suggestions.is_empty() {
                     write!(f, "; did you mean {}?", suggestions.join(", "))?;
                 }

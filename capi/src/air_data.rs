@@ -189,7 +189,8 @@ fn airspeeds(
     )
 }
 
-/// Checks the common arguments of the `psm_airspeeds_from_*` functions.
+/// Checks the common arguments of the `psm_airspeeds_from_*` functions; a Mach number
+/// (named "mach") must be in (0, 1), an airspeed in (0, 1000] m/s.
 fn check_air(
     speed: (&str, f64),
     static_pressure_pa: f64,
@@ -197,12 +198,17 @@ fn check_air(
     out: *mut PsmAirspeeds,
 ) -> Result<*mut PsmAirspeeds, Failure> {
     let out = output(out, "airspeeds")?;
-    positive(
-        speed.0,
-        speed.1,
-        1.0e3,
-        "0 < speed <= 1000 (m/s, or Mach < 1)",
-    )?;
+    if speed.0 == "mach" {
+        if !(speed.1 > 0.0 && speed.1 < 1.0) {
+            return Err(Failure::out_of_range(
+                speed.0,
+                speed.1,
+                "0 < mach < 1 (the relations of Appendix B hold for subsonic flight)",
+            ));
+        }
+    } else {
+        positive(speed.0, speed.1, 1.0e3, "0 < speed <= 1000 m/s")?;
+    }
     check_pressure(static_pressure_pa)?;
     check_temperature(air_temperature_k)?;
     Ok(out)

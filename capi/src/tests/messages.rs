@@ -55,3 +55,39 @@ fn huge_and_tiny_values_checked_by_the_c_abi_are_short_too() {
         &["static_pressure_pa = 123456.5 is"],
     );
 }
+
+#[test]
+fn a_mach_number_is_checked_against_the_mach_range_and_a_speed_in_m_s() {
+    let (p, t) = (23_842.0, 218.8);
+    let mut a = PsmAirspeeds::default();
+    for mach in [-5e-324, 0.0, 1.0, 3.0, f64::NAN] {
+        // SAFETY: valid output pointer.
+        let st = unsafe { psm_airspeeds_from_mach(mach, p, t, &mut a) };
+        assert_failed(
+            st,
+            PsmStatus::PsmErrOutOfRange,
+            &["is invalid (allowed: 0 < mach < 1 (the relations of Appendix B hold"],
+        );
+        assert!(!message().contains("m/s"), "{}", message());
+    }
+    // SAFETY: valid output pointer.
+    let st = unsafe { psm_airspeeds_from_true_airspeed(-5e-324, p, t, &mut a) };
+    assert_failed(
+        st,
+        PsmStatus::PsmErrOutOfRange,
+        &["true_airspeed_m_s = -5e-324 is invalid (allowed: 0 < speed <= 1000 m/s)"],
+    );
+}
+
+#[test]
+fn an_empty_aircraft_code_says_it_is_empty() {
+    let mut h = std::ptr::null_mut();
+    // SAFETY: valid strings and output pointer.
+    let st = unsafe { psm_aircraft_new(c("").as_ptr(), &mut h) };
+    assert_failed(
+        st,
+        PsmStatus::PsmErrUnknownAircraft,
+        &["the aircraft type code is empty"],
+    );
+    assert!(!message().contains("did you mean"), "{}", message());
+}
