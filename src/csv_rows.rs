@@ -34,7 +34,8 @@ pub const QUOTE_WARNING_LINES: u64 = 4;
 /// A row holding more bytes than this (64 KiB) gets a quote warning.
 pub const QUOTE_WARNING_BYTES: u64 = 1 << 16;
 
-/// Where a row was in the input.
+/// Where a row was in the input. Lines are counted by `\n`, as editors do: a lone `\r`
+/// ends a row but not a line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RowSpan {
     /// Line of the row's first byte (lines count from 1).
