@@ -11,6 +11,9 @@
 #   PSMODEL_LIBRARY_DIR  where libpsmodel.so/.a are (default: ${PSMODEL_ROOT}/target/release,
 #                        or ${CARGO_TARGET_DIR}/release when that is set)
 #   PSMODEL_MEMCHECK     also run every example under valgrind memcheck (default OFF)
+#   PSMODEL_SANITIZE     also build every example with AddressSanitizer and
+#                        UndefinedBehaviorSanitizer (-fsanitize=address,undefined, linked
+#                        with the static library) as NAME_sanitize tests (default OFF)
 cmake_minimum_required(VERSION 3.16)
 
 get_filename_component(_psm_default_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
@@ -23,6 +26,7 @@ else()
 endif()
 set(PSMODEL_LIBRARY_DIR "${_psm_default_lib}" CACHE PATH "directory of libpsmodel.so/.a")
 option(PSMODEL_MEMCHECK "Also run every example under valgrind memcheck" OFF)
+option(PSMODEL_SANITIZE "Also build and run every example with ASan and UBSan" OFF)
 
 # The version comes from the header (which a Rust test keeps equal to Cargo.toml).
 if(NOT EXISTS "${PSMODEL_INCLUDE_DIR}/psmodel.h")
@@ -112,9 +116,36 @@ if(PSMODEL_MEMCHECK AND NOT PSMODEL_VALGRIND)
   message(FATAL_ERROR "PSMODEL_MEMCHECK=ON but valgrind was not found")
 endif()
 
+if(PSMODEL_SANITIZE AND NOT CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  message(FATAL_ERROR "PSMODEL_SANITIZE=ON needs GCC or Clang")
+endif()
+# Any report ends the program with an error; leaks are reported (LeakSanitizer).
+set(PSMODEL_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+set(PSMODEL_SANITIZE_ENV
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+
 # psm_example(NAME SOURCE [ARGS...]): NAME_shared and NAME_static executables, each a
-# test (and a valgrind test with PSMODEL_MEMCHECK) run with ARGS.
+# test (and a valgrind test with PSMODEL_MEMCHECK) run with ARGS; with PSMODEL_SANITIZE
+# also NAME_sanitize (the C code instrumented; the Rust library's memory is checked
+# through ASan's malloc and bounds of what C hands it).
 function(psm_example name source)
+  if(PSMODEL_SANITIZE)
+    set(_target ${name}_sanitize)
+    add_executable(${_target} ${source})
+    target_link_libraries(${_target} PRIVATE psmodel::static Threads::Threads)
+    if(UNIX AND NOT APPLE)
+      target_link_libraries(${_target} PRIVATE m)
+    endif()
+    target_compile_options(${_target} PRIVATE ${PSMODEL_WARNINGS} ${PSMODEL_SANITIZE_FLAGS})
+    target_link_options(${_target} PRIVATE ${PSMODEL_SANITIZE_FLAGS})
+    set_target_properties(${_target} PROPERTIES
+      C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+      CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+    add_test(NAME ${_target} COMMAND ${_target} ${ARGN})
+    set_tests_properties(${_target} PROPERTIES ENVIRONMENT "${PSMODEL_SANITIZE_ENV}")
+  endif()
   foreach(_link shared static)
     set(_target ${name}_${_link})
     add_executable(${_target} ${source})

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The C side of the project: build libpsmodel, build and run the C/C++ examples with
 # CTest (linked against the shared and the static library, each also under valgrind
-# memcheck: 0 errors, 0 definite or indirect leaks), check the header alone in C99,
+# memcheck: 0 errors, 0 definite or indirect leaks, and built with AddressSanitizer +
+# UndefinedBehaviorSanitizer), check the header alone in C99,
 # C11, C++11 and C++17 with -Wall -Wextra -pedantic -Werror, check the SONAME
 # (libpsmodel.so.<major>), install to a temporary prefix (libpsmodel.so.X.Y.Z and its two
 # symlinks) and build an example out of tree against it with find_package(psmodel) and
@@ -47,8 +48,9 @@ cc -std=c99 examples_c/point.c -I"$root/include" "$libdir/libpsmodel.a" \
    -lpthread -ldl -lm -lrt -lutil -lgcc_s -o "$work/point_by_hand_static"
 "$work/point_by_hand_static" >/dev/null
 
-echo "== CMake: configure, build, CTest (shared + static, valgrind memcheck)"
-cmake -S examples_c -B "$work/build" -DPSMODEL_MEMCHECK=ON -DPSMODEL_LIBRARY_DIR="$libdir"
+echo "== CMake: configure, build, CTest (shared + static, valgrind memcheck, ASan + UBSan)"
+cmake -S examples_c -B "$work/build" -DPSMODEL_MEMCHECK=ON -DPSMODEL_SANITIZE=ON \
+  -DPSMODEL_LIBRARY_DIR="$libdir"
 cmake --build "$work/build" --parallel "$jobs"
 ctest --test-dir "$work/build" --output-on-failure --parallel "$jobs"
 
