@@ -177,6 +177,8 @@ pub struct CsvRows<R> {
     field_count: usize,
     /// Line breaks (`\n`) consumed so far.
     newlines: u64,
+    /// Whether anything was read yet (the byte-order mark is looked for then).
+    started: bool,
 }
 
 impl<R: BufRead> CsvRows<R> {
@@ -191,6 +193,7 @@ impl<R: BufRead> CsvRows<R> {
             ends: vec![0; 32],
             field_count: 0,
             newlines: 0,
+            started: false,
         }
     }
 
@@ -298,14 +301,29 @@ impl<R: BufRead> CsvRows<R> {
     /// Reads one row into `data`/`ends`; `None` at the end of the input.
     fn read_row(&mut self) -> io::Result<Option<RowResult>> {
         self.field_count = 0;
+        let first_read = !self.started;
+        if first_read {
+            // A UTF-8 byte-order mark at the very start is dropped here, not by the
+            // parser, which would also drop one after the blank lines skipped above it.
+            self.started = true;
+            if self.input.fill_buf()?.starts_with(b"\xef\xbb\xbf") {
+                self.input.consume(3);
+            }
+        }
         self.skip_to_row()?;
         let first_line = self.newlines + 1;
         let (mut nout, mut nend) = (0usize, 0usize);
         let (mut bytes, mut row_newlines, mut fields) = (0u64, 0u64, 0u64);
         let (mut too_long, mut too_many) = (false, false);
         let mut ends_with_newline = false;
+        let mut parser_fed = !first_read;
         loop {
-            let input = self.input.fill_buf()?;
+            let mut input = self.input.fill_buf()?;
+            if !parser_fed {
+                // The parser's first input is one byte, too short for it to see a mark.
+                input = &input[..input.len().min(1)];
+                parser_fed = true;
+            }
             let input_empty = input.is_empty();
             let (result, nin, out, end) =
                 self.parser
@@ -422,6 +440,39 @@ mod tests {
             .collect();
         let fields: Vec<Vec<String>> = got.into_iter().map(|r| r.unwrap().0).collect();
         assert_eq!(fields, want);
+    }
+
+    #[test]
+    fn the_same_fields_as_the_csv_crate_on_awkward_input() {
+        // A byte-order mark at the start is dropped, one after a blank line is data
+        // (found by the csv_rows fuzz target); lone '\r' ends rows; quotes mid-field.
+        for text in [
+            &b"\xef\xbb\xbfa,b\n1,2\n"[..],
+            b"\r\xef\xbb\xbftime_s,flight_level\n0, 350\n",
+            b"\n\n\xef\xbb\xbfx\n",
+            b"a\rb\r\n\rc,\"d\"e\"\",f",
+            b"\"unterminated,\n1,2",
+            b"",
+            b"\xef\xbb",
+        ] {
+            let ours: Vec<Vec<String>> = rows(text, None, false)
+                .into_iter()
+                .map(|r| r.unwrap().0)
+                .collect();
+            let theirs: Vec<Vec<String>> = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .flexible(true)
+                .from_reader(text)
+                .byte_records()
+                .map(|r| {
+                    r.unwrap()
+                        .iter()
+                        .map(|f| String::from_utf8_lossy(f).into_owned())
+                        .collect()
+                })
+                .collect();
+            assert_eq!(ours, theirs, "{}", String::from_utf8_lossy(text));
+        }
     }
 
     #[test]
