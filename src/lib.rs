@@ -23,6 +23,7 @@ pub mod csv_rows;
 pub mod engine;
 pub mod error;
 pub mod flags;
+pub mod fleet;
 pub mod flight_idle;
 pub mod gravity;
 pub mod integration;
