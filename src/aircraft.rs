@@ -4,8 +4,8 @@
 //! file; a user's CSV with the same columns can be loaded instead. Every value is
 //! range-checked on load, and an error names the row, the column and the value.
 
-use crate::csv_rows::CsvRows;
 use crate::constants::{GAMMA, G_ISA_M_S2, P_TP_ISA_PA};
+use crate::csv_rows::CsvRows;
 use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -356,7 +356,9 @@ impl AircraftDatabase {
         let text = String::from_utf8(bytes).map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
-            bad(format!("the file is not UTF-8 text (line {line}, byte {at})"))
+            bad(format!(
+                "the file is not UTF-8 text (line {line}, byte {at})"
+            ))
         })?;
         Self::parse(&text, Some(&source))
     }
@@ -367,9 +369,7 @@ impl AircraftDatabase {
             source: source.map(str::to_string),
             reason,
         };
-        let mut reader = CsvRows::new(text.as_bytes())
-            .comment(Some(b'#'))
-            .trim(true);
+        let mut reader = CsvRows::new(text.as_bytes()).comment(Some(b'#')).trim(true);
         let unreadable = |e: std::io::Error| bad(format!("unreadable: {e}"));
         let mut headers = csv::StringRecord::new();
         match reader.next_text_row(&mut headers).map_err(unreadable)? {
@@ -387,7 +387,9 @@ impl AircraftDatabase {
             row += 1;
             let span = read.map_err(|e| bad(format!("row {row} is unreadable: {e}")))?;
             if record.len() != headers.len() {
-                let hint = span.quote_warning().map_or(String::new(), |w| format!(" ({w})"));
+                let hint = span
+                    .quote_warning()
+                    .map_or(String::new(), |w| format!(" ({w})"));
                 return Err(bad(format!(
                     "row {row} ({}) has {} fields, the header has {}{hint}",
                     span.describe(),
@@ -669,7 +671,10 @@ mod tests {
             let text = e.to_string();
             let prefix = format!("aircraft file '{}': ", path.display());
             assert!(text.starts_with(&prefix), "{text}");
-            assert!(!text.contains("row 0") && !text.contains("column ''"), "{text}");
+            assert!(
+                !text.contains("row 0") && !text.contains("column ''"),
+                "{text}"
+            );
             text[prefix.len()..].to_string()
         };
         let row = format!("{}\n{}\n", header(), A320_ROW);
@@ -677,7 +682,10 @@ mod tests {
         latin1.extend(b"# caf\xe9\n");
         assert_eq!(
             load("latin1.csv", &latin1),
-            format!("the file is not UTF-8 text (line 3, byte {})", row.len() + 5)
+            format!(
+                "the file is not UTF-8 text (line 3, byte {})",
+                row.len() + 5
+            )
         );
         assert_eq!(
             load("empty.csv", b""),
@@ -702,7 +710,10 @@ mod tests {
         // A cell beyond 1 MiB is a row error, not memory for it.
         let huge = format!("{}\n{},{}\n", header(), "A".repeat(2 << 20), &A320_ROW[5..]);
         let e = load("huge.csv", huge.as_bytes());
-        assert!(e.starts_with("row 1 is unreadable: the row on line 2 is"), "{e}");
+        assert!(
+            e.starts_with("row 1 is unreadable: the row on line 2 is"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -392,7 +392,11 @@ impl<R: BufRead> CsvRows<R> {
 mod tests {
     use super::*;
 
-    fn rows(text: &[u8], comment: Option<u8>, trim: bool) -> Vec<Result<(Vec<String>, RowSpan), RowError>> {
+    fn rows(
+        text: &[u8],
+        comment: Option<u8>,
+        trim: bool,
+    ) -> Vec<Result<(Vec<String>, RowSpan), RowError>> {
         let mut reader = CsvRows::new(text).comment(comment).trim(trim);
         let mut record = csv::ByteRecord::new();
         let mut out = Vec::new();
@@ -484,14 +488,21 @@ mod tests {
         let mut reader = CsvRows::new(&text[..]);
         let mut record = csv::ByteRecord::new();
         assert!(reader.next_byte_row(&mut record).unwrap().unwrap().is_ok());
-        let e = reader.next_byte_row(&mut record).unwrap().unwrap().unwrap_err();
+        let e = reader
+            .next_byte_row(&mut record)
+            .unwrap()
+            .unwrap()
+            .unwrap_err();
         assert_eq!(
             e,
             RowError::TooLong {
                 span: span(2, 2, (3 << 20) + 3)
             }
         );
-        assert!(e.to_string().contains("line 2 is 3145731 bytes long"), "{e}");
+        assert!(
+            e.to_string().contains("line 2 is 3145731 bytes long"),
+            "{e}"
+        );
         assert_eq!(record.len(), 0);
         // Memory stayed at the cap, not at the row.
         assert!(reader.data.len() <= MAX_ROW_BYTES);
@@ -507,12 +518,20 @@ mod tests {
         text.extend(b"\n\xff,1\nok,1\n");
         let mut reader = CsvRows::new(&text[..]);
         let mut record = csv::StringRecord::new();
-        let e = reader.next_text_row(&mut record).unwrap().unwrap().unwrap_err();
+        let e = reader
+            .next_text_row(&mut record)
+            .unwrap()
+            .unwrap()
+            .unwrap_err();
         assert!(
             matches!(e, RowError::TooManyFields { fields, .. } if fields == MAX_FIELDS as u64 + 11),
             "{e:?}"
         );
-        let e = reader.next_text_row(&mut record).unwrap().unwrap().unwrap_err();
+        let e = reader
+            .next_text_row(&mut record)
+            .unwrap()
+            .unwrap()
+            .unwrap_err();
         assert_eq!(
             e.to_string(),
             "field 1 of the row on line 2 is not UTF-8 text"
@@ -541,8 +560,14 @@ mod tests {
             "mass_kg = '1e999' is too large to be represented (beyond ±1.8e308)"
         );
         let e = cell_number("mass_kg", &"x".repeat(1000)).unwrap_err();
-        assert!(e.ends_with("(1000 characters) is not a number") && e.len() < 80, "{e}");
-        assert_eq!(cell_number("m", "abc").unwrap_err(), "m = 'abc' is not a number");
+        assert!(
+            e.ends_with("(1000 characters) is not a number") && e.len() < 80,
+            "{e}"
+        );
+        assert_eq!(
+            cell_number("m", "abc").unwrap_err(),
+            "m = 'abc' is not a number"
+        );
     }
 
     #[test]
@@ -557,7 +582,10 @@ mod tests {
         let (_, s) = got[2].clone().unwrap();
         assert_eq!((s.first_line, s.last_line), (3, 22));
         let w = s.quote_warning().unwrap();
-        assert!(w.contains("opened on line 3") && w.contains("(20 lines)"), "{w}");
+        assert!(
+            w.contains("opened on line 3") && w.contains("(20 lines)"),
+            "{w}"
+        );
         assert_eq!(got[1].clone().unwrap().1.quote_warning(), None);
         // A huge row on one line warns too.
         let long = format!("\"{}\"\n", "x".repeat(70_000));

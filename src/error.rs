@@ -79,7 +79,10 @@ pub fn shown_text(text: &str) -> String {
     match text.char_indices().nth(SHOWN + 8) {
         None => format!("'{text}'"),
         Some(_) => {
-            let cut = text.char_indices().nth(SHOWN).map_or(text.len(), |(i, _)| i);
+            let cut = text
+                .char_indices()
+                .nth(SHOWN)
+                .map_or(text.len(), |(i, _)| i);
             format!("'{}…' ({} characters)", &text[..cut], text.chars().count())
         }
     }

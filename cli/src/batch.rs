@@ -129,7 +129,7 @@ pub fn process(
                         fields.len()
                     ))
                 } else {
-                    columns.state(&r).and_then(|(code, state)| {
+                    columns.state(r).and_then(|(code, state)| {
                         let ac = db.get(&code).map_err(|e| e.to_string())?;
                         evaluate(ac, &state, options).map_err(|e| e.to_string())
                     })

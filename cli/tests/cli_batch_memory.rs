@@ -10,7 +10,10 @@ fn children_peak_rss_kb() -> i64 {
     // SAFETY: getrusage writes into the zeroed struct it is given.
     let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
     // SAFETY: as above.
-    assert_eq!(unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) }, 0);
+    assert_eq!(
+        unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) },
+        0
+    );
     usage.ru_maxrss
 }
 
@@ -28,7 +31,8 @@ fn a_64_mib_cell_does_not_cost_its_size_in_memory() {
     for _ in 0..64 {
         file.write_all(&piece).unwrap();
     }
-    file.write_all(&b"\nA320,65000,0.78,350,x\n".repeat(2000)).unwrap();
+    file.write_all(&b"\nA320,65000,0.78,350,x\n".repeat(2000))
+        .unwrap();
     file.flush().unwrap();
     drop(file);
     let out = Command::new(env!("CARGO_BIN_EXE_psmodel"))
@@ -38,9 +42,16 @@ fn a_64_mib_cell_does_not_cost_its_size_in_memory() {
         .arg(dir.join("out.csv"))
         .output()
         .expect("psmodel runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("2001 rows, 2000 ok, 1 with errors"), "{stderr}");
+    assert!(
+        stderr.contains("2001 rows, 2000 ok, 1 with errors"),
+        "{stderr}"
+    );
     // The cell alone is 65,536 kB; the program runs in a few MB. 24 MB leaves room for
     // the allocator and the reader's 1 MiB row buffer.
     let peak_kb = children_peak_rss_kb();

@@ -39,7 +39,8 @@ impl Cursor<'_> {
     /// A plain-old-data struct of f64 and u32 fields filled from the input.
     fn pod<T: Copy>(&mut self, mut value: T) -> T {
         let size = std::mem::size_of::<T>();
-        let bytes = unsafe { std::slice::from_raw_parts_mut((&mut value as *mut T).cast::<u8>(), size) };
+        let bytes =
+            unsafe { std::slice::from_raw_parts_mut((&mut value as *mut T).cast::<u8>(), size) };
         for chunk in bytes.chunks_mut(8) {
             if self.u8() % 2 == 0 {
                 let x = self.f64().to_le_bytes();
@@ -62,19 +63,30 @@ fn check(status: PsmStatus) -> PsmStatus {
     let message = unsafe { CStr::from_ptr(psm_last_error_message()) };
     assert!(message.to_bytes().len() < LAST_ERROR_CAPACITY);
     if status != PsmStatus::PsmOk {
-        assert!(!message.to_bytes().is_empty(), "{status:?} without a message");
+        assert!(
+            !message.to_bytes().is_empty(),
+            "{status:?} without a message"
+        );
     }
     status
 }
 
 /// `count` columns of `rows` values each, some NULL.
 fn columns(c: &mut Cursor, count: usize, rows: usize) -> (Vec<Vec<f64>>, Vec<*const f64>) {
-    let data: Vec<Vec<f64>> = (0..count).map(|_| (0..rows).map(|_| c.f64()).collect()).collect();
+    let data: Vec<Vec<f64>> = (0..count)
+        .map(|_| (0..rows).map(|_| c.f64()).collect())
+        .collect();
     let mask = u16::from_le_bytes([c.u8(), c.u8()]);
     let pointers = data
         .iter()
         .enumerate()
-        .map(|(i, col)| if mask & (1 << (i % 16)) != 0 { null() } else { col.as_ptr() })
+        .map(|(i, col)| {
+            if mask & (1 << (i % 16)) != 0 {
+                null()
+            } else {
+                col.as_ptr()
+            }
+        })
         .collect();
     (data, pointers)
 }
@@ -100,22 +112,36 @@ fuzz_target!(|data: &[u8]| {
         } else {
             handles[c.u8() as usize % handles.len()] as *const PsmAircraft
         };
-        let options = if c.u8() % 4 == 0 { c.pod(psm_options_default()) } else { psm_options_default() };
+        let options = if c.u8() % 4 == 0 {
+            c.pod(psm_options_default())
+        } else {
+            psm_options_default()
+        };
         match c.u8() % 9 {
             0 => {
-                let code: Vec<u8> = (0..c.u8() % 8).map(|_| c.u8()).filter(|&b| b != 0).collect();
+                let code: Vec<u8> = (0..c.u8() % 8)
+                    .map(|_| c.u8())
+                    .filter(|&b| b != 0)
+                    .collect();
                 let code = if c.u8() % 2 == 0 {
                     let n = psm_database_count();
                     let mut p = null();
                     check(unsafe { psm_database_code(c.u8() as usize % (n + 2), &mut p) });
-                    if p.is_null() { CString::new(code).unwrap() } else { unsafe { CStr::from_ptr(p) }.into() }
+                    if p.is_null() {
+                        CString::new(code).unwrap()
+                    } else {
+                        unsafe { CStr::from_ptr(p) }.into()
+                    }
                 } else {
                     CString::new(code).unwrap()
                 };
                 let mut h = null_mut();
                 if check(unsafe { psm_aircraft_new(code.as_ptr(), &mut h) }) == PsmStatus::PsmOk {
                     let mut info = PsmAircraftInfo::default();
-                    assert_eq!(check(unsafe { psm_aircraft_info(h, &mut info) }), PsmStatus::PsmOk);
+                    assert_eq!(
+                        check(unsafe { psm_aircraft_info(h, &mut info) }),
+                        PsmStatus::PsmOk
+                    );
                     handles.push(h);
                     if handles.len() > 3 {
                         unsafe { psm_aircraft_free(handles.remove(0)) };
@@ -125,8 +151,16 @@ fuzz_target!(|data: &[u8]| {
             1 => {
                 let state = c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0));
                 let mut r = PsmPointResult::default();
-                if check(unsafe { psm_evaluate(handle, &state, &options, &mut r) }) == PsmStatus::PsmOk {
-                    for x in [r.lift_coefficient, r.drag_coefficient, r.thrust_n, r.overall_efficiency, r.fuel_flow_kg_s] {
+                if check(unsafe { psm_evaluate(handle, &state, &options, &mut r) })
+                    == PsmStatus::PsmOk
+                {
+                    for x in [
+                        r.lift_coefficient,
+                        r.drag_coefficient,
+                        r.thrust_n,
+                        r.overall_efficiency,
+                        r.fuel_flow_kg_s,
+                    ] {
                         assert!(x.is_finite(), "{state:?} -> {r:?}");
                     }
                     assert!(r.fuel_flow_kg_s >= 0.0, "{r:?}");
@@ -134,12 +168,20 @@ fuzz_target!(|data: &[u8]| {
             }
             2 => {
                 let rows = c.u8() as usize % 9;
-                let states: Vec<PsmFlightState> =
-                    (0..rows).map(|_| c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0))).collect();
+                let states: Vec<PsmFlightState> = (0..rows)
+                    .map(|_| c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0)))
+                    .collect();
                 let mut results = vec![PsmPointResult::default(); rows];
                 let mut statuses = vec![u32::MAX; rows];
                 let st = check(unsafe {
-                    psm_evaluate_array(handle, &options, rows, states.as_ptr(), results.as_mut_ptr(), statuses.as_mut_ptr())
+                    psm_evaluate_array(
+                        handle,
+                        &options,
+                        rows,
+                        states.as_ptr(),
+                        results.as_mut_ptr(),
+                        statuses.as_mut_ptr(),
+                    )
                 });
                 if matches!(st, PsmStatus::PsmOk | PsmStatus::PsmErrRowsFailed) {
                     for ((s, r), &status) in states.iter().zip(&results).zip(&statuses) {
@@ -157,7 +199,12 @@ fuzz_target!(|data: &[u8]| {
                 let rows = c.u8() as usize % 9;
                 let (_inputs, pointers) = columns(&mut c, 15, rows);
                 let mut input: PsmBatchInput = unsafe { std::mem::zeroed() };
-                input = unsafe { with_pointers(input, &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>()) };
+                input = unsafe {
+                    with_pointers(
+                        input,
+                        &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>(),
+                    )
+                };
                 input.relaxed_limits = u32::from(c.u8() % 3);
                 let slots = std::mem::size_of::<PsmBatchOutput>() / std::mem::size_of::<usize>();
                 let mut outputs: Vec<Vec<u64>> = (0..slots).map(|_| vec![0; rows]).collect();
@@ -165,20 +212,40 @@ fuzz_target!(|data: &[u8]| {
                 let out_pointers: Vec<*const u8> = outputs
                     .iter_mut()
                     .enumerate()
-                    .map(|(i, col)| if i > 0 && mask & (1 << i) != 0 { null() } else { col.as_mut_ptr().cast_const().cast() })
+                    .map(|(i, col)| {
+                        if i > 0 && mask & (1 << i) != 0 {
+                            null()
+                        } else {
+                            col.as_mut_ptr().cast_const().cast()
+                        }
+                    })
                     .collect();
-                let output: PsmBatchOutput = unsafe { with_pointers(std::mem::zeroed(), &out_pointers) };
+                let output: PsmBatchOutput =
+                    unsafe { with_pointers(std::mem::zeroed(), &out_pointers) };
                 check(unsafe { psm_evaluate_batch(handle, &options, rows, &input, &output) });
             }
             4 => {
                 let state = c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0));
                 let mut flags = 0;
-                check(unsafe { psm_check_limits(handle, &state, &options, u32::from(c.u8() % 3), &mut flags) });
+                check(unsafe {
+                    psm_check_limits(handle, &state, &options, u32::from(c.u8() % 3), &mut flags)
+                });
                 let (m, dt, mach, fl) = (c.f64(), c.f64() - 30.0, c.f64(), c.f64());
                 let mut e = PsmEnvelope::default();
                 check(unsafe { psm_envelope(handle, m, dt, u32::from(c.u8() % 3), mach, &mut e) });
                 let (mut thrust, mut climb) = (0.0, 0.0);
-                check(unsafe { psm_climb_capability(handle, m, dt, u32::from(c.u8() % 2), mach, fl, &mut thrust, &mut climb) });
+                check(unsafe {
+                    psm_climb_capability(
+                        handle,
+                        m,
+                        dt,
+                        u32::from(c.u8() % 2),
+                        mach,
+                        fl,
+                        &mut thrust,
+                        &mut climb,
+                    )
+                });
             }
             5 => {
                 let (a, b, t) = (c.f64(), c.f64(), c.f64());
@@ -190,13 +257,17 @@ fuzz_target!(|data: &[u8]| {
                 check(unsafe { psm_air_properties(b, t, &mut p) });
                 let mut s = PsmAirspeeds::default();
                 for f in [
-                    psm_airspeeds_from_mach as unsafe extern "C" fn(f64, f64, f64, *mut PsmAirspeeds) -> PsmStatus,
+                    psm_airspeeds_from_mach
+                        as unsafe extern "C" fn(f64, f64, f64, *mut PsmAirspeeds) -> PsmStatus,
                     psm_airspeeds_from_true_airspeed,
                     psm_airspeeds_from_calibrated_airspeed,
                     psm_airspeeds_from_equivalent_airspeed,
                 ] {
                     if check(unsafe { f(a, b, t, &mut s) }) == PsmStatus::PsmOk {
-                        assert!(s.mach > 0.0 && s.mach < 1.0 && s.calibrated_airspeed_m_s.is_finite(), "{s:?}");
+                        assert!(
+                            s.mach > 0.0 && s.mach < 1.0 && s.calibrated_airspeed_m_s.is_finite(),
+                            "{s:?}"
+                        );
                     }
                 }
             }
@@ -220,17 +291,28 @@ fuzz_target!(|data: &[u8]| {
                     }
                     pointers[0] = inputs[0].as_ptr();
                 }
-                let input: PsmFlightInput =
-                    unsafe { with_pointers(std::mem::zeroed(), &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>()) };
+                let input: PsmFlightInput = unsafe {
+                    with_pointers(
+                        std::mem::zeroed(),
+                        &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>(),
+                    )
+                };
                 let slots = std::mem::size_of::<PsmFlightOutput>() / std::mem::size_of::<usize>();
                 let mut outputs: Vec<Vec<u64>> = (0..slots).map(|_| vec![0; rows]).collect();
                 let mask = u32::from_le_bytes([c.u8(), c.u8(), c.u8(), 0]);
                 let out_pointers: Vec<*const u8> = outputs
                     .iter_mut()
                     .enumerate()
-                    .map(|(i, col)| if mask & (1 << i) != 0 { null() } else { col.as_mut_ptr().cast_const().cast() })
+                    .map(|(i, col)| {
+                        if mask & (1 << i) != 0 {
+                            null()
+                        } else {
+                            col.as_mut_ptr().cast_const().cast()
+                        }
+                    })
                     .collect();
-                let output: PsmFlightOutput = unsafe { with_pointers(std::mem::zeroed(), &out_pointers) };
+                let output: PsmFlightOutput =
+                    unsafe { with_pointers(std::mem::zeroed(), &out_pointers) };
                 let mut flight_options = psm_flight_options_default();
                 flight_options.model = options;
                 if c.u8() % 3 == 0 {
@@ -238,10 +320,23 @@ fuzz_target!(|data: &[u8]| {
                 }
                 let mass = c.f64() * 10.0;
                 let mut summary: PsmFlightSummary = unsafe { std::mem::zeroed() };
-                let st = check(unsafe { psm_flight_run(handle, &flight_options, mass, rows, &input, &output, &mut summary) });
+                let st = check(unsafe {
+                    psm_flight_run(
+                        handle,
+                        &flight_options,
+                        mass,
+                        rows,
+                        &input,
+                        &output,
+                        &mut summary,
+                    )
+                });
                 if st == PsmStatus::PsmOk {
                     assert_eq!(summary.points as usize, rows);
-                    assert!(summary.final_mass_kg.is_finite() && summary.final_mass_kg > 0.0, "{summary:?}");
+                    assert!(
+                        summary.final_mass_kg.is_finite() && summary.final_mass_kg > 0.0,
+                        "{summary:?}"
+                    );
                     assert!(summary.warnings.contains(&0), "warnings are NUL-terminated");
                 }
             }

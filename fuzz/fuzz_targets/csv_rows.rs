@@ -19,7 +19,10 @@ fuzz_target!(|data: &[u8]| {
             Err(e) => e.span(),
         };
         // (A lone '\r' ends a row but not a line: two rows may share one.)
-        assert!(span.first_line >= last_line, "{span:?} after line {last_line}");
+        assert!(
+            span.first_line >= last_line,
+            "{span:?} after line {last_line}"
+        );
         assert!(span.first_line <= span.last_line && span.last_line <= total_lines);
         last_line = span.last_line;
         match row {

@@ -34,10 +34,17 @@ fuzz_target!(|data: &[u8]| {
     };
     let mut out = Vec::new();
     let mut seen = 0u64;
-    let result = flight::process(aircraft, initial_mass_kg, options, csv, Some(&mut out), |o| {
-        seen += 1;
-        assert!(o.mass_kg.is_finite() && o.mass_kg > 0.0, "{o:?}");
-    });
+    let result = flight::process(
+        aircraft,
+        initial_mass_kg,
+        options,
+        csv,
+        Some(&mut out),
+        |o| {
+            seen += 1;
+            assert!(o.mass_kg.is_finite() && o.mass_kg > 0.0, "{o:?}");
+        },
+    );
     let Ok(summary) = result else {
         return;
     };

@@ -43,7 +43,8 @@ fn time_step_s(c: &mut Cursor) -> Option<f64> {
 
 fuzz_target!(|data: &[u8]| {
     let mut c = Cursor(data);
-    let (Some(flags), Some(type_index), Some(mass), Some(window)) = (c.u8(), c.u8(), c.u8(), c.u8())
+    let (Some(flags), Some(type_index), Some(mass), Some(window)) =
+        (c.u8(), c.u8(), c.u8(), c.u8())
     else {
         return;
     };
@@ -85,7 +86,8 @@ fuzz_target!(|data: &[u8]| {
         }
         samples.push(s);
     }
-    let Ok((outputs, summary)) = run_trajectory(aircraft, initial_mass_kg, samples.clone(), options)
+    let Ok((outputs, summary)) =
+        run_trajectory(aircraft, initial_mass_kg, samples.clone(), options)
     else {
         return;
     };
@@ -96,12 +98,21 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(o.time_s.to_bits(), s.time_s.to_bits());
         assert!(o.mass_kg.is_finite() && o.mass_kg > 0.0, "{o:?}");
         assert!(o.fuel_burned_kg.is_finite(), "{o:?}");
-        assert!(close(o.mass_kg + o.fuel_burned_kg, initial_mass_kg), "{o:?}");
+        assert!(
+            close(o.mass_kg + o.fuel_burned_kg, initial_mass_kg),
+            "{o:?}"
+        );
         if o.status.is_integrated() {
-            assert!(o.fuel_flow_kg_s.is_finite() && o.fuel_flow_kg_s >= 0.0, "{o:?}");
+            assert!(
+                o.fuel_flow_kg_s.is_finite() && o.fuel_flow_kg_s >= 0.0,
+                "{o:?}"
+            );
         }
     }
-    assert!(close(summary.trip_fuel_kg, summary.initial_mass_kg - summary.final_mass_kg));
+    assert!(close(
+        summary.trip_fuel_kg,
+        summary.initial_mass_kg - summary.final_mass_kg
+    ));
     let phases: f64 = summary.phases.values().map(|p| p.fuel_kg).sum();
     assert!(
         (phases - summary.trip_fuel_kg).abs() <= 1e-6 * initial_mass_kg,

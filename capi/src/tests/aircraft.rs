@@ -162,7 +162,11 @@ fn user_csv_files_load_and_bad_ones_are_reported() {
     assert_failed(st, PsmStatus::PsmErrBadData, &["wing_area_m2", "-122.4"]);
     let missing = temp_file("missing.csv", "icao,first_flight_year\nA320,1987\n");
     let (st, _) = from_csv(missing.to_str().unwrap(), "A320");
-    assert_failed(st, PsmStatus::PsmErrBadData, &["missing.csv': the header has no column 'nominal_opr'"]);
+    assert_failed(
+        st,
+        PsmStatus::PsmErrBadData,
+        &["missing.csv': the header has no column 'nominal_opr'"],
+    );
     // SAFETY: NULL path is what is tested.
     let st = unsafe { psm_aircraft_from_csv(null(), c("A320").as_ptr(), &mut null_mut()) };
     assert_failed(st, PsmStatus::PsmErrNullPointer, &["path is NULL"]);
