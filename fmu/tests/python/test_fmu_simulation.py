@@ -3,6 +3,7 @@ integration (fmu-reference: psmodel::integration::integrate_mass driven directly
 conservation, and the effect of every parameter."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -210,6 +211,12 @@ def test_parameters_take_effect(fmu_path, reference_exe):
                                         "initial_mass": 65_000.0})
     assert b738["fuel_flow"] == pytest.approx(ref["fuel_flow"][0], rel=1e-12)
     assert abs(b738["fuel_flow"] / base["fuel_flow"] - 1) > 0.01
+    # aircraft (the Enumeration) as a simulate_fmu start value: the same B738.
+    codes = [line.split(",")[0] for line in
+             (Path(__file__).resolve().parents[3] / "data" / "aircraft.csv").read_text()
+             .splitlines() if line.strip() and not line.startswith("#")][1:]
+    by_item = first_point(fmu_path, aircraft=codes.index("B738") + 1)
+    assert by_item["fuel_flow"] == b738["fuel_flow"]
     # initial_mass: heavier needs more lift, more thrust, more fuel.
     heavy = first_point(fmu_path, initial_mass=75_000.0)
     assert heavy["mass"] == 75_000.0
@@ -251,11 +258,12 @@ def test_parameters_take_effect(fmu_path, reference_exe):
     assert relaxed["envelope_status"] & ~strict["envelope_status"] == 0
 
 
-def test_air_temperature_wins_over_isa_deviation(fmu_path):
+def test_temperature_input_chooses_the_temperature(fmu_path):
     isa_fl350 = 288.15 - 0.0065 * 350 * 30.48  # troposphere: FL350 = 10 668 m < 11 km
-    dev = first_point(fmu_path, isa_deviation=10.0)
+    dev = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0)
     assert dev["static_air_temperature"] == pytest.approx(isa_fl350 + 10.0, abs=1e-9)
-    both = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0)
+    both = first_point(fmu_path, isa_deviation=10.0, air_temperature=230.0,
+                       temperature_input=2)
     assert both["static_air_temperature"] == 230.0
     # Same Mach, warmer air: faster, so more fuel per second (same C_L).
     assert both["true_airspeed"] / dev["true_airspeed"] == pytest.approx(
@@ -333,8 +341,9 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
                "isa_deviation": u["isa_deviation"], "latitude": u["latitude"],
                # fmpy 0.3.32 keeps the derivatives in a buffer of 9 (Input.__init__):
                # with set_input_derivatives it needs exactly 9 Real inputs, so all are
-               # given; 0 K = "use isa_deviation".
-               "air_temperature": np.zeros_like(times), "tailwind": np.zeros_like(times),
+               # given (air_temperature is not used: temperature_input = isa_deviation).
+               "air_temperature": np.full_like(times, 288.15),
+               "tailwind": np.zeros_like(times),
                "tailwind_rate": np.zeros_like(times)}
     fmu = simulate_fmu(str(fmu_path), stop_time=STOP, output_interval=STEP,
                        input=forward_slope_signals(times, columns),
