@@ -35,6 +35,13 @@ pub enum ModelError {
         value: String,
         reason: String,
     },
+    /// An aircraft CSV as a whole is unusable (not one cell of it): too large, not
+    /// UTF-8 text, no header, no rows, or a row that cannot be split into its cells.
+    /// `source` is the file's path (`None` for CSV text given directly).
+    DatabaseFile {
+        source: Option<String>,
+        reason: String,
+    },
     /// A file could not be read.
     Io { path: String, message: String },
     /// An iterative solution did not converge (reported, never hidden).
@@ -74,6 +81,22 @@ impl fmt::Display for MessageValue {
     }
 }
 
+/// A text (a cell, a code) as an error message shows it: as written when short, else its first 24
+/// characters and its length (a message never echoes a megabyte).
+pub fn shown_text(text: &str) -> String {
+    const SHOWN: usize = 24;
+    match text.char_indices().nth(SHOWN + 8) {
+        None => format!("'{text}'"),
+        Some(_) => {
+            let cut = text
+                .char_indices()
+                .nth(SHOWN)
+                .map_or(text.len(), |(i, _)| i);
+            format!("'{}…' ({} characters)", &text[..cut], text.chars().count())
+        }
+    }
+}
+
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -106,8 +129,13 @@ impl fmt::Display for ModelError {
                     MessageValue(mtom_kg.round()),
                 )
             }
+            ModelError::UnknownAircraft { code, .. } if code.trim().is_empty() => write!(
+                f,
+                "the aircraft type code is empty (expected an ICAO type designator such as \
+                 A320)"
+            ),
             ModelError::UnknownAircraft { code, suggestions } => {
-                write!(f, "unknown aircraft type '{code}'")?;
+                write!(f, "unknown aircraft type {}", shown_text(code))?;
                 if !suggestions.is_empty() {
                     write!(f, "; did you mean {}?", suggestions.join(", "))?;
                 }
@@ -122,6 +150,10 @@ impl fmt::Display for ModelError {
                 f,
                 "aircraft data row {row}, column '{column}', value '{value}': {reason}"
             ),
+            ModelError::DatabaseFile { source, reason } => match source {
+                Some(path) => write!(f, "aircraft file '{path}': {reason}"),
+                None => write!(f, "aircraft CSV text: {reason}"),
+            },
             ModelError::Io { path, message } => write!(f, "{path}: {message}"),
             ModelError::NoSolution { what } => write!(f, "no solution found for {what}"),
         }

@@ -121,7 +121,7 @@ pub fn status_of(error: &ModelError) -> PsmStatus {
             PsmStatus::PsmErrOutOfRange
         }
         ModelError::UnknownAircraft { .. } => PsmStatus::PsmErrUnknownAircraft,
-        ModelError::Database { .. } => PsmStatus::PsmErrBadData,
+        ModelError::Database { .. } | ModelError::DatabaseFile { .. } => PsmStatus::PsmErrBadData,
         ModelError::Io { .. } => PsmStatus::PsmErrIo,
         ModelError::NoSolution { .. } => PsmStatus::PsmErrNoSolution,
     }

@@ -11,7 +11,6 @@ mod envelope;
 mod fleet;
 mod flight;
 mod limits;
-mod number;
 mod plot;
 mod point;
 mod table_input;
