@@ -358,3 +358,24 @@ impl Summary {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 11, item 5: a record spanning 1e300 s printed
+    /// `duration 18446744073709551615:36:00`.
+    #[test]
+    fn huge_durations_print_with_an_exponent() {
+        assert_eq!(hours_minutes_seconds(6689.0), " 1:51:29");
+        assert_eq!(hours_minutes_seconds(1e300), "1e300 s");
+        assert_eq!(hours_minutes_seconds(f64::INFINITY), "inf s");
+        let s = Summary {
+            duration_s: 1e300,
+            ..Summary::default()
+        };
+        let table = s.to_table();
+        assert!(table.contains("1e300 s   (1e300 s)"), "{table}");
+        assert!(!table.contains("18446744073709551615"));
+    }
+}
