@@ -274,11 +274,18 @@ pub fn process(
     output: Option<impl Write>,
     mut each: impl FnMut(&PointOutput),
 ) -> Result<Summary, String> {
-    let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(input);
-    let headers = reader
-        .byte_headers()
+    // Bounded rows (psmodel::csv_rows): memory follows the data, not the longest row, and
+    // a row over 1 MiB is a row of its own with a status, never an abort.
+    let mut reader = psmodel::csv_rows::CsvRows::new(std::io::BufReader::new(input));
+    let mut headers = csv::ByteRecord::new();
+    match reader
+        .next_byte_row(&mut headers)
         .map_err(|e| format!("reading the header: {e}"))?
-        .clone();
+    {
+        None => return Err("the trajectory is empty: it has no header row".into()),
+        Some(Err(e)) => return Err(format!("reading the header: {e}")),
+        Some(Ok(_)) => {}
+    }
     let names: Vec<String> = headers
         .iter()
         .map(|h| String::from_utf8_lossy(h).into_owned())
@@ -331,17 +338,35 @@ pub fn process(
         Ok(())
     };
     let mut record = csv::ByteRecord::new();
+    let mut row_warnings: Vec<String> = Vec::new();
     loop {
-        match reader.read_byte_record(&mut record) {
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => return Err(format!("reading the trajectory: {e}")),
-        }
-        if record.len() != width {
-            odd_rows += 1;
-        }
-        let sample = map.parse_row(|i| record.get(i).and_then(|b| std::str::from_utf8(b).ok()));
-        processor.push(sample, record.clone());
+        let row = reader
+            .next_byte_row(&mut record)
+            .map_err(|e| format!("reading the trajectory: {e}"))?;
+        let sample = match row {
+            None => break,
+            Some(Ok(span)) => {
+                if let Some(w) = span.quote_warning() {
+                    row_warnings.push(w);
+                }
+                if record.len() != width {
+                    odd_rows += 1;
+                }
+                map.parse_row(|i| record.get(i).and_then(|b| std::str::from_utf8(b).ok()))
+            }
+            // Not read: the row keeps its place, with no time (status invalid_time).
+            Some(Err(e)) => {
+                row_warnings.push(format!("{e} (its output row has status invalid_time)"));
+                psmodel::trajectory::Sample::new(
+                    f64::NAN,
+                    f64::NAN,
+                    psmodel::trajectory::Speed::Mach(f64::NAN),
+                )
+            }
+        };
+        // A copy the size of this row (a clone of the reused record would carry the
+        // capacity of the longest row read so far).
+        processor.push(sample, record.iter().collect());
         write_ready(&mut processor, &mut writer)?;
     }
     processor.finish();
@@ -354,6 +379,16 @@ pub fn process(
         }
     }
     let mut summary = processor.summary().clone();
+    const SHOWN: usize = 5;
+    let more = row_warnings.len().saturating_sub(SHOWN);
+    summary
+        .warnings
+        .extend(row_warnings.into_iter().take(SHOWN));
+    if more > 0 {
+        summary
+            .warnings
+            .push(format!("{more} more rows with the same kinds of problems"));
+    }
     if odd_rows > 0 {
         summary.warnings.push(format!(
             "{odd_rows} rows do not have the header's {width} fields (status field_count): \

@@ -171,3 +171,51 @@ fn a_closed_pipe_is_not_a_crash() {
     assert!(text.starts_with("timestamp,latitude_deg,"));
     assert!(String::from_utf8_lossy(&out.stderr).contains("trip fuel"));
 }
+
+/// Issue 11 item 1: one huge cell in the first row used to make every buffered row as
+/// large as it (626 MB for an 8 MB cell); a cell over 1 MiB aborted the run.
+#[test]
+fn a_huge_cell_is_a_row_of_its_own_and_memory_follows_the_data() {
+    let dir = temp_dir("huge-cell");
+    let input = dir.join("huge.csv");
+    let mut text = String::from("time_s,flight_level,mach,note\n");
+    text.push_str(&format!("0,350,0.78,{}\n", "x".repeat(3 << 20)));
+    for t in 1..2000 {
+        text.push_str(&format!("{t},350,0.78,\n"));
+    }
+    std::fs::write(&input, text).unwrap();
+    let (output, json) = (dir.join("out.csv"), dir.join("summary.json"));
+    let out = psmodel()
+        .args(["flight", input.to_str().unwrap(), "--aircraft", "A320"])
+        .args(["--initial-mass-fraction", "0.8"])
+        .args(["-o", output.to_str().unwrap()])
+        .args(["--summary-json", json.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let written = std::fs::read_to_string(&output).unwrap();
+    let mut rows = csv::Reader::from_reader(written.as_bytes());
+    let statuses: Vec<String> = rows
+        .records()
+        .map(|r| r.unwrap().iter().last().unwrap().to_string())
+        .collect();
+    // One output row per input row; the huge one bridged with its reason.
+    assert_eq!(statuses.len(), 2000);
+    assert!(statuses[0].contains("invalid_time"), "{}", statuses[0]);
+    assert!(
+        statuses[1..].iter().all(|s| s.starts_with("ok")),
+        "{:?}",
+        &statuses[1..4]
+    );
+    let summary = std::fs::read_to_string(&json).unwrap();
+    assert!(
+        summary.contains("at most 1048576 bytes = 1 MiB are read"),
+        "{summary}"
+    );
+    // The output holds no copy of the cell.
+    assert!(written.len() < 1 << 20, "{} bytes", written.len());
+}
