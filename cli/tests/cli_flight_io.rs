@@ -201,7 +201,7 @@ fn a_huge_cell_is_a_row_of_its_own_and_memory_follows_the_data() {
     let mut rows = csv::Reader::from_reader(written.as_bytes());
     let statuses: Vec<String> = rows
         .records()
-        .map(|r| r.unwrap().iter().last().unwrap().to_string())
+        .map(|r| r.unwrap().iter().next_back().unwrap().to_string())
         .collect();
     // One output row per input row; the huge one bridged with its reason.
     assert_eq!(statuses.len(), 2000);
