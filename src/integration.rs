@@ -11,8 +11,9 @@
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::performance::{
-    evaluate, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+    evaluate, evaluate_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
 };
+use crate::point::{check_point, CheckedPoint};
 
 /// Result of integrating one interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,21 +106,48 @@ pub fn integrate_mass(
     }
     let n = substeps.max(1);
     let h = duration_s / n as f64;
-    let flow = |w: f64, m: f64| -> Result<f64, ModelError> {
-        Ok(evaluate(aircraft, &interpolate_state(start, end, w, m), options)?.fuel_flow_kg_s)
-    };
+    options.validate()?;
+    // Each state along the interval is checked once (`check_point`) and evaluated at
+    // each of its masses (`CheckedPoint::with_mass` checks the mass alone): the two
+    // midpoint stages share their state, a substep starts where the last one ended, and
+    // with a constant state (start = end: a cruise, an FMU step without input
+    // derivatives) every stage has the same one. Same numbers as checking every stage.
+    let constant = start == end;
+    let check =
+        |w: f64, m: f64| check_point(aircraft, &interpolate_state(start, end, w, m), options);
+    let flow = |p: &CheckedPoint| evaluate_checked(aircraft, p, options).fuel_flow_kg_s;
     let mut m = mass_kg;
+    let mut last: Option<CheckedPoint> = None;
     for i in 0..n {
         let w0 = i as f64 / n as f64;
         let wh = (i as f64 + 0.5) / n as f64;
         let w1 = (i as f64 + 1.0) / n as f64;
-        let k1 = flow(w0, m)?;
-        let k2 = flow(wh, m - 0.5 * h * k1)?;
-        let k3 = flow(wh, m - 0.5 * h * k2)?;
-        let k4 = flow(w1, m - h * k3)?;
+        // The state at the start of a substep is the one at the end of the last.
+        let p1 = match &last {
+            Some(p) => p.with_mass(aircraft, m)?,
+            None => check(w0, m)?,
+        };
+        let k1 = flow(&p1);
+        let p2 = if constant {
+            p1.with_mass(aircraft, m - 0.5 * h * k1)?
+        } else {
+            check(wh, m - 0.5 * h * k1)?
+        };
+        let k2 = flow(&p2);
+        let k3 = flow(&p2.with_mass(aircraft, m - 0.5 * h * k2)?);
+        let p4 = if constant {
+            p1.with_mass(aircraft, m - h * k3)?
+        } else {
+            check(w1, m - h * k3)?
+        };
+        let k4 = flow(&p4);
         m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        last = Some(p4);
     }
-    let end_point = evaluate(aircraft, &interpolate_state(start, end, 1.0, m), options)?;
+    let end_point = match last {
+        Some(p) => evaluate_checked(aircraft, &p.with_mass(aircraft, m)?, options),
+        None => evaluate(aircraft, &interpolate_state(start, end, 1.0, m), options)?,
+    };
     Ok(MassStep {
         final_mass_kg: m,
         fuel_burned_kg: mass_kg - m,
