@@ -319,6 +319,7 @@ class PsmFlightInput(ctypes.Structure):
         ("latitude_deg", c_void_p),
         ("heading_deg", c_void_p),
         ("track_deg", c_void_p),
+        ("on_ground", c_void_p),
     ]
 
 
@@ -373,7 +374,7 @@ class PsmFlightSummary(ctypes.Structure):
         ("phase_fuel_kg", c_double * 7),
         ("phase_time_s", c_double * 7),
         ("phase_points", c_uint64 * 7),
-        ("bridged_by_reason", c_uint64 * 15),
+        ("bridged_by_reason", c_uint64 * 18),
         ("warning_count", c_uint64),
         ("warnings", c_char * 512),
     ]

@@ -36,6 +36,9 @@ BAD_DATA = (
     "spike_altitude",
     "spike_speed",
     "model_rejected",
+    "altitude_burst",
+    "above_ceiling",
+    "below_minimum_speed",
 )
 
 # The recognised input columns, first present wins in each group (as `psmodel flight`,
