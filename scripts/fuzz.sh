@@ -35,7 +35,8 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
   log="$work/$t.log"
   if ! cargo +nightly fuzz run "$t" "$work/$t" "corpus/$t" -- \
-      -max_total_time="$seconds" -timeout=20 -print_final_stats=1 >"$log" 2>&1; then
+      -max_total_time="$seconds" -seed="${PSM_FUZZ_SEED:-1}" -timeout=20 \
+      -print_final_stats=1 >"$log" 2>&1; then
     tail -60 "$log"
     echo "== fuzz: $t FAILED (input saved in fuzz/artifacts/$t/)"
     exit 1

@@ -38,6 +38,7 @@ fuzz_target!(|data: &[u8]| {
         aircraft,
         initial_mass_kg,
         options,
+        &[],
         csv,
         Some(&mut out),
         |o| {

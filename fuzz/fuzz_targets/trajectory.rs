@@ -109,10 +109,22 @@ fuzz_target!(|data: &[u8]| {
             );
         }
     }
-    assert!(close(
-        summary.trip_fuel_kg,
-        summary.initial_mass_kg - summary.final_mass_kg
-    ));
+    // A record split at ground stops is several flights, each from the initial mass:
+    // each has trip = initial − final and its phases add up to it; the record's trip
+    // fuel is their sum.
+    for f in &summary.flights {
+        assert!(close(f.trip_fuel_kg, f.initial_mass_kg - f.final_mass_kg), "{f:?}");
+        let phases: f64 = f.phases.values().map(|p| p.fuel_kg).sum();
+        assert!((phases - f.trip_fuel_kg).abs() <= 1e-6 * initial_mass_kg, "{f:?}");
+    }
+    let trips: f64 = summary.flights.iter().map(|f| f.trip_fuel_kg).sum();
+    assert!(close(summary.trip_fuel_kg, trips));
+    if summary.flights.len() <= 1 {
+        assert!(close(
+            summary.trip_fuel_kg,
+            summary.initial_mass_kg - summary.final_mass_kg
+        ));
+    }
     let phases: f64 = summary.phases.values().map(|p| p.fuel_kg).sum();
     assert!(
         (phases - summary.trip_fuel_kg).abs() <= 1e-6 * initial_mass_kg,
