@@ -97,7 +97,7 @@ impl Instance {
     }
 
     /// Traces a call when `logCalls` is on (formatted only then).
-    #[inline]
+    #[inline(always)]
     fn trace(&self, message: fmt::Arguments) {
         self.logger.log(Status::Ok, message);
     }
@@ -219,7 +219,7 @@ impl Instance {
         }
         self.trace(format_args!("{F}"));
         self.data.mode = Mode::InitializationMode;
-        self.data.outputs_current = false;
+        self.data.invalidate_outputs();
         Status::Ok
     }
 
@@ -236,7 +236,7 @@ impl Instance {
         d.time = d.start_time;
         d.last_successful_time = d.start_time;
         d.terminated = false;
-        d.outputs_current = false;
+        d.invalidate_outputs();
         if let Err(e) = self.data.refresh_outputs() {
             return self.fail(
                 Status::Error,
@@ -326,13 +326,16 @@ impl Instance {
                 .filter_map(|&vr| by_value_reference(vr))
                 .any(|v| v.causality == Causality::Output && pred(v))
         };
+        if !wants(&|_| true) {
+            return Ok(());
+        }
+        self.data.write_end_of_step();
         // Terminated too: inputs set just before fmi2Terminate must show in the outputs.
         if self.data.outputs_current
             || !matches!(
                 self.data.mode,
                 Mode::InitializationMode | Mode::StepComplete | Mode::Terminated
             )
-            || !wants(&|_| true)
         {
             return Ok(());
         }
@@ -451,21 +454,14 @@ impl Instance {
         if let Err(s) = self.check_mode(F, allowed::SET) {
             return s;
         }
-        // One pass over the values (this is on every step of a master); when anything
-        // is wrong the full checks below find it and say what.
-        let initialising = matches!(
-            self.data.mode,
-            Mode::Instantiated | Mode::InitializationMode
-        );
-        let all_fine = vrs.iter().zip(values).all(|(&vr, &x)| {
-            by_value_reference(vr).is_some_and(|v| {
-                v.var_type == VarType::Real
-                    && (v.causality == Causality::Input
-                        || (initialising && v.causality == Causality::Parameter))
-                    && v.accepts(x)
-            })
-        });
-        if !all_fine {
+        // One pass over the values with the range table of the phase (this is on
+        // every step of a master); when anything is wrong the full checks below find
+        // it and say what.
+        let ranges = match self.data.mode {
+            Mode::Instantiated | Mode::InitializationMode => &SET_REAL_RANGES_INITIALISING,
+            _ => &SET_REAL_RANGES_RUNNING,
+        };
+        if !set_real_allowed(ranges, vrs, values) {
             if let Err(s) = self.check_set(F, vrs, VarType::Real) {
                 return s;
             }
@@ -480,7 +476,7 @@ impl Instance {
             self.data.real[vr as usize] = x;
         }
         if !vrs.is_empty() {
-            self.data.outputs_current = false;
+            self.data.invalidate_outputs();
         }
         Status::Ok
     }
@@ -558,7 +554,7 @@ impl Instance {
             self.data.boolean[vr as usize] = b != FMI2_FALSE;
         }
         if !vrs.is_empty() {
-            self.data.outputs_current = false;
+            self.data.invalidate_outputs();
         }
         Status::Ok
     }
@@ -826,6 +822,58 @@ pub(crate) mod tests {
         assert!((real(&mut i, VR_MASS) + burned - 65_000.0).abs() < 1e-9);
         // About 10 min of A320 cruise: 0.6–0.75 kg/s.
         assert!((360.0..450.0).contains(&burned), "{burned}");
+    }
+
+    /// The outputs of a step are written when read: whether they are read after the
+    /// step, after a snapshot, or only after a later step failed, they are the step's
+    /// end point to the bit (and `model_status` the failure's code after it).
+    #[test]
+    fn the_outputs_of_an_unread_step_are_the_steps_end_point() {
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let mut s = psmodel::FlightState::steady(65_000.0, 0.78, 350.0);
+        s.latitude_deg = Some(45.0);
+        s.temperature = psmodel::AirTemperature::IsaDeviation(0.0);
+        let o = psmodel::ModelOptions::default();
+        let r = integrate_mass(a, &s, &s, 60.0, 65_000.0, &o, 1).unwrap();
+        let outputs = |i: &mut Instance| {
+            let mut x = [0.0; 3];
+            let vrs = [VR_THRUST, VR_FUEL_FLOW, VR_MASS];
+            assert_eq!(i.get_real(&vrs, &mut x), Status::Ok);
+            let mut n = [0; 2];
+            assert_eq!(
+                i.get_integer(&[VR_MODEL_STATUS, VR_ENVELOPE_STATUS], &mut n),
+                Status::Ok
+            );
+            (x, n)
+        };
+        let end = [
+            r.end_point.thrust_n,
+            r.end_point.fuel_flow_kg_s,
+            r.final_mass_kg,
+        ];
+        let mut i = initialised();
+        assert_eq!(i.do_step(0.0, 60.0), Status::Ok);
+        assert!(i.data.end_of_step.is_some());
+        let saved = i.data.clone();
+        let (x, status) = outputs(&mut i);
+        assert_eq!(x, end);
+        assert!(i.data.end_of_step.is_none());
+        // A snapshot taken before the read gives the same outputs.
+        let mut j = instance();
+        j.data = saved.clone();
+        assert_eq!(outputs(&mut j), (x, status));
+        // The next step fails (its end has a 60° climb angle): the outputs stay those
+        // of the last step, model_status says why.
+        let mut k = instance();
+        k.data = saved;
+        assert_eq!(
+            k.set_real_input_derivatives(&[VR_RATE_OF_CLIMB], &[1], &[2.0]),
+            Status::Ok
+        );
+        assert_eq!(k.do_step(60.0, 70.0), Status::Discard);
+        let (y, n) = outputs(&mut k);
+        assert_eq!(y, end);
+        assert_eq!(n, [MODEL_STATUS_INVALID_INPUT, status[1]]);
     }
 
     #[test]

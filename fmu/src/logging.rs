@@ -98,11 +98,18 @@ impl Logger {
         self.callback.is_some() && self.mask & (1 << category_of(status)) != 0
     }
 
-    /// Sends a message if its category is on; formats it only then.
+    /// Sends a message if its category is on; formats it only then. Inline, so that
+    /// a call with the category off costs the test alone (not even the arguments).
+    #[inline(always)]
     pub fn log(&self, status: Status, message: fmt::Arguments) {
-        if !self.enabled(status) {
-            return;
+        if self.enabled(status) {
+            self.send(status, message);
         }
+    }
+
+    #[inline(never)]
+    #[cold]
+    fn send(&self, status: Status, message: fmt::Arguments) {
         let category = LOG_CATEGORIES[category_of(status)].0;
         match self.callback {
             Some(Callback::Fmi2(f)) => log_to(

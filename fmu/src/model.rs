@@ -34,8 +34,14 @@ pub struct ModelData {
     pub last_successful_time: f64,
     /// Set when a DoStep was discarded: the FMU asks the master to stop.
     pub terminated: bool,
-    /// The outputs are f(inputs, mass, parameters) for the current values.
+    /// The outputs are f(inputs, mass, parameters) for the current values (written
+    /// into `real`/`integer`/`boolean`, or still in `end_of_step`).
     pub outputs_current: bool,
+    /// The point at the end of the last fmi2DoStep, not yet written into the output
+    /// variables: they are written when something reads them ([`Self::write_end_of_step`]),
+    /// so a step that nobody reads costs no writing and no envelope check. `Some` only
+    /// while `outputs_current`.
+    pub end_of_step: Option<EndOfStep>,
     /// The aircraft used: `aircraft_type` when it is not empty, else the `aircraft` item.
     pub aircraft: &'static Aircraft,
     /// The value of the `aircraft_type` String parameter (`None`: empty).
@@ -47,6 +53,13 @@ pub struct ModelData {
     /// First time derivatives of the Real inputs (fmi2SetRealInputDerivatives, order
     /// 1), valid for the next fmi2DoStep only.
     pub input_derivatives: [f64; N_VARIABLES],
+}
+
+/// The state and the point at the end of a step, whose outputs are written on demand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndOfStep {
+    pub state: FlightState,
+    pub point: PointResult,
 }
 
 /// The aircraft of an `aircraft` item value (valid values only: checked on Set).
@@ -68,6 +81,7 @@ impl ModelData {
             last_successful_time: 0.0,
             terminated: false,
             outputs_current: false,
+            end_of_step: None,
             aircraft: aircraft_of_item(1),
             aircraft_by_code: None,
             real: [0.0; N_VARIABLES],
@@ -99,7 +113,23 @@ impl ModelData {
         self.aircraft = self
             .aircraft_by_code
             .unwrap_or_else(|| aircraft_of_item(self.integer[VR_AIRCRAFT as usize]));
+        self.invalidate_outputs();
+    }
+
+    /// A value the outputs depend on changed: they are recomputed when next read.
+    #[inline]
+    pub fn invalidate_outputs(&mut self) {
         self.outputs_current = false;
+        self.end_of_step = None;
+    }
+
+    /// Writes the outputs of the last step into the output variables if they are not
+    /// there yet (every reader of an output calls this first).
+    #[inline]
+    pub fn write_end_of_step(&mut self) {
+        if let Some(end) = self.end_of_step.take() {
+            self.write_outputs(&end.state, &end.point);
+        }
     }
 
     pub fn options(&self) -> ModelOptions {
@@ -138,6 +168,7 @@ impl ModelData {
     /// Recomputes the outputs for the current values (mass: `initial_mass` before
     /// initialisation ends, the integrated mass afterwards).
     pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
+        self.write_end_of_step();
         if self.outputs_current {
             return Ok(());
         }
@@ -166,12 +197,15 @@ impl ModelData {
     /// Integrates the mass over `[t, t + h]` with the inputs varying linearly from
     /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
     /// were set; the rates are used up) and sets the outputs at `t + h` for the inputs
-    /// extrapolated to `t + h`, as the trajectory module interpolates between points.
-    /// On an error nothing but `model_status` changes.
+    /// extrapolated to `t + h`, as the trajectory module interpolates between points
+    /// (written into the output variables when read: `end_of_step`). On an error
+    /// nothing but `model_status` changes.
     pub fn step(&mut self, h: f64) -> Result<(), ModelError> {
         let mass = self.real[VR_MASS as usize];
         let start = self.flight_state(&self.real, mass);
-        let end = if self.input_derivatives.iter().all(|&dx| dx == 0.0) {
+        // Only inputs have derivatives (fmi2SetRealInputDerivatives checks).
+        let inputs = *INPUTS.start() as usize..=*INPUTS.end() as usize;
+        let end = if self.input_derivatives[inputs].iter().all(|&dx| dx == 0.0) {
             start
         } else {
             let mut end_real = self.real;
@@ -184,16 +218,22 @@ impl ModelData {
         let n = substeps(h, self.real[VR_MAX_SUBSTEP as usize]);
         match integrate_mass(self.aircraft, &start, &end, h, mass, &self.options(), n) {
             Ok(step) => {
-                let end_state = FlightState {
+                let state = FlightState {
                     mass_kg: step.final_mass_kg,
                     ..end
                 };
-                self.write_outputs(&end_state, &step.end_point);
+                self.real[VR_MASS as usize] = step.final_mass_kg;
                 self.real[VR_FUEL_BURNED as usize] += step.fuel_burned_kg;
+                self.end_of_step = Some(EndOfStep {
+                    state,
+                    point: step.end_point,
+                });
                 self.outputs_current = true;
                 Ok(())
             }
             Err(e) => {
+                // The outputs stay those of the last step.
+                self.write_end_of_step();
                 self.integer[VR_MODEL_STATUS as usize] = error_code(&e);
                 Err(e)
             }

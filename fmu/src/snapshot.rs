@@ -48,6 +48,16 @@ fn fnv1a_64(bytes: &[u8]) -> u64 {
 /// The byte form of a state: magic, GUID, mode, times, flags, the `aircraft_type` code,
 /// all values (little-endian), then the FNV-1a 64 checksum of everything before it.
 pub fn serialize(data: &ModelData) -> Vec<u8> {
+    // The outputs of the last step are serialised as written values.
+    let written;
+    let data = if data.end_of_step.is_some() {
+        let mut d = data.clone();
+        d.write_end_of_step();
+        written = d;
+        &written
+    } else {
+        data
+    };
     let guid = crate::model_description::guid().as_bytes();
     let code = data.aircraft_by_code.map_or("", |a| a.icao()).as_bytes();
     let mut b = Vec::with_capacity(serialized_size(data));
@@ -334,7 +344,12 @@ mod tests {
         let data = i.data.clone();
         let bytes = serialize(&data);
         assert_eq!(bytes.len(), serialized_size(&data));
-        assert_eq!(deserialize(&bytes).unwrap(), data);
+        // The step's outputs, not yet written, come back written.
+        assert!(data.end_of_step.is_some());
+        let mut written = data.clone();
+        written.write_end_of_step();
+        assert_eq!(deserialize(&bytes).unwrap(), written);
+        assert_eq!(serialize(&written), bytes);
         assert!(deserialize(&bytes[..bytes.len() - 1]).is_err());
         let mut longer = bytes.clone();
         longer.push(0);
@@ -364,6 +379,7 @@ mod tests {
     fn corrupted_values_are_refused_even_with_a_right_checksum() {
         let mut i = initialised();
         i.do_step(0.0, 100.0);
+        i.data.write_end_of_step();
         let data = i.data.clone();
         let bytes = serialize(&data);
         let mass = data.real[VR_MASS as usize];

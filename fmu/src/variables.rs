@@ -7,6 +7,7 @@
 //! types ([`EnumType`]) take their items from the same places: the aircraft from the
 //! embedded database, the temperature choice from [`TEMPERATURE_INPUT_ITEMS`].
 
+use psmodel::ranges::{self, InputRange};
 use psmodel::AircraftDatabase;
 
 /// The FMI base type of a variable.
@@ -364,6 +365,9 @@ pub const VR_MODEL_STATUS: u32 = 30;
 pub const VR_AIRCRAFT: u32 = 31;
 pub const VR_TEMPERATURE_INPUT: u32 = 32;
 
+/// The value references of the inputs (they follow each other; a test checks).
+pub const INPUTS: std::ops::RangeInclusive<u32> = VR_MACH..=VR_LATITUDE;
+
 /// Number of variables (= one past the largest value reference).
 pub const N_VARIABLES: usize = 33;
 
@@ -390,15 +394,23 @@ const fn parameter(
     }
 }
 
+/// The declared `(min, max)` of a core range (`psmodel::ranges`). FMI bounds are
+/// inclusive, so a range that excludes its minimum cannot be declared this way (the
+/// build fails).
+const fn core_range(range: InputRange) -> (Option<f64>, Option<f64>) {
+    assert!(!range.min_exclusive, "an FMI minimum is inclusive");
+    (Some(range.min), Some(range.max))
+}
+
 const fn input(
     name: &'static str,
     value_reference: u32,
     start: f64,
     unit: Option<&'static str>,
-    min: f64,
-    max: f64,
+    range: InputRange,
     description: &'static str,
 ) -> Variable {
+    let (min, max) = core_range(range);
     Variable {
         name,
         value_reference,
@@ -407,8 +419,8 @@ const fn input(
         variability: Variability::Continuous,
         start: Start::Real(start),
         unit,
-        min: Some(min),
-        max: Some(max),
+        min,
+        max,
         description,
     }
 }
@@ -439,8 +451,8 @@ const fn output(
 
 /// The variables, in value-reference order.
 ///
-/// Input ranges are the core model's own (`psmodel::performance::validate_state`); a
-/// test checks that the core accepts the bounds and rejects values just outside.
+/// Input and option ranges are the core's (`psmodel::ranges`, the table its checks
+/// use); a test checks that the core accepts the bounds and rejects values just outside.
 pub const VARIABLES: [Variable; N_VARIABLES] = [
     parameter(
         "aircraft_type",
@@ -457,7 +469,9 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VarType::Real,
         Start::Real(65_000.0),
         Some("kg"),
-        (Some(1.0), Some(2.0e6)),
+        // The core's mass range excludes 0, which an inclusive FMI minimum cannot say:
+        // 1 kg instead (the type's own 0.2–1.5 MTOM is checked at evaluation).
+        (Some(1.0), Some(ranges::MASS_KG.max)),
         "Aircraft mass at the start time (the model needs 0.2 to 1.5 times the type's MTOM)",
     ),
     parameter(
@@ -466,7 +480,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VarType::Real,
         Start::Real(psmodel::constants::DEFAULT_DETERIORATION_FACTOR),
         None,
-        (Some(0.5), Some(1.0)),
+        core_range(ranges::DETERIORATION_FACTOR),
         "In-service multiplier on the overall efficiency, Eq. (66)",
     ),
     parameter(
@@ -475,7 +489,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VarType::Real,
         Start::Real(psmodel::constants::LCV_JET_A1_J_KG),
         Some("J/kg"),
-        (Some(3.0e7), Some(1.5e8)),
+        core_range(ranges::LOWER_CALORIFIC_VALUE_J_KG),
         "Lower calorific value of the fuel (Jet A-1: 43.13 MJ/kg)",
     ),
     parameter(
@@ -519,8 +533,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_MACH,
         0.78,
         None,
-        0.001,
-        0.99,
+        ranges::MACH,
         "Flight Mach number",
     ),
     input(
@@ -528,8 +541,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_FLIGHT_LEVEL,
         350.0,
         Some("FL"),
-        -20.0,
-        650.0,
+        ranges::FLIGHT_LEVEL,
         "Flight level: pressure altitude in hundreds of feet (ISA pressure by definition)",
     ),
     input(
@@ -537,8 +549,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_ISA_DEVIATION,
         0.0,
         Some("K"),
-        -80.0,
-        80.0,
+        ranges::ISA_DEVIATION_K,
         "Static air temperature minus the ISA temperature; used when temperature_input = isa_deviation",
     ),
     input(
@@ -546,8 +557,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_AIR_TEMPERATURE,
         288.15,
         Some("K"),
-        150.0,
-        350.0,
+        ranges::AIR_TEMPERATURE_K,
         "Static air temperature; used when temperature_input = air_temperature",
     ),
     input(
@@ -555,8 +565,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_RATE_OF_CLIMB,
         0.0,
         Some("m/s"),
-        -150.0,
-        150.0,
+        ranges::RATE_OF_CLIMB_M_S,
         "True (geometric) rate of climb, negative in descent",
     ),
     input(
@@ -564,8 +573,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_TRUE_AIRSPEED_RATE,
         0.0,
         Some("m/s2"),
-        -30.0,
-        30.0,
+        ranges::TRUE_AIRSPEED_RATE_M_S2,
         "Rate of change of the true airspeed",
     ),
     input(
@@ -573,8 +581,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_TAILWIND,
         0.0,
         Some("m/s"),
-        -250.0,
-        250.0,
+        ranges::TAILWIND_M_S,
         "Tail-wind component along the heading, Eq. (12) (negative: headwind)",
     ),
     input(
@@ -582,8 +589,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_TAILWIND_RATE,
         0.0,
         Some("m/s2"),
-        -30.0,
-        30.0,
+        ranges::TAILWIND_RATE_M_S2,
         "Rate of change of the tail-wind component, Eq. (13)",
     ),
     input(
@@ -591,8 +597,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         VR_LATITUDE,
         45.0,
         Some("deg"),
-        -90.0,
-        90.0,
+        ranges::LATITUDE_DEG,
         "Geodetic latitude for local gravity (ignored when constant_gravity is true)",
     ),
     output(
@@ -719,6 +724,54 @@ pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
     VARIABLES.get(vr as usize)
 }
 
+/// The closed range fmi2SetReal accepts at each value reference before
+/// fmi2ExitInitializationMode (Real inputs and parameters) and afterwards (Real inputs
+/// only): the variable's declared range ([`Variable::accepts`]), NaN bounds where no
+/// Real may be set. A table, so that the Set on every step of a master is two
+/// comparisons per value.
+pub const SET_REAL_RANGES_INITIALISING: [(f64, f64); N_VARIABLES] = set_real_ranges(true);
+/// See [`SET_REAL_RANGES_INITIALISING`].
+pub const SET_REAL_RANGES_RUNNING: [(f64, f64); N_VARIABLES] = set_real_ranges(false);
+
+const fn set_real_ranges(initialising: bool) -> [(f64, f64); N_VARIABLES] {
+    let mut ranges = [(f64::NAN, f64::NAN); N_VARIABLES];
+    let mut i = 0;
+    while i < N_VARIABLES {
+        let v = &VARIABLES[i];
+        let settable = match v.causality {
+            Causality::Input => true,
+            Causality::Parameter => initialising,
+            Causality::Output => false,
+        };
+        if settable && matches!(v.var_type, VarType::Real) {
+            // Finite bounds, so that NaN and the infinities fail a comparison.
+            let min = match v.min {
+                Some(m) => m,
+                None => f64::MIN,
+            };
+            let max = match v.max {
+                Some(m) => m,
+                None => f64::MAX,
+            };
+            ranges[i] = (min, max);
+        }
+        i += 1;
+    }
+    ranges
+}
+
+/// Whether every `values[k]` may be set at `vrs[k]` by fmi2SetReal with these ranges.
+#[inline]
+pub fn set_real_allowed(ranges: &[(f64, f64); N_VARIABLES], vrs: &[u32], values: &[f64]) -> bool {
+    vrs.iter().zip(values).fold(true, |ok, (&vr, &x)| {
+        let (min, max) = ranges
+            .get(vr as usize)
+            .copied()
+            .unwrap_or((f64::NAN, f64::NAN));
+        ok & (x >= min) & (x <= max)
+    })
+}
+
 /// The variable with this name, if any.
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     VARIABLES.iter().find(|v| v.name == name)
@@ -769,6 +822,16 @@ mod tests {
     }
 
     #[test]
+    fn the_inputs_follow_each_other() {
+        let inputs: Vec<u32> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.value_reference)
+            .collect();
+        assert_eq!(inputs, INPUTS.collect::<Vec<_>>());
+    }
+
+    #[test]
     fn names_are_unique_and_flat() {
         for (i, a) in VARIABLES.iter().enumerate() {
             assert!(a
@@ -779,6 +842,66 @@ mod tests {
             for b in &VARIABLES[i + 1..] {
                 assert_ne!(a.name, b.name);
             }
+        }
+    }
+
+    /// The SetReal tables say what the variable table says: Real, settable in that
+    /// phase, and `accepts` the value.
+    #[test]
+    fn set_real_tables_agree_with_the_variables() {
+        let probes = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -1e300,
+            -150.0,
+            -80.0,
+            -20.0,
+            0.0,
+            1e-3,
+            0.5,
+            0.99,
+            1.0,
+            150.0,
+            350.0,
+            3600.0,
+            65_000.0,
+            4.3e7,
+            2e6,
+            1e300,
+        ];
+        for (initialising, table) in [
+            (true, &SET_REAL_RANGES_INITIALISING),
+            (false, &SET_REAL_RANGES_RUNNING),
+        ] {
+            for v in &VARIABLES {
+                let settable = v.var_type == VarType::Real
+                    && match v.causality {
+                        Causality::Input => true,
+                        Causality::Parameter => initialising,
+                        Causality::Output => false,
+                    };
+                for x in probes {
+                    let vr = v.value_reference;
+                    assert_eq!(
+                        set_real_allowed(table, &[vr], &[x]),
+                        settable && v.accepts(x),
+                        "{} = {x} (initialising: {initialising})",
+                        v.name
+                    );
+                }
+            }
+            assert!(!set_real_allowed(table, &[N_VARIABLES as u32], &[0.5]));
+            assert!(set_real_allowed(
+                table,
+                &[VR_MACH, VR_LATITUDE],
+                &[0.5, 10.0]
+            ));
+            assert!(!set_real_allowed(
+                table,
+                &[VR_MACH, VR_LATITUDE],
+                &[0.5, 100.0]
+            ));
         }
     }
 
