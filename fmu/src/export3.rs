@@ -261,6 +261,57 @@ fn scalar_counts(i: &Instance, function: &str, nvr: usize, n_values: usize) -> R
     }
 }
 
+/// The frame of every fmi3Get*: the instance, `nValues == nvr`, both arrays (NULL with
+/// `nvr > 0`: fmi3Error), then `body` with the slices.
+///
+/// # Safety
+/// `instance` must be NULL or live; `vr` and `values` NULL or `nvr` elements long.
+#[inline(always)]
+unsafe fn get3<T>(
+    instance: fmi3Instance,
+    function: &'static str,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*mut T, usize),
+    body: impl FnOnce(&mut Instance, &[u32], &mut [T]) -> Status,
+) -> c_int {
+    status3(unsafe {
+        with_instance(instance, function, |i| {
+            if let Err(s) = scalar_counts(i, function, nvr, n_values) {
+                return s;
+            }
+            match (slice(vr, nvr), slice_mut(values, nvr)) {
+                (Some(vr), Some(values)) => body(i, vr, values),
+                _ => null_array(i, function),
+            }
+        })
+    })
+}
+
+/// The frame of every fmi3Set*, as [`get3`].
+///
+/// # Safety
+/// As [`get3`].
+#[inline(always)]
+unsafe fn set3<T>(
+    instance: fmi3Instance,
+    function: &'static str,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*const T, usize),
+    body: impl FnOnce(&mut Instance, &[u32], &[T]) -> Status,
+) -> c_int {
+    status3(unsafe {
+        with_instance(instance, function, |i| {
+            if let Err(s) = scalar_counts(i, function, nvr, n_values) {
+                return s;
+            }
+            match (slice(vr, nvr), slice(values, nvr)) {
+                (Some(vr), Some(values)) => body(i, vr, values),
+                _ => null_array(i, function),
+            }
+        })
+    })
+}
+
 /// # Safety
 /// `vr` and `values` must be NULL or point to `nvr` / `nValues` elements.
 #[no_mangle]
@@ -271,15 +322,9 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> c_int {
-    const F: &str = "fmi3GetFloat64";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            let (Some(vr), Some(values)) = (slice(vr, nvr), slice_mut(values, nvr)) else {
-                return null_array(i, F);
-            };
+    let (vrs, values) = ((vr, nvr), (values, nValues));
+    unsafe {
+        get3(instance, "fmi3GetFloat64", vrs, values, |i, vr, values| {
             if !vr.contains(&VR_TIME_FMI3) {
                 return i.get_real(vr, values);
             }
@@ -295,7 +340,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
             }
             Status::Ok
         })
-    })
+    }
 }
 
 /// # Safety
@@ -309,26 +354,21 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     nValues: usize,
 ) -> c_int {
     const F: &str = "fmi3SetFloat64";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            match (slice(vr, nvr), slice(values, nvr)) {
-                (Some(_), _) if vr_has(vr, nvr, VR_TIME_FMI3) => {
+    unsafe {
+        set3(
+            instance,
+            F,
+            (vr, nvr),
+            (values, nValues),
+            |i, vr, values| {
+                if vr.contains(&VR_TIME_FMI3) {
                     i.log_error(F, "'time' is the independent variable: it cannot be set")
+                } else {
+                    i.set_real(vr, values)
                 }
-                (Some(vr), Some(values)) => i.set_real(vr, values),
-                _ => null_array(i, F),
-            }
-        })
-    })
-}
-
-/// # Safety
-/// `vr` must point to `nvr` elements.
-unsafe fn vr_has(vr: *const fmi3ValueReference, nvr: usize, x: u32) -> bool {
-    unsafe { slice(vr, nvr) }.is_some_and(|v| v.contains(&x))
+            },
+        )
+    }
 }
 
 /// Refuses an Int32 access to an Enumeration or an Int64 access to anything else.
@@ -374,27 +414,27 @@ macro_rules! int_getter {
             nValues: usize,
         ) -> c_int {
             const F: &str = stringify!($name);
-            status3(unsafe {
-                with_instance(instance, F, |i| {
-                    if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                        return s;
-                    }
-                    let (Some(vr), Some(values)) = (slice(vr, nvr), slice_mut(values, nvr)) else {
-                        return null_array(i, F);
-                    };
-                    if let Err(s) = check_int_width(i, F, vr, $enumeration) {
-                        return s;
-                    }
-                    let mut buffer = vec![0i32; vr.len()];
-                    let s = i.get_integer(vr, &mut buffer);
-                    if s == Status::Ok {
-                        for (out, x) in values.iter_mut().zip(buffer) {
-                            *out = x as $ty;
+            unsafe {
+                get3(
+                    instance,
+                    F,
+                    (vr, nvr),
+                    (values, nValues),
+                    |i, vr, values| {
+                        if let Err(s) = check_int_width(i, F, vr, $enumeration) {
+                            return s;
                         }
-                    }
-                    s
-                })
-            })
+                        let mut buffer = vec![0i32; vr.len()];
+                        let s = i.get_integer(vr, &mut buffer);
+                        if s == Status::Ok {
+                            for (out, x) in values.iter_mut().zip(buffer) {
+                                *out = x as $ty;
+                            }
+                        }
+                        s
+                    },
+                )
+            }
         }
     };
 }
@@ -412,25 +452,25 @@ macro_rules! int_setter {
             nValues: usize,
         ) -> c_int {
             const F: &str = stringify!($name);
-            status3(unsafe {
-                with_instance(instance, F, |i| {
-                    if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                        return s;
-                    }
-                    let (Some(vr), Some(values)) = (slice(vr, nvr), slice(values, nvr)) else {
-                        return null_array(i, F);
-                    };
-                    if let Err(s) = check_int_width(i, F, vr, $enumeration) {
-                        return s;
-                    }
-                    // A value beyond i32 is no item: i32::MIN is refused as one.
-                    let buffer: Vec<i32> = values
-                        .iter()
-                        .map(|&x| i32::try_from(x).unwrap_or(i32::MIN))
-                        .collect();
-                    i.set_integer(vr, &buffer)
-                })
-            })
+            unsafe {
+                set3(
+                    instance,
+                    F,
+                    (vr, nvr),
+                    (values, nValues),
+                    |i, vr, values| {
+                        if let Err(s) = check_int_width(i, F, vr, $enumeration) {
+                            return s;
+                        }
+                        // A value beyond i32 is no item: i32::MIN is refused as one.
+                        let buffer: Vec<i32> = values
+                            .iter()
+                            .map(|&x| i32::try_from(x).unwrap_or(i32::MIN))
+                            .collect();
+                        i.set_integer(vr, &buffer)
+                    },
+                )
+            }
         }
     };
 }
@@ -450,15 +490,9 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> c_int {
-    const F: &str = "fmi3GetBoolean";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            let (Some(vr), Some(values)) = (slice(vr, nvr), slice_mut(values, nvr)) else {
-                return null_array(i, F);
-            };
+    let (vrs, values) = ((vr, nvr), (values, nValues));
+    unsafe {
+        get3(instance, "fmi3GetBoolean", vrs, values, |i, vr, values| {
             let mut buffer = vec![0; vr.len()];
             let s = i.get_boolean(vr, &mut buffer);
             if s == Status::Ok {
@@ -468,7 +502,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
             }
             s
         })
-    })
+    }
 }
 
 /// # Safety
@@ -481,19 +515,13 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const fmi3Boolean,
     nValues: usize,
 ) -> c_int {
-    const F: &str = "fmi3SetBoolean";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            let (Some(vr), Some(values)) = (slice(vr, nvr), slice(values, nvr)) else {
-                return null_array(i, F);
-            };
+    let (vrs, values) = ((vr, nvr), (values, nValues));
+    unsafe {
+        set3(instance, "fmi3SetBoolean", vrs, values, |i, vr, values| {
             let buffer: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
             i.set_boolean(vr, &buffer)
         })
-    })
+    }
 }
 
 /// # Safety
@@ -506,18 +534,8 @@ pub unsafe extern "C" fn fmi3GetString(
     values: *mut fmi3String,
     nValues: usize,
 ) -> c_int {
-    const F: &str = "fmi3GetString";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            match (slice(vr, nvr), slice_mut(values, nvr)) {
-                (Some(vr), Some(values)) => i.get_string(vr, values),
-                _ => null_array(i, F),
-            }
-        })
-    })
+    let (vrs, values) = ((vr, nvr), (values, nValues));
+    unsafe { get3(instance, "fmi3GetString", vrs, values, Instance::get_string) }
 }
 
 /// # Safety
@@ -531,21 +549,13 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> c_int {
-    const F: &str = "fmi3SetString";
-    status3(unsafe {
-        with_instance(instance, F, |i| {
-            if let Err(s) = scalar_counts(i, F, nvr, nValues) {
-                return s;
-            }
-            match (slice(vr, nvr), slice(values, nvr)) {
-                (Some(vr), Some(values)) => {
-                    let strings: Vec<Option<&CStr>> = values.iter().map(|p| c_str(*p)).collect();
-                    i.set_string(vr, &strings)
-                }
-                _ => null_array(i, F),
-            }
+    let (vrs, values) = ((vr, nvr), (values, nValues));
+    unsafe {
+        set3(instance, "fmi3SetString", vrs, values, |i, vr, values| {
+            let strings: Vec<Option<&CStr>> = values.iter().map(|p| c_str(*p)).collect();
+            i.set_string(vr, &strings)
         })
-    })
+    }
 }
 
 /// Integrates the step; `terminateSimulation` is true after a discarded step, and

@@ -5,8 +5,8 @@
 //! computes the same hash) refuses an XML of another build at fmi2Instantiate.
 
 use crate::variables::{
-    start_item_value, Causality, Start, VarType, ENUM_TYPES, LOG_CATEGORIES, MODEL_IDENTIFIER,
-    MODEL_NAME, UNITS, VARIABLES, VR_FUEL_BURNED, VR_INITIAL_MASS, VR_MASS,
+    start_item_value, Causality, EnumType, Start, VarType, Variable, ENUM_TYPES, LOG_CATEGORIES,
+    MODEL_IDENTIFIER, MODEL_NAME, UNITS, VARIABLES, VR_FUEL_BURNED, VR_INITIAL_MASS, VR_MASS,
 };
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -28,8 +28,17 @@ const GUID_LEN: usize = 38;
 /// is left behind when the library is unloaded).
 pub fn guid() -> &'static str {
     static GUID: OnceLock<[u8; GUID_LEN]> = OnceLock::new();
-    let bytes = GUID.get_or_init(|| {
-        let text = write_xml("").expect("writing XML to memory cannot fail");
+    hash_of_description(&GUID, write_xml)
+}
+
+/// The hash, as a GUID string, of the description that `write` gives with an empty
+/// identifier; computed once into `cell`.
+fn hash_of_description(
+    cell: &'static OnceLock<[u8; GUID_LEN]>,
+    write: fn(&str) -> io::Result<String>,
+) -> &'static str {
+    let bytes = cell.get_or_init(|| {
+        let text = write("").expect("writing XML to memory cannot fail");
         let mut out = [0; GUID_LEN];
         out.copy_from_slice(format_guid(fnv1a_128(text.as_bytes())).as_bytes());
         out
@@ -76,8 +85,15 @@ fn boolean(b: bool) -> &'static str {
     }
 }
 
-fn write_xml(guid: &str) -> io::Result<String> {
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+/// What the FMI 2.0 and 3.0 descriptions share: the attributes of the root element
+/// after the version and the build's identifier, and its first children in order.
+fn write_root(
+    w: &mut Writer<Vec<u8>>,
+    fmi_version: &str,
+    identifier: (&str, &str),
+    extra: &[(&str, &str)],
+    inner: impl FnOnce(&mut Writer<Vec<u8>>) -> io::Result<()>,
+) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let description = format!(
         "Poll-Schumann aircraft performance model (Aeronautical Journal 2025, part 3): \
@@ -87,34 +103,45 @@ fn write_xml(guid: &str) -> io::Result<String> {
     let tool = format!("psmodel-fmu {VERSION}");
     w.create_element("fmiModelDescription")
         .with_attributes([
-            ("fmiVersion", "2.0"),
+            ("fmiVersion", fmi_version),
             ("modelName", MODEL_NAME),
-            ("guid", guid),
+            identifier,
             ("description", description.as_str()),
             ("version", VERSION),
             ("license", "MIT OR Apache-2.0"),
             ("generationTool", tool.as_str()),
             ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
         ])
-        .write_inner_content(|w| {
+        .with_attributes(extra.iter().copied())
+        .write_inner_content(inner)?;
+    Ok(())
+}
+
+/// The finished document: the writer's bytes and a final newline.
+fn finish(w: Writer<Vec<u8>>) -> io::Result<String> {
+    let mut bytes = w.into_inner();
+    bytes.push(b'\n');
+    String::from_utf8(bytes).map_err(io::Error::other)
+}
+
+fn write_xml(guid: &str) -> io::Result<String> {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    write_root(
+        &mut w,
+        "2.0",
+        ("guid", guid),
+        &[("numberOfEventIndicators", "0")],
+        |w| {
             write_co_simulation(w)?;
             write_units(w)?;
             write_type_definitions(w)?;
             write_log_categories(w)?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", real(DEFAULT_START_TIME_S).as_str()),
-                    ("stopTime", real(DEFAULT_STOP_TIME_S).as_str()),
-                    ("stepSize", real(DEFAULT_STEP_SIZE_S).as_str()),
-                ])
-                .write_empty()?;
+            write_default_experiment(w)?;
             write_variables(w)?;
             write_structure(w)
-        })?;
-    let mut bytes = w.into_inner();
-    bytes.push(b'\n');
-    String::from_utf8(bytes).map_err(io::Error::other)
+        },
+    )?;
+    finish(w)
 }
 
 fn write_co_simulation(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
@@ -177,24 +204,28 @@ fn write_type_definitions(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                 w.create_element("SimpleType")
                     .with_attributes([("name", t.name()), ("description", t.description())])
                     .write_inner_content(|w| {
-                        w.create_element("Enumeration").write_inner_content(|w| {
-                            for item in t.items() {
-                                let value = item.value.to_string();
-                                w.create_element("Item")
-                                    .with_attributes([
-                                        ("name", item.name),
-                                        ("value", value.as_str()),
-                                        ("description", item.description.as_str()),
-                                    ])
-                                    .write_empty()?;
-                            }
-                            Ok(())
-                        })?;
+                        w.create_element("Enumeration")
+                            .write_inner_content(|w| write_items(w, t))?;
                         Ok(())
                     })?;
             }
             Ok(())
         })?;
+    Ok(())
+}
+
+/// The `<Item>`s of an Enumeration type (FMI 2.0 and 3.0 alike).
+fn write_items(w: &mut Writer<Vec<u8>>, t: EnumType) -> io::Result<()> {
+    for item in t.items() {
+        let value = item.value.to_string();
+        w.create_element("Item")
+            .with_attributes([
+                ("name", item.name),
+                ("value", value.as_str()),
+                ("description", item.description.as_str()),
+            ])
+            .write_empty()?;
+    }
     Ok(())
 }
 
@@ -208,6 +239,62 @@ fn write_log_categories(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
         Ok(())
     })?;
     Ok(())
+}
+
+fn write_default_experiment(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    w.create_element("DefaultExperiment")
+        .with_attributes([
+            ("startTime", real(DEFAULT_START_TIME_S).as_str()),
+            ("stopTime", real(DEFAULT_STOP_TIME_S).as_str()),
+            ("stepSize", real(DEFAULT_STEP_SIZE_S).as_str()),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+/// Attributes of a variable (its type element in FMI 2.0), each as written.
+type Attributes = Vec<(&'static str, String)>;
+
+/// What the quantity is: declared type, unit, relativeQuantity.
+fn quantity_attributes(v: &Variable) -> Attributes {
+    let mut attrs = Attributes::new();
+    if let VarType::Enumeration(t) = v.var_type {
+        attrs.push(("declaredType", t.name().to_string()));
+    }
+    if let Some(u) = v.unit {
+        attrs.push(("unit", u.to_string()));
+    }
+    if v.relative_quantity() {
+        attrs.push(("relativeQuantity", "true".to_string()));
+    }
+    attrs
+}
+
+/// The declared range: min, max.
+fn range_attributes(v: &Variable) -> Attributes {
+    let mut attrs = Attributes::new();
+    if let Some(m) = v.min {
+        attrs.push(("min", real(m)));
+    }
+    if let Some(m) = v.max {
+        attrs.push(("max", real(m)));
+    }
+    attrs
+}
+
+/// The start value as an attribute value (an Enumeration's by its item value).
+fn start_value(v: &Variable) -> Option<String> {
+    match v.start {
+        Start::None => None,
+        Start::Real(x) => Some(real(x)),
+        Start::Boolean(b) => Some(boolean(b).to_string()),
+        Start::String(s) => Some(s.to_string()),
+        Start::Item(_) => Some(
+            start_item_value(v)
+                .expect("start item exists (tested)")
+                .to_string(),
+        ),
+    }
 }
 
 fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
@@ -226,32 +313,9 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                     el = el.with_attribute(("initial", initial));
                 }
                 el.write_inner_content(|w| {
-                    let mut attrs: Vec<(&str, String)> = Vec::new();
-                    if let VarType::Enumeration(t) = v.var_type {
-                        attrs.push(("declaredType", t.name().to_string()));
-                    }
-                    if let Some(u) = v.unit {
-                        attrs.push(("unit", u.to_string()));
-                    }
-                    if v.relative_quantity() {
-                        attrs.push(("relativeQuantity", "true".to_string()));
-                    }
-                    match v.start {
-                        Start::None => {}
-                        Start::Real(x) => attrs.push(("start", real(x))),
-                        Start::Boolean(b) => attrs.push(("start", boolean(b).to_string())),
-                        Start::String(s) => attrs.push(("start", s.to_string())),
-                        Start::Item(_) => {
-                            let value = start_item_value(v).expect("start item exists (tested)");
-                            attrs.push(("start", value.to_string()))
-                        }
-                    }
-                    if let Some(m) = v.min {
-                        attrs.push(("min", real(m)));
-                    }
-                    if let Some(m) = v.max {
-                        attrs.push(("max", real(m)));
-                    }
+                    let mut attrs = quantity_attributes(v);
+                    attrs.extend(start_value(v).map(|s| ("start", s)));
+                    attrs.extend(range_attributes(v));
                     w.create_element(v.var_type.xml_name())
                         .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
                         .write_empty()?;
@@ -263,54 +327,52 @@ fn write_variables(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
     Ok(())
 }
 
-/// `dependencies` and `dependenciesKind` of an `<Unknown>` (`None`: no attributes,
-/// i.e. on every known).
-type Dependencies = Option<(String, String)>;
-
-/// Dependencies of an output in `<Outputs>` (`None`: on every known). The mass and
-/// the fuel burned are integrated: no direct feedthrough from any input.
-fn output_dependencies(vr: u32) -> Dependencies {
-    matches!(vr, VR_MASS | VR_FUEL_BURNED).then(|| (String::new(), String::new()))
-}
-
-/// Dependencies of an output in `<InitialUnknowns>`: at the start time the mass is
-/// `initial_mass` (linear, factor 1: "constant") and the fuel burned 0 (none).
-fn initial_dependencies(vr: u32) -> Dependencies {
-    match vr {
-        VR_MASS => Some((
-            (VR_INITIAL_MASS as usize + 1).to_string(),
-            "constant".into(),
-        )),
-        VR_FUEL_BURNED => Some((String::new(), String::new())),
+/// `dependencies` and `dependenciesKind` of an output in `<Outputs>` (`initial` false)
+/// or `<InitialUnknowns>` (true), `known` naming a variable as the FMI version does
+/// (FMI 2.0: index, 3.0: value reference); `None`: no attributes, i.e. on every known.
+/// The mass and the fuel burned are integrated: no direct feedthrough from any input;
+/// at the start time the mass is `initial_mass` (linear, factor 1: "constant") and the
+/// fuel burned 0 (none).
+fn dependencies(vr: u32, initial: bool, known: fn(u32) -> String) -> Option<(String, String)> {
+    match (initial, vr) {
+        (true, VR_MASS) => Some((known(VR_INITIAL_MASS), "constant".into())),
+        (_, VR_MASS | VR_FUEL_BURNED) => Some((String::new(), String::new())),
         _ => None,
     }
 }
 
-fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    // Every output is an initial unknown (initial="calculated"); indices are 1-based
-    // (the value reference is the table index). Outputs without a `dependencies`
-    // attribute depend on every known (input, parameter).
-    let outputs: Vec<(String, u32)> = VARIABLES
+/// The outputs with their `<Unknown>` elements' attributes for one list.
+fn unknowns(
+    reference: (&'static str, fn(u32) -> String),
+    initial: bool,
+) -> impl Iterator<Item = Attributes> {
+    let (key, known) = reference;
+    VARIABLES
         .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| ((i + 1).to_string(), v.value_reference))
-        .collect();
-    let output_list: fn(u32) -> Dependencies = output_dependencies;
-    let lists = [
-        ("Outputs", output_list),
-        ("InitialUnknowns", initial_dependencies),
-    ];
+        .filter(|v| v.causality == Causality::Output)
+        .map(move |v| {
+            let mut attrs = vec![(key, known(v.value_reference))];
+            if let Some((deps, kinds)) = dependencies(v.value_reference, initial, known) {
+                attrs.push(("dependencies", deps));
+                attrs.push(("dependenciesKind", kinds));
+            }
+            attrs
+        })
+}
+
+/// FMI 2.0 names a variable in the ModelStructure by its 1-based index (the value
+/// reference is the table index).
+fn fmi2_index(vr: u32) -> String {
+    (vr as usize + 1).to_string()
+}
+
+fn write_structure(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
+    // Every output is an initial unknown (initial="calculated").
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
-            for (list, dependencies) in lists {
+            for (list, initial) in [("Outputs", false), ("InitialUnknowns", true)] {
                 w.create_element(list).write_inner_content(|w| {
-                    for (index, vr) in &outputs {
-                        let mut attrs = vec![("index", index.clone())];
-                        if let Some((deps, kinds)) = dependencies(*vr) {
-                            attrs.push(("dependencies", deps));
-                            attrs.push(("dependenciesKind", kinds));
-                        }
+                    for attrs in unknowns(("index", fmi2_index), initial) {
                         w.create_element("Unknown")
                             .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
                             .write_empty()?;
@@ -333,13 +395,7 @@ pub const VR_TIME_FMI3: u32 = VARIABLES.len() as u32;
 /// description written without it (static storage, no heap).
 pub fn instantiation_token() -> &'static str {
     static TOKEN: OnceLock<[u8; GUID_LEN]> = OnceLock::new();
-    let bytes = TOKEN.get_or_init(|| {
-        let text = write_xml3("").expect("writing XML to memory cannot fail");
-        let mut out = [0; GUID_LEN];
-        out.copy_from_slice(format_guid(fnv1a_128(text.as_bytes())).as_bytes());
-        out
-    });
-    std::str::from_utf8(bytes).unwrap_or_default()
+    hash_of_description(&TOKEN, write_xml3)
 }
 
 /// The complete FMI 3.0 modelDescription.xml of this build, from the same table.
@@ -360,78 +416,40 @@ fn xml3_type(t: VarType) -> &'static str {
 
 fn write_xml3(token: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let description = format!(
-        "Poll-Schumann aircraft performance model (Aeronautical Journal 2025, part 3): \
-         thrust, engine efficiency and fuel flow from the flight state, with the mass \
-         integrated over the simulation (psmodel {VERSION})"
-    );
-    let tool = format!("psmodel-fmu {VERSION}");
-    w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "3.0"),
-            ("modelName", MODEL_NAME),
-            ("instantiationToken", token),
-            ("description", description.as_str()),
-            ("version", VERSION),
-            ("license", "MIT OR Apache-2.0"),
-            ("generationTool", tool.as_str()),
-            ("variableNamingConvention", "flat"),
-        ])
-        .write_inner_content(|w| {
-            w.create_element("CoSimulation")
-                .with_attributes([
-                    ("modelIdentifier", MODEL_IDENTIFIER),
-                    ("needsExecutionTool", "false"),
-                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
-                    ("canGetAndSetFMUState", "true"),
-                    ("canSerializeFMUState", "true"),
-                    ("providesDirectionalDerivatives", "false"),
-                    ("providesAdjointDerivatives", "false"),
-                    ("canHandleVariableCommunicationStepSize", "true"),
-                    ("maxOutputDerivativeOrder", "0"),
-                    ("providesIntermediateUpdate", "false"),
-                    ("canReturnEarlyAfterIntermediateUpdate", "false"),
-                    ("hasEventMode", "false"),
-                    ("providesEvaluateDiscreteStates", "false"),
-                ])
-                .write_empty()?;
-            write_units(w)?;
-            w.create_element("TypeDefinitions")
-                .write_inner_content(|w| {
-                    for t in ENUM_TYPES {
-                        w.create_element("EnumerationType")
-                            .with_attributes([("name", t.name()), ("description", t.description())])
-                            .write_inner_content(|w| {
-                                for item in t.items() {
-                                    let value = item.value.to_string();
-                                    w.create_element("Item")
-                                        .with_attributes([
-                                            ("name", item.name),
-                                            ("value", value.as_str()),
-                                            ("description", item.description.as_str()),
-                                        ])
-                                        .write_empty()?;
-                                }
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
-            write_log_categories(w)?;
-            w.create_element("DefaultExperiment")
-                .with_attributes([
-                    ("startTime", real(DEFAULT_START_TIME_S).as_str()),
-                    ("stopTime", real(DEFAULT_STOP_TIME_S).as_str()),
-                    ("stepSize", real(DEFAULT_STEP_SIZE_S).as_str()),
-                ])
-                .write_empty()?;
-            write_variables3(w)?;
-            write_structure3(w)
-        })?;
-    let mut bytes = w.into_inner();
-    bytes.push(b'\n');
-    String::from_utf8(bytes).map_err(io::Error::other)
+    write_root(&mut w, "3.0", ("instantiationToken", token), &[], |w| {
+        w.create_element("CoSimulation")
+            .with_attributes([
+                ("modelIdentifier", MODEL_IDENTIFIER),
+                ("needsExecutionTool", "false"),
+                ("canBeInstantiatedOnlyOncePerProcess", "false"),
+                ("canGetAndSetFMUState", "true"),
+                ("canSerializeFMUState", "true"),
+                ("providesDirectionalDerivatives", "false"),
+                ("providesAdjointDerivatives", "false"),
+                ("canHandleVariableCommunicationStepSize", "true"),
+                ("maxOutputDerivativeOrder", "0"),
+                ("providesIntermediateUpdate", "false"),
+                ("canReturnEarlyAfterIntermediateUpdate", "false"),
+                ("hasEventMode", "false"),
+                ("providesEvaluateDiscreteStates", "false"),
+            ])
+            .write_empty()?;
+        write_units(w)?;
+        w.create_element("TypeDefinitions")
+            .write_inner_content(|w| {
+                for t in ENUM_TYPES {
+                    w.create_element("EnumerationType")
+                        .with_attributes([("name", t.name()), ("description", t.description())])
+                        .write_inner_content(|w| write_items(w, t))?;
+                }
+                Ok(())
+            })?;
+        write_log_categories(w)?;
+        write_default_experiment(w)?;
+        write_variables3(w)?;
+        write_structure3(w)
+    })?;
+    finish(w)
 }
 
 fn write_variables3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
@@ -449,55 +467,32 @@ fn write_variables3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
                 ])
                 .write_empty()?;
             for v in &VARIABLES {
-                let mut attrs: Vec<(&str, String)> = vec![
+                let mut attrs: Attributes = vec![
                     ("name", v.name.to_string()),
                     ("valueReference", v.value_reference.to_string()),
                     ("description", v.description.to_string()),
                     ("causality", v.causality.xml_name().to_string()),
                     ("variability", v.variability.xml_name().to_string()),
                 ];
-                if let Some(initial) = v.initial() {
-                    attrs.push(("initial", initial.to_string()));
-                }
-                if let VarType::Enumeration(t) = v.var_type {
-                    attrs.push(("declaredType", t.name().to_string()));
-                }
-                if let Some(u) = v.unit {
-                    attrs.push(("unit", u.to_string()));
-                }
-                if v.relative_quantity() {
-                    attrs.push(("relativeQuantity", "true".to_string()));
-                }
-                if let Some(m) = v.min {
-                    attrs.push(("min", real(m)));
-                }
-                if let Some(m) = v.max {
-                    attrs.push(("max", real(m)));
-                }
-                match v.start {
-                    Start::None | Start::String(_) => {}
-                    Start::Real(x) => attrs.push(("start", real(x))),
-                    Start::Boolean(b) => attrs.push(("start", boolean(b).to_string())),
-                    Start::Item(_) => {
-                        let value = start_item_value(v).expect("start item exists (tested)");
-                        attrs.push(("start", value.to_string()))
-                    }
-                }
+                attrs.extend(v.initial().map(|i| ("initial", i.to_string())));
+                attrs.extend(quantity_attributes(v));
+                attrs.extend(range_attributes(v));
                 let el = w
                     .create_element(xml3_type(v.var_type))
                     .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())));
-                match v.start {
+                match (v.start, start_value(v)) {
                     // FMI 3.0 gives a String's start as a child element.
-                    Start::String(s) => {
+                    (Start::String(_), Some(s)) => {
                         el.write_inner_content(|w| {
                             w.create_element("Start")
-                                .with_attribute(("value", s))
+                                .with_attribute(("value", s.as_str()))
                                 .write_empty()?;
                             Ok(())
                         })?;
                     }
-                    _ => {
-                        el.write_empty()?;
+                    (_, start) => {
+                        el.with_attributes(start.as_deref().map(|s| ("start", s)))
+                            .write_empty()?;
                     }
                 }
             }
@@ -509,26 +504,10 @@ fn write_variables3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
 /// FMI 3.0 ModelStructure: as the FMI 2.0 one, with value references instead of
 /// indices.
 fn write_structure3(w: &mut Writer<Vec<u8>>) -> io::Result<()> {
-    let outputs: Vec<u32> = VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .map(|v| v.value_reference)
-        .collect();
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
             for (element, initial) in [("Output", false), ("InitialUnknown", true)] {
-                for &vr in &outputs {
-                    let vr_text = vr.to_string();
-                    let mut attrs = vec![("valueReference", vr_text)];
-                    let deps = match (initial, vr) {
-                        (true, VR_MASS) => Some((VR_INITIAL_MASS.to_string(), "constant".into())),
-                        (_, VR_MASS | VR_FUEL_BURNED) => Some((String::new(), String::new())),
-                        _ => None,
-                    };
-                    if let Some((d, k)) = deps {
-                        attrs.push(("dependencies", d));
-                        attrs.push(("dependenciesKind", k));
-                    }
+                for attrs in unknowns(("valueReference", |vr: u32| vr.to_string()), initial) {
                     w.create_element(element)
                         .with_attributes(attrs.iter().map(|(k, x)| (*k, x.as_str())))
                         .write_empty()?;
