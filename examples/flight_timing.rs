@@ -13,6 +13,25 @@ fn thread_cpu_s() -> f64 {
     t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
+/// One run, a function of its own for `valgrind --toggle-collect=*one_run*`.
+#[inline(never)]
+fn one_run(
+    ac: &psmodel::aircraft::Aircraft,
+    mass: f64,
+    samples: &[Sample],
+) -> (
+    Vec<psmodel::trajectory::PointOutput>,
+    psmodel::trajectory::Summary,
+) {
+    run_trajectory(
+        ac,
+        mass,
+        samples.iter().cloned(),
+        TrajectoryOptions::default(),
+    )
+    .unwrap()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = args.get(1).map_or("data/sample_flight.csv", |s| s.as_str());
@@ -33,13 +52,7 @@ fn main() {
     let mut fuel = 0.0;
     for _ in 0..runs {
         let t0 = thread_cpu_s();
-        let (out, summary) = run_trajectory(
-            ac,
-            mass,
-            samples.iter().cloned(),
-            TrajectoryOptions::default(),
-        )
-        .unwrap();
+        let (out, summary) = one_run(ac, mass, &samples);
         let dt = thread_cpu_s() - t0;
         best = best.min(dt);
         fuel = summary.trip_fuel_kg;

@@ -11,7 +11,7 @@
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::performance::{
-    evaluate, evaluate_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+    evaluate_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
 };
 use crate::point::{check_point, CheckedPoint};
 
@@ -97,56 +97,105 @@ pub fn integrate_mass(
     options: &ModelOptions,
     substeps: u32,
 ) -> Result<MassStep, ModelError> {
-    if !(duration_s.is_finite() && duration_s >= 0.0) {
-        return Err(ModelError::InvalidInput {
+    check_duration(duration_s)?;
+    options.validate()?;
+    let first = check_point(aircraft, &FlightState { mass_kg, ..*start }, options)?;
+    let last = if start == end {
+        first
+    } else {
+        check_point(aircraft, &FlightState { mass_kg, ..*end }, options)?
+    };
+    integrate_checked(
+        aircraft, &first, &last, duration_s, mass_kg, None, options, substeps,
+    )
+}
+
+fn check_duration(duration_s: f64) -> Result<(), ModelError> {
+    if duration_s.is_finite() && duration_s >= 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidInput {
             field: "duration_s",
             value: duration_s,
             allowed: "finite and >= 0 s",
-        });
+        })
     }
+}
+
+/// `integrate_mass` between two checked states (checked with these `options`; their
+/// masses are ignored). `start_fuel_flow_kg_s` is the fuel flow at `start` with
+/// `mass_kg` when the caller has it already (a trajectory's previous point), so that
+/// the first stage is not evaluated again.
+///
+/// Each state along the interval is checked once (`check_point`) and evaluated at each
+/// of its masses (`CheckedPoint::with_mass` checks the mass alone): the two midpoint
+/// stages share their state, a substep starts where the last one ended, the interval
+/// ends at `end` itself, and with a constant state (`start` = `end`: a cruise, an FMU
+/// step without input derivatives) every stage has the same one.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_checked(
+    aircraft: &Aircraft,
+    start: &CheckedPoint,
+    end: &CheckedPoint,
+    duration_s: f64,
+    mass_kg: f64,
+    start_fuel_flow_kg_s: Option<f64>,
+    options: &ModelOptions,
+    substeps: u32,
+) -> Result<MassStep, ModelError> {
+    check_duration(duration_s)?;
     let n = substeps.max(1);
     let h = duration_s / n as f64;
-    options.validate()?;
-    // Each state along the interval is checked once (`check_point`) and evaluated at
-    // each of its masses (`CheckedPoint::with_mass` checks the mass alone): the two
-    // midpoint stages share their state, a substep starts where the last one ended, and
-    // with a constant state (start = end: a cruise, an FMU step without input
-    // derivatives) every stage has the same one. Same numbers as checking every stage.
-    let constant = start == end;
-    let check =
-        |w: f64, m: f64| check_point(aircraft, &interpolate_state(start, end, w, m), options);
+    let constant = start.state() == end.state();
+    // The state a fraction `w` of the way, at mass `m`; the ends are the given states.
+    let at = |i: u32, w: f64, m: f64| -> Result<CheckedPoint, ModelError> {
+        if constant || i == 0 {
+            start.with_mass(aircraft, m)
+        } else if i == n {
+            end.with_mass(aircraft, m)
+        } else {
+            check_point(
+                aircraft,
+                &interpolate_state(start.state(), end.state(), w, m),
+                options,
+            )
+        }
+    };
     let flow = |p: &CheckedPoint| evaluate_checked(aircraft, p, options).fuel_flow_kg_s;
     let mut m = mass_kg;
     let mut last: Option<CheckedPoint> = None;
+    let mut k1_known = start_fuel_flow_kg_s;
     for i in 0..n {
-        let w0 = i as f64 / n as f64;
         let wh = (i as f64 + 0.5) / n as f64;
         let w1 = (i as f64 + 1.0) / n as f64;
         // The state at the start of a substep is the one at the end of the last.
         let p1 = match &last {
             Some(p) => p.with_mass(aircraft, m)?,
-            None => check(w0, m)?,
+            None => at(0, 0.0, m)?,
         };
-        let k1 = flow(&p1);
+        let k1 = match k1_known.take() {
+            Some(k) => k,
+            None => flow(&p1),
+        };
         let p2 = if constant {
             p1.with_mass(aircraft, m - 0.5 * h * k1)?
         } else {
-            check(wh, m - 0.5 * h * k1)?
+            check_point(
+                aircraft,
+                &interpolate_state(start.state(), end.state(), wh, m - 0.5 * h * k1),
+                options,
+            )?
         };
         let k2 = flow(&p2);
         let k3 = flow(&p2.with_mass(aircraft, m - 0.5 * h * k2)?);
-        let p4 = if constant {
-            p1.with_mass(aircraft, m - h * k3)?
-        } else {
-            check(w1, m - h * k3)?
-        };
+        let p4 = at(i + 1, w1, m - h * k3)?;
         let k4 = flow(&p4);
         m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         last = Some(p4);
     }
     let end_point = match last {
         Some(p) => evaluate_checked(aircraft, &p.with_mass(aircraft, m)?, options),
-        None => evaluate(aircraft, &interpolate_state(start, end, 1.0, m), options)?,
+        None => evaluate_checked(aircraft, &end.with_mass(aircraft, m)?, options),
     };
     Ok(MassStep {
         final_mass_kg: m,

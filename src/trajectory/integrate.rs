@@ -34,12 +34,14 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
-use crate::integration::integrate_mass;
+use crate::integration::integrate_checked;
 use crate::limits::check_state;
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
-    evaluate, AirTemperature, FlightState, PointResult, CLEAN_CONFIGURATION_MIN_FL,
+    evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
+    CLEAN_CONFIGURATION_MIN_FL,
 };
+use crate::point::{check_point, CheckedPoint};
 use std::collections::VecDeque;
 
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
@@ -108,6 +110,9 @@ struct Anchor {
     state: FlightState,
     kind: Kind,
     fuel_flow_kg_s: f64,
+    /// The checked state of a clean point at its mass: the start of the next RK4 step,
+    /// whose first stage is `fuel_flow_kg_s`.
+    checked: Option<CheckedPoint>,
     phase: Phase,
     flight_level: f64,
     rate_of_climb_m_s: f64,
@@ -564,57 +569,95 @@ impl<'a, T> Integrator<'a, T> {
             Kind::Clean => f64::NAN,
         };
         let floor = self.mass_floor_kg;
+        // A clean point's state is checked once, at a first mass; the point model then
+        // runs at each mass the integration needs (`with_mass`).
+        let checked_at = |m: f64| {
+            check_point(
+                self.aircraft,
+                &FlightState {
+                    mass_kg: m,
+                    ..state
+                },
+                &opts,
+            )
+        };
 
         // Mass here: from the anchor over the interval, or the initial mass.
         let start_mass = self.initial_mass_kg - added.0;
-        let (mass, result): (f64, Option<PointResult>) = match (&self.anchor, kind) {
-            (None, Kind::Clean) => match eval(start_mass.max(floor)) {
-                Ok(p) => (start_mass, Some(p)),
-                Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
-            },
-            (None, _) => (start_mass, None),
-            // A ground stop: parked, no fuel.
-            (Some(an), _) if stop_interval => (an.state.mass_kg, None),
-            (Some(an), Kind::Clean) => {
-                let dt = time_s - an.time_s;
-                let m0 = an.state.mass_kg;
-                let guess = match eval((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
-                    Ok(p) => p,
+        let (mass, result, checked): (f64, Option<PointResult>, Option<CheckedPoint>) =
+            match (&self.anchor, kind) {
+                (None, Kind::Clean) => match checked_at(start_mass.max(floor)) {
+                    Ok(c) => {
+                        let p = evaluate_checked(self.aircraft, &c, &opts);
+                        (start_mass, Some(p), Some(c))
+                    }
                     Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
-                };
-                let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
-                let rk4 = if an.kind == Kind::Clean {
-                    integrate_mass(self.aircraft, &an.state, &state, dt, m0, &opts, steps).ok()
-                } else {
-                    None
-                };
-                match rk4 {
-                    Some(step) => (step.final_mass_kg, Some(step.end_point)),
-                    // Mixed interval (or RK4 refused an interior state): trapezoid.
-                    None => (
-                        m0 - 0.5 * dt * (an.fuel_flow_kg_s + guess.fuel_flow_kg_s),
-                        None,
-                    ),
+                },
+                (None, _) => (start_mass, None, None),
+                // A ground stop: parked, no fuel.
+                (Some(an), _) if stop_interval => (an.state.mass_kg, None, None),
+                (Some(an), Kind::Clean) => {
+                    let dt = time_s - an.time_s;
+                    let m0 = an.state.mass_kg;
+                    let end = match checked_at((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
+                        Ok(c) => c,
+                        Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                    };
+                    let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
+                    // RK4 from the previous clean point, whose fuel flow at its own mass
+                    // is the first stage.
+                    let rk4 = match (an.kind, &an.checked) {
+                        (Kind::Clean, Some(start)) => integrate_checked(
+                            self.aircraft,
+                            start,
+                            &end,
+                            dt,
+                            m0,
+                            Some(an.fuel_flow_kg_s),
+                            &opts,
+                            steps,
+                        )
+                        .ok(),
+                        _ => None,
+                    };
+                    match rk4 {
+                        Some(step) => (step.final_mass_kg, Some(step.end_point), Some(end)),
+                        // Mixed interval (or RK4 refused an interior state): trapezoid.
+                        None => {
+                            let guess = evaluate_checked(self.aircraft, &end, &opts);
+                            (
+                                m0 - 0.5 * dt * (an.fuel_flow_kg_s + guess.fuel_flow_kg_s),
+                                None,
+                                Some(end),
+                            )
+                        }
+                    }
                 }
-            }
-            (Some(an), k) => {
-                let dt = time_s - an.time_s;
-                let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
-                (m, None)
-            }
-        };
+                (Some(an), k) => {
+                    let dt = time_s - an.time_s;
+                    let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
+                    (m, None, None)
+                }
+            };
         // Below the floor: hold the mass there and count no more fuel.
         let at_floor = mass < floor;
         let mass = mass.max(floor);
         // The point model at the mass of the point (RK4 gives it, unless clamped).
-        let result = match (kind, result) {
-            (Kind::Clean, Some(p)) if !at_floor => Some(p),
-            (Kind::Clean, _) => match eval(mass) {
-                Ok(p) => Some(p),
-                Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
-            },
-            _ => None,
+        let (result, checked) = match (kind, result, checked) {
+            (Kind::Clean, Some(p), c) if !at_floor => (Some(p), c),
+            (Kind::Clean, _, c) => {
+                let c = match c {
+                    Some(c) => c.with_mass(self.aircraft, mass),
+                    None => checked_at(mass),
+                };
+                match c {
+                    Ok(c) => (Some(evaluate_checked(self.aircraft, &c, &opts)), Some(c)),
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                }
+            }
+            _ => (None, None),
         };
+        let checked = checked.and_then(|c| c.with_mass(self.aircraft, mass).ok());
 
         // Output of this point.
         let state = FlightState {
@@ -777,6 +820,7 @@ impl<'a, T> Integrator<'a, T> {
             state,
             kind,
             fuel_flow_kg_s: fuel_flow,
+            checked,
             phase,
             flight_level: a.flight_level,
             rate_of_climb_m_s: r.rate_of_climb_m_s,
@@ -878,6 +922,7 @@ impl<'a, T> Integrator<'a, T> {
                 mass_kg: self.initial_mass_kg,
                 ..an.state
             },
+            checked: None,
             ..an
         });
         self.flight.totals.first_time_s = keep.map(|an| an.time_s);

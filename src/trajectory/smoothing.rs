@@ -126,20 +126,49 @@ pub fn robust_line_through(
 }
 
 /// Median of a small scratch slice (reordered in place, in linear time); `None` if
-/// empty.
+/// empty. The selection runs on integer keys in `f64::total_cmp` order (cheaper
+/// comparisons than floats'; the same order).
 pub fn median(values: &mut [f64]) -> Option<f64> {
     let n = values.len();
     if n == 0 {
         return None;
     }
-    let (lower, mid, _) = values.select_nth_unstable_by(n / 2, |a, b| a.total_cmp(b));
-    let mid = *mid;
-    Some(if n % 2 == 1 {
-        mid
+    for x in values.iter_mut() {
+        *x = f64::from_bits(order_key(*x) as u64);
+    }
+    let mut keys = [0i64; 64];
+    let (lower, mid) = if n <= keys.len() {
+        let keys = &mut keys[..n];
+        for (k, x) in keys.iter_mut().zip(values.iter()) {
+            *k = x.to_bits() as i64;
+        }
+        let (lower, mid, _) = keys.select_nth_unstable(n / 2);
+        (lower.iter().copied().max(), *mid)
     } else {
-        let below = lower.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        0.5 * (below + mid)
+        let (lower, mid, _) = values.select_nth_unstable_by_key(n / 2, |x| x.to_bits() as i64);
+        (
+            lower.iter().map(|x| x.to_bits() as i64).max(),
+            mid.to_bits() as i64,
+        )
+    };
+    let mid = from_order_key(mid);
+    Some(match (n % 2, lower) {
+        (0, Some(below)) => 0.5 * (from_order_key(below) + mid),
+        _ => mid,
     })
+}
+
+/// Key of a float whose integer order is `f64::total_cmp`'s (an involution: applied
+/// twice it gives the bits back).
+#[inline(always)]
+fn order_key(x: f64) -> i64 {
+    let b = x.to_bits() as i64;
+    b ^ ((((b >> 63) as u64) >> 1) as i64)
+}
+
+#[inline(always)]
+fn from_order_key(k: i64) -> f64 {
+    f64::from_bits(order_key(f64::from_bits(k as u64)) as u64)
 }
 
 #[cfg(test)]

@@ -145,8 +145,15 @@ impl SpikeTest {
                     speed_field,
                 ),
             ];
+            // The pairs' time spans, shared by the two quick tests.
+            let spans = two_sided.then(|| PairSpans::new(left, right));
             for (get, x, threshold, reason, field) in tests {
                 let all = || left.iter().chain(right.iter()).map(|p| (p.0, get(p)));
+                if let Some(spans) = &spans {
+                    if spans.surely_near_line(left, right, get, x, threshold) {
+                        continue;
+                    }
+                }
                 let line = if two_sided {
                     robust_line_at_centre(
                         left.iter().map(|p| (p.0, get(p))),
@@ -197,6 +204,111 @@ impl SpikeTest {
     }
 }
 
+/// The reciprocal time spans 1/(Δt_r − Δt_l) of the pairs across the centre, each side
+/// padded to `SPIKE_MAX_PER_SIDE` with its nearest point (a repeated pair changes
+/// neither the smallest nor the largest slope), for `surely_near_line`.
+struct PairSpans {
+    per_span: [[f64; SPIKE_MAX_PER_SIDE]; SPIKE_MAX_PER_SIDE],
+    finite: bool,
+}
+
+/// Relative error allowed for a slope computed as Δx · (1/Δt) instead of Δx/Δt (two
+/// roundings against one: under 2.5 units in the last place), with room to spare.
+const SLOPE_ROUNDING: f64 = 8.0 * f64::EPSILON;
+
+impl PairSpans {
+    fn new(left: &[(f64, f64, f64)], right: &[(f64, f64, f64)]) -> Self {
+        let (lt, rt) = (padded(left, |p| p.0), padded(right, |p| p.0));
+        let mut per_span = [[0.0; SPIKE_MAX_PER_SIDE]; SPIKE_MAX_PER_SIDE];
+        for (row, l) in per_span.iter_mut().zip(lt) {
+            for (x, r) in row.iter_mut().zip(rt) {
+                *x = 1.0 / (r - l);
+            }
+        }
+        let finite = per_span
+            .iter()
+            .flatten()
+            .all(|x| x.is_finite() && *x > 1e-100);
+        PairSpans { per_span, finite }
+    }
+
+    /// Whether the two-sided test's line (`robust_line_at_centre` through `left` and
+    /// `right`) surely passes within `threshold` of `x` at the centre, shown without
+    /// sorting: the median slope lies between the smallest and the largest pair slope
+    /// (widened by `SLOPE_ROUNDING`), so each x − slope·Δt lies between its values at
+    /// those two slopes (the same rounded operations, monotone in the slope), and the
+    /// median of those values is at least c when at most (n − 1)/2 of the lower ends are
+    /// below c (at most c likewise). The margin of 1e-9 of the threshold covers the
+    /// rounding of x − fit. Most points of a record pass here; the others get the exact
+    /// medians, so the verdicts are the same.
+    fn surely_near_line(
+        &self,
+        left: &[(f64, f64, f64)],
+        right: &[(f64, f64, f64)],
+        get: fn(&(f64, f64, f64)) -> f64,
+        x: f64,
+        threshold: f64,
+    ) -> bool {
+        let (lv, rv) = (padded(left, get), padded(right, get));
+        let mut lowest = [f64::INFINITY; SPIKE_MAX_PER_SIDE];
+        let mut highest = [f64::NEG_INFINITY; SPIKE_MAX_PER_SIDE];
+        for (row, l) in self.per_span.iter().zip(lv) {
+            for j in 0..SPIKE_MAX_PER_SIDE {
+                let slope = (rv[j] - l) * row[j];
+                lowest[j] = if slope < lowest[j] { slope } else { lowest[j] };
+                highest[j] = if slope > highest[j] {
+                    slope
+                } else {
+                    highest[j]
+                };
+            }
+        }
+        let low = lowest.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let high = highest.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        let (low, high) = (
+            low - low.abs() * SLOPE_ROUNDING - f64::MIN_POSITIVE,
+            high + high.abs() * SLOPE_ROUNDING + f64::MIN_POSITIVE,
+        );
+        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
+        if !(self.finite && values_finite && low.is_finite() && high.is_finite() && x.is_finite()) {
+            return false;
+        }
+        let inner = threshold * (1.0 - 1e-9);
+        let (floor, ceiling) = (x - inner, x + inner);
+        let (mut below, mut above) = (0usize, 0usize);
+        for p in left.iter().chain(right) {
+            // Δt < 0 on the left: x − slope·Δt grows with the slope; on the right it
+            // falls.
+            let (at_low, at_high) = (get(p) - low * p.0, get(p) - high * p.0);
+            let (lower, upper) = if p.0 < 0.0 {
+                (at_low, at_high)
+            } else {
+                (at_high, at_low)
+            };
+            // No NaN: every input is finite (an overflow gives an infinity, compared
+            // as one).
+            below += (lower < floor) as usize;
+            above += (upper > ceiling) as usize;
+        }
+        let allowed = (left.len() + right.len() - 1) / 2;
+        below <= allowed && above <= allowed
+    }
+}
+
+/// `get` of the nearest `SPIKE_MAX_PER_SIDE` points of a side (at least one), padded
+/// with the nearest one's.
+#[inline(always)]
+fn padded(
+    points: &[(f64, f64, f64)],
+    get: impl Fn(&(f64, f64, f64)) -> f64,
+) -> [f64; SPIKE_MAX_PER_SIDE] {
+    let mut v = [get(&points[0]); SPIKE_MAX_PER_SIDE];
+    for (x, p) in v.iter_mut().zip(points) {
+        *x = get(p);
+    }
+    v
+}
+
 /// How far from the robust `line` through `points` a value at the centre may be before
 /// it is a spike: `threshold`, or `SPIKE_SCATTER_FACTOR` times the points' median
 /// distance from the line if that is more. On a line (cruise, a steady climb) the
@@ -215,5 +327,77 @@ fn spike_allowance(
         threshold.max(SPIKE_SCATTER_FACTOR * scatter)
     } else {
         threshold
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The quick test never passes a point that the exact line puts farther than the
+    /// threshold: random sides (regular and jittered times, quantised and noisy values,
+    /// spikes among the neighbours, ties), points on and off the line.
+    #[test]
+    fn quick_test_never_passes_a_point_the_exact_line_rejects() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut passed, mut near) = (0, 0);
+        let mut scratch = Vec::new();
+        for case in 0..20_000 {
+            let slope = (unit() - 0.5) * 2.0;
+            let noise = [0.0, 0.25, 1.0, 4.0][case % 4];
+            let quantum = if case % 3 == 0 { 0.25 } else { 0.0 };
+            let mut value = |t: f64, u: f64, spike: f64| {
+                let v = 300.0 + slope * t + noise * (u - 0.5) + spike;
+                if quantum > 0.0 {
+                    (v / quantum).round() * quantum
+                } else {
+                    v
+                }
+            };
+            let n_left = 2 + (unit() * 7.0) as usize;
+            let n_right = 2 + (unit() * 7.0) as usize;
+            let mut side = |sign: f64, n: usize| -> Vec<(f64, f64, f64)> {
+                (1..=n)
+                    .map(|k| {
+                        let t = sign * (k as f64 + if case % 2 == 0 { 0.0 } else { 0.3 * unit() });
+                        let spike = if unit() < 0.1 {
+                            20.0 * (unit() - 0.5)
+                        } else {
+                            0.0
+                        };
+                        let v = value(t, unit(), spike);
+                        (t, v, v)
+                    })
+                    .collect()
+            };
+            let left = side(-1.0, n_left);
+            let right = side(1.0, n_right);
+            let x = value(0.0, 0.5, 0.0) + (unit() - 0.5) * 8.0;
+            let threshold = SPIKE_FLIGHT_LEVEL;
+            let get: fn(&(f64, f64, f64)) -> f64 = |p| p.1;
+            let quick =
+                PairSpans::new(&left, &right).surely_near_line(&left, &right, get, x, threshold);
+            let line = robust_line_at_centre(
+                left.iter().map(|p| (p.0, p.1)),
+                right.iter().map(|p| (p.0, p.1)),
+                &mut scratch,
+            )
+            .unwrap();
+            let off = (x - line.at_centre).abs();
+            if quick {
+                passed += 1;
+                assert!(off <= threshold, "{left:?} {right:?} x {x}: off {off}");
+            }
+            near += (off <= threshold) as usize;
+        }
+        // It passes a good share of the near points even in this noisy mix (about
+        // half; nine in ten on the sample flight), so it is worth running.
+        assert!(passed * 3 > near, "passed {passed} of {near}");
     }
 }
