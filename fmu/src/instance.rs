@@ -876,6 +876,38 @@ pub(crate) mod tests {
         assert_eq!(n, [MODEL_STATUS_INVALID_INPUT, status[1]]);
     }
 
+    /// Steps with held inputs start from the last step's checked end and its fuel flow;
+    /// a changed input is checked afresh. Every step is the core's to the bit.
+    #[test]
+    fn held_inputs_reuse_the_last_steps_end_with_the_same_numbers() {
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let mut s = psmodel::FlightState::steady(65_000.0, 0.78, 350.0);
+        s.latitude_deg = Some(45.0);
+        s.temperature = psmodel::AirTemperature::IsaDeviation(0.0);
+        let o = psmodel::ModelOptions::default();
+        let mut i = initialised();
+        let mut m = 65_000.0;
+        for k in 0..6 {
+            if k == 3 || k == 4 {
+                let mach = if k == 3 { 0.76 } else { 0.78 };
+                assert_eq!(i.set_real(&[VR_MACH], &[mach]), Status::Ok);
+                s.mach = mach;
+            }
+            let held = i
+                .data
+                .last_end
+                .is_some_and(|l| l.point.state().mach == s.mach && l.mass_kg == m);
+            assert_eq!(held, k > 0 && k != 3 && k != 4, "step {k}");
+            assert_eq!(i.do_step(k as f64 * 60.0, 60.0), Status::Ok);
+            let at = psmodel::FlightState { mass_kg: m, ..s };
+            let r = integrate_mass(a, &at, &at, 60.0, m, &o, 1).unwrap();
+            assert_eq!(real(&mut i, VR_MASS), r.final_mass_kg, "step {k}");
+            assert_eq!(real(&mut i, VR_FUEL_FLOW), r.end_point.fuel_flow_kg_s);
+            assert_eq!(real(&mut i, VR_THRUST), r.end_point.thrust_n);
+            m = r.final_mass_kg;
+        }
+    }
+
     #[test]
     fn input_derivatives_make_the_step_a_linear_input_integration() {
         // A 300 s climb FL300 → FL330 at 3.048 m/s with Mach 0.76 → 0.78: the step

@@ -5,8 +5,9 @@
 
 use crate::mode::Mode;
 use crate::variables::*;
-use psmodel::integration::integrate_mass;
+use psmodel::integration::integrate_checked;
 use psmodel::limits::check_state;
+use psmodel::point::{check_point, CheckedPoint};
 use psmodel::{
     evaluate, AirTemperature, Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions,
     PointResult,
@@ -37,11 +38,15 @@ pub struct ModelData {
     /// The outputs are f(inputs, mass, parameters) for the current values (written
     /// into `real`/`integer`/`boolean`, or still in `end_of_step`).
     pub outputs_current: bool,
-    /// The point at the end of the last fmi2DoStep, not yet written into the output
-    /// variables: they are written when something reads them ([`Self::write_end_of_step`]),
-    /// so a step that nobody reads costs no writing and no envelope check. `Some` only
-    /// while `outputs_current`.
-    pub end_of_step: Option<EndOfStep>,
+    /// The point at the end of the last fmi2DoStep (at `last_end`), not yet written
+    /// into the output variables: they are written when something reads them
+    /// ([`Self::write_end_of_step`]), so a step that nobody reads costs no writing and
+    /// no envelope check. `Some` only while `outputs_current`.
+    pub end_of_step: Option<PointResult>,
+    /// The state the last step ended at, for the outputs and for the next step (not
+    /// part of the FMU state's byte form: without it the next step checks its state
+    /// again, with the same result).
+    pub last_end: Option<LastEnd>,
     /// The aircraft used: `aircraft_type` when it is not empty, else the `aircraft` item.
     pub aircraft: &'static Aircraft,
     /// The value of the `aircraft_type` String parameter (`None`: empty).
@@ -55,11 +60,13 @@ pub struct ModelData {
     pub input_derivatives: [f64; N_VARIABLES],
 }
 
-/// The state and the point at the end of a step, whose outputs are written on demand.
+/// The end of the last step: its checked state (the inputs at the end; the mass in it
+/// is not the final one), the final mass and the fuel flow there.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EndOfStep {
-    pub state: FlightState,
-    pub point: PointResult,
+pub struct LastEnd {
+    pub point: CheckedPoint,
+    pub mass_kg: f64,
+    pub fuel_flow_kg_s: f64,
 }
 
 /// The aircraft of an `aircraft` item value (valid values only: checked on Set).
@@ -82,6 +89,7 @@ impl ModelData {
             terminated: false,
             outputs_current: false,
             end_of_step: None,
+            last_end: None,
             aircraft: aircraft_of_item(1),
             aircraft_by_code: None,
             real: [0.0; N_VARIABLES],
@@ -127,8 +135,12 @@ impl ModelData {
     /// there yet (every reader of an output calls this first).
     #[inline]
     pub fn write_end_of_step(&mut self) {
-        if let Some(end) = self.end_of_step.take() {
-            self.write_outputs(&end.state, &end.point);
+        if let (Some(point), Some(end)) = (self.end_of_step.take(), self.last_end) {
+            let state = FlightState {
+                mass_kg: end.mass_kg,
+                ..*end.point.state()
+            };
+            self.write_outputs(&state, &point);
         }
     }
 
@@ -216,18 +228,9 @@ impl ModelData {
             self.flight_state(&end_real, mass)
         };
         let n = substeps(h, self.real[VR_MAX_SUBSTEP as usize]);
-        match integrate_mass(self.aircraft, &start, &end, h, mass, &self.options(), n) {
-            Ok(step) => {
-                let state = FlightState {
-                    mass_kg: step.final_mass_kg,
-                    ..end
-                };
-                self.real[VR_MASS as usize] = step.final_mass_kg;
-                self.real[VR_FUEL_BURNED as usize] += step.fuel_burned_kg;
-                self.end_of_step = Some(EndOfStep {
-                    state,
-                    point: step.end_point,
-                });
+        match self.integrate(&start, &end, h, mass, n) {
+            Ok(fuel_burned_kg) => {
+                self.real[VR_FUEL_BURNED as usize] += fuel_burned_kg;
                 self.outputs_current = true;
                 Ok(())
             }
@@ -238,6 +241,68 @@ impl ModelData {
                 Err(e)
             }
         }
+    }
+
+    /// `integrate_mass` from `start` to `end` (at mass `mass_kg`); sets the mass, the
+    /// end of the step (`last_end`, `end_of_step`) and returns the fuel burned. When
+    /// the inputs are those the last step ended with, that step's checked state and
+    /// its end fuel flow (this step's first RK4 stage) are used instead of being
+    /// computed again: the same numbers, since the check resolves nothing that depends
+    /// on the mass and the parameters are fixed after initialisation.
+    #[inline]
+    fn integrate(
+        &mut self,
+        start: &FlightState,
+        end: &FlightState,
+        h: f64,
+        mass_kg: f64,
+        substeps: u32,
+    ) -> Result<f64, ModelError> {
+        let options = self.options();
+        options.validate()?;
+        let (checked_start, checked_end);
+        let (first, first_flow) = match &self.last_end {
+            Some(last)
+                if FlightState {
+                    mass_kg,
+                    ..*last.point.state()
+                } == *start =>
+            {
+                (
+                    &last.point,
+                    (last.mass_kg == mass_kg).then_some(last.fuel_flow_kg_s),
+                )
+            }
+            _ => {
+                checked_start = check_point(self.aircraft, start, &options)?;
+                (&checked_start, None)
+            }
+        };
+        let last = if end == start {
+            first
+        } else {
+            checked_end = check_point(self.aircraft, end, &options)?;
+            &checked_end
+        };
+        let step = integrate_checked(
+            self.aircraft,
+            first,
+            last,
+            h,
+            mass_kg,
+            first_flow,
+            &options,
+            substeps,
+        )?;
+        let point = *last;
+        self.real[VR_MASS as usize] = step.final_mass_kg;
+        self.end_of_step = Some(step.end_point);
+        self.last_end = Some(LastEnd {
+            point,
+            mass_kg: step.final_mass_kg,
+            fuel_flow_kg_s: step.end_point.fuel_flow_kg_s,
+        });
+        Ok(step.fuel_burned_kg)
     }
 
     /// Writes a point's results into the output variables.

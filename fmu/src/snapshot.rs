@@ -348,6 +348,7 @@ mod tests {
         assert!(data.end_of_step.is_some());
         let mut written = data.clone();
         written.write_end_of_step();
+        written.last_end = None;
         assert_eq!(deserialize(&bytes).unwrap(), written);
         assert_eq!(serialize(&written), bytes);
         assert!(deserialize(&bytes[..bytes.len() - 1]).is_err());

@@ -5,8 +5,10 @@
  * it with the CPU); callgrind gives the machine-independent instruction count:
  *   valgrind --tool=callgrind fmu_step_benchmark DIR 20000
  *
- * Usage: fmu_step_benchmark UNPACKED_FMU_DIR [STEPS [LOGGING_ON]]
+ * Usage: fmu_step_benchmark UNPACKED_FMU_DIR [STEPS [LOGGING_ON [VARY_MACH]]]
  * LOGGING_ON (0/1, default 1) is passed to fmi2Instantiate, as FMI tools do.
+ * VARY_MACH (0/1, default 1): 1 changes the Mach number at every step (no step can
+ * reuse the last one's state), 0 sets the same inputs every step (a held cruise).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
@@ -64,11 +66,13 @@ static double thread_seconds(void) {
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [STEPS [LOGGING_ON]]\n", argv[0]);
+        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [STEPS [LOGGING_ON [VARY_MACH]]]\n",
+                argv[0]);
         return 2;
     }
     long steps = argc > 2 ? atol(argv[2]) : 50000; /* 14 h: well within the fuel */
     int logging_on = argc > 3 ? atoi(argv[3]) : 1;
+    int vary_mach = argc > 4 ? atoi(argv[4]) : 1;
     char path[4096];
     snprintf(path, sizeof path, "%s/modelDescription.xml", argv[1]);
     FILE *f = fopen(path, "rb");
@@ -125,7 +129,7 @@ int main(int argc, char **argv) {
         }
         double t = 0.0, t0 = thread_seconds();
         for (long k = 0; k < steps; k++) {
-            u[0] = 0.78 + 1e-3 * (double)(k & 7);
+            if (vary_mach) u[0] = 0.78 + 1e-3 * (double)(k & 7);
             if (fmi2SetReal(c, vr, N_INPUTS, u) != 0 || fmi2DoStep(c, t, 1.0, 1) != 0) {
                 fprintf(stderr, "step %ld failed\n", k);
                 return 1;
@@ -137,8 +141,8 @@ int main(int argc, char **argv) {
         fmi2FreeInstance(c);
     }
     printf("%.0f ns per fmi2SetReal(9 inputs) + fmi2DoStep(1 s), best of 5 x %ld steps "
-           "(loggingOn = %d, %lu log messages)\n",
-           best * 1e9, steps, logging_on, messages);
+           "(loggingOn = %d, %s, %lu log messages)\n",
+           best * 1e9, steps, logging_on, vary_mach ? "Mach varied" : "inputs held", messages);
     dlclose(lib);
     return 0;
 }
