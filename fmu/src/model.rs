@@ -262,17 +262,10 @@ impl ModelData {
         options.validate()?;
         let (checked_start, checked_end);
         let (first, first_flow) = match &self.last_end {
-            Some(last)
-                if FlightState {
-                    mass_kg,
-                    ..*last.point.state()
-                } == *start =>
-            {
-                (
-                    &last.point,
-                    (last.mass_kg == mass_kg).then_some(last.fuel_flow_kg_s),
-                )
-            }
+            Some(last) if same_inputs(last.point.state(), start) => (
+                &last.point,
+                (last.mass_kg == mass_kg).then_some(last.fuel_flow_kg_s),
+            ),
             _ => {
                 checked_start = check_point(self.aircraft, start, &options)?;
                 (&checked_start, None)
@@ -326,6 +319,32 @@ impl ModelData {
     }
 }
 
+/// Whether two flight states have the same inputs to the bit, mass aside (`==` would
+/// take -0.0 for 0.0, and a reused state must be the one a new check would give).
+fn same_inputs(a: &FlightState, b: &FlightState) -> bool {
+    let bits = |s: &FlightState| {
+        let (kind, t) = match s.temperature {
+            AirTemperature::Isa => (0, 0),
+            AirTemperature::IsaDeviation(x) => (1, x.to_bits()),
+            AirTemperature::Kelvin(x) => (2, x.to_bits()),
+        };
+        (
+            [
+                s.mach,
+                s.flight_level,
+                s.rate_of_climb_m_s,
+                s.true_airspeed_rate_m_s2,
+                s.tailwind_m_s,
+                s.tailwind_rate_m_s2,
+            ]
+            .map(f64::to_bits),
+            (kind, t),
+            s.latitude_deg.map(f64::to_bits),
+        )
+    };
+    a.ground_track.is_none() && b.ground_track.is_none() && bits(a) == bits(b)
+}
+
 /// Number of RK4 sub-steps for a communication step of `step_s` (each ≤ `max_substep_s`).
 pub fn substeps(step_s: f64, max_substep_s: f64) -> u32 {
     let n = (step_s / max_substep_s).ceil();
@@ -375,6 +394,46 @@ mod tests {
         assert_eq!(substeps(3600.0, 60.0), 60);
         assert_eq!(substeps(1e-12, 60.0), 1);
         assert_eq!(substeps(1e300, 1e-3), MAX_SUBSTEPS);
+    }
+
+    #[test]
+    fn same_inputs_is_bitwise_and_ignores_the_mass() {
+        let a = FlightState::steady(60_000.0, 0.78, 350.0);
+        assert!(same_inputs(&a, &FlightState { mass_kg: 1.0, ..a }));
+        assert!(!same_inputs(
+            &a,
+            &FlightState {
+                mach: 0.7800000001,
+                ..a
+            }
+        ));
+        let zero = FlightState {
+            tailwind_m_s: 0.0,
+            ..a
+        };
+        let minus_zero = FlightState {
+            tailwind_m_s: -0.0,
+            ..a
+        };
+        assert!(zero == minus_zero && !same_inputs(&zero, &minus_zero));
+        let t = |x| FlightState {
+            temperature: x,
+            ..a
+        };
+        assert!(!same_inputs(
+            &t(AirTemperature::IsaDeviation(0.0)),
+            &t(AirTemperature::Kelvin(0.0))
+        ));
+        assert!(!same_inputs(
+            &FlightState {
+                latitude_deg: Some(0.0),
+                ..a
+            },
+            &FlightState {
+                latitude_deg: None,
+                ..a
+            }
+        ));
     }
 
     #[test]
