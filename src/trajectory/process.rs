@@ -518,7 +518,8 @@ pub fn run_trajectory(
     options: TrajectoryOptions,
 ) -> Result<(Vec<PointOutput>, Summary), ModelError> {
     let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
-    let mut out = Vec::new();
+    let samples = samples.into_iter();
+    let mut out = Vec::with_capacity(samples.size_hint().0);
     for s in samples {
         p.push(s, ());
         while let Some((o, ())) = p.next_output() {

@@ -59,6 +59,9 @@ pub(super) struct SpikeTest {
     left: Vec<(f64, f64, f64)>,
     right: Vec<(f64, f64, f64)>,
     scratch: Vec<f64>,
+    /// The last pair spans: a regularly sampled record has the same time offsets at
+    /// every point, so they are computed once.
+    spans: Option<PairSpans>,
 }
 
 impl SpikeTest {
@@ -70,6 +73,7 @@ impl SpikeTest {
             left: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
             right: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
+            spans: None,
         }
     }
 
@@ -146,10 +150,19 @@ impl SpikeTest {
                 ),
             ];
             // The pairs' time spans, shared by the two quick tests.
-            let spans = two_sided.then(|| PairSpans::new(left, right));
+            let spans = if two_sided {
+                let (lt, rt) = (padded(left, |p| p.0), padded(right, |p| p.0));
+                match &self.spans {
+                    Some(s) if s.left_dt == lt && s.right_dt == rt => {}
+                    _ => self.spans = Some(PairSpans::new(lt, rt)),
+                }
+                self.spans.as_ref()
+            } else {
+                None
+            };
             for (get, x, threshold, reason, field) in tests {
                 let all = || left.iter().chain(right.iter()).map(|p| (p.0, get(p)));
-                if let Some(spans) = &spans {
+                if let Some(spans) = spans {
                     if spans.surely_near_line(left, right, get, x, threshold) {
                         continue;
                     }
@@ -208,6 +221,8 @@ impl SpikeTest {
 /// padded to `SPIKE_MAX_PER_SIDE` with its nearest point (a repeated pair changes
 /// neither the smallest nor the largest slope), for `surely_near_line`.
 struct PairSpans {
+    left_dt: [f64; SPIKE_MAX_PER_SIDE],
+    right_dt: [f64; SPIKE_MAX_PER_SIDE],
     per_span: [[f64; SPIKE_MAX_PER_SIDE]; SPIKE_MAX_PER_SIDE],
     finite: bool,
 }
@@ -217,8 +232,8 @@ struct PairSpans {
 const SLOPE_ROUNDING: f64 = 8.0 * f64::EPSILON;
 
 impl PairSpans {
-    fn new(left: &[(f64, f64, f64)], right: &[(f64, f64, f64)]) -> Self {
-        let (lt, rt) = (padded(left, |p| p.0), padded(right, |p| p.0));
+    /// From the padded time offsets of each side.
+    fn new(lt: [f64; SPIKE_MAX_PER_SIDE], rt: [f64; SPIKE_MAX_PER_SIDE]) -> Self {
         let mut per_span = [[0.0; SPIKE_MAX_PER_SIDE]; SPIKE_MAX_PER_SIDE];
         for (row, l) in per_span.iter_mut().zip(lt) {
             for (x, r) in row.iter_mut().zip(rt) {
@@ -229,7 +244,12 @@ impl PairSpans {
             .iter()
             .flatten()
             .all(|x| x.is_finite() && *x > 1e-100);
-        PairSpans { per_span, finite }
+        PairSpans {
+            left_dt: lt,
+            right_dt: rt,
+            per_span,
+            finite,
+        }
     }
 
     /// Whether the two-sided test's line (`robust_line_at_centre` through `left` and

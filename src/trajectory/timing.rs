@@ -73,7 +73,12 @@ impl RecentTimes {
         for (k, x) in d.iter_mut().enumerate().take(n) {
             *x = self.newest(k)?.time_s - self.newest(k + 1)?.time_s;
         }
-        median(&mut d[..n])
+        // A regular record: every interval the same (the median, without sorting).
+        let d = &mut d[..n];
+        match d.first() {
+            Some(&first) if d.iter().all(|x| x.to_bits() == first.to_bits()) => Some(first),
+            _ => median(d),
+        }
     }
 }
 
