@@ -51,8 +51,13 @@ def isa_temperature_k(fl):
 
 
 # ---------------------------------------------------------------- psmodel via ctypes
+CTYPES = {"double": ctypes.c_double, "uint8_t": ctypes.c_uint8, "uint32_t": ctypes.c_uint32,
+          "uint64_t": ctypes.c_uint64, "char": ctypes.c_char}
+
+
 def struct_fields(name):
-    """The fields of a C struct of the header, as ctypes fields."""
+    """The fields of a C struct of the header, as ctypes fields (scalars, pointers,
+    fixed arrays, and the structs defined here)."""
     text = open(HEADER).read()
     body = re.search(r"typedef struct %s \{(.*?)\} %s;" % (name, name), text, re.S).group(1)
     body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
@@ -61,18 +66,14 @@ def struct_fields(name):
         line = line.strip()
         if not line:
             continue
-        m = re.match(r"(const )?(double|uint32_t) (\*?)(\w+)$", line)
-        base = ctypes.c_double if m.group(2) == "double" else ctypes.c_uint32
-        fields.append((m.group(4), ctypes.POINTER(base) if m.group(3) else base))
+        m = re.match(r"(const )?(struct )?(\w+) (\*?)(\w+)(\[(\d+)\])?$", line)
+        base = CTYPES.get(m.group(3)) or globals()[m.group(3)]
+        if m.group(4):
+            base = ctypes.POINTER(base)
+        if m.group(7):
+            base = base * int(m.group(7))
+        fields.append((m.group(5), base))
     return fields
-
-
-class PsmBatchInput(ctypes.Structure):
-    _fields_ = struct_fields("PsmBatchInput")
-
-
-class PsmBatchOutput(ctypes.Structure):
-    _fields_ = struct_fields("PsmBatchOutput")
 
 
 class PsmOptions(ctypes.Structure):
@@ -82,6 +83,30 @@ class PsmOptions(ctypes.Structure):
         ("flight_idle_floor", ctypes.c_uint32),
         ("constant_gravity", ctypes.c_uint32),
     ]
+
+
+class PsmFlightOptions(ctypes.Structure):
+    _fields_ = struct_fields("PsmFlightOptions")
+
+
+class PsmFlightInput(ctypes.Structure):
+    _fields_ = struct_fields("PsmFlightInput")
+
+
+class PsmFlightOutput(ctypes.Structure):
+    _fields_ = struct_fields("PsmFlightOutput")
+
+
+class PsmFlightSummary(ctypes.Structure):
+    _fields_ = struct_fields("PsmFlightSummary")
+
+
+class PsmBatchInput(ctypes.Structure):
+    _fields_ = struct_fields("PsmBatchInput")
+
+
+class PsmBatchOutput(ctypes.Structure):
+    _fields_ = struct_fields("PsmBatchOutput")
 
 
 def dptr(a):
@@ -113,6 +138,48 @@ class Psmodel:
             rc = self.lib.psm_evaluate_batch_parallel(*args, ctypes.c_size_t(threads))
         assert rc == 0, rc
         return fuel
+
+
+class SampleFlight:
+    """The sample flight's columns as `psmodel flight` reads them (time from the
+    timestamps, flight level, Mach, temperature, latitude, track, heading, wind) and
+    the outputs a PSFlight user gets (fuel flow, thrust, efficiency, mass) + status."""
+
+    def __init__(self, psm):
+        import pandas as pd
+
+        df = pd.read_csv(SAMPLE)
+        t = pd.to_datetime(df["timestamp"])
+        self.cols = {
+            "time_s": (t - t.iloc[0]).dt.total_seconds().to_numpy(),
+            "flight_level": df["pressure_altitude_ft"].to_numpy(float) / 100.0,
+            "mach": df["mach"].to_numpy(float),
+            "air_temperature_k": df["air_temperature_k"].to_numpy(float),
+            "latitude_deg": df["latitude_deg"].to_numpy(float),
+            "track_deg": df["track_deg"].to_numpy(float),
+            "heading_deg": df["heading_deg"].to_numpy(float),
+            "wind_speed_m_s": df["wind_speed_m_s"].to_numpy(float),
+            "wind_from_deg": df["wind_direction_deg"].to_numpy(float),
+        }
+        self.n = len(df)
+        self.psm = psm
+        psm.lib.psm_flight_options_default.restype = PsmFlightOptions
+        self.options = psm.lib.psm_flight_options_default()
+
+    def run(self):
+        n = self.n
+        out = {k: np.empty(n) for k in ("fuel_flow_kg_s", "thrust_n", "overall_efficiency",
+                                        "mass_kg")}
+        status = np.empty(n, dtype=np.uint32)
+        inp = PsmFlightInput(**{k: dptr(v) for k, v in self.cols.items()})
+        o = PsmFlightOutput(point_status=status.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
+                            **{k: dptr(v) for k, v in out.items()})
+        summary = PsmFlightSummary()
+        rc = self.psm.lib.psm_flight_run(
+            self.psm.aircraft, ctypes.byref(self.options), ctypes.c_double(68_000.0),
+            ctypes.c_size_t(n), ctypes.byref(inp), ctypes.byref(o), ctypes.byref(summary))
+        assert rc == 0, rc
+        return summary.trip_fuel_kg
 
 
 def worker(n):
@@ -233,6 +300,9 @@ def main():
     pd.DataFrame({"aircraft": "A320", "mass_kg": mass, "mach": mach,
                   "flight_level": fl}).to_csv(csv_in, index=False)
     fl_obj = sample_flight_for_pycontrails()
+    sample = SampleFlight(psm)
+    print(f"sample flight trip fuel: psm_flight_run {sample.run():.1f} kg, "
+          f"PSFlight.eval {float(ps.eval(fl_obj.copy())['fuel_burn'].sum()):.1f} kg\n")
 
     best = {}
 
@@ -266,6 +336,7 @@ def main():
         keep("psmodel flight CLI", child_cpu([CLI, "flight", SAMPLE, "--aircraft", "A320",
                                               "--initial-mass-kg", "68000",
                                               "-o", os.path.join(tmp, "flight.csv")]))
+        keep("psmodel psm_flight_run (in process)", cpu(sample.run)[0])
         keep("pycontrails PSFlight.eval", cpu(lambda: ps.eval(fl_obj.copy()))[0])
     for w in workers.values():
         w.stdin.write("stop\n")
@@ -285,6 +356,9 @@ def main():
           f"{best['psmodel batch serial (wall)'] / best['psmodel batch parallel (wall)']:5.2f} x serial")
     print(f"CLI batch / pandas chain:        {best['pandas + pycontrails + to_csv'] / best['psmodel batch CLI']:5.2f} x"
           f"  ({n / best['psmodel batch CLI'] / 1e6:.2f} M rows per CPU second)")
+    print(f"flight in process / PSFlight.eval: "
+          f"{best['pycontrails PSFlight.eval'] / best['psmodel psm_flight_run (in process)']:5.2f} x"
+          "  (psm_flight_run through ctypes; the flight copied for PSFlight is in its time)")
     print(f"flight CLI / PSFlight.eval:      {best['pycontrails PSFlight.eval'] / best['psmodel flight CLI']:5.2f} x")
 
 
