@@ -151,7 +151,7 @@ impl SpikeTest {
             ];
             // The pairs' time spans, shared by the two quick tests.
             let spans = if two_sided {
-                let (lt, rt) = (padded(left, |p| p.0), padded(right, |p| p.0));
+                let (lt, rt) = (padded(left, &|p| p.0), padded(right, &|p| p.0));
                 match &self.spans {
                     Some(s) if s.left_dt == lt && s.right_dt == rt => {}
                     _ => self.spans = Some(PairSpans::new(lt, rt)),
@@ -160,10 +160,11 @@ impl SpikeTest {
             } else {
                 None
             };
-            for (get, x, threshold, reason, field) in tests {
+            for (q, (get, x, threshold, reason, field)) in tests.into_iter().enumerate() {
                 let all = || left.iter().chain(right.iter()).map(|p| (p.0, get(p)));
                 if let Some(spans) = spans {
-                    if spans.surely_near_line(left, right, get, x, threshold) {
+                    let quantity = |p: &(f64, f64, f64)| if q == 0 { p.1 } else { p.2 };
+                    if spans.surely_near_line(left, right, quantity, x, threshold) {
                         continue;
                     }
                 }
@@ -265,11 +266,11 @@ impl PairSpans {
         &self,
         left: &[(f64, f64, f64)],
         right: &[(f64, f64, f64)],
-        get: fn(&(f64, f64, f64)) -> f64,
+        get: impl Fn(&(f64, f64, f64)) -> f64,
         x: f64,
         threshold: f64,
     ) -> bool {
-        let (lv, rv) = (padded(left, get), padded(right, get));
+        let (lv, rv) = (padded(left, &get), padded(right, &get));
         let mut lowest = [f64::INFINITY; SPIKE_MAX_PER_SIDE];
         let mut highest = [f64::NEG_INFINITY; SPIKE_MAX_PER_SIDE];
         for (row, l) in self.per_span.iter().zip(lv) {
@@ -295,21 +296,24 @@ impl PairSpans {
         }
         let inner = threshold * (1.0 - 1e-9);
         let (floor, ceiling) = (x - inner, x + inner);
+        // x − slope·Δt at the two slopes; Δt < 0 on the left, where it grows with the
+        // slope, > 0 on the right, where it falls. No NaN: every input is finite (an
+        // overflow gives an infinity, compared as one).
         let (mut below, mut above) = (0usize, 0usize);
-        for p in left.iter().chain(right) {
-            // Δt < 0 on the left: x − slope·Δt grows with the slope; on the right it
-            // falls.
-            let (at_low, at_high) = (get(p) - low * p.0, get(p) - high * p.0);
-            let (lower, upper) = if p.0 < 0.0 {
-                (at_low, at_high)
-            } else {
-                (at_high, at_low)
-            };
-            // No NaN: every input is finite (an overflow gives an infinity, compared
-            // as one).
-            below += (lower < floor) as usize;
-            above += (upper > ceiling) as usize;
-        }
+        let mut count = |t: &[f64], v: &[f64], n: usize, left_side: bool| {
+            for (&t, &v) in t.iter().zip(v).take(n) {
+                let (at_low, at_high) = (v - low * t, v - high * t);
+                let (lower, upper) = if left_side {
+                    (at_low, at_high)
+                } else {
+                    (at_high, at_low)
+                };
+                below += (lower < floor) as usize;
+                above += (upper > ceiling) as usize;
+            }
+        };
+        count(&self.left_dt, &lv, left.len(), true);
+        count(&self.right_dt, &rv, right.len(), false);
         let allowed = (left.len() + right.len() - 1) / 2;
         below <= allowed && above <= allowed
     }
@@ -320,7 +324,7 @@ impl PairSpans {
 #[inline(always)]
 fn padded(
     points: &[(f64, f64, f64)],
-    get: impl Fn(&(f64, f64, f64)) -> f64,
+    get: &impl Fn(&(f64, f64, f64)) -> f64,
 ) -> [f64; SPIKE_MAX_PER_SIDE] {
     let mut v = [get(&points[0]); SPIKE_MAX_PER_SIDE];
     for (x, p) in v.iter_mut().zip(points) {
@@ -400,9 +404,8 @@ mod tests {
             let right = side(1.0, n_right);
             let x = value(0.0, 0.5, 0.0) + (unit() - 0.5) * 8.0;
             let threshold = SPIKE_FLIGHT_LEVEL;
-            let get: fn(&(f64, f64, f64)) -> f64 = |p| p.1;
-            let quick =
-                PairSpans::new(&left, &right).surely_near_line(&left, &right, get, x, threshold);
+            let spans = PairSpans::new(padded(&left, &|p| p.0), padded(&right, &|p| p.0));
+            let quick = spans.surely_near_line(&left, &right, |p| p.1, x, threshold);
             let line = robust_line_at_centre(
                 left.iter().map(|p| (p.0, p.1)),
                 right.iter().map(|p| (p.0, p.1)),
