@@ -376,7 +376,7 @@ mod tests {
             let slope = (unit() - 0.5) * 2.0;
             let noise = [0.0, 0.25, 1.0, 4.0][case % 4];
             let quantum = if case % 3 == 0 { 0.25 } else { 0.0 };
-            let mut value = |t: f64, u: f64, spike: f64| {
+            let value = |t: f64, u: f64, spike: f64| {
                 let v = 300.0 + slope * t + noise * (u - 0.5) + spike;
                 if quantum > 0.0 {
                     (v / quantum).round() * quantum
