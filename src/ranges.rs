@@ -117,6 +117,32 @@ pub const LOWER_CALORIFIC_VALUE_J_KG: InputRange = InputRange::closed(
     "3e7 to 1.5e8 J/kg",
 );
 
+// What a recorded trajectory row may hold, where it differs from the point model's
+// ranges (a row on the ground has no Mach number the model accepts; the speeds are
+// given in other forms). The trajectory's other checks use the ranges above.
+
+/// Mach number of a trajectory row (0 on the ground).
+pub const SAMPLE_MACH: InputRange = InputRange::closed("mach", 0.0, MACH.max, "0 to 0.99");
+/// True airspeed of a trajectory row: M 0.99 at sea level, m/s.
+pub const SAMPLE_TRUE_AIRSPEED_M_S: InputRange =
+    InputRange::closed("true_airspeed_m_s", 0.0, 350.0, "0 to 350 m/s");
+/// Calibrated airspeed of a trajectory row (≈ 583 kt), m/s.
+pub const SAMPLE_CALIBRATED_AIRSPEED_M_S: InputRange =
+    InputRange::closed("calibrated_airspeed_m_s", 0.0, 300.0, "0 to 300 m/s");
+/// Ground speed of a trajectory row, m/s.
+pub const SAMPLE_GROUNDSPEED_M_S: InputRange =
+    InputRange::closed("groundspeed_m_s", 0.0, 400.0, "0 to 400 m/s");
+/// Wind speed of a trajectory row (the strongest jet streams are below 110 m/s), m/s.
+pub const SAMPLE_WIND_SPEED_M_S: InputRange =
+    InputRange::closed("wind_speed_m_s", 0.0, 200.0, "0 to 200 m/s");
+/// Pressure-altitude rate of a trajectory row: `RATE_OF_CLIMB_M_S`, ft/min.
+pub const SAMPLE_VERTICAL_RATE_FT_MIN: InputRange = InputRange::closed(
+    "vertical_rate_ft_min",
+    -29_500.0,
+    29_500.0,
+    "-29500 to 29500 ft/min",
+);
+
 /// Every range above, in the order the checks apply them.
 pub const ALL: [InputRange; 14] = [
     MASS_KG,

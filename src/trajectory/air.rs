@@ -3,7 +3,7 @@
 
 use super::input::{Sample, Speed, Vertical};
 use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
-use super::status::{BadData, BadPoint};
+use super::status::{BadData, BadPoint, Context, Detail};
 use crate::air_data::mach_from_cas;
 use crate::atmosphere::{
     geometric_from_geopotential_m, pressure_altitude_m, pressure_from_flight_level,
@@ -14,16 +14,11 @@ use crate::gravity::{earth_radius_m, gravity_m_s2};
 use crate::kinematics::{ground_vector, horizontal_airspeed_m_s, tailwind_m_s};
 use crate::performance::{AirTemperature, GroundTrack};
 
-/// Highest plausible true airspeed of a subsonic transport (M 0.99 at sea level), m/s.
-pub const MAX_TRUE_AIRSPEED_M_S: f64 = 350.0;
-/// Highest accepted calibrated airspeed (≈ 583 kt), m/s.
-pub const MAX_CALIBRATED_AIRSPEED_M_S: f64 = 300.0;
-/// Highest accepted ground speed, m/s.
-pub const MAX_GROUNDSPEED_M_S: f64 = 400.0;
-/// Highest accepted wind speed, m/s (the strongest jet streams are below 110 m/s).
-pub const MAX_WIND_M_S: f64 = 200.0;
-/// Highest accepted Mach number (the point model's range).
-pub const MAX_MACH: f64 = 0.99;
+use crate::ranges::{
+    InputRange, AIR_TEMPERATURE_K, FLIGHT_LEVEL, ISA_DEVIATION_K, LATITUDE_DEG, RATE_OF_CLIMB_M_S,
+    SAMPLE_CALIBRATED_AIRSPEED_M_S, SAMPLE_GROUNDSPEED_M_S, SAMPLE_MACH, SAMPLE_TRUE_AIRSPEED_M_S,
+    SAMPLE_VERTICAL_RATE_FT_MIN, SAMPLE_WIND_SPEED_M_S,
+};
 
 /// The per-point quantities that need no neighbours.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,8 +44,17 @@ pub struct AirPoint {
     pub gravity_m_s2: f64,
 }
 
-fn finite_in(x: f64, lo: f64, hi: f64) -> bool {
-    x.is_finite() && x >= lo && x <= hi
+/// The bad point for a value outside `range` (the core's table of ranges): the
+/// detail names the field and shows the range as `min..max`.
+fn outside(reason: BadData, range: &InputRange, value: f64) -> BadPoint {
+    BadPoint {
+        reason,
+        detail: Detail {
+            field: range.field,
+            value,
+            context: Context::Range(range.min, range.max),
+        },
+    }
 }
 
 /// Heading from ground track, horizontal airspeed and wind (crab angle of the wind
@@ -76,29 +80,29 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     use BadData::*;
     let bad = BadPoint::new;
     let fl = s.flight_level;
-    if !finite_in(fl, -20.0, 650.0) {
-        return Err(bad(InvalidAltitude, "flight_level", fl, "-20..650"));
+    if !FLIGHT_LEVEL.contains(fl) {
+        return Err(outside(InvalidAltitude, &FLIGHT_LEVEL, fl));
     }
     let temperature = match s.temperature {
         AirTemperature::Isa => AirTemperature::Isa,
-        AirTemperature::IsaDeviation(d) if finite_in(d, -80.0, 80.0) => s.temperature,
-        AirTemperature::Kelvin(t) if finite_in(t, 150.0, 350.0) => s.temperature,
+        AirTemperature::IsaDeviation(d) if ISA_DEVIATION_K.contains(d) => s.temperature,
+        AirTemperature::Kelvin(t) if AIR_TEMPERATURE_K.contains(t) => s.temperature,
         AirTemperature::IsaDeviation(d) => {
-            return Err(bad(InvalidTemperature, "isa_deviation_k", d, "-80..80"))
+            return Err(outside(InvalidTemperature, &ISA_DEVIATION_K, d))
         }
         AirTemperature::Kelvin(t) => {
-            return Err(bad(InvalidTemperature, "air_temperature_k", t, "150..350"))
+            return Err(outside(InvalidTemperature, &AIR_TEMPERATURE_K, t))
         }
     };
     let t = temperature.at_flight_level(fl);
-    if !finite_in(t, 150.0, 350.0) {
-        return Err(bad(InvalidTemperature, "air_temperature_k", t, "150..350"));
+    if !AIR_TEMPERATURE_K.contains(t) {
+        return Err(outside(InvalidTemperature, &AIR_TEMPERATURE_K, t));
     }
     let p = pressure_from_flight_level(fl);
     let a = speed_of_sound_m_s(t);
     let latitude_deg = match s.latitude_deg {
-        Some(lat) if finite_in(lat, -90.0, 90.0) => Some(lat),
-        Some(lat) => return Err(bad(InvalidLatitude, "latitude_deg", lat, "-90..90")),
+        Some(lat) if LATITUDE_DEG.contains(lat) => Some(lat),
+        Some(lat) => return Err(outside(InvalidLatitude, &LATITUDE_DEG, lat)),
         None => None,
     };
     let heading = match s.heading_deg {
@@ -112,9 +116,9 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         None => None,
     };
     let wind = match s.wind {
-        Some(w) if finite_in(w.speed_m_s, 0.0, MAX_WIND_M_S) && w.from_deg.is_finite() => Some(w),
-        Some(w) if !finite_in(w.speed_m_s, 0.0, MAX_WIND_M_S) => {
-            return Err(bad(InvalidWind, "wind_speed_m_s", w.speed_m_s, "0..200"))
+        Some(w) if SAMPLE_WIND_SPEED_M_S.contains(w.speed_m_s) && w.from_deg.is_finite() => Some(w),
+        Some(w) if !SAMPLE_WIND_SPEED_M_S.contains(w.speed_m_s) => {
+            return Err(outside(InvalidWind, &SAMPLE_WIND_SPEED_M_S, w.speed_m_s))
         }
         Some(w) => {
             return Err(bad(
@@ -128,38 +132,31 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     };
     let vertical = match s.vertical {
         Vertical::Derive => Vertical::Derive,
-        Vertical::RateOfClimb(r) if finite_in(r, -150.0, 150.0) => s.vertical,
-        // ±150 m/s is ±29,500 ft/min.
-        Vertical::PressureAltitudeRate(r) if finite_in(r, -29_500.0, 29_500.0) => s.vertical,
+        Vertical::RateOfClimb(r) if RATE_OF_CLIMB_M_S.contains(r) => s.vertical,
+        Vertical::PressureAltitudeRate(r) if SAMPLE_VERTICAL_RATE_FT_MIN.contains(r) => s.vertical,
         Vertical::RateOfClimb(r) => {
-            return Err(bad(
-                InvalidVerticalRate,
-                "rate_of_climb_m_s",
-                r,
-                "-150..150",
-            ))
+            return Err(outside(InvalidVerticalRate, &RATE_OF_CLIMB_M_S, r))
         }
         Vertical::PressureAltitudeRate(r) => {
-            return Err(bad(
+            return Err(outside(
                 InvalidVerticalRate,
-                "vertical_rate_ft_min",
+                &SAMPLE_VERTICAL_RATE_FT_MIN,
                 r,
-                "-29500..29500",
             ))
         }
     };
 
     let (speed_m_s, horizontal, groundspeed) = match s.speed {
-        Speed::Mach(m) if finite_in(m, 0.0, MAX_MACH) => (m * a, false, None),
-        Speed::TrueAirspeed(v) if finite_in(v, 0.0, MAX_TRUE_AIRSPEED_M_S) => (v, false, None),
-        Speed::CalibratedAirspeed(v) if finite_in(v, 0.0, MAX_CALIBRATED_AIRSPEED_M_S) => {
+        Speed::Mach(m) if SAMPLE_MACH.contains(m) => (m * a, false, None),
+        Speed::TrueAirspeed(v) if SAMPLE_TRUE_AIRSPEED_M_S.contains(v) => (v, false, None),
+        Speed::CalibratedAirspeed(v) if SAMPLE_CALIBRATED_AIRSPEED_M_S.contains(v) => {
             let m = mach_from_cas(v, p);
-            if !finite_in(m, 0.0, MAX_MACH) {
+            if !SAMPLE_MACH.contains(m) {
                 return Err(bad(InvalidSpeed, "mach", m, "0..0.99 (from the CAS)"));
             }
             (m * a, false, None)
         }
-        Speed::Ground(gs) if finite_in(gs, 0.0, MAX_GROUNDSPEED_M_S) => {
+        Speed::Ground(gs) if SAMPLE_GROUNDSPEED_M_S.contains(gs) => {
             let track = track.ok_or(bad(InvalidTrack, "track_deg", f64::NAN, "an angle"))?;
             let vh = match wind {
                 Some(w) => horizontal_airspeed_m_s(gs, track, w.speed_m_s, w.from_deg),
@@ -167,18 +164,18 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
             };
             (vh, true, Some(gs))
         }
-        Speed::Mach(m) => return Err(bad(InvalidSpeed, "mach", m, "0..0.99")),
-        Speed::TrueAirspeed(v) => return Err(bad(InvalidSpeed, "true_airspeed_m_s", v, "0..350")),
+        Speed::Mach(m) => return Err(outside(InvalidSpeed, &SAMPLE_MACH, m)),
+        Speed::TrueAirspeed(v) => return Err(outside(InvalidSpeed, &SAMPLE_TRUE_AIRSPEED_M_S, v)),
         Speed::CalibratedAirspeed(v) => {
-            return Err(bad(InvalidSpeed, "calibrated_airspeed_m_s", v, "0..300"))
+            return Err(outside(InvalidSpeed, &SAMPLE_CALIBRATED_AIRSPEED_M_S, v))
         }
-        Speed::Ground(v) => return Err(bad(InvalidSpeed, "groundspeed_m_s", v, "0..400")),
+        Speed::Ground(v) => return Err(outside(InvalidSpeed, &SAMPLE_GROUNDSPEED_M_S, v)),
     };
-    if speed_m_s > MAX_TRUE_AIRSPEED_M_S {
-        return Err(bad(InvalidSpeed, "true_airspeed_m_s", speed_m_s, "0..350"));
+    if speed_m_s > SAMPLE_TRUE_AIRSPEED_M_S.max {
+        return Err(outside(InvalidSpeed, &SAMPLE_TRUE_AIRSPEED_M_S, speed_m_s));
     }
-    if speed_m_s / a > MAX_MACH {
-        return Err(bad(InvalidSpeed, "mach", speed_m_s / a, "0..0.99"));
+    if speed_m_s / a > SAMPLE_MACH.max {
+        return Err(outside(InvalidSpeed, &SAMPLE_MACH, speed_m_s / a));
     }
     if speed_m_s < GROUND_SPEED_LIMIT_M_S && fl > GROUND_MAX_FLIGHT_LEVEL {
         return Err(bad(

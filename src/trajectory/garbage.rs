@@ -25,6 +25,7 @@ use super::status::{BadData, BadPoint, Context, Detail};
 use crate::aircraft::Aircraft;
 use crate::atmosphere::speed_of_sound_m_s;
 use crate::constants::{GAMMA, G_ISA_M_S2};
+use crate::ranges::{FLIGHT_LEVEL, SAMPLE_TRUE_AIRSPEED_M_S};
 
 /// Fastest climb or descent any transport flies, ft/min (emergency descents reach
 /// about 6,000–8,000 ft/min).
@@ -107,7 +108,7 @@ pub(super) fn impossible_state(
             detail: Detail {
                 field: "flight_level",
                 value: a.flight_level,
-                context: Context::Range(-20.0, ceiling),
+                context: Context::Range(FLIGHT_LEVEL.min, ceiling),
             },
         });
     }
@@ -138,7 +139,7 @@ pub(super) fn impossible_state(
             detail: Detail {
                 field,
                 value: a.speed_m_s,
-                context: Context::Range(min_speed, 350.0),
+                context: Context::Range(min_speed, SAMPLE_TRUE_AIRSPEED_M_S.max),
             },
         });
     }
