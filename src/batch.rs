@@ -204,10 +204,15 @@ fn evaluate_rows_portable<R>(
     while start < count {
         let len = LANES.min(count - start);
         let mut first_ok = None;
-        // Read every row of the chunk into the lanes.
+        let mut any_read_error = false;
+        // Read every row of the chunk into the lanes (`read_errors` holds only `None`
+        // here: the loop below takes every error out).
         for k in 0..len {
             let state = &mut chunk.states[k];
-            read_errors[k] = rows.read_state(start + k, state).err();
+            if let Err(error) = rows.read_state(start + k, state) {
+                read_errors[k] = Some(error);
+                any_read_error = true;
+            }
             lanes.mass_kg[k] = state.mass_kg;
             lanes.mach[k] = state.mach;
             lanes.flight_level[k] = state.flight_level;
@@ -244,6 +249,7 @@ fn evaluate_rows_portable<R>(
             };
             let a = speed_of_sound_m_s(t);
             let v = lanes.mach[k] * a;
+            let sin_climb_angle = lanes.rate_of_climb_m_s[k] / v;
             let m = lanes.mass_kg[k];
             passed[k] = ranges::MASS_KG.contains(m)
                 & ranges::MACH.contains(lanes.mach[k])
@@ -256,16 +262,28 @@ fn evaluate_rows_portable<R>(
                 & ranges::TAILWIND_RATE_M_S2.contains(lanes.tailwind_rate_m_s2[k])
                 & (m >= min_mass_kg)
                 & (m <= max_mass_kg)
-                & climb_angle_accepted(lanes.rate_of_climb_m_s[k], v);
+                & climb_angle_accepted(sin_climb_angle);
             lanes.air_temperature_k[k] = t;
+            lanes.sin_climb_angle[k] = sin_climb_angle;
             lanes.speed_of_sound_m_s[k] = a;
             lanes.true_airspeed_m_s[k] = v;
             lanes.gravity_m_s2[k] = G_ISA_M_S2;
         }
-        // Row by row, in order, only where the lanes could not decide: a row that
-        // failed to read, failed a check (the scalar checks give the message) or
-        // needs the local gravity.
+        // The common case: every row read, passed and needs no local gravity.
+        let mut all_decided = !any_read_error;
         for k in 0..LANES {
+            all_decided &= (passed[k] & !local_gravity[k]) | (k >= len);
+        }
+        if all_decided {
+            for k in 0..LANES {
+                chunk.ok[k] = k < len;
+            }
+            first_ok = Some(0);
+        }
+        // Otherwise row by row, in order, only where the lanes could not decide: a row
+        // that failed to read, failed a check (the scalar checks give the message) or
+        // needs the local gravity.
+        for k in 0..if all_decided { 0 } else { LANES } {
             chunk.ok[k] = false;
             if k >= len {
                 continue;

@@ -35,9 +35,7 @@ pub fn normalised_efficiency(normalised_thrust: f64, sigma: f64) -> f64 {
     if tau <= 0.0 {
         0.0
     } else if tau < EQ24_MIN_NORMALISED_THRUST {
-        let h1 = 6.560 * (1.0 + 0.8244 * sigma);
-        let h2 = -19.43 * (1.0 + 1.053 * sigma);
-        let h3 = 21.11 * (1.0 + 1.063 * sigma);
+        let [h1, h2, h3] = appendix_c_coefficients(sigma);
         tau * (h1 + tau * (h2 + tau * h3))
     } else {
         let u = tau.min(EQ24_MAX_NORMALISED_THRUST) - 1.0;
@@ -46,18 +44,38 @@ pub fn normalised_efficiency(normalised_thrust: f64, sigma: f64) -> f64 {
     }
 }
 
+/// The coefficients h₁, h₂, h₃ of the Appendix C polynomial (Eqs C3–C5) at a Σ: the
+/// same expressions as in [`normalised_efficiency`], computed once per point by the
+/// mass-loss iteration rather than once per step.
+#[inline(always)]
+pub fn appendix_c_coefficients(sigma: f64) -> [f64; 3] {
+    [
+        6.560 * (1.0 + 0.8244 * sigma),
+        -19.43 * (1.0 + 1.053 * sigma),
+        21.11 * (1.0 + 1.063 * sigma),
+    ]
+}
+
 /// h₀ of [`normalised_efficiency`] and its slope dh₀/dτ, for Newton's method on the
 /// mass-loss term of Eq. (13). h₀ is computed by the same expressions, so it is
 /// bit-identical to `normalised_efficiency`.
 #[inline(always)]
 pub fn normalised_efficiency_with_slope(normalised_thrust: f64, sigma: f64) -> (f64, f64) {
+    normalised_efficiency_with_slope_from(normalised_thrust, sigma, appendix_c_coefficients(sigma))
+}
+
+/// [`normalised_efficiency_with_slope`] with the Appendix C coefficients of
+/// [`appendix_c_coefficients`] given (same bits).
+#[inline(always)]
+pub fn normalised_efficiency_with_slope_from(
+    normalised_thrust: f64,
+    sigma: f64,
+    [h1, h2, h3]: [f64; 3],
+) -> (f64, f64) {
     let tau = normalised_thrust;
     if tau <= 0.0 {
         (0.0, 0.0)
     } else if tau < EQ24_MIN_NORMALISED_THRUST {
-        let h1 = 6.560 * (1.0 + 0.8244 * sigma);
-        let h2 = -19.43 * (1.0 + 1.053 * sigma);
-        let h3 = 21.11 * (1.0 + 1.063 * sigma);
         (
             tau * (h1 + tau * (h2 + tau * h3)),
             h1 + tau * (2.0 * h2 + tau * 3.0 * h3),

@@ -45,6 +45,9 @@ lane_arrays! {
         speed_of_sound_m_s: f64 = 0.0,
         true_airspeed_m_s: f64 = 0.0,
         rate_of_climb_m_s: f64 = 0.0,
+        /// sin θ = (dh/dt)/V of Eq. (4), computed once by the checks (the climb-angle
+        /// test) and reused by the equations.
+        sin_climb_angle: f64 = 0.0,
         true_airspeed_rate_m_s2: f64 = 0.0,
         tailwind_m_s: f64 = 0.0,
         tailwind_rate_m_s2: f64 = 0.0,
@@ -65,6 +68,7 @@ impl<const N: usize> StateLanes<N> {
         self.speed_of_sound_m_s[k] = point.speed_of_sound_m_s();
         self.true_airspeed_m_s[k] = point.true_airspeed_m_s();
         self.rate_of_climb_m_s[k] = state.rate_of_climb_m_s;
+        self.sin_climb_angle[k] = point.sin_climb_angle();
         self.true_airspeed_rate_m_s2[k] = state.true_airspeed_rate_m_s2;
         self.tailwind_m_s[k] = state.tailwind_m_s;
         self.tailwind_rate_m_s2[k] = state.tailwind_rate_m_s2;
@@ -82,6 +86,7 @@ impl<const N: usize> StateLanes<N> {
         self.speed_of_sound_m_s[to] = self.speed_of_sound_m_s[from];
         self.true_airspeed_m_s[to] = self.true_airspeed_m_s[from];
         self.rate_of_climb_m_s[to] = self.rate_of_climb_m_s[from];
+        self.sin_climb_angle[to] = self.sin_climb_angle[from];
         self.true_airspeed_rate_m_s2[to] = self.true_airspeed_rate_m_s2[from];
         self.tailwind_m_s[to] = self.tailwind_m_s[from];
         self.tailwind_rate_m_s2[to] = self.tailwind_rate_m_s2[from];

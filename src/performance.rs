@@ -13,8 +13,8 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{density_kg_m3, dynamic_viscosity_pa_s, pressure_from_flight_level};
 use crate::constants::GAMMA;
 use crate::engine::{
-    normalised_efficiency_with_slope, EngineAtMach, EQ24_MAX_NORMALISED_THRUST,
-    EQ24_MIN_NORMALISED_THRUST, MIN_ENGINE_MACH,
+    appendix_c_coefficients, normalised_efficiency_with_slope_from, EngineAtMach,
+    EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST, MIN_ENGINE_MACH,
 };
 use crate::error::ModelError;
 use crate::flags::ModelFlags;
@@ -58,6 +58,20 @@ pub fn evaluate_checked(
     out.result(0)
 }
 
+/// The fuel flow of [`evaluate_checked`], bit for bit, computing only what it needs:
+/// for callers that want nothing else (the whole-flight integration evaluates it at
+/// every RK4 stage). The same equations in the same order, so the same bits; the
+/// quantities that only feed other outputs (density, L/D, Oswald factor, the η_o of
+/// Eq. 1, the flags) are left out by the compiler, the result being all it reads.
+#[inline]
+pub fn fuel_flow_checked(aircraft: &Aircraft, point: &CheckedPoint, options: &ModelOptions) -> f64 {
+    let mut lanes = StateLanes::<1>::zeroed();
+    lanes.set(0, point);
+    let mut out = PointLanes::<1>::zeroed();
+    evaluate_points(aircraft, options, &lanes, &mut out);
+    out.fuel_flow_kg_s[0]
+}
+
 /// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
 /// model's own accuracy (a few per cent); 2–3 Newton steps, rarely 4 (measured over
 /// 2.8 M random states of all 67 types).
@@ -98,6 +112,9 @@ pub fn evaluate_points<const N: usize>(
     let mut a_term = [0.0; N];
     let mut b_term = [0.0; N];
     let mut flow_per_watt = [0.0; N];
+    // B c of the Newton step's denominator, and the Appendix C coefficients at Σ.
+    let mut b_flow_per_watt = [0.0; N];
+    let mut appendix_c = [[0.0; 3]; N];
     let mut tau_per_newton = [0.0; N];
     let mut q_s = [0.0; N];
     let mut per_q_s = [0.0; N];
@@ -115,8 +132,9 @@ pub fn evaluate_points<const N: usize>(
         let mach = s.mach[k];
         let v = s.true_airspeed_m_s[k];
 
-        // Eq. (4): climb gradient (|sin θ| < ½ checked by `check_point`).
-        let sin_theta = s.rate_of_climb_m_s[k] / v;
+        // Eq. (4): climb gradient (|sin θ| < ½ checked by `check_point`, which
+        // computed it).
+        let sin_theta = s.sin_climb_angle[k];
         let cos_theta = (1.0 - sin_theta * sin_theta).sqrt();
 
         // Eq. (9) lift, Eq. (16) lift coefficient, Eq. (34) Reynolds number, Eqs (30)–(45).
@@ -139,8 +157,10 @@ pub fn evaluate_points<const N: usize>(
         // Divisions by quantities fixed for the point, done once, off the iteration's
         // critical path.
         flow_per_watt[k] = v * per_watt;
+        b_flow_per_watt[k] = b_term[k] * flow_per_watt[k];
         tau_per_newton[k] = per_q_s[k] / engine.thrust_coefficient_at_best_efficiency;
         sigma[k] = engine.sigma;
+        appendix_c[k] = appendix_c_coefficients(engine.sigma);
 
         out.mach[k] = mach;
         out.static_pressure_pa[k] = p;
@@ -181,13 +201,14 @@ pub fn evaluate_points<const N: usize>(
     // Eq. (24) or (C1): quadratic convergence, 2–3 iterations from ṁ = 0 (rarely 4),
     // and no stalling where η varies steeply with thrust (Appendix C region),
     // which a slope taken at fixed η suffers. A lane that has converged keeps its
-    // values while the others finish; the last iterate reports g itself, so thrust, η
-    // and ṁ satisfy Eq. (19) exactly.
+    // values while the others finish; the last iterate reports g itself (computed
+    // once, after the loop), so thrust, η and ṁ satisfy Eq. (19) exactly.
     let mut fuel_flow = [0.0; N];
     let mut thrust = a_term;
     let mut normalised_thrust = [0.0; N];
     let mut map_efficiency = [0.0; N];
     let mut done = [false; N];
+    let mut converged = [false; N];
     let mut iterations = [0u32; N];
     for _ in 0..MASS_LOSS_MAX_ITERATIONS {
         for k in 0..N {
@@ -196,28 +217,23 @@ pub fn evaluate_points<const N: usize>(
             let th = a_term[k] - b_term[k] * ff;
             let not_positive = th <= 0.0;
             let tau = th * tau_per_newton[k];
-            let (h0, slope) = normalised_efficiency_with_slope(tau, sigma[k]);
+            let (h0, slope) = normalised_efficiency_with_slope_from(tau, sigma[k], appendix_c[k]);
             let best = out.best_efficiency[k];
             let eta = best * h0;
             let eta_slope = best * slope;
             // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
             // g' = −B c (η − τ η')/η², over the common denominator: one division.
             let c = flow_per_watt[k];
-            let step =
-                (th * c - ff * eta) * eta / (eta * eta + b_term[k] * c * (eta - tau * eta_slope));
+            let step = (th * c - ff * eta) * eta
+                / (eta * eta + b_flow_per_watt[k] * (eta - tau * eta_slope));
             let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
             let update = active && !not_positive;
             iterations[k] += u32::from(active);
             thrust[k] = if active { th } else { thrust[k] };
             normalised_thrust[k] = if update { tau } else { normalised_thrust[k] };
             map_efficiency[k] = if update { eta } else { map_efficiency[k] };
-            fuel_flow[k] = if update && small {
-                th * c / eta
-            } else if update {
-                ff + step
-            } else {
-                ff
-            };
+            fuel_flow[k] = if update && !small { ff + step } else { ff };
+            converged[k] = converged[k] || (update && small);
             done[k] = done[k] || not_positive || small;
         }
         if done.iter().all(|&d| d) {
@@ -225,70 +241,88 @@ pub fn evaluate_points<const N: usize>(
         }
     }
 
+    // The fuel flow, thrust and efficiency of each point: the converged g, or flight
+    // idle (Section 7) whenever thrust is not positive, and as the floor in descent.
+    let mut flight_idle = [false; N];
+    let mut any_idle = false;
+    let mut fuel = [0.0; N];
+    let mut th = [0.0; N];
+    let mut tau = [0.0; N];
+    let mut eta_map = [0.0; N];
+    let mut eta_in_service = [0.0; N];
     for k in 0..N {
+        let g = thrust[k] * flow_per_watt[k] / map_efficiency[k];
+        let ff = if converged[k] { g } else { fuel_flow[k] };
         let idle = out.flight_idle_fuel_flow_kg_s[k];
-        let converged_thrust = thrust[k];
-        // Section 7: flight idle whenever thrust is not positive, and as the floor in
-        // descent.
         let descending = s.rate_of_climb_m_s[k] < 0.0;
-        let not_positive = converged_thrust <= 0.0;
-        let flight_idle =
-            not_positive || (options.flight_idle_floor && descending && fuel_flow[k] < idle);
-        let ff = if flight_idle { idle } else { fuel_flow[k] };
-        let idle_thrust = a_term[k] - b_term[k] * idle;
-        let th = if flight_idle {
-            idle_thrust
-        } else {
-            converged_thrust
-        };
-        let engine = EngineAtMach {
-            best_efficiency: out.best_efficiency[k],
-            thrust_coefficient_at_best_efficiency: out.thrust_coefficient_at_best_efficiency[k],
-            sigma: sigma[k],
-        };
-        let at_idle = engine.efficiency(if idle_thrust > 0.0 {
-            idle_thrust * per_q_s[k]
-        } else {
-            0.0
-        });
-        let tau = if flight_idle {
-            at_idle.normalised_thrust
-        } else {
-            normalised_thrust[k]
-        };
-        let eta_map = if flight_idle {
-            at_idle.overall_efficiency
-        } else {
-            map_efficiency[k]
-        };
-        let c_t = th * per_q_s[k];
-        // Eq. (1) defines η_o from thrust and fuel flow; at flight idle that is the
-        // honest efficiency (the engine map of Eq. 24 does not set the fuel flow there).
-        let v = out.true_airspeed_m_s[k];
-        let eta_in_service = if flight_idle {
-            (th.max(0.0) * v) / (ff * lcv)
-        } else {
-            det * eta_map
-        };
+        flight_idle[k] = thrust[k] <= 0.0 || (options.flight_idle_floor && descending && ff < idle);
+        any_idle |= flight_idle[k];
+        fuel[k] = ff;
+        th[k] = thrust[k];
+        tau[k] = normalised_thrust[k];
+        eta_map[k] = map_efficiency[k];
+        eta_in_service[k] = det * map_efficiency[k];
+    }
+    // Only when some point is at flight idle (rare in a batch): its thrust, the map's
+    // efficiency there, and the η_o of Eq. (1).
+    if any_idle {
+        for k in 0..N {
+            let idle = out.flight_idle_fuel_flow_kg_s[k];
+            let idle_thrust = a_term[k] - b_term[k] * idle;
+            let engine = EngineAtMach {
+                best_efficiency: out.best_efficiency[k],
+                thrust_coefficient_at_best_efficiency: out.thrust_coefficient_at_best_efficiency[k],
+                sigma: sigma[k],
+            };
+            let at_idle = engine.efficiency(if idle_thrust > 0.0 {
+                idle_thrust * per_q_s[k]
+            } else {
+                0.0
+            });
+            // Eq. (1) defines η_o from thrust and fuel flow; at flight idle that is the
+            // honest efficiency (the engine map of Eq. 24 does not set the fuel flow
+            // there).
+            let v = out.true_airspeed_m_s[k];
+            let idle_eta = (idle_thrust.max(0.0) * v) / (idle * lcv);
+            let at = flight_idle[k];
+            fuel[k] = if at { idle } else { fuel[k] };
+            th[k] = if at { idle_thrust } else { th[k] };
+            tau[k] = if at {
+                at_idle.normalised_thrust
+            } else {
+                tau[k]
+            };
+            eta_map[k] = if at {
+                at_idle.overall_efficiency
+            } else {
+                eta_map[k]
+            };
+            eta_in_service[k] = if at { idle_eta } else { eta_in_service[k] };
+        }
+    }
+
+    for k in 0..N {
+        let not_positive = thrust[k] <= 0.0;
+        let c_t = th[k] * per_q_s[k];
         out.flags[k] |= flag_if(!done[k], ModelFlags::MASS_LOSS_NOT_CONVERGED)
             | flag_if(not_positive, ModelFlags::THRUST_NOT_POSITIVE)
-            | flag_if(flight_idle, ModelFlags::FLIGHT_IDLE)
+            | flag_if(flight_idle[k], ModelFlags::FLIGHT_IDLE)
             | flag_if(
-                c_t > 0.0 && tau < EQ24_MIN_NORMALISED_THRUST,
+                c_t > 0.0 && tau[k] < EQ24_MIN_NORMALISED_THRUST,
                 ModelFlags::THRUST_BELOW_EQ24_RANGE,
             )
             | flag_if(
-                tau >= EQ24_MAX_NORMALISED_THRUST,
+                tau[k] >= EQ24_MAX_NORMALISED_THRUST,
                 ModelFlags::THRUST_ABOVE_EQ24_RANGE,
             );
-        out.thrust_n[k] = th;
+        out.thrust_n[k] = th[k];
         out.thrust_coefficient[k] = c_t;
-        out.normalised_thrust[k] = tau;
-        out.map_overall_efficiency[k] = eta_map;
-        out.overall_efficiency[k] = eta_in_service / det;
-        out.overall_efficiency_in_service[k] = eta_in_service;
-        out.fuel_flow_kg_s[k] = ff;
-        out.flight_idle[k] = flight_idle;
+        out.normalised_thrust[k] = tau[k];
+        out.map_overall_efficiency[k] = eta_map[k];
+        out.overall_efficiency[k] = eta_in_service[k] / det;
+        out.overall_efficiency_in_service[k] = eta_in_service[k];
+        out.fuel_flow_kg_s[k] = fuel[k];
+        out.flight_idle[k] = flight_idle[k];
         out.iterations[k] = iterations[k];
     }
 }
@@ -302,6 +336,79 @@ mod tests {
 
     fn a320() -> &'static Aircraft {
         AircraftDatabase::embedded().get("A320").unwrap()
+    }
+
+    /// Random states over the model's whole envelope (and past the edges of the fits:
+    /// low Mach, descents to flight idle, the Appendix C region), every type.
+    fn random_checked_points(per_type: usize) -> Vec<(&'static Aircraft, CheckedPoint)> {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = move || {
+            seed ^= seed >> 12;
+            seed ^= seed << 25;
+            seed ^= seed >> 27;
+            (seed.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let options = ModelOptions::default();
+        let mut points = Vec::new();
+        for a in AircraftDatabase::embedded().iter() {
+            let (min_kg, max_kg) = a.mass_range_kg();
+            for i in 0..per_type {
+                let mut s = FlightState::steady(
+                    min_kg + (max_kg - min_kg) * uniform(),
+                    0.12 + 0.8 * uniform(),
+                    -10.0 + 520.0 * uniform(),
+                );
+                s.rate_of_climb_m_s = 40.0 * uniform() - 22.0;
+                s.true_airspeed_rate_m_s2 = 2.0 * uniform() - 1.0;
+                s.tailwind_m_s = 100.0 * uniform() - 50.0;
+                s.tailwind_rate_m_s2 = 0.4 * uniform() - 0.2;
+                s.temperature = match i % 3 {
+                    0 => AirTemperature::Isa,
+                    1 => AirTemperature::IsaDeviation(40.0 * uniform() - 20.0),
+                    _ => AirTemperature::Kelvin(200.0 + 90.0 * uniform()),
+                };
+                if i % 4 == 0 {
+                    s.latitude_deg = Some(180.0 * uniform() - 90.0);
+                }
+                if let Ok(p) = check_point(a, &s, &options) {
+                    points.push((a, p));
+                }
+            }
+        }
+        points
+    }
+
+    #[test]
+    fn fuel_flow_checked_gives_the_bits_of_evaluate_checked() {
+        let points = random_checked_points(1500);
+        // Most states are valid, and they reach flight idle and the Appendix C region.
+        assert!(points.len() > 67 * 1200, "{}", points.len());
+        let (mut idle, mut low_thrust) = (0, 0);
+        for options in [
+            ModelOptions::default(),
+            ModelOptions {
+                flight_idle_floor: false,
+                deterioration_factor: 1.0,
+                ..ModelOptions::default()
+            },
+        ] {
+            for (a, p) in &points {
+                let full = evaluate_checked(a, p, &options);
+                let ff = fuel_flow_checked(a, p, &options);
+                assert_eq!(
+                    ff.to_bits(),
+                    full.fuel_flow_kg_s.to_bits(),
+                    "{} {:?}: {ff:e} vs {:e}",
+                    a.icao(),
+                    p.state(),
+                    full.fuel_flow_kg_s
+                );
+                idle += usize::from(full.flight_idle);
+                low_thrust +=
+                    usize::from(!full.flight_idle && full.efficiency.normalised_thrust < 0.3);
+            }
+        }
+        assert!(idle > 10_000 && low_thrust > 1_000, "{idle} {low_thrust}");
     }
 
     #[test]

@@ -219,6 +219,7 @@ pub struct CheckedPoint {
     air_temperature_k: f64,
     speed_of_sound_m_s: f64,
     true_airspeed_m_s: f64,
+    sin_climb_angle: f64,
     gravity_m_s2: f64,
 }
 
@@ -242,6 +243,11 @@ impl CheckedPoint {
     #[inline]
     pub fn true_airspeed_m_s(&self) -> f64 {
         self.true_airspeed_m_s
+    }
+    /// sin θ = (dh/dt)/V of Eq. (4).
+    #[inline]
+    pub fn sin_climb_angle(&self) -> f64 {
+        self.sin_climb_angle
     }
     /// Net vertical acceleration g_n, m/s² (depends on `ModelOptions::constant_gravity`).
     #[inline]
@@ -276,7 +282,8 @@ pub fn check_point(
     aircraft.check_mass(state.mass_kg)?;
     let a = speed_of_sound_m_s(t);
     let v = state.mach * a;
-    if !climb_angle_accepted(state.rate_of_climb_m_s, v) {
+    let sin_climb_angle = state.rate_of_climb_m_s / v;
+    if !climb_angle_accepted(sin_climb_angle) {
         return Err(climb_angle_error(state.rate_of_climb_m_s));
     }
     Ok(CheckedPoint {
@@ -284,14 +291,15 @@ pub fn check_point(
         air_temperature_k: t,
         speed_of_sound_m_s: a,
         true_airspeed_m_s: v,
+        sin_climb_angle,
         gravity_m_s2: gravity_for(state, options),
     })
 }
 
-/// Whether a rate of climb at a true airspeed gives a climb angle below 30° (Eq. 4).
+/// Whether sin θ = (dh/dt)/V of Eq. (4) gives a climb angle below 30° (false for NaN).
 #[inline(always)]
-pub(crate) fn climb_angle_accepted(rate_of_climb_m_s: f64, true_airspeed_m_s: f64) -> bool {
-    (rate_of_climb_m_s / true_airspeed_m_s).abs() < MAX_SIN_CLIMB_ANGLE
+pub(crate) fn climb_angle_accepted(sin_climb_angle: f64) -> bool {
+    sin_climb_angle.abs() < MAX_SIN_CLIMB_ANGLE
 }
 
 #[cold]
