@@ -1,4 +1,5 @@
-//! Points per second of the core: `evaluate` one point per call, `evaluate_batch`
+//! Points per second of the core: `evaluate` one point per call (and, for a checked
+//! point, `evaluate_checked` against `fuel_flow_checked`), `evaluate_batch`
 //! (the SIMD kernel, 16 points at a time, one thread) and `evaluate_batch_parallel`
 //! (every core). `PSMODEL_SIMD=avx2|portable` caps the compiled copy. The C calls are measured by
 //! `examples_c/benchmark.c` (the C library is its own package, `capi/`, with no Rust
@@ -7,6 +8,7 @@
 //! `cargo bench --bench point`; criterion prints "thrpt" in elements (points) per second.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use psmodel::performance::{check_point, evaluate_checked, fuel_flow_checked};
 use psmodel::{
     evaluate, evaluate_batch, evaluate_batch_parallel, AircraftDatabase, FlightState, ModelOptions,
     PointResult,
@@ -39,6 +41,26 @@ fn single_point(c: &mut Criterion) {
             // black_box on the whole result: every quantity must be computed.
             for s in &states {
                 black_box(evaluate(a320, black_box(s), black_box(&options)).unwrap());
+            }
+        })
+    });
+    // A checked point, all of its result or only its fuel flow (the whole-flight
+    // integration's call, once per RK4 stage).
+    let checked: Vec<_> = states
+        .iter()
+        .map(|s| check_point(a320, s, &options).unwrap())
+        .collect();
+    g.bench_function("rust_evaluate_checked", |b| {
+        b.iter(|| {
+            for p in &checked {
+                black_box(evaluate_checked(a320, black_box(p), &options));
+            }
+        })
+    });
+    g.bench_function("rust_fuel_flow_checked", |b| {
+        b.iter(|| {
+            for p in &checked {
+                black_box(fuel_flow_checked(a320, black_box(p), &options));
             }
         })
     });
