@@ -11,7 +11,8 @@
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::performance::{
-    evaluate_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+    evaluate_checked, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
+    PointResult,
 };
 use crate::point::{check_point, CheckedPoint};
 
@@ -161,7 +162,7 @@ pub fn integrate_checked(
             )
         }
     };
-    let flow = |p: &CheckedPoint| evaluate_checked(aircraft, p, options).fuel_flow_kg_s;
+    let flow = |p: &CheckedPoint| fuel_flow_checked(aircraft, p, options);
     let mut m = mass_kg;
     let mut last: Option<CheckedPoint> = None;
     let mut k1_known = start_fuel_flow_kg_s;
