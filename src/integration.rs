@@ -127,12 +127,6 @@ fn check_duration(duration_s: f64) -> Result<(), ModelError> {
 /// masses are ignored). `start_fuel_flow_kg_s` is the fuel flow at `start` with
 /// `mass_kg` when the caller has it already (a trajectory's previous point), so that
 /// the first stage is not evaluated again.
-///
-/// Each state along the interval is checked once (`check_point`) and evaluated at each
-/// of its masses (`CheckedPoint::with_mass` checks the mass alone): the two midpoint
-/// stages share their state, a substep starts where the last one ended, the interval
-/// ends at `end` itself, and with a constant state (`start` = `end`: a cruise, an FMU
-/// step without input derivatives) every stage has the same one.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_checked(
     aircraft: &Aircraft,
@@ -144,13 +138,53 @@ pub fn integrate_checked(
     options: &ModelOptions,
     substeps: u32,
 ) -> Result<MassStep, ModelError> {
+    let last = integrate_to_end(
+        aircraft,
+        start,
+        end,
+        duration_s,
+        mass_kg,
+        start_fuel_flow_kg_s,
+        options,
+        substeps,
+    )?;
+    let final_mass_kg = last.state().mass_kg;
+    Ok(MassStep {
+        final_mass_kg,
+        fuel_burned_kg: mass_kg - final_mass_kg,
+        end_point: evaluate_checked(aircraft, &last, options),
+    })
+}
+
+/// The integration of `integrate_checked` without the evaluation at the end: the end
+/// state at the final mass (its `state().mass_kg`), for a caller that evaluates it
+/// only when its outputs are wanted (an FMU step whose outputs nobody reads). Its
+/// `evaluate_checked` is `integrate_checked`'s `end_point`, bit for bit.
+///
+/// Each state along the interval is checked once (`check_point`) and evaluated at each
+/// of its masses (`CheckedPoint::with_mass` checks the mass alone): the two midpoint
+/// stages share their state, a substep starts where the last one ended, the interval
+/// ends at `end` itself, and with a constant state (`start` = `end`: a cruise, an FMU
+/// step without input derivatives) every stage has the same one.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_to_end(
+    aircraft: &Aircraft,
+    start: &CheckedPoint,
+    end: &CheckedPoint,
+    duration_s: f64,
+    mass_kg: f64,
+    start_fuel_flow_kg_s: Option<f64>,
+    options: &ModelOptions,
+    substeps: u32,
+) -> Result<CheckedPoint, ModelError> {
     check_duration(duration_s)?;
     let n = substeps.max(1);
     let h = duration_s / n as f64;
     let constant = start.state() == end.state();
-    // The state a fraction `w` of the way, at mass `m`; the ends are the given states.
+    // The state a fraction `w` of the way (substep boundary `i`), at mass `m`; the
+    // interval ends at the given state.
     let at = |i: u32, w: f64, m: f64| -> Result<CheckedPoint, ModelError> {
-        if constant || i == 0 {
+        if constant {
             start.with_mass(aircraft, m)
         } else if i == n {
             end.with_mass(aircraft, m)
@@ -164,16 +198,13 @@ pub fn integrate_checked(
     };
     let flow = |p: &CheckedPoint| fuel_flow_checked(aircraft, p, options);
     let mut m = mass_kg;
-    let mut last: Option<CheckedPoint> = None;
+    // The state at the start of a substep: `start`, then where the last one ended.
+    let mut from = *start;
     let mut k1_known = start_fuel_flow_kg_s;
     for i in 0..n {
         let wh = (i as f64 + 0.5) / n as f64;
         let w1 = (i as f64 + 1.0) / n as f64;
-        // The state at the start of a substep is the one at the end of the last.
-        let p1 = match &last {
-            Some(p) => p.with_mass(aircraft, m)?,
-            None => at(0, 0.0, m)?,
-        };
+        let p1 = from.with_mass(aircraft, m)?;
         let k1 = match k1_known.take() {
             Some(k) => k,
             None => flow(&p1),
@@ -192,17 +223,9 @@ pub fn integrate_checked(
         let p4 = at(i + 1, w1, m - h * k3)?;
         let k4 = flow(&p4);
         m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        last = Some(p4);
+        from = p4;
     }
-    let end_point = match last {
-        Some(p) => evaluate_checked(aircraft, &p.with_mass(aircraft, m)?, options),
-        None => evaluate_checked(aircraft, &end.with_mass(aircraft, m)?, options),
-    };
-    Ok(MassStep {
-        final_mass_kg: m,
-        fuel_burned_kg: mass_kg - m,
-        end_point,
-    })
+    from.with_mass(aircraft, m)
 }
 
 #[cfg(test)]
