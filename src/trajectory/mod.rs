@@ -9,7 +9,7 @@
 //!
 //! **Mass integration.** dm/dt = −ṁ_f(m, state(t)). Between two consecutive good points
 //! the state is taken to vary linearly and the ODE is integrated with the classical RK4
-//! scheme (`integration::integrate_mass`, one step per interval up to 60 s, more beyond);
+//! scheme (`integration::integrate_checked`, one step per interval up to 60 s, more beyond);
 //! its error is far below the model's (a 20-minute step agrees with 1-s steps to 1 g).
 //! Intervals touching a ground or Section 8 point use the trapezoidal rule on the two
 //! end fuel flows. Bad points and, with `filter_envelope`, points outside the envelope
