@@ -853,11 +853,11 @@ pub(crate) mod tests {
         ];
         let mut i = initialised();
         assert_eq!(i.do_step(0.0, 60.0), Status::Ok);
-        assert!(i.data.end_of_step.is_some());
+        assert!(i.data.outputs_pending);
         let saved = i.data.clone();
         let (x, status) = outputs(&mut i);
         assert_eq!(x, end);
-        assert!(i.data.end_of_step.is_none());
+        assert!(!i.data.outputs_pending);
         // A snapshot taken before the read gives the same outputs.
         let mut j = instance();
         j.data = saved.clone();
@@ -896,7 +896,7 @@ pub(crate) mod tests {
             let held = i
                 .data
                 .last_end
-                .is_some_and(|l| l.point.state().mach == s.mach && l.mass_kg == m);
+                .is_some_and(|l| l.point.state().mach == s.mach && l.point.state().mass_kg == m);
             assert_eq!(held, k > 0 && k != 3 && k != 4, "step {k}");
             assert_eq!(i.do_step(k as f64 * 60.0, 60.0), Status::Ok);
             let at = psmodel::FlightState { mass_kg: m, ..s };

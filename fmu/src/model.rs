@@ -5,8 +5,9 @@
 
 use crate::mode::Mode;
 use crate::variables::*;
-use psmodel::integration::integrate_checked;
+use psmodel::integration::integrate_to_end;
 use psmodel::limits::check_state;
+use psmodel::performance::evaluate_checked;
 use psmodel::point::{check_point, CheckedPoint};
 use psmodel::{
     evaluate, AirTemperature, Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions,
@@ -36,13 +37,13 @@ pub struct ModelData {
     /// Set when a DoStep was discarded: the FMU asks the master to stop.
     pub terminated: bool,
     /// The outputs are f(inputs, mass, parameters) for the current values (written
-    /// into `real`/`integer`/`boolean`, or still in `end_of_step`).
+    /// into `real`/`integer`/`boolean`, or pending: `outputs_pending`).
     pub outputs_current: bool,
-    /// The point at the end of the last fmi2DoStep (at `last_end`), not yet written
-    /// into the output variables: they are written when something reads them
-    /// ([`Self::write_end_of_step`]), so a step that nobody reads costs no writing and
-    /// no envelope check. `Some` only while `outputs_current`.
-    pub end_of_step: Option<PointResult>,
+    /// The outputs of the last fmi2DoStep (at `last_end`) are not evaluated yet: they
+    /// are evaluated and written when something reads them
+    /// ([`Self::write_end_of_step`]), so a step that nobody reads costs the
+    /// integration alone. True only while `outputs_current`.
+    pub outputs_pending: bool,
     /// The state the last step ended at, for the outputs and for the next step (not
     /// part of the FMU state's byte form: without it the next step checks its state
     /// again, with the same result).
@@ -60,13 +61,12 @@ pub struct ModelData {
     pub input_derivatives: [f64; N_VARIABLES],
 }
 
-/// The end of the last step: its checked state (the inputs at the end; the mass in it
-/// is not the final one), the final mass and the fuel flow there.
+/// The end of the last step: its checked state at the final mass, and the fuel flow
+/// there once the outputs were evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LastEnd {
     pub point: CheckedPoint,
-    pub mass_kg: f64,
-    pub fuel_flow_kg_s: f64,
+    pub fuel_flow_kg_s: Option<f64>,
 }
 
 /// The aircraft of an `aircraft` item value (valid values only: checked on Set).
@@ -88,7 +88,7 @@ impl ModelData {
             last_successful_time: 0.0,
             terminated: false,
             outputs_current: false,
-            end_of_step: None,
+            outputs_pending: false,
             last_end: None,
             aircraft: aircraft_of_item(1),
             aircraft_by_code: None,
@@ -128,18 +128,23 @@ impl ModelData {
     #[inline]
     pub fn invalidate_outputs(&mut self) {
         self.outputs_current = false;
-        self.end_of_step = None;
+        self.outputs_pending = false;
     }
 
     /// Writes the outputs of the last step into the output variables if they are not
     /// there yet (every reader of an output calls this first).
     #[inline]
     pub fn write_end_of_step(&mut self) {
-        if let (Some(point), Some(end)) = (self.end_of_step.take(), self.last_end) {
-            let state = FlightState {
-                mass_kg: end.mass_kg,
-                ..*end.point.state()
-            };
+        if !self.outputs_pending {
+            return;
+        }
+        self.outputs_pending = false;
+        let options = self.options();
+        if let Some(end) = &mut self.last_end {
+            // integrate_checked's end point, bit for bit.
+            let point = evaluate_checked(self.aircraft, &end.point, &options);
+            end.fuel_flow_kg_s = Some(point.fuel_flow_kg_s);
+            let state = *end.point.state();
             self.write_outputs(&state, &point);
         }
     }
@@ -210,7 +215,7 @@ impl ModelData {
     /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
     /// were set; the rates are used up) and sets the outputs at `t + h` for the inputs
     /// extrapolated to `t + h`, as the trajectory module interpolates between points
-    /// (written into the output variables when read: `end_of_step`). On an error
+    /// (evaluated and written into the output variables when read: `outputs_pending`). On an error
     /// nothing but `model_status` changes.
     pub fn step(&mut self, h: f64) -> Result<(), ModelError> {
         let mass = self.real[VR_MASS as usize];
@@ -243,12 +248,13 @@ impl ModelData {
         }
     }
 
-    /// `integrate_mass` from `start` to `end` (at mass `mass_kg`); sets the mass, the
-    /// end of the step (`last_end`, `end_of_step`) and returns the fuel burned. When
-    /// the inputs are those the last step ended with, that step's checked state and
-    /// its end fuel flow (this step's first RK4 stage) are used instead of being
-    /// computed again: the same numbers, since the check resolves nothing that depends
-    /// on the mass and the parameters are fixed after initialisation.
+    /// `integrate_mass` from `start` to `end` (at mass `mass_kg`) without the end
+    /// point (`integrate_to_end`); sets the mass and the end of the step (`last_end`,
+    /// its outputs pending) and returns the fuel burned. When the inputs are those the
+    /// last step ended with, that step's checked state and, if its outputs were
+    /// evaluated, its end fuel flow (this step's first RK4 stage) are used instead of
+    /// being computed again: the same numbers, since the check resolves nothing that
+    /// depends on the mass and the parameters are fixed after initialisation.
     #[inline]
     fn integrate(
         &mut self,
@@ -264,7 +270,8 @@ impl ModelData {
         let (first, first_flow) = match &self.last_end {
             Some(last) if same_inputs(last.point.state(), start) => (
                 &last.point,
-                (last.mass_kg == mass_kg).then_some(last.fuel_flow_kg_s),
+                last.fuel_flow_kg_s
+                    .filter(|_| last.point.state().mass_kg == mass_kg),
             ),
             _ => {
                 checked_start = check_point(self.aircraft, start, &options)?;
@@ -277,7 +284,7 @@ impl ModelData {
             checked_end = check_point(self.aircraft, end, &options)?;
             &checked_end
         };
-        let step = integrate_checked(
+        let point = integrate_to_end(
             self.aircraft,
             first,
             last,
@@ -287,15 +294,14 @@ impl ModelData {
             &options,
             substeps,
         )?;
-        let point = *last;
-        self.real[VR_MASS as usize] = step.final_mass_kg;
-        self.end_of_step = Some(step.end_point);
+        let final_mass_kg = point.state().mass_kg;
+        self.real[VR_MASS as usize] = final_mass_kg;
+        self.outputs_pending = true;
         self.last_end = Some(LastEnd {
             point,
-            mass_kg: step.final_mass_kg,
-            fuel_flow_kg_s: step.end_point.fuel_flow_kg_s,
+            fuel_flow_kg_s: None,
         });
-        Ok(step.fuel_burned_kg)
+        Ok(mass_kg - final_mass_kg)
     }
 
     /// Writes a point's results into the output variables.

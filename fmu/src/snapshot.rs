@@ -50,7 +50,7 @@ fn fnv1a_64(bytes: &[u8]) -> u64 {
 pub fn serialize(data: &ModelData) -> Vec<u8> {
     // The outputs of the last step are serialised as written values.
     let written;
-    let data = if data.end_of_step.is_some() {
+    let data = if data.outputs_pending {
         let mut d = data.clone();
         d.write_end_of_step();
         written = d;
@@ -345,7 +345,7 @@ mod tests {
         let bytes = serialize(&data);
         assert_eq!(bytes.len(), serialized_size(&data));
         // The step's outputs, not yet written, come back written.
-        assert!(data.end_of_step.is_some());
+        assert!(data.outputs_pending);
         let mut written = data.clone();
         written.write_end_of_step();
         written.last_end = None;
