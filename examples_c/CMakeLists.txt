@@ -180,6 +180,9 @@ psm_example(benchmark benchmark.c 2000 1)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
   psm_example(flight flight.c "${PSMODEL_ROOT}/data/sample_flight.csv")
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fleet.c")
+  psm_example(fleet fleet.c "${PSMODEL_ROOT}/tests/data/fleet_sample.csv")
+endif()
 
 # ELF: libpsmodel.so has the SONAME libpsmodel.so.<major>, and a program linked with it
 # records that name (not a path, not libpsmodel.so) and runs through the symlink in

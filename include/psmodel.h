@@ -471,6 +471,145 @@ typedef uint32_t PsmFlightStart;
 #endif // __cplusplus
 
 /**
+ * How `psm_fleet_run` sets each flight's initial mass.
+ */
+enum PsmFleetMassRule
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * From the flight's own trip: operating empty mass + payload at `load_factor` +
+     * 1.05 × trip fuel + a 30-minute final reserve, solved to self-consistency and
+     * capped at MTOM and the maximum landing mass (docs/fleet.md).
+     */
+    PSM_FLEET_MASS_RULE_ESTIMATE = 0,
+    /**
+     * `initial_mass_fraction` × MTOM (Eq. 49) for every flight.
+     */
+    PSM_FLEET_MASS_RULE_FRACTION_OF_MTOM = 1,
+    /**
+     * The flight's first finite `PsmFleetInput.mass_kg`; flights without one get
+     * `initial_mass_fraction` × MTOM.
+     */
+    PSM_FLEET_MASS_RULE_PER_FLIGHT = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmFleetMassRule PsmFleetMassRule;
+#else
+typedef uint32_t PsmFleetMassRule;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * What became of a flight.
+ */
+enum PsmFleetStatus
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Computed: its fuel and emissions are set.
+     */
+    PSM_FLEET_STATUS_COMPUTED = 0,
+    /**
+     * A known type that is not modelled (turboprop, helicopter, …; `reason` says).
+     */
+    PSM_FLEET_STATUS_NOT_MODELLED = 1,
+    /**
+     * A designator neither modelled nor listed as a synonym, or none.
+     */
+    PSM_FLEET_STATUS_UNKNOWN_TYPE = 2,
+    /**
+     * Modelled, but the run refused it (`reason` says why, e.g. a mass out of range).
+     */
+    PSM_FLEET_STATUS_FAILED = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmFleetStatus PsmFleetStatus;
+#else
+typedef uint32_t PsmFleetStatus;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * How a flight's designator was resolved.
+ */
+enum PsmTypeResolution
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * One of the 67 modelled types.
+     */
+    PSM_TYPE_RESOLUTION_MODELLED = 0,
+    /**
+     * A synonym: computed with the modelled type in `aircraft`.
+     */
+    PSM_TYPE_RESOLUTION_SYNONYM = 1,
+    /**
+     * A type listed as not modelled.
+     */
+    PSM_TYPE_RESOLUTION_NOT_MODELLED = 2,
+    /**
+     * Not known.
+     */
+    PSM_TYPE_RESOLUTION_UNKNOWN_TYPE = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmTypeResolution PsmTypeResolution;
+#else
+typedef uint32_t PsmTypeResolution;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * How a flight's initial mass was set.
+ */
+enum PsmMassSource
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Not set (the flight was not computed).
+     */
+    PSM_MASS_SOURCE_NONE = 0,
+    /**
+     * A fraction of MTOM.
+     */
+    PSM_MASS_SOURCE_FRACTION = 1,
+    /**
+     * The flight's `mass_kg`.
+     */
+    PSM_MASS_SOURCE_COLUMN = 2,
+    /**
+     * Estimated from the trip.
+     */
+    PSM_MASS_SOURCE_ESTIMATE = 3,
+    /**
+     * Estimated, capped at MTOM.
+     */
+    PSM_MASS_SOURCE_ESTIMATE_AT_MTOM = 4,
+    /**
+     * Estimated, capped at the maximum landing mass plus the trip fuel.
+     */
+    PSM_MASS_SOURCE_ESTIMATE_AT_LANDING_LIMIT = 5,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmMassSource PsmMassSource;
+#else
+typedef uint32_t PsmMassSource;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An aircraft ready for evaluation (one row of Tables 1 and 2 plus the quantities
  * derived from it). Opaque; create it with `psm_aircraft_new` or
  * `psm_aircraft_from_csv`, release it with `psm_aircraft_free`.
@@ -1663,6 +1802,153 @@ typedef struct PsmRecordFlight {
     uint64_t phase_points[7];
 } PsmRecordFlight;
 
+/**
+ * Options of `psm_fleet_run`. Start from `psm_fleet_options_default`.
+ */
+typedef struct PsmFleetOptions {
+    /**
+     * The trajectory processing of every flight, as `psm_flight_run`.
+     */
+    struct PsmFlightOptions flight;
+    /**
+     * A `PsmFleetMassRule` (default `PSM_FLEET_MASS_RULE_ESTIMATE`).
+     */
+    uint32_t mass_rule;
+    /**
+     * Worker threads (0, the default: one per core; at most 256).
+     */
+    uint32_t threads;
+    /**
+     * Initial mass as a fraction of MTOM, 0.3 to 1.5 (default 0.8), for
+     * `FRACTION_OF_MTOM` and for the flights without a mass under `PER_FLIGHT`.
+     */
+    double initial_mass_fraction;
+    /**
+     * Payload as a fraction of the maximum payload, 0 to 1, for `ESTIMATE` (default 0.7).
+     */
+    double load_factor;
+    /**
+     * Emission indices, kg per kg of fuel, 0 to 10 (defaults: CO₂ 3.16, H₂O 1.23, SO₂
+     * 600e-6 × 64.06 / 32.06 ≈ 0.0012, from 600 ppm of sulphur).
+     */
+    double ei_co2_kg_per_kg;
+    double ei_h2o_kg_per_kg;
+    double ei_so2_kg_per_kg;
+} PsmFleetOptions;
+
+/**
+ * Input columns of `psm_fleet_run`: `count` rows of many flights.
+ *
+ * `trajectory` holds the columns of `psm_flight_run` (the same rules: NULL for a
+ * quantity the data lack). Each row belongs to the flight of its `flight_id`; the rows
+ * of one flight id are taken in input order, wherever they are (interleaved with other
+ * flights' rows or grouped). The trajectory processing splits a flight id's rows at
+ * ground stops and long gaps: each such flight is one `PsmFleetFlight`.
+ */
+typedef struct PsmFleetInput {
+    /**
+     * The trajectory columns, one value per row.
+     */
+    struct PsmFlightInput trajectory;
+    /**
+     * The flight id of each row (any numbering: a hash, an index). Required.
+     */
+    const uint64_t *flight_id;
+    /**
+     * Each row's type designator as an index into `designators`, or UINT32_MAX for
+     * none; a flight takes the first row's with a type. NULL: no types
+     * (every flight is `PSM_FLEET_STATUS_UNKNOWN_TYPE`).
+     */
+    const uint32_t *type_index;
+    /**
+     * ICAO type designators (NUL-terminated UTF-8), `designator_count` of them, such
+     * as a pandas categorical's categories; may be NULL when `designator_count` is 0.
+     */
+    const char *const *designators;
+    size_t designator_count;
+    /**
+     * Longitude, degrees (NULL: none); with `trajectory.latitude_deg` it gives the
+     * distance along the track.
+     */
+    const double *longitude_deg;
+    /**
+     * Initial mass, kg (NULL: none; NaN in a row: not given), for
+     * `PSM_FLEET_MASS_RULE_PER_FLIGHT`.
+     */
+    const double *mass_kg;
+} PsmFleetInput;
+
+/**
+ * One flight of a fleet run. Quantities that do not apply (a flight that was not
+ * computed) are NaN.
+ */
+typedef struct PsmFleetFlight {
+    /**
+     * The `flight_id` of its rows.
+     */
+    uint64_t flight_id;
+    /**
+     * Its number among the flights of that id: 1, 2, … (split at ground stops).
+     */
+    uint32_t flight;
+    /**
+     * Why it starts where it does (`PsmFlightStart`).
+     */
+    uint32_t start_reason;
+    /**
+     * A `PsmFleetStatus`.
+     */
+    uint32_t status;
+    /**
+     * A `PsmTypeResolution`.
+     */
+    uint32_t type_resolution;
+    /**
+     * A `PsmMassSource`.
+     */
+    uint32_t mass_source;
+    /**
+     * The `type_index` of its designator (UINT32_MAX: none).
+     */
+    uint32_t type_index;
+    /**
+     * The modelled type computed with, NUL-terminated ("" when none).
+     */
+    char aircraft[8];
+    /**
+     * First and last valid times of its rows, s (the input's time base).
+     */
+    double start_time_s;
+    double end_time_s;
+    /**
+     * Duration of the integrated flight, s.
+     */
+    double duration_s;
+    /**
+     * Great-circle distance along the valid positions, km (NaN without positions).
+     */
+    double distance_km;
+    double initial_mass_kg;
+    double trip_fuel_kg;
+    /**
+     * Fuel × the options' emission indices, kg.
+     */
+    double co2_kg;
+    double h2o_kg;
+    double so2_kg;
+    /**
+     * Its input rows; of them computed with the clean model, bridged, on the ground.
+     */
+    uint64_t points;
+    uint64_t points_computed;
+    uint64_t points_bridged;
+    uint64_t points_ground;
+    /**
+     * Why it was not computed, NUL-terminated ("" when computed).
+     */
+    char reason[160];
+} PsmFleetFlight;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -2051,6 +2337,59 @@ PsmStatus psm_flight_run_flights(const struct PsmAircraft *aircraft,
                                  struct PsmRecordFlight *flights,
                                  size_t flights_capacity,
                                  size_t *flight_count);
+
+/**
+ * The default fleet options: the default flight options, the mass estimate with a
+ * load factor of 0.7 (0.8 MTOM as the fraction), the documented emission indices, one
+ * thread per core.
+ */
+struct PsmFleetOptions psm_fleet_options_default(void);
+
+/**
+ * Runs a fleet inventory: every flight of `input` through the whole-flight processing
+ * of `psm_flight_run`, with its type, initial mass and emissions, on
+ * `options->threads` threads.
+ *
+ * # Parameters
+ * - `options`: from `psm_fleet_options_default`, then changed; not NULL.
+ * - `count`: rows in every non-NULL column of `input`.
+ * - `input`: the columns (`PsmFleetInput`); not NULL. A `type_index` past
+ *   `designator_count` (other than UINT32_MAX), a NULL or non-UTF-8
+ *   designator, or an invalid trajectory column set is an error of the call.
+ * - `flights`: room for `flights_capacity` results, or NULL with a capacity of 0
+ *   to ask for the number of flights.
+ * - `flight_count`: receives the number of flights (not NULL). More than
+ *   `flights_capacity`: only the first `flights_capacity` were written (call again
+ *   with more room; the run is deterministic).
+ *
+ * # Returns
+ * `PSM_OK` when the arguments were valid, whatever became of each flight (its
+ * `status` says: types not modelled or unknown and refused masses are statuses, not
+ * errors); `PSM_ERR_NULL_POINTER`, `PSM_ERR_INVALID_ARGUMENT` or
+ * `PSM_ERR_OUT_OF_RANGE` naming the parameter otherwise, with nothing written.
+ *
+ * # Order
+ * The flights in the order of their flight ids' first rows; the flights of one id in
+ * time order. The same results, to the bit, for any `threads`.
+ *
+ * # Memory and lifetimes
+ * The library reads the caller's columns and strings during the call only and keeps
+ * nothing; it allocates the flights' rows internally (about the size of the input)
+ * and frees them before returning. The caller owns `flights`.
+ *
+ * # Thread safety
+ * Reentrant: calls on other threads with their own buffers may run at the same time.
+ *
+ * # Safety
+ * Every non-NULL column of `input` must hold `count` values; `designators` must hold
+ * `designator_count` pointers; `flights` room for `flights_capacity` values.
+ */
+PsmStatus psm_fleet_run(const struct PsmFleetOptions *options,
+                        size_t count,
+                        const struct PsmFleetInput *input,
+                        struct PsmFleetFlight *flights,
+                        size_t flights_capacity,
+                        size_t *flight_count);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -314,7 +314,7 @@ const _: () = {
 };
 
 impl PsmFlightOptions {
-    fn core_options(&self) -> Result<TrajectoryOptions, Failure> {
+    pub(crate) fn core_options(&self) -> Result<TrajectoryOptions, Failure> {
         if self.reserved != 0 {
             return Err(Failure::argument("options.reserved must be 0"));
         }
@@ -349,7 +349,7 @@ type Column = Option<*const f64>;
 type Reader<T> = (fn(f64) -> T, *const f64);
 
 /// The checked input columns.
-struct Columns {
+pub(crate) struct Columns {
     time_s: *const f64,
     flight_level: *const f64,
     speed: Reader<Speed>,
@@ -385,7 +385,7 @@ fn one_of<T: Copy>(
 }
 
 impl Columns {
-    fn new(i: &PsmFlightInput, count: usize) -> Result<Columns, Failure> {
+    pub(crate) fn new(i: &PsmFlightInput, count: usize) -> Result<Columns, Failure> {
         let time_s = array(i.time_s, count, "input->time_s")?;
         let flight_level = array(i.flight_level, count, "input->flight_level")?;
         let speed = one_of::<fn(f64) -> Speed>(
@@ -479,7 +479,7 @@ impl Columns {
     ///
     /// # Safety
     /// `i` must be below the count the columns were checked for.
-    unsafe fn sample(&self, i: usize) -> Sample {
+    pub(crate) unsafe fn sample(&self, i: usize) -> Sample {
         // SAFETY: every column holds at least `count` values (caller's contract).
         let at = |p: *const f64| unsafe { p.add(i).read() };
         Sample {

@@ -17,7 +17,8 @@
 //!   column), never by a NaN sentinel.
 
 // Declared in the order of the header (cbindgen follows it): errors and version first,
-// then the aircraft, one point, many points, limits, fuel, air data, the whole flight.
+// then the aircraft, one point, many points, limits, fuel, air data, the whole flight,
+// many flights.
 pub mod status;
 
 pub mod version;
@@ -40,10 +41,13 @@ pub mod air_data;
 
 pub mod flight;
 
+pub mod fleet;
+
 pub use air_data::*;
 pub use aircraft::*;
 pub use batch::*;
 pub use flags::*;
+pub use fleet::*;
 pub use flight::*;
 pub use fuel::*;
 pub use limits::*;

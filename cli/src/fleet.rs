@@ -105,15 +105,16 @@ trajectory columns). Flights are told apart by --flight-id; types come from
 --aircraft-column (ICAO designators: modelled types, synonyms from
 data/aircraft_synonyms.csv, others reported as not_modelled / unknown_type).
 Flights table columns:
-  flight_id, icao24, callsign, typecode, aircraft (modelled type used),
+  flight_id, flight (1, 2, … within a record split at ground stops), icao24, callsign, typecode, aircraft (modelled type used),
   type_resolution, start_time, end_time, duration_s, distance_km, initial_mass_kg,
   mass_source, trip_fuel_kg, co2_kg, h2o_kg, so2_kg, points, points_computed,
   points_bridged, status, reason
 See docs/fleet.md for the method, the mass estimate and the emission indices.";
 
 /// Columns of the flights table, with their kinds (for Parquet output).
-pub const FLIGHT_COLUMNS: [(&str, Kind); 21] = [
+pub const FLIGHT_COLUMNS: [(&str, Kind); 22] = [
     ("flight_id", Kind::Text),
+    ("flight", Kind::Integer),
     ("icao24", Kind::Text),
     ("callsign", Kind::Text),
     ("typecode", Kind::Text),
@@ -205,10 +206,10 @@ struct Job {
     input: FlightInput,
 }
 
-/// A flight's outcome, with its identification.
+/// A record's outcomes (one per flight in it), with their identification.
 struct Done {
     job_ids: [String; 4],
-    result: FlightResult,
+    results: Vec<FlightResult>,
 }
 
 /// Totals of one group (all flights, one type, …).
@@ -245,7 +246,7 @@ impl Inventory {
     fn add(&mut self, typecode: &str, r: &FlightResult) {
         self.flights += 1;
         self.rows += r.points as u64;
-        let Some(s) = &r.summary else {
+        let Some(s) = &r.flight else {
             *self
                 .flights_skipped
                 .entry(r.status.name().to_string())
@@ -441,7 +442,7 @@ fn time_text(t: f64) -> String {
 
 /// The flights-table fields of one flight.
 fn flight_fields(ids: &[String; 4], r: &FlightResult) -> Vec<String> {
-    let s = r.summary.as_ref();
+    let s = r.flight.as_ref();
     let num = |x: Option<f64>| x.map_or(String::new(), csv_number);
     let reason = match &r.status {
         psmodel::fleet::FlightStatus::NotModelled(why)
@@ -450,6 +451,7 @@ fn flight_fields(ids: &[String; 4], r: &FlightResult) -> Vec<String> {
     };
     vec![
         ids[0].clone(),
+        r.flight_number.to_string(),
         ids[1].clone(),
         ids[2].clone(),
         ids[3].clone(),
@@ -516,7 +518,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                     Err(_) => return,
                 };
                 let Ok(job) = job else { return };
-                let result = run_flight(data, options, &job.input, keep_points);
+                let results = run_flight(data, options, &job.input, keep_points);
                 let ids = [
                     job.flight_id,
                     job.icao24,
@@ -528,7 +530,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                         job.seq,
                         Done {
                             job_ids: ids,
-                            result,
+                            results,
                         },
                     ))
                     .is_err()
@@ -552,22 +554,24 @@ pub fn run(args: &Args) -> Result<(), String> {
                 waiting.insert(seq, done);
                 while let Some(done) = waiting.remove(&next) {
                     next += 1;
-                    inventory.add(&done.job_ids[3], &done.result);
-                    if let Some(w) = flights_out.as_mut() {
-                        w.write_row(&flight_fields(&done.job_ids, &done.result))
-                            .map_err(werr)?;
-                    }
-                    if let Some(w) = points_out.as_mut() {
-                        for o in &done.result.outputs {
-                            let mut row = vec![
-                                done.job_ids[0].clone(),
-                                done.job_ids[1].clone(),
-                                done.job_ids[2].clone(),
-                                csv_number(o.time_s),
-                                csv_number(o.flight_level),
-                            ];
-                            row.extend(output_fields(o));
-                            w.write_row(&row).map_err(werr)?;
+                    for result in &done.results {
+                        inventory.add(&done.job_ids[3], result);
+                        if let Some(w) = flights_out.as_mut() {
+                            w.write_row(&flight_fields(&done.job_ids, result))
+                                .map_err(werr)?;
+                        }
+                        if let Some(w) = points_out.as_mut() {
+                            for o in &result.outputs {
+                                let mut row = vec![
+                                    done.job_ids[0].clone(),
+                                    done.job_ids[1].clone(),
+                                    done.job_ids[2].clone(),
+                                    csv_number(o.time_s),
+                                    csv_number(o.flight_level),
+                                ];
+                                row.extend(output_fields(o));
+                                w.write_row(&row).map_err(werr)?;
+                            }
                         }
                     }
                     if progress && last_report.elapsed().as_millis() >= 500 {

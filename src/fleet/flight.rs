@@ -2,11 +2,14 @@
 //! run through the same processing as `psmodel flight`, its emissions and distance.
 
 use super::emissions::{EmissionIndices, Emissions};
-use super::mass::{estimate_take_off_mass, MassCap, MassEstimateRule, MassTable};
+use super::mass::{estimate_take_off_mass, MassCap, MassEstimateRule, MassTable, TypeMasses};
 use super::types::{Resolution, TypeTable};
 use crate::aircraft::{Aircraft, AircraftDatabase};
 use crate::error::ModelError;
-use crate::trajectory::{FlightProcessor, PointOutput, Sample, Summary, TrajectoryOptions};
+use crate::trajectory::{
+    FlightProcessor, FlightStart, FlightSummary, PointOutput, Sample, Summary, TrajectoryOptions,
+};
+use std::ops::Range;
 
 /// Mean Earth radius for the distance along the track (IUGG), m.
 const EARTH_MEAN_RADIUS_M: f64 = 6_371_008.8;
@@ -102,9 +105,12 @@ impl FlightStatus {
     }
 }
 
-/// The outcome of one flight.
+/// The outcome of one flight. A record (the rows of one key) split by the trajectory
+/// processing at its ground stops or long gaps gives one outcome per flight.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlightResult {
+    /// The flight's number in its record: 1, 2, … (`FlightSummary::flight`).
+    pub flight_number: u32,
     pub status: FlightStatus,
     /// How the designator was resolved (`modelled`, `synonym`, `not_modelled`,
     /// `unknown_type`).
@@ -113,42 +119,110 @@ pub struct FlightResult {
     pub modelled_type: Option<String>,
     pub initial_mass_kg: f64,
     pub mass_source: Option<MassSource>,
-    pub summary: Option<Summary>,
+    /// The flight's figures from the trajectory processing (trip fuel, counts, phases).
+    pub flight: Option<FlightSummary>,
     pub emissions: Emissions,
     /// Along the track from the positions, km (NaN without positions).
     pub distance_km: f64,
-    /// First and last valid times, s.
+    /// First and last valid times of the flight's rows, s.
     pub start_time_s: f64,
     pub end_time_s: f64,
+    /// Input rows of the flight.
     pub points: usize,
     /// Every point's result, in input order (only when asked for).
     pub outputs: Vec<PointOutput>,
 }
 
-/// Runs the samples through a processor from `initial_mass_kg`.
+/// One run of a record through the trajectory processing.
+struct Run {
+    summary: Summary,
+    /// The rows of each flight the processing found, in order (one range when the
+    /// record is not split).
+    flights: Vec<Range<usize>>,
+    outputs: Vec<PointOutput>,
+}
+
+/// Runs the samples through a processor from `initial_mass_kg`; each row is tagged with
+/// its index, so the rows of each flight are known from the outputs' flight numbers.
 fn run_samples(
     aircraft: &Aircraft,
     initial_mass_kg: f64,
     samples: &[Sample],
     options: TrajectoryOptions,
-    outputs: Option<&mut Vec<PointOutput>>,
-) -> Result<Summary, ModelError> {
+    keep_points: bool,
+) -> Result<Run, ModelError> {
     let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
-    let mut sink = outputs;
-    let mut take = |p: &mut FlightProcessor<()>| {
-        while let Some((o, ())) = p.next_output() {
-            if let Some(v) = sink.as_deref_mut() {
-                v.push(o);
+    let mut outputs = Vec::new();
+    // First row of each flight; `in_order` stays true while rows come out in input
+    // order with non-decreasing flight numbers (always, but checked, not assumed).
+    let mut starts: Vec<usize> = Vec::new();
+    let (mut next_row, mut in_order) = (0usize, true);
+    let mut take = |p: &mut FlightProcessor<usize>| {
+        while let Some((o, row)) = p.next_output() {
+            in_order &= row == next_row;
+            next_row = row + 1;
+            let flight = o.flight as usize;
+            if flight > starts.len() {
+                in_order &= flight == starts.len() + 1;
+                starts.push(row);
+            }
+            if keep_points {
+                outputs.push(o);
             }
         }
     };
-    for s in samples {
-        p.push(*s, ());
+    for (i, s) in samples.iter().enumerate() {
+        p.push(*s, i);
         take(&mut p);
     }
     p.finish();
     take(&mut p);
-    Ok(p.summary().clone())
+    let summary = p.summary().clone();
+    let consistent = in_order
+        && next_row == samples.len()
+        && starts.len() == summary.flights.len()
+        && starts.first().is_none_or(|&s| s == 0);
+    let flights = if consistent && starts.len() > 1 {
+        let mut ends: Vec<usize> = starts[1..].to_vec();
+        ends.push(samples.len());
+        starts.iter().zip(ends).map(|(&a, b)| a..b).collect()
+    } else {
+        vec![0..samples.len()]
+    };
+    Ok(Run {
+        summary,
+        flights,
+        outputs,
+    })
+}
+
+/// The record's summary as one flight (a record run alone that the processing does
+/// not split is its only flight; otherwise its totals).
+fn as_one_flight(summary: &Summary) -> FlightSummary {
+    if let [only] = summary.flights.as_slice() {
+        return only.clone();
+    }
+    let (first, last) = (summary.flights.first(), summary.flights.last());
+    FlightSummary {
+        flight: 1,
+        start_reason: first.map_or(FlightStart::RecordStart, |f| f.start_reason),
+        start_time_s: first.map_or(f64::NAN, |f| f.start_time_s),
+        end_time_s: last.map_or(f64::NAN, |f| f.end_time_s),
+        duration_s: summary.duration_s,
+        initial_mass_kg: summary.initial_mass_kg,
+        final_mass_kg: summary.final_mass_kg,
+        trip_fuel_kg: summary.trip_fuel_kg,
+        points: summary.points,
+        points_bridged: summary.points_bridged,
+        points_filtered: summary.points_filtered,
+        points_computed: summary.points_computed,
+        points_lto: summary.points_lto,
+        points_ground: summary.points_ground,
+        lto_added_fuel_kg: summary.lto_added_fuel_kg,
+        lto_added_time_s: summary.lto_added_time_s,
+        phases: summary.phases.clone(),
+        phase_totals: summary.phase_totals,
+    }
 }
 
 /// Great-circle length of the track through the valid positions, km.
@@ -182,104 +256,210 @@ fn haversine_m(lat0: f64, lon0: f64, lat1: f64, lon1: f64) -> f64 {
     2.0 * EARTH_MEAN_RADIUS_M * h.sqrt().min(1.0).asin()
 }
 
-/// Runs one flight (never panics on its data: every problem is its status).
+/// A flight's outcome before its mass and fuel: its rows' times, distance and count.
+fn blank_result(
+    input: &FlightInput,
+    rows: Range<usize>,
+    flight_number: u32,
+    type_resolution: &'static str,
+) -> FlightResult {
+    let samples = &input.samples[rows.clone()];
+    let times: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
+    let valid = || times.iter().copied().filter(|t| t.is_finite());
+    let distance_km = if input.longitude_deg.len() == input.samples.len() {
+        let lats: Vec<f64> = samples
+            .iter()
+            .map(|s| s.latitude_deg.unwrap_or(f64::NAN))
+            .collect();
+        track_distance_km(&times, &lats, &input.longitude_deg[rows])
+    } else {
+        f64::NAN
+    };
+    FlightResult {
+        flight_number,
+        status: FlightStatus::Computed,
+        type_resolution,
+        modelled_type: None,
+        initial_mass_kg: f64::NAN,
+        mass_source: None,
+        flight: None,
+        emissions: Emissions::default(),
+        distance_km,
+        start_time_s: valid().fold(f64::INFINITY, f64::min),
+        end_time_s: valid().fold(f64::NEG_INFINITY, f64::max),
+        points: samples.len(),
+        outputs: Vec::new(),
+    }
+}
+
+/// The take-off mass of a run of samples by the estimate, with how it was set.
+fn estimated_mass(
+    aircraft: &Aircraft,
+    masses: &TypeMasses,
+    rule: &MassEstimateRule,
+    trajectory: TrajectoryOptions,
+    samples: &[Sample],
+    mut on_run: impl FnMut(&Run) -> Result<(), ModelError>,
+) -> Result<(f64, MassSource), ModelError> {
+    estimate_take_off_mass(aircraft, masses, rule, &trajectory.model, |m| {
+        let run = run_samples(aircraft, m, samples, trajectory, false)?;
+        on_run(&run)?;
+        Ok(run.summary.trip_fuel_kg)
+    })
+    .map(|e| {
+        let source = match e.capped {
+            None => MassSource::Estimate,
+            Some(MassCap::MaxTakeOff) => MassSource::EstimateAtMtom,
+            Some(MassCap::MaxLanding) => MassSource::EstimateAtLandingLimit,
+        };
+        (e.take_off_mass_kg, source)
+    })
+}
+
+/// Runs one record (the rows of one key) and returns one outcome per flight in it
+/// (never panics on its data: every problem is a flight's status).
+///
+/// The trajectory processing splits a record at its ground stops and long gaps
+/// (`FlightSummary`). With a fixed initial mass (a fraction of MTOM, a column) the
+/// record runs once and each flight is one of its flights, as in `psmodel flight`.
+/// With the estimate each flight has its own take-off mass: the record runs once to
+/// find its flights and, when there are several, each flight's rows run on their own.
 pub fn run_flight(
     data: &FleetData,
     options: &FleetOptions,
     input: &FlightInput,
     keep_points: bool,
-) -> FlightResult {
-    let times: Vec<f64> = input.samples.iter().map(|s| s.time_s).collect();
-    let valid = || times.iter().copied().filter(|t| t.is_finite());
-    let start_time_s = valid().fold(f64::INFINITY, f64::min);
-    let end_time_s = valid().fold(f64::NEG_INFINITY, f64::max);
-    let distance_km = if input.longitude_deg.len() == input.samples.len() {
-        let lats: Vec<f64> = input
-            .samples
-            .iter()
-            .map(|s| s.latitude_deg.unwrap_or(f64::NAN))
-            .collect();
-        track_distance_km(&times, &lats, &input.longitude_deg)
-    } else {
-        f64::NAN
-    };
+) -> Vec<FlightResult> {
+    let all = 0..input.samples.len();
     let resolution = data.types.resolve(data.database, &input.designator);
-    let mut result = FlightResult {
-        status: FlightStatus::Computed,
-        type_resolution: resolution.name(),
-        modelled_type: None,
-        initial_mass_kg: f64::NAN,
-        mass_source: None,
-        summary: None,
-        emissions: Emissions::default(),
-        distance_km,
-        start_time_s,
-        end_time_s,
-        points: input.samples.len(),
-        outputs: Vec::new(),
-    };
+    let mut result = blank_result(input, all.clone(), 1, resolution.name());
     let aircraft = match resolution {
         Resolution::Modelled(a) | Resolution::Synonym { aircraft: a, .. } => a,
         Resolution::NotModelled { reason } => {
             result.status = FlightStatus::NotModelled(reason.to_string());
-            return result;
+            return vec![result];
         }
         Resolution::Unknown => {
             result.status = FlightStatus::UnknownType;
-            return result;
+            return vec![result];
         }
     };
     result.modelled_type = Some(aircraft.icao().to_string());
+    let failed = |mut r: FlightResult, why: String| {
+        r.status = FlightStatus::Failed(why);
+        r
+    };
     let trajectory = options.trajectory;
     let mtom = aircraft.mtom_kg;
-    let set = match options.mass {
-        MassRule::FractionOfMtom(f) => Ok((f * mtom, MassSource::Fraction)),
-        MassRule::PerFlight { fallback_fraction } => Ok(match input.mass_kg {
+    let fixed = match options.mass {
+        MassRule::FractionOfMtom(f) => Some((f * mtom, MassSource::Fraction)),
+        MassRule::PerFlight { fallback_fraction } => Some(match input.mass_kg {
             Some(m) => (m, MassSource::Column),
             None => (fallback_fraction * mtom, MassSource::Fraction),
         }),
-        MassRule::Estimate(rule) => match data.masses.get(aircraft.icao()) {
-            None => Err(format!(
-                "no masses for {} in the mass table: --estimate-mass cannot be used",
-                aircraft.icao()
-            )),
-            Some(masses) => {
-                estimate_take_off_mass(aircraft, masses, &rule, &trajectory.model, |m| {
-                    run_samples(aircraft, m, &input.samples, trajectory, None)
-                        .map(|s| s.trip_fuel_kg)
-                })
-                .map(|e| {
-                    let source = match e.capped {
-                        None => MassSource::Estimate,
-                        Some(MassCap::MaxTakeOff) => MassSource::EstimateAtMtom,
-                        Some(MassCap::MaxLanding) => MassSource::EstimateAtLandingLimit,
-                    };
-                    (e.take_off_mass_kg, source)
-                })
-                .map_err(|e| e.to_string())
-            }
-        },
+        MassRule::Estimate(_) => None,
     };
-    let (mass, source) = match set {
-        Ok(x) => x,
-        Err(why) => {
-            result.status = FlightStatus::Failed(why);
-            return result;
-        }
-    };
-    result.initial_mass_kg = mass;
-    result.mass_source = Some(source);
-    let mut outputs = Vec::new();
-    let sink = keep_points.then_some(&mut outputs);
-    match run_samples(aircraft, mass, &input.samples, trajectory, sink) {
-        Ok(summary) => {
-            result.emissions = options.emissions.of(summary.trip_fuel_kg);
-            result.summary = Some(summary);
-            result.outputs = outputs;
-        }
-        Err(e) => result.status = FlightStatus::Failed(e.to_string()),
+    if let Some((mass, source)) = fixed {
+        let run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
+            Ok(run) => run,
+            Err(e) => return vec![failed(result, e.to_string())],
+        };
+        let split = run.flights.len() > 1;
+        return run
+            .flights
+            .iter()
+            .enumerate()
+            .map(|(k, rows)| {
+                let flight = if split {
+                    run.summary.flights[k].clone()
+                } else {
+                    as_one_flight(&run.summary)
+                };
+                let mut r = blank_result(input, rows.clone(), flight.flight, result.type_resolution);
+                r.modelled_type = result.modelled_type.clone();
+                r.initial_mass_kg = mass;
+                r.mass_source = Some(source);
+                r.emissions = options.emissions.of(flight.trip_fuel_kg);
+                r.flight = Some(flight);
+                if keep_points {
+                    r.outputs = run.outputs[rows.clone()].to_vec();
+                }
+                r
+            })
+            .collect();
     }
-    result
+    let MassRule::Estimate(rule) = options.mass else {
+        unreachable!("the fixed rules returned above")
+    };
+    let Some(masses) = data.masses.get(aircraft.icao()) else {
+        let why = format!(
+            "no masses for {} in the mass table: --estimate-mass cannot be used",
+            aircraft.icao()
+        );
+        return vec![failed(result, why)];
+    };
+    // The first run of the estimate finds the record's flights; when there are several,
+    // it stops (the whole record's trip fuel is no flight's) and each flight is
+    // estimated on its own rows.
+    let mut flights: Vec<(Range<usize>, u32, FlightStart)> = Vec::new();
+    let whole = estimated_mass(aircraft, masses, &rule, trajectory, &input.samples, |run| {
+        if flights.is_empty() {
+            flights = run
+                .flights
+                .iter()
+                .zip(&run.summary.flights)
+                .map(|(rows, f)| (rows.clone(), f.flight, f.start_reason))
+                .collect();
+        }
+        if flights.len() > 1 {
+            // Not an error of the flight: the signal to estimate each flight alone.
+            return Err(ModelError::InvalidInput {
+                field: "flights",
+                value: flights.len() as f64,
+                allowed: "1 (the record is split)",
+            });
+        }
+        Ok(())
+    });
+    if flights.len() <= 1 {
+        flights = vec![(all, 1, FlightStart::RecordStart)];
+    }
+    let split = flights.len() > 1;
+    flights
+        .into_iter()
+        .map(|(rows, number, start_reason)| {
+            let samples = &input.samples[rows.clone()];
+            let mut r = blank_result(input, rows, number, result.type_resolution);
+            r.modelled_type = result.modelled_type.clone();
+            let set = if split {
+                estimated_mass(aircraft, masses, &rule, trajectory, samples, |_| Ok(()))
+            } else {
+                whole.clone()
+            };
+            let (mass, source) = match set {
+                Ok(x) => x,
+                Err(e) => return failed(r, e.to_string()),
+            };
+            r.initial_mass_kg = mass;
+            r.mass_source = Some(source);
+            match run_samples(aircraft, mass, samples, trajectory, keep_points) {
+                Ok(run) => {
+                    let mut flight = as_one_flight(&run.summary);
+                    flight.flight = number;
+                    flight.start_reason = start_reason;
+                    r.emissions = options.emissions.of(flight.trip_fuel_kg);
+                    r.flight = Some(flight);
+                    r.outputs = run.outputs;
+                    // Run alone, the rows are its record's flight 1.
+                    for o in &mut r.outputs {
+                        o.flight = number;
+                    }
+                    r
+                }
+                Err(e) => failed(r, e.to_string()),
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -301,6 +481,12 @@ mod tests {
                 map.parse_row(|i| r.get(i))
             })
             .collect()
+    }
+
+    /// The only outcome of a record of one flight.
+    fn one(mut results: Vec<FlightResult>) -> FlightResult {
+        assert_eq!(results.len(), 1, "{results:?}");
+        results.remove(0)
     }
 
     fn data<'a>(db: &'a AircraftDatabase, t: &'a TypeTable, m: &'a MassTable) -> FleetData<'a> {
@@ -330,7 +516,7 @@ mod tests {
             samples: samples.clone(),
             ..FlightInput::default()
         };
-        let r = run_flight(&data(db, &t, &m), &options, &input, true);
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, true));
         let (outputs, summary) = run_trajectory(
             a320,
             SAMPLE_INITIAL_MASS_KG * (1.0 + 0.0),
@@ -338,7 +524,7 @@ mod tests {
             TrajectoryOptions::default(),
         )
         .unwrap();
-        let s = r.summary.as_ref().unwrap();
+        let s = r.flight.as_ref().unwrap();
         // The mass is given as a fraction of MTOM: the same up to the rounding of f·MTOM.
         assert!((r.initial_mass_kg - SAMPLE_INITIAL_MASS_KG).abs() < 1e-8);
         assert!((s.trip_fuel_kg - summary.trip_fuel_kg).abs() < 1e-8 * summary.trip_fuel_kg);
@@ -366,18 +552,18 @@ mod tests {
             samples: sample_samples()[..100].to_vec(),
             ..FlightInput::default()
         };
-        let r = run_flight(&data(db, &t, &m), &options, &input, false);
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, false));
         assert_eq!(r.status.name(), "not_modelled");
-        assert!(r.summary.is_none() && r.emissions.co2_kg == 0.0);
+        assert!(r.flight.is_none() && r.emissions.co2_kg == 0.0);
         input.designator = "QQQQ".into();
-        let r = run_flight(&data(db, &t, &m), &options, &input, false);
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, false));
         assert_eq!(
             (r.status.name(), r.type_resolution),
             ("unknown_type", "unknown_type")
         );
         // A synonym computes with its stand-in.
         input.designator = "A19N".into();
-        let r = run_flight(&data(db, &t, &m), &options, &input, false);
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, false));
         assert_eq!(r.modelled_type.as_deref(), Some("A20N"));
         assert_eq!(
             (r.status.name(), r.type_resolution),
@@ -391,7 +577,7 @@ mod tests {
             ..options
         };
         input.mass_kg = Some(1.0);
-        let r = run_flight(&data(db, &t, &m), &per_flight, &input, false);
+        let r = one(run_flight(&data(db, &t, &m), &per_flight, &input, false));
         assert_eq!(r.status.name(), "failed", "{r:?}");
     }
 
@@ -413,8 +599,8 @@ mod tests {
             samples: sample_samples(),
             ..FlightInput::default()
         };
-        let r = run_flight(&data(db, &t, &m), &options, &input, false);
-        let s = r.summary.as_ref().unwrap();
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, false));
+        let s = r.flight.as_ref().unwrap();
         let masses = m.get("A320").unwrap();
         let a320 = db.get("A320").unwrap();
         // m = OEM + 0.7 max payload + 1.05 trip + hold, with trip the flight's at m.
@@ -432,6 +618,82 @@ mod tests {
             "{}",
             r.initial_mass_kg
         );
+    }
+
+    /// The estimate against a take-off mass known by construction. No published case
+    /// fits (the paper's flight-recorder flights give no masses; ADS-B records none), so
+    /// the known mass is built from the method's definition by an independent path: the
+    /// payload and reserve from the type's masses, the hold's Mach number from its CAS by
+    /// the isentropic relations written out here (not `air_data`), and the fixed point
+    /// m = OEM + LF (MZFM − OEM) + 1.05 trip(m) + hold found by bisection over runs of
+    /// `run_trajectory` (not the estimate's iteration, nor `run_flight`).
+    #[test]
+    fn the_estimate_reproduces_a_take_off_mass_known_by_construction() {
+        let (db, t, m) = (
+            AircraftDatabase::embedded(),
+            TypeTable::embedded(),
+            MassTable::embedded(),
+        );
+        let a320 = db.get("A320").unwrap();
+        // The sample flight (1 h 51 min), every 4th row to keep the ~20 runs short.
+        let samples: Vec<Sample> = sample_samples().into_iter().step_by(4).collect();
+        // data/aircraft_masses.csv: A320 OEM 41,295 kg, MZFM 61,200 kg.
+        let zero_fuel_kg = 41_295.0 + 0.7 * (61_200.0 - 41_295.0);
+        // Hold: FL 15 (1,500 ft = 457.2 m), 210 kt CAS; ISA sea level p0, a0.
+        let (p0, a0) = (101_325.0, (1.4_f64 * 287.052_87 * 288.15).sqrt());
+        let p = p0 * (1.0 - 0.0065 * 457.2 / 288.15_f64).powf(5.255_88);
+        let cas = 210.0 * 1852.0 / 3600.0;
+        let qc = p0 * ((1.0 + 0.2 * (cas / a0).powi(2)).powf(3.5) - 1.0);
+        let mach = (5.0 * ((qc / p + 1.0).powf(2.0 / 7.0) - 1.0)).sqrt();
+        assert!((mach - 0.3275).abs() < 0.002, "{mach}"); // 210 kt CAS at 1,500 ft
+        let hold_kg = crate::performance::evaluate(
+            a320,
+            &crate::performance::FlightState::steady(zero_fuel_kg, mach, 15.0),
+            &crate::performance::ModelOptions::default(),
+        )
+        .unwrap()
+        .fuel_flow_kg_s
+            * 1800.0;
+        let trip = |mass: f64| {
+            run_trajectory(a320, mass, samples.clone(), TrajectoryOptions::default())
+                .unwrap()
+                .1
+                .trip_fuel_kg
+        };
+        let excess = |mass: f64| zero_fuel_kg + hold_kg + 1.05 * trip(mass) - mass;
+        let (mut lo, mut hi) = (zero_fuel_kg, a320.mtom_kg);
+        assert!(excess(lo) > 0.0 && excess(hi) < 0.0);
+        while hi - lo > 0.05 {
+            let mid = 0.5 * (lo + hi);
+            if excess(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let known_kg = 0.5 * (lo + hi);
+        let options = FleetOptions {
+            trajectory: TrajectoryOptions::default(),
+            mass: MassRule::Estimate(MassEstimateRule::default()),
+            emissions: EmissionIndices::default(),
+        };
+        let input = FlightInput {
+            designator: "A320".into(),
+            samples,
+            ..FlightInput::default()
+        };
+        let r = one(run_flight(&data(db, &t, &m), &options, &input, false));
+        // The estimate stops when a step is below 0.5 kg; the iteration contracts by
+        // q = 1.05 d(trip)/dm ≈ 0.1 here, so it is within 0.5/(1 − q) < 0.6 kg of the
+        // fixed point; the bisection's bracket adds 0.05 kg.
+        assert!(
+            (r.initial_mass_kg - known_kg).abs() < 0.65,
+            "{} vs {known_kg}",
+            r.initial_mass_kg
+        );
+        assert_eq!(r.mass_source, Some(MassSource::Estimate));
+        // An A320 on a 1 h 51 min trip at 70 % payload: about 61–63 t.
+        assert!((60_000.0..64_000.0).contains(&known_kg), "{known_kg}");
     }
 
     fn m0_hold(a: &Aircraft, mass_kg: f64) -> f64 {

@@ -7,7 +7,8 @@
 //! - [`types`]: designator → modelled type (the database and `data/aircraft_synonyms.csv`);
 //! - [`mass`]: the take-off mass estimated from the flight's own trip;
 //! - [`emissions`]: CO₂, H₂O and SO₂ from the fuel;
-//! - [`flight`]: one flight of an inventory, end to end.
+//! - [`flight`]: one record of an inventory (one or more flights), end to end;
+//! - [`run`]: rows told apart by a flight id, and records run on every core.
 //!
 //! The method, its defaults and its sources are in `docs/fleet.md`.
 
@@ -15,6 +16,7 @@ pub mod assemble;
 pub mod emissions;
 pub mod flight;
 pub mod mass;
+pub mod run;
 pub mod types;
 
 pub use assemble::{AssembledFlight, FlightAssembler};
@@ -23,5 +25,6 @@ pub use flight::{
     run_flight, FleetData, FleetOptions, FlightInput, FlightResult, FlightStatus, MassRule,
     MassSource,
 };
+pub use run::{records_by_id, run_records};
 pub use mass::{estimate_take_off_mass, MassEstimate, MassEstimateRule, MassTable, TypeMasses};
 pub use types::{Resolution, TypeTable};

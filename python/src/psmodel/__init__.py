@@ -7,6 +7,7 @@ ctypes with the GIL released): every number comes from the Rust implementation.
 - :func:`limits` -- the operating envelope (``psm_envelope``);
 - :func:`aircraft` -- the 67-type database as a DataFrame;
 - :func:`flight` -- a whole flight from a DataFrame (``psm_flight_run``);
+- :func:`fleet` -- a fuel and emissions inventory of many flights (``psm_fleet_run``);
 - :mod:`psmodel.pycontrails` -- a drop-in for pycontrails' ``PSFlight``
   (``pip install psmodel[pycontrails]``).
 
@@ -22,6 +23,7 @@ from . import _capi
 from .aircraft import Aircraft, aircraft, codes
 from .errors import PsmError, Status, UnknownAircraftError, status_string
 from .evaluate import ALL_COLUMNS, DEFAULT_COLUMNS, evaluate, flight_idle_fuel_flow, limits
+from .fleet import fleet
 from .flight import flight
 
 __version__ = "0.1.0"
@@ -76,6 +78,7 @@ __all__ = [
     "aircraft",
     "codes",
     "evaluate",
+    "fleet",
     "flight",
     "flight_idle_fuel_flow",
     "library_version",

@@ -483,3 +483,71 @@ STRUCTURES = (
     PsmFlightOutput,
     PsmFlightSummary,
 )
+
+
+# Fleet inventories (psm_fleet_run): many flights in one call, told apart by a flight id.
+class PsmFleetOptions(ctypes.Structure):
+    _fields_ = [
+        ("flight", PsmFlightOptions),
+        ("mass_rule", c_uint32),
+        ("threads", c_uint32),
+        ("initial_mass_fraction", c_double),
+        ("load_factor", c_double),
+        ("ei_co2_kg_per_kg", c_double),
+        ("ei_h2o_kg_per_kg", c_double),
+        ("ei_so2_kg_per_kg", c_double),
+    ]
+
+
+class PsmFleetInput(ctypes.Structure):
+    _fields_ = [
+        ("trajectory", PsmFlightInput),
+        ("flight_id", c_void_p),
+        ("type_index", c_void_p),
+        ("designators", POINTER(c_char_p)),
+        ("designator_count", c_size_t),
+        ("longitude_deg", c_void_p),
+        ("mass_kg", c_void_p),
+    ]
+
+
+class PsmFleetFlight(ctypes.Structure):
+    _fields_ = [
+        ("flight_id", c_uint64),
+        ("flight", c_uint32),
+        ("start_reason", c_uint32),
+        ("status", c_uint32),
+        ("type_resolution", c_uint32),
+        ("mass_source", c_uint32),
+        ("type_index", c_uint32),
+        ("aircraft", c_char * 8),
+        ("start_time_s", c_double),
+        ("end_time_s", c_double),
+        ("duration_s", c_double),
+        ("distance_km", c_double),
+        ("initial_mass_kg", c_double),
+        ("trip_fuel_kg", c_double),
+        ("co2_kg", c_double),
+        ("h2o_kg", c_double),
+        ("so2_kg", c_double),
+        ("points", c_uint64),
+        ("points_computed", c_uint64),
+        ("points_bridged", c_uint64),
+        ("points_ground", c_uint64),
+        ("reason", c_char * 160),
+    ]
+
+
+_declare("psm_fleet_options_default", PsmFleetOptions)
+_declare(
+    "psm_fleet_run",
+    c_uint32,
+    POINTER(PsmFleetOptions),
+    c_size_t,
+    POINTER(PsmFleetInput),
+    POINTER(PsmFleetFlight),
+    c_size_t,
+    POINTER(c_size_t),
+)
+
+STRUCTURES = STRUCTURES + (PsmFleetOptions, PsmFleetInput, PsmFleetFlight)
