@@ -195,8 +195,10 @@ int main(int argc, char **argv) {
             /* Emissions are fuel x the default indices, to the bit. */
             CHECK(fl->co2_kg == 3.16 * fl->trip_fuel_kg, "%.17g", fl->co2_kg);
             CHECK(fl->h2o_kg == 1.23 * fl->trip_fuel_kg, "%.17g", fl->h2o_kg);
-            /* A 1 h 51 min trip of an A320-family aircraft at 0.8 MTOM: 4-7 t. */
-            CHECK(fl->trip_fuel_kg > 4000.0 && fl->trip_fuel_kg < 7000.0, "%g",
+            /* The sample's 1 h 51 min record (taxi included) of an A320-family
+               aircraft at 0.8 MTOM, in ISA without wind: 3-6 t (cruise at about
+               2.4 t/h). */
+            CHECK(fl->trip_fuel_kg > 3000.0 && fl->trip_fuel_kg < 6000.0, "%g",
                   fl->trip_fuel_kg);
             CHECK(fl->mass_source == PSM_MASS_SOURCE_FRACTION, "%u", fl->mass_source);
             /* The track (Frankfurt to about 750 km away and back into the sample's

@@ -45,7 +45,9 @@ def test_any_thread_count_gives_the_same_frame(sample):
     two = psmodel.fleet(sample, threads=2)
     pd.testing.assert_frame_equal(one, two)
     assert (one.loc[:1, "mass_source"] == "estimate").all()
-    assert ((one.loc[:1, "initial_mass_kg"] > 55_000) & (one.loc[:1, "initial_mass_kg"] < 70_000)).all()
+    assert (
+        (one.loc[:1, "initial_mass_kg"] > 55_000) & (one.loc[:1, "initial_mass_kg"] < 70_000)
+    ).all()
 
 
 def test_the_same_flights_as_the_cli(sample, cli, repo, tmp_path):
@@ -64,7 +66,10 @@ def test_the_same_flights_as_the_cli(sample, cli, repo, tmp_path):
 
 
 def test_real_interleaved_records_split_at_their_ground_stops(repo):
-    df = pd.read_csv(repo / "tests" / "data" / "adsb" / "paris_interleaved.csv.gz", dtype=str)
+    df = pd.read_csv(
+        repo / "tests" / "data" / "adsb" / "paris_interleaved.csv.gz",
+        dtype={"icao24": str, "callsign": str},
+    )
     df = df.rename(
         columns={
             "altitude": "pressure_altitude_ft",

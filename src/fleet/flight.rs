@@ -187,7 +187,7 @@ fn run_samples(
         ends.push(samples.len());
         starts.iter().zip(ends).map(|(&a, b)| a..b).collect()
     } else {
-        vec![0..samples.len()]
+        std::iter::once(0..samples.len()).collect()
     };
     Ok(Run {
         summary,
@@ -375,7 +375,8 @@ pub fn run_flight(
                 } else {
                     as_one_flight(&run.summary)
                 };
-                let mut r = blank_result(input, rows.clone(), flight.flight, result.type_resolution);
+                let mut r =
+                    blank_result(input, rows.clone(), flight.flight, result.type_resolution);
                 r.modelled_type = result.modelled_type.clone();
                 r.initial_mass_kg = mass;
                 r.mass_source = Some(source);
@@ -692,8 +693,8 @@ mod tests {
             r.initial_mass_kg
         );
         assert_eq!(r.mass_source, Some(MassSource::Estimate));
-        // An A320 on a 1 h 51 min trip at 70 % payload: about 61–63 t.
-        assert!((60_000.0..64_000.0).contains(&known_kg), "{known_kg}");
+        // Zero-fuel 55.2 t + about 4 t of trip and 1 t of reserve: about 60 t.
+        assert!((58_000.0..63_000.0).contains(&known_kg), "{known_kg}");
     }
 
     fn m0_hold(a: &Aircraft, mass_kg: f64) -> f64 {

@@ -25,6 +25,6 @@ pub use flight::{
     run_flight, FleetData, FleetOptions, FlightInput, FlightResult, FlightStatus, MassRule,
     MassSource,
 };
-pub use run::{records_by_id, run_records};
 pub use mass::{estimate_take_off_mass, MassEstimate, MassEstimateRule, MassTable, TypeMasses};
+pub use run::{records_by_id, run_records};
 pub use types::{Resolution, TypeTable};

@@ -135,7 +135,13 @@ mod tests {
         let status: Vec<&str> = one.iter().map(|r| r[0].status.name()).collect();
         assert_eq!(
             status,
-            ["computed", "not_modelled", "computed", "computed", "unknown_type"]
+            [
+                "computed",
+                "not_modelled",
+                "computed",
+                "computed",
+                "unknown_type"
+            ]
         );
         // The same as one flight run alone.
         let alone = run_flight(&data, &options, &records[3], false);

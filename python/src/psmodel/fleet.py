@@ -27,7 +27,14 @@ STATUSES = ("computed", "not_modelled", "unknown_type", "failed")
 #: Names of the PsmTypeResolution values.
 TYPE_RESOLUTIONS = ("modelled", "synonym", "not_modelled", "unknown_type")
 #: Names of the PsmMassSource values (0: not set).
-MASS_SOURCES = ("", "fraction", "column", "estimate", "estimate_at_mtom", "estimate_at_landing_limit")
+MASS_SOURCES = (
+    "",
+    "fraction",
+    "column",
+    "estimate",
+    "estimate_at_mtom",
+    "estimate_at_landing_limit",
+)
 #: Names of the PsmFlightStart values.
 FLIGHT_STARTS = ("record_start", "ground_stop", "long_interval")
 _NO_TYPE = 0xFFFFFFFF
@@ -89,10 +96,9 @@ def _trajectory(df: pd.DataFrame) -> dict:
             columns[name] = _float_column(df, name)
     ground = _first(df, ("on_ground", "onground"))
     if ground:
-        flags = df[ground].map({True: 1, False: 0, 1: 1, 0: 0, "True": 1, "False": 0})
-        columns["on_ground"] = np.ascontiguousarray(
-            flags.fillna(2).to_numpy(dtype=np.uint8)
-        )
+        # (1 and 0 are equal to True and False as keys.)
+        flags = df[ground].map({True: 1, False: 0, "True": 1, "False": 0, "true": 1, "false": 0})
+        columns["on_ground"] = np.ascontiguousarray(flags.fillna(2).to_numpy(dtype=np.uint8))
     return columns
 
 
