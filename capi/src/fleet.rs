@@ -442,9 +442,7 @@ pub unsafe extern "C" fn psm_fleet_run(
             types.push(t);
             inputs.push(FlightInput {
                 designator: designators.get(t as usize).cloned().unwrap_or_default(),
-                mass_kg: mass.and_then(|p| {
-                    rows.iter().map(|&r| at(p, r)).find(|m| m.is_finite())
-                }),
+                mass_kg: mass.and_then(|p| rows.iter().map(|&r| at(p, r)).find(|m| m.is_finite())),
                 // SAFETY: row < count.
                 samples: rows.iter().map(|&r| unsafe { columns.sample(r) }).collect(),
                 longitude_deg: longitude

@@ -190,7 +190,10 @@ fn interleaved_real_records_are_typed_and_computed_like_psmodel_flight() {
     let alone = record(|icao, cs| icao == "4400ec" && cs == "EJU141K", "eju141k");
     let (summary, alone_points) = flight(&alone, &["--initial-mass-fraction", "0.8"], "eju141k");
     let r = by("EJU141K");
-    assert_eq!(num(r, "trip_fuel_kg"), summary["trip_fuel_kg"].as_f64().unwrap());
+    assert_eq!(
+        num(r, "trip_fuel_kg"),
+        summary["trip_fuel_kg"].as_f64().unwrap()
+    );
     assert_eq!(num(r, "points"), summary["points"].as_f64().unwrap());
     assert_eq!(
         num(r, "points_computed"),
@@ -244,14 +247,20 @@ fn a_record_split_at_its_ground_stop_gives_one_row_per_flight() {
     let f = rows(&flights);
     let ezy: Vec<_> = f.iter().filter(|r| r["icao24"] == "4400ec").collect();
     assert_eq!(ezy.len(), 2, "{flights}");
-    assert_eq!((ezy[0]["flight"].as_str(), ezy[1]["flight"].as_str()), ("1", "2"));
+    assert_eq!(
+        (ezy[0]["flight"].as_str(), ezy[1]["flight"].as_str()),
+        ("1", "2")
+    );
     // The same flights as `psmodel flight` finds in the record, number for number.
     let whole = record(|icao, _| icao == "4400ec", "ezy-whole");
     let (summary, flight_points) = flight(&whole, &["--initial-mass-fraction", "0.8"], "ezy-whole");
     let list = summary["flights"].as_array().unwrap();
     assert_eq!(list.len(), 2);
     for (row, s) in ezy.iter().zip(list) {
-        assert_eq!(num(row, "trip_fuel_kg"), s["trip_fuel_kg"].as_f64().unwrap());
+        assert_eq!(
+            num(row, "trip_fuel_kg"),
+            s["trip_fuel_kg"].as_f64().unwrap()
+        );
         assert_eq!(num(row, "points"), s["points"].as_f64().unwrap());
         assert_eq!(
             num(row, "points_computed"),
@@ -277,11 +286,18 @@ fn a_record_split_at_its_ground_stop_gives_one_row_per_flight() {
 
     // With the estimate, each flight gets its own take-off mass from its own rows: the
     // same as `psmodel flight` on those rows alone from that mass.
-    let (flights, _) = fleet(&csv, &["--flight-id", "icao24", "--threads", "2"], "split-est");
+    let (flights, _) = fleet(
+        &csv,
+        &["--flight-id", "icao24", "--threads", "2"],
+        "split-est",
+    );
     let f = rows(&flights);
     let ezy: Vec<_> = f.iter().filter(|r| r["icao24"] == "4400ec").collect();
     assert_eq!(ezy.len(), 2, "{flights}");
-    let (m1, m2) = (num(ezy[0], "initial_mass_kg"), num(ezy[1], "initial_mass_kg"));
+    let (m1, m2) = (
+        num(ezy[0], "initial_mass_kg"),
+        num(ezy[1], "initial_mass_kg"),
+    );
     assert!(m1 != m2, "{m1} {m2}");
     let whole_text = std::fs::read_to_string(&whole).unwrap();
     let lines: Vec<&str> = whole_text.lines().collect();
@@ -298,8 +314,15 @@ fn a_record_split_at_its_ground_stop_gives_one_row_per_flight() {
         let path = tmp(&format!("ezy-flight-{number}.csv"));
         std::fs::write(&path, text).unwrap();
         let mass = row["initial_mass_kg"].clone();
-        let (s, _) = flight(&path, &["--initial-mass-kg", &mass], &format!("ezy-{number}"));
-        assert_eq!(num(row, "trip_fuel_kg"), s["trip_fuel_kg"].as_f64().unwrap());
+        let (s, _) = flight(
+            &path,
+            &["--initial-mass-kg", &mass],
+            &format!("ezy-{number}"),
+        );
+        assert_eq!(
+            num(row, "trip_fuel_kg"),
+            s["trip_fuel_kg"].as_f64().unwrap()
+        );
         assert_eq!(num(row, "points"), s["points"].as_f64().unwrap());
     }
 }
