@@ -302,7 +302,7 @@ def main():
     fl_obj = sample_flight_for_pycontrails()
     sample = SampleFlight(psm)
     print(f"sample flight trip fuel: psm_flight_run {sample.run():.1f} kg, "
-          f"PSFlight.eval {float(ps.eval(fl_obj.copy())['fuel_burn'].sum()):.1f} kg\n")
+          f"PSFlight.eval {float(np.nansum(ps.eval(fl_obj.copy())['fuel_burn'])):.1f} kg\n")
 
     best = {}
 
