@@ -11,6 +11,7 @@ mod envelope;
 mod fleet;
 mod flight;
 mod limits;
+mod number;
 mod plot;
 mod point;
 mod table_input;

@@ -1,0 +1,451 @@
+//! The fast path of `psmodel batch`: plain lines in blocks, evaluated through the batch
+//! kernel, written without the CSV writer, blocks on several threads. A block that is
+//! not plain goes through the CSV reader and writer, which keep their bounds
+//! (`psmodel::csv_rows`): a line of any length costs a bounded block here and a bounded
+//! row there. The output is the bytes of `process_records` (tested).
+
+use super::{Counts, Table, OUTPUT_COLUMNS};
+use crate::number::write_f64;
+use memchr::{memchr, memchr_iter};
+use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
+use psmodel::csv_rows::CsvRows;
+use psmodel::{Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions};
+use std::cell::Cell;
+use std::io::{self, BufRead, BufReader, Read, Write};
+
+/// Bytes read per block (then to the end of its last line).
+pub(super) const BLOCK_BYTES: usize = 1 << 20;
+
+/// Lines of this many bytes or more are not plain. Far below the CSV reader's bounds (a
+/// warning from 64 KiB, a row error beyond 1 MiB or 65,536 fields), so that a plain
+/// line never meets them; a longer line goes to the CSV reader.
+pub(super) const PLAIN_LINE_BYTES: usize = 1 << 14;
+
+/// Streams `input` to `output`, blocks of plain lines on up to `threads` threads.
+pub fn process(
+    db: &AircraftDatabase,
+    options: &ModelOptions,
+    threads: usize,
+    input: impl Read,
+    mut output: impl Write,
+) -> Result<(usize, usize), String> {
+    let mut input = BufReader::with_capacity(1 << 16, input);
+    // The header through the CSV reader, at the input's very start (where it drops a
+    // byte-order mark).
+    let (header_bytes, header_lines) = (Cell::new(0), Cell::new(0));
+    let table = {
+        let tracked = Tracked::new(&mut input, &header_bytes, &header_lines);
+        Table::read_header(db, options, &mut CsvRows::new(tracked).trim(true))?
+    };
+    {
+        let mut writer = csv::WriterBuilder::new()
+            .flexible(true)
+            .from_writer(&mut output);
+        table.write_header(&mut writer)?;
+        writer.flush().map_err(|e| e.to_string())?;
+    }
+    let threads = threads.max(1);
+    let mut blocks: Vec<Vec<u8>> = vec![Vec::new(); threads];
+    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); threads];
+    let mut scratch: Vec<Scratch> = (0..threads).map(|_| Scratch::default()).collect();
+    let mut counts = Counts::default();
+    // Line feeds read so far (the CSV reader's messages name lines).
+    let mut lines = header_lines.get();
+    loop {
+        // Up to `threads` plain blocks, then (if it came) the one that is not.
+        let (mut filled, mut odd, mut end) = (0, None, false);
+        while filled < threads {
+            read_block(&mut input, &mut blocks[filled]).map_err(super::read_error)?;
+            let block = &blocks[filled];
+            if block.is_empty() {
+                end = true;
+                break;
+            }
+            match plain_lines(block) {
+                Some(n) => lines += n,
+                None => {
+                    odd = Some(filled);
+                    break;
+                }
+            }
+            filled += 1;
+        }
+        let work = blocks[..filled]
+            .iter()
+            .zip(outs.iter_mut())
+            .zip(scratch.iter_mut());
+        let block_counts: Vec<Counts> = if filled <= 1 {
+            work.map(|((b, o), s)| evaluate_block(&table, b, o, s))
+                .collect()
+        } else {
+            std::thread::scope(|scope| {
+                let table = &table;
+                let handles: Vec<_> = work
+                    .map(|((b, o), s)| scope.spawn(move || evaluate_block(table, b, o, s)))
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+                    .collect()
+            })
+        };
+        for (c, out) in block_counts.iter().zip(&outs) {
+            output.write_all(out).map_err(|e| e.to_string())?;
+            counts.rows += c.rows;
+            counts.ok += c.ok;
+        }
+        if let Some(k) = odd {
+            lines += through_csv_reader(&table, &blocks[k], &mut input, &mut output, &mut counts, lines)?;
+        }
+        if end {
+            break;
+        }
+    }
+    output.flush().map_err(|e| e.to_string())?;
+    Ok((counts.rows, counts.ok))
+}
+
+/// The rows of `block` and, if its last row runs on, the rest of that row from `input`,
+/// through the CSV reader and writer, as `process_records` reads them after `lines`
+/// line feeds. Returns the line feeds read.
+fn through_csv_reader<R: BufRead, W: Write>(
+    table: &Table,
+    block: &[u8],
+    input: &mut R,
+    output: &mut W,
+    counts: &mut Counts,
+    lines: u64,
+) -> Result<u64, String> {
+    let (read, read_lines) = (Cell::new(0), Cell::new(0));
+    // A line feed first, so that the block is not at the reader's start (where a
+    // byte-order mark would be dropped); it is the reader's line 1.
+    let source = (&b"\n"[..]).chain(block).chain(input);
+    let mut reader = CsvRows::new(Tracked::new(source, &read, &read_lines)).trim(true);
+    let mut writer = csv::WriterBuilder::new().flexible(true).from_writer(output);
+    let end = 1 + block.len() as u64;
+    let shift = lines as i64 - 1;
+    table.record_rows(&mut reader, &mut writer, counts, shift, || read.get() >= end)?;
+    writer.flush().map_err(|e| e.to_string())?;
+    Ok(read_lines.get() - 1)
+}
+
+/// A reader that counts the bytes and line feeds taken from it into cells the caller
+/// keeps (the CSV reader owns the reader).
+struct Tracked<'c, R> {
+    inner: R,
+    bytes: &'c Cell<u64>,
+    lines: &'c Cell<u64>,
+}
+
+impl<'c, R> Tracked<'c, R> {
+    fn new(inner: R, bytes: &'c Cell<u64>, lines: &'c Cell<u64>) -> Self {
+        Tracked {
+            inner,
+            bytes,
+            lines,
+        }
+    }
+}
+
+impl<R: BufRead> Read for Tracked<'_, R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let available = self.fill_buf()?;
+        let n = available.len().min(buf.len());
+        buf[..n].copy_from_slice(&available[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for Tracked<'_, R> {
+    fn fill_buf(&mut self) -> io::Result<&[u8]> {
+        self.inner.fill_buf()
+    }
+
+    fn consume(&mut self, n: usize) {
+        if n > 0 {
+            // The bytes consumed are the start of the buffer just filled (asking for it
+            // again reads nothing).
+            if let Ok(buf) = self.inner.fill_buf() {
+                let taken = &buf[..n.min(buf.len())];
+                let feeds = memchr_iter(b'\n', taken).count() as u64;
+                self.lines.set(self.lines.get() + feeds);
+            }
+            self.bytes.set(self.bytes.get() + n as u64);
+        }
+        self.inner.consume(n);
+    }
+}
+
+/// Reads the next block: `BLOCK_BYTES`, then to the end of its last line, but at most
+/// `PLAIN_LINE_BYTES` further (a block cut inside a long line is not plain). Empty at
+/// the end of the input.
+fn read_block(input: &mut impl BufRead, block: &mut Vec<u8>) -> io::Result<()> {
+    block.clear();
+    while block.len() < BLOCK_BYTES {
+        let available = input.fill_buf()?;
+        if available.is_empty() {
+            return Ok(());
+        }
+        let take = available.len().min(BLOCK_BYTES - block.len());
+        block.extend_from_slice(&available[..take]);
+        input.consume(take);
+    }
+    let limit = block.len() + PLAIN_LINE_BYTES;
+    while block.last() != Some(&b'\n') && block.len() < limit {
+        let available = input.fill_buf()?;
+        if available.is_empty() {
+            break;
+        }
+        let room = &available[..available.len().min(limit - block.len())];
+        let take = memchr(b'\n', room).map_or(room.len(), |i| i + 1);
+        block.extend_from_slice(&room[..take]);
+        input.consume(take);
+    }
+    Ok(())
+}
+
+/// The line feeds in `block` if it can be read without the CSV reader: UTF-8, no
+/// quote, a carriage return only before a line feed, every line shorter than
+/// `PLAIN_LINE_BYTES`. `None` if not.
+fn plain_lines(block: &[u8]) -> Option<u64> {
+    if memchr(b'"', block).is_some() || std::str::from_utf8(block).is_err() {
+        return None;
+    }
+    if memchr_iter(b'\r', block).any(|i| block.get(i + 1) != Some(&b'\n')) {
+        return None;
+    }
+    let (mut start, mut feeds) = (0, 0);
+    for i in memchr_iter(b'\n', block) {
+        if i - start >= PLAIN_LINE_BYTES {
+            return None;
+        }
+        start = i + 1;
+        feeds += 1;
+    }
+    (block.len() - start < PLAIN_LINE_BYTES).then_some(feeds)
+}
+
+/// An evaluated row's output values (`OUTPUT_COLUMNS` but the last two, and
+/// flight_idle), or its error message.
+type Outcome = Result<([f64; 7], bool), String>;
+
+/// The states of one run of rows of one aircraft and their outcomes.
+struct Run<'s> {
+    states: &'s [FlightState],
+    outcomes: &'s mut [Outcome],
+}
+
+impl BatchRows for Run<'_> {
+    type Error = ModelError;
+    #[inline]
+    fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), ModelError> {
+        *state = self.states[row];
+        Ok(())
+    }
+    fn failed(&mut self, row: usize, error: ModelError) {
+        self.outcomes[row] = Err(error.to_string());
+    }
+    #[inline]
+    fn evaluated(&mut self, chunk: &Chunk) {
+        let p = &chunk.points;
+        for k in 0..chunk.len {
+            if chunk.ok[k] {
+                self.outcomes[chunk.start + k] = Ok((
+                    [
+                        p.lift_coefficient[k],
+                        p.drag_coefficient[k],
+                        p.lift_to_drag[k],
+                        p.thrust_n[k],
+                        p.thrust_coefficient[k],
+                        p.overall_efficiency_in_service[k],
+                        p.fuel_flow_kg_s[k],
+                    ],
+                    p.flight_idle[k],
+                ));
+            }
+        }
+    }
+}
+
+/// One row of a block: its fields (a range of `Scratch::fields`), and the index of its
+/// state or why it has none.
+struct Row {
+    fields: std::ops::Range<usize>,
+    state: Result<usize, String>,
+}
+
+/// The work space of one thread, kept from block to block (no allocation per row).
+#[derive(Default)]
+struct Scratch<'a> {
+    /// Byte ranges of the trimmed fields of the block, row after row.
+    fields: Vec<(usize, usize)>,
+    rows: Vec<Row>,
+    states: Vec<FlightState>,
+    /// The first state of each run of states of one aircraft, and the aircraft.
+    runs: Vec<(usize, &'a Aircraft)>,
+    outcomes: Vec<Outcome>,
+}
+
+/// Evaluates the plain lines of `block` into `out`: the rows as `process_records`
+/// writes them.
+fn evaluate_block<'a>(
+    table: &Table<'a>,
+    block: &[u8],
+    out: &mut Vec<u8>,
+    scratch: &mut Scratch<'a>,
+) -> Counts {
+    out.clear();
+    // `plain_lines` checked the block is UTF-8.
+    let text = std::str::from_utf8(block).unwrap_or("");
+    let bytes = text.as_bytes();
+    let Scratch {
+        fields,
+        rows,
+        states,
+        runs,
+        outcomes,
+    } = scratch;
+    fields.clear();
+    rows.clear();
+    states.clear();
+    runs.clear();
+    let width = table.width;
+    let mut last: Option<(&str, &'a Aircraft)> = None;
+    let mut at = 0;
+    while at < bytes.len() {
+        let end = memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |i| at + i);
+        let start = at;
+        at = end + 1;
+        // `plain_lines` checked a carriage return is only before a line feed.
+        let end = if end > start && bytes[end - 1] == b'\r' {
+            end - 1
+        } else {
+            end
+        };
+        if start == end {
+            // The CSV reader skips blank lines.
+            continue;
+        }
+        let first = fields.len();
+        let mut field_start = start;
+        for comma in memchr_iter(b',', &bytes[start..end]) {
+            fields.push(trimmed(bytes, field_start, start + comma));
+            field_start = start + comma + 1;
+        }
+        fields.push(trimmed(bytes, field_start, end));
+        let row = &fields[first..];
+        let state = if row.len() != width {
+            Err(format!("row has {} fields, header has {width}", row.len()))
+        } else {
+            table
+                .columns
+                .state_of(|i| row.get(i).map(|&(a, b)| &text[a..b]))
+                .and_then(|(code, state)| {
+                    let aircraft = match last {
+                        Some((c, a)) if c == code => a,
+                        _ => {
+                            let a = table.db.get(code).map_err(|e| e.to_string())?;
+                            last = Some((code, a));
+                            a
+                        }
+                    };
+                    if runs.last().is_none_or(|&(_, r)| !std::ptr::eq(r, aircraft)) {
+                        runs.push((states.len(), aircraft));
+                    }
+                    states.push(state);
+                    Ok(states.len() - 1)
+                })
+        };
+        rows.push(Row {
+            fields: first..fields.len(),
+            state,
+        });
+    }
+    // The runs through the batch kernel: the numbers and messages of `evaluate`, bit
+    // for bit.
+    outcomes.clear();
+    outcomes.resize(states.len(), Ok(([0.0; 7], false)));
+    for (r, &(first, aircraft)) in runs.iter().enumerate() {
+        let end = runs.get(r + 1).map_or(states.len(), |next| next.0);
+        let mut run = Run {
+            states: &states[first..end],
+            outcomes: &mut outcomes[first..end],
+        };
+        // The options were checked when read, so the call itself cannot fail.
+        let _ = evaluate_rows(aircraft, table.options, end - first, &mut run);
+    }
+    let mut counts = Counts::default();
+    for row in rows.iter() {
+        counts.rows += 1;
+        let row_fields = &fields[row.fields.clone()];
+        for k in 0..width {
+            if k > 0 {
+                out.push(b',');
+            }
+            if let Some(&(a, b)) = row_fields.get(k) {
+                out.extend_from_slice(&bytes[a..b]);
+            }
+        }
+        let outcome = match &row.state {
+            Ok(i) => outcomes[*i].as_ref().map_err(String::as_str),
+            Err(message) => Err(message.as_str()),
+        };
+        match outcome {
+            Ok((values, flight_idle)) => {
+                counts.ok += 1;
+                for &x in values {
+                    out.push(b',');
+                    if x.is_finite() {
+                        // The text of `csv_number` (`{}`).
+                        write_f64(out, x);
+                    }
+                }
+                out.extend_from_slice(if *flight_idle {
+                    b",true,ok\n"
+                } else {
+                    b",false,ok\n"
+                });
+            }
+            Err(message) => {
+                out.extend(std::iter::repeat_n(b',', OUTPUT_COLUMNS.len()));
+                write_text_field(out, message);
+                out.push(b'\n');
+            }
+        }
+    }
+    counts
+}
+
+/// The range `start..end` of `bytes` without ASCII white space at either end (as the
+/// CSV reader trims fields).
+#[inline]
+fn trimmed(bytes: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
+    while start < end && bytes[start].is_ascii_whitespace() {
+        start += 1;
+    }
+    while end > start && bytes[end - 1].is_ascii_whitespace() {
+        end -= 1;
+    }
+    (start, end)
+}
+
+/// A text field as the CSV writer writes it: quoted (quotes doubled) when it holds a
+/// comma, a quote or a line break.
+fn write_text_field(out: &mut Vec<u8>, text: &str) {
+    if text
+        .bytes()
+        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+    {
+        out.push(b'"');
+        for b in text.bytes() {
+            if b == b'"' {
+                out.push(b'"');
+            }
+            out.push(b);
+        }
+        out.push(b'"');
+    } else {
+        out.extend_from_slice(text.as_bytes());
+    }
+}
