@@ -5,6 +5,7 @@
 //! `status`.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use super::number::parse_plain_decimal;
 
 mod fast;
 use psmodel::csv_rows::{cell_number, CsvRows, RowError, RowSpan};
@@ -164,9 +165,7 @@ impl<'a> Table<'a> {
     fn write_header<W: Write>(&self, writer: &mut csv::Writer<W>) -> Result<(), String> {
         let mut out_header: Vec<&str> = self.headers.iter().collect();
         out_header.extend(OUTPUT_COLUMNS);
-        writer
-            .write_record(&out_header)
-            .map_err(|e| e.to_string())
+        writer.write_record(&out_header).map_err(|e| e.to_string())
     }
 
     /// Rows through the CSV reader and writer, to the end of the input or until `stop()`
@@ -282,6 +281,15 @@ struct Columns {
     latitude: Option<usize>,
 }
 
+/// The cell `text` of column `name` read as `cell_number` reads it (a plain decimal
+/// faster).
+fn number(name: &str, text: &str) -> Result<f64, String> {
+    match parse_plain_decimal(text) {
+        Some(x) => Ok(x),
+        None => cell_number(name, text),
+    }
+}
+
 impl Columns {
     /// The columns of a header, or the error for a missing required one.
     fn of(headers: &csv::StringRecord) -> Result<Columns, String> {
@@ -318,12 +326,12 @@ impl Columns {
             if s.is_empty() {
                 return Err(format!("{name} is empty"));
             }
-            cell_number(name, s)
+            number(name, s)
         };
         let optional = |i: Option<usize>, name: &str| -> Result<Option<f64>, String> {
             match i.and_then(&get).unwrap_or("") {
                 "" => Ok(None),
-                s => cell_number(name, s).map(Some),
+                s => number(name, s).map(Some),
             }
         };
         let code = get(self.aircraft).unwrap_or("");
@@ -411,8 +419,18 @@ mod tests {
                 13 => s.push_str("   \n"),
                 14 => s.push_str("\r\n\r\n"),
                 15 => s.push_str("A320,60000,0.7,\u{b}300\n"),
-                16 => s.push_str(&format!("E190,{},0.0{},{}\n", 30_000.0 + 20_000.0 * x, i % 10, 10.0 * x)),
-                17 => s.push_str(&format!("A320,{},{:.3},{:e}\r\n", 65_000.0 * (1.0 + x), 0.8 + x, 390.0 * x)),
+                16 => s.push_str(&format!(
+                    "E190,{},0.0{},{}\n",
+                    30_000.0 + 20_000.0 * x,
+                    i % 10,
+                    10.0 * x
+                )),
+                17 => s.push_str(&format!(
+                    "A320,{},{:.3},{:e}\r\n",
+                    65_000.0 * (1.0 + x),
+                    0.8 + x,
+                    390.0 * x
+                )),
                 _ => s.push_str(&format!(
                     "A320,{},{},{}\n",
                     40_000.0 + 40_000.0 * x,
@@ -440,8 +458,16 @@ mod tests {
         let mut next = bits(7);
         for i in 0..30_000 {
             let x = (next() >> 11) as f64 / (1u64 << 53) as f64;
-            let t = if i % 3 == 0 { String::new() } else { format!("{}", 200.0 + 60.0 * x) };
-            let lat = if i % 5 == 0 { String::new() } else { format!("{}", 180.0 * x - 90.0) };
+            let t = if i % 3 == 0 {
+                String::new()
+            } else {
+                format!("{}", 200.0 + 60.0 * x)
+            };
+            let lat = if i % 5 == 0 {
+                String::new()
+            } else {
+                format!("{}", 180.0 * x - 90.0)
+            };
             wide.push_str(&format!(
                 "n{i},{},{},B77W,{},{t},{},{},{lat}\n",
                 100.0 + 300.0 * x,

@@ -61,3 +61,23 @@ pub fn csv_number(x: f64) -> String {
         String::new()
     }
 }
+
+/// A field as the CSV writer writes it: quoted (quotes doubled) when it holds a comma,
+/// a quote or a line break.
+pub fn write_csv_field(out: &mut Vec<u8>, field: &[u8]) {
+    if field
+        .iter()
+        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+    {
+        out.push(b'"');
+        for &b in field {
+            if b == b'"' {
+                out.push(b'"');
+            }
+            out.push(b);
+        }
+        out.push(b'"');
+    } else {
+        out.extend_from_slice(field);
+    }
+}

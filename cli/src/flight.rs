@@ -4,11 +4,13 @@
 //! result next to its input columns as soon as it is ready (memory does not grow with
 //! the file), and prints the summary.
 
-use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use super::common::{csv_number, write_csv_field, DatabaseArgs, OptionArgs};
+use super::number::write_f64;
 use psmodel::error::MessageValue;
 use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
 use psmodel::trajectory::{ColumnMap, FlightProcessor, PointOutput, Summary, TrajectoryOptions};
+use std::fmt::Write as _;
 use std::io::{ErrorKind, Read, Write};
 use std::path::PathBuf;
 
@@ -296,49 +298,44 @@ pub fn process(
         eprintln!("psmodel flight: {note}");
     }
     let width = headers.len();
-    let mut writer = output.map(|w| csv::WriterBuilder::new().flexible(true).from_writer(w));
-    // A closed standard output (`-o - | head`) stops the writing, not the run.
-    let write_or_stop = |w: &mut Option<csv::Writer<_>>, row: &[&[u8]]| -> Result<(), String> {
-        if let Some(wr) = w.as_mut() {
-            if let Err(e) = wr.write_record(row) {
-                match e.kind() {
-                    csv::ErrorKind::Io(io) if io.kind() == ErrorKind::BrokenPipe => *w = None,
-                    _ => return Err(format!("writing the output: {e}")),
-                }
-            }
-        }
-        Ok(())
-    };
+    let mut writer = output.map(|w| RowWriter {
+        output: w,
+        line: Vec::new(),
+    });
     let mut header: Vec<&[u8]> = headers.iter().collect();
     header.extend(OUTPUT_COLUMNS.iter().map(|c| c.as_bytes()));
-    write_or_stop(&mut writer, &header)?;
-    let mut processor: FlightProcessor<csv::ByteRecord> =
+    let mut line = Vec::new();
+    for (i, name) in header.iter().enumerate() {
+        if i > 0 {
+            line.push(b',');
+        }
+        write_csv_field(&mut line, name);
+    }
+    line.push(b'\n');
+    RowWriter::write_or_stop(&mut writer, |l| l.extend_from_slice(&line))?;
+    let mut processor: FlightProcessor<InputCells> =
         FlightProcessor::new(aircraft, initial_mass_kg, options).map_err(|e| e.to_string())?;
     let mut odd_rows = 0u64;
-    let mut write_ready = |p: &mut FlightProcessor<csv::ByteRecord>,
-                           w: &mut Option<csv::Writer<_>>|
-     -> Result<(), String> {
-        while let Some((o, record)) = p.next_output() {
-            each(&o);
-            if w.is_none() {
-                continue;
+    let mut text = String::new();
+    let mut write_ready =
+        |p: &mut FlightProcessor<InputCells>, w: &mut Option<RowWriter<_>>| -> Result<(), String> {
+            while let Some((o, cells)) = p.next_output() {
+                each(&o);
+                // Input cells as read (padded to the header's width), the results, then any
+                // fields beyond the header's.
+                RowWriter::write_or_stop(w, |line| {
+                    line.extend_from_slice(&cells.text[..cells.head]);
+                    let odd = (cells.fields != width).then_some((cells.fields, width));
+                    write_output_fields(line, &mut text, &o, odd);
+                    line.extend_from_slice(&cells.text[cells.head..]);
+                    line.push(b'\n');
+                })?;
             }
-            let mut fields = output_fields(&o);
-            if record.len() != width {
-                fields[OUTPUT_COLUMNS.len() - 1]
-                    .push_str(&format!("|field_count={} (header {width})", record.len()));
-            }
-            // Input cells as read (padded to the header's width), the results, then any
-            // fields beyond the header's.
-            let mut row: Vec<&[u8]> = (0..width).map(|i| record.get(i).unwrap_or(b"")).collect();
-            row.extend(fields.iter().map(|f| f.as_bytes()));
-            row.extend(record.iter().skip(width));
-            write_or_stop(w, &row)?;
-        }
-        Ok(())
-    };
+            Ok(())
+        };
     let mut record = csv::ByteRecord::new();
     let mut row_warnings: Vec<String> = Vec::new();
+    let mut cells = Vec::new();
     loop {
         let row = reader
             .next_byte_row(&mut record)
@@ -364,15 +361,13 @@ pub fn process(
                 )
             }
         };
-        // A copy the size of this row (a clone of the reused record would carry the
-        // capacity of the longest row read so far).
-        processor.push(sample, record.iter().collect());
+        processor.push(sample, InputCells::of(&record, width, &mut cells));
         write_ready(&mut processor, &mut writer)?;
     }
     processor.finish();
     write_ready(&mut processor, &mut writer)?;
     if let Some(mut w) = writer {
-        if let Err(e) = w.flush() {
+        if let Err(e) = w.output.flush() {
             if e.kind() != ErrorKind::BrokenPipe {
                 return Err(format!("writing the output: {e}"));
             }
@@ -396,6 +391,113 @@ pub fn process(
         ));
     }
     Ok(summary)
+}
+
+/// The input cells of a row as CSV text, kept with the row until its results are
+/// written: one allocation of the row's size (a clone of the reused record would carry
+/// the capacity of the longest row read so far).
+pub struct InputCells {
+    /// The first `width` cells (padded with empty ones), each followed by a comma, then
+    /// the cells beyond the header's, each after a comma.
+    text: Box<[u8]>,
+    /// Where the cells beyond the header's start in `text`.
+    head: usize,
+    /// The fields the row had.
+    fields: usize,
+}
+
+impl InputCells {
+    fn of(record: &csv::ByteRecord, width: usize, scratch: &mut Vec<u8>) -> InputCells {
+        scratch.clear();
+        for i in 0..width {
+            write_csv_field(scratch, record.get(i).unwrap_or(b""));
+            scratch.push(b',');
+        }
+        let head = scratch.len();
+        for field in record.iter().skip(width) {
+            scratch.push(b',');
+            write_csv_field(scratch, field);
+        }
+        InputCells {
+            text: scratch.as_slice().into(),
+            head,
+            fields: record.len(),
+        }
+    }
+}
+
+/// Writes the output rows, a line at a time; stops writing (not the run) when the
+/// reader has gone (`-o - | head`).
+struct RowWriter<W> {
+    output: W,
+    line: Vec<u8>,
+}
+
+impl<W: Write> RowWriter<W> {
+    /// Writes the line `fill` makes, if the writer is still there.
+    fn write_or_stop(
+        writer: &mut Option<RowWriter<W>>,
+        fill: impl FnOnce(&mut Vec<u8>),
+    ) -> Result<(), String> {
+        let Some(w) = writer.as_mut() else {
+            return Ok(());
+        };
+        w.line.clear();
+        fill(&mut w.line);
+        match w.output.write_all(&w.line) {
+            Err(e) if e.kind() == ErrorKind::BrokenPipe => *writer = None,
+            Err(e) => return Err(format!("writing the output: {e}")),
+            Ok(()) => {}
+        }
+        Ok(())
+    }
+}
+
+/// The values of `output_fields`, comma-separated, as the CSV writer writes them
+/// (numbers by `write_f64`, the text of `csv_number`), the status followed by
+/// `|field_count=N (header M)` for a row of N fields; `text` is scratch space.
+fn write_output_fields(
+    line: &mut Vec<u8>,
+    text: &mut String,
+    o: &PointOutput,
+    field_count: Option<(usize, usize)>,
+) {
+    for x in [
+        o.mach,
+        o.true_airspeed_m_s,
+        o.rate_of_climb_m_s,
+        o.lift_coefficient,
+        o.drag_coefficient,
+        o.lift_to_drag,
+        o.thrust_n,
+        o.overall_efficiency,
+        o.fuel_flow_kg_s,
+        o.mass_kg,
+        o.fuel_burned_kg,
+    ] {
+        if x.is_finite() {
+            write_f64(line, x);
+        }
+        line.push(b',');
+    }
+    text.clear();
+    let _ = write!(text, "{}", o.flight);
+    write_csv_field(line, text.as_bytes());
+    line.push(b',');
+    text.clear();
+    let _ = write!(text, "{}", o.phase);
+    write_csv_field(line, text.as_bytes());
+    line.push(b',');
+    text.clear();
+    let _ = write!(text, "{}", o.limits);
+    write_csv_field(line, text.as_bytes());
+    line.push(b',');
+    text.clear();
+    let _ = write!(text, "{}", o.status);
+    if let Some((fields, width)) = field_count {
+        let _ = write!(text, "|field_count={fields} (header {width})");
+    }
+    write_csv_field(line, text.as_bytes());
 }
 
 #[cfg(test)]

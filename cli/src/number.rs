@@ -1,23 +1,27 @@
-//! Writing an f64 as Rust's `{}` does (the shortest digits that read back as the same
-//! number, in plain decimal notation), several times faster: Ryu's shortest digits,
-//! laid out in plain notation.
+//! Numbers as text, several times faster than the standard library and with the same
+//! results: writing an f64 as Rust's `{}` does, reading a plain decimal as `parse` does.
 //!
-//! The two agree on the digits except when two shortest candidates are exactly equally
-//! near the number: Ryu then takes the even one, Rust's formatter the one above. That
-//! tie is detected exactly (integer arithmetic on the binary significand) and decided
-//! as Rust does.
+//! Writing: the shortest digits that read back as the same number (Żmij, the `zmij`
+//! crate), laid out in plain decimal notation. Żmij and Rust's formatter agree on the
+//! digits except when two shortest candidates are exactly equally near the number: Rust
+//! takes the one above. That tie is detected exactly (integer arithmetic on the binary
+//! significand) and decided as Rust does.
+//!
+//! Reading: a decimal of at most 15 significant digits is an integer below 2^53 divided
+//! by a power of ten up to 10^22, both exact in an f64, so one correctly rounded
+//! division gives the correctly rounded value, as `parse` does (Clinger's fast path).
 
 /// Appends `x` (finite) as `format!("{x}")` would.
 pub fn write_f64(out: &mut Vec<u8>, x: f64) {
-    let mut buffer = ryu::Buffer::new();
+    let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x).as_bytes();
-    // The common case: Ryu wrote plain notation (it does for 1e-5 <= |x| < 1e16) and
+    // The common case: Żmij wrote plain notation (it does for 1e-5 <= |x| < 1e16) and
     // no tie is possible; Rust's text is the same but for a trailing ".0".
     if !tie_possible(x) && !text.contains(&b'e') {
         out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
     }
-    // Ryu writes [-]digits[.digits][e[-]exponent]: read the digits as an integer and
+    // Żmij writes [-]digits[.digits][e(+|-)exponent]: read the digits as an integer and
     // the power of ten of the last one.
     let (negative, text) = match text.split_first() {
         Some((b'-', rest)) => (true, rest),
@@ -124,11 +128,51 @@ fn is_tie_above(x: f64, digits: u64, power: i32) -> bool {
 fn parse_exponent(text: &[u8]) -> i32 {
     let (sign, digits) = match text.split_first() {
         Some((b'-', rest)) => (-1, rest),
+        Some((b'+', rest)) => (1, rest),
         _ => (1, text),
     };
     sign * digits
         .iter()
         .fold(0i32, |acc, &d| acc * 10 + i32::from(d - b'0'))
+}
+
+/// The powers of ten exact in an f64.
+const EXACT_POWERS_OF_TEN: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// `text.parse::<f64>()` when `text` is a plain decimal (`[+-]digits[.digits]`, at
+/// most 19 digits) whose digits make an integer up to 2^53; `None` for any other text
+/// (then `parse` decides).
+#[inline]
+pub fn parse_plain_decimal(text: &str) -> Option<f64> {
+    let text = text.as_bytes();
+    let (negative, body) = match text.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        Some((b'+', rest)) => (false, rest),
+        _ => (false, text),
+    };
+    if body.len() > 20 {
+        return None;
+    }
+    let mut digits: u64 = 0;
+    let mut point = None;
+    for (i, &b) in body.iter().enumerate() {
+        match b {
+            b'0'..=b'9' => digits = digits * 10 + u64::from(b - b'0'),
+            b'.' if point.is_none() => point = Some(i),
+            _ => return None,
+        }
+    }
+    let count = body.len() - usize::from(point.is_some());
+    if count == 0 || count > 19 || digits > 1 << 53 {
+        return None;
+    }
+    let after_point = point.map_or(0, |p| body.len() - p - 1);
+    // Both operands are exact: the quotient is the decimal correctly rounded.
+    let x = digits as f64 / EXACT_POWERS_OF_TEN[after_point];
+    Some(if negative { -x } else { x })
 }
 
 #[cfg(test)]
@@ -220,13 +264,91 @@ mod tests {
             let scale = 2f64.powi(47 + (i % 11));
             let x = ((next() >> 11) as f64 / (1u64 << 53) as f64 + 1.0) * scale;
             let x = (x * 8.0).round() / 8.0;
-            let mut ryu_only = ryu::Buffer::new();
-            let ryu_digits =
-                significant_digits(ryu_only.format_finite(x).split('e').next().unwrap());
-            ties += usize::from(ryu_digits != significant_digits(&format!("{x}")));
+            let mut zmij_only = zmij::Buffer::new();
+            let zmij_digits =
+                significant_digits(zmij_only.format_finite(x).split('e').next().unwrap());
+            ties += usize::from(zmij_digits != significant_digits(&format!("{x}")));
             assert_eq!(shown(x), format!("{x}"), "{x:e}");
         }
-        // The grid reaches the ties, where Ryu's digits alone would differ.
+        // The grid reaches the ties, where Żmij's digits alone would differ.
         assert!(ties > 100, "{ties}");
+    }
+
+    #[test]
+    fn plain_decimals_read_as_parse_reads_them() {
+        for text in [
+            "0",
+            "-0",
+            "+0",
+            "0.0",
+            "55000.0",
+            "0.7000799999999999",
+            "300.08",
+            "5.",
+            ".5",
+            "-.5",
+            "+7",
+            "007",
+            "9007199254740992",
+            "9007199254740993",
+            "0.1",
+            "0.30000000000000004",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000000000000001",
+            ".",
+            "-",
+            "+",
+            "",
+            "1.2.3",
+            "1e5",
+            "inf",
+            "NaN",
+            "--1",
+            "1-",
+            " 1",
+            "1_0",
+        ] {
+            let want = text.parse::<f64>().ok();
+            match parse_plain_decimal(text) {
+                Some(x) => assert_eq!(Some(x.to_bits()), want.map(f64::to_bits), "{text}"),
+                None => assert!(
+                    want.is_none() || text.len() > 15 || text.contains(['e', 'i', 'N']),
+                    "{text}: not read"
+                ),
+            }
+        }
+        // Random decimals of 1 to 20 digits with the point anywhere, signs, zeros.
+        let mut next = bits(11);
+        let mut read = 0;
+        for _ in 0..1_000_000 {
+            let b = next();
+            let digits = 1 + (b % 20) as usize;
+            let mut text = String::new();
+            match (b >> 8) % 4 {
+                0 => text.push('-'),
+                1 => text.push('+'),
+                _ => {}
+            }
+            let point = ((b >> 16) % (digits as u64 + 2)) as usize;
+            let mut d = next();
+            for i in 0..digits {
+                if i == point {
+                    text.push('.');
+                }
+                text.push(char::from(b'0' + (d % 10) as u8));
+                d /= 10;
+                if d == 0 {
+                    d = next();
+                }
+            }
+            let want = text.parse::<f64>().unwrap();
+            if let Some(x) = parse_plain_decimal(&text) {
+                assert_eq!(x.to_bits(), want.to_bits(), "{text}");
+                read += 1;
+            }
+        }
+        // Most are read (those of at most 15 digits always).
+        assert!(read > 700_000, "{read}");
     }
 }

@@ -5,6 +5,7 @@
 //! row there. The output is the bytes of `process_records` (tested).
 
 use super::{Counts, Table, OUTPUT_COLUMNS};
+use crate::common::write_csv_field;
 use crate::number::write_f64;
 use memchr::{memchr, memchr_iter};
 use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
@@ -14,7 +15,7 @@ use std::cell::Cell;
 use std::io::{self, BufRead, BufReader, Read, Write};
 
 /// Bytes read per block (then to the end of its last line).
-pub(super) const BLOCK_BYTES: usize = 1 << 20;
+pub(super) const BLOCK_BYTES: usize = 1 << 17;
 
 /// Lines of this many bytes or more are not plain. Far below the CSV reader's bounds (a
 /// warning from 64 KiB, a row error beyond 1 MiB or 65,536 fields), so that a plain
@@ -95,7 +96,14 @@ pub fn process(
             counts.ok += c.ok;
         }
         if let Some(k) = odd {
-            lines += through_csv_reader(&table, &blocks[k], &mut input, &mut output, &mut counts, lines)?;
+            lines += through_csv_reader(
+                &table,
+                &blocks[k],
+                &mut input,
+                &mut output,
+                &mut counts,
+                lines,
+            )?;
         }
         if end {
             break;
@@ -124,7 +132,9 @@ fn through_csv_reader<R: BufRead, W: Write>(
     let mut writer = csv::WriterBuilder::new().flexible(true).from_writer(output);
     let end = 1 + block.len() as u64;
     let shift = lines as i64 - 1;
-    table.record_rows(&mut reader, &mut writer, counts, shift, || read.get() >= end)?;
+    table.record_rows(&mut reader, &mut writer, counts, shift, || {
+        read.get() >= end
+    })?;
     writer.flush().map_err(|e| e.to_string())?;
     Ok(read_lines.get() - 1)
 }
@@ -268,10 +278,13 @@ impl BatchRows for Run<'_> {
     }
 }
 
-/// One row of a block: its fields (a range of `Scratch::fields`), and the index of its
-/// state or why it has none.
+/// One row of a block: its line, its fields (a range of `Scratch::fields`), and the
+/// index of its state or why it has none.
 struct Row {
+    line: (usize, usize),
     fields: std::ops::Range<usize>,
+    /// Whether the fields are the line as it is (nothing trimmed, the header's width).
+    verbatim: bool,
     state: Result<usize, String>,
 }
 
@@ -312,29 +325,33 @@ fn evaluate_block<'a>(
     runs.clear();
     let width = table.width;
     let mut last: Option<(&str, &'a Aircraft)> = None;
-    let mut at = 0;
-    while at < bytes.len() {
-        let end = memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |i| at + i);
-        let start = at;
-        at = end + 1;
-        // `plain_lines` checked a carriage return is only before a line feed.
-        let end = if end > start && bytes[end - 1] == b'\r' {
-            end - 1
-        } else {
-            end
-        };
-        if start == end {
-            // The CSV reader skips blank lines.
+    let (mut line_start, mut field_start) = (0, 0);
+    // One pass over the commas and line feeds (the block's end ends a line too).
+    let stops = separators(bytes).chain(std::iter::once(bytes.len()));
+    for at in stops {
+        if bytes.get(at) == Some(&b',') {
+            fields.push(trimmed(bytes, field_start, at));
+            field_start = at + 1;
             continue;
         }
-        let first = fields.len();
-        let mut field_start = start;
-        for comma in memchr_iter(b',', &bytes[start..end]) {
-            fields.push(trimmed(bytes, field_start, start + comma));
-            field_start = start + comma + 1;
+        let start = line_start;
+        // `plain_lines` checked a carriage return is only before a line feed.
+        let end = if at > start && bytes[at - 1] == b'\r' {
+            at - 1
+        } else {
+            at
+        };
+        let first = rows.last().map_or(0, |r| r.fields.end);
+        if start == end {
+            // The CSV reader skips blank lines (which hold no comma).
+            (line_start, field_start) = (at + 1, at + 1);
+            continue;
         }
         fields.push(trimmed(bytes, field_start, end));
+        (line_start, field_start) = (at + 1, at + 1);
         let row = &fields[first..];
+        let kept: usize = row.iter().map(|&(a, b)| b - a).sum();
+        let verbatim = row.len() == width && kept + width - 1 == end - start;
         let state = if row.len() != width {
             Err(format!("row has {} fields, header has {width}", row.len()))
         } else {
@@ -358,7 +375,9 @@ fn evaluate_block<'a>(
                 })
         };
         rows.push(Row {
+            line: (start, end),
             fields: first..fields.len(),
+            verbatim,
             state,
         });
     }
@@ -378,13 +397,18 @@ fn evaluate_block<'a>(
     let mut counts = Counts::default();
     for row in rows.iter() {
         counts.rows += 1;
-        let row_fields = &fields[row.fields.clone()];
-        for k in 0..width {
-            if k > 0 {
-                out.push(b',');
-            }
-            if let Some(&(a, b)) = row_fields.get(k) {
-                out.extend_from_slice(&bytes[a..b]);
+        if row.verbatim {
+            out.extend_from_slice(&bytes[row.line.0..row.line.1]);
+        } else {
+            // Trimmed, padded or cut to the header's width.
+            let row_fields = &fields[row.fields.clone()];
+            for k in 0..width {
+                if k > 0 {
+                    out.push(b',');
+                }
+                if let Some(&(a, b)) = row_fields.get(k) {
+                    out.extend_from_slice(&bytes[a..b]);
+                }
             }
         }
         let outcome = match &row.state {
@@ -409,12 +433,31 @@ fn evaluate_block<'a>(
             }
             Err(message) => {
                 out.extend(std::iter::repeat_n(b',', OUTPUT_COLUMNS.len()));
-                write_text_field(out, message);
+                write_csv_field(out, message.as_bytes());
                 out.push(b'\n');
             }
         }
     }
     counts
+}
+
+/// The positions of the commas and line feeds in `bytes`, in order: found 64 bytes at a
+/// time as a bit mask (which the compiler turns into vector compares), faster than a
+/// search per separator when they are a few bytes apart.
+fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
+    bytes.chunks(64).enumerate().flat_map(|(k, chunk)| {
+        let mut mask = 0u64;
+        for (j, &b) in chunk.iter().enumerate() {
+            mask |= u64::from(b == b',' || b == b'\n') << j;
+        }
+        std::iter::from_fn(move || {
+            (mask != 0).then(|| {
+                let j = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                64 * k + j
+            })
+        })
+    })
 }
 
 /// The range `start..end` of `bytes` without ASCII white space at either end (as the
@@ -428,24 +471,4 @@ fn trimmed(bytes: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
         end -= 1;
     }
     (start, end)
-}
-
-/// A text field as the CSV writer writes it: quoted (quotes doubled) when it holds a
-/// comma, a quote or a line break.
-fn write_text_field(out: &mut Vec<u8>, text: &str) {
-    if text
-        .bytes()
-        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
-    {
-        out.push(b'"');
-        for b in text.bytes() {
-            if b == b'"' {
-                out.push(b'"');
-            }
-            out.push(b);
-        }
-        out.push(b'"');
-    } else {
-        out.extend_from_slice(text.as_bytes());
-    }
 }
