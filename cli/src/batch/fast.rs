@@ -71,25 +71,27 @@ pub fn process(
             }
             filled += 1;
         }
-        let work = blocks[..filled]
+        let mut work = blocks[..filled]
             .iter()
             .zip(outs.iter_mut())
             .zip(scratch.iter_mut());
-        let block_counts: Vec<Counts> = if filled <= 1 {
-            work.map(|((b, o), s)| evaluate_block(&table, b, o, s))
+        // The first block on this thread, the others on threads of their own.
+        let block_counts: Vec<Counts> = std::thread::scope(|scope| {
+            let table = &table;
+            let first = work.next();
+            let handles: Vec<_> = work
+                .map(|((b, o), s)| scope.spawn(move || evaluate_block(table, b, o, s)))
+                .collect();
+            let first = first.map(|((b, o), s)| evaluate_block(table, b, o, s));
+            first
+                .into_iter()
+                .chain(
+                    handles
+                        .into_iter()
+                        .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))),
+                )
                 .collect()
-        } else {
-            std::thread::scope(|scope| {
-                let table = &table;
-                let handles: Vec<_> = work
-                    .map(|((b, o), s)| scope.spawn(move || evaluate_block(table, b, o, s)))
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-                    .collect()
-            })
-        };
+        });
         for (c, out) in block_counts.iter().zip(&outs) {
             output.write_all(out).map_err(|e| e.to_string())?;
             counts.rows += c.rows;
