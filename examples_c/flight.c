@@ -139,7 +139,11 @@ int main(int argc, char **argv) {
     uint32_t *status = malloc(n * sizeof *status);
     uint32_t *phase = malloc(n * sizeof *phase);
     uint32_t *unchecked = malloc(n * sizeof *unchecked);
-    if (!fl || !mass || !fuel_flow || !ld || !status || !phase || !unchecked) {
+    uint32_t *lto_mode = malloc(n * sizeof *lto_mode);
+    uint32_t *context = malloc(n * sizeof *context);
+    double *refused = malloc(n * sizeof *refused);
+    if (!fl || !mass || !fuel_flow || !ld || !status || !phase || !unchecked || !lto_mode ||
+        !context || !refused) {
         return 1;
     }
     for (size_t i = 0; i < n; i++) {
@@ -168,6 +172,9 @@ int main(int argc, char **argv) {
     out.point_status = status;
     out.phase = phase;
     out.spike_unchecked = unchecked;
+    out.lto_mode = lto_mode;
+    out.bad_data_context = context;
+    out.bad_data_value = refused;
 
     const double initial_mass_kg = 68000.0;
     for (uint32_t lto = 0; lto <= 1; lto++) {
@@ -224,6 +231,23 @@ int main(int argc, char **argv) {
         }
         CHECK(0 < climb && climb < cruise && cruise < descent, "%zu %zu %zu", climb, cruise,
               descent);
+        /* Each Section 8 row names its mode, every other row none: with lto the
+           take-off, climb-out and approach modes all occur, without it take-off only. */
+        size_t by_mode[4] = {0, 0, 0, 0};
+        for (size_t i = 0; i < n; i++) {
+            int is_lto = status[i] == PSM_FLIGHT_POINT_STATUS_LTO;
+            CHECK(is_lto ? lto_mode[i] >= PSM_LTO_MODE_KIND_TAKE_OFF &&
+                               lto_mode[i] <= PSM_LTO_MODE_KIND_APPROACH
+                         : lto_mode[i] == PSM_LTO_MODE_KIND_NONE,
+                  "row %zu: status %u, mode %u", i, (unsigned)status[i], (unsigned)lto_mode[i]);
+            by_mode[lto_mode[i] & 3]++;
+        }
+        CHECK(by_mode[1] + by_mode[2] + by_mode[3] == s.points_lto, "%llu LTO rows",
+              (unsigned long long)s.points_lto);
+        CHECK(by_mode[PSM_LTO_MODE_KIND_TAKE_OFF] > 0, "no take-off rows");
+        CHECK(lto ? by_mode[PSM_LTO_MODE_KIND_CLIMB_OUT] > 0 && by_mode[PSM_LTO_MODE_KIND_APPROACH] > 0
+                  : by_mode[PSM_LTO_MODE_KIND_CLIMB_OUT] + by_mode[PSM_LTO_MODE_KIND_APPROACH] == 0,
+              "climb-out %zu, approach %zu", by_mode[2], by_mode[3]);
         if (lto) {
             CHECK(s.points_lto > 0, "%llu", (unsigned long long)s.points_lto);
         } else {
@@ -240,6 +264,11 @@ int main(int argc, char **argv) {
     PsmFlightSummary s;
     CHECK_OK(psm_flight_run(a320, &options, initial_mass_kg, n, &in, &out, &s));
     CHECK(status[n / 2] == PSM_FLIGHT_POINT_STATUS_BRIDGED, "%u", (unsigned)status[n / 2]);
+    /* Its detail: the value was missing, outside the accepted range (NaN). */
+    CHECK(context[n / 2] == PSM_BAD_DATA_CONTEXT_ALLOWED && isnan(refused[n / 2]), "%u %g",
+          (unsigned)context[n / 2], refused[n / 2]);
+    CHECK(context[n / 2 - 1] == PSM_BAD_DATA_CONTEXT_NONE && isnan(refused[n / 2 - 1]), "%u",
+          (unsigned)context[n / 2 - 1]);
     CHECK(s.bridged_by_reason[PSM_BAD_DATA_INVALID_SPEED] >= 1, "%llu",
           (unsigned long long)s.bridged_by_reason[PSM_BAD_DATA_INVALID_SPEED]);
 
@@ -321,6 +350,9 @@ int main(int argc, char **argv) {
     free(status);
     free(phase);
     free(unchecked);
+    free(lto_mode);
+    free(context);
+    free(refused);
     psm_aircraft_free(a320);
     return check_finish("flight");
 }

@@ -35,10 +35,10 @@
 #include <stdint.h>
 /** Version of this header: compare with psm_version_number() at run time. */
 #define PSM_VERSION_MAJOR 0
-#define PSM_VERSION_MINOR 1
+#define PSM_VERSION_MINOR 2
 #define PSM_VERSION_PATCH 0
 /** "MAJOR.MINOR.PATCH": compare with psm_version(). */
-#define PSM_VERSION_STRING "0.1.0"
+#define PSM_VERSION_STRING "0.2.0"
 /** MAJOR*10000 + MINOR*100 + PATCH: compare with psm_version_number(). */
 #define PSM_VERSION_NUMBER (PSM_VERSION_MAJOR * 10000 + PSM_VERSION_MINOR * 100 + PSM_VERSION_PATCH)
 
@@ -467,6 +467,125 @@ enum PsmFlightStart
 typedef enum PsmFlightStart PsmFlightStart;
 #else
 typedef uint32_t PsmFlightStart;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * The Section 8 mode of an LTO row, in the order of the LTO cycle's airborne modes.
+ */
+enum PsmLtoModeKind
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Not an LTO row.
+     */
+    PSM_LTO_MODE_KIND_NONE = 0,
+    /**
+     * Take-off (100 % of maximum take-off thrust): the take-off roll, and with lto the
+     * first part of the climb below FL 30.
+     */
+    PSM_LTO_MODE_KIND_TAKE_OFF = 1,
+    /**
+     * Climb-out (85 %).
+     */
+    PSM_LTO_MODE_KIND_CLIMB_OUT = 2,
+    /**
+     * Approach (30 %).
+     */
+    PSM_LTO_MODE_KIND_APPROACH = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmLtoModeKind PsmLtoModeKind;
+#else
+typedef uint32_t PsmLtoModeKind;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Why a ground row is on the ground although its airspeed alone would not say so.
+ */
+enum PsmGroundReason
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Not a ground row, or its airspeed says so.
+     */
+    PSM_GROUND_REASON_NONE = 0,
+    /**
+     * The source's on-ground flag (`PsmFlightInput.on_ground`) says so.
+     */
+    PSM_GROUND_REASON_ON_GROUND_FLAG = 1,
+    /**
+     * No altitude (an ADS-B surface position), next to ground rows or to a touchdown
+     * or lift-off at low altitude.
+     */
+    PSM_GROUND_REASON_NO_ALTITUDE = 2,
+    /**
+     * After a touchdown, with the touchdown's speed still repeated (a stale speed).
+     */
+    PSM_GROUND_REASON_STALE_SPEED = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmGroundReason PsmGroundReason;
+#else
+typedef uint32_t PsmGroundReason;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * What was wrong with the refused value of a bridged row (`bad_data_value`), and what
+ * `bad_data_reference` and `bad_data_bound` hold.
+ */
+enum PsmBadDataContext
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * No detail (not bridged for bad data).
+     */
+    PSM_BAD_DATA_CONTEXT_NONE = 0,
+    /**
+     * Outside the quantity's fixed accepted range (e.g. flight level −20 to 650).
+     */
+    PSM_BAD_DATA_CONTEXT_ALLOWED = 1,
+    /**
+     * The same time as the previous row.
+     */
+    PSM_BAD_DATA_CONTEXT_REPEATED = 2,
+    /**
+     * Earlier than the previous row, whose time is the reference.
+     */
+    PSM_BAD_DATA_CONTEXT_BEFORE_PREVIOUS = 3,
+    /**
+     * Later than the row after it (a forward glitch), whose time is the reference.
+     */
+    PSM_BAD_DATA_CONTEXT_AFTER_NEXT = 4,
+    /**
+     * Farther than the bound from the robust local fit, which is the reference.
+     */
+    PSM_BAD_DATA_CONTEXT_SPIKE = 5,
+    /**
+     * Outside reference..bound, limits that depend on the type or the point.
+     */
+    PSM_BAD_DATA_CONTEXT_RANGE = 6,
+    /**
+     * An altitude burst: away from the trusted flight level (the reference), bound
+     * seconds earlier, faster than any transport climbs or descends.
+     */
+    PSM_BAD_DATA_CONTEXT_BURST = 7,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum PsmBadDataContext PsmBadDataContext;
+#else
+typedef uint32_t PsmBadDataContext;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
@@ -1326,8 +1445,9 @@ typedef struct PsmFlightOptions {
  *
  * Required: `time_s` (increasing), `flight_level`, and exactly one speed column.
  * Optional: at most one temperature column (none: ISA); at most one vertical-speed
- * column (none: derived from the flight-level series); `wind_speed_m_s` with
- * `wind_from_deg` (both or neither); `latitude_deg`, `heading_deg`, `track_deg`
+ * column (none: derived from the flight-level series); at most one wind pair,
+ * `wind_speed_m_s` with `wind_from_deg` or `wind_u_m_s` with `wind_v_m_s` (each both
+ * or neither); `latitude_deg`, `heading_deg`, `track_deg`
  * (`track_deg` is required with `groundspeed_m_s`). Zero-initialise and set the
  * columns you have.
  */
@@ -1381,6 +1501,15 @@ typedef struct PsmFlightInput {
      * Direction the wind blows from, degrees true.
      */
     const double *wind_from_deg;
+    /**
+     * Eastward wind component u, m/s (with `wind_v_m_s`; instead of
+     * `wind_speed_m_s`/`wind_from_deg`, as weather models give the wind).
+     */
+    const double *wind_u_m_s;
+    /**
+     * Northward wind component v, m/s (with `wind_u_m_s`).
+     */
+    const double *wind_v_m_s;
     /**
      * Geodetic latitude, degrees (local gravity, Appendix A; Eötvös term, Eq. 7).
      */
@@ -1441,6 +1570,56 @@ typedef struct PsmFlightOutput {
      * `PsmFlightSummary.points_spike_unchecked`.
      */
     uint32_t *spike_unchecked;
+    /**
+     * The Section 8 mode of a `PSM_FLIGHT_POINT_STATUS_LTO` row (`PsmLtoModeKind`; 0
+     * for any other row).
+     */
+    uint32_t *lto_mode;
+    /**
+     * 1 if the integration interval ending at this row (from the last good row) is
+     * longer than 5 minutes, so the state was interpolated linearly over it; else 0.
+     * Counted in `PsmFlightSummary.long_intervals`.
+     */
+    uint32_t *long_interval;
+    /**
+     * 1 if the integrated mass would have dropped below the mass floor (0.3 MTOM) here:
+     * it is held at the floor and no more fuel is counted; else 0. Counted in
+     * `PsmFlightSummary.points_at_mass_floor`.
+     */
+    uint32_t *mass_floor;
+    /**
+     * Why a ground row is on the ground although its airspeed alone would not say so
+     * (`PsmGroundReason`; 0 otherwise).
+     */
+    uint32_t *ground_reason;
+    /**
+     * 1 on the first row of a flight after a ground stop (flights 2, 3, …), else 0.
+     */
+    uint32_t *new_flight;
+    /**
+     * What was wrong with the refused value of a bridged row (`PsmBadDataContext`; 0
+     * for a row without a detail). `bad_data` says which check refused it.
+     */
+    uint32_t *bad_data_context;
+    /**
+     * The refused value of a bridged row, in the unit of the quantity its `bad_data`
+     * reason names (flight level, Mach or m/s, s, K, …); NaN when it was missing or
+     * unreadable, and on rows without a detail.
+     */
+    double *bad_data_value;
+    /**
+     * What the refused value was compared with (NaN when the context has none): the
+     * lower bound (`RANGE`), the local fit (`SPIKE`), the previous row's time
+     * (`BEFORE_PREVIOUS`), the next row's time (`AFTER_NEXT`), the trusted flight level
+     * (`BURST`).
+     */
+    double *bad_data_reference;
+    /**
+     * The second number of the comparison (NaN when the context has none): the upper
+     * bound (`RANGE`), the allowed distance from the fit (`SPIKE`), the time since the
+     * trusted flight level, s (`BURST`).
+     */
+    double *bad_data_bound;
     /**
      * Flight level used.
      */
@@ -1584,6 +1763,14 @@ typedef struct PsmFlightSummary {
      */
     uint64_t points_spike_unchecked;
     /**
+     * Integration intervals longer than 5 minutes (`PsmFlightOutput.long_interval`).
+     */
+    uint64_t long_intervals;
+    /**
+     * Rows where the mass was held at the floor (`PsmFlightOutput.mass_floor`).
+     */
+    uint64_t points_at_mass_floor;
+    /**
      * Fuel by phase, kg, indexed by `PsmPhase`.
      */
     double phase_fuel_kg[7];
@@ -1599,6 +1786,10 @@ typedef struct PsmFlightSummary {
      * Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
      */
     uint64_t bridged_by_reason[18];
+    /**
+     * Ground rows by `PsmGroundReason` (element 0 unused, 0).
+     */
+    uint64_t ground_by_reason[4];
     /**
      * Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
      */

@@ -13,10 +13,13 @@ use super::aircraft::{handle, PsmAircraft};
 use super::args::{array, flag, input, optional_array, optional_array_mut, output};
 use super::point::PsmOptions;
 use super::status::{guard, guard_value, Failure, PsmStatus};
+use psmodel::kinematics::wind_from_components;
+use psmodel::lto::LTO_MODES;
 use psmodel::performance::AirTemperature;
+use psmodel::trajectory::status::{lto_token, Context};
 use psmodel::trajectory::{
-    BadData, FlightProcessor, FlightStart, FlightSummary, Phase, PointOutput, Sample, Speed,
-    StatusKind, Summary, TrajectoryOptions, Vertical, Wind,
+    BadData, FlightProcessor, FlightStart, FlightSummary, GroundReason, Phase, PointOutput, Sample,
+    Speed, StatusKind, Summary, TrajectoryOptions, Vertical, Wind,
 };
 use std::ffi::c_char;
 
@@ -47,8 +50,9 @@ pub struct PsmFlightOptions {
 ///
 /// Required: `time_s` (increasing), `flight_level`, and exactly one speed column.
 /// Optional: at most one temperature column (none: ISA); at most one vertical-speed
-/// column (none: derived from the flight-level series); `wind_speed_m_s` with
-/// `wind_from_deg` (both or neither); `latitude_deg`, `heading_deg`, `track_deg`
+/// column (none: derived from the flight-level series); at most one wind pair,
+/// `wind_speed_m_s` with `wind_from_deg` or `wind_u_m_s` with `wind_v_m_s` (each both
+/// or neither); `latitude_deg`, `heading_deg`, `track_deg`
 /// (`track_deg` is required with `groundspeed_m_s`). Zero-initialise and set the
 /// columns you have.
 #[repr(C)]
@@ -79,6 +83,11 @@ pub struct PsmFlightInput {
     pub wind_speed_m_s: *const f64,
     /// Direction the wind blows from, degrees true.
     pub wind_from_deg: *const f64,
+    /// Eastward wind component u, m/s (with `wind_v_m_s`; instead of
+    /// `wind_speed_m_s`/`wind_from_deg`, as weather models give the wind).
+    pub wind_u_m_s: *const f64,
+    /// Northward wind component v, m/s (with `wind_u_m_s`).
+    pub wind_v_m_s: *const f64,
     /// Geodetic latitude, degrees (local gravity, Appendix A; Eötvös term, Eq. 7).
     pub latitude_deg: *const f64,
     /// True heading, degrees (tail wind of Eq. 12).
@@ -117,6 +126,38 @@ pub struct PsmFlightOutput {
     /// isolated between gaps or a record sampled every 5 min; else 0. Counted in
     /// `PsmFlightSummary.points_spike_unchecked`.
     pub spike_unchecked: *mut u32,
+    /// The Section 8 mode of a `PSM_FLIGHT_POINT_STATUS_LTO` row (`PsmLtoModeKind`; 0
+    /// for any other row).
+    pub lto_mode: *mut u32,
+    /// 1 if the integration interval ending at this row (from the last good row) is
+    /// longer than 5 minutes, so the state was interpolated linearly over it; else 0.
+    /// Counted in `PsmFlightSummary.long_intervals`.
+    pub long_interval: *mut u32,
+    /// 1 if the integrated mass would have dropped below the mass floor (0.3 MTOM) here:
+    /// it is held at the floor and no more fuel is counted; else 0. Counted in
+    /// `PsmFlightSummary.points_at_mass_floor`.
+    pub mass_floor: *mut u32,
+    /// Why a ground row is on the ground although its airspeed alone would not say so
+    /// (`PsmGroundReason`; 0 otherwise).
+    pub ground_reason: *mut u32,
+    /// 1 on the first row of a flight after a ground stop (flights 2, 3, …), else 0.
+    pub new_flight: *mut u32,
+    /// What was wrong with the refused value of a bridged row (`PsmBadDataContext`; 0
+    /// for a row without a detail). `bad_data` says which check refused it.
+    pub bad_data_context: *mut u32,
+    /// The refused value of a bridged row, in the unit of the quantity its `bad_data`
+    /// reason names (flight level, Mach or m/s, s, K, …); NaN when it was missing or
+    /// unreadable, and on rows without a detail.
+    pub bad_data_value: *mut f64,
+    /// What the refused value was compared with (NaN when the context has none): the
+    /// lower bound (`RANGE`), the local fit (`SPIKE`), the previous row's time
+    /// (`BEFORE_PREVIOUS`), the next row's time (`AFTER_NEXT`), the trusted flight level
+    /// (`BURST`).
+    pub bad_data_reference: *mut f64,
+    /// The second number of the comparison (NaN when the context has none): the upper
+    /// bound (`RANGE`), the allowed distance from the fit (`SPIKE`), the time since the
+    /// trusted flight level, s (`BURST`).
+    pub bad_data_bound: *mut f64,
     /// Flight level used.
     pub flight_level: *mut f64,
     /// Static air temperature used, K.
@@ -234,11 +275,67 @@ pub enum PsmPhase {
     Unknown = 6,
 }
 
+/// The Section 8 mode of an LTO row, in the order of the LTO cycle's airborne modes.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmLtoModeKind {
+    /// Not an LTO row.
+    None = 0,
+    /// Take-off (100 % of maximum take-off thrust): the take-off roll, and with lto the
+    /// first part of the climb below FL 30.
+    TakeOff = 1,
+    /// Climb-out (85 %).
+    ClimbOut = 2,
+    /// Approach (30 %).
+    Approach = 3,
+}
+
+/// Why a ground row is on the ground although its airspeed alone would not say so.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmGroundReason {
+    /// Not a ground row, or its airspeed says so.
+    None = 0,
+    /// The source's on-ground flag (`PsmFlightInput.on_ground`) says so.
+    OnGroundFlag = 1,
+    /// No altitude (an ADS-B surface position), next to ground rows or to a touchdown
+    /// or lift-off at low altitude.
+    NoAltitude = 2,
+    /// After a touchdown, with the touchdown's speed still repeated (a stale speed).
+    StaleSpeed = 3,
+}
+
+/// What was wrong with the refused value of a bridged row (`bad_data_value`), and what
+/// `bad_data_reference` and `bad_data_bound` hold.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PsmBadDataContext {
+    /// No detail (not bridged for bad data).
+    None = 0,
+    /// Outside the quantity's fixed accepted range (e.g. flight level −20 to 650).
+    Allowed = 1,
+    /// The same time as the previous row.
+    Repeated = 2,
+    /// Earlier than the previous row, whose time is the reference.
+    BeforePrevious = 3,
+    /// Later than the row after it (a forward glitch), whose time is the reference.
+    AfterNext = 4,
+    /// Farther than the bound from the robust local fit, which is the reference.
+    Spike = 5,
+    /// Outside reference..bound, limits that depend on the type or the point.
+    Range = 6,
+    /// An altitude burst: away from the trusted flight level (the reference), bound
+    /// seconds earlier, faster than any transport climbs or descends.
+    Burst = 7,
+}
+
 /// Number of `PsmPhase` values (the length of the summary's phase arrays; the arrays
 /// are written with the literal, which cbindgen needs, and checked below).
 const PHASES: usize = 7;
 /// Number of `PsmBadData` values, `PSM_BAD_DATA_NONE` included.
 const BAD_DATA_KINDS: usize = 18;
+/// Number of `PsmGroundReason` values, `PSM_GROUND_REASON_NONE` included.
+const GROUND_REASON_KINDS: usize = 4;
 /// Capacity of `PsmFlightSummary.warnings`, bytes including the terminating NUL.
 const WARNINGS_CAPACITY: usize = 512;
 
@@ -247,6 +344,9 @@ const _: () = {
     assert!(BadData::ALL.len() + 1 == BAD_DATA_KINDS);
     assert!(PsmPhase::Unknown as usize == PHASES - 1);
     assert!(PsmBadData::BelowMinimumSpeed as usize == BAD_DATA_KINDS - 1);
+    assert!(GroundReason::ALL.len() + 1 == GROUND_REASON_KINDS);
+    assert!(PsmGroundReason::StaleSpeed as usize == GROUND_REASON_KINDS - 1);
+    assert!(LTO_MODES.len() == PsmLtoModeKind::Approach as usize);
 };
 
 /// The flight's totals, filled by `psm_flight_run`.
@@ -289,6 +389,10 @@ pub struct PsmFlightSummary {
     pub points_outside_envelope: u64,
     /// Rows used as recorded without a spike test (`PsmFlightOutput.spike_unchecked`).
     pub points_spike_unchecked: u64,
+    /// Integration intervals longer than 5 minutes (`PsmFlightOutput.long_interval`).
+    pub long_intervals: u64,
+    /// Rows where the mass was held at the floor (`PsmFlightOutput.mass_floor`).
+    pub points_at_mass_floor: u64,
     /// Fuel by phase, kg, indexed by `PsmPhase`.
     pub phase_fuel_kg: [f64; 7],
     /// Time by phase, s, indexed by `PsmPhase`.
@@ -297,6 +401,8 @@ pub struct PsmFlightSummary {
     pub phase_points: [u64; 7],
     /// Bridged rows by reason, indexed by `PsmBadData` (element 0 unused, 0).
     pub bridged_by_reason: [u64; 18],
+    /// Ground rows by `PsmGroundReason` (element 0 unused, 0).
+    pub ground_by_reason: [u64; 4],
     /// Number of warnings (their text, joined by "; " and truncated, is in `warnings`).
     pub warning_count: u64,
     /// Plain-language warnings, NUL-terminated ("" when none).
@@ -310,6 +416,7 @@ const _: () = {
     assert!(s.phase_fuel_kg.len() == PHASES && s.phase_points.len() == PHASES);
     assert!(s.phase_time_s.len() == PHASES);
     assert!(s.bridged_by_reason.len() == BAD_DATA_KINDS);
+    assert!(s.ground_by_reason.len() == GROUND_REASON_KINDS);
     assert!(s.warnings.len() == WARNINGS_CAPACITY);
 };
 
@@ -355,11 +462,39 @@ struct Columns {
     speed: Reader<Speed>,
     temperature: Option<Reader<AirTemperature>>,
     vertical: Option<Reader<Vertical>>,
-    wind: Option<(*const f64, *const f64)>,
+    wind: Option<WindColumns>,
     latitude_deg: Column,
     heading_deg: Column,
     track_deg: Column,
     on_ground: Option<*const u8>,
+}
+
+/// The wind columns given: speed and direction, or the components.
+#[derive(Clone, Copy)]
+enum WindColumns {
+    /// Speed, m/s, and the direction it blows from, degrees true.
+    Polar(*const f64, *const f64),
+    /// Eastward and northward components, m/s.
+    Components(*const f64, *const f64),
+}
+
+/// Both columns of a pair, or neither (an error naming both otherwise).
+fn pair(
+    a: (*const f64, &str),
+    b: (*const f64, &str),
+    count: usize,
+) -> Result<Option<(*const f64, *const f64)>, Failure> {
+    match (
+        optional_array(a.0, count, &format!("input->{}", a.1))?,
+        optional_array(b.0, count, &format!("input->{}", b.1))?,
+    ) {
+        (Some(x), Some(y)) => Ok(Some((x, y))),
+        (None, None) => Ok(None),
+        _ => Err(Failure::argument(format!(
+            "input->{} and input->{} must be given together",
+            a.1, b.1
+        ))),
+    }
 }
 
 /// The one non-NULL column of a group, or an error naming the group's columns.
@@ -442,15 +577,24 @@ impl Columns {
             count,
             false,
         )?;
-        let wind = match (
-            optional_array(i.wind_speed_m_s, count, "input->wind_speed_m_s")?,
-            optional_array(i.wind_from_deg, count, "input->wind_from_deg")?,
-        ) {
-            (Some(s), Some(d)) => Some((s, d)),
+        let polar = pair(
+            (i.wind_speed_m_s, "wind_speed_m_s"),
+            (i.wind_from_deg, "wind_from_deg"),
+            count,
+        )?;
+        let components = pair(
+            (i.wind_u_m_s, "wind_u_m_s"),
+            (i.wind_v_m_s, "wind_v_m_s"),
+            count,
+        )?;
+        let wind = match (polar, components) {
+            (Some((s, d)), None) => Some(WindColumns::Polar(s, d)),
+            (None, Some((u, v))) => Some(WindColumns::Components(u, v)),
             (None, None) => None,
-            _ => {
+            (Some(_), Some(_)) => {
                 return Err(Failure::argument(
-                    "input->wind_speed_m_s and input->wind_from_deg must be given together",
+                    "at most one wind pair of input->wind_speed_m_s/wind_from_deg and \
+                     input->wind_u_m_s/wind_v_m_s must be given (both are)",
                 ))
             }
         };
@@ -490,9 +634,18 @@ impl Columns {
                 .temperature
                 .map_or(AirTemperature::Isa, |(f, p)| f(at(p))),
             vertical: self.vertical.map_or(Vertical::Derive, |(f, p)| f(at(p))),
-            wind: self.wind.map(|(s, d)| Wind {
-                speed_m_s: at(s),
-                from_deg: at(d),
+            wind: self.wind.map(|w| match w {
+                WindColumns::Polar(s, d) => Wind {
+                    speed_m_s: at(s),
+                    from_deg: at(d),
+                },
+                WindColumns::Components(u, v) => {
+                    let (speed_m_s, from_deg) = wind_from_components(at(u), at(v));
+                    Wind {
+                        speed_m_s,
+                        from_deg,
+                    }
+                }
             }),
             latitude_deg: self.latitude_deg.map(at),
             heading_deg: self.heading_deg.map(at),
@@ -509,98 +662,129 @@ impl Columns {
     }
 }
 
-/// The checked output columns.
-struct Outputs {
-    u32s: [Option<*mut u32>; 7],
-    f64s: [Option<*mut f64>; 16],
+/// Every column of `PsmFlightOutput`: its element type and its value for a row. The one
+/// list behind the column checks and the row writes (`PsmFlightOutput` itself is written
+/// out for cbindgen; `Outputs::new` destructures it field by field, so a field missing
+/// here does not compile).
+macro_rules! with_output_columns {
+    ($callback:ident) => {
+        $callback! {
+            u32 point_status = |p: &PointOutput| point_status_code(p.status.kind);
+            u32 bad_data = |p: &PointOutput| match p.status.kind {
+                StatusKind::Bridged(b) => bad_data_code(b),
+                _ => 0,
+            };
+            u32 phase = |p: &PointOutput| phase_code(p.phase);
+            u32 model_flags = |p: &PointOutput| p.status.model_flags.bits();
+            u32 limit_flags = |p: &PointOutput| p.limits.bits();
+            u32 after_gap = |p: &PointOutput| u32::from(p.status.after_gap);
+            u32 spike_unchecked = |p: &PointOutput| u32::from(p.status.spike_unchecked);
+            u32 lto_mode = |p: &PointOutput| lto_mode_code(p.status.kind);
+            u32 long_interval = |p: &PointOutput| u32::from(p.status.long_interval);
+            u32 mass_floor = |p: &PointOutput| u32::from(p.status.mass_floor);
+            u32 ground_reason = |p: &PointOutput| ground_reason_code(p.status.ground);
+            u32 new_flight = |p: &PointOutput| u32::from(p.status.new_flight);
+            u32 bad_data_context = |p: &PointOutput| detail(p).0 as u32;
+            f64 bad_data_value = |p: &PointOutput| p.status.detail.map_or(f64::NAN, |d| d.value);
+            f64 bad_data_reference = |p: &PointOutput| detail(p).1;
+            f64 bad_data_bound = |p: &PointOutput| detail(p).2;
+            f64 flight_level = |p: &PointOutput| p.flight_level;
+            f64 air_temperature_k = |p: &PointOutput| p.air_temperature_k;
+            f64 mach = |p: &PointOutput| p.mach;
+            f64 true_airspeed_m_s = |p: &PointOutput| p.true_airspeed_m_s;
+            f64 rate_of_climb_m_s = |p: &PointOutput| p.rate_of_climb_m_s;
+            f64 true_airspeed_rate_m_s2 = |p: &PointOutput| p.true_airspeed_rate_m_s2;
+            f64 tailwind_m_s = |p: &PointOutput| p.tailwind_m_s;
+            f64 tailwind_rate_m_s2 = |p: &PointOutput| p.tailwind_rate_m_s2;
+            f64 lift_coefficient = |p: &PointOutput| p.lift_coefficient;
+            f64 drag_coefficient = |p: &PointOutput| p.drag_coefficient;
+            f64 lift_to_drag = |p: &PointOutput| p.lift_to_drag;
+            f64 thrust_n = |p: &PointOutput| p.thrust_n;
+            f64 overall_efficiency = |p: &PointOutput| p.overall_efficiency;
+            f64 fuel_flow_kg_s = |p: &PointOutput| p.fuel_flow_kg_s;
+            f64 mass_kg = |p: &PointOutput| p.mass_kg;
+            f64 fuel_burned_kg = |p: &PointOutput| p.fuel_burned_kg;
+        }
+    };
 }
 
-impl Outputs {
-    fn new(o: &PsmFlightOutput, count: usize) -> Result<Outputs, Failure> {
-        let u = |p: *mut u32, name: &str| optional_array_mut(p, count, name);
-        let f = |p: *mut f64, name: &str| optional_array_mut(p, count, name);
-        Ok(Outputs {
-            u32s: [
-                u(o.point_status, "output->point_status")?,
-                u(o.bad_data, "output->bad_data")?,
-                u(o.phase, "output->phase")?,
-                u(o.model_flags, "output->model_flags")?,
-                u(o.limit_flags, "output->limit_flags")?,
-                u(o.after_gap, "output->after_gap")?,
-                u(o.spike_unchecked, "output->spike_unchecked")?,
-            ],
-            f64s: [
-                f(o.flight_level, "output->flight_level")?,
-                f(o.air_temperature_k, "output->air_temperature_k")?,
-                f(o.mach, "output->mach")?,
-                f(o.true_airspeed_m_s, "output->true_airspeed_m_s")?,
-                f(o.rate_of_climb_m_s, "output->rate_of_climb_m_s")?,
-                f(o.true_airspeed_rate_m_s2, "output->true_airspeed_rate_m_s2")?,
-                f(o.tailwind_m_s, "output->tailwind_m_s")?,
-                f(o.tailwind_rate_m_s2, "output->tailwind_rate_m_s2")?,
-                f(o.lift_coefficient, "output->lift_coefficient")?,
-                f(o.drag_coefficient, "output->drag_coefficient")?,
-                f(o.lift_to_drag, "output->lift_to_drag")?,
-                f(o.thrust_n, "output->thrust_n")?,
-                f(o.overall_efficiency, "output->overall_efficiency")?,
-                f(o.fuel_flow_kg_s, "output->fuel_flow_kg_s")?,
-                f(o.mass_kg, "output->mass_kg")?,
-                f(o.fuel_burned_kg, "output->fuel_burned_kg")?,
-            ],
-        })
-    }
+macro_rules! output_columns {
+    ($($ty:ident $name:ident = $value:expr;)*) => {
+        /// The checked output columns (None: not wanted).
+        struct Outputs {
+            $($name: Option<*mut $ty>,)*
+        }
 
-    /// Writes row `i` (in the order of the fields of `PsmFlightOutput`).
-    ///
-    /// # Safety
-    /// Every column must have room for more than `i` values.
-    unsafe fn write(&self, i: usize, p: &PointOutput) {
-        let (kind, bad) = match p.status.kind {
-            StatusKind::Ok => (PsmFlightPointStatus::Computed, 0),
-            StatusKind::Lto(_) => (PsmFlightPointStatus::Lto, 0),
-            StatusKind::Ground => (PsmFlightPointStatus::Ground, 0),
-            StatusKind::Filtered => (PsmFlightPointStatus::Filtered, 0),
-            StatusKind::Bridged(b) => (PsmFlightPointStatus::Bridged, bad_data_code(b)),
-        };
-        let u = [
-            kind as u32,
-            bad,
-            phase_code(p.phase),
-            p.status.model_flags.bits(),
-            p.limits.bits(),
-            u32::from(p.status.after_gap),
-            u32::from(p.status.spike_unchecked),
-        ];
-        let f = [
-            p.flight_level,
-            p.air_temperature_k,
-            p.mach,
-            p.true_airspeed_m_s,
-            p.rate_of_climb_m_s,
-            p.true_airspeed_rate_m_s2,
-            p.tailwind_m_s,
-            p.tailwind_rate_m_s2,
-            p.lift_coefficient,
-            p.drag_coefficient,
-            p.lift_to_drag,
-            p.thrust_n,
-            p.overall_efficiency,
-            p.fuel_flow_kg_s,
-            p.mass_kg,
-            p.fuel_burned_kg,
-        ];
-        for (column, value) in self.u32s.iter().zip(u) {
-            if let Some(c) = column {
-                // SAFETY: in bounds by the caller's contract.
-                unsafe { c.add(i).write(value) };
+        impl Outputs {
+            fn new(o: &PsmFlightOutput, count: usize) -> Result<Outputs, Failure> {
+                let PsmFlightOutput { $($name),* } = *o;
+                Ok(Outputs {
+                    $($name: optional_array_mut(
+                        $name,
+                        count,
+                        concat!("output->", stringify!($name)),
+                    )?,)*
+                })
+            }
+
+            /// Writes row `i` of every wanted column.
+            ///
+            /// # Safety
+            /// Every column must have room for more than `i` values.
+            unsafe fn write(&self, i: usize, p: &PointOutput) {
+                $(if let Some(c) = self.$name {
+                    // SAFETY: in bounds by the caller's contract.
+                    unsafe { c.add(i).write(($value)(p)) };
+                })*
             }
         }
-        for (column, value) in self.f64s.iter().zip(f) {
-            if let Some(c) = column {
-                // SAFETY: in bounds by the caller's contract.
-                unsafe { c.add(i).write(value) };
-            }
-        }
+    };
+}
+
+with_output_columns!(output_columns);
+
+/// `PsmFlightPointStatus` code of a row's kind.
+fn point_status_code(kind: StatusKind) -> u32 {
+    (match kind {
+        StatusKind::Ok => PsmFlightPointStatus::Computed,
+        StatusKind::Lto(_) => PsmFlightPointStatus::Lto,
+        StatusKind::Ground => PsmFlightPointStatus::Ground,
+        StatusKind::Filtered => PsmFlightPointStatus::Filtered,
+        StatusKind::Bridged(_) => PsmFlightPointStatus::Bridged,
+    }) as u32
+}
+
+/// `PsmLtoModeKind` code of an LTO row's mode (its position in `LTO_MODES`, plus one).
+fn lto_mode_code(kind: StatusKind) -> u32 {
+    match kind {
+        StatusKind::Lto(token) => LTO_MODES
+            .iter()
+            .position(|m| lto_token(m) == token)
+            .map_or(0, |i| i as u32 + 1),
+        _ => 0,
+    }
+}
+
+/// `PsmGroundReason` code (its position in `GroundReason::ALL`, plus one; 0 for none).
+fn ground_reason_code(g: Option<GroundReason>) -> u32 {
+    g.and_then(|g| GroundReason::ALL.iter().position(|x| *x == g))
+        .map_or(0, |i| i as u32 + 1)
+}
+
+/// A bridged row's detail as (`PsmBadDataContext`, reference, bound).
+fn detail(p: &PointOutput) -> (PsmBadDataContext, f64, f64) {
+    let n = f64::NAN;
+    let Some(d) = p.status.detail else {
+        return (PsmBadDataContext::None, n, n);
+    };
+    match d.context {
+        Context::Allowed(_) => (PsmBadDataContext::Allowed, n, n),
+        Context::Repeated => (PsmBadDataContext::Repeated, n, n),
+        Context::BeforePrevious(t) => (PsmBadDataContext::BeforePrevious, t, n),
+        Context::AfterNext(t) => (PsmBadDataContext::AfterNext, t, n),
+        Context::Spike { fit, allowed } => (PsmBadDataContext::Spike, fit, allowed),
+        Context::Range(lo, hi) => (PsmBadDataContext::Range, lo, hi),
+        Context::Burst { from, dt_s } => (PsmBadDataContext::Burst, from, dt_s),
     }
 }
 
@@ -637,10 +821,13 @@ fn summary(s: &Summary) -> PsmFlightSummary {
         points_ground: s.points_ground,
         points_outside_envelope: s.points_outside_envelope,
         points_spike_unchecked: s.points_spike_unchecked,
+        long_intervals: s.long_intervals,
+        points_at_mass_floor: s.points_at_mass_floor,
         phase_fuel_kg: [0.0; PHASES],
         phase_time_s: [0.0; PHASES],
         phase_points: [0; PHASES],
         bridged_by_reason: [0; BAD_DATA_KINDS],
+        ground_by_reason: [0; GROUND_REASON_KINDS],
         warning_count: s.warnings.len() as u64,
         warnings: [0; WARNINGS_CAPACITY],
     };
@@ -652,6 +839,9 @@ fn summary(s: &Summary) -> PsmFlightSummary {
     }
     for b in BadData::ALL {
         out.bridged_by_reason[bad_data_code(b) as usize] = s.bridged_counts[b as usize];
+    }
+    for g in GroundReason::ALL {
+        out.ground_by_reason[ground_reason_code(Some(g)) as usize] = s.ground_counts[g as usize];
     }
     let text = s.warnings.join("; ");
     let mut end = text.len().min(WARNINGS_CAPACITY - 1);

@@ -9,6 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pandas as pd
+import pytest
 from conftest import SAMPLE_FLIGHT
 
 import psmodel
@@ -77,3 +78,46 @@ def test_the_gil_is_released_during_the_c_call(monkeypatch):
     middle = [t for t in ticks if start + 0.25 * (end - start) < t < end - 0.25 * (end - start)]
     # (With ctypes.PyDLL, which keeps the GIL, `middle` is empty.)
     assert len(middle) > 1000, (end - start, len(ticks))
+
+
+def test_threads_keyword_gives_the_serial_bits_statuses_and_message():
+    # psm_evaluate_batch_parallel: the rows split over 0 (one per core), 1, 2, 3 and 7
+    # threads give the serial call's bits, statuses and first-error message; 50 000
+    # rows so that 3 and 7 parts of at least 4096 rows exist.
+    rng = np.random.default_rng(7)
+    n = 50_000
+    mass = rng.uniform(55000, 75000, n)
+    mach = rng.uniform(0.3, 0.85, n)
+    mach[12_345::9_973] = np.nan  # failing rows in later parts only: row 12345 first
+    fl = rng.uniform(0, 410, n)
+    roc = rng.uniform(-15, 15, n)
+    serial = psmodel.evaluate(
+        "A320", mass, mach=mach, flight_level=fl, rate_of_climb_m_s=roc, columns="all", limits=True
+    )
+    assert "row 12345" in serial.attrs["first_error"]
+    bad = serial.status != 0
+    assert bad.sum() == len(range(12_345, n, 9_973))
+    for threads in (0, 1, 2, 3, 7):
+        r = psmodel.evaluate(
+            "A320",
+            mass,
+            mach=mach,
+            flight_level=fl,
+            rate_of_climb_m_s=roc,
+            columns="all",
+            limits=True,
+            threads=threads,
+        )
+        for name in serial.columns:
+            a, b = serial[name].to_numpy(), r[name].to_numpy()
+            if a.dtype == np.float64:
+                a, b = a.view(np.uint64), b.view(np.uint64)
+            assert (a == b).all(), (threads, name)
+        # The same message, after the name of the function that reports it.
+        function = "psm_evaluate_batch_parallel" if threads is not None else "psm_evaluate_batch"
+        assert r.attrs["first_error"] == serial.attrs["first_error"].replace(
+            "psm_evaluate_batch:", f"{function}:", 1
+        ), threads
+    for wrong in (-1, 1.5, True, "2"):
+        with pytest.raises(ValueError, match="threads"):
+            psmodel.evaluate("A320", 65000.0, mach=0.78, flight_level=350.0, threads=wrong)

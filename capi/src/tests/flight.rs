@@ -674,3 +674,301 @@ fn a_record_of_two_flights_is_reported_flight_by_flight() {
 fn a320() -> &'static psmodel::Aircraft {
     AircraftDatabase::embedded().get("A320").unwrap()
 }
+
+/// Runs `psm_flight_run` on columns and returns the status.
+fn run(
+    inp: &PsmFlightInput,
+    out: &PsmFlightOutput,
+    n: usize,
+    sum: &mut PsmFlightSummary,
+) -> PsmStatus {
+    let h = aircraft("A320");
+    // SAFETY: the callers' columns hold n values.
+    let st = unsafe {
+        psm_flight_run(
+            h,
+            &psm_flight_options_default(),
+            SAMPLE_INITIAL_MASS_KG,
+            n,
+            inp,
+            out,
+            sum,
+        )
+    };
+    free(h);
+    st
+}
+
+#[test]
+fn wind_components_are_the_wind_they_stand_for() {
+    // The sample's wind as east/north components (u = −s·sin θ, v = −s·cos θ for a
+    // wind from θ): the C call equals the core run on the wind those components give
+    // (`wind_from_components`) bit for bit, and the speed/direction run to rounding.
+    let s = samples();
+    let n = s.len();
+    let c = columns(&s);
+    let rad = |d: f64| d.to_radians();
+    let u: Vec<f64> = (0..n)
+        .map(|i| -c.wind[i] * rad(c.wind_from[i]).sin())
+        .collect();
+    let v: Vec<f64> = (0..n)
+        .map(|i| -c.wind[i] * rad(c.wind_from[i]).cos())
+        .collect();
+    let via: Vec<Sample> = s
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let (speed_m_s, from_deg) = psmodel::kinematics::wind_from_components(u[i], v[i]);
+            Sample {
+                wind: Some(psmodel::trajectory::Wind {
+                    speed_m_s,
+                    from_deg,
+                }),
+                ..*x
+            }
+        })
+        .collect();
+    let (expected, _) = run_trajectory(
+        a320(),
+        SAMPLE_INITIAL_MASS_KG,
+        via,
+        TrajectoryOptions::default(),
+    )
+    .unwrap();
+    let mut inp = input(&c);
+    inp.wind_speed_m_s = null();
+    inp.wind_from_deg = null();
+    inp.wind_u_m_s = u.as_ptr();
+    inp.wind_v_m_s = v.as_ptr();
+    let (mut tail, mut burned) = (vec![0.0; n], vec![0.0; n]);
+    let mut out = empty_output();
+    out.tailwind_m_s = tail.as_mut_ptr();
+    out.fuel_burned_kg = burned.as_mut_ptr();
+    let mut sum = empty_summary();
+    assert_eq!(
+        run(&inp, &out, n, &mut sum),
+        PsmStatus::PsmOk,
+        "{}",
+        message()
+    );
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+    for (i, e) in expected.iter().enumerate() {
+        assert!(same(tail[i], e.tailwind_m_s), "row {i}");
+        assert!(same(burned[i], e.fuel_burned_kg), "row {i}");
+    }
+    // Against the speed/direction columns: the same wind to rounding (the sample's
+    // winds reach 40 m/s; a tail wind matters, so it must not be ignored).
+    let (mut tail_polar, mut burned_polar) = (vec![0.0; n], vec![0.0; n]);
+    let mut out_polar = empty_output();
+    out_polar.tailwind_m_s = tail_polar.as_mut_ptr();
+    out_polar.fuel_burned_kg = burned_polar.as_mut_ptr();
+    let mut sum_polar = empty_summary();
+    assert_eq!(
+        run(&input(&c), &out_polar, n, &mut sum_polar),
+        PsmStatus::PsmOk
+    );
+    let max_tail = tail_polar
+        .iter()
+        .fold(0.0f64, |m, t| if t.is_nan() { m } else { m.max(t.abs()) });
+    assert!(max_tail > 5.0, "{max_tail}");
+    for i in 0..n {
+        assert!(
+            (tail[i] - tail_polar[i]).abs() < 1e-9 || (tail[i].is_nan() && tail_polar[i].is_nan()),
+            "row {i}: {} vs {}",
+            tail[i],
+            tail_polar[i]
+        );
+    }
+    assert!((sum.trip_fuel_kg - sum_polar.trip_fuel_kg).abs() < 1e-9 * sum.trip_fuel_kg);
+    // One component alone, or both pairs: argument errors naming the columns.
+    let mut half = inp;
+    half.wind_v_m_s = null();
+    assert_eq!(
+        run(&half, &out, n, &mut sum),
+        PsmStatus::PsmErrInvalidArgument
+    );
+    assert!(
+        message().contains("input->wind_u_m_s and input->wind_v_m_s"),
+        "{}",
+        message()
+    );
+    let mut both = inp;
+    both.wind_speed_m_s = c.wind.as_ptr();
+    both.wind_from_deg = c.wind_from.as_ptr();
+    assert_eq!(
+        run(&both, &out, n, &mut sum),
+        PsmStatus::PsmErrInvalidArgument
+    );
+    assert!(message().contains("at most one wind pair"), "{}", message());
+}
+
+/// The header's number for `PSM_<PREFIX>_<NAME>` (the enums' names are the core's).
+fn header_code(prefix: &str, name: &str) -> u32 {
+    let h = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../include/psmodel.h"))
+        .unwrap();
+    let key = format!("PSM_{prefix}_{} = ", name.to_uppercase());
+    let at = h
+        .find(&key)
+        .unwrap_or_else(|| panic!("{key} not in the header"))
+        + key.len();
+    h[at..].split(',').next().unwrap().trim().parse().unwrap()
+}
+
+#[test]
+fn row_details_and_their_counts_are_the_cores() {
+    // The sample twice with a ground stop, at a low mass (0.31 MTOM: the mass floor of
+    // 0.3 MTOM is reached in the first flight), with lto, a 400-s hole in the first
+    // cruise (a long interval), bad rows, and the on-ground flag on the second taxi-out.
+    let one = samples();
+    let end = one.last().unwrap().time_s;
+    let mut two: Vec<Sample> = one[..3000].iter().chain(&one[3400..]).copied().collect();
+    let k = two.len();
+    two.extend(one.iter().map(|x| Sample {
+        time_s: x.time_s + (end - one[0].time_s) + 3600.0,
+        on_ground: Some(false),
+        ..*x
+    }));
+    for x in &mut two[k..k + 200] {
+        x.on_ground = Some(true);
+    }
+    two[1500].speed = Speed::Mach(f64::NAN);
+    two[1600].flight_level = 900.0;
+    two[1800].time_s = two[1799].time_s;
+    two[2500].time_s = two[2499].time_s - 5.0;
+    let n = two.len();
+    let mass = 0.31 * a320().mtom_kg;
+    let options = TrajectoryOptions {
+        lto: true,
+        ..TrajectoryOptions::default()
+    };
+    let (expected, core) = run_trajectory(a320(), mass, two.iter().copied(), options).unwrap();
+    let c = columns(&two);
+    let mut inp = input(&c);
+    let flags: Vec<u8> = two
+        .iter()
+        .map(|x| x.on_ground.map_or(2, u8::from))
+        .collect();
+    inp.on_ground = flags.as_ptr();
+    let u = |_: ()| vec![99u32; n];
+    let f = |_: ()| vec![-1.0f64; n];
+    let (mut lto, mut long, mut floor, mut ground, mut new, mut context) =
+        (u(()), u(()), u(()), u(()), u(()), u(()));
+    let (mut value, mut reference, mut bound) = (f(()), f(()), f(()));
+    let mut out = empty_output();
+    out.lto_mode = lto.as_mut_ptr();
+    out.long_interval = long.as_mut_ptr();
+    out.mass_floor = floor.as_mut_ptr();
+    out.ground_reason = ground.as_mut_ptr();
+    out.new_flight = new.as_mut_ptr();
+    out.bad_data_context = context.as_mut_ptr();
+    out.bad_data_value = value.as_mut_ptr();
+    out.bad_data_reference = reference.as_mut_ptr();
+    out.bad_data_bound = bound.as_mut_ptr();
+    let mut sum = empty_summary();
+    let mut opts = psm_flight_options_default();
+    opts.lto = 1;
+    let h = aircraft("A320");
+    let mut count = 0usize;
+    // SAFETY: columns of n values; no flights wanted.
+    let st = unsafe {
+        psm_flight_run_flights(
+            h,
+            &opts,
+            mass,
+            n,
+            &inp,
+            &out,
+            null_mut(),
+            &mut sum,
+            null_mut(),
+            0,
+            &mut count,
+        )
+    };
+    free(h);
+    assert_eq!(st, PsmStatus::PsmOk, "{}", message());
+    assert_eq!(count, 2);
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+    let mut seen = std::collections::BTreeSet::new();
+    for (i, e) in expected.iter().enumerate() {
+        let s = &e.status;
+        let mode = match s.kind {
+            StatusKind::Lto(token) => header_code("LTO_MODE_KIND", token),
+            _ => 0,
+        };
+        assert_eq!(lto[i], mode, "row {i}: {s}");
+        assert_eq!(long[i], u32::from(s.long_interval), "row {i}");
+        assert_eq!(floor[i], u32::from(s.mass_floor), "row {i}");
+        assert_eq!(new[i], u32::from(s.new_flight), "row {i}");
+        let g = s.ground.map_or(0, |g| {
+            header_code("GROUND_REASON", g.name().trim_start_matches("ground_"))
+        });
+        assert_eq!(ground[i], g, "row {i}: {s}");
+        use psmodel::trajectory::status::Context as C;
+        let n = f64::NAN;
+        let (name, v, r, b) = match s.detail.map(|d| (d.value, d.context)) {
+            None => ("none", n, n, n),
+            Some((v, C::Allowed(_))) => ("allowed", v, n, n),
+            Some((v, C::Repeated)) => ("repeated", v, n, n),
+            Some((v, C::BeforePrevious(t))) => ("before_previous", v, t, n),
+            Some((v, C::AfterNext(t))) => ("after_next", v, t, n),
+            Some((v, C::Spike { fit, allowed })) => ("spike", v, fit, allowed),
+            Some((v, C::Range(lo, hi))) => ("range", v, lo, hi),
+            Some((v, C::Burst { from, dt_s })) => ("burst", v, from, dt_s),
+        };
+        assert_eq!(
+            context[i],
+            header_code("BAD_DATA_CONTEXT", name),
+            "row {i}: {s}"
+        );
+        assert!(
+            same(value[i], v) && same(reference[i], r) && same(bound[i], b),
+            "row {i}"
+        );
+        for (on, what) in [
+            (mode > 0, "lto"),
+            (s.long_interval, "long_interval"),
+            (s.mass_floor, "mass_floor"),
+            (s.new_flight, "new_flight"),
+            (g > 0, "ground_reason"),
+        ] {
+            if on {
+                seen.insert(what.to_string());
+            }
+        }
+        seen.insert(name.to_string());
+    }
+    // Every column was exercised (a test of all-zero columns could not fail).
+    for what in [
+        "lto",
+        "long_interval",
+        "mass_floor",
+        "new_flight",
+        "ground_reason",
+        "allowed",
+        "repeated",
+    ] {
+        assert!(seen.contains(what), "no row with {what}: {seen:?}");
+    }
+    assert_eq!(sum.long_intervals, core.long_intervals);
+    assert_eq!(sum.points_at_mass_floor, core.points_at_mass_floor);
+    assert_eq!(
+        sum.long_intervals,
+        long.iter().map(|&x| u64::from(x)).sum::<u64>()
+    );
+    assert_eq!(
+        sum.points_at_mass_floor,
+        floor.iter().map(|&x| u64::from(x)).sum::<u64>()
+    );
+    assert!(sum.points_at_mass_floor > 0 && sum.long_intervals > 0);
+    for g in psmodel::trajectory::GroundReason::ALL {
+        let code = header_code("GROUND_REASON", g.name().trim_start_matches("ground_"));
+        assert_eq!(
+            sum.ground_by_reason[code as usize],
+            core.ground_counts[g as usize]
+        );
+        let rows = ground.iter().filter(|&&x| x == code).count() as u64;
+        assert_eq!(sum.ground_by_reason[code as usize], rows, "{}", g.name());
+    }
+    assert_eq!(sum.ground_by_reason[0], 0);
+}

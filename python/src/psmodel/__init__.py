@@ -24,7 +24,7 @@ from .errors import PsmError, Status, UnknownAircraftError, status_string
 from .evaluate import ALL_COLUMNS, DEFAULT_COLUMNS, evaluate, flight_idle_fuel_flow, limits
 from .flight import flight
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 #: Version of the loaded C library ("MAJOR.MINOR.PATCH").
 library_version: str = _capi.lib.psm_version().decode()

@@ -316,6 +316,8 @@ class PsmFlightInput(ctypes.Structure):
         ("vertical_rate_ft_min", c_void_p),
         ("wind_speed_m_s", c_void_p),
         ("wind_from_deg", c_void_p),
+        ("wind_u_m_s", c_void_p),
+        ("wind_v_m_s", c_void_p),
         ("latitude_deg", c_void_p),
         ("heading_deg", c_void_p),
         ("track_deg", c_void_p),
@@ -332,6 +334,15 @@ class PsmFlightOutput(ctypes.Structure):
         ("limit_flags", c_void_p),
         ("after_gap", c_void_p),
         ("spike_unchecked", c_void_p),
+        ("lto_mode", c_void_p),
+        ("long_interval", c_void_p),
+        ("mass_floor", c_void_p),
+        ("ground_reason", c_void_p),
+        ("new_flight", c_void_p),
+        ("bad_data_context", c_void_p),
+        ("bad_data_value", c_void_p),
+        ("bad_data_reference", c_void_p),
+        ("bad_data_bound", c_void_p),
         ("flight_level", c_void_p),
         ("air_temperature_k", c_void_p),
         ("mach", c_void_p),
@@ -371,12 +382,39 @@ class PsmFlightSummary(ctypes.Structure):
         ("points_ground", c_uint64),
         ("points_outside_envelope", c_uint64),
         ("points_spike_unchecked", c_uint64),
+        ("long_intervals", c_uint64),
+        ("points_at_mass_floor", c_uint64),
         ("phase_fuel_kg", c_double * 7),
         ("phase_time_s", c_double * 7),
         ("phase_points", c_uint64 * 7),
         ("bridged_by_reason", c_uint64 * 18),
+        ("ground_by_reason", c_uint64 * 4),
         ("warning_count", c_uint64),
         ("warnings", c_char * 512),
+    ]
+
+
+class PsmRecordFlight(ctypes.Structure):
+    _fields_ = [
+        ("flight", c_uint32),
+        ("start_reason", c_uint32),
+        ("start_time_s", c_double),
+        ("end_time_s", c_double),
+        ("duration_s", c_double),
+        ("initial_mass_kg", c_double),
+        ("final_mass_kg", c_double),
+        ("trip_fuel_kg", c_double),
+        ("lto_added_fuel_kg", c_double),
+        ("lto_added_time_s", c_double),
+        ("points", c_uint64),
+        ("points_bridged", c_uint64),
+        ("points_filtered", c_uint64),
+        ("points_computed", c_uint64),
+        ("points_lto", c_uint64),
+        ("points_ground", c_uint64),
+        ("phase_fuel_kg", c_double * 7),
+        ("phase_time_s", c_double * 7),
+        ("phase_points", c_uint64 * 7),
     ]
 
 
@@ -419,6 +457,16 @@ _declare(
     c_size_t,
     POINTER(PsmBatchInput),
     POINTER(PsmBatchOutput),
+)
+_declare(
+    "psm_evaluate_batch_parallel",
+    c_uint32,
+    _A,
+    POINTER(PsmOptions),
+    c_size_t,
+    POINTER(PsmBatchInput),
+    POINTER(PsmBatchOutput),
+    c_size_t,
 )
 _declare(
     "psm_check_limits",
@@ -465,6 +513,21 @@ _declare(
     POINTER(PsmFlightOutput),
     POINTER(PsmFlightSummary),
 )
+_declare(
+    "psm_flight_run_flights",
+    c_uint32,
+    _A,
+    POINTER(PsmFlightOptions),
+    c_double,
+    c_size_t,
+    POINTER(PsmFlightInput),
+    POINTER(PsmFlightOutput),
+    c_void_p,
+    POINTER(PsmFlightSummary),
+    POINTER(PsmRecordFlight),
+    c_size_t,
+    POINTER(c_size_t),
+)
 
 STRUCTURES = (
     PsmAircraftInfo,
@@ -482,4 +545,5 @@ STRUCTURES = (
     PsmFlightInput,
     PsmFlightOutput,
     PsmFlightSummary,
+    PsmRecordFlight,
 )

@@ -89,6 +89,7 @@ def evaluate(
     constant_gravity: Optional[bool] = None,
     output: str = "pandas",
     out: Optional[Mapping[str, np.ndarray]] = None,
+    threads: Optional[int] = None,
 ) -> Union[pd.DataFrame, Dict[str, np.ndarray]]:
     """Evaluates the Poll-Schumann point model (Sections 2-7) at many points at once.
 
@@ -136,6 +137,11 @@ def evaluate(
         ``flight_idle``, ``model_flags``, ``iterations``). Columns not in ``out`` are
         allocated. Reusing buffers saves the page faults of fresh memory, which cost
         more than the model itself when many columns are wanted.
+    threads : None (default): one call of ``psm_evaluate_batch`` on the calling
+        thread. An int: ``psm_evaluate_batch_parallel`` splits the rows into that many
+        contiguous parts, each on its own thread (0: one per available core; fewer
+        when a part would have under 4096 rows). The results, statuses and
+        ``first_error`` are the serial call's, bit for bit, for any number of threads.
 
     Returns
     -------
@@ -178,6 +184,10 @@ def evaluate(
     if output not in ("pandas", "numpy"):
         raise ValueError(f"output must be 'pandas' or 'numpy', not {output!r}")
     wanted = _resolve_columns(columns)
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0
+    ):
+        raise ValueError(f"threads must be None or an int >= 0 (0: one per core), not {threads!r}")
 
     # Every input, by its PsmBatchInput field name; zero rates stay NULL (C default 0).
     raw = {
@@ -243,13 +253,17 @@ def evaluate(
 
     first_error = ""
     if count > 0:
-        code = _capi.lib.psm_evaluate_batch(
+        args = (
             handle._handle,
             ctypes.byref(options),
             count,
             ctypes.byref(batch_in),
             ctypes.byref(batch_out),
         )
+        if threads is None:
+            code = _capi.lib.psm_evaluate_batch(*args)
+        else:
+            code = _capi.lib.psm_evaluate_batch_parallel(*args, int(threads))
         if code == _capi.PSM_ERR_ROWS_FAILED:
             first_error = last_error(code).message
         else:
