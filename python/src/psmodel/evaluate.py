@@ -232,11 +232,13 @@ def evaluate(
     for k, a in inputs.items():
         setattr(batch_in, k, pointer(a))
     batch_in.relaxed_limits = 1 if relaxed_limits else 0
+    names = wanted + (("limit_flags",) if limits else ()) + ("status",)
+    fresh = _fresh_columns([n for n in names if out is None or n not in out], count)
     results = {}
     batch_out = _capi.PsmBatchOutput()
-    for name in wanted + (("limit_flags",) if limits else ()) + ("status",):
+    for name in names:
         dtype = np.uint32 if name in _UINT32_COLUMNS else np.float64
-        results[name] = _output_array(name, dtype, shape, out)
+        results[name] = fresh[name] if name in fresh else _output_array(name, dtype, shape, out)
         setattr(
             batch_out,
             name,
@@ -278,11 +280,24 @@ def evaluate(
     return frame
 
 
+def _fresh_columns(names: Sequence[str], count: int) -> Dict[str, np.ndarray]:
+    """New flat result columns: those of one dtype are the rows of one 2-D array.
+
+    One large allocation instead of one per column: the kernel then maps the fresh
+    memory in huge pages (numpy asks for them on large arrays), so the first writes,
+    inside the C call, fault far fewer pages than many separate column arrays do. A
+    column keeps the whole block alive (``df[["fuel_flow_kg_s"]].copy()`` to keep one).
+    """
+    columns = {}
+    for dtype in (np.float64, np.uint32):
+        group = [n for n in names if (n in _UINT32_COLUMNS) == (dtype == np.uint32)]
+        if group:
+            columns.update(zip(group, np.empty((len(group), count), dtype=dtype)))
+    return columns
+
+
 def _output_array(name: str, dtype, shape: tuple, out) -> np.ndarray:
-    """A flat result column: the caller's array from `out` (checked), or a new one."""
-    count = math.prod(shape)
-    if out is None or name not in out:
-        return np.empty(count, dtype=dtype)
+    """A flat result column from the caller's `out` (checked)."""
     given = out[name]
     if not isinstance(given, np.ndarray) or given.dtype != dtype:
         raise TypeError(f"out[{name!r}] must be a numpy array of dtype {np.dtype(dtype).name}")
