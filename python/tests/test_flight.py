@@ -266,9 +266,7 @@ def test_lto_modes_long_intervals_and_the_mass_floor_equal_the_cli(cli, tmp_path
     ref, ref_summary = run_cli(
         cli, record, tmp_path, "--aircraft", "A320", "--initial-mass-kg", repr(mass), "--lto"
     )
-    points, summary = psmodel.flight(
-        pd.read_csv(record), "A320", mass, lto=True
-    )
+    points, summary = psmodel.flight(pd.read_csv(record), "A320", mass, lto=True)
     for name in NUMBERS:
         expected = ref[name].map(lambda s: float(s) if s else np.nan)
         assert (bits(points[name]) == bits(expected)).all(), name
@@ -369,3 +367,24 @@ def test_bad_flights_raise():
     assert "initial_mass_kg" in err.value.message
     with pytest.raises(TypeError, match="DataFrame"):
         psmodel.flight(df.to_numpy(), "A320", 69000.0)
+
+
+def test_a_record_with_more_flights_than_first_room_is_run_again_for_all():
+    # Four 5-minute cruise pieces two days apart (an interval no flight has): four
+    # flights in 124 rows, more than the room first given (1 + rows // 512), so the
+    # call is repeated with room for all; each flight starts at the initial mass.
+    piece = np.arange(31) * 10.0
+    times = np.concatenate([piece + k * 2 * 86400.0 for k in range(4)])
+    df = pd.DataFrame({"time_s": times, "flight_level": 350.0, "mach": 0.78})
+    points, summary = psmodel.flight(df, "A320", 65000.0)
+    flights = summary["flights"]
+    assert [f["flight"] for f in flights] == [1, 2, 3, 4]
+    assert [f["start_reason"] for f in flights] == ["record_start"] + ["long_interval"] * 3
+    assert (points.flight.to_numpy() == np.repeat([1, 2, 3, 4], 31)).all()
+    assert all(f["initial_mass_kg"] == 65000.0 for f in flights)
+    # Identical pieces burn the same fuel: 300 s at an A320's cruise fuel flow.
+    fuel = [f["trip_fuel_kg"] for f in flights]
+    assert fuel == pytest.approx([fuel[0]] * 4, rel=1e-9)
+    flow = points.fuel_flow_kg_s[points.flight == 1].mean()
+    assert fuel[0] == pytest.approx(300.0 * flow, rel=0.02)
+    assert summary["trip_fuel_kg"] == pytest.approx(sum(fuel), rel=1e-12)
