@@ -4,6 +4,7 @@ compiler sees them, and the loaded library's version is the header's."""
 from __future__ import annotations
 
 import ctypes
+import importlib
 import re
 import shutil
 import subprocess
@@ -67,3 +68,30 @@ def test_each_struct_has_every_header_field(repo):
         ).group(1)
         names = re.findall(r"(\w+)(?:\[\d+\])?;", body)
         assert names == [f for f, _ in struct._fields_], struct.__name__
+
+
+def test_the_code_names_are_the_header_enums(repo):
+    # Each name tuple of psmodel.flight is indexed by the C code: position k is the
+    # header's enumerator with value k ("" for NONE).
+    flight = importlib.import_module("psmodel.flight")  # the module, not the function
+
+    header = (repo / "include" / "psmodel.h").read_text()
+
+    def codes(prefix):
+        found = re.findall(r"\b%s_([A-Z0-9_]+) = (\d+)," % prefix, header)
+        assert found, prefix
+        return {name.lower(): int(value) for name, value in found}
+
+    for names, prefix, strip in (
+        (flight.PHASES, "PSM_PHASE", ""),
+        (flight.BAD_DATA, "PSM_BAD_DATA", ""),
+        (flight.LTO_MODES, "PSM_LTO_MODE_KIND", ""),
+        (flight.GROUND_REASONS, "PSM_GROUND_REASON", "ground_"),
+        (flight.BAD_DATA_CONTEXTS, "PSM_BAD_DATA_CONTEXT", ""),
+        (flight.FLIGHT_STARTS, "PSM_FLIGHT_START", ""),
+    ):
+        table = codes(prefix)
+        if prefix == "PSM_BAD_DATA":  # not the PSM_BAD_DATA_CONTEXT_ enumerators
+            table = {k: v for k, v in table.items() if not k.startswith("context_")}
+        expected = {(name.removeprefix(strip) or "none"): k for k, name in enumerate(names)}
+        assert expected == table, prefix
