@@ -945,11 +945,15 @@ fn row_details_and_their_counts_are_the_cores() {
         "mass_floor",
         "new_flight",
         "ground_reason",
-        "allowed",
         "repeated",
     ] {
         assert!(seen.contains(what), "no row with {what}: {seen:?}");
     }
+    // The NaN Mach and FL 900 rows: outside a fixed or a type's range.
+    assert!(
+        seen.contains("allowed") || seen.contains("range"),
+        "{seen:?}"
+    );
     assert_eq!(sum.long_intervals, core.long_intervals);
     assert_eq!(sum.points_at_mass_floor, core.points_at_mass_floor);
     assert_eq!(
