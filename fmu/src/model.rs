@@ -5,8 +5,10 @@
 
 use crate::mode::Mode;
 use crate::variables::*;
-use psmodel::integration::integrate_mass;
+use psmodel::integration::integrate_to_end;
 use psmodel::limits::check_state;
+use psmodel::performance::evaluate_checked;
+use psmodel::point::{check_point, CheckedPoint};
 use psmodel::{
     evaluate, AirTemperature, Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions,
     PointResult,
@@ -34,8 +36,18 @@ pub struct ModelData {
     pub last_successful_time: f64,
     /// Set when a DoStep was discarded: the FMU asks the master to stop.
     pub terminated: bool,
-    /// The outputs are f(inputs, mass, parameters) for the current values.
+    /// The outputs are f(inputs, mass, parameters) for the current values (written
+    /// into `real`/`integer`/`boolean`, or pending: `outputs_pending`).
     pub outputs_current: bool,
+    /// The outputs of the last fmi2DoStep (at `last_end`) are not evaluated yet: they
+    /// are evaluated and written when something reads them
+    /// ([`Self::write_end_of_step`]), so a step that nobody reads costs the
+    /// integration alone. True only while `outputs_current`.
+    pub outputs_pending: bool,
+    /// The state the last step ended at, for the outputs and for the next step (not
+    /// part of the FMU state's byte form: without it the next step checks its state
+    /// again, with the same result).
+    pub last_end: Option<LastEnd>,
     /// The aircraft used: `aircraft_type` when it is not empty, else the `aircraft` item.
     pub aircraft: &'static Aircraft,
     /// The value of the `aircraft_type` String parameter (`None`: empty).
@@ -47,6 +59,14 @@ pub struct ModelData {
     /// First time derivatives of the Real inputs (fmi2SetRealInputDerivatives, order
     /// 1), valid for the next fmi2DoStep only.
     pub input_derivatives: [f64; N_VARIABLES],
+}
+
+/// The end of the last step: its checked state at the final mass, and the fuel flow
+/// there once the outputs were evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LastEnd {
+    pub point: CheckedPoint,
+    pub fuel_flow_kg_s: Option<f64>,
 }
 
 /// The aircraft of an `aircraft` item value (valid values only: checked on Set).
@@ -68,6 +88,8 @@ impl ModelData {
             last_successful_time: 0.0,
             terminated: false,
             outputs_current: false,
+            outputs_pending: false,
+            last_end: None,
             aircraft: aircraft_of_item(1),
             aircraft_by_code: None,
             real: [0.0; N_VARIABLES],
@@ -99,7 +121,32 @@ impl ModelData {
         self.aircraft = self
             .aircraft_by_code
             .unwrap_or_else(|| aircraft_of_item(self.integer[VR_AIRCRAFT as usize]));
+        self.invalidate_outputs();
+    }
+
+    /// A value the outputs depend on changed: they are recomputed when next read.
+    #[inline]
+    pub fn invalidate_outputs(&mut self) {
         self.outputs_current = false;
+        self.outputs_pending = false;
+    }
+
+    /// Writes the outputs of the last step into the output variables if they are not
+    /// there yet (every reader of an output calls this first).
+    #[inline]
+    pub fn write_end_of_step(&mut self) {
+        if !self.outputs_pending {
+            return;
+        }
+        self.outputs_pending = false;
+        let options = self.options();
+        if let Some(end) = &mut self.last_end {
+            // integrate_checked's end point, bit for bit.
+            let point = evaluate_checked(self.aircraft, &end.point, &options);
+            end.fuel_flow_kg_s = Some(point.fuel_flow_kg_s);
+            let state = *end.point.state();
+            self.write_outputs(&state, &point);
+        }
     }
 
     pub fn options(&self) -> ModelOptions {
@@ -138,6 +185,7 @@ impl ModelData {
     /// Recomputes the outputs for the current values (mass: `initial_mass` before
     /// initialisation ends, the integrated mass afterwards).
     pub fn refresh_outputs(&mut self) -> Result<(), ModelError> {
+        self.write_end_of_step();
         if self.outputs_current {
             return Ok(());
         }
@@ -166,12 +214,15 @@ impl ModelData {
     /// Integrates the mass over `[t, t + h]` with the inputs varying linearly from
     /// their current values at the rates of fmi2SetRealInputDerivatives (held when none
     /// were set; the rates are used up) and sets the outputs at `t + h` for the inputs
-    /// extrapolated to `t + h`, as the trajectory module interpolates between points.
-    /// On an error nothing but `model_status` changes.
+    /// extrapolated to `t + h`, as the trajectory module interpolates between points
+    /// (evaluated and written into the output variables when read: `outputs_pending`). On an error
+    /// nothing but `model_status` changes.
     pub fn step(&mut self, h: f64) -> Result<(), ModelError> {
         let mass = self.real[VR_MASS as usize];
         let start = self.flight_state(&self.real, mass);
-        let end = if self.input_derivatives.iter().all(|&dx| dx == 0.0) {
+        // Only inputs have derivatives (fmi2SetRealInputDerivatives checks).
+        let inputs = *INPUTS.start() as usize..=*INPUTS.end() as usize;
+        let end = if self.input_derivatives[inputs].iter().all(|&dx| dx == 0.0) {
             start
         } else {
             let mut end_real = self.real;
@@ -182,22 +233,75 @@ impl ModelData {
             self.flight_state(&end_real, mass)
         };
         let n = substeps(h, self.real[VR_MAX_SUBSTEP as usize]);
-        match integrate_mass(self.aircraft, &start, &end, h, mass, &self.options(), n) {
-            Ok(step) => {
-                let end_state = FlightState {
-                    mass_kg: step.final_mass_kg,
-                    ..end
-                };
-                self.write_outputs(&end_state, &step.end_point);
-                self.real[VR_FUEL_BURNED as usize] += step.fuel_burned_kg;
+        match self.integrate(&start, &end, h, mass, n) {
+            Ok(fuel_burned_kg) => {
+                self.real[VR_FUEL_BURNED as usize] += fuel_burned_kg;
                 self.outputs_current = true;
                 Ok(())
             }
             Err(e) => {
+                // The outputs stay those of the last step.
+                self.write_end_of_step();
                 self.integer[VR_MODEL_STATUS as usize] = error_code(&e);
                 Err(e)
             }
         }
+    }
+
+    /// `integrate_mass` from `start` to `end` (at mass `mass_kg`) without the end
+    /// point (`integrate_to_end`); sets the mass and the end of the step (`last_end`,
+    /// its outputs pending) and returns the fuel burned. When the inputs are those the
+    /// last step ended with, that step's checked state and, if its outputs were
+    /// evaluated, its end fuel flow (this step's first RK4 stage) are used instead of
+    /// being computed again: the same numbers, since the check resolves nothing that
+    /// depends on the mass and the parameters are fixed after initialisation.
+    #[inline]
+    fn integrate(
+        &mut self,
+        start: &FlightState,
+        end: &FlightState,
+        h: f64,
+        mass_kg: f64,
+        substeps: u32,
+    ) -> Result<f64, ModelError> {
+        let options = self.options();
+        options.validate()?;
+        let (checked_start, checked_end);
+        let (first, first_flow) = match &self.last_end {
+            Some(last) if same_inputs(last.point.state(), start) => (
+                &last.point,
+                last.fuel_flow_kg_s
+                    .filter(|_| last.point.state().mass_kg == mass_kg),
+            ),
+            _ => {
+                checked_start = check_point(self.aircraft, start, &options)?;
+                (&checked_start, None)
+            }
+        };
+        let last = if end == start {
+            first
+        } else {
+            checked_end = check_point(self.aircraft, end, &options)?;
+            &checked_end
+        };
+        let point = integrate_to_end(
+            self.aircraft,
+            first,
+            last,
+            h,
+            mass_kg,
+            first_flow,
+            &options,
+            substeps,
+        )?;
+        let final_mass_kg = point.state().mass_kg;
+        self.real[VR_MASS as usize] = final_mass_kg;
+        self.outputs_pending = true;
+        self.last_end = Some(LastEnd {
+            point,
+            fuel_flow_kg_s: None,
+        });
+        Ok(mass_kg - final_mass_kg)
     }
 
     /// Writes a point's results into the output variables.
@@ -219,6 +323,32 @@ impl ModelData {
         self.integer[VR_ENVELOPE_STATUS as usize] = limits.bits() as i32;
         self.integer[VR_MODEL_STATUS as usize] = point.flags.bits() as i32;
     }
+}
+
+/// Whether two flight states have the same inputs to the bit, mass aside (`==` would
+/// take -0.0 for 0.0, and a reused state must be the one a new check would give).
+fn same_inputs(a: &FlightState, b: &FlightState) -> bool {
+    let bits = |s: &FlightState| {
+        let (kind, t) = match s.temperature {
+            AirTemperature::Isa => (0, 0),
+            AirTemperature::IsaDeviation(x) => (1, x.to_bits()),
+            AirTemperature::Kelvin(x) => (2, x.to_bits()),
+        };
+        (
+            [
+                s.mach,
+                s.flight_level,
+                s.rate_of_climb_m_s,
+                s.true_airspeed_rate_m_s2,
+                s.tailwind_m_s,
+                s.tailwind_rate_m_s2,
+            ]
+            .map(f64::to_bits),
+            (kind, t),
+            s.latitude_deg.map(f64::to_bits),
+        )
+    };
+    a.ground_track.is_none() && b.ground_track.is_none() && bits(a) == bits(b)
 }
 
 /// Number of RK4 sub-steps for a communication step of `step_s` (each ≤ `max_substep_s`).
@@ -270,6 +400,46 @@ mod tests {
         assert_eq!(substeps(3600.0, 60.0), 60);
         assert_eq!(substeps(1e-12, 60.0), 1);
         assert_eq!(substeps(1e300, 1e-3), MAX_SUBSTEPS);
+    }
+
+    #[test]
+    fn same_inputs_is_bitwise_and_ignores_the_mass() {
+        let a = FlightState::steady(60_000.0, 0.78, 350.0);
+        assert!(same_inputs(&a, &FlightState { mass_kg: 1.0, ..a }));
+        assert!(!same_inputs(
+            &a,
+            &FlightState {
+                mach: 0.7800000001,
+                ..a
+            }
+        ));
+        let zero = FlightState {
+            tailwind_m_s: 0.0,
+            ..a
+        };
+        let minus_zero = FlightState {
+            tailwind_m_s: -0.0,
+            ..a
+        };
+        assert!(zero == minus_zero && !same_inputs(&zero, &minus_zero));
+        let t = |x| FlightState {
+            temperature: x,
+            ..a
+        };
+        assert!(!same_inputs(
+            &t(AirTemperature::IsaDeviation(0.0)),
+            &t(AirTemperature::Kelvin(0.0))
+        ));
+        assert!(!same_inputs(
+            &FlightState {
+                latitude_deg: Some(0.0),
+                ..a
+            },
+            &FlightState {
+                latitude_deg: None,
+                ..a
+            }
+        ));
     }
 
     #[test]
