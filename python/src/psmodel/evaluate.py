@@ -89,6 +89,7 @@ def evaluate(
     constant_gravity: Optional[bool] = None,
     output: str = "pandas",
     out: Optional[Mapping[str, np.ndarray]] = None,
+    threads: Optional[int] = None,
 ) -> Union[pd.DataFrame, Dict[str, np.ndarray]]:
     """Evaluates the Poll-Schumann point model (Sections 2-7) at many points at once.
 
@@ -136,6 +137,11 @@ def evaluate(
         ``flight_idle``, ``model_flags``, ``iterations``). Columns not in ``out`` are
         allocated. Reusing buffers saves the page faults of fresh memory, which cost
         more than the model itself when many columns are wanted.
+    threads : None (default): one call of ``psm_evaluate_batch`` on the calling
+        thread. An int: ``psm_evaluate_batch_parallel`` splits the rows into that many
+        contiguous parts, each on its own thread (0: one per available core; fewer
+        when a part would have under 4096 rows). The results, statuses and
+        ``first_error`` are the serial call's, bit for bit, for any number of threads.
 
     Returns
     -------
@@ -178,6 +184,10 @@ def evaluate(
     if output not in ("pandas", "numpy"):
         raise ValueError(f"output must be 'pandas' or 'numpy', not {output!r}")
     wanted = _resolve_columns(columns)
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0
+    ):
+        raise ValueError(f"threads must be None or an int >= 0 (0: one per core), not {threads!r}")
 
     # Every input, by its PsmBatchInput field name; zero rates stay NULL (C default 0).
     raw = {
@@ -222,11 +232,13 @@ def evaluate(
     for k, a in inputs.items():
         setattr(batch_in, k, pointer(a))
     batch_in.relaxed_limits = 1 if relaxed_limits else 0
+    names = wanted + (("limit_flags",) if limits else ()) + ("status",)
+    fresh = _fresh_columns([n for n in names if out is None or n not in out], count)
     results = {}
     batch_out = _capi.PsmBatchOutput()
-    for name in wanted + (("limit_flags",) if limits else ()) + ("status",):
+    for name in names:
         dtype = np.uint32 if name in _UINT32_COLUMNS else np.float64
-        results[name] = _output_array(name, dtype, shape, out)
+        results[name] = fresh[name] if name in fresh else _output_array(name, dtype, shape, out)
         setattr(
             batch_out,
             name,
@@ -243,13 +255,17 @@ def evaluate(
 
     first_error = ""
     if count > 0:
-        code = _capi.lib.psm_evaluate_batch(
+        args = (
             handle._handle,
             ctypes.byref(options),
             count,
             ctypes.byref(batch_in),
             ctypes.byref(batch_out),
         )
+        if threads is None:
+            code = _capi.lib.psm_evaluate_batch(*args)
+        else:
+            code = _capi.lib.psm_evaluate_batch_parallel(*args, int(threads))
         if code == _capi.PSM_ERR_ROWS_FAILED:
             first_error = last_error(code).message
         else:
@@ -264,11 +280,24 @@ def evaluate(
     return frame
 
 
+def _fresh_columns(names: Sequence[str], count: int) -> Dict[str, np.ndarray]:
+    """New flat result columns: those of one dtype are the rows of one 2-D array.
+
+    One large allocation instead of one per column: the kernel then maps the fresh
+    memory in huge pages (numpy asks for them on large arrays), so the first writes,
+    inside the C call, fault far fewer pages than many separate column arrays do. A
+    column keeps the whole block alive (``df[["fuel_flow_kg_s"]].copy()`` to keep one).
+    """
+    columns = {}
+    for dtype in (np.float64, np.uint32):
+        group = [n for n in names if (n in _UINT32_COLUMNS) == (dtype == np.uint32)]
+        if group:
+            columns.update(zip(group, np.empty((len(group), count), dtype=dtype)))
+    return columns
+
+
 def _output_array(name: str, dtype, shape: tuple, out) -> np.ndarray:
-    """A flat result column: the caller's array from `out` (checked), or a new one."""
-    count = math.prod(shape)
-    if out is None or name not in out:
-        return np.empty(count, dtype=dtype)
+    """A flat result column from the caller's `out` (checked)."""
     given = out[name]
     if not isinstance(given, np.ndarray) or given.dtype != dtype:
         raise TypeError(f"out[{name!r}] must be a numpy array of dtype {np.dtype(dtype).name}")
