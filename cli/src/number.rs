@@ -160,7 +160,8 @@ pub fn parse_plain_decimal(text: &str) -> Option<f64> {
     let mut point = None;
     for (i, &b) in body.iter().enumerate() {
         match b {
-            b'0'..=b'9' => digits = digits * 10 + u64::from(b - b'0'),
+            // 20 digits can wrap; such a text is refused below (at most 19).
+            b'0'..=b'9' => digits = digits.wrapping_mul(10).wrapping_add(u64::from(b - b'0')),
             b'.' if point.is_none() => point = Some(i),
             _ => return None,
         }
