@@ -7,6 +7,9 @@
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
 use super::number::parse_plain_decimal;
 
+// The path is spelled out so that the fuzz target that compiles this file in (by a
+// `#[path]`, which makes it a directory's module file) finds it too.
+#[path = "batch/fast.rs"]
 mod fast;
 use psmodel::csv_rows::{cell_number, CsvRows, RowError, RowSpan};
 use psmodel::{evaluate, AirTemperature, AircraftDatabase, FlightState, ModelOptions, PointResult};

@@ -14,11 +14,17 @@ mod batch;
 #[allow(dead_code)]
 #[path = "../../cli/src/common.rs"]
 mod common;
+#[allow(dead_code)]
+#[path = "../../cli/src/number.rs"]
+mod number;
 
 fuzz_target!(|data: &[u8]| {
     let db = AircraftDatabase::embedded();
     let mut out = Vec::new();
-    let Ok((rows, ok)) = batch::process(db, &ModelOptions::default(), data, &mut out) else {
+    // One or two threads (the same bytes either way, tested in cli/).
+    let threads = 1 + usize::from(data.first().is_some_and(|b| b & 1 == 1));
+    let Ok((rows, ok)) = batch::process(db, &ModelOptions::default(), threads, data, &mut out)
+    else {
         return;
     };
     assert!(ok <= rows);

@@ -15,6 +15,9 @@ mod common;
 #[path = "../../cli/src/flight.rs"]
 mod flight;
 #[allow(dead_code)]
+#[path = "../../cli/src/number.rs"]
+mod number;
+#[allow(dead_code)]
 #[path = "../../cli/src/plot.rs"]
 mod plot;
 

@@ -113,9 +113,15 @@ fuzz_target!(|data: &[u8]| {
     // each has trip = initial − final and its phases add up to it; the record's trip
     // fuel is their sum.
     for f in &summary.flights {
-        assert!(close(f.trip_fuel_kg, f.initial_mass_kg - f.final_mass_kg), "{f:?}");
+        assert!(
+            close(f.trip_fuel_kg, f.initial_mass_kg - f.final_mass_kg),
+            "{f:?}"
+        );
         let phases: f64 = f.phases.values().map(|p| p.fuel_kg).sum();
-        assert!((phases - f.trip_fuel_kg).abs() <= 1e-6 * initial_mass_kg, "{f:?}");
+        assert!(
+            (phases - f.trip_fuel_kg).abs() <= 1e-6 * initial_mass_kg,
+            "{f:?}"
+        );
     }
     let trips: f64 = summary.flights.iter().map(|f| f.trip_fuel_kg).sum();
     assert!(close(summary.trip_fuel_kg, trips));
