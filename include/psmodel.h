@@ -83,7 +83,9 @@ enum PsmStatus
      */
     PSM_ERR_IO = 6,
     /**
-     * An iterative solution was not found.
+     * Reserved: returned by no call (the model's iteration cannot fail; a point whose
+     * mass-loss iteration stops short of its tolerance is flagged
+     * `PSM_MODEL_FLAG_MASS_LOSS_NOT_CONVERGED`). Kept so that no code moves.
      */
     PSM_ERR_NO_SOLUTION = 7,
     /**

@@ -44,8 +44,10 @@ pub enum ModelError {
     },
     /// A file could not be read.
     Io { path: String, message: String },
-    /// An iterative solution did not converge (reported, never hidden).
-    NoSolution { what: &'static str },
+    // No variant for a failed iteration: the model's one iteration (the mass-loss term
+    // of Eq. 13) cannot fail; if it stops short of its tolerance the point is flagged
+    // `MASS_LOSS_NOT_CONVERGED`. The C code 7 and the FMU's model_status -2 stay
+    // reserved for it.
 }
 
 /// A number as an error message shows it: the shortest text that reads back as the same
@@ -155,7 +157,6 @@ impl fmt::Display for ModelError {
                 None => write!(f, "aircraft CSV text: {reason}"),
             },
             ModelError::Io { path, message } => write!(f, "{path}: {message}"),
-            ModelError::NoSolution { what } => write!(f, "no solution found for {what}"),
         }
     }
 }

@@ -32,7 +32,9 @@ pub enum PsmStatus {
     PsmErrBadData = 5,
     /// A file could not be read.
     PsmErrIo = 6,
-    /// An iterative solution was not found.
+    /// Reserved: returned by no call (the model's iteration cannot fail; a point whose
+    /// mass-loss iteration stops short of its tolerance is flagged
+    /// `PSM_MODEL_FLAG_MASS_LOSS_NOT_CONVERGED`). Kept so that no code moves.
     PsmErrNoSolution = 7,
     /// Batch call: the arguments were valid but at least one row failed; the per-row
     /// status array says which, and the message describes the first failed row.
@@ -123,7 +125,6 @@ pub fn status_of(error: &ModelError) -> PsmStatus {
         ModelError::UnknownAircraft { .. } => PsmStatus::PsmErrUnknownAircraft,
         ModelError::Database { .. } | ModelError::DatabaseFile { .. } => PsmStatus::PsmErrBadData,
         ModelError::Io { .. } => PsmStatus::PsmErrIo,
-        ModelError::NoSolution { .. } => PsmStatus::PsmErrNoSolution,
     }
 }
 

@@ -137,7 +137,7 @@ pub fn index_html() -> String {
         "</table>\n<p>Negative: the point could not be evaluated (the other outputs keep their \
          last values and fmi2GetReal of them returns fmi2Discard): {MODEL_STATUS_INVALID_INPUT} \
          invalid input (the log names the field, the value and the allowed range), \
-         {MODEL_STATUS_NO_SOLUTION} no solution, {MODEL_STATUS_OTHER_ERROR} other error.</p>\n"
+         {MODEL_STATUS_NO_SOLUTION} reserved (a failed iteration: never set), {MODEL_STATUS_OTHER_ERROR} other error.</p>\n"
     );
     o.push_str(
         "<h2><code>envelope_status</code></h2>\n<p>Bit-set of the operating limits of \

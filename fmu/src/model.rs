@@ -20,7 +20,8 @@ pub const MAX_SUBSTEPS: u32 = 100_000;
 
 /// `model_status` when the point could not be evaluated because an input is invalid.
 pub const MODEL_STATUS_INVALID_INPUT: i32 = -1;
-/// `model_status` when an iterative solution failed.
+/// `model_status` reserved for a failed iteration: never set (the model's iteration
+/// cannot fail; a non-converged mass-loss iteration is a flag in `model_flags`).
 pub const MODEL_STATUS_NO_SOLUTION: i32 = -2;
 /// `model_status` for any other evaluation failure.
 pub const MODEL_STATUS_OTHER_ERROR: i32 = -3;
@@ -369,7 +370,6 @@ pub fn error_code(error: &ModelError) -> i32 {
         ModelError::InvalidInput { .. } | ModelError::MassOutOfRange { .. } => {
             MODEL_STATUS_INVALID_INPUT
         }
-        ModelError::NoSolution { .. } => MODEL_STATUS_NO_SOLUTION,
         _ => MODEL_STATUS_OTHER_ERROR,
     }
 }
@@ -482,7 +482,11 @@ mod tests {
             allowed: "> 0",
         };
         assert_eq!(error_code(&e), -1);
-        assert_eq!(error_code(&ModelError::NoSolution { what: "x" }), -2);
+        let io = ModelError::Io {
+            path: "x".into(),
+            message: "y".into(),
+        };
+        assert_eq!(error_code(&io), MODEL_STATUS_OTHER_ERROR);
         assert!(model_status_bits() > 0 && envelope_status_bits() > 0);
     }
 }

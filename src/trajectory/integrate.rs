@@ -868,7 +868,6 @@ impl<'a, T> Integrator<'a, T> {
                 value,
                 allowed,
             } => Detail::allowed(field, value, allowed),
-            ModelError::NoSolution { what } => Detail::allowed(what, f64::NAN, "a solution"),
             _ => Detail::allowed("model", f64::NAN, "a valid state"),
         };
         let bad = BadPoint {
