@@ -11,16 +11,7 @@ import pandas as pd
 from . import _capi
 from ._arrays import model_options, pointer
 from .errors import check
-from .flight import (
-    _ALTITUDE,
-    _SPEED,
-    _TEMPERATURE,
-    _TIME,
-    _VERTICAL,
-    _first,
-    _float_column,
-    time_seconds,
-)
+from .flight import _first, _float_column, trajectory_columns
 
 #: Names of the PsmFleetStatus values (index = code), as in `psmodel fleet`'s `status`.
 STATUSES = ("computed", "not_modelled", "unknown_type", "failed")
@@ -50,56 +41,6 @@ _NUMBERS = (
     "so2_kg",
 )
 _COUNTS = ("points", "points_computed", "points_bridged", "points_ground")
-
-
-def _trajectory(df: pd.DataFrame) -> dict:
-    """The PsmFlightInput columns of `df`, by the column names of `psmodel.flight`
-    (plus ``latitude`` and ``onground``/``on_ground``, as traffic names them)."""
-    columns = {}
-    time_name, altitude_name, speed_name = (
-        _first(df, _TIME),
-        _first(df, _ALTITUDE),
-        _first(df, _SPEED),
-    )
-    for what, name, group in (
-        ("time", time_name, _TIME),
-        ("altitude", altitude_name, _ALTITUDE),
-        ("speed", speed_name, _SPEED),
-    ):
-        if name is None:
-            raise ValueError(
-                f"no {what} column: expected one of {list(group)} (found: {list(df.columns)})"
-            )
-    columns["time_s"] = np.ascontiguousarray(time_seconds(df[time_name]))
-    columns["flight_level"] = np.ascontiguousarray(
-        _ALTITUDE[altitude_name](_float_column(df, altitude_name))
-    )
-    field, factor = _SPEED[speed_name]
-    speed = _float_column(df, speed_name)
-    columns[field] = speed * factor if factor is not None else speed
-    if speed_name == "groundspeed_kt" and "track_deg" not in df.columns:
-        raise ValueError("groundspeed_kt needs a track_deg column")
-    for group in (_TEMPERATURE, _VERTICAL):
-        name = _first(df, group)
-        if name:
-            columns[name] = _float_column(df, name)
-    if ("wind_speed_m_s" in df.columns) != ("wind_direction_deg" in df.columns):
-        raise ValueError("wind_speed_m_s and wind_direction_deg must be given together")
-    if "wind_speed_m_s" in df.columns:
-        columns["wind_speed_m_s"] = _float_column(df, "wind_speed_m_s")
-        columns["wind_from_deg"] = _float_column(df, "wind_direction_deg")
-    latitude = _first(df, ("latitude_deg", "latitude"))
-    if latitude:
-        columns["latitude_deg"] = _float_column(df, latitude)
-    for name in ("heading_deg", "track_deg"):
-        if name in df.columns:
-            columns[name] = _float_column(df, name)
-    ground = _first(df, ("on_ground", "onground"))
-    if ground:
-        # (1 and 0 are equal to True and False as keys.)
-        flags = df[ground].map({True: 1, False: 0, "True": 1, "False": 0, "true": 1, "false": 0})
-        columns["on_ground"] = np.ascontiguousarray(flags.fillna(2).to_numpy(dtype=np.uint8))
-    return columns
 
 
 def _key_columns(df: pd.DataFrame, flight_id) -> list:
@@ -212,7 +153,7 @@ def fleet(
     encoded = [str(u).encode() for u in uniques]
     designators = (ctypes.c_char_p * max(len(encoded), 1))(*encoded)
 
-    columns = _trajectory(df)
+    columns = trajectory_columns(df)
     columns["flight_id"] = np.ascontiguousarray(ids)
     columns["type_index"] = type_index
     longitude = _first(df, ("longitude_deg", "longitude"))

@@ -203,6 +203,60 @@ def _float_column(df: pd.DataFrame, name: str) -> np.ndarray:
     return np.ascontiguousarray(numeric_array(name, series), dtype=np.float64)
 
 
+def trajectory_columns(df: pd.DataFrame) -> dict:
+    """The PsmFlightInput columns of `df` (its ADS-B names read as `_with_aliases`
+    reads them), by the column names of ``psmodel flight``: the time, altitude and
+    speed groups (first present wins), temperature, vertical rate, one wind pair,
+    latitude, heading, track and the on-ground flag. Shared by `flight` and `fleet`."""
+    df = _with_aliases(df)
+    columns = {}
+    time_name = _first(df, _TIME)
+    altitude_name = _first(df, _ALTITUDE)
+    speed_name = _first(df, _SPEED)
+    for what, name, group in (
+        ("time", time_name, _TIME),
+        ("altitude", altitude_name, _ALTITUDE),
+        ("speed", speed_name, _SPEED),
+    ):
+        if name is None:
+            raise ValueError(
+                f"no {what} column: expected one of {list(group)} (found: {list(df.columns)})"
+            )
+    columns["time_s"] = np.ascontiguousarray(time_seconds(df[time_name]))
+    columns["flight_level"] = np.ascontiguousarray(
+        _ALTITUDE[altitude_name](_float_column(df, altitude_name))
+    )
+    field, factor = _SPEED[speed_name]
+    speed = _float_column(df, speed_name)
+    columns[field] = speed * factor if factor is not None else speed
+    if speed_name == "groundspeed_kt" and "track_deg" not in df.columns:
+        raise ValueError(
+            "groundspeed_kt needs a track_deg column (ground track, deg from true North)"
+        )
+    temperature = _first(df, _TEMPERATURE)
+    if temperature:
+        columns[temperature] = _float_column(df, temperature)
+    vertical = _first(df, _VERTICAL)
+    if vertical:
+        columns[vertical] = _float_column(df, vertical)
+    # One wind pair: speed and direction wins over the components (as the CLI).
+    for a, b, fields in (
+        ("wind_speed_m_s", "wind_direction_deg", ("wind_speed_m_s", "wind_from_deg")),
+        ("wind_u_m_s", "wind_v_m_s", ("wind_u_m_s", "wind_v_m_s")),
+    ):
+        if (a in df.columns) != (b in df.columns):
+            raise ValueError(f"{a} and {b} must be given together")
+        if a in df.columns and "wind_speed_m_s" not in columns:
+            columns[fields[0]] = _float_column(df, a)
+            columns[fields[1]] = _float_column(df, b)
+    for name in ("latitude_deg", "heading_deg", "track_deg"):
+        if name in df.columns:
+            columns[name] = _float_column(df, name)
+    if "on_ground" in df.columns:
+        columns["on_ground"] = on_ground_flags(df["on_ground"])
+    return columns
+
+
 def flight(
     df: pd.DataFrame,
     aircraft: Union[str, Aircraft],
@@ -284,53 +338,7 @@ def flight(
         raise TypeError(f"df must be a pandas DataFrame, not {type(df).__name__}")
     handle = get(aircraft)
     count = len(df)
-    df = _with_aliases(df)
-    columns = {}
-
-    time_name = _first(df, _TIME)
-    altitude_name = _first(df, _ALTITUDE)
-    speed_name = _first(df, _SPEED)
-    for what, name, group in (
-        ("time", time_name, _TIME),
-        ("altitude", altitude_name, _ALTITUDE),
-        ("speed", speed_name, _SPEED),
-    ):
-        if name is None:
-            raise ValueError(
-                f"no {what} column: expected one of {list(group)} (found: {list(df.columns)})"
-            )
-    columns["time_s"] = np.ascontiguousarray(time_seconds(df[time_name]))
-    columns["flight_level"] = np.ascontiguousarray(
-        _ALTITUDE[altitude_name](_float_column(df, altitude_name))
-    )
-    field, factor = _SPEED[speed_name]
-    speed = _float_column(df, speed_name)
-    columns[field] = speed * factor if factor is not None else speed
-    if speed_name == "groundspeed_kt" and "track_deg" not in df.columns:
-        raise ValueError(
-            "groundspeed_kt needs a track_deg column (ground track, deg from true North)"
-        )
-    temperature = _first(df, _TEMPERATURE)
-    if temperature:
-        columns[temperature] = _float_column(df, temperature)
-    vertical = _first(df, _VERTICAL)
-    if vertical:
-        columns[vertical] = _float_column(df, vertical)
-    # One wind pair: speed and direction wins over the components (as the CLI).
-    for a, b, fields in (
-        ("wind_speed_m_s", "wind_direction_deg", ("wind_speed_m_s", "wind_from_deg")),
-        ("wind_u_m_s", "wind_v_m_s", ("wind_u_m_s", "wind_v_m_s")),
-    ):
-        if (a in df.columns) != (b in df.columns):
-            raise ValueError(f"{a} and {b} must be given together")
-        if a in df.columns and "wind_speed_m_s" not in columns:
-            columns[fields[0]] = _float_column(df, a)
-            columns[fields[1]] = _float_column(df, b)
-    for name in ("latitude_deg", "heading_deg", "track_deg"):
-        if name in df.columns:
-            columns[name] = _float_column(df, name)
-    if "on_ground" in df.columns:
-        columns["on_ground"] = on_ground_flags(df["on_ground"])
+    columns = trajectory_columns(df)
 
     flight_in = _capi.PsmFlightInput()
     for name, array in columns.items():
