@@ -10,7 +10,7 @@ use super::number::parse_plain_decimal;
 // The path is spelled out so that the fuzz target that compiles this file in (by a
 // `#[path]`, which makes it a directory's module file) finds it too.
 #[path = "batch/fast.rs"]
-mod fast;
+pub(crate) mod fast;
 use psmodel::csv_rows::{cell_number, CsvRows, RowError, RowSpan};
 use psmodel::{evaluate, AirTemperature, AircraftDatabase, FlightState, ModelOptions, PointResult};
 use std::io::{BufRead, Read, Write};

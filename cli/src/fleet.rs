@@ -13,12 +13,12 @@ use super::table_output::{Kind, TableSink};
 use psmodel::error::MessageValue;
 use psmodel::fleet::assemble::{DEFAULT_MAX_ROWS_BEHIND, DEFAULT_SILENCE_S};
 use psmodel::fleet::{
-    run_flight, EmissionIndices, FleetData, FleetOptions, FlightAssembler, FlightInput,
-    FlightResult, MassEstimateRule, MassRule, MassTable, TypeTable,
+    run_flight, AssembledFlight, EmissionIndices, FleetData, FleetOptions, FlightAssembler,
+    FlightInput, FlightResult, MassEstimateRule, MassRule, MassTable, TypeTable,
 };
 use psmodel::trajectory::{ColumnMap, Sample, TrajectoryOptions};
 use serde::Serialize;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -165,36 +165,15 @@ struct IdColumns {
     longitude: Option<usize>,
 }
 
-/// One row kept for its flight: the sample, its longitude and the interned identifiers.
-struct Row {
-    sample: Sample,
-    longitude_deg: f64,
-    typecode: u32,
-    mass_kg: f64,
-    /// Interned (flight_id, icao24, callsign).
-    ids: [u32; 3],
-}
-
-/// Strings seen, each stored once (designators and identifiers repeat on every row).
+/// The rows of a flight as they are read, in the form the flight runs from (handed
+/// over without a copy), with the first non-empty identifiers and mass seen.
 #[derive(Default)]
-struct Interner {
-    index: HashMap<String, u32>,
-    strings: Vec<String>,
-}
-
-impl Interner {
-    fn id(&mut self, s: &str) -> u32 {
-        if let Some(&i) = self.index.get(s) {
-            return i;
-        }
-        let i = self.strings.len() as u32;
-        self.strings.push(s.to_string());
-        self.index.insert(s.to_string(), i);
-        i
-    }
-    fn get(&self, i: u32) -> &str {
-        &self.strings[i as usize]
-    }
+struct Gathered {
+    samples: Vec<Sample>,
+    longitude_deg: Vec<f64>,
+    mass_kg: Option<f64>,
+    /// The first non-empty flight_id, icao24, callsign and type designator.
+    ids: [String; 4],
 }
 
 /// A flight ready to run, with what the flights table repeats of its input.
@@ -618,20 +597,19 @@ pub fn run(args: &Args) -> Result<(), String> {
 }
 
 /// Reads every file, assembles the flights and sends each finished one to the workers.
+/// Per row: one hash look-up of the flight's key, the sample parsed into its flight's
+/// vector, the identifiers copied only while the flight has none (no allocation once
+/// the vectors of the flights in progress have grown).
 fn read_all(args: &Args, jobs: &mpsc::SyncSender<Job>) -> Result<(), String> {
-    let mut assembler: FlightAssembler<Row> =
+    let mut assembler: FlightAssembler<Gathered> =
         FlightAssembler::new(args.silence_s, DEFAULT_MAX_ROWS_BEHIND);
-    let mut strings = Interner::default();
-    let none = strings.id("");
-    let default_type = strings.id(args.aircraft.as_deref().unwrap_or(""));
+    let default_type = args.aircraft.as_deref().unwrap_or("");
     let mut finished = Vec::new();
     let mut seq = 0u64;
     let mut key = String::new();
-    let mut send = |finished: &mut Vec<psmodel::fleet::AssembledFlight<Row>>,
-                    strings: &Interner|
-     -> Result<(), String> {
+    let mut send = |finished: &mut Vec<AssembledFlight<Gathered>>| -> Result<(), String> {
         for f in finished.drain(..) {
-            let job = job(seq, &f.key, f.rows, strings, default_type, none);
+            let job = job(seq, &f.key, f.rows, default_type);
             seq += 1;
             jobs.send(job)
                 .map_err(|_| "internal error: the workers stopped".to_string())?;
@@ -644,8 +622,8 @@ fn read_all(args: &Args, jobs: &mpsc::SyncSender<Job>) -> Result<(), String> {
         let map = ColumnMap::from_header(&refs).map_err(|e| format!("{}: {e}", path.display()))?;
         let ids = IdColumns::from_header(&header, args)
             .map_err(|e| format!("{}: {e}", path.display()))?;
+        let id_columns = [ids.flight_id, ids.icao24, ids.callsign, ids.typecode];
         loop {
-            let mut row = None;
             let more = table
                 .next_row(|cell| {
                     key.clear();
@@ -658,67 +636,55 @@ fn read_all(args: &Args, jobs: &mpsc::SyncSender<Job>) -> Result<(), String> {
                     let text = |c: Option<usize>| c.and_then(cell).map(str::trim).unwrap_or("");
                     let num = |c: Option<usize>| text(c).parse::<f64>().unwrap_or(f64::NAN);
                     let sample = map.parse_row(cell);
-                    let t = text(ids.typecode);
-                    row = Some(Row {
-                        sample,
-                        longitude_deg: num(ids.longitude),
-                        typecode: if t.is_empty() { none } else { strings.id(t) },
-                        mass_kg: num(ids.mass),
-                        ids: [
-                            strings.id(text(ids.flight_id)),
-                            strings.id(text(ids.icao24)),
-                            strings.id(text(ids.callsign)),
-                        ],
-                    });
+                    let add = |g: &mut Gathered| {
+                        g.samples.push(sample);
+                        g.longitude_deg.push(num(ids.longitude));
+                        if g.mass_kg.is_none() && ids.mass.is_some() {
+                            g.mass_kg = Some(num(ids.mass)).filter(|m| m.is_finite());
+                        }
+                        for (kept, &column) in g.ids.iter_mut().zip(&id_columns) {
+                            if kept.is_empty() {
+                                kept.push_str(text(column));
+                            }
+                        }
+                    };
+                    assembler.push(&key, sample.time_s, add, &mut finished);
                 })
                 .map_err(|e| format!("{}: {e}", path.display()))?;
             if !more {
                 break;
             }
-            if let Some(r) = row {
-                let t = r.sample.time_s;
-                assembler.push(&key, t, r, &mut finished);
-                send(&mut finished, &strings)?;
+            if !finished.is_empty() {
+                send(&mut finished)?;
             }
         }
     }
     finished.extend(assembler.finish());
-    send(&mut finished, &strings)
+    send(&mut finished)
 }
 
-/// A flight's rows as a job: the first type and mass given, the first identifiers given;
-/// without a flight_id column the flight's id is its key (`icao24-callsign`).
-fn job(
-    seq: u64,
-    key: &str,
-    rows: Vec<Row>,
-    strings: &Interner,
-    default_type: u32,
-    none: u32,
-) -> Job {
-    let first = |f: &dyn Fn(&Row) -> u32| rows.iter().map(f).find(|&i| i != none).unwrap_or(none);
-    let typecode = first(&|r| r.typecode);
-    let designator = if typecode == none {
-        default_type
-    } else {
-        typecode
-    };
-    let mass_kg = rows.iter().map(|r| r.mass_kg).find(|m| m.is_finite());
-    let id = |k: usize| strings.get(first(&|r| r.ids[k])).to_string();
-    let flight_id = match id(0) {
+/// A flight's rows as a job; without a flight_id column the flight's id is its key
+/// (`icao24-callsign`), without a type the `--aircraft` one.
+fn job(seq: u64, key: &str, rows: Gathered, default_type: &str) -> Job {
+    let [flight_id, icao24, callsign, designator] = rows.ids;
+    let flight_id = match flight_id {
         given if !given.is_empty() => given,
         _ => key.replace('\u{1f}', "-"),
     };
     Job {
         seq,
         flight_id,
-        icao24: id(1),
-        callsign: id(2),
+        icao24,
+        callsign,
         input: FlightInput {
-            designator: strings.get(designator).to_string(),
-            mass_kg,
-            longitude_deg: rows.iter().map(|r| r.longitude_deg).collect(),
-            samples: rows.into_iter().map(|r| r.sample).collect(),
+            designator: if designator.is_empty() {
+                default_type.to_string()
+            } else {
+                designator
+            },
+            mass_kg: rows.mass_kg,
+            longitude_deg: rows.longitude_deg,
+            samples: rows.samples,
         },
     }
 }

@@ -4,8 +4,9 @@
 //! export would hold (numbers in Rust's shortest form, booleans as `true`/`false`,
 //! timestamps as Unix seconds).
 
+use crate::batch::fast::{plain_lines, read_block, separators};
 use std::fs::File;
-use std::io::{BufReader, Read};
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 /// A file's kind, from its name.
@@ -32,10 +33,7 @@ impl FileKind {
 
 /// Rows of one file.
 pub enum Table {
-    Csv {
-        reader: csv::Reader<Box<dyn Read + Send>>,
-        record: csv::ByteRecord,
-    },
+    Csv(Box<PlainCsv>),
     Parquet {
         rows: parquet::record::reader::RowIter<'static>,
         cells: Vec<String>,
@@ -45,6 +43,151 @@ pub enum Table {
     },
 }
 
+/// A CSV file (plain or gzip) read in blocks of plain lines (UTF-8, no quote, a carriage
+/// return only before a line feed, short lines: `batch::fast::plain_lines`) split at
+/// the commas in one pass, without the CSV reader and without a copy per row. From the
+/// first block that is not plain (or a header that is not) the `csv` crate's reader
+/// reads the rest of the file. Both give the same rows: the reader's dialect reads a
+/// plain line as its text split at the commas, skips blank lines and takes `\r\n` as
+/// a line end.
+pub struct PlainCsv {
+    input: Box<dyn BufRead + Send>,
+    /// The block being read, the byte ranges of its fields (row after row) and each
+    /// row's range of `fields`.
+    block: String,
+    fields: Vec<(usize, usize)>,
+    rows: Vec<(usize, usize)>,
+    /// The next row of `rows`.
+    next: usize,
+    /// The CSV reader, once it has taken over.
+    reader: Option<(csv::Reader<Box<dyn Read + Send>>, csv::ByteRecord)>,
+}
+
+/// The names of a plain header line (UTF-8, no quote, no byte-order mark, no carriage
+/// return but before the line feed, not blank), trimmed; `None` if it is not plain.
+fn plain_header(line: &[u8]) -> Option<Vec<String>> {
+    let line = line.strip_suffix(b"\n").unwrap_or(line);
+    let line = line.strip_suffix(b"\r").unwrap_or(line);
+    if line.is_empty() || line.starts_with(b"\xEF\xBB\xBF") || line.contains(&b'"') {
+        return None;
+    }
+    if line.contains(&b'\r') {
+        return None;
+    }
+    let text = std::str::from_utf8(line).ok()?;
+    Some(text.split(',').map(|h| h.trim().to_string()).collect())
+}
+
+impl PlainCsv {
+    /// Reads the header of `input` (the file's start).
+    fn open(mut input: Box<dyn BufRead + Send>) -> std::io::Result<(PlainCsv, Vec<String>)> {
+        let mut first = Vec::new();
+        input.read_until(b'\n', &mut first)?;
+        let mut table = PlainCsv {
+            input,
+            block: String::new(),
+            fields: Vec::new(),
+            rows: Vec::new(),
+            next: 0,
+            reader: None,
+        };
+        if let Some(header) = plain_header(&first) {
+            return Ok((table, header));
+        }
+        // The CSV reader from the file's start (it drops a byte-order mark there).
+        let input = std::mem::replace(&mut table.input, Box::new(std::io::empty()));
+        let source: Box<dyn Read + Send> = Box::new(std::io::Cursor::new(first).chain(input));
+        let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(source);
+        let header = reader
+            .byte_headers()
+            .map_err(std::io::Error::other)?
+            .iter()
+            .map(|h| String::from_utf8_lossy(h).trim().to_string())
+            .collect();
+        table.reader = Some((reader, csv::ByteRecord::new()));
+        Ok((table, header))
+    }
+
+    /// Reads the next row and calls `each` with a cell getter; `Ok(false)` at the end.
+    fn next_row<F>(&mut self, each: F) -> Result<bool, String>
+    where
+        F: for<'c> FnOnce(&dyn Fn(usize) -> Option<&'c str>),
+    {
+        loop {
+            if let Some((reader, record)) = &mut self.reader {
+                if !reader.read_byte_record(record).map_err(|e| e.to_string())? {
+                    return Ok(false);
+                }
+                let r: &csv::ByteRecord = record;
+                each(&|i| r.get(i).and_then(|b| std::str::from_utf8(b).ok()));
+                return Ok(true);
+            }
+            if let Some(&(a, b)) = self.rows.get(self.next) {
+                self.next += 1;
+                let (text, fields) = (self.block.as_str(), &self.fields[a..b]);
+                each(&|i| fields.get(i).map(|&(x, y)| &text[x..y]));
+                return Ok(true);
+            }
+            let mut bytes = std::mem::take(&mut self.block).into_bytes();
+            read_block(&mut self.input, &mut bytes).map_err(|e| e.to_string())?;
+            if bytes.is_empty() {
+                return Ok(false);
+            }
+            if plain_lines(&bytes).is_some() {
+                match String::from_utf8(bytes) {
+                    Ok(text) => {
+                        self.block = text;
+                        self.split_block();
+                        continue;
+                    }
+                    Err(e) => bytes = e.into_bytes(),
+                }
+            }
+            // The CSV reader from this block on, after a line feed so that the block is
+            // not at the reader's start (where a byte-order mark would be dropped).
+            let mut rest = Vec::with_capacity(bytes.len() + 1);
+            rest.push(b'\n');
+            rest.extend_from_slice(&bytes);
+            let input = std::mem::replace(&mut self.input, Box::new(std::io::empty()));
+            let source: Box<dyn Read + Send> = Box::new(std::io::Cursor::new(rest).chain(input));
+            let reader = csv::ReaderBuilder::new()
+                .flexible(true)
+                .has_headers(false)
+                .from_reader(source);
+            self.reader = Some((reader, csv::ByteRecord::new()));
+        }
+    }
+
+    /// Splits the plain block into rows of fields (blank lines skipped, a `\r` before
+    /// the line feed dropped), as the CSV reader does.
+    fn split_block(&mut self) {
+        let bytes = self.block.as_bytes();
+        let (fields, rows) = (&mut self.fields, &mut self.rows);
+        fields.clear();
+        rows.clear();
+        self.next = 0;
+        let (mut line_start, mut field_start) = (0, 0);
+        for at in separators(bytes).chain(std::iter::once(bytes.len())) {
+            if bytes.get(at) == Some(&b',') {
+                fields.push((field_start, at));
+                field_start = at + 1;
+                continue;
+            }
+            let end = if at > line_start && bytes[at - 1] == b'\r' {
+                at - 1
+            } else {
+                at
+            };
+            if end > line_start {
+                let first = rows.last().map_or(0, |r| r.1);
+                fields.push((field_start, end));
+                rows.push((first, fields.len()));
+            }
+            (line_start, field_start) = (at + 1, at + 1);
+        }
+    }
+}
+
 impl Table {
     /// Opens `path` and reads its header.
     pub fn open(path: &Path) -> Result<(Table, Vec<String>), String> {
@@ -52,20 +195,15 @@ impl Table {
         let file = File::open(path).map_err(|e| format!("{name}: {e}"))?;
         match FileKind::of(path) {
             FileKind::Csv | FileKind::CsvGzip => {
-                let input: Box<dyn Read + Send> = if FileKind::of(path) == FileKind::CsvGzip {
-                    Box::new(flate2::read::MultiGzDecoder::new(BufReader::new(file)))
+                let input: Box<dyn BufRead + Send> = if FileKind::of(path) == FileKind::CsvGzip {
+                    let gz = flate2::read::MultiGzDecoder::new(BufReader::new(file));
+                    Box::new(BufReader::with_capacity(1 << 16, gz))
                 } else {
-                    Box::new(file)
+                    Box::new(BufReader::with_capacity(1 << 16, file))
                 };
-                let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(input);
-                let header = reader
-                    .byte_headers()
-                    .map_err(|e| format!("{name}: reading the header: {e}"))?
-                    .iter()
-                    .map(|h| String::from_utf8_lossy(h).trim().to_string())
-                    .collect();
-                let record = csv::ByteRecord::new();
-                Ok((Table::Csv { reader, record }, header))
+                let (table, header) = PlainCsv::open(input)
+                    .map_err(|e| format!("{name}: reading the header: {e}"))?;
+                Ok((Table::Csv(Box::new(table)), header))
             }
             FileKind::Parquet => {
                 use parquet::file::reader::{FileReader, SerializedFileReader};
@@ -107,14 +245,7 @@ impl Table {
         F: for<'c> FnOnce(&dyn Fn(usize) -> Option<&'c str>),
     {
         match self {
-            Table::Csv { reader, record } => {
-                if !reader.read_byte_record(record).map_err(|e| e.to_string())? {
-                    return Ok(false);
-                }
-                let r: &csv::ByteRecord = record;
-                each(&|i| r.get(i).and_then(|b| std::str::from_utf8(b).ok()));
-                Ok(true)
-            }
+            Table::Csv(table) => table.next_row(each),
             Table::Parquet {
                 rows,
                 cells,

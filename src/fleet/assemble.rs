@@ -22,17 +22,18 @@ pub const DEFAULT_SILENCE_S: f64 = 3600.0;
 /// Default number of rows of other flights after which a quiet flight is finished.
 pub const DEFAULT_MAX_ROWS_BEHIND: u64 = 2_000_000;
 
-/// A flight put together: its key, its rows in input order, and its place in the input
-/// (the index of its first row).
+/// A flight put together: its key, its rows as the caller gathered them (`F`, e.g. a
+/// vector of samples), and its place in the input (the index of its first row).
 #[derive(Debug, Clone, PartialEq)]
-pub struct AssembledFlight<R> {
+pub struct AssembledFlight<F> {
     pub key: String,
     pub first_row: u64,
-    pub rows: Vec<R>,
+    pub rows: F,
 }
 
 #[derive(Debug)]
-struct Open<R> {
+struct Open<F> {
+    key: String,
     first_row: u64,
     /// Latest time of its rows, s (−∞ until a row with a time).
     last_time_s: f64,
@@ -40,15 +41,21 @@ struct Open<R> {
     last_seen_at_s: f64,
     /// Rows read (of any flight) when its last row arrived.
     last_seen_row: u64,
-    rows: Vec<R>,
+    rows: F,
 }
 
 /// Puts interleaved rows together into flights (see the module documentation).
+///
+/// The flights in progress are kept in slots, found by key through one hash look-up per
+/// row (ahash: keys come from the input file, so the hasher is keyed at random against
+/// crafted collisions); a slot is reused once its flight is finished.
 #[derive(Debug)]
-pub struct FlightAssembler<R> {
+pub struct FlightAssembler<F> {
     silence_s: f64,
     max_rows_behind: u64,
-    open: HashMap<String, Open<R>>,
+    slot_of: HashMap<Box<str>, usize, ahash::RandomState>,
+    slots: Vec<Option<Open<F>>>,
+    free: Vec<usize>,
     /// Latest time read, s.
     record_time_s: f64,
     /// Record time of the next scan for silent flights, s.
@@ -58,13 +65,15 @@ pub struct FlightAssembler<R> {
     rows: u64,
 }
 
-impl<R> FlightAssembler<R> {
+impl<F: Default> FlightAssembler<F> {
     /// `silence_s` > 0 and `max_rows_behind` ≥ 1 (checked by the caller's options).
     pub fn new(silence_s: f64, max_rows_behind: u64) -> Self {
         FlightAssembler {
             silence_s,
             max_rows_behind: max_rows_behind.max(1),
-            open: HashMap::new(),
+            slot_of: HashMap::default(),
+            slots: Vec::new(),
+            free: Vec::new(),
             record_time_s: f64::NEG_INFINITY,
             next_scan_s: f64::NEG_INFINITY,
             next_row_scan: max_rows_behind.max(1),
@@ -74,87 +83,122 @@ impl<R> FlightAssembler<R> {
 
     /// Flights in progress.
     pub fn open_flights(&self) -> usize {
-        self.open.len()
+        self.slot_of.len()
     }
 
     /// Adds a row of flight `key` at `time_s` (NaN: not known; the row stays with its
-    /// flight). Flights that this row finishes are appended to `finished`.
-    pub fn push(&mut self, key: &str, time_s: f64, row: R, finished: &mut Vec<AssembledFlight<R>>) {
+    /// flight): `add` puts the row into its flight's `F` (a new flight starts from
+    /// `F::default()`). Flights that this row finishes are appended to `finished`.
+    pub fn push(
+        &mut self,
+        key: &str,
+        time_s: f64,
+        add: impl FnOnce(&mut F),
+        finished: &mut Vec<AssembledFlight<F>>,
+    ) {
         let index = self.rows;
         self.rows += 1;
         if time_s > self.record_time_s {
             self.record_time_s = time_s;
         }
-        let new_leg = self
-            .open
-            .get(key)
-            .is_some_and(|o| time_s - o.last_time_s > self.silence_s);
-        if new_leg {
-            if let Some(o) = self.open.remove(key) {
-                finished.push(close(key.to_string(), o));
-            }
-        }
-        let (record_time, silence) = (self.record_time_s, self.silence_s);
-        let flight = match self.open.get_mut(key) {
-            Some(o) => o,
-            None => self.open.entry(key.to_string()).or_insert(Open {
-                first_row: index,
-                last_time_s: f64::NEG_INFINITY,
-                last_seen_at_s: record_time,
-                last_seen_row: index,
-                rows: Vec::new(),
-            }),
+        let record_time = self.record_time_s;
+        let fresh = |key: String| Open {
+            key,
+            first_row: index,
+            last_time_s: f64::NEG_INFINITY,
+            last_seen_at_s: record_time,
+            last_seen_row: index,
+            rows: F::default(),
         };
-        if time_s > flight.last_time_s {
-            flight.last_time_s = time_s;
+        let slot = match self.slot_of.get(key) {
+            Some(&slot) => {
+                let open = &mut self.slots[slot];
+                // The same key long after its last row: a new flight in the same slot.
+                if open
+                    .as_ref()
+                    .is_some_and(|o| time_s - o.last_time_s > self.silence_s)
+                {
+                    if let Some(o) = open.take() {
+                        finished.push(close(o));
+                    }
+                }
+                if open.is_none() {
+                    *open = Some(fresh(key.to_string()));
+                }
+                slot
+            }
+            None => {
+                let open = Some(fresh(key.to_string()));
+                let slot = match self.free.pop() {
+                    Some(slot) => {
+                        self.slots[slot] = open;
+                        slot
+                    }
+                    None => {
+                        self.slots.push(open);
+                        self.slots.len() - 1
+                    }
+                };
+                self.slot_of.insert(key.into(), slot);
+                slot
+            }
+        };
+        if let Some(flight) = self.slots[slot].as_mut() {
+            if time_s > flight.last_time_s {
+                flight.last_time_s = time_s;
+            }
+            flight.last_seen_at_s = record_time;
+            flight.last_seen_row = index;
+            add(&mut flight.rows);
         }
-        flight.last_seen_at_s = record_time;
-        flight.last_seen_row = index;
-        flight.rows.push(row);
         // Scans for finished flights, often enough to bound memory, rarely enough to
         // cost nothing per row: every eighth of the silence in record time, and every
         // eighth of the row limit.
         let by_time = record_time >= self.next_scan_s;
         let by_rows = self.rows >= self.next_row_scan;
         if by_time || by_rows {
-            self.next_scan_s = record_time + silence / 8.0;
+            self.next_scan_s = record_time + self.silence_s / 8.0;
             self.next_row_scan = self.rows + (self.max_rows_behind / 8).max(1);
             self.scan(finished);
         }
     }
 
     /// Finishes the flights that are silent or left behind.
-    fn scan(&mut self, finished: &mut Vec<AssembledFlight<R>>) {
+    fn scan(&mut self, finished: &mut Vec<AssembledFlight<F>>) {
         let (now, rows) = (self.record_time_s, self.rows);
         let (silence, behind) = (self.silence_s, self.max_rows_behind);
-        let mut done: Vec<(u64, String)> = self
-            .open
+        let mut done: Vec<(u64, usize)> = self
+            .slots
             .iter()
+            .enumerate()
+            .filter_map(|(slot, o)| o.as_ref().map(|o| (slot, o)))
             .filter(|(_, o)| {
                 now - o.last_seen_at_s > silence || rows - 1 - o.last_seen_row > behind
             })
-            .map(|(k, o)| (o.first_row, k.clone()))
+            .map(|(slot, o)| (o.first_row, slot))
             .collect();
         done.sort_unstable();
-        for (_, key) in done {
-            if let Some(o) = self.open.remove(&key) {
-                finished.push(close(key, o));
+        for (_, slot) in done {
+            if let Some(o) = self.slots[slot].take() {
+                self.slot_of.remove(o.key.as_str());
+                self.free.push(slot);
+                finished.push(close(o));
             }
         }
     }
 
     /// Finishes every flight still in progress, in the order of their first rows.
-    pub fn finish(self) -> Vec<AssembledFlight<R>> {
-        let mut all: Vec<AssembledFlight<R>> =
-            self.open.into_iter().map(|(k, o)| close(k, o)).collect();
+    pub fn finish(self) -> Vec<AssembledFlight<F>> {
+        let mut all: Vec<AssembledFlight<F>> =
+            self.slots.into_iter().flatten().map(close).collect();
         all.sort_unstable_by_key(|f| f.first_row);
         all
     }
 }
 
-fn close<R>(key: String, o: Open<R>) -> AssembledFlight<R> {
+fn close<F>(o: Open<F>) -> AssembledFlight<F> {
     AssembledFlight {
-        key,
+        key: o.key,
         first_row: o.first_row,
         rows: o.rows,
     }
@@ -170,7 +214,7 @@ mod tests {
         let mut out = Vec::new();
         let mut max_open = 0;
         for &(k, t) in rows {
-            a.push(k, t, t, &mut out);
+            a.push(k, t, |v: &mut Vec<f64>| v.push(t), &mut out);
             max_open = max_open.max(a.open_flights());
         }
         out.extend(a.finish());
@@ -214,7 +258,7 @@ mod tests {
         let mut out = Vec::new();
         let mut max_open = 0;
         for &(k, t) in &rows {
-            a.push(k, t, t, &mut out);
+            a.push(k, t, |v: &mut Vec<f64>| v.push(t), &mut out);
             max_open = max_open.max(a.open_flights());
         }
         out.extend(a.finish());
@@ -257,7 +301,7 @@ mod tests {
         let mut out = Vec::new();
         let mut finished_at = None;
         for (n, &(k, t)) in rows.iter().enumerate() {
-            a.push(k, t, t, &mut out);
+            a.push(k, t, |v: &mut Vec<f64>| v.push(t), &mut out);
             if finished_at.is_none() && !out.is_empty() {
                 finished_at = Some(n);
             }

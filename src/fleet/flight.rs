@@ -228,31 +228,33 @@ fn as_one_flight(summary: &Summary) -> FlightSummary {
 /// Great-circle length of the track through the valid positions, km.
 pub fn track_distance_km(times_s: &[f64], latitudes: &[f64], longitudes: &[f64]) -> f64 {
     let mut total = 0.0;
-    let mut last: Option<(f64, f64, f64)> = None;
+    // The last position kept: time, latitude, longitude and the latitude's cosine.
+    let mut last: Option<(f64, f64, f64, f64)> = None;
     for ((&t, &lat), &lon) in times_s.iter().zip(latitudes).zip(longitudes) {
         if !(t.is_finite() && lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0) {
             continue;
         }
-        if let Some((t0, lat0, lon0)) = last {
+        let cos_lat = lat.to_radians().cos();
+        if let Some((t0, lat0, lon0, cos_lat0)) = last {
             if t <= t0 {
                 continue;
             }
-            let d = haversine_m(lat0, lon0, lat, lon);
+            let d = haversine_m((lat0, cos_lat0), lon0, (lat, cos_lat), lon);
             if d > MAX_GROUND_STEP_SPEED_M_S * (t - t0) {
                 continue; // a jump no aircraft makes: a bad position
             }
             total += d;
         }
-        last = Some((t, lat, lon));
+        last = Some((t, lat, lon, cos_lat));
     }
     total / 1000.0
 }
 
-fn haversine_m(lat0: f64, lon0: f64, lat1: f64, lon1: f64) -> f64 {
-    let (p0, p1) = (lat0.to_radians(), lat1.to_radians());
-    let dp = p1 - p0;
+/// The haversine distance between two positions, each latitude with its cosine, m.
+fn haversine_m(lat0: (f64, f64), lon0: f64, lat1: (f64, f64), lon1: f64) -> f64 {
+    let dp = lat1.0.to_radians() - lat0.0.to_radians();
     let dl = (lon1 - lon0).to_radians();
-    let h = (dp / 2.0).sin().powi(2) + p0.cos() * p1.cos() * (dl / 2.0).sin().powi(2);
+    let h = (dp / 2.0).sin().powi(2) + lat0.1 * lat1.1 * (dl / 2.0).sin().powi(2);
     2.0 * EARTH_MEAN_RADIUS_M * h.sqrt().min(1.0).asin()
 }
 
@@ -292,28 +294,55 @@ fn blank_result(
     }
 }
 
-/// The take-off mass of a run of samples by the estimate, with how it was set.
+/// The take-off mass of a run of samples by the estimate, with how it was set and the
+/// estimate's last run (the run from that mass, kept so that it is not run again).
 fn estimated_mass(
     aircraft: &Aircraft,
     masses: &TypeMasses,
     rule: &MassEstimateRule,
     trajectory: TrajectoryOptions,
     samples: &[Sample],
+    keep_points: bool,
     mut on_run: impl FnMut(&Run) -> Result<(), ModelError>,
-) -> Result<(f64, MassSource), ModelError> {
-    estimate_take_off_mass(aircraft, masses, rule, &trajectory.model, |m| {
-        let run = run_samples(aircraft, m, samples, trajectory, false)?;
+) -> Result<(f64, MassSource, Option<Run>), ModelError> {
+    let mut last: Option<(f64, Run)> = None;
+    let estimate = estimate_take_off_mass(aircraft, masses, rule, &trajectory.model, |m| {
+        let run = run_samples(aircraft, m, samples, trajectory, keep_points)?;
         on_run(&run)?;
-        Ok(run.summary.trip_fuel_kg)
-    })
-    .map(|e| {
-        let source = match e.capped {
-            None => MassSource::Estimate,
-            Some(MassCap::MaxTakeOff) => MassSource::EstimateAtMtom,
-            Some(MassCap::MaxLanding) => MassSource::EstimateAtLandingLimit,
-        };
-        (e.take_off_mass_kg, source)
-    })
+        let trip_fuel_kg = run.summary.trip_fuel_kg;
+        last = Some((m, run));
+        Ok(trip_fuel_kg)
+    })?;
+    let source = match estimate.capped {
+        None => MassSource::Estimate,
+        Some(MassCap::MaxTakeOff) => MassSource::EstimateAtMtom,
+        Some(MassCap::MaxLanding) => MassSource::EstimateAtLandingLimit,
+    };
+    let mass = estimate.take_off_mass_kg;
+    // The estimate ends with a run from the mass it returns (checked, not assumed).
+    let run = last
+        .filter(|(m, _)| m.to_bits() == mass.to_bits())
+        .map(|(_, run)| run);
+    Ok((mass, source, run))
+}
+
+/// The outcome of the flight `number` on `rows` before its mass and fuel: `whole` (the
+/// record's, with its modelled type) when the rows are the whole record, else computed.
+fn same_or_blank(
+    whole: &FlightResult,
+    input: &FlightInput,
+    rows: Range<usize>,
+    number: u32,
+) -> FlightResult {
+    let mut r = if rows == (0..input.samples.len()) {
+        whole.clone()
+    } else {
+        let mut r = blank_result(input, rows, number, whole.type_resolution);
+        r.modelled_type = whole.modelled_type.clone();
+        r
+    };
+    r.flight_number = number;
+    r
 }
 
 /// Runs one record (the rows of one key) and returns one outcome per flight in it
@@ -375,9 +404,7 @@ pub fn run_flight(
                 } else {
                     as_one_flight(&run.summary)
                 };
-                let mut r =
-                    blank_result(input, rows.clone(), flight.flight, result.type_resolution);
-                r.modelled_type = result.modelled_type.clone();
+                let mut r = same_or_blank(&result, input, rows.clone(), flight.flight);
                 r.initial_mass_kg = mass;
                 r.mass_source = Some(source);
                 r.emissions = options.emissions.of(flight.trip_fuel_kg);
@@ -403,47 +430,67 @@ pub fn run_flight(
     // it stops (the whole record's trip fuel is no flight's) and each flight is
     // estimated on its own rows.
     let mut flights: Vec<(Range<usize>, u32, FlightStart)> = Vec::new();
-    let whole = estimated_mass(aircraft, masses, &rule, trajectory, &input.samples, |run| {
-        if flights.is_empty() {
-            flights = run
-                .flights
-                .iter()
-                .zip(&run.summary.flights)
-                .map(|(rows, f)| (rows.clone(), f.flight, f.start_reason))
-                .collect();
-        }
-        if flights.len() > 1 {
-            // Not an error of the flight: the signal to estimate each flight alone.
-            return Err(ModelError::InvalidInput {
-                field: "flights",
-                value: flights.len() as f64,
-                allowed: "1 (the record is split)",
-            });
-        }
-        Ok(())
-    });
+    let samples = &input.samples;
+    let whole = estimated_mass(
+        aircraft,
+        masses,
+        &rule,
+        trajectory,
+        samples,
+        keep_points,
+        |run| {
+            if flights.is_empty() {
+                flights = run
+                    .flights
+                    .iter()
+                    .zip(&run.summary.flights)
+                    .map(|(rows, f)| (rows.clone(), f.flight, f.start_reason))
+                    .collect();
+            }
+            if flights.len() > 1 {
+                // Not an error of the flight: the signal to estimate each flight alone.
+                return Err(ModelError::InvalidInput {
+                    field: "flights",
+                    value: flights.len() as f64,
+                    allowed: "1 (the record is split)",
+                });
+            }
+            Ok(())
+        },
+    );
     if flights.len() <= 1 {
         flights = vec![(all, 1, FlightStart::RecordStart)];
     }
     let split = flights.len() > 1;
+    let mut whole = Some(whole);
     flights
         .into_iter()
         .map(|(rows, number, start_reason)| {
             let samples = &input.samples[rows.clone()];
-            let mut r = blank_result(input, rows, number, result.type_resolution);
-            r.modelled_type = result.modelled_type.clone();
-            let set = if split {
-                estimated_mass(aircraft, masses, &rule, trajectory, samples, |_| Ok(()))
-            } else {
-                whole.clone()
+            let mut r = same_or_blank(&result, input, rows, number);
+            let set = match whole.take() {
+                Some(whole) if !split => whole,
+                _ => estimated_mass(
+                    aircraft,
+                    masses,
+                    &rule,
+                    trajectory,
+                    samples,
+                    keep_points,
+                    |_| Ok(()),
+                ),
             };
-            let (mass, source) = match set {
+            let (mass, source, last_run) = match set {
                 Ok(x) => x,
                 Err(e) => return failed(r, e.to_string()),
             };
             r.initial_mass_kg = mass;
             r.mass_source = Some(source);
-            match run_samples(aircraft, mass, samples, trajectory, keep_points) {
+            let run = match last_run {
+                Some(run) => Ok(run),
+                None => run_samples(aircraft, mass, samples, trajectory, keep_points),
+            };
+            match run {
                 Ok(run) => {
                     let mut flight = as_one_flight(&run.summary);
                     flight.flight = number;

@@ -192,7 +192,7 @@ impl<R: BufRead> BufRead for Tracked<'_, R> {
 /// Reads the next block: `BLOCK_BYTES`, then to the end of its last line, but at most
 /// `PLAIN_LINE_BYTES` further (a block cut inside a long line is not plain). Empty at
 /// the end of the input.
-fn read_block(input: &mut impl BufRead, block: &mut Vec<u8>) -> io::Result<()> {
+pub(crate) fn read_block(input: &mut impl BufRead, block: &mut Vec<u8>) -> io::Result<()> {
     block.clear();
     while block.len() < BLOCK_BYTES {
         let available = input.fill_buf()?;
@@ -220,7 +220,7 @@ fn read_block(input: &mut impl BufRead, block: &mut Vec<u8>) -> io::Result<()> {
 /// The line feeds in `block` if it can be read without the CSV reader: UTF-8, no
 /// quote, a carriage return only before a line feed, every line shorter than
 /// `PLAIN_LINE_BYTES`. `None` if not.
-fn plain_lines(block: &[u8]) -> Option<u64> {
+pub(crate) fn plain_lines(block: &[u8]) -> Option<u64> {
     if memchr(b'"', block).is_some() || std::str::from_utf8(block).is_err() {
         return None;
     }
@@ -446,7 +446,7 @@ fn evaluate_block<'a>(
 /// The positions of the commas and line feeds in `bytes`, in order: found 64 bytes at a
 /// time as a bit mask (which the compiler turns into vector compares), faster than a
 /// search per separator when they are a few bytes apart.
-fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
+pub(crate) fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
     bytes.chunks(64).enumerate().flat_map(|(k, chunk)| {
         let mut mask = 0u64;
         for (j, &b) in chunk.iter().enumerate() {
