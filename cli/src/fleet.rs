@@ -7,7 +7,8 @@
 //! writes the flights table, the points and the inventory.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
-use super::flight::{output_fields, OUTPUT_COLUMNS};
+use super::flight::{output_fields, output_numbers, OUTPUT_COLUMNS};
+use super::number::{parse_plain_decimal, write_f64};
 use super::table_input::Table;
 use super::table_output::{Kind, TableSink};
 use psmodel::error::MessageValue;
@@ -16,7 +17,7 @@ use psmodel::fleet::{
     run_flight, AssembledFlight, EmissionIndices, FleetData, FleetOptions, FlightAssembler,
     FlightInput, FlightResult, MassEstimateRule, MassRule, MassTable, TypeTable,
 };
-use psmodel::trajectory::{ColumnMap, Sample, TrajectoryOptions};
+use psmodel::trajectory::{ColumnMap, PointOutput, Sample, TrajectoryOptions};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -176,6 +177,12 @@ struct Gathered {
     ids: [String; 4],
 }
 
+/// The emptied vectors of a flight that has run, for a new flight.
+struct Spare {
+    samples: Vec<Sample>,
+    longitude_deg: Vec<f64>,
+}
+
 /// A flight ready to run, with what the flights table repeats of its input.
 struct Job {
     seq: u64,
@@ -189,6 +196,70 @@ struct Job {
 struct Done {
     job_ids: [String; 4],
     results: Vec<FlightResult>,
+}
+
+/// Writes one row of the points table: a CSV file from `cells` (no allocation), a
+/// Parquet one from the same text as strings.
+fn write_point(
+    w: &mut TableSink,
+    cells: &mut PointCells,
+    ids: &[String; 4],
+    o: &PointOutput,
+) -> Result<(), String> {
+    if w.is_csv() {
+        cells.fill(ids, o);
+        return w.write_csv_row(cells.cells()).map(|_| ());
+    }
+    let mut row = vec![
+        ids[0].clone(),
+        ids[1].clone(),
+        ids[2].clone(),
+        csv_number(o.time_s),
+        csv_number(o.flight_level),
+    ];
+    row.extend(output_fields(o));
+    w.write_row(&row)
+}
+
+/// The cells of one row of the points table as bytes, kept from row to row (no
+/// allocation per point): the text of `csv_number`, `output_fields` and the ids.
+#[derive(Default)]
+struct PointCells {
+    text: Vec<u8>,
+    /// Where each cell ends in `text`.
+    ends: Vec<usize>,
+}
+
+impl PointCells {
+    fn fill(&mut self, ids: &[String; 4], o: &PointOutput) {
+        use std::io::Write;
+        self.text.clear();
+        self.ends.clear();
+        for id in &ids[..3] {
+            self.text.extend_from_slice(id.as_bytes());
+            self.ends.push(self.text.len());
+        }
+        let numbers = [o.time_s, o.flight_level];
+        for x in numbers.into_iter().chain(output_numbers(o)) {
+            if x.is_finite() {
+                write_f64(&mut self.text, x);
+            }
+            self.ends.push(self.text.len());
+        }
+        let _ = write!(self.text, "{}", o.flight);
+        self.ends.push(self.text.len());
+        let _ = write!(self.text, "{}", o.phase);
+        self.ends.push(self.text.len());
+        let _ = write!(self.text, "{}", o.limits);
+        self.ends.push(self.text.len());
+        let _ = write!(self.text, "{}", o.status);
+        self.ends.push(self.text.len());
+    }
+
+    fn cells(&self) -> impl Iterator<Item = &[u8]> + '_ {
+        let starts = std::iter::once(0).chain(self.ends.iter().copied());
+        starts.zip(&self.ends).map(|(a, &b)| &self.text[a..b])
+    }
 }
 
 /// Totals of one group (all flights, one type, …).
@@ -488,8 +559,12 @@ pub fn run(args: &Args) -> Result<(), String> {
         let (job_tx, job_rx) = mpsc::sync_channel::<Job>(2 * threads);
         let job_rx = Arc::new(Mutex::new(job_rx));
         let (done_tx, done_rx) = mpsc::channel::<(u64, Done)>();
+        // The vectors of finished flights, emptied, go back to the reader for new ones
+        // (a few dozen at most: the rest are dropped).
+        let (spare_tx, spare_rx) = mpsc::sync_channel::<Spare>(64);
         for _ in 0..threads {
             let (rx, tx) = (Arc::clone(&job_rx), done_tx.clone());
+            let spare_tx = spare_tx.clone();
             let (data, options) = (&data, &options);
             scope.spawn(move || loop {
                 let job = match rx.lock() {
@@ -498,12 +573,19 @@ pub fn run(args: &Args) -> Result<(), String> {
                 };
                 let Ok(job) = job else { return };
                 let results = run_flight(data, options, &job.input, keep_points);
-                let ids = [
-                    job.flight_id,
-                    job.icao24,
-                    job.callsign,
-                    job.input.designator,
-                ];
+                let FlightInput {
+                    designator,
+                    mut samples,
+                    mut longitude_deg,
+                    ..
+                } = job.input;
+                samples.clear();
+                longitude_deg.clear();
+                let _ = spare_tx.try_send(Spare {
+                    samples,
+                    longitude_deg,
+                });
+                let ids = [job.flight_id, job.icao24, job.callsign, designator];
                 if tx
                     .send((
                         job.seq,
@@ -527,6 +609,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                 ..Inventory::default()
             };
             let mut waiting: BTreeMap<u64, Done> = BTreeMap::new();
+            let mut cells = PointCells::default();
             let mut next = 0u64;
             let mut last_report = Instant::now();
             for (seq, done) in done_rx {
@@ -541,15 +624,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                         }
                         if let Some(w) = points_out.as_mut() {
                             for o in &result.outputs {
-                                let mut row = vec![
-                                    done.job_ids[0].clone(),
-                                    done.job_ids[1].clone(),
-                                    done.job_ids[2].clone(),
-                                    csv_number(o.time_s),
-                                    csv_number(o.flight_level),
-                                ];
-                                row.extend(output_fields(o));
-                                w.write_row(&row).map_err(werr)?;
+                                write_point(w, &mut cells, &done.job_ids, o).map_err(werr)?;
                             }
                         }
                     }
@@ -570,7 +645,8 @@ pub fn run(args: &Args) -> Result<(), String> {
             }
             Ok(inventory)
         });
-        let read = read_all(args, &job_tx);
+        drop(spare_tx);
+        let read = read_all(args, &job_tx, &spare_rx);
         drop(job_tx);
         let inventory = writer
             .join()
@@ -600,7 +676,11 @@ pub fn run(args: &Args) -> Result<(), String> {
 /// Per row: one hash look-up of the flight's key, the sample parsed into its flight's
 /// vector, the identifiers copied only while the flight has none (no allocation once
 /// the vectors of the flights in progress have grown).
-fn read_all(args: &Args, jobs: &mpsc::SyncSender<Job>) -> Result<(), String> {
+fn read_all(
+    args: &Args,
+    jobs: &mpsc::SyncSender<Job>,
+    spare: &mpsc::Receiver<Spare>,
+) -> Result<(), String> {
     let mut assembler: FlightAssembler<Gathered> =
         FlightAssembler::new(args.silence_s, DEFAULT_MAX_ROWS_BEHIND);
     let default_type = args.aircraft.as_deref().unwrap_or("");
@@ -634,9 +714,17 @@ fn read_all(args: &Args, jobs: &mpsc::SyncSender<Job>) -> Result<(), String> {
                         key.push_str(cell(i).unwrap_or("").trim());
                     }
                     let text = |c: Option<usize>| c.and_then(cell).map(str::trim).unwrap_or("");
-                    let num = |c: Option<usize>| text(c).parse::<f64>().unwrap_or(f64::NAN);
+                    let num = |c: Option<usize>| {
+                        let t = text(c);
+                        parse_plain_decimal(t).unwrap_or_else(|| t.parse().unwrap_or(f64::NAN))
+                    };
                     let sample = map.parse_row(cell);
                     let add = |g: &mut Gathered| {
+                        if g.samples.capacity() == 0 {
+                            if let Ok(s) = spare.try_recv() {
+                                (g.samples, g.longitude_deg) = (s.samples, s.longitude_deg);
+                            }
+                        }
                         g.samples.push(sample);
                         g.longitude_deg.push(num(ids.longitude));
                         if g.mass_kg.is_none() && ids.mass.is_some() {

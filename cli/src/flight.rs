@@ -124,22 +124,40 @@ pub const OUTPUT_COLUMNS: [&str; 15] = [
 
 /// The output values of one point, in `OUTPUT_COLUMNS` order.
 pub fn output_fields(o: &PointOutput) -> [String; 15] {
+    let [a, b, c, d, e, f, g, h, i, j, k] = output_numbers(o).map(csv_number);
     [
-        csv_number(o.mach),
-        csv_number(o.true_airspeed_m_s),
-        csv_number(o.rate_of_climb_m_s),
-        csv_number(o.lift_coefficient),
-        csv_number(o.drag_coefficient),
-        csv_number(o.lift_to_drag),
-        csv_number(o.thrust_n),
-        csv_number(o.overall_efficiency),
-        csv_number(o.fuel_flow_kg_s),
-        csv_number(o.mass_kg),
-        csv_number(o.fuel_burned_kg),
+        a,
+        b,
+        c,
+        d,
+        e,
+        f,
+        g,
+        h,
+        i,
+        j,
+        k,
         o.flight.to_string(),
         o.phase.to_string(),
         o.limits.to_string(),
         o.status.to_string(),
+    ]
+}
+
+/// The numbers of `OUTPUT_COLUMNS` (all but the last four), in order.
+pub fn output_numbers(o: &PointOutput) -> [f64; 11] {
+    [
+        o.mach,
+        o.true_airspeed_m_s,
+        o.rate_of_climb_m_s,
+        o.lift_coefficient,
+        o.drag_coefficient,
+        o.lift_to_drag,
+        o.thrust_n,
+        o.overall_efficiency,
+        o.fuel_flow_kg_s,
+        o.mass_kg,
+        o.fuel_burned_kg,
     ]
 }
 

@@ -60,6 +60,26 @@ impl TableSink {
         }
     }
 
+    /// Whether the table is a CSV file.
+    pub fn is_csv(&self) -> bool {
+        matches!(self, TableSink::Csv(_))
+    }
+
+    /// Writes one row of cells given as bytes if the table is a CSV file (the same
+    /// bytes as `write_row` of the same text); `Ok(false)` for a Parquet table.
+    pub fn write_csv_row<'c>(
+        &mut self,
+        cells: impl IntoIterator<Item = &'c [u8]>,
+    ) -> Result<bool, String> {
+        match self {
+            TableSink::Csv(w) => w
+                .write_record(cells)
+                .map(|_| true)
+                .map_err(|e| e.to_string()),
+            TableSink::Parquet(_) => Ok(false),
+        }
+    }
+
     /// Flushes and closes the file.
     pub fn finish(self) -> Result<(), String> {
         match self {
