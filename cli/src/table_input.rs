@@ -296,3 +296,87 @@ fn write_field(cell: &mut String, field: &parquet::record::Field, ticks: Option<
         _ => Ok(()),
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The header and rows of `text` as `Table` reads a CSV file.
+    fn through_table(text: &[u8]) -> (Vec<String>, Vec<Vec<Option<String>>>) {
+        let input: Box<dyn BufRead + Send> = Box::new(std::io::Cursor::new(text.to_vec()));
+        let (table, header) = PlainCsv::open(input).unwrap();
+        let mut table = Table::Csv(Box::new(table));
+        let mut rows = Vec::new();
+        loop {
+            let mut row = Vec::new();
+            let more = table
+                .next_row(|cell| {
+                    // One past the widest row, to see that missing cells read as None.
+                    row = (0..6).map(|i| cell(i).map(String::from)).collect();
+                })
+                .unwrap();
+            if !more {
+                return (header, rows);
+            }
+            rows.push(row);
+        }
+    }
+
+    /// The same through the `csv` crate's reader alone (as `Table` read every file
+    /// before the plain blocks).
+    fn through_csv_reader(text: &[u8]) -> (Vec<String>, Vec<Vec<Option<String>>>) {
+        let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(text);
+        let header = reader
+            .byte_headers()
+            .unwrap()
+            .iter()
+            .map(|h| String::from_utf8_lossy(h).trim().to_string())
+            .collect();
+        let rows = reader
+            .byte_records()
+            .map(|r| {
+                let r = r.unwrap();
+                (0..6)
+                    .map(|i| {
+                        r.get(i)
+                            .and_then(|b| std::str::from_utf8(b).ok())
+                            .map(String::from)
+                    })
+                    .collect()
+            })
+            .collect();
+        (header, rows)
+    }
+
+    #[test]
+    fn plain_blocks_and_the_csv_reader_read_the_same_rows() {
+        let long_cell = "7".repeat(3 * crate::batch::fast::PLAIN_LINE_BYTES);
+        let many: String = (0..40_000).map(|k| format!("{k},b{k}, {k}.5 \n")).collect();
+        let cases: Vec<Vec<u8>> = vec![
+            b"t,a,b\n1,2,3\n4,5,6\n".to_vec(),
+            // No final line feed, CRLF, blank and white-space lines, short and long rows.
+            b" t , a ,b\r\n1,2,3\r\n\r\n\n  \n4,5\n7,8,9,10,11\n12".to_vec(),
+            // A byte-order mark, a quoted header.
+            b"\xEF\xBB\xBFt,a\n1,2\n".to_vec(),
+            b"\"t\",a\n1,\"2,5\"\n".to_vec(),
+            // Blank lines before the header; an empty file; a header alone.
+            b"\n\nt,a\n1,2\n".to_vec(),
+            b"".to_vec(),
+            b"t,a".to_vec(),
+            // A lone carriage return ends a row; a cell that is not UTF-8.
+            b"t,a\n1,2\r3,4\n5,\xFF\n".to_vec(),
+            // Plain blocks, then a quoted cell with a line break, then plain again.
+            format!("t,a,b\n{many}x,\"q\nq\",y\n{many}").into_bytes(),
+            // A line longer than a plain line may be.
+            format!("t,a\n1,2\n{long_cell},3\n4,5\n").into_bytes(),
+        ];
+        for text in cases {
+            assert_eq!(
+                through_table(&text),
+                through_csv_reader(&text),
+                "{:?}",
+                String::from_utf8_lossy(&text[..text.len().min(80)])
+            );
+        }
+    }
+}

@@ -134,7 +134,10 @@ impl TypeTable {
         if code.is_empty() || code.len() > MAX_DESIGNATOR_LEN {
             return Resolution::Unknown;
         }
-        if let Ok(a) = db.get(code) {
+        // `db.get` without its error (whose suggestions cost an edit distance to every
+        // type, for each flight of a type that is not modelled).
+        let modelled = |code: &str| db.iter().find(|a| a.icao().eq_ignore_ascii_case(code));
+        if let Some(a) = modelled(code) {
             return Resolution::Modelled(a);
         }
         let Some(s) = self
@@ -144,13 +147,13 @@ impl TypeTable {
         else {
             return Resolution::Unknown;
         };
-        match s.modelled_as.as_deref().map(|t| db.get(t)) {
-            Some(Ok(aircraft)) => Resolution::Synonym {
+        match s.modelled_as.as_deref().map(|t| modelled(t.trim())) {
+            Some(Some(aircraft)) => Resolution::Synonym {
                 aircraft,
                 reason: &s.reason,
             },
             // A stand-in missing from a user's database: the type is not modelled there.
-            Some(Err(_)) | None => Resolution::NotModelled { reason: &s.reason },
+            Some(None) | None => Resolution::NotModelled { reason: &s.reason },
         }
     }
 }

@@ -20,7 +20,7 @@ pub(super) const BLOCK_BYTES: usize = 1 << 17;
 /// Lines of this many bytes or more are not plain. Far below the CSV reader's bounds (a
 /// warning from 64 KiB, a row error beyond 1 MiB or 65,536 fields), so that a plain
 /// line never meets them; a longer line goes to the CSV reader.
-pub(super) const PLAIN_LINE_BYTES: usize = 1 << 14;
+pub(crate) const PLAIN_LINE_BYTES: usize = 1 << 14;
 
 /// Streams `input` to `output`, blocks of plain lines on up to `threads` threads.
 pub fn process(
