@@ -89,6 +89,53 @@ pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [
 pub(crate) fn null_array(instance: &Instance, function: &str) -> Status {
     instance.log_error(function, "NULL array with nvr > 0")
 }
+/// Values converted for the instance (FMI 3.0 types to FMI 2.0 ones, C strings to `CStr`s) go through a stack
+/// buffer of this many (more than the FMU has variables); a longer call, which repeats
+/// value references, takes a heap buffer.
+pub(crate) const STACK_VALUES: usize = 64;
+
+/// Calls `body` with `values` converted by `convert`, without allocating for a call of
+/// up to [`STACK_VALUES`] values (the instance checks all before it sets any).
+pub(crate) fn with_converted<S, T: Copy + Default, R>(
+    values: &[S],
+    convert: impl Fn(&S) -> T,
+    body: impl FnOnce(&[T]) -> R,
+) -> R {
+    if values.len() <= STACK_VALUES {
+        let mut buffer = [T::default(); STACK_VALUES];
+        for (out, value) in buffer.iter_mut().zip(values) {
+            *out = convert(value);
+        }
+        body(&buffer[..values.len()])
+    } else {
+        let buffer: Vec<T> = values.iter().map(convert).collect();
+        body(&buffer)
+    }
+}
+
+/// Calls `body` with a zeroed buffer of `n` values, then, if it returns `Ok`, writes
+/// them to `values` converted by `convert`; no allocation up to [`STACK_VALUES`].
+pub(crate) fn with_buffer<S, T: Copy + Default>(
+    values: &mut [S],
+    convert: impl Fn(T) -> S,
+    body: impl FnOnce(&mut [T]) -> Status,
+) -> Status {
+    let mut stack = [T::default(); STACK_VALUES];
+    let mut heap = Vec::new();
+    let buffer = if values.len() <= STACK_VALUES {
+        &mut stack[..values.len()]
+    } else {
+        heap.resize(values.len(), T::default());
+        &mut heap[..]
+    };
+    let s = body(buffer);
+    if s == Status::Ok {
+        for (out, &x) in values.iter_mut().zip(buffer.iter()) {
+            *out = convert(x);
+        }
+    }
+    s
+}
 
 /// C string or None for NULL.
 ///
@@ -356,8 +403,7 @@ pub unsafe extern "C" fn fmi2SetString(
         with_instance(c, "fmi2SetString", |i| {
             match (slice(vr, nvr), slice(value, nvr)) {
                 (Some(vr), Some(value)) => {
-                    let strings: Vec<Option<&CStr>> = value.iter().map(|p| c_str(*p)).collect();
-                    i.set_string(vr, &strings)
+                    with_converted(value, |p| c_str(*p), |strings| i.set_string(vr, strings))
                 }
                 _ => null_array(i, "fmi2SetString"),
             }
@@ -824,6 +870,34 @@ mod tests {
                 0,
                 0,
             )
+        }
+    }
+
+    #[test]
+    fn conversion_buffers_give_every_value_on_the_stack_and_beyond_it() {
+        for n in [0, 1, STACK_VALUES, STACK_VALUES + 1, 3 * STACK_VALUES] {
+            let input: Vec<i64> = (0..n as i64).map(|k| k * 7 - 3).collect();
+            let seen = with_converted(&input, |&x| x as i32, |b: &[i32]| b.to_vec());
+            assert_eq!(seen, input.iter().map(|&x| x as i32).collect::<Vec<_>>());
+
+            let mut out = vec![false; n];
+            let s = with_buffer(
+                &mut out,
+                |x: i32| x % 2 == 1,
+                |b| {
+                    for (k, x) in b.iter_mut().enumerate() {
+                        *x = k as i32;
+                    }
+                    Status::Ok
+                },
+            );
+            assert_eq!(s, Status::Ok);
+            assert!(out.iter().enumerate().all(|(k, &b)| b == (k % 2 == 1)));
+            // A failed read leaves the caller's values untouched.
+            let mut kept = vec![true; n];
+            let s = with_buffer(&mut kept, |x: i32| x != 0, |_| Status::Error);
+            assert_eq!(s, Status::Error);
+            assert!(kept.iter().all(|&b| b));
         }
     }
 

@@ -20,7 +20,7 @@ use crate::fmi3::*;
 use crate::instance::Instance;
 use crate::model_description::{instantiation_token, VR_TIME_FMI3};
 use crate::variables::{by_value_reference, VarType, MODEL_IDENTIFIER};
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
@@ -424,14 +424,11 @@ macro_rules! int_getter {
                         if let Err(s) = check_int_width(i, F, vr, $enumeration) {
                             return s;
                         }
-                        let mut buffer = vec![0i32; vr.len()];
-                        let s = i.get_integer(vr, &mut buffer);
-                        if s == Status::Ok {
-                            for (out, x) in values.iter_mut().zip(buffer) {
-                                *out = x as $ty;
-                            }
-                        }
-                        s
+                        with_buffer(
+                            values,
+                            |x: i32| x as $ty,
+                            |buffer| i.get_integer(vr, buffer),
+                        )
                     },
                 )
             }
@@ -463,11 +460,11 @@ macro_rules! int_setter {
                             return s;
                         }
                         // A value beyond i32 is no item: i32::MIN is refused as one.
-                        let buffer: Vec<i32> = values
-                            .iter()
-                            .map(|&x| i32::try_from(x).unwrap_or(i32::MIN))
-                            .collect();
-                        i.set_integer(vr, &buffer)
+                        with_converted(
+                            values,
+                            |&x| i32::try_from(x).unwrap_or(i32::MIN),
+                            |buffer| i.set_integer(vr, buffer),
+                        )
                     },
                 )
             }
@@ -493,14 +490,11 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     let (vrs, values) = ((vr, nvr), (values, nValues));
     unsafe {
         get3(instance, "fmi3GetBoolean", vrs, values, |i, vr, values| {
-            let mut buffer = vec![0; vr.len()];
-            let s = i.get_boolean(vr, &mut buffer);
-            if s == Status::Ok {
-                for (out, x) in values.iter_mut().zip(buffer) {
-                    *out = x != FMI2_FALSE;
-                }
-            }
-            s
+            with_buffer(
+                values,
+                |x| x != FMI2_FALSE,
+                |buffer| i.get_boolean(vr, buffer),
+            )
         })
     }
 }
@@ -518,8 +512,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     let (vrs, values) = ((vr, nvr), (values, nValues));
     unsafe {
         set3(instance, "fmi3SetBoolean", vrs, values, |i, vr, values| {
-            let buffer: Vec<c_int> = values.iter().map(|&b| b as c_int).collect();
-            i.set_boolean(vr, &buffer)
+            with_converted(values, |&b| b as c_int, |buffer| i.set_boolean(vr, buffer))
         })
     }
 }
@@ -552,8 +545,7 @@ pub unsafe extern "C" fn fmi3SetString(
     let (vrs, values) = ((vr, nvr), (values, nValues));
     unsafe {
         set3(instance, "fmi3SetString", vrs, values, |i, vr, values| {
-            let strings: Vec<Option<&CStr>> = values.iter().map(|p| c_str(*p)).collect();
-            i.set_string(vr, &strings)
+            with_converted(values, |p| c_str(*p), |strings| i.set_string(vr, strings))
         })
     }
 }
