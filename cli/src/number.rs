@@ -15,8 +15,19 @@
 pub fn write_f64(out: &mut Vec<u8>, x: f64) {
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x).as_bytes();
-    // The common case: Żmij wrote plain notation (it does for 1e-5 <= |x| < 1e16) and
-    // no tie is possible; Rust's text is the same but for a trailing ".0".
+    // The common case: Żmij wrote plain notation and no tie is possible; Rust's text is
+    // the same but for a trailing ".0". Żmij writes plain notation when the leading
+    // digit's power of ten is -5 to 15, which 1e-4 <= |x| < 1e15 guarantees without
+    // looking for an 'e' (the shortest digits of such an x round to at most 10^15).
+    let abs = x.abs();
+    if (1e-4..1e15).contains(&abs) && !tie_possible(x) {
+        let text = match text {
+            [head @ .., b'.', b'0'] => head,
+            _ => text,
+        };
+        out.extend_from_slice(text);
+        return;
+    }
     if !tie_possible(x) && !text.contains(&b'e') {
         out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
@@ -251,6 +262,22 @@ mod tests {
             };
             if x.is_finite() {
                 assert_eq!(shown(x), format!("{x}"), "{x:e} ({b:#x})");
+            }
+        }
+    }
+
+    #[test]
+    fn the_same_text_as_display_at_the_edges_of_the_plain_notation_test() {
+        // Every double within a few thousand ulps of 1e-5, 1e-4, 1e15 and 1e16 (the
+        // edges of Żmij's plain notation and of the test that skips looking for it).
+        for edge in [1e-5f64, 1e-4, 1e15, 1e16] {
+            for sign in [1.0, -1.0] {
+                let bits = (sign * edge).to_bits();
+                for d in 0..4000u64 {
+                    for x in [f64::from_bits(bits + d), f64::from_bits(bits - d)] {
+                        assert_eq!(shown(x), format!("{x}"), "{x:e}");
+                    }
+                }
             }
         }
     }

@@ -444,14 +444,19 @@ fn evaluate_block<'a>(
 }
 
 /// The positions of the commas and line feeds in `bytes`, in order: found 64 bytes at a
-/// time as a bit mask (which the compiler turns into vector compares), faster than a
-/// search per separator when they are a few bytes apart.
+/// time as a bit mask, faster than a search per separator when they are a few bytes
+/// apart.
 fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
     bytes.chunks(64).enumerate().flat_map(|(k, chunk)| {
-        let mut mask = 0u64;
-        for (j, &b) in chunk.iter().enumerate() {
-            mask |= u64::from(b == b',' || b == b'\n') << j;
-        }
+        let mut mask = match <&[u8; 64]>::try_from(chunk) {
+            Ok(full) => separator_mask(full),
+            Err(_) => {
+                // The last, short chunk, padded with zeros (no separator).
+                let mut padded = [0u8; 64];
+                padded[..chunk.len()].copy_from_slice(chunk);
+                separator_mask(&padded)
+            }
+        };
         std::iter::from_fn(move || {
             (mask != 0).then(|| {
                 let j = mask.trailing_zeros() as usize;
@@ -460,6 +465,31 @@ fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
             })
         })
     })
+}
+
+/// Bit j set where `chunk[j]` is a comma or a line feed: eight bytes at a time in a
+/// 64-bit word (portable code of about two instructions per byte).
+#[inline]
+fn separator_mask(chunk: &[u8; 64]) -> u64 {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    // The high bit of each byte of `word` that equals `b` (exact: no carry crosses a
+    // byte, since the low seven bits are added apart from the high one).
+    let equal = |word: u64, b: u8| {
+        let x = word ^ (ONES * u64::from(b));
+        !(((x & LOW7) + LOW7) | x) & HIGH
+    };
+    let mut mask = 0u64;
+    for (w, word) in chunk.chunks_exact(8).enumerate() {
+        let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));
+        let flags = equal(word, b',') | equal(word, b'\n');
+        // Gathers the eight high bits (at 7, 15, …, 63) into the top byte: byte i's bit
+        // moves to 56 + i, and no two partial products meet, so nothing carries.
+        let packed = (flags >> 7).wrapping_mul(0x0102_0408_1020_4080) >> 56;
+        mask |= packed << (8 * w);
+    }
+    mask
 }
 
 /// The range `start..end` of `bytes` without ASCII white space at either end (as the
@@ -473,4 +503,36 @@ fn trimmed(bytes: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
         end -= 1;
     }
     (start, end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn separators_are_every_comma_and_line_feed_in_order() {
+        // Every byte value at every position of a chunk, and lengths around 64.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for len in (0..200).chain([511, 512, 513, 4096]) {
+            for round in 0..20 {
+                let bytes: Vec<u8> = (0..len)
+                    .map(|_| match (next() % 4, round % 2) {
+                        (0, _) => b',',
+                        (1, 0) => b'\n',
+                        _ => next() as u8,
+                    })
+                    .collect();
+                let expected: Vec<usize> = (0..len)
+                    .filter(|&i| bytes[i] == b',' || bytes[i] == b'\n')
+                    .collect();
+                assert_eq!(separators(&bytes).collect::<Vec<_>>(), expected, "{len}");
+            }
+        }
+    }
 }
