@@ -104,7 +104,7 @@ int main(int argc, char **argv) {
                        &every.thrust_coefficient_at_best_efficiency,
                        &every.normalised_thrust,
                        &every.map_overall_efficiency,
-                       &every.overall_efficiency,
+                       &every.overall_efficiency_new,
                        &every.overall_efficiency_in_service,
                        &every.fuel_flow_kg_s,
                        &every.flight_idle_fuel_flow_kg_s};

@@ -189,7 +189,7 @@ int main(int argc, char **argv) {
                s.phase_fuel_kg[PSM_PHASE_DESCENT], s.final_mass_kg);
         printf("  cruise: L/D %.2f, eta_o %.4f, %.3f kg/s; %llu computed, %llu LTO, %llu ground, "
                "%llu bridged\n",
-               s.cruise_mean_lift_to_drag, s.cruise_mean_overall_efficiency,
+               s.cruise_mean_lift_to_drag, s.cruise_mean_overall_efficiency_in_service,
                s.cruise_mean_fuel_flow_kg_s, (unsigned long long)s.points_computed,
                (unsigned long long)s.points_lto, (unsigned long long)s.points_ground,
                (unsigned long long)s.points_bridged);

@@ -35,10 +35,10 @@
 #include <stdint.h>
 /** Version of this header: compare with psm_version_number() at run time. */
 #define PSM_VERSION_MAJOR 0
-#define PSM_VERSION_MINOR 2
+#define PSM_VERSION_MINOR 3
 #define PSM_VERSION_PATCH 0
 /** "MAJOR.MINOR.PATCH": compare with psm_version(). */
-#define PSM_VERSION_STRING "0.2.0"
+#define PSM_VERSION_STRING "0.3.0"
 /** MAJOR*10000 + MINOR*100 + PATCH: compare with psm_version_number(). */
 #define PSM_VERSION_NUMBER (PSM_VERSION_MAJOR * 10000 + PSM_VERSION_MINOR * 100 + PSM_VERSION_PATCH)
 
@@ -1093,7 +1093,7 @@ typedef struct PsmPointResult {
      * η_o before deterioration, consistent with the fuel flow by Eq. (1) (equal to
      * map_overall_efficiency except at flight idle).
      */
-    double overall_efficiency;
+    double overall_efficiency_new;
     /**
      * In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
      */
@@ -1320,7 +1320,7 @@ typedef struct PsmBatchOutput {
     /**
      * η_o before deterioration, consistent with the fuel flow.
      */
-    double *overall_efficiency;
+    double *overall_efficiency_new;
     /**
      * In-service η_o.
      */
@@ -1812,7 +1812,7 @@ typedef struct PsmFlightOutput {
     /**
      * In-service overall efficiency consistent with the fuel flow (Eqs 1, 66).
      */
-    double *overall_efficiency;
+    double *overall_efficiency_in_service;
     /**
      * Total fuel flow, kg/s.
      */
@@ -1854,7 +1854,7 @@ typedef struct PsmFlightSummary {
     /**
      * Time-weighted mean in-service η_o over computed cruise rows (NaN: no cruise).
      */
-    double cruise_mean_overall_efficiency;
+    double cruise_mean_overall_efficiency_in_service;
     /**
      * Time-weighted mean L/D over computed cruise rows (NaN: no cruise).
      */

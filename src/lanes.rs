@@ -127,7 +127,7 @@ lane_arrays! {
         normalised_thrust: f64 = 0.0,
         /// η_o of the engine map (Eq. 24 or C1) before deterioration.
         map_overall_efficiency: f64 = 0.0,
-        overall_efficiency: f64 = 0.0,
+        overall_efficiency_new: f64 = 0.0,
         overall_efficiency_in_service: f64 = 0.0,
         fuel_flow_kg_s: f64 = 0.0,
         flight_idle_fuel_flow_kg_s: f64 = 0.0,
@@ -186,7 +186,7 @@ impl<const N: usize> PointLanes<N> {
                 normalised_thrust: self.normalised_thrust[k],
                 overall_efficiency: self.map_overall_efficiency[k],
             },
-            overall_efficiency: self.overall_efficiency[k],
+            overall_efficiency_new: self.overall_efficiency_new[k],
             overall_efficiency_in_service: self.overall_efficiency_in_service[k],
             fuel_flow_kg_s: self.fuel_flow_kg_s[k],
             flight_idle_fuel_flow_kg_s: self.flight_idle_fuel_flow_kg_s[k],

@@ -319,7 +319,7 @@ pub fn evaluate_points<const N: usize>(
         out.thrust_coefficient[k] = c_t;
         out.normalised_thrust[k] = tau[k];
         out.map_overall_efficiency[k] = eta_map[k];
-        out.overall_efficiency[k] = eta_in_service[k] / det;
+        out.overall_efficiency_new[k] = eta_in_service[k] / det;
         out.overall_efficiency_in_service[k] = eta_in_service[k];
         out.fuel_flow_kg_s[k] = fuel[k];
         out.flight_idle[k] = flight_idle[k];
@@ -442,7 +442,7 @@ mod tests {
             * 122.4
             / LCV_JET_A1_J_KG;
         assert!((eq19 / r.fuel_flow_kg_s - 1.0).abs() < 1e-9);
-        assert!((r.overall_efficiency_in_service / r.overall_efficiency - 0.975).abs() < 1e-12);
+        assert!((r.overall_efficiency_in_service / r.overall_efficiency_new - 0.975).abs() < 1e-12);
     }
 
     #[test]

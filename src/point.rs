@@ -157,7 +157,7 @@ pub struct PointResult {
     /// Engine efficiency quantities, Eqs (22)–(29).
     pub efficiency: Efficiency,
     /// η_o before deterioration (Eq. 24 or C1; consistent with Eq. 1 at flight idle).
-    pub overall_efficiency: f64,
+    pub overall_efficiency_new: f64,
     /// In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
     pub overall_efficiency_in_service: f64,
     /// Total fuel mass flow ṁ_f, Eq. (19) (or flight idle), kg/s.

@@ -36,7 +36,7 @@ fn every_row_reproduces_its_design_optimum() {
         // 0.3–0.4 % of the thrust at cruise, so 1 within 0.5 % + 0.4 %.
         let tau_err = p.efficiency.normalised_thrust - 1.0;
         // η_o before deterioration: Eq. (24) is flat at τ = 1 (1 − 0.43·0.009² ≈ 1 − 3.5e-5).
-        let eta_err = p.overall_efficiency / r.eta_o_do - 1.0;
+        let eta_err = p.overall_efficiency_new / r.eta_o_do - 1.0;
         let re_tol = REYNOLDS_EXCEPTIONS
             .iter()
             .find(|(c, _)| *c == r.icao)

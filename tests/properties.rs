@@ -72,7 +72,7 @@ fn finite_outputs(p: &PointResult) -> bool {
         p.lift_to_drag,
         p.thrust_n,
         p.thrust_coefficient,
-        p.overall_efficiency,
+        p.overall_efficiency_new,
         p.overall_efficiency_in_service,
         p.fuel_flow_kg_s,
         p.flight_idle_fuel_flow_kg_s,

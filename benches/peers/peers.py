@@ -168,7 +168,7 @@ class SampleFlight:
 
     def run(self):
         n = self.n
-        out = {k: np.empty(n) for k in ("fuel_flow_kg_s", "thrust_n", "overall_efficiency",
+        out = {k: np.empty(n) for k in ("fuel_flow_kg_s", "thrust_n", "overall_efficiency_in_service",
                                         "mass_kg")}
         status = np.empty(n, dtype=np.uint32)
         inp = PsmFlightInput(**{k: dptr(v) for k, v in self.cols.items()})

@@ -133,7 +133,7 @@ pub struct PsmBatchOutput {
     /// η_o from the engine map before deterioration.
     pub map_overall_efficiency: *mut f64,
     /// η_o before deterioration, consistent with the fuel flow.
-    pub overall_efficiency: *mut f64,
+    pub overall_efficiency_new: *mut f64,
     /// In-service η_o.
     pub overall_efficiency_in_service: *mut f64,
     /// Total fuel mass flow, kg/s.

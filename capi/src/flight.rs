@@ -183,7 +183,7 @@ pub struct PsmFlightOutput {
     /// Total required net thrust, N (Eq. 13; Section 8 mode thrust with lto).
     pub thrust_n: *mut f64,
     /// In-service overall efficiency consistent with the fuel flow (Eqs 1, 66).
-    pub overall_efficiency: *mut f64,
+    pub overall_efficiency_in_service: *mut f64,
     /// Total fuel flow, kg/s.
     pub fuel_flow_kg_s: *mut f64,
     /// Aircraft mass at this row, kg (integrated; interpolated on bridged rows).
@@ -364,7 +364,7 @@ pub struct PsmFlightSummary {
     /// Longest interval the integration had to span (gaps, bridged runs), s.
     pub longest_interval_s: f64,
     /// Time-weighted mean in-service η_o over computed cruise rows (NaN: no cruise).
-    pub cruise_mean_overall_efficiency: f64,
+    pub cruise_mean_overall_efficiency_in_service: f64,
     /// Time-weighted mean L/D over computed cruise rows (NaN: no cruise).
     pub cruise_mean_lift_to_drag: f64,
     /// Time-weighted mean fuel flow over computed cruise rows, kg/s (NaN: no cruise).
@@ -700,7 +700,7 @@ macro_rules! with_output_columns {
             f64 drag_coefficient = |p: &PointOutput| p.drag_coefficient;
             f64 lift_to_drag = |p: &PointOutput| p.lift_to_drag;
             f64 thrust_n = |p: &PointOutput| p.thrust_n;
-            f64 overall_efficiency = |p: &PointOutput| p.overall_efficiency;
+            f64 overall_efficiency_in_service = |p: &PointOutput| p.overall_efficiency_in_service;
             f64 fuel_flow_kg_s = |p: &PointOutput| p.fuel_flow_kg_s;
             f64 mass_kg = |p: &PointOutput| p.mass_kg;
             f64 fuel_burned_kg = |p: &PointOutput| p.fuel_burned_kg;
@@ -808,7 +808,7 @@ fn summary(s: &Summary) -> PsmFlightSummary {
         trip_fuel_kg: s.trip_fuel_kg,
         duration_s: s.duration_s,
         longest_interval_s: s.longest_interval_s,
-        cruise_mean_overall_efficiency: s.cruise_mean_overall_efficiency,
+        cruise_mean_overall_efficiency_in_service: s.cruise_mean_overall_efficiency_in_service,
         cruise_mean_lift_to_drag: s.cruise_mean_lift_to_drag,
         cruise_mean_fuel_flow_kg_s: s.cruise_mean_fuel_flow_kg_s,
         lto_added_fuel_kg: s.lto_added_fuel_kg,

@@ -165,7 +165,7 @@ pub struct PsmPointResult {
     pub map_overall_efficiency: f64,
     /// η_o before deterioration, consistent with the fuel flow by Eq. (1) (equal to
     /// map_overall_efficiency except at flight idle).
-    pub overall_efficiency: f64,
+    pub overall_efficiency_new: f64,
     /// In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
     pub overall_efficiency_in_service: f64,
     /// Total fuel mass flow, Eq. (19) or flight idle, kg/s.
@@ -239,8 +239,8 @@ macro_rules! with_result_fields {
                 |l: &PointLanes<LANES>, k: usize| l.normalised_thrust[k];
             f64 map_overall_efficiency = |r: &PointResult, _m: f64| r.efficiency.overall_efficiency,
                 |l: &PointLanes<LANES>, k: usize| l.map_overall_efficiency[k];
-            f64 overall_efficiency = |r: &PointResult, _m: f64| r.overall_efficiency,
-                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency[k];
+            f64 overall_efficiency_new = |r: &PointResult, _m: f64| r.overall_efficiency_new,
+                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency_new[k];
             f64 overall_efficiency_in_service = |r: &PointResult, _m: f64| r.overall_efficiency_in_service,
                 |l: &PointLanes<LANES>, k: usize| l.overall_efficiency_in_service[k];
             f64 fuel_flow_kg_s = |r: &PointResult, _m: f64| r.fuel_flow_kg_s,

@@ -43,7 +43,7 @@ pub const OUTPUT_COLUMNS: [&str; 9] = [
     "lift_to_drag",
     "thrust_n",
     "thrust_coefficient",
-    "overall_efficiency",
+    "overall_efficiency_in_service",
     "fuel_flow_kg_s",
     "flight_idle",
     "status",

@@ -95,7 +95,7 @@ Input columns (recognised by name, units in the names; others are carried throug
   When a group has several columns, the first in the order above is used.
 Output columns (after the input columns):
   mach, true_airspeed_m_s, rate_of_climb_m_s, lift_coefficient, drag_coefficient,
-  lift_to_drag, thrust_n, overall_efficiency (in service, Eq. 66), fuel_flow_kg_s,
+  lift_to_drag, thrust_n, overall_efficiency_in_service (Eq. 66), fuel_flow_kg_s,
   mass_kg, fuel_burned_kg (cumulative in the flight), flight (1, 2, ...: a record is
   split at its ground stops), phase, limits, status
   Input cells are copied as they are. A row with fewer fields than the header is
@@ -112,7 +112,7 @@ pub const OUTPUT_COLUMNS: [&str; 15] = [
     "drag_coefficient",
     "lift_to_drag",
     "thrust_n",
-    "overall_efficiency",
+    "overall_efficiency_in_service",
     "fuel_flow_kg_s",
     "mass_kg",
     "fuel_burned_kg",
@@ -132,7 +132,7 @@ pub fn output_fields(o: &PointOutput) -> [String; 15] {
         csv_number(o.drag_coefficient),
         csv_number(o.lift_to_drag),
         csv_number(o.thrust_n),
-        csv_number(o.overall_efficiency),
+        csv_number(o.overall_efficiency_in_service),
         csv_number(o.fuel_flow_kg_s),
         csv_number(o.mass_kg),
         csv_number(o.fuel_burned_kg),
@@ -470,7 +470,7 @@ fn write_output_fields(
         o.drag_coefficient,
         o.lift_to_drag,
         o.thrust_n,
-        o.overall_efficiency,
+        o.overall_efficiency_in_service,
         o.fuel_flow_kg_s,
         o.mass_kg,
         o.fuel_burned_kg,

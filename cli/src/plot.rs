@@ -39,7 +39,7 @@ impl ProfileSeries {
             flight_level: o.flight_level,
             mach: o.mach,
             fuel_flow_kg_h: o.fuel_flow_kg_s * 3600.0,
-            efficiency: o.overall_efficiency,
+            efficiency: o.overall_efficiency_in_service,
             mass_t: o.mass_kg / 1000.0,
             phase: o.phase,
         });
@@ -134,7 +134,7 @@ pub fn draw_profile(path: &Path, series: &ProfileSeries, summary: &Summary) -> R
         summary.trip_fuel_kg,
         summary.duration_s / 60.0,
         summary.cruise_mean_lift_to_drag,
-        summary.cruise_mean_overall_efficiency
+        summary.cruise_mean_overall_efficiency_in_service
     );
     head.draw(&Text::new(title, (80, 18), ("sans-serif", 22).into_font()))
         .map_err(err)?;

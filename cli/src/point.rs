@@ -189,7 +189,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         ),
         (
             "overall efficiency (Eq 24)",
-            format!("{:.4}", p.overall_efficiency),
+            format!("{:.4}", p.overall_efficiency_new),
         ),
         (
             "in-service efficiency (Eq 66)",

@@ -51,7 +51,7 @@ fn point_json_gives_cruise_numbers() {
     assert!((r["static_pressure_pa"].as_f64().unwrap() - 23_842.3).abs() < 1.0);
     assert!((r["air_temperature_k"].as_f64().unwrap() - 218.808).abs() < 0.01);
     // Both efficiencies are shown: in-service = 0.975 × clean.
-    let eta = r["overall_efficiency"].as_f64().unwrap();
+    let eta = r["overall_efficiency_new"].as_f64().unwrap();
     let eta_is = r["overall_efficiency_in_service"].as_f64().unwrap();
     assert!((eta_is / eta - 0.975).abs() < 1e-12);
     assert_eq!(v["limits"], "");
@@ -113,7 +113,7 @@ fn batch_keeps_every_row_in_order_with_status() {
     assert_eq!(code, 0, "{err}");
     let mut reader = csv::Reader::from_path(&output).unwrap();
     let headers = reader.headers().unwrap().clone();
-    let expected: Vec<&str> = "aircraft,mass_kg,mach,flight_level,air_temperature_k,rate_of_climb_m_s,tas_rate_m_s2,latitude_deg,note,lift_coefficient,drag_coefficient,lift_to_drag,thrust_n,thrust_coefficient,overall_efficiency,fuel_flow_kg_s,flight_idle,status"
+    let expected: Vec<&str> = "aircraft,mass_kg,mach,flight_level,air_temperature_k,rate_of_climb_m_s,tas_rate_m_s2,latitude_deg,note,lift_coefficient,drag_coefficient,lift_to_drag,thrust_n,thrust_coefficient,overall_efficiency_in_service,fuel_flow_kg_s,flight_idle,status"
         .split(',')
         .collect();
     assert_eq!(headers.iter().collect::<Vec<_>>(), expected);
@@ -138,7 +138,8 @@ fn batch_keeps_every_row_in_order_with_status() {
     assert_eq!(&rows[0][col("status")], "ok");
     assert!((num(&rows[0], "fuel_flow_kg_s") - lib.fuel_flow_kg_s).abs() < 1e-12);
     assert!(
-        (num(&rows[0], "overall_efficiency") - lib.overall_efficiency_in_service).abs() < 1e-12
+        (num(&rows[0], "overall_efficiency_in_service") - lib.overall_efficiency_in_service).abs()
+            < 1e-12
     );
     assert!((num(&rows[0], "thrust_n") - lib.thrust_n).abs() < 1e-6);
     // Row b: 10 K warmer burns more.

@@ -13,7 +13,7 @@ const OUTPUT_COLUMNS: [&str; 15] = [
     "drag_coefficient",
     "lift_to_drag",
     "thrust_n",
-    "overall_efficiency",
+    "overall_efficiency_in_service",
     "fuel_flow_kg_s",
     "mass_kg",
     "fuel_burned_kg",
@@ -199,7 +199,7 @@ fn output_csv_summary_json_and_plot() {
                 let (f, v, eta) = (
                     num(b, "thrust_n"),
                     num(b, "true_airspeed_m_s"),
-                    num(b, "overall_efficiency"),
+                    num(b, "overall_efficiency_in_service"),
                 );
                 if f > 0.0 && !status.contains("flight_idle") {
                     assert!((f * v / (ff * 43.13e6) / eta - 1.0).abs() < 1e-9, "row {i}");

@@ -8,7 +8,7 @@ cmake_minimum_required(VERSION 3.16)
 project(psmodel_installed_example LANGUAGES C)
 enable_testing()
 
-find_package(psmodel 0.2 REQUIRED CONFIG)
+find_package(psmodel 0.3 REQUIRED CONFIG)
 message(STATUS "psmodel ${psmodel_VERSION} from ${psmodel_DIR}")
 
 get_filename_component(_examples "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)

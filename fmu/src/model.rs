@@ -309,7 +309,7 @@ impl ModelData {
     fn write_outputs(&mut self, state: &FlightState, point: &PointResult) {
         let real = &mut self.real;
         real[VR_THRUST as usize] = point.thrust_n;
-        real[VR_OVERALL_EFFICIENCY as usize] = point.overall_efficiency_in_service;
+        real[VR_OVERALL_EFFICIENCY_IN_SERVICE as usize] = point.overall_efficiency_in_service;
         real[VR_FUEL_FLOW as usize] = point.fuel_flow_kg_s;
         real[VR_MASS as usize] = state.mass_kg;
         real[VR_LIFT_TO_DRAG as usize] = point.lift_to_drag;

@@ -349,7 +349,7 @@ pub const VR_TAILWIND: u32 = 14;
 pub const VR_TAILWIND_RATE: u32 = 15;
 pub const VR_LATITUDE: u32 = 16;
 pub const VR_THRUST: u32 = 17;
-pub const VR_OVERALL_EFFICIENCY: u32 = 18;
+pub const VR_OVERALL_EFFICIENCY_IN_SERVICE: u32 = 18;
 pub const VR_FUEL_FLOW: u32 = 19;
 pub const VR_MASS: u32 = 20;
 pub const VR_FUEL_BURNED: u32 = 21;
@@ -608,8 +608,8 @@ pub const VARIABLES: [Variable; N_VARIABLES] = [
         "Total required net thrust of all engines, Eq. (13)",
     ),
     output(
-        "overall_efficiency",
-        VR_OVERALL_EFFICIENCY,
+        "overall_efficiency_in_service",
+        VR_OVERALL_EFFICIENCY_IN_SERVICE,
         VarType::Real,
         None,
         "In-service overall engine efficiency thrust*TAS/(fuel_flow*LCV), Eqs (1), (24), (66)",

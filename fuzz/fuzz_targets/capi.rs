@@ -158,7 +158,7 @@ fuzz_target!(|data: &[u8]| {
                         r.lift_coefficient,
                         r.drag_coefficient,
                         r.thrust_n,
-                        r.overall_efficiency,
+                        r.overall_efficiency_new,
                         r.fuel_flow_kg_s,
                     ] {
                         assert!(x.is_finite(), "{state:?} -> {r:?}");

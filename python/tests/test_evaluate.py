@@ -163,7 +163,7 @@ def test_batch_equals_the_cli_batch_bit_for_bit(cli, tmp_path):
         "lift_to_drag": "lift_to_drag",
         "thrust_n": "thrust_n",
         "thrust_coefficient": "thrust_coefficient",
-        "overall_efficiency_in_service": "overall_efficiency",
+        "overall_efficiency_in_service": "overall_efficiency_in_service",
         "fuel_flow_kg_s": "fuel_flow_kg_s",
     }
     for _, cases in CASES.groupby(["aircraft", "group"]):

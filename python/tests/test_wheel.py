@@ -44,7 +44,7 @@ def test_wheel_builds_installs_and_imports_in_a_clean_venv(tmp_path):
     )
     (wheel,) = dist.glob("psmodel-*.whl")
     # Native code but no Python ABI: py3-none-<platform>.
-    assert wheel.name.startswith("psmodel-0.2.0-py3-none-") and "any" not in wheel.name
+    assert wheel.name.startswith("psmodel-0.3.0-py3-none-") and "any" not in wheel.name
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
     assert {"psmodel/libpsmodel.so", "psmodel/py.typed", "psmodel/evaluate.py"} <= names

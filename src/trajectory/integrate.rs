@@ -677,7 +677,7 @@ impl<'a, T> Integrator<'a, T> {
                 o.drag_coefficient = p.drag_coefficient;
                 o.lift_to_drag = p.lift_to_drag;
                 o.thrust_n = p.thrust_n;
-                o.overall_efficiency = p.overall_efficiency_in_service;
+                o.overall_efficiency_in_service = p.overall_efficiency_in_service;
                 o.status.model_flags = p.flags;
                 o.point = Some(*p);
                 o.limits = check_state(self.aircraft, &state, p, true);
@@ -1008,7 +1008,7 @@ impl<'a, T> Integrator<'a, T> {
         let s = &mut self.summary;
         s.phases = self.all.phase_map();
         let (e, l, f) = self.all.cruise_means();
-        s.cruise_mean_overall_efficiency = e;
+        s.cruise_mean_overall_efficiency_in_service = e;
         s.cruise_mean_lift_to_drag = l;
         s.cruise_mean_fuel_flow_kg_s = f;
         s.bridged_by_reason = reason_map(&self.bridged);

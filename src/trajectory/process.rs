@@ -109,7 +109,7 @@ pub struct PointOutput {
     pub lift_to_drag: f64,
     pub thrust_n: f64,
     /// In-service η_o (Eq. 66), the value consistent with the fuel flow by Eq. (1).
-    pub overall_efficiency: f64,
+    pub overall_efficiency_in_service: f64,
     pub fuel_flow_kg_s: f64,
     pub mass_kg: f64,
     /// Cumulative since the flight's initial mass (includes LTO fuel added before the
@@ -141,7 +141,7 @@ impl PointOutput {
             drag_coefficient: n,
             lift_to_drag: n,
             thrust_n: n,
-            overall_efficiency: n,
+            overall_efficiency_in_service: n,
             fuel_flow_kg_s: n,
             mass_kg: n,
             fuel_burned_kg: n,

@@ -115,7 +115,7 @@ pub struct Summary {
     /// By phase name (ground, take_off, climb, cruise, descent, approach).
     pub phases: BTreeMap<String, PhaseTotals>,
     /// Time-weighted means over the computed cruise points (NaN without cruise).
-    pub cruise_mean_overall_efficiency: f64,
+    pub cruise_mean_overall_efficiency_in_service: f64,
     pub cruise_mean_lift_to_drag: f64,
     pub cruise_mean_fuel_flow_kg_s: f64,
     /// Section 8 fuel and time added for parts of the LTO cycle missing from the record
@@ -295,7 +295,7 @@ impl Summary {
                 s,
                 "  cruise means: L/D {:.2}, overall efficiency {:.3}, fuel flow {:.0} kg/h",
                 self.cruise_mean_lift_to_drag,
-                self.cruise_mean_overall_efficiency,
+                self.cruise_mean_overall_efficiency_in_service,
                 self.cruise_mean_fuel_flow_kg_s * 3600.0
             );
         }

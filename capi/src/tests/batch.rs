@@ -177,7 +177,7 @@ fn every_output_column_equals_the_result_struct() {
         o.thrust_coefficient_at_best_efficiency = next();
         o.normalised_thrust = next();
         o.map_overall_efficiency = next();
-        o.overall_efficiency = next();
+        o.overall_efficiency_new = next();
         o.overall_efficiency_in_service = next();
         o.fuel_flow_kg_s = next();
         o.flight_idle_fuel_flow_kg_s = next();
@@ -215,7 +215,7 @@ fn every_output_column_equals_the_result_struct() {
             r.thrust_coefficient_at_best_efficiency,
             r.normalised_thrust,
             r.map_overall_efficiency,
-            r.overall_efficiency,
+            r.overall_efficiency_new,
             r.overall_efficiency_in_service,
             r.fuel_flow_kg_s,
             r.flight_idle_fuel_flow_kg_s,

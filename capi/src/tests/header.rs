@@ -198,20 +198,12 @@ fn every_core_result_quantity_is_in_the_c_result_and_the_batch_output() {
     .unwrap();
     let leaves = debug_leaves(&format!("{p:?}"));
     assert!(leaves.len() >= 30, "{leaves:?}");
-    let mut seen_overall = 0;
     for leaf in leaves {
         let c_name = match leaf.as_str() {
             "best_efficiency" => "best_overall_efficiency",
             "flags" => "model_flags",
-            // efficiency.overall_efficiency is the map value; the top-level one keeps its name.
-            "overall_efficiency" => {
-                seen_overall += 1;
-                if seen_overall == 1 {
-                    "map_overall_efficiency"
-                } else {
-                    "overall_efficiency"
-                }
-            }
+            // efficiency.overall_efficiency is the engine map's value.
+            "overall_efficiency" => "map_overall_efficiency",
             other => other,
         };
         assert!(

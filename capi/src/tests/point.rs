@@ -65,7 +65,7 @@ fn a320_cruise_matches_the_core_exactly() {
     );
     assert_eq!(r.normalised_thrust, c.efficiency.normalised_thrust);
     assert_eq!(r.map_overall_efficiency, c.efficiency.overall_efficiency);
-    assert_eq!(r.overall_efficiency, c.overall_efficiency);
+    assert_eq!(r.overall_efficiency_new, c.overall_efficiency_new);
     assert_eq!(
         r.overall_efficiency_in_service,
         c.overall_efficiency_in_service

@@ -144,7 +144,7 @@ fn run() -> Result<Value, String> {
         "fuel_burned",
         "fuel_flow",
         "thrust",
-        "overall_efficiency",
+        "overall_efficiency_in_service",
         "lift_to_drag",
         "lift_coefficient",
         "drag_coefficient",

@@ -29,7 +29,7 @@ def test_whole_flight_fmi3_equals_fmi2_bit_for_bit(fmu_path, fmu3_path):
     md = read_model_description(str(fmu3_path))
     aircraft = next(v for v in md.modelVariables if v.name == "aircraft")
     b738 = next(int(i.value) for i in aircraft.declaredType.items if i.name == "B738")
-    names = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency",
+    names = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency_in_service",
              "lift_to_drag", "true_airspeed", "envelope_status", "model_status", "flight_idle"]
     runs = [simulate_fmu(str(path), stop_time=STOP, output_interval=STEP, input=FLIGHT,
                          output=names,

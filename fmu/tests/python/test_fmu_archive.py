@@ -74,7 +74,7 @@ def test_interface_names_are_the_documented_ones(model_description):
                   "deterioration_factor", "flight_idle_floor", "constant_gravity"}
     inputs = {"mach", "flight_level", "isa_deviation", "air_temperature", "rate_of_climb",
               "true_airspeed_rate", "tailwind", "latitude"}
-    outputs = {"thrust", "overall_efficiency", "fuel_flow", "mass", "fuel_burned",
+    outputs = {"thrust", "overall_efficiency_in_service", "fuel_flow", "mass", "fuel_burned",
                "lift_to_drag", "lift_coefficient", "drag_coefficient", "thrust_coefficient",
                "true_airspeed", "flight_idle", "envelope_status", "model_status"}
     for names, causality in [(parameters, "parameter"), (inputs, "input"), (outputs, "output")]:

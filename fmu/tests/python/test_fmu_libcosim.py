@@ -26,7 +26,7 @@ STEP_S = 10.0
 N_STEPS = 660  # 6600 s
 INPUTS = ["mach", "flight_level", "rate_of_climb", "true_airspeed_rate", "isa_deviation",
           "latitude"]
-OUTPUTS = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency",
+OUTPUTS = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency_in_service",
            "lift_to_drag", "true_airspeed", "static_air_temperature"]
 
 

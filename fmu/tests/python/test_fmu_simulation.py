@@ -34,7 +34,7 @@ STOP = 6600.0
 STEP = 10.0
 INITIAL_MASS = 70_000.0
 
-OUTPUTS = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency",
+OUTPUTS = ["mass", "fuel_burned", "fuel_flow", "thrust", "overall_efficiency_in_service",
            "lift_to_drag", "lift_coefficient", "drag_coefficient", "thrust_coefficient",
            "true_airspeed", "static_air_temperature", "flight_idle", "model_status",
            "envelope_status"]
@@ -328,7 +328,7 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
     cli = {k: np.array([float(r[col[k]]) for r in rows])
            for k in ("mass_kg", "fuel_burned_kg", "fuel_flow_kg_s", "true_airspeed_m_s",
                      "thrust_n", "lift_coefficient", "drag_coefficient", "lift_to_drag",
-                     "overall_efficiency", "rate_of_climb_m_s", "mach")}
+                     "overall_efficiency_in_service", "rate_of_climb_m_s", "mach")}
     np.testing.assert_array_equal(cli["rate_of_climb_m_s"], u["rate_of_climb"])
     # The CLI's dV/dt (process.rs `secant`): central, one-sided at the ends.
     v = cli["true_airspeed_m_s"]
@@ -361,7 +361,7 @@ def test_whole_flight_with_input_derivatives_equals_psmodel_flight(fmu_path, psm
                            ("lift_coefficient", "lift_coefficient"),
                            ("drag_coefficient", "drag_coefficient"),
                            ("lift_to_drag", "lift_to_drag"),
-                           ("overall_efficiency", "overall_efficiency")):
+                           ("overall_efficiency_in_service", "overall_efficiency_in_service")):
         np.testing.assert_allclose(fmu[f_name], cli[c_name], rtol=1e-12, err_msg=f_name)
     # The flight is the whole FLIGHT: flight idle in the descent, ~4 t burned.
     assert fmu["flight_idle"][int(4900 / STEP)] and not fmu["flight_idle"][int(4700 / STEP)]

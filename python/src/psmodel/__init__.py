@@ -26,7 +26,7 @@ from .evaluate import ALL_COLUMNS, DEFAULT_COLUMNS, evaluate, flight_idle_fuel_f
 from .fleet import fleet
 from .flight import flight
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 #: Version of the loaded C library ("MAJOR.MINOR.PATCH").
 library_version: str = _capi.lib.psm_version().decode()

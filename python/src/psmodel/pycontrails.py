@@ -134,7 +134,7 @@ class PSModelFlight(AircraftPerformance):
         fuel_burn[:-1] = np.diff(cumulative)
         values = {
             "aircraft_mass": points["mass_kg"].to_numpy(),
-            "engine_efficiency": points["overall_efficiency"].to_numpy(),
+            "engine_efficiency": points["overall_efficiency_in_service"].to_numpy(),
             "fuel_flow": points["fuel_flow_kg_s"].to_numpy(),
             "fuel_burn": fuel_burn,
             "thrust": points["thrust_n"].to_numpy(),
