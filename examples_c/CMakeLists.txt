@@ -174,6 +174,7 @@ psm_example(batch batch.c)
 psm_example(limits limits.c)
 psm_example(errors errors.c "${CMAKE_CURRENT_SOURCE_DIR}/data")
 psm_example(cpp_example cpp_example.cpp)
+psm_example(aliases aliases.c)
 # The benchmark runs as a smoke test only (a few points, no timing checked); run it by
 # hand for the figures: build/c/benchmark_shared 2000000 5
 psm_example(benchmark benchmark.c 2000 1)

@@ -1,6 +1,6 @@
 /*
  * A batch of 100 000 points (climb, cruise and descent of a B738) in one call, as
- * columns (psm_evaluate_batch) and as an array of structs (psm_evaluate_array); every
+ * columns (psm_batch_evaluate) and as an array of structs (psm_point_evaluate_array); every
  * row is checked against the single-point call.
  */
 #include <stdlib.h>
@@ -57,7 +57,7 @@ int main(void) {
     out.thrust_n = thrust;
     out.lift_to_drag = ld;
     out.model_flags = flags;
-    CHECK_OK(psm_evaluate_batch(b738, &options, N, &in, &out));
+    CHECK_OK(psm_batch_evaluate(b738, &options, N, &in, &out));
 
     /* Array of structs for the same points. */
     for (size_t i = 0; i < N; i++) {
@@ -66,7 +66,7 @@ int main(void) {
         states[i].temperature_kind = PSM_TEMPERATURE_KIND_ISA_DEVIATION;
         states[i].isa_deviation_k = dev[i];
     }
-    CHECK_OK(psm_evaluate_array(b738, &options, N, states, results, status2));
+    CHECK_OK(psm_point_evaluate_array(b738, &options, N, states, results, status2));
 
     double total = 0.0;
     size_t idle = 0;
@@ -82,7 +82,7 @@ int main(void) {
     /* Every 97th row against the single-point call: identical numbers. */
     for (size_t i = 0; i < N; i += 97) {
         PsmPointResult r;
-        CHECK_OK(psm_evaluate(b738, &states[i], &options, &r));
+        CHECK_OK(psm_point_evaluate(b738, &states[i], &options, &r));
         CHECK(r.fuel_flow_kg_s == fuel[i], "row %zu: %.17g vs %.17g", i, r.fuel_flow_kg_s,
               fuel[i]);
     }
@@ -93,7 +93,7 @@ int main(void) {
 
     /* A bad row fails alone. */
     mass[10] = -1.0;
-    PsmStatus st = psm_evaluate_batch(b738, &options, N, &in, &out);
+    PsmStatus st = psm_batch_evaluate(b738, &options, N, &in, &out);
     CHECK(st == PSM_ERR_ROWS_FAILED, "%s", psm_status_string(st));
     CHECK(status[10] == PSM_ERR_OUT_OF_RANGE && status[9] == PSM_OK && status[11] == PSM_OK,
           "%u %u %u", (unsigned)status[9], (unsigned)status[10], (unsigned)status[11]);

@@ -1,8 +1,8 @@
 /*
- * Points per second through the C API: single-point calls (psm_evaluate), the struct-
- * of-arrays batch (psm_evaluate_batch, fuel flow and status only, and all columns) and
- * the array-of-structs batch (psm_evaluate_array), on one thread (thread CPU time), and
- * psm_evaluate_batch_parallel on every core against the serial call (wall time).
+ * Points per second through the C API: single-point calls (psm_point_evaluate), the struct-
+ * of-arrays batch (psm_batch_evaluate, fuel flow and status only, and all columns) and
+ * the array-of-structs batch (psm_point_evaluate_array), on one thread (thread CPU time), and
+ * psm_batch_evaluate_parallel on every core against the serial call (wall time).
  *
  * Usage: benchmark [POINTS] [REPEATS]   (defaults 1000000 and 5; the best repeat counts)
  * Prints the rates; checks only that the three paths give identical fuel flows, so it
@@ -120,17 +120,17 @@ int main(int argc, char **argv) {
         double t0 = now_s();
         for (size_t i = 0; i < n; i++) {
             PsmPointResult r;
-            if (psm_evaluate(a, &states[i], &o, &r) != PSM_OK) {
+            if (psm_point_evaluate(a, &states[i], &o, &r) != PSM_OK) {
                 check_failures++;
             }
             fuel_single[i] = r.fuel_flow_kg_s;
         }
         double t1 = now_s();
-        CHECK_OK(psm_evaluate_batch(a, &o, n, &in, &few));
+        CHECK_OK(psm_batch_evaluate(a, &o, n, &in, &few));
         double t2 = now_s();
-        CHECK_OK(psm_evaluate_batch(a, &o, n, &in, &every));
+        CHECK_OK(psm_batch_evaluate(a, &o, n, &in, &every));
         double t3 = now_s();
-        CHECK_OK(psm_evaluate_array(a, &o, n, states, results, status));
+        CHECK_OK(psm_point_evaluate_array(a, &o, n, states, results, status));
         double t4 = now_s();
         best_single = t1 - t0 < best_single ? t1 - t0 : best_single;
         best_few = t2 - t1 < best_few ? t2 - t1 : best_few;
@@ -142,9 +142,9 @@ int main(int argc, char **argv) {
     double best_wall_serial = 1e30, best_wall_parallel = 1e30, cpu_parallel = 0.0;
     for (int rep = 0; rep < repeats; rep++) {
         double w0 = wall_s();
-        CHECK_OK(psm_evaluate_batch(a, &o, n, &in, &few));
+        CHECK_OK(psm_batch_evaluate(a, &o, n, &in, &few));
         double w1 = wall_s(), c1 = process_cpu_s();
-        CHECK_OK(psm_evaluate_batch_parallel(a, &o, n, &in, &few, 0));
+        CHECK_OK(psm_batch_evaluate_parallel(a, &o, n, &in, &few, 0));
         double w2 = wall_s(), c2 = process_cpu_s();
         best_wall_serial = w1 - w0 < best_wall_serial ? w1 - w0 : best_wall_serial;
         if (w2 - w1 < best_wall_parallel) {
@@ -160,15 +160,15 @@ int main(int argc, char **argv) {
         }
     }
     printf("%zu points, best of %d, one thread:\n", n, repeats);
-    printf("  psm_evaluate (single-point calls)      %7.2f M points/s  %6.1f ns/point\n",
+    printf("  psm_point_evaluate (single-point calls)      %7.2f M points/s  %6.1f ns/point\n",
            n / best_single / 1e6, best_single / n * 1e9);
-    printf("  psm_evaluate_batch (fuel flow, status) %7.2f M points/s  %6.1f ns/point\n",
+    printf("  psm_batch_evaluate (fuel flow, status) %7.2f M points/s  %6.1f ns/point\n",
            n / best_few / 1e6, best_few / n * 1e9);
-    printf("  psm_evaluate_batch (all 33 columns)    %7.2f M points/s  %6.1f ns/point\n",
+    printf("  psm_batch_evaluate (all 33 columns)    %7.2f M points/s  %6.1f ns/point\n",
            n / best_every / 1e6, best_every / n * 1e9);
-    printf("  psm_evaluate_array (array of structs)  %7.2f M points/s  %6.1f ns/point\n",
+    printf("  psm_point_evaluate_array (array of structs)  %7.2f M points/s  %6.1f ns/point\n",
            n / best_array / 1e6, best_array / n * 1e9);
-    printf("  psm_evaluate_batch_parallel (all cores) %5.2f x the serial call by wall time "
+    printf("  psm_batch_evaluate_parallel (all cores) %5.2f x the serial call by wall time "
            "(process CPU %.1f ms for %.1f ms wall)\n",
            best_wall_serial / best_wall_parallel, cpu_parallel * 1e3, best_wall_parallel * 1e3);
     free(mass);

@@ -70,7 +70,7 @@ int main() {
         out.fuel_flow_kg_s = fuel.data();
         out.mach = mach.data();
         out.thrust_n = thrust.data();
-        check(psm_evaluate_batch(a321.get(), &options, n, &in, &out), "psm_evaluate_batch");
+        check(psm_batch_evaluate(a321.get(), &options, n, &in, &out), "psm_batch_evaluate");
 
         for (std::size_t i = 0; i < n; ++i) {
             expect(status[i] == PSM_OK, "row " + std::to_string(i) + " status");
@@ -100,7 +100,7 @@ int main() {
                     s.calibrated_airspeed_m_s = cas[i];
                     s.rate_of_climb_m_s = roc[i];
                     PsmPointResult r{};
-                    if (psm_evaluate(a321.get(), &s, &options, &r) != PSM_OK ||
+                    if (psm_point_evaluate(a321.get(), &s, &options, &r) != PSM_OK ||
                         r.fuel_flow_kg_s != fuel[i]) {
                         thread_ok[static_cast<std::size_t>(t)] = 0;
                     }

@@ -71,33 +71,33 @@ int main(int argc, char **argv) {
     if (a == NULL) {
         return check_finish("errors");
     }
-    expect(psm_evaluate(NULL, &s, &o, &r), PSM_ERR_NULL_POINTER, "aircraft is NULL",
+    expect(psm_point_evaluate(NULL, &s, &o, &r), PSM_ERR_NULL_POINTER, "aircraft is NULL",
            "NULL aircraft");
-    expect(psm_evaluate(a, NULL, &o, &r), PSM_ERR_NULL_POINTER, "state is NULL", "NULL state");
-    expect(psm_evaluate(a, &s, NULL, &r), PSM_ERR_NULL_POINTER, "options is NULL",
+    expect(psm_point_evaluate(a, NULL, &o, &r), PSM_ERR_NULL_POINTER, "state is NULL", "NULL state");
+    expect(psm_point_evaluate(a, &s, NULL, &r), PSM_ERR_NULL_POINTER, "options is NULL",
            "NULL options");
-    expect(psm_evaluate(a, &s, &o, NULL), PSM_ERR_NULL_POINTER, "result is NULL", "NULL result");
+    expect(psm_point_evaluate(a, &s, &o, NULL), PSM_ERR_NULL_POINTER, "result is NULL", "NULL result");
 
     PsmFlightState bad = s;
     bad.mass_kg = nan("");
-    expect(psm_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "mass_kg = NaN", "NaN mass");
+    expect(psm_point_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "mass_kg = NaN", "NaN mass");
     bad = s;
     bad.mach = INFINITY;
-    expect(psm_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "mach = inf", "infinite Mach");
+    expect(psm_point_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "mach = inf", "infinite Mach");
     bad = s;
     bad.flight_level = 700.0;
-    expect(psm_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "-20 to 650", "FL700");
+    expect(psm_point_evaluate(a, &bad, &o, &r), PSM_ERR_OUT_OF_RANGE, "-20 to 650", "FL700");
     bad = s;
     bad.speed_kind = 9;
-    expect(psm_evaluate(a, &bad, &o, &r), PSM_ERR_INVALID_ARGUMENT, "speed_kind = 9",
+    expect(psm_point_evaluate(a, &bad, &o, &r), PSM_ERR_INVALID_ARGUMENT, "speed_kind = 9",
            "unknown speed kind");
     bad = s;
     bad.has_latitude = 2;
-    expect(psm_evaluate(a, &bad, &o, &r), PSM_ERR_INVALID_ARGUMENT, "has_latitude = 2",
+    expect(psm_point_evaluate(a, &bad, &o, &r), PSM_ERR_INVALID_ARGUMENT, "has_latitude = 2",
            "flag neither 0 nor 1");
     PsmOptions bad_options = o;
     bad_options.deterioration_factor = 1.5;
-    expect(psm_evaluate(a, &s, &bad_options, &r), PSM_ERR_OUT_OF_RANGE, "deterioration_factor",
+    expect(psm_point_evaluate(a, &s, &bad_options, &r), PSM_ERR_OUT_OF_RANGE, "deterioration_factor",
            "bad option");
     CHECK(memcmp(&r, &untouched, sizeof r) == 0, "result written by a failed call");
 
@@ -114,7 +114,7 @@ int main(int argc, char **argv) {
     PsmBatchOutput out = {0};
     out.status = status;
     out.fuel_flow_kg_s = fuel;
-    expect(psm_evaluate_batch(a, &o, 4, &in, &out), PSM_ERR_ROWS_FAILED, "2 of 4 rows failed",
+    expect(psm_batch_evaluate(a, &o, 4, &in, &out), PSM_ERR_ROWS_FAILED, "2 of 4 rows failed",
            "batch with bad rows");
     CHECK(status[0] == PSM_OK && status[1] == PSM_ERR_OUT_OF_RANGE &&
               status[2] == PSM_ERR_OUT_OF_RANGE && status[3] == PSM_OK,
@@ -123,7 +123,7 @@ int main(int argc, char **argv) {
     CHECK(fuel[0] > 0.5 && isnan(fuel[1]) && isnan(fuel[2]) && fuel[3] > 0.5, "%g %g %g %g",
           fuel[0], fuel[1], fuel[2], fuel[3]);
     in.mass_kg = NULL;
-    expect(psm_evaluate_batch(a, &o, 4, &in, &out), PSM_ERR_NULL_POINTER,
+    expect(psm_batch_evaluate(a, &o, 4, &in, &out), PSM_ERR_NULL_POINTER,
            "input->mass_kg is NULL", "batch without mass");
 
     /* Every status has a text; unknown numbers too. Freeing NULL does nothing. */

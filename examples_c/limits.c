@@ -8,7 +8,7 @@ static uint32_t limits_of(const PsmAircraft *a, double mass, double mach, double
     PsmFlightState s = psm_flight_state_steady(mass, mach, fl);
     PsmOptions o = psm_options_default();
     uint32_t flags = 0xffffffffu;
-    CHECK_OK(psm_check_limits(a, &s, &o, 0, &flags));
+    CHECK_OK(psm_limits_check(a, &s, &o, 0, &flags));
     return flags;
 }
 
@@ -31,7 +31,7 @@ int main(void) {
 
     /* The envelope at 0.9 MTOM, ISA, M0.78. */
     PsmEnvelope e;
-    CHECK_OK(psm_envelope(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78, &e));
+    CHECK_OK(psm_envelope_compute(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78, &e));
     printf("A320 at %.0f kg, M0.78, ISA:\n", 0.9 * info.mtom_kg);
     printf("  service ceiling FL%.1f (approx. FL%.1f), aerodynamic ceiling FL%.1f at M%.3f\n",
            e.service_ceiling_flight_level, e.service_ceiling_approx_flight_level,
@@ -55,18 +55,18 @@ int main(void) {
 
     /* Climb capability: positive below the ceiling, the 300 ft/min at the ceiling. */
     double thrust = 0.0, climb = 0.0;
-    CHECK_OK(psm_climb_capability(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78, 330.0, &thrust, &climb));
+    CHECK_OK(psm_climb_capability_compute(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78, 330.0, &thrust, &climb));
     CHECK(climb > 1.524 && climb < 20.0, "%g m/s at FL330", climb);
-    CHECK_OK(psm_climb_capability(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78,
+    CHECK_OK(psm_climb_capability_compute(a, 0.9 * info.mtom_kg, 0.0, 0, 0.78,
                                   e.service_ceiling_flight_level, &thrust, &climb));
     CHECK(fabs(climb - 300.0 * 0.3048 / 60.0) < 1e-3, "%g m/s at the ceiling", climb);
 
     /* Flight idle, Eq. (65), and the LTO cycle with Table 1's 2.15 kg/s. */
     double idle = 0.0;
-    CHECK_OK(psm_flight_idle_fuel_flow(a, 350.0, &idle));
+    CHECK_OK(psm_flight_idle_compute(a, 350.0, &idle));
     CHECK(fabs(idle - 0.22 * 0.481125) < 1e-12, "%.15g", idle);
     PsmLto lto;
-    CHECK_OK(psm_lto(a, &lto));
+    CHECK_OK(psm_lto_compute(a, &lto));
     printf("  LTO airborne fuel %.1f kg (take-off %.1f, climb-out %.1f, approach %.1f)\n",
            lto.airborne_fuel_kg, lto.take_off.fuel_kg, lto.climb_out.fuel_kg,
            lto.approach.fuel_kg);
@@ -76,7 +76,7 @@ int main(void) {
     /* Air data: 250 kt CAS at FL100 ISA is M0.4523 and 288.7 kt TAS. */
     double p = 0.0, t = 0.0;
     CHECK_OK(psm_pressure_from_flight_level(100.0, &p));
-    CHECK_OK(psm_isa_temperature(100.0, &t));
+    CHECK_OK(psm_isa_temperature_from_flight_level(100.0, &t));
     PsmAirspeeds v;
     CHECK_OK(psm_airspeeds_from_calibrated_airspeed(250.0 * 1852.0 / 3600.0, p, t, &v));
     CHECK(fabs(v.mach - 0.4523) < 3e-4, "%g", v.mach);

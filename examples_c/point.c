@@ -21,7 +21,7 @@ int main(void) {
     PsmFlightState state = psm_flight_state_steady(65000.0, 0.78, 350.0);
     PsmOptions options = psm_options_default();
     PsmPointResult r;
-    CHECK_OK(psm_evaluate(a320, &state, &options, &r));
+    CHECK_OK(psm_point_evaluate(a320, &state, &options, &r));
     printf("A320, 65 t, M0.78, FL350 ISA:\n");
     printf("  fuel flow %.4f kg/s (%.3f t/h), thrust %.0f N, L/D %.2f, eta_o %.4f\n",
            r.fuel_flow_kg_s, r.fuel_flow_kg_s * 3.6, r.thrust_n, r.lift_to_drag,
@@ -57,7 +57,7 @@ int main(void) {
     by_tas.speed_kind = PSM_SPEED_KIND_TRUE_AIRSPEED;
     by_tas.true_airspeed_m_s = r.true_airspeed_m_s;
     PsmPointResult r2;
-    CHECK_OK(psm_evaluate(a320, &by_tas, &options, &r2));
+    CHECK_OK(psm_point_evaluate(a320, &by_tas, &options, &r2));
     CHECK(fabs(r2.mach - 0.78) < 1e-12, "%.15f", r2.mach);
     CHECK(close_rel(r2.fuel_flow_kg_s, r.fuel_flow_kg_s, 1e-11), "%.12f", r2.fuel_flow_kg_s);
     psm_aircraft_free(a320);
@@ -76,12 +76,12 @@ int main(void) {
             continue;
         }
         CHECK_OK(psm_aircraft_info(a, &info));
-        CHECK_OK(psm_envelope(a, 0.8 * info.mtom_kg, 0.0, 0, info.m_do, &env));
+        CHECK_OK(psm_envelope_compute(a, 0.8 * info.mtom_kg, 0.0, 0, info.m_do, &env));
         PsmFlightState s = psm_flight_state_steady(env.design_optimum_mass_kg,
                                                    env.design_optimum_mach,
                                                    env.design_optimum_flight_level);
         PsmPointResult d;
-        CHECK_OK(psm_evaluate(a, &s, &options, &d));
+        CHECK_OK(psm_point_evaluate(a, &s, &options, &d));
         /* Eqs (48)-(49) make C_L exactly (C_L)_DO there (FL round trip: 1e-9). */
         CHECK(close_rel(d.lift_coefficient, info.c_l_do, 1e-9), "%s: C_L %.9f vs %.9f", code,
               d.lift_coefficient, info.c_l_do);

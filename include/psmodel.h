@@ -8,6 +8,9 @@
  *
  * Conventions:
  *  - Every symbol starts with psm_ (functions), Psm (types) or PSM_ (constants).
+ *    Functions are named psm_<object>_<verb> (psm_point_evaluate, psm_batch_evaluate);
+ *    the names of 0.2 that were not (psm_evaluate, ...) are deprecated aliases, at the
+ *    end of this header, that behave exactly as their new names.
  *  - A fallible function returns a PsmStatus (PSM_OK = 0). Single-value outputs are
  *    written only on PSM_OK; the batch and whole-flight functions write their row
  *    outputs also with PSM_ERR_ROWS_FAILED (each row has its status), and may leave
@@ -41,6 +44,18 @@
 #define PSM_VERSION_STRING "0.3.0"
 /** MAJOR*10000 + MINOR*100 + PATCH: compare with psm_version_number(). */
 #define PSM_VERSION_NUMBER (PSM_VERSION_MAJOR * 10000 + PSM_VERSION_MINOR * 100 + PSM_VERSION_PATCH)
+
+/** Marks the deprecated names of 0.2: the compiler warns where one is used (its comment
+ * names the new function). */
+#if defined(__cplusplus) && __cplusplus >= 201402L
+#define PSM_DEPRECATED [[deprecated]]
+#elif defined(__GNUC__) || defined(__clang__)
+#define PSM_DEPRECATED __attribute__((deprecated))
+#elif defined(_MSC_VER)
+#define PSM_DEPRECATED __declspec(deprecated)
+#else
+#define PSM_DEPRECATED
+#endif
 
 /**
  * What a fallible function reports. The numbers are part of the ABI: they are never
@@ -1121,7 +1136,7 @@ typedef struct PsmPointResult {
 } PsmPointResult;
 
 /**
- * Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
+ * Input columns of `psm_batch_evaluate`: each a pointer to `count` values, or NULL.
  *
  * Required: `mass_kg`, `flight_level`, and exactly one of the four speed columns.
  * Optional (NULL means the stated default for every row): at most one of
@@ -1199,7 +1214,7 @@ typedef struct PsmBatchInput {
 } PsmBatchInput;
 
 /**
- * Output columns of `psm_evaluate_batch`: each a pointer to room for `count` values,
+ * Output columns of `psm_batch_evaluate`: each a pointer to room for `count` values,
  * or NULL for "not wanted" (only `status` is required). The names, units and
  * meanings are those of `PsmPointResult`. Rows whose status is not `PSM_OK` get NaN
  * in every double column and 0 in every integer column.
@@ -2191,12 +2206,23 @@ size_t psm_database_count(void);
 PsmStatus psm_database_code(size_t index, const char **code);
 
 /**
- * Creates an aircraft from its ICAO type code in the embedded database
- * (case-insensitive, e.g. "A320").
+ * Creates an aircraft from its ICAO type code in the embedded database.
  *
- * On success `*aircraft` is a new handle owned by the caller (release it with
- * `psm_aircraft_free`); on failure it is left unchanged. An unknown code gives
- * `PSM_ERR_UNKNOWN_AIRCRAFT` with suggestions in the message.
+ * # Parameters
+ * - `code`: the ICAO type designator, NUL-terminated, case-insensitive (e.g. "A320").
+ * - `aircraft`: where the new handle is written.
+ *
+ * # Returns
+ * `PSM_OK`; `PSM_ERR_UNKNOWN_AIRCRAFT` for a code not in the database (the message
+ * has suggestions); `PSM_ERR_NULL_POINTER` or `PSM_ERR_INVALID_ARGUMENT` (not
+ * UTF-8) for a bad argument. On failure `*aircraft` is left unchanged.
+ *
+ * # Memory and lifetimes
+ * The handle is allocated by the library and owned by the caller: release it once
+ * with `psm_aircraft_free`. `code` is only read during the call.
+ *
+ * # Thread safety
+ * The handle is immutable: any number of threads may use it at once.
  *
  * # Safety
  * `code` must be NULL or a NUL-terminated string; `aircraft` NULL or writable.
@@ -2204,13 +2230,27 @@ PsmStatus psm_database_code(size_t index, const char **code);
 PsmStatus psm_aircraft_new(const char *code, struct PsmAircraft **aircraft);
 
 /**
- * Creates an aircraft from a user CSV file with the columns of data/aircraft.csv
- * (every value range-checked) and a type code in it.
+ * Creates an aircraft from a user CSV file with the columns of data/aircraft.csv.
  *
- * On success `*aircraft` is a new handle owned by the caller; on failure it is left
- * unchanged. `PSM_ERR_IO` if the file cannot be read, `PSM_ERR_BAD_DATA` if a row
- * is malformed (the message names row, column and value), `PSM_ERR_UNKNOWN_AIRCRAFT`
- * if the code is not in the file.
+ * # Parameters
+ * - `path`: the file, NUL-terminated (bytes, as the operating system takes them).
+ * - `code`: the ICAO type code of the row to use, NUL-terminated, case-insensitive.
+ * - `aircraft`: where the new handle is written.
+ *
+ * # Returns
+ * `PSM_OK`; `PSM_ERR_IO` if the file cannot be read; `PSM_ERR_BAD_DATA` if a row is
+ * malformed or a value is out of its range (the message names row, column and
+ * value); `PSM_ERR_UNKNOWN_AIRCRAFT` if the code is not in the file;
+ * `PSM_ERR_NULL_POINTER` for a NULL pointer. On failure `*aircraft` is left
+ * unchanged.
+ *
+ * # Memory and lifetimes
+ * The whole file is read and checked during the call and then released; the handle
+ * keeps only its own row. It is owned by the caller: release it once with
+ * `psm_aircraft_free`. `path` and `code` are only read during the call.
+ *
+ * # Thread safety
+ * As `psm_aircraft_new`.
  *
  * # Safety
  * `path` and `code` must be NULL or NUL-terminated strings; `aircraft` NULL or
@@ -2219,8 +2259,18 @@ PsmStatus psm_aircraft_new(const char *code, struct PsmAircraft **aircraft);
 PsmStatus psm_aircraft_from_csv(const char *path, const char *code, struct PsmAircraft **aircraft);
 
 /**
- * Releases an aircraft handle. NULL is a no-op. The handle must not be used after
- * this, nor freed twice; no other thread may be using it.
+ * Releases an aircraft handle.
+ *
+ * # Parameters
+ * - `aircraft`: a handle from `psm_aircraft_new` or `psm_aircraft_from_csv`, or NULL
+ *   (then nothing happens).
+ *
+ * # Memory and lifetimes
+ * The handle and the strings it owns (`psm_aircraft_code`) are freed: neither may be
+ * used afterwards, and the handle must not be freed twice.
+ *
+ * # Thread safety
+ * No other thread may be using the handle during or after the call.
  *
  * # Safety
  * `aircraft` must be NULL or a live handle from `psm_aircraft_new`/`_from_csv`.
@@ -2267,10 +2317,10 @@ struct PsmOptions psm_options_default(void);
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
-                       const struct PsmFlightState *state,
-                       const struct PsmOptions *options,
-                       struct PsmPointResult *result);
+PsmStatus psm_point_evaluate(const struct PsmAircraft *aircraft,
+                             const struct PsmFlightState *state,
+                             const struct PsmOptions *options,
+                             struct PsmPointResult *result);
 
 /**
  * Evaluates `count` points given as columns (struct of arrays). This is the fast path.
@@ -2288,23 +2338,23 @@ PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
  * Each pointer must be NULL or valid for its type; every non-NULL column must hold
  * (or have room for) `count` values.
  */
-PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
+PsmStatus psm_batch_evaluate(const struct PsmAircraft *aircraft,
                              const struct PsmOptions *options,
                              size_t count,
                              const struct PsmBatchInput *input,
                              const struct PsmBatchOutput *output);
 
 /**
- * `psm_evaluate_batch` on several threads: the rows are split into `threads`
+ * `psm_batch_evaluate` on several threads: the rows are split into `threads`
  * contiguous parts (0: one per available core; fewer when a part would have fewer
  * than 4096 rows), each evaluated on its own thread, which returns before this call
  * does. Statuses, outputs and the returned status and message are those of
- * `psm_evaluate_batch`, bit for bit, for any number of threads.
+ * `psm_batch_evaluate`, bit for bit, for any number of threads.
  *
  * # Safety
- * As for `psm_evaluate_batch`.
+ * As for `psm_batch_evaluate`.
  */
-PsmStatus psm_evaluate_batch_parallel(const struct PsmAircraft *aircraft,
+PsmStatus psm_batch_evaluate_parallel(const struct PsmAircraft *aircraft,
                                       const struct PsmOptions *options,
                                       size_t count,
                                       const struct PsmBatchInput *input,
@@ -2315,29 +2365,29 @@ PsmStatus psm_evaluate_batch_parallel(const struct PsmAircraft *aircraft,
  * Evaluates `count` points given as an array of `PsmFlightState` into an array of
  * `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
  * fail get NaN in every double field and 0 in every integer field. Returns as
- * `psm_evaluate_batch` does.
+ * `psm_batch_evaluate` does.
  *
  * # Safety
  * Each pointer must be NULL or valid for its type; `states`, `results` and `statuses`
  * must each hold (or have room for) `count` elements and must not overlap.
  */
-PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
-                             const struct PsmOptions *options,
-                             size_t count,
-                             const struct PsmFlightState *states,
-                             struct PsmPointResult *results,
-                             uint32_t *statuses);
+PsmStatus psm_point_evaluate_array(const struct PsmAircraft *aircraft,
+                                   const struct PsmOptions *options,
+                                   size_t count,
+                                   const struct PsmFlightState *states,
+                                   struct PsmPointResult *results,
+                                   uint32_t *statuses);
 
 /**
  * Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
  * relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
- * every error of `psm_evaluate` can occur. On success `*limit_flags` is a bit-set of
+ * every error of `psm_point_evaluate` can occur. On success `*limit_flags` is a bit-set of
  * `PsmLimitFlag` values (0: within every limit).
  *
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
+PsmStatus psm_limits_check(const struct PsmAircraft *aircraft,
                            const struct PsmFlightState *state,
                            const struct PsmOptions *options,
                            uint32_t relaxed,
@@ -2350,12 +2400,12 @@ PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
-                       double mass_kg,
-                       double isa_deviation_k,
-                       uint32_t relaxed,
-                       double mach,
-                       struct PsmEnvelope *envelope);
+PsmStatus psm_envelope_compute(const struct PsmAircraft *aircraft,
+                               double mass_kg,
+                               double isa_deviation_k,
+                               uint32_t relaxed,
+                               double mach,
+                               struct PsmEnvelope *envelope);
 
 /**
  * Maximum continuous climb thrust (Eq. E6, N) and the residual rate of climb at that
@@ -2365,14 +2415,14 @@ PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
-                               double mass_kg,
-                               double isa_deviation_k,
-                               uint32_t relaxed,
-                               double mach,
-                               double flight_level,
-                               double *max_climb_thrust_n,
-                               double *residual_climb_rate_m_s);
+PsmStatus psm_climb_capability_compute(const struct PsmAircraft *aircraft,
+                                       double mass_kg,
+                                       double isa_deviation_k,
+                                       uint32_t relaxed,
+                                       double mach,
+                                       double flight_level,
+                                       double *max_climb_thrust_n,
+                                       double *residual_climb_rate_m_s);
 
 /**
  * Total-aircraft flight-idle fuel flow at a flight level (−20 to 650), Eq. (65) with
@@ -2381,9 +2431,9 @@ PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
-                                    double flight_level,
-                                    double *fuel_flow_kg_s);
+PsmStatus psm_flight_idle_compute(const struct PsmAircraft *aircraft,
+                                  double flight_level,
+                                  double *fuel_flow_kg_s);
 
 /**
  * Fuel flows and fuel of the airborne ICAO LTO modes (Section 8, Table 1 values).
@@ -2391,7 +2441,7 @@ PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
  * # Safety
  * Each pointer must be NULL or valid for its type (`aircraft` a live handle).
  */
-PsmStatus psm_lto(const struct PsmAircraft *aircraft, struct PsmLto *lto);
+PsmStatus psm_lto_compute(const struct PsmAircraft *aircraft, struct PsmLto *lto);
 
 /**
  * Static pressure at a flight level (−20 to 650), Eqs (50)–(51) solved for p, Pa.
@@ -2416,7 +2466,7 @@ PsmStatus psm_flight_level_from_pressure(double static_pressure_pa, double *flig
  * # Safety
  * `air_temperature_k` must be NULL or writable.
  */
-PsmStatus psm_isa_temperature(double flight_level, double *air_temperature_k);
+PsmStatus psm_isa_temperature_from_flight_level(double flight_level, double *air_temperature_k);
 
 /**
  * Density, speed of sound and viscosity at a static pressure (Pa) and temperature (K).
@@ -2424,9 +2474,9 @@ PsmStatus psm_isa_temperature(double flight_level, double *air_temperature_k);
  * # Safety
  * `properties` must be NULL or writable.
  */
-PsmStatus psm_air_properties(double static_pressure_pa,
-                             double air_temperature_k,
-                             struct PsmAirProperties *properties);
+PsmStatus psm_air_properties_compute(double static_pressure_pa,
+                                     double air_temperature_k,
+                                     struct PsmAirProperties *properties);
 
 /**
  * Every airspeed from a Mach number (0 < M < 1) at a static pressure (Pa) and air
@@ -2485,14 +2535,29 @@ struct PsmFlightOptions psm_flight_options_default(void);
 /**
  * Processes a whole flight given as columns: derived rates (smoothed), phases, the
  * point model, the relaxed envelope and the mass integrated from `initial_mass_kg`
- * (RK4 between good points; bad rows bridged). Each wanted output column gets one
- * value per input row, in input order; `*summary` gets the totals.
+ * (RK4 between good points; bad rows bridged).
  *
- * Returns `PSM_OK` when the flight was processed — bridged rows are reported per row
- * and in the summary, not as a failure — or another status, with nothing written,
- * when the arguments are bad (NULL, missing or contradictory columns, options or the
- * initial mass out of range). Memory held inside is bounded by the smoothing window,
- * not by `count`. Thread-safe: `aircraft` is only read.
+ * # Parameters
+ * - `aircraft`: a live handle; `options`: from `psm_flight_options_default`, edited.
+ * - `initial_mass_kg`: the mass at the first row.
+ * - `count`: the number of rows; `input`: one column per quantity (NULL: not given).
+ * - `output`: the columns wanted (NULL: not wanted), each with room for `count`
+ *   values; each gets one value per input row, in input order.
+ * - `summary`: the totals of the flight.
+ *
+ * # Returns
+ * `PSM_OK` when the flight was processed — bridged rows are reported per row and in
+ * the summary, not as a failure — or another status, with nothing written, when the
+ * arguments are bad (NULL, missing or contradictory columns, options or the initial
+ * mass out of range).
+ *
+ * # Memory and lifetimes
+ * The library writes only into the caller's arrays and `*summary` and keeps no
+ * pointer after the call; the memory it uses inside is bounded by the smoothing
+ * window, not by `count`, and released before it returns.
+ *
+ * # Thread safety
+ * `aircraft` is only read: calls on other threads may share it.
  *
  * # Safety
  * Each pointer must be NULL or valid for its type; every non-NULL column must hold
@@ -2583,6 +2648,141 @@ PsmStatus psm_fleet_run(const struct PsmFleetOptions *options,
                         struct PsmFleetFlight *flights,
                         size_t flights_capacity,
                         size_t *flight_count);
+
+/**
+ * Deprecated name of `psm_point_evaluate` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_point_evaluate`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
+                       const struct PsmFlightState *state,
+                       const struct PsmOptions *options,
+                       struct PsmPointResult *result);
+
+/**
+ * Deprecated name of `psm_point_evaluate_array` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_point_evaluate_array`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
+                             const struct PsmOptions *options,
+                             size_t count,
+                             const struct PsmFlightState *states,
+                             struct PsmPointResult *results,
+                             uint32_t *statuses);
+
+/**
+ * Deprecated name of `psm_batch_evaluate` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_batch_evaluate`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
+                             const struct PsmOptions *options,
+                             size_t count,
+                             const struct PsmBatchInput *input,
+                             const struct PsmBatchOutput *output);
+
+/**
+ * Deprecated name of `psm_batch_evaluate_parallel` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_batch_evaluate_parallel`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_evaluate_batch_parallel(const struct PsmAircraft *aircraft,
+                                      const struct PsmOptions *options,
+                                      size_t count,
+                                      const struct PsmBatchInput *input,
+                                      const struct PsmBatchOutput *output,
+                                      size_t threads);
+
+/**
+ * Deprecated name of `psm_limits_check` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_limits_check`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
+                           const struct PsmFlightState *state,
+                           const struct PsmOptions *options,
+                           uint32_t relaxed,
+                           uint32_t *limit_flags);
+
+/**
+ * Deprecated name of `psm_envelope_compute` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_envelope_compute`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
+                       double mass_kg,
+                       double isa_deviation_k,
+                       uint32_t relaxed,
+                       double mach,
+                       struct PsmEnvelope *envelope);
+
+/**
+ * Deprecated name of `psm_climb_capability_compute` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_climb_capability_compute`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
+                               double mass_kg,
+                               double isa_deviation_k,
+                               uint32_t relaxed,
+                               double mach,
+                               double flight_level,
+                               double *max_climb_thrust_n,
+                               double *residual_climb_rate_m_s);
+
+/**
+ * Deprecated name of `psm_flight_idle_compute` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_flight_idle_compute`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
+                                    double flight_level,
+                                    double *fuel_flow_kg_s);
+
+/**
+ * Deprecated name of `psm_lto_compute` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_lto_compute`.
+ */
+PSM_DEPRECATED PsmStatus psm_lto(const struct PsmAircraft *aircraft, struct PsmLto *lto);
+
+/**
+ * Deprecated name of `psm_isa_temperature_from_flight_level` (same arguments and
+ * behaviour).
+ *
+ * # Safety
+ * As `psm_isa_temperature_from_flight_level`.
+ */
+PSM_DEPRECATED PsmStatus psm_isa_temperature(double flight_level, double *air_temperature_k);
+
+/**
+ * Deprecated name of `psm_air_properties_compute` (same arguments and behaviour).
+ *
+ * # Safety
+ * As `psm_air_properties_compute`.
+ */
+PSM_DEPRECATED
+PsmStatus psm_air_properties(double static_pressure_pa,
+                             double air_temperature_k,
+                             struct PsmAirProperties *properties);
 
 #ifdef __cplusplus
 }  // extern "C"

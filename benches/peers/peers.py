@@ -3,9 +3,9 @@ time (process CPU time for the CLI runs), best of the rounds. Prints the ratios.
 
 Jobs:
   batch   10^6 A320 cruise points (55-70 t, M0.70-0.78, FL300-380, ISA): fuel flow.
-          psmodel: psm_evaluate_batch (fuel flow + status) through ctypes, once per
+          psmodel: psm_batch_evaluate (fuel flow + status) through ctypes, once per
           compiled copy (PSMODEL_SIMD=avx512|avx2|portable, each in its own worker
-          process) and psm_evaluate_batch_parallel on every core; pycontrails:
+          process) and psm_batch_evaluate_parallel on every core; pycontrails:
           PSFlight.calculate_aircraft_performance on the same arrays (its vectorised
           chain); OpenAP: FuelFlow.enroute.
   csv     the same points as a CSV file: `psmodel batch` against pandas read_csv +
@@ -133,9 +133,9 @@ class Psmodel:
         args = [self.aircraft, ctypes.byref(self.options), ctypes.c_size_t(n),
                 ctypes.byref(inp), ctypes.byref(out)]
         if threads is None:
-            rc = self.lib.psm_evaluate_batch(*args)
+            rc = self.lib.psm_batch_evaluate(*args)
         else:
-            rc = self.lib.psm_evaluate_batch_parallel(*args, ctypes.c_size_t(threads))
+            rc = self.lib.psm_batch_evaluate_parallel(*args, ctypes.c_size_t(threads))
         assert rc == 0, rc
         return fuel
 

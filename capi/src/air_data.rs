@@ -28,8 +28,8 @@ fn check_temperature(air_temperature_k: f64) -> Result<(), Failure> {
 }
 
 fn check_pressure(static_pressure_pa: f64) -> Result<(), Failure> {
-    let low = pressure_from_flight_level(650.0);
-    let high = pressure_from_flight_level(-20.0);
+    let low = pressure_from_flight_level(ranges::FLIGHT_LEVEL.max);
+    let high = pressure_from_flight_level(ranges::FLIGHT_LEVEL.min);
     if static_pressure_pa.is_finite() && static_pressure_pa > 0.0 {
         let fl = flight_level_from_pressure(static_pressure_pa);
         if check_flight_level(fl).is_ok() {
@@ -90,11 +90,11 @@ pub unsafe extern "C" fn psm_flight_level_from_pressure(
 /// # Safety
 /// `air_temperature_k` must be NULL or writable.
 #[no_mangle]
-pub unsafe extern "C" fn psm_isa_temperature(
+pub unsafe extern "C" fn psm_isa_temperature_from_flight_level(
     flight_level: f64,
     air_temperature_k: *mut f64,
 ) -> PsmStatus {
-    guard("psm_isa_temperature", || {
+    guard("psm_isa_temperature_from_flight_level", || {
         let out = output(air_temperature_k, "air_temperature_k")?;
         check_flight_level(flight_level)?;
         write_out!(out, isa_temperature_k(flight_level))
@@ -118,12 +118,12 @@ pub struct PsmAirProperties {
 /// # Safety
 /// `properties` must be NULL or writable.
 #[no_mangle]
-pub unsafe extern "C" fn psm_air_properties(
+pub unsafe extern "C" fn psm_air_properties_compute(
     static_pressure_pa: f64,
     air_temperature_k: f64,
     properties: *mut PsmAirProperties,
 ) -> PsmStatus {
-    guard("psm_air_properties", || {
+    guard("psm_air_properties_compute", || {
         let out = output(properties, "properties")?;
         check_pressure(static_pressure_pa)?;
         check_temperature(air_temperature_k)?;

@@ -82,12 +82,23 @@ pub unsafe extern "C" fn psm_database_code(index: usize, code: *mut *const c_cha
     })
 }
 
-/// Creates an aircraft from its ICAO type code in the embedded database
-/// (case-insensitive, e.g. "A320").
+/// Creates an aircraft from its ICAO type code in the embedded database.
 ///
-/// On success `*aircraft` is a new handle owned by the caller (release it with
-/// `psm_aircraft_free`); on failure it is left unchanged. An unknown code gives
-/// `PSM_ERR_UNKNOWN_AIRCRAFT` with suggestions in the message.
+/// # Parameters
+/// - `code`: the ICAO type designator, NUL-terminated, case-insensitive (e.g. "A320").
+/// - `aircraft`: where the new handle is written.
+///
+/// # Returns
+/// `PSM_OK`; `PSM_ERR_UNKNOWN_AIRCRAFT` for a code not in the database (the message
+/// has suggestions); `PSM_ERR_NULL_POINTER` or `PSM_ERR_INVALID_ARGUMENT` (not
+/// UTF-8) for a bad argument. On failure `*aircraft` is left unchanged.
+///
+/// # Memory and lifetimes
+/// The handle is allocated by the library and owned by the caller: release it once
+/// with `psm_aircraft_free`. `code` is only read during the call.
+///
+/// # Thread safety
+/// The handle is immutable: any number of threads may use it at once.
 ///
 /// # Safety
 /// `code` must be NULL or a NUL-terminated string; `aircraft` NULL or writable.
@@ -107,13 +118,27 @@ pub unsafe extern "C" fn psm_aircraft_new(
     })
 }
 
-/// Creates an aircraft from a user CSV file with the columns of data/aircraft.csv
-/// (every value range-checked) and a type code in it.
+/// Creates an aircraft from a user CSV file with the columns of data/aircraft.csv.
 ///
-/// On success `*aircraft` is a new handle owned by the caller; on failure it is left
-/// unchanged. `PSM_ERR_IO` if the file cannot be read, `PSM_ERR_BAD_DATA` if a row
-/// is malformed (the message names row, column and value), `PSM_ERR_UNKNOWN_AIRCRAFT`
-/// if the code is not in the file.
+/// # Parameters
+/// - `path`: the file, NUL-terminated (bytes, as the operating system takes them).
+/// - `code`: the ICAO type code of the row to use, NUL-terminated, case-insensitive.
+/// - `aircraft`: where the new handle is written.
+///
+/// # Returns
+/// `PSM_OK`; `PSM_ERR_IO` if the file cannot be read; `PSM_ERR_BAD_DATA` if a row is
+/// malformed or a value is out of its range (the message names row, column and
+/// value); `PSM_ERR_UNKNOWN_AIRCRAFT` if the code is not in the file;
+/// `PSM_ERR_NULL_POINTER` for a NULL pointer. On failure `*aircraft` is left
+/// unchanged.
+///
+/// # Memory and lifetimes
+/// The whole file is read and checked during the call and then released; the handle
+/// keeps only its own row. It is owned by the caller: release it once with
+/// `psm_aircraft_free`. `path` and `code` are only read during the call.
+///
+/// # Thread safety
+/// As `psm_aircraft_new`.
 ///
 /// # Safety
 /// `path` and `code` must be NULL or NUL-terminated strings; `aircraft` NULL or
@@ -148,8 +173,18 @@ pub unsafe extern "C" fn psm_aircraft_from_csv(
     })
 }
 
-/// Releases an aircraft handle. NULL is a no-op. The handle must not be used after
-/// this, nor freed twice; no other thread may be using it.
+/// Releases an aircraft handle.
+///
+/// # Parameters
+/// - `aircraft`: a handle from `psm_aircraft_new` or `psm_aircraft_from_csv`, or NULL
+///   (then nothing happens).
+///
+/// # Memory and lifetimes
+/// The handle and the strings it owns (`psm_aircraft_code`) are freed: neither may be
+/// used afterwards, and the handle must not be freed twice.
+///
+/// # Thread safety
+/// No other thread may be using the handle during or after the call.
 ///
 /// # Safety
 /// `aircraft` must be NULL or a live handle from `psm_aircraft_new`/`_from_csv`.

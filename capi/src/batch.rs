@@ -1,9 +1,9 @@
 //! Many points in one call.
 //!
-//! * `psm_evaluate_batch`: struct of arrays (one array per quantity). The fast path:
+//! * `psm_batch_evaluate`: struct of arrays (one array per quantity). The fast path:
 //!   the caller passes only the columns it has and asks only for the columns it wants,
 //!   and the arguments (pointers, options, column choice) are checked once per call.
-//! * `psm_evaluate_array`: array of `PsmFlightState` in, array of `PsmPointResult` out;
+//! * `psm_point_evaluate_array`: array of `PsmFlightState` in, array of `PsmPointResult` out;
 //!   convenient when the points already live in structs.
 //!
 //! Both give every row its own status; a failed row never stops the others.
@@ -23,7 +23,7 @@ use psmodel::limits::check_state;
 use psmodel::point::ModelOptions;
 use psmodel::point::{AirTemperature, FlightState, GroundTrack};
 
-/// Input columns of `psm_evaluate_batch`: each a pointer to `count` values, or NULL.
+/// Input columns of `psm_batch_evaluate`: each a pointer to `count` values, or NULL.
 ///
 /// Required: `mass_kg`, `flight_level`, and exactly one of the four speed columns.
 /// Optional (NULL means the stated default for every row): at most one of
@@ -69,7 +69,7 @@ pub struct PsmBatchInput {
     pub relaxed_limits: u32,
 }
 
-/// Output columns of `psm_evaluate_batch`: each a pointer to room for `count` values,
+/// Output columns of `psm_batch_evaluate`: each a pointer to room for `count` values,
 /// or NULL for "not wanted" (only `status` is required). The names, units and
 /// meanings are those of `PsmPointResult`. Rows whose status is not `PSM_OK` get NaN
 /// in every double column and 0 in every integer column.
@@ -356,7 +356,7 @@ impl InputColumns {
 struct RowFailures {
     count: usize,
     first: Option<String>,
-    /// The caller's number of row 0 (a part of `psm_evaluate_batch_parallel`).
+    /// The caller's number of row 0 (a part of `psm_batch_evaluate_parallel`).
     first_row: usize,
 }
 
@@ -395,14 +395,14 @@ impl RowFailures {
 /// Each pointer must be NULL or valid for its type; every non-NULL column must hold
 /// (or have room for) `count` values.
 #[no_mangle]
-pub unsafe extern "C" fn psm_evaluate_batch(
+pub unsafe extern "C" fn psm_batch_evaluate(
     aircraft: *const PsmAircraft,
     options: *const PsmOptions,
     count: usize,
     input: *const PsmBatchInput,
     output: *const PsmBatchOutput,
 ) -> PsmStatus {
-    guard("psm_evaluate_batch", || {
+    guard("psm_batch_evaluate", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
@@ -416,7 +416,7 @@ pub unsafe extern "C" fn psm_evaluate_batch(
     })
 }
 
-/// `psm_evaluate_batch`'s work for rows `0..count` of the columns, whose rows are rows
+/// `psm_batch_evaluate`'s work for rows `0..count` of the columns, whose rows are rows
 /// `first_row..` of the caller's (for the messages).
 fn evaluate_columns(
     a: &Aircraft,
@@ -447,16 +447,16 @@ fn evaluate_columns(
     Ok(rows.failures)
 }
 
-/// `psm_evaluate_batch` on several threads: the rows are split into `threads`
+/// `psm_batch_evaluate` on several threads: the rows are split into `threads`
 /// contiguous parts (0: one per available core; fewer when a part would have fewer
 /// than 4096 rows), each evaluated on its own thread, which returns before this call
 /// does. Statuses, outputs and the returned status and message are those of
-/// `psm_evaluate_batch`, bit for bit, for any number of threads.
+/// `psm_batch_evaluate`, bit for bit, for any number of threads.
 ///
 /// # Safety
-/// As for `psm_evaluate_batch`.
+/// As for `psm_batch_evaluate`.
 #[no_mangle]
-pub unsafe extern "C" fn psm_evaluate_batch_parallel(
+pub unsafe extern "C" fn psm_batch_evaluate_parallel(
     aircraft: *const PsmAircraft,
     options: *const PsmOptions,
     count: usize,
@@ -464,7 +464,7 @@ pub unsafe extern "C" fn psm_evaluate_batch_parallel(
     output: *const PsmBatchOutput,
     threads: usize,
 ) -> PsmStatus {
-    guard("psm_evaluate_batch_parallel", || {
+    guard("psm_batch_evaluate_parallel", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
@@ -520,7 +520,7 @@ pub unsafe extern "C" fn psm_evaluate_batch_parallel(
     })
 }
 
-/// One thread's rows of `psm_evaluate_batch_parallel`: the caller's columns from row
+/// One thread's rows of `psm_batch_evaluate_parallel`: the caller's columns from row
 /// `start` on.
 struct Part {
     input: PsmBatchInput,
@@ -530,7 +530,7 @@ struct Part {
 }
 
 // SAFETY: the parts cover disjoint rows of the caller's columns (inputs only read),
-// and the scope joins every thread before `psm_evaluate_batch_parallel` returns.
+// and the scope joins every thread before `psm_batch_evaluate_parallel` returns.
 unsafe impl Send for Part {}
 
 /// `p + start` when `p` is not NULL.
@@ -611,7 +611,7 @@ macro_rules! shifted_output {
 }
 with_result_fields!(shifted_output!());
 
-/// The rows of `psm_evaluate_batch`: read from the input columns, written to the
+/// The rows of `psm_batch_evaluate`: read from the input columns, written to the
 /// wanted output columns.
 struct ColumnRows<'a> {
     aircraft: &'a Aircraft,
@@ -676,13 +676,13 @@ impl BatchRows for ColumnRows<'_> {
 /// Evaluates `count` points given as an array of `PsmFlightState` into an array of
 /// `PsmPointResult` (array of structs), with a status per row in `statuses`. Rows that
 /// fail get NaN in every double field and 0 in every integer field. Returns as
-/// `psm_evaluate_batch` does.
+/// `psm_batch_evaluate` does.
 ///
 /// # Safety
 /// Each pointer must be NULL or valid for its type; `states`, `results` and `statuses`
 /// must each hold (or have room for) `count` elements and must not overlap.
 #[no_mangle]
-pub unsafe extern "C" fn psm_evaluate_array(
+pub unsafe extern "C" fn psm_point_evaluate_array(
     aircraft: *const PsmAircraft,
     options: *const PsmOptions,
     count: usize,
@@ -690,7 +690,7 @@ pub unsafe extern "C" fn psm_evaluate_array(
     results: *mut PsmPointResult,
     statuses: *mut u32,
 ) -> PsmStatus {
-    guard("psm_evaluate_array", || {
+    guard("psm_point_evaluate_array", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
@@ -709,7 +709,7 @@ pub unsafe extern "C" fn psm_evaluate_array(
     })
 }
 
-/// The rows of `psm_evaluate_array`. The arrays were checked for `count` elements and
+/// The rows of `psm_point_evaluate_array`. The arrays were checked for `count` elements and
 /// `evaluate_rows` asks only for rows below `count`: every access is in bounds.
 struct StructRows {
     states: *const PsmFlightState,

@@ -5,7 +5,7 @@
 //! Within a column, NaN marks a missing or unreadable sample of a recorded trajectory:
 //! that row gets a bridged status (`PSM_FLIGHT_POINT_STATUS_BRIDGED` and its `PsmBadData`
 //! reason) and the integration spans it; nothing is silently dropped. Which columns
-//! exist is chosen by NULL / non-NULL, as in `psm_evaluate_batch`. A record with
+//! exist is chosen by NULL / non-NULL, as in `psm_batch_evaluate`. A record with
 //! several flights (ground stops) is reported flight by flight by
 //! `psm_flight_run_flights`.
 
@@ -856,14 +856,29 @@ fn summary(s: &Summary) -> PsmFlightSummary {
 
 /// Processes a whole flight given as columns: derived rates (smoothed), phases, the
 /// point model, the relaxed envelope and the mass integrated from `initial_mass_kg`
-/// (RK4 between good points; bad rows bridged). Each wanted output column gets one
-/// value per input row, in input order; `*summary` gets the totals.
+/// (RK4 between good points; bad rows bridged).
 ///
-/// Returns `PSM_OK` when the flight was processed — bridged rows are reported per row
-/// and in the summary, not as a failure — or another status, with nothing written,
-/// when the arguments are bad (NULL, missing or contradictory columns, options or the
-/// initial mass out of range). Memory held inside is bounded by the smoothing window,
-/// not by `count`. Thread-safe: `aircraft` is only read.
+/// # Parameters
+/// - `aircraft`: a live handle; `options`: from `psm_flight_options_default`, edited.
+/// - `initial_mass_kg`: the mass at the first row.
+/// - `count`: the number of rows; `input`: one column per quantity (NULL: not given).
+/// - `output`: the columns wanted (NULL: not wanted), each with room for `count`
+///   values; each gets one value per input row, in input order.
+/// - `summary`: the totals of the flight.
+///
+/// # Returns
+/// `PSM_OK` when the flight was processed — bridged rows are reported per row and in
+/// the summary, not as a failure — or another status, with nothing written, when the
+/// arguments are bad (NULL, missing or contradictory columns, options or the initial
+/// mass out of range).
+///
+/// # Memory and lifetimes
+/// The library writes only into the caller's arrays and `*summary` and keeps no
+/// pointer after the call; the memory it uses inside is bounded by the smoothing
+/// window, not by `count`, and released before it returns.
+///
+/// # Thread safety
+/// `aircraft` is only read: calls on other threads may share it.
 ///
 /// # Safety
 /// Each pointer must be NULL or valid for its type; every non-NULL column must hold

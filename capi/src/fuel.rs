@@ -16,12 +16,12 @@ use psmodel::ranges;
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_flight_idle_fuel_flow(
+pub unsafe extern "C" fn psm_flight_idle_compute(
     aircraft: *const PsmAircraft,
     flight_level: f64,
     fuel_flow_kg_s: *mut f64,
 ) -> PsmStatus {
-    guard("psm_flight_idle_fuel_flow", || {
+    guard("psm_flight_idle_compute", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         let out = output(fuel_flow_kg_s, "fuel_flow_kg_s")?;
@@ -80,8 +80,11 @@ fn mode(a: &psmodel::aircraft::Aircraft, m: &LtoMode) -> PsmLtoMode {
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_lto(aircraft: *const PsmAircraft, lto: *mut PsmLto) -> PsmStatus {
-    guard("psm_lto", || {
+pub unsafe extern "C" fn psm_lto_compute(
+    aircraft: *const PsmAircraft,
+    lto: *mut PsmLto,
+) -> PsmStatus {
+    guard("psm_lto_compute", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         let out = output(lto, "lto")?;

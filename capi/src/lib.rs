@@ -12,13 +12,16 @@
 //! * every pointer is checked (NULL → `PSM_ERR_NULL_POINTER`), NaN/Inf and out-of-range
 //!   values give `PSM_ERR_OUT_OF_RANGE`, and no Rust panic crosses the boundary
 //!   (`PSM_ERR_INTERNAL`);
+//! * functions are named `psm_<object>_<verb>` (`psm_point_evaluate`,
+//!   `psm_batch_evaluate`, `psm_aircraft_free`); the names of 0.2 that did not follow
+//!   it are kept as deprecated aliases (`deprecated.rs`);
 //! * handles are opaque, immutable and thread-safe; `_free(NULL)` is a no-op;
 //! * optional inputs are selected explicitly (`*_kind`, `has_*`, or a NULL batch
 //!   column), never by a NaN sentinel.
 
 // Declared in the order of the header (cbindgen follows it): errors and version first,
 // then the aircraft, one point, many points, limits, fuel, air data, the whole flight,
-// many flights.
+// many flights, and last the deprecated names of 0.2.
 pub mod status;
 
 pub mod version;
@@ -42,6 +45,8 @@ pub mod air_data;
 pub mod flight;
 
 pub mod fleet;
+
+pub mod deprecated;
 
 pub use air_data::*;
 pub use aircraft::*;

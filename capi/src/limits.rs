@@ -12,20 +12,20 @@ use psmodel::ranges;
 
 /// Checks one flight point against the operating limits (Section 5; footnote 12's 20 %
 /// relaxation for recorded data when `relaxed` = 1). The point is evaluated first, so
-/// every error of `psm_evaluate` can occur. On success `*limit_flags` is a bit-set of
+/// every error of `psm_point_evaluate` can occur. On success `*limit_flags` is a bit-set of
 /// `PsmLimitFlag` values (0: within every limit).
 ///
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_check_limits(
+pub unsafe extern "C" fn psm_limits_check(
     aircraft: *const PsmAircraft,
     state: *const PsmFlightState,
     options: *const PsmOptions,
     relaxed: u32,
     limit_flags: *mut u32,
 ) -> PsmStatus {
-    guard("psm_check_limits", || {
+    guard("psm_limits_check", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
@@ -120,7 +120,7 @@ fn check_condition(
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_envelope(
+pub unsafe extern "C" fn psm_envelope_compute(
     aircraft: *const PsmAircraft,
     mass_kg: f64,
     isa_deviation_k: f64,
@@ -128,7 +128,7 @@ pub unsafe extern "C" fn psm_envelope(
     mach: f64,
     envelope: *mut PsmEnvelope,
 ) -> PsmStatus {
-    guard("psm_envelope", || {
+    guard("psm_envelope_compute", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         let relaxed = flag(relaxed, "relaxed")?;
@@ -186,7 +186,7 @@ pub unsafe extern "C" fn psm_envelope(
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_climb_capability(
+pub unsafe extern "C" fn psm_climb_capability_compute(
     aircraft: *const PsmAircraft,
     mass_kg: f64,
     isa_deviation_k: f64,
@@ -196,7 +196,7 @@ pub unsafe extern "C" fn psm_climb_capability(
     max_climb_thrust_n: *mut f64,
     residual_climb_rate_m_s: *mut f64,
 ) -> PsmStatus {
-    guard("psm_climb_capability", || {
+    guard("psm_climb_capability_compute", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         let relaxed = flag(relaxed, "relaxed")?;

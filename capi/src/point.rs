@@ -1,4 +1,4 @@
-//! One flight point: the C flight state, options and result, and `psm_evaluate`.
+//! One flight point: the C flight state, options and result, and `psm_point_evaluate`.
 //!
 //! Optional inputs have an explicit selector rather than a NaN sentinel (NaN is always
 //! an error): `speed_kind` picks which speed field is read, `temperature_kind` which
@@ -422,7 +422,7 @@ impl PsmFlightState {
         Ok((kind, value))
     }
 
-    /// Evaluates this state: `psm_evaluate`'s work, shared with `psm_check_limits`.
+    /// Evaluates this state: `psm_point_evaluate`'s work, shared with `psm_limits_check`.
     pub(crate) fn evaluate(
         &self,
         aircraft: &psmodel::Aircraft,
@@ -540,13 +540,13 @@ pub extern "C" fn psm_options_default() -> PsmOptions {
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_evaluate(
+pub unsafe extern "C" fn psm_point_evaluate(
     aircraft: *const PsmAircraft,
     state: *const PsmFlightState,
     options: *const PsmOptions,
     result: *mut PsmPointResult,
 ) -> PsmStatus {
-    guard("psm_evaluate", || {
+    guard("psm_point_evaluate", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.

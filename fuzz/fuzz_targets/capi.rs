@@ -2,8 +2,8 @@
 //! called in arbitrary sequences with arbitrary arguments, as a C program could: any bit
 //! pattern in the structs of numbers, NULL or present columns, handles made and freed.
 //! Never `PSM_ERR_INTERNAL` (a caught panic), always a short NUL-terminated message;
-//! every `PSM_OK` result finite where it should be; `psm_evaluate_array` row by row the
-//! same bits as `psm_evaluate`. AddressSanitizer (cargo fuzz's default) checks that
+//! every `PSM_OK` result finite where it should be; `psm_point_evaluate_array` row by row the
+//! same bits as `psm_point_evaluate`. AddressSanitizer (cargo fuzz's default) checks that
 //! nothing is written outside the buffers given.
 #![no_main]
 
@@ -91,7 +91,8 @@ fn columns(c: &mut Cursor, count: usize, rows: usize) -> (Vec<Vec<f64>>, Vec<*co
     (data, pointers)
 }
 
-/// A struct whose first `slots` fields are pointers, each set from `pointers`.
+/// An output struct whose fields are all pointers (one column each), each set from
+/// `pointers` in field order.
 unsafe fn with_pointers<T>(mut value: T, pointers: &[*const u8]) -> T {
     let base = (&mut value as *mut T).cast::<*const u8>();
     for (i, p) in pointers.iter().enumerate() {
@@ -151,7 +152,7 @@ fuzz_target!(|data: &[u8]| {
             1 => {
                 let state = c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0));
                 let mut r = PsmPointResult::default();
-                if check(unsafe { psm_evaluate(handle, &state, &options, &mut r) })
+                if check(unsafe { psm_point_evaluate(handle, &state, &options, &mut r) })
                     == PsmStatus::PsmOk
                 {
                     for x in [
@@ -174,7 +175,7 @@ fuzz_target!(|data: &[u8]| {
                 let mut results = vec![PsmPointResult::default(); rows];
                 let mut statuses = vec![u32::MAX; rows];
                 let st = check(unsafe {
-                    psm_evaluate_array(
+                    psm_point_evaluate_array(
                         handle,
                         &options,
                         rows,
@@ -186,7 +187,7 @@ fuzz_target!(|data: &[u8]| {
                 if matches!(st, PsmStatus::PsmOk | PsmStatus::PsmErrRowsFailed) {
                     for ((s, r), &status) in states.iter().zip(&results).zip(&statuses) {
                         let mut one = PsmPointResult::default();
-                        let single = unsafe { psm_evaluate(handle, s, &options, &mut one) };
+                        let single = unsafe { psm_point_evaluate(handle, s, &options, &mut one) };
                         assert_eq!(single as u32, status, "{s:?}");
                         if single == PsmStatus::PsmOk {
                             // Bit for bit ({:?} prints each f64 in its shortest exact form).
@@ -199,12 +200,21 @@ fuzz_target!(|data: &[u8]| {
                 let rows = c.u8() as usize % 9;
                 let (_inputs, pointers) = columns(&mut c, 15, rows);
                 let mut input: PsmBatchInput = unsafe { std::mem::zeroed() };
-                input = unsafe {
-                    with_pointers(
-                        input,
-                        &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>(),
-                    )
-                };
+                input.mass_kg = pointers[0];
+                input.flight_level = pointers[1];
+                input.mach = pointers[2];
+                input.true_airspeed_m_s = pointers[3];
+                input.calibrated_airspeed_m_s = pointers[4];
+                input.equivalent_airspeed_m_s = pointers[5];
+                input.isa_deviation_k = pointers[6];
+                input.air_temperature_k = pointers[7];
+                input.rate_of_climb_m_s = pointers[8];
+                input.true_airspeed_rate_m_s2 = pointers[9];
+                input.tailwind_m_s = pointers[10];
+                input.tailwind_rate_m_s2 = pointers[11];
+                input.latitude_deg = pointers[12];
+                input.groundspeed_m_s = pointers[13];
+                input.track_deg = pointers[14];
                 input.relaxed_limits = u32::from(c.u8() % 3);
                 let slots = std::mem::size_of::<PsmBatchOutput>() / std::mem::size_of::<usize>();
                 let mut outputs: Vec<Vec<u64>> = (0..slots).map(|_| vec![0; rows]).collect();
@@ -222,20 +232,20 @@ fuzz_target!(|data: &[u8]| {
                     .collect();
                 let output: PsmBatchOutput =
                     unsafe { with_pointers(std::mem::zeroed(), &out_pointers) };
-                check(unsafe { psm_evaluate_batch(handle, &options, rows, &input, &output) });
+                check(unsafe { psm_batch_evaluate(handle, &options, rows, &input, &output) });
             }
             4 => {
                 let state = c.pod(psm_flight_state_steady(65_000.0, 0.78, 350.0));
                 let mut flags = 0;
                 check(unsafe {
-                    psm_check_limits(handle, &state, &options, u32::from(c.u8() % 3), &mut flags)
+                    psm_limits_check(handle, &state, &options, u32::from(c.u8() % 3), &mut flags)
                 });
                 let (m, dt, mach, fl) = (c.f64(), c.f64() - 30.0, c.f64(), c.f64());
                 let mut e = PsmEnvelope::default();
-                check(unsafe { psm_envelope(handle, m, dt, u32::from(c.u8() % 3), mach, &mut e) });
+                check(unsafe { psm_envelope_compute(handle, m, dt, u32::from(c.u8() % 3), mach, &mut e) });
                 let (mut thrust, mut climb) = (0.0, 0.0);
                 check(unsafe {
-                    psm_climb_capability(
+                    psm_climb_capability_compute(
                         handle,
                         m,
                         dt,
@@ -252,9 +262,9 @@ fuzz_target!(|data: &[u8]| {
                 let mut x = 0.0;
                 check(unsafe { psm_pressure_from_flight_level(a, &mut x) });
                 check(unsafe { psm_flight_level_from_pressure(b, &mut x) });
-                check(unsafe { psm_isa_temperature(a, &mut x) });
+                check(unsafe { psm_isa_temperature_from_flight_level(a, &mut x) });
                 let mut p = PsmAirProperties::default();
-                check(unsafe { psm_air_properties(b, t, &mut p) });
+                check(unsafe { psm_air_properties_compute(b, t, &mut p) });
                 let mut s = PsmAirspeeds::default();
                 for f in [
                     psm_airspeeds_from_mach
@@ -273,15 +283,15 @@ fuzz_target!(|data: &[u8]| {
             }
             6 => {
                 let mut x = 0.0;
-                check(unsafe { psm_flight_idle_fuel_flow(handle, c.f64(), &mut x) });
+                check(unsafe { psm_flight_idle_compute(handle, c.f64(), &mut x) });
                 let mut lto = PsmLto::default();
-                check(unsafe { psm_lto(handle, &mut lto) });
+                check(unsafe { psm_lto_compute(handle, &mut lto) });
                 let mut code = null();
                 check(unsafe { psm_aircraft_code(handle, &mut code) });
             }
             7 | 8 => {
                 let rows = c.u8() as usize % 24;
-                let (mut inputs, mut pointers) = columns(&mut c, 15, rows);
+                let (mut inputs, mut pointers) = columns(&mut c, 17, rows);
                 // Times mostly increasing, as recorded; sometimes as given.
                 if c.u8() % 4 != 0 {
                     let mut t = 0.0;
@@ -291,12 +301,30 @@ fuzz_target!(|data: &[u8]| {
                     }
                     pointers[0] = inputs[0].as_ptr();
                 }
-                let input: PsmFlightInput = unsafe {
-                    with_pointers(
-                        std::mem::zeroed(),
-                        &pointers.iter().map(|p| p.cast()).collect::<Vec<_>>(),
-                    )
-                };
+                let on_ground: Vec<u8> = (0..rows).map(|_| c.u8()).collect();
+                // By field name, so that a field added to the struct cannot shift the
+                // columns onto other fields.
+                let mut input: PsmFlightInput = unsafe { std::mem::zeroed() };
+                input.time_s = pointers[0];
+                input.flight_level = pointers[1];
+                input.mach = pointers[2];
+                input.true_airspeed_m_s = pointers[3];
+                input.calibrated_airspeed_m_s = pointers[4];
+                input.groundspeed_m_s = pointers[5];
+                input.air_temperature_k = pointers[6];
+                input.isa_deviation_k = pointers[7];
+                input.rate_of_climb_m_s = pointers[8];
+                input.vertical_rate_ft_min = pointers[9];
+                input.wind_speed_m_s = pointers[10];
+                input.wind_from_deg = pointers[11];
+                input.wind_u_m_s = pointers[12];
+                input.wind_v_m_s = pointers[13];
+                input.latitude_deg = pointers[14];
+                input.heading_deg = pointers[15];
+                input.track_deg = pointers[16];
+                if c.u8() % 2 == 0 {
+                    input.on_ground = on_ground.as_ptr();
+                }
                 let slots = std::mem::size_of::<PsmFlightOutput>() / std::mem::size_of::<usize>();
                 let mut outputs: Vec<Vec<u64>> = (0..slots).map(|_| vec![0; rows]).collect();
                 let mask = u32::from_le_bytes([c.u8(), c.u8(), c.u8(), 0]);

@@ -4,7 +4,7 @@ Not a test: prints points per second (thread CPU time, best of --repeat, the thr
 contenders interleaved round by round in one process) for 10^6 A320 cruise-like points
 (55-70 t, M0.70-0.78, FL300-380, given static air temperature), and the CPU.
 
-- "C batch": ``psm_evaluate_batch`` called once through ctypes on preallocated output
+- "C batch": ``psm_batch_evaluate`` called once through ctypes on preallocated output
   columns (what a C program reusing its buffers gets; examples_c/benchmark.c measures
   the same call from C).
 - "psmodel.evaluate": the Python API, numpy arrays in, a fresh DataFrame out.
@@ -88,7 +88,7 @@ def make_points(n: int, seed: int = 1) -> dict:
 
 
 class CBatch:
-    """psm_evaluate_batch with preallocated, reused output columns."""
+    """psm_batch_evaluate with preallocated, reused output columns."""
 
     def __init__(self, points: dict, columns: tuple):
         self.n = len(points["mass_kg"])
@@ -111,7 +111,7 @@ class CBatch:
         self.output.status = uint32_pointer(self.status)
 
     def __call__(self):
-        code = _capi.lib.psm_evaluate_batch(
+        code = _capi.lib.psm_batch_evaluate(
             self.aircraft._handle,
             ctypes.byref(self.options),
             self.n,

@@ -66,7 +66,7 @@ def c_point(
     latitude_deg=np.nan,
     options=None,
 ):
-    """One point through psm_evaluate (the C single-point call): (status, result)."""
+    """One point through psm_point_evaluate (the C single-point call): (status, result)."""
     state = _capi.lib.psm_flight_state_steady(mass_kg, mach, flight_level)
     if not np.isnan(air_temperature_k):
         state.temperature_kind = _capi.PSM_TEMPERATURE_KIND_STATIC_AIR_TEMPERATURE
@@ -78,7 +78,7 @@ def c_point(
         state.latitude_deg = latitude_deg
     opts = options if options is not None else _capi.lib.psm_options_default()
     result = _capi.PsmPointResult()
-    status = _capi.lib.psm_evaluate(
+    status = _capi.lib.psm_point_evaluate(
         handle(code)._handle, ctypes.byref(state), ctypes.byref(opts), ctypes.byref(result)
     )
     return status, result

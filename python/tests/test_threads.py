@@ -47,12 +47,12 @@ def test_concurrent_calls_equal_serial_calls():
 
 
 def test_the_gil_is_released_during_the_c_call(monkeypatch):
-    # While one thread is inside psm_evaluate_batch (2 million points, ~0.1 s), the
+    # While one thread is inside psm_batch_evaluate (2 million points, ~0.1 s), the
     # main thread keeps running Python code: it records the time in a loop, and some of
     # those times fall in the middle of the C call. With the GIL held during the call it
     # could not run at all between the call's start and end.
     mass, mach, fl = inputs(7, 2_000_000)
-    original = _capi.lib.psm_evaluate_batch
+    original = _capi.lib.psm_batch_evaluate
     call = {}
 
     def timed(*args):
@@ -61,7 +61,7 @@ def test_the_gil_is_released_during_the_c_call(monkeypatch):
         call["end"] = time.perf_counter()
         return status
 
-    monkeypatch.setattr(_capi.lib, "psm_evaluate_batch", timed)
+    monkeypatch.setattr(_capi.lib, "psm_batch_evaluate", timed)
     done = threading.Event()
 
     def work():
@@ -81,7 +81,7 @@ def test_the_gil_is_released_during_the_c_call(monkeypatch):
 
 
 def test_threads_keyword_gives_the_serial_bits_statuses_and_message():
-    # psm_evaluate_batch_parallel: the rows split over 0 (one per core), 1, 2, 3 and 7
+    # psm_batch_evaluate_parallel: the rows split over 0 (one per core), 1, 2, 3 and 7
     # threads give the serial call's bits, statuses and first-error message; 50 000
     # rows so that 3 and 7 parts of at least 4096 rows exist.
     rng = np.random.default_rng(7)
@@ -114,9 +114,9 @@ def test_threads_keyword_gives_the_serial_bits_statuses_and_message():
                 a, b = a.view(np.uint64), b.view(np.uint64)
             assert (a == b).all(), (threads, name)
         # The same message, after the name of the function that reports it.
-        function = "psm_evaluate_batch_parallel" if threads is not None else "psm_evaluate_batch"
+        function = "psm_batch_evaluate_parallel" if threads is not None else "psm_batch_evaluate"
         assert r.attrs["first_error"] == serial.attrs["first_error"].replace(
-            "psm_evaluate_batch:", f"{function}:", 1
+            "psm_batch_evaluate:", f"{function}:", 1
         ), threads
     for wrong in (-1, 1.5, True, "2"):
         with pytest.raises(ValueError, match="threads"):

@@ -133,9 +133,12 @@ fn user_csv_files_load_and_bad_ones_are_reported() {
     let (mut r1, mut r2) = (PsmPointResult::default(), PsmPointResult::default());
     // SAFETY: live handles, valid pointers.
     unsafe {
-        assert_eq!(psm_evaluate(h, &cruise(), &o, &mut r1), PsmStatus::PsmOk);
         assert_eq!(
-            psm_evaluate(embedded, &cruise(), &o, &mut r2),
+            psm_point_evaluate(h, &cruise(), &o, &mut r1),
+            PsmStatus::PsmOk
+        );
+        assert_eq!(
+            psm_point_evaluate(embedded, &cruise(), &o, &mut r2),
             PsmStatus::PsmOk
         );
     }

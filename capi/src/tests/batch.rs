@@ -1,4 +1,4 @@
-//! psm_evaluate_batch (struct of arrays) and psm_evaluate_array (array of structs):
+//! psm_batch_evaluate (struct of arrays) and psm_point_evaluate_array (array of structs):
 //! every row equals the single-point call, optional columns work, failed rows are
 //! marked and filled with NaN, and bad arguments write nothing.
 
@@ -45,7 +45,7 @@ fn state(p: &Points, i: usize) -> PsmFlightState {
 fn single(h: *const PsmAircraft, s: &PsmFlightState) -> PsmPointResult {
     let mut r = PsmPointResult::default();
     // SAFETY: valid pointers.
-    let st = unsafe { psm_evaluate(h, s, &psm_options_default(), &mut r) };
+    let st = unsafe { psm_point_evaluate(h, s, &psm_options_default(), &mut r) };
     assert_eq!(st, PsmStatus::PsmOk, "{}", message());
     r
 }
@@ -80,7 +80,7 @@ fn empty_output(status: &mut [u32]) -> PsmBatchOutput {
 
 fn batch(h: *const PsmAircraft, n: usize, i: &PsmBatchInput, o: &PsmBatchOutput) -> PsmStatus {
     // SAFETY: every column holds n values.
-    unsafe { psm_evaluate_batch(h, &psm_options_default(), n, i, o) }
+    unsafe { psm_batch_evaluate(h, &psm_options_default(), n, i, o) }
 }
 
 #[test]
@@ -127,7 +127,7 @@ fn every_row_equals_the_single_point_call() {
         assert_eq!(mach[i], p.mach[i]);
         let mut lim = 0;
         // SAFETY: valid pointers.
-        let st = unsafe { psm_check_limits(h, &s, &psm_options_default(), 0, &mut lim) };
+        let st = unsafe { psm_limits_check(h, &s, &psm_options_default(), 0, &mut lim) };
         assert_eq!(st, PsmStatus::PsmOk);
         assert_eq!(limits[i], lim, "row {i}");
         some_flags |= r.model_flags != 0;
@@ -403,7 +403,7 @@ fn bad_arguments_write_nothing() {
     ];
     for (inp, expected, part) in cases {
         let st = batch(h, n, &inp, &o);
-        assert_failed(st, expected, &["psm_evaluate_batch", part]);
+        assert_failed(st, expected, &["psm_batch_evaluate", part]);
         assert_eq!(status, [55; 4], "{part}: status written");
         assert_eq!(fuel, [-1.0; 4], "{part}: output written");
     }
@@ -419,22 +419,22 @@ fn bad_arguments_write_nothing() {
     // SAFETY: NULL arguments are what is tested.
     unsafe {
         let o2 = psm_options_default();
-        let st = psm_evaluate_batch(null(), &o2, n, &base, &o);
+        let st = psm_batch_evaluate(null(), &o2, n, &base, &o);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["aircraft is NULL"]);
-        let st = psm_evaluate_batch(h, null(), n, &base, &o);
+        let st = psm_batch_evaluate(h, null(), n, &base, &o);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["options is NULL"]);
-        let st = psm_evaluate_batch(h, &o2, n, null(), &o);
+        let st = psm_batch_evaluate(h, &o2, n, null(), &o);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["input is NULL"]);
-        let st = psm_evaluate_batch(h, &o2, n, &base, null());
+        let st = psm_batch_evaluate(h, &o2, n, &base, null());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["output is NULL"]);
         // A count no array can hold.
-        let st = psm_evaluate_batch(h, &o2, usize::MAX / 4, &base, &o);
+        let st = psm_batch_evaluate(h, &o2, usize::MAX / 4, &base, &o);
         assert_failed(st, PsmStatus::PsmErrInvalidArgument, &["too large"]);
         let bad = PsmOptions {
             flight_idle_floor: 4,
             ..o2
         };
-        let st = psm_evaluate_batch(h, &bad, n, &base, &o);
+        let st = psm_batch_evaluate(h, &bad, n, &base, &o);
         assert_failed(
             st,
             PsmStatus::PsmErrInvalidArgument,
@@ -445,7 +445,7 @@ fn bad_arguments_write_nothing() {
             deterioration_factor: 3.0,
             ..o2
         };
-        let st = psm_evaluate_batch(h, &bad, n, &base, &o);
+        let st = psm_batch_evaluate(h, &bad, n, &base, &o);
         assert_failed(
             st,
             PsmStatus::PsmErrOutOfRange,
@@ -454,7 +454,7 @@ fn bad_arguments_write_nothing() {
         let mut results = [PsmPointResult::default(); 4];
         let states = [psm_flight_state_steady(60_000.0, 0.7, 300.0); 4];
         let mut status2 = [55u32; 4];
-        let st = psm_evaluate_array(
+        let st = psm_point_evaluate_array(
             h,
             &bad,
             n,
@@ -465,7 +465,7 @@ fn bad_arguments_write_nothing() {
         assert_failed(
             st,
             PsmStatus::PsmErrOutOfRange,
-            &["psm_evaluate_array", "deterioration_factor = 3"],
+            &["psm_point_evaluate_array", "deterioration_factor = 3"],
         );
         assert_eq!(status2, [55; 4]);
     }
@@ -487,7 +487,7 @@ fn array_of_structs_equals_single_calls() {
     let mut status = vec![0u32; n];
     // SAFETY: arrays of n elements.
     let st = unsafe {
-        psm_evaluate_array(
+        psm_point_evaluate_array(
             h,
             &psm_options_default(),
             n,
@@ -516,11 +516,14 @@ fn array_of_structs_equals_single_calls() {
     // SAFETY: NULL arguments are what is tested.
     unsafe {
         let o = psm_options_default();
-        let st = psm_evaluate_array(h, &o, n, null(), results.as_mut_ptr(), status.as_mut_ptr());
+        let st =
+            psm_point_evaluate_array(h, &o, n, null(), results.as_mut_ptr(), status.as_mut_ptr());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["states is NULL"]);
-        let st = psm_evaluate_array(h, &o, n, states.as_ptr(), null_mut(), status.as_mut_ptr());
+        let st =
+            psm_point_evaluate_array(h, &o, n, states.as_ptr(), null_mut(), status.as_mut_ptr());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["results is NULL"]);
-        let st = psm_evaluate_array(h, &o, n, states.as_ptr(), results.as_mut_ptr(), null_mut());
+        let st =
+            psm_point_evaluate_array(h, &o, n, states.as_ptr(), results.as_mut_ptr(), null_mut());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["statuses is NULL"]);
     }
     free(h);
@@ -550,15 +553,15 @@ fn the_parallel_batch_gives_the_serial_batchs_outputs_status_and_message() {
         // SAFETY: every column holds n values.
         let st = unsafe {
             match threads {
-                None => psm_evaluate_batch(h, &opts, n, &inp, &o),
-                Some(t) => psm_evaluate_batch_parallel(h, &opts, n, &inp, &o, t),
+                None => psm_batch_evaluate(h, &opts, n, &inp, &o),
+                Some(t) => psm_batch_evaluate_parallel(h, &opts, n, &inp, &o, t),
             }
         };
         let m = message();
         let bits: Vec<u64> = fuel.iter().chain(&thrust).map(|x| x.to_bits()).collect();
         (
             st,
-            m.replace("psm_evaluate_batch_parallel", "psm_evaluate_batch"),
+            m.replace("psm_batch_evaluate_parallel", "psm_batch_evaluate"),
             status,
             bits,
             flags,
@@ -580,7 +583,7 @@ fn the_parallel_batch_gives_the_serial_batchs_outputs_status_and_message() {
     let mut inp = input(&p);
     inp.mass_kg = null();
     // SAFETY: the NULL column is the error under test.
-    let st = unsafe { psm_evaluate_batch_parallel(h, &psm_options_default(), n, &inp, &o, 2) };
+    let st = unsafe { psm_batch_evaluate_parallel(h, &psm_options_default(), n, &inp, &o, 2) };
     assert_eq!(st, PsmStatus::PsmErrNullPointer, "{}", message());
     assert!(status.iter().all(|&s| s == u32::MAX));
     free(h);

@@ -28,7 +28,7 @@ fn check_limits_matches_the_core_and_flags_real_violations() {
             let s = psm_flight_state_steady(m, mach, fl);
             let mut bits = u32::MAX;
             // SAFETY: valid pointers.
-            let st = unsafe { psm_check_limits(h, &s, &o, relaxed, &mut bits) };
+            let st = unsafe { psm_limits_check(h, &s, &o, relaxed, &mut bits) };
             assert_eq!(st, PsmStatus::PsmOk, "{}", message());
             let cs = FlightState::steady(m, mach, fl);
             let p = evaluate(a320(), &cs, &ModelOptions::default()).unwrap();
@@ -43,22 +43,22 @@ fn check_limits_matches_the_core_and_flags_real_violations() {
     // The cruise point is inside every limit.
     let mut bits = 1;
     // SAFETY: valid pointers.
-    unsafe { psm_check_limits(h, &cruise(), &o, 0, &mut bits) };
+    unsafe { psm_limits_check(h, &cruise(), &o, 0, &mut bits) };
     assert_eq!(bits, 0);
     // Errors.
     // SAFETY: NULL / bad arguments are what is tested.
     unsafe {
-        let st = psm_check_limits(h, &cruise(), &o, 2, &mut bits);
+        let st = psm_limits_check(h, &cruise(), &o, 2, &mut bits);
         assert_failed(st, PsmStatus::PsmErrInvalidArgument, &["relaxed = 2"]);
-        let st = psm_check_limits(h, &cruise(), &o, 0, null_mut());
+        let st = psm_limits_check(h, &cruise(), &o, 0, null_mut());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["limit_flags is NULL"]);
         let bad = PsmFlightState {
             mach: f64::NAN,
             ..cruise()
         };
-        let st = psm_check_limits(h, &bad, &o, 0, &mut bits);
+        let st = psm_limits_check(h, &bad, &o, 0, &mut bits);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["mach = NaN"]);
-        let st = psm_check_limits(null(), &cruise(), &o, 0, &mut bits);
+        let st = psm_limits_check(null(), &cruise(), &o, 0, &mut bits);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["aircraft is NULL"]);
     }
     free(h);
@@ -71,7 +71,7 @@ fn envelope_matches_the_core() {
     for relaxed in [0u32, 1] {
         let mut e = PsmEnvelope::default();
         // SAFETY: valid pointers.
-        let st = unsafe { psm_envelope(h, mass, 10.0, relaxed, 0.78, &mut e) };
+        let st = unsafe { psm_envelope_compute(h, mass, 10.0, relaxed, 0.78, &mut e) };
         assert_eq!(st, PsmStatus::PsmOk, "{}", message());
         let mut c = Envelope::new(a320(), mass, Atmosphere::with_isa_deviation(10.0)).unwrap();
         if relaxed == 1 {
@@ -128,7 +128,7 @@ fn envelope_matches_the_core() {
     let mut e = PsmEnvelope::default();
     // SAFETY: valid pointers.
     assert_eq!(
-        unsafe { psm_envelope(h, mass, 0.0, 0, 0.85, &mut e) },
+        unsafe { psm_envelope_compute(h, mass, 0.0, 0, 0.85, &mut e) },
         PsmStatus::PsmOk
     );
     assert_eq!(e.has_max_speed_min_flight_level, 0);
@@ -136,17 +136,17 @@ fn envelope_matches_the_core() {
     // Errors.
     // SAFETY: bad arguments are what is tested.
     unsafe {
-        let st = psm_envelope(h, f64::NAN, 0.0, 0, 0.78, &mut e);
+        let st = psm_envelope_compute(h, f64::NAN, 0.0, 0, 0.78, &mut e);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["mass_kg = NaN"]);
-        let st = psm_envelope(h, mass, 200.0, 0, 0.78, &mut e);
+        let st = psm_envelope_compute(h, mass, 200.0, 0, 0.78, &mut e);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["isa_deviation_k = 200"]);
-        let st = psm_envelope(h, mass, 0.0, 0, -0.1, &mut e);
+        let st = psm_envelope_compute(h, mass, 0.0, 0, -0.1, &mut e);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["mach = -0.1"]);
-        let st = psm_envelope(h, mass, 0.0, 9, 0.78, &mut e);
+        let st = psm_envelope_compute(h, mass, 0.0, 9, 0.78, &mut e);
         assert_failed(st, PsmStatus::PsmErrInvalidArgument, &["relaxed = 9"]);
-        let st = psm_envelope(h, mass, 0.0, 0, 0.78, null_mut());
+        let st = psm_envelope_compute(h, mass, 0.0, 0, 0.78, null_mut());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["envelope is NULL"]);
-        let st = psm_envelope(null(), mass, 0.0, 0, 0.78, &mut e);
+        let st = psm_envelope_compute(null(), mass, 0.0, 0, 0.78, &mut e);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["aircraft is NULL"]);
     }
     free(h);
@@ -157,8 +157,9 @@ fn climb_capability_matches_the_core() {
     let h = aircraft("A320");
     let (mut thrust, mut climb) = (0.0, 0.0);
     // SAFETY: valid pointers.
-    let st =
-        unsafe { psm_climb_capability(h, 65_000.0, 0.0, 0, 0.78, 350.0, &mut thrust, &mut climb) };
+    let st = unsafe {
+        psm_climb_capability_compute(h, 65_000.0, 0.0, 0, 0.78, 350.0, &mut thrust, &mut climb)
+    };
     assert_eq!(st, PsmStatus::PsmOk);
     let e = Envelope::new(a320(), 65_000.0, Atmosphere::ISA).unwrap();
     assert_eq!(thrust, e.max_climb_thrust_n(0.78, 350.0));
@@ -173,15 +174,18 @@ fn climb_capability_matches_the_core() {
     assert!(climb > 2.0 && climb < 20.0, "{climb}");
     // SAFETY: bad arguments are what is tested.
     unsafe {
-        let st = psm_climb_capability(h, 65_000.0, 0.0, 0, 0.78, 700.0, &mut thrust, &mut climb);
+        let st =
+            psm_climb_capability_compute(h, 65_000.0, 0.0, 0, 0.78, 700.0, &mut thrust, &mut climb);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["flight_level = 700"]);
-        let st = psm_climb_capability(h, 65_000.0, 0.0, 0, 0.78, 350.0, null_mut(), &mut climb);
+        let st =
+            psm_climb_capability_compute(h, 65_000.0, 0.0, 0, 0.78, 350.0, null_mut(), &mut climb);
         assert_failed(
             st,
             PsmStatus::PsmErrNullPointer,
             &["max_climb_thrust_n is NULL"],
         );
-        let st = psm_climb_capability(h, 65_000.0, 0.0, 0, 0.78, 350.0, &mut thrust, null_mut());
+        let st =
+            psm_climb_capability_compute(h, 65_000.0, 0.0, 0, 0.78, 350.0, &mut thrust, null_mut());
         assert_failed(
             st,
             PsmStatus::PsmErrNullPointer,
@@ -197,16 +201,16 @@ fn flight_idle_and_lto_are_the_tables_values() {
     let mut ff = 0.0;
     // SAFETY: valid pointers.
     assert_eq!(
-        unsafe { psm_flight_idle_fuel_flow(h, 350.0, &mut ff) },
+        unsafe { psm_flight_idle_compute(h, 350.0, &mut ff) },
         PsmStatus::PsmOk
     );
     // Eq. (65) at FL350: 0.22 kg/s × (1 − 0.623 + 0.104125).
     assert!((ff - 0.22 * 0.481125).abs() < 1e-12);
     // SAFETY: bad arguments are what is tested.
     unsafe {
-        let st = psm_flight_idle_fuel_flow(h, f64::NAN, &mut ff);
+        let st = psm_flight_idle_compute(h, f64::NAN, &mut ff);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["flight_level = NaN"]);
-        let st = psm_flight_idle_fuel_flow(h, 100.0, null_mut());
+        let st = psm_flight_idle_compute(h, 100.0, null_mut());
         assert_failed(
             st,
             PsmStatus::PsmErrNullPointer,
@@ -215,7 +219,7 @@ fn flight_idle_and_lto_are_the_tables_values() {
     }
     let mut lto = PsmLto::default();
     // SAFETY: valid pointers.
-    assert_eq!(unsafe { psm_lto(h, &mut lto) }, PsmStatus::PsmOk);
+    assert_eq!(unsafe { psm_lto_compute(h, &mut lto) }, PsmStatus::PsmOk);
     // Table 1: 2.15 kg/s and 225 kN at take-off; ICAO times 0.7, 2.2, 4.0 min.
     assert_eq!(lto.take_off.fuel_flow_kg_s, 2.15);
     assert_eq!(lto.take_off.thrust_n, 225_000.0);
@@ -236,12 +240,12 @@ fn flight_idle_and_lto_are_the_tables_values() {
     // SAFETY: NULL arguments are what is tested.
     unsafe {
         assert_failed(
-            psm_lto(h, null_mut()),
+            psm_lto_compute(h, null_mut()),
             PsmStatus::PsmErrNullPointer,
             &["lto is NULL"],
         );
         assert_failed(
-            psm_lto(null(), &mut lto),
+            psm_lto_compute(null(), &mut lto),
             PsmStatus::PsmErrNullPointer,
             &["aircraft is NULL"],
         );
@@ -265,11 +269,14 @@ fn atmosphere_functions_match_icao_values() {
         assert_eq!(p, pressure_from_flight_level(360.0));
         assert_eq!(psm_flight_level_from_pressure(p, &mut fl), PsmStatus::PsmOk);
         assert!((fl - 360.0).abs() < 1e-9);
-        assert_eq!(psm_isa_temperature(100.0, &mut t), PsmStatus::PsmOk);
+        assert_eq!(
+            psm_isa_temperature_from_flight_level(100.0, &mut t),
+            PsmStatus::PsmOk
+        );
         assert!((t - 268.338).abs() < 1e-3);
         let mut air = PsmAirProperties::default();
         assert_eq!(
-            psm_air_properties(101_325.0, 288.15, &mut air),
+            psm_air_properties_compute(101_325.0, 288.15, &mut air),
             PsmStatus::PsmOk
         );
         assert!((air.density_kg_m3 - 1.225).abs() < 1e-4);
@@ -290,15 +297,15 @@ fn atmosphere_functions_match_icao_values() {
             PsmStatus::PsmErrOutOfRange,
             &["static_pressure_pa = 200000"],
         );
-        let st = psm_isa_temperature(0.0, null_mut());
+        let st = psm_isa_temperature_from_flight_level(0.0, null_mut());
         assert_failed(
             st,
             PsmStatus::PsmErrNullPointer,
             &["air_temperature_k is NULL"],
         );
-        let st = psm_air_properties(101_325.0, 20.0, &mut air);
+        let st = psm_air_properties_compute(101_325.0, 20.0, &mut air);
         assert_failed(st, PsmStatus::PsmErrOutOfRange, &["air_temperature_k = 20"]);
-        let st = psm_air_properties(f64::NAN, 250.0, &mut air);
+        let st = psm_air_properties_compute(f64::NAN, 250.0, &mut air);
         assert_failed(
             st,
             PsmStatus::PsmErrOutOfRange,
@@ -390,7 +397,8 @@ fn envelope_names_an_isa_deviation_out_of_range() {
         h
     };
     // SAFETY: valid handle and output.
-    let st = unsafe { crate::limits::psm_envelope(h, 65_000.0, -80.0, 0, 0.78, e.as_mut_ptr()) };
+    let st =
+        unsafe { crate::limits::psm_envelope_compute(h, 65_000.0, -80.0, 0, 0.78, e.as_mut_ptr()) };
     assert_ne!(st, crate::status::PsmStatus::PsmOk);
     // SAFETY: the message is a valid C string.
     let msg = unsafe { std::ffi::CStr::from_ptr(crate::status::psm_last_error_message()) }

@@ -15,7 +15,7 @@ fn a_huge_mass_gives_a_short_message_naming_the_field() {
     };
     let mut r = PsmPointResult::default();
     // SAFETY: valid handle, state, options and result.
-    let st = unsafe { psm_evaluate(h, &s, &o, &mut r) };
+    let st = unsafe { psm_point_evaluate(h, &s, &o, &mut r) };
     assert_failed(
         st,
         PsmStatus::PsmErrOutOfRange,
@@ -77,14 +77,14 @@ fn a_mass_outside_the_types_range_names_the_type_its_mtom_and_the_range_in_kg() 
         };
         let mut r = PsmPointResult::default();
         // SAFETY: valid handle, state, options and result.
-        let st = unsafe { psm_evaluate(h, &s, &o, &mut r) };
+        let st = unsafe { psm_point_evaluate(h, &s, &o, &mut r) };
         assert_failed(
             st,
             PsmStatus::PsmErrOutOfRange,
             &["A320", "kg", &format!("{mtom} kg")],
         );
         if mass_kg < 2e4 {
-            assert_eq!(message(), format!("psm_evaluate: {expected}"));
+            assert_eq!(message(), format!("psm_point_evaluate: {expected}"));
         }
     }
     // The range shown is inside the accepted one (an A320: MTOM 73.5–78 t).
@@ -98,7 +98,7 @@ fn a_mass_outside_the_types_range_names_the_type_its_mtom_and_the_range_in_kg() 
         let mut r = PsmPointResult::default();
         // SAFETY: as above.
         assert_eq!(
-            unsafe { psm_evaluate(h, &s, &o, &mut r) },
+            unsafe { psm_point_evaluate(h, &s, &o, &mut r) },
             PsmStatus::PsmOk,
             "{mass_kg}"
         );

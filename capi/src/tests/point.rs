@@ -1,4 +1,4 @@
-//! psm_evaluate, psm_flight_state_steady and psm_options_default: the C path gives the
+//! psm_point_evaluate, psm_flight_state_steady and psm_options_default: the C path gives the
 //! core's numbers exactly, every input selector works, and every bad input is a status.
 
 use super::common::*;
@@ -11,7 +11,7 @@ use std::ptr::{null, null_mut};
 fn run(h: *const PsmAircraft, s: &PsmFlightState, o: &PsmOptions) -> (PsmStatus, PsmPointResult) {
     let mut r = PsmPointResult::default();
     // SAFETY: valid pointers.
-    let status = unsafe { psm_evaluate(h, s, o, &mut r) };
+    let status = unsafe { psm_point_evaluate(h, s, o, &mut r) };
     (status, r)
 }
 
@@ -244,17 +244,17 @@ fn null_pointers_are_reported_by_name() {
     let mut r = PsmPointResult::default();
     // SAFETY: NULL is what is being tested; the others are valid.
     unsafe {
-        let st = psm_evaluate(null(), &s, &o, &mut r);
+        let st = psm_point_evaluate(null(), &s, &o, &mut r);
         assert_failed(
             st,
             PsmStatus::PsmErrNullPointer,
-            &["psm_evaluate", "aircraft is NULL"],
+            &["psm_point_evaluate", "aircraft is NULL"],
         );
-        let st = psm_evaluate(h, null(), &o, &mut r);
+        let st = psm_point_evaluate(h, null(), &o, &mut r);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["state is NULL"]);
-        let st = psm_evaluate(h, &s, null(), &mut r);
+        let st = psm_point_evaluate(h, &s, null(), &mut r);
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["options is NULL"]);
-        let st = psm_evaluate(h, &s, &o, null_mut());
+        let st = psm_point_evaluate(h, &s, &o, null_mut());
         assert_failed(st, PsmStatus::PsmErrNullPointer, &["result is NULL"]);
     }
     free(h);
@@ -368,7 +368,7 @@ fn bad_values_are_out_of_range_and_leave_the_result_untouched() {
     for (what, s, parts) in cases {
         let mut r = sentinel;
         // SAFETY: valid pointers.
-        let st = unsafe { psm_evaluate(h, &s, &o, &mut r) };
+        let st = unsafe { psm_point_evaluate(h, &s, &o, &mut r) };
         assert_eq!(st, PsmStatus::PsmErrOutOfRange, "{what}: {}", message());
         for p in parts {
             assert!(message().contains(p), "{what}: {:?} lacks {p:?}", message());
@@ -459,7 +459,7 @@ fn malformed_selectors_and_flags_are_invalid_arguments() {
     let misaligned = (buf.as_ptr() as *const u8).wrapping_add(1) as *const PsmFlightState;
     let mut r = PsmPointResult::default();
     // SAFETY: the pointer is checked and never dereferenced.
-    let st = unsafe { psm_evaluate(h, misaligned, &o, &mut r) };
+    let st = unsafe { psm_point_evaluate(h, misaligned, &o, &mut r) };
     assert_failed(
         st,
         PsmStatus::PsmErrInvalidArgument,

@@ -3,8 +3,8 @@
 A thin layer over the libpsmodel C library (bundled in the package, called through
 ctypes with the GIL released): every number comes from the Rust implementation.
 
-- :func:`evaluate` -- the point model over arrays (``psm_evaluate_batch``);
-- :func:`limits` -- the operating envelope (``psm_envelope``);
+- :func:`evaluate` -- the point model over arrays (``psm_batch_evaluate``);
+- :func:`limits` -- the operating envelope (``psm_envelope_compute``);
 - :func:`aircraft` -- the 67-type database as a DataFrame;
 - :func:`flight` -- a whole flight from a DataFrame (``psm_flight_run``);
 - :func:`fleet` -- a fuel and emissions inventory of many flights (``psm_fleet_run``);

@@ -442,7 +442,7 @@ _declare("psm_aircraft_info", c_uint32, _A, POINTER(PsmAircraftInfo))
 _declare("psm_flight_state_steady", PsmFlightState, c_double, c_double, c_double)
 _declare("psm_options_default", PsmOptions)
 _declare(
-    "psm_evaluate",
+    "psm_point_evaluate",
     c_uint32,
     _A,
     POINTER(PsmFlightState),
@@ -450,7 +450,7 @@ _declare(
     POINTER(PsmPointResult),
 )
 _declare(
-    "psm_evaluate_batch",
+    "psm_batch_evaluate",
     c_uint32,
     _A,
     POINTER(PsmOptions),
@@ -459,7 +459,7 @@ _declare(
     POINTER(PsmBatchOutput),
 )
 _declare(
-    "psm_evaluate_batch_parallel",
+    "psm_batch_evaluate_parallel",
     c_uint32,
     _A,
     POINTER(PsmOptions),
@@ -469,7 +469,7 @@ _declare(
     c_size_t,
 )
 _declare(
-    "psm_check_limits",
+    "psm_limits_check",
     c_uint32,
     _A,
     POINTER(PsmFlightState),
@@ -478,7 +478,7 @@ _declare(
     _U,
 )
 _declare(
-    "psm_envelope",
+    "psm_envelope_compute",
     c_uint32,
     _A,
     c_double,
@@ -488,7 +488,7 @@ _declare(
     POINTER(PsmEnvelope),
 )
 _declare(
-    "psm_climb_capability",
+    "psm_climb_capability_compute",
     c_uint32,
     _A,
     c_double,
@@ -499,8 +499,8 @@ _declare(
     _D,
     _D,
 )
-_declare("psm_flight_idle_fuel_flow", c_uint32, _A, c_double, _D)
-_declare("psm_lto", c_uint32, _A, POINTER(PsmLto))
+_declare("psm_flight_idle_compute", c_uint32, _A, c_double, _D)
+_declare("psm_lto_compute", c_uint32, _A, POINTER(PsmLto))
 _declare("psm_flight_options_default", PsmFlightOptions)
 _declare(
     "psm_flight_run",

@@ -1,4 +1,4 @@
-"""The point model over numpy arrays (`psm_evaluate_batch`) and the operating limits."""
+"""The point model over numpy arrays (`psm_batch_evaluate`) and the operating limits."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ from .errors import check, last_error
 
 ArrayLike = Union[float, int, np.ndarray, Sequence[float], pd.Series]
 
-#: Every result column `psm_evaluate_batch` can fill (PsmBatchOutput), in its order.
+#: Every result column `psm_batch_evaluate` can fill (PsmBatchOutput), in its order.
 ALL_COLUMNS = tuple(
     name for name, _ in _capi.PsmBatchOutput._fields_ if name not in ("status", "limit_flags")
 )
@@ -93,7 +93,7 @@ def evaluate(
 ) -> Union[pd.DataFrame, Dict[str, np.ndarray]]:
     """Evaluates the Poll-Schumann point model (Sections 2-7) at many points at once.
 
-    One call of the C library's ``psm_evaluate_batch`` (the GIL is released during it):
+    One call of the C library's ``psm_batch_evaluate`` (the GIL is released during it):
     lift, drag, thrust (Eq. 13, mass-loss term included), engine overall efficiency and
     fuel flow (Eq. 19, or flight idle, Section 7) for every point.
 
@@ -137,8 +137,8 @@ def evaluate(
         ``flight_idle``, ``model_flags``, ``iterations``). Columns not in ``out`` are
         allocated. Reusing buffers saves the page faults of fresh memory, which cost
         more than the model itself when many columns are wanted.
-    threads : None (default): one call of ``psm_evaluate_batch`` on the calling
-        thread. An int: ``psm_evaluate_batch_parallel`` splits the rows into that many
+    threads : None (default): one call of ``psm_batch_evaluate`` on the calling
+        thread. An int: ``psm_batch_evaluate_parallel`` splits the rows into that many
         contiguous parts, each on its own thread (0: one per available core; fewer
         when a part would have under 4096 rows). The results, statuses and
         ``first_error`` are the serial call's, bit for bit, for any number of threads.
@@ -263,9 +263,9 @@ def evaluate(
             ctypes.byref(batch_out),
         )
         if threads is None:
-            code = _capi.lib.psm_evaluate_batch(*args)
+            code = _capi.lib.psm_batch_evaluate(*args)
         else:
-            code = _capi.lib.psm_evaluate_batch_parallel(*args, int(threads))
+            code = _capi.lib.psm_batch_evaluate_parallel(*args, int(threads))
         if code == _capi.PSM_ERR_ROWS_FAILED:
             first_error = last_error(code).message
         else:
@@ -327,7 +327,7 @@ def limits(
 ) -> dict:
     """The operating envelope (Section 5) at one mass, ISA deviation and Mach number.
 
-    ``psm_envelope``: the manoeuvre (buffet) boundary at this Mach (Eq. 47), the
+    ``psm_envelope_compute``: the manoeuvre (buffet) boundary at this Mach (Eq. 47), the
     aerodynamic ceiling (exact and Eqs 52-53), the service ceiling (exact, Eq. E2, and
     Eqs E7-E13), the cabin-pressure limit (Eq. 58), the maximum-speed limits
     (Eqs 59-63), the 250 kt rule (Eq. 64) and the design optimum (Eq. 48).
@@ -352,7 +352,7 @@ def limits(
         mach = handle.info()["m_do"]
     envelope = _capi.PsmEnvelope()
     check(
-        _capi.lib.psm_envelope(
+        _capi.lib.psm_envelope_compute(
             handle._handle,
             float(mass_kg),
             float(isa_deviation_k),
@@ -385,7 +385,7 @@ def flight_idle_fuel_flow(aircraft: Union[str, Aircraft], flight_level: float) -
     """Total flight-idle fuel flow at a flight level, Eq. (65), kg/s."""
     value = ctypes.c_double()
     check(
-        _capi.lib.psm_flight_idle_fuel_flow(
+        _capi.lib.psm_flight_idle_compute(
             get(aircraft)._handle, float(flight_level), ctypes.byref(value)
         )
     )
