@@ -154,9 +154,6 @@ impl Airspeed {
     }
 }
 
-/// The name this type had before (`Airspeed`).
-pub type Speed = Airspeed;
-
 /// All four speeds of one flight condition, m/s and Mach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Airspeeds {

@@ -55,12 +55,18 @@ pub fn run(args: &Args) -> Result<(), String> {
             })?;
             m
         }
-        (None, Some(f)) if f.is_finite() && f > 0.0 && f <= 1.2 => f * ac.mtom_kg,
+        // The model's own mass range (`Aircraft::check_mass`: 0.2 to 1.5 MTOM and
+        // `ranges::MASS_KG`), as for --mass-kg.
         (None, Some(f)) => {
-            let f = MessageValue(f);
-            return Err(format!(
-                "--mass-fraction = {f} is invalid (allowed: 0 < fraction <= 1.2 of MTOM)"
-            ));
+            let m = f * ac.mtom_kg;
+            ac.check_mass(m).map_err(|_| {
+                format!(
+                    "--mass-fraction = {} is invalid (allowed: {MIN_MASS_FRACTION} to {MAX_MASS_FRACTION} of the {} MTOM)",
+                    MessageValue(f),
+                    ac.icao()
+                )
+            })?;
+            m
         }
         (None, None) => return Err("give --mass-fraction or --mass-kg".into()),
     };

@@ -5,12 +5,9 @@ use super::input::{Sample, Speed, Vertical};
 use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
 use super::status::{BadData, BadPoint, Context, Detail};
 use crate::air_data::mach_from_cas;
-use crate::atmosphere::{
-    geometric_from_geopotential_m, pressure_altitude_m, pressure_from_flight_level,
-    speed_of_sound_m_s,
-};
+use crate::atmosphere::{pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
-use crate::gravity::{earth_radius_m, gravity_m_s2};
+use crate::gravity::gravity_at_flight_level_m_s2;
 use crate::kinematics::{ground_vector, horizontal_airspeed_m_s, tailwind_m_s};
 use crate::performance::{AirTemperature, GroundTrack};
 
@@ -221,10 +218,7 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         _ => None,
     };
     let gravity_m_s2 = match (latitude_deg, constant_gravity) {
-        (Some(lat), false) => {
-            let h = geometric_from_geopotential_m(pressure_altitude_m(fl), earth_radius_m(lat));
-            gravity_m_s2(lat, h)
-        }
+        (Some(lat), false) => gravity_at_flight_level_m_s2(lat, fl),
         _ => G_ISA_M_S2,
     };
     Ok(AirPoint {
