@@ -40,8 +40,7 @@ pub trait BatchRows {
     type Error;
     /// Writes the state of `row` into `state` (its checks are done by the batch), or
     /// says why it has none. In place rather than returned: a returned state is copied
-    /// with wide loads from narrow stores, which stalls the loop (measured: 13 % of the
-    /// batch time in a C program).
+    /// with wide loads from narrow stores, which stalls the loop (`benches/README.md`).
     fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), Self::Error>;
     /// The error for `row`, whose `state` the model's checks rejected with `error`
     /// (default: that error). A reader that derived part of the state (a Mach number
@@ -329,8 +328,7 @@ fn evaluate_rows_portable<R>(
 }
 
 /// Evaluates every state into `results` (same length): the batch form of `evaluate`,
-/// with the same numbers, ~3× faster per point with the AVX2 or AVX-512 copy (the
-/// portable copy ~1.1×).
+/// with the same numbers, faster per point (the SIMD copies; `benches/README.md`).
 ///
 /// Returns an error, with `results` untouched, when the lengths differ or `options`
 /// are invalid; otherwise each row gets its own `Ok` or `Err`.
@@ -404,7 +402,8 @@ pub fn evaluate_batch_parallel(
     Ok(())
 }
 
-/// Rows below which a part is not worth a thread of its own (~0.1 ms of work).
+/// Rows below which a part is not worth a thread of its own: starting the thread would
+/// cost a large share of the part's work (`benches/README.md`).
 pub const MIN_ROWS_PER_THREAD: usize = 4096;
 
 /// The threads to use for `rows` rows when `requested` (0: the available cores).

@@ -73,8 +73,8 @@ pub fn fuel_flow_checked(aircraft: &Aircraft, point: &CheckedPoint, options: &Mo
 }
 
 /// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
-/// model's own accuracy (a few per cent); 2–3 Newton steps, rarely 4 (measured over
-/// 2.8 M random states of all 67 types).
+/// model's own accuracy (a few per cent), reached in a few Newton steps
+/// (`benches/README.md`).
 pub const MASS_LOSS_TOLERANCE: f64 = 1e-10;
 /// Iterations after which a point is flagged `MASS_LOSS_NOT_CONVERGED`.
 pub const MASS_LOSS_MAX_ITERATIONS: u32 = 20;

@@ -1,5 +1,5 @@
-//! Numbers as text, several times faster than the standard library and with the same
-//! results: writing an f64 as Rust's `{}` does, reading a plain decimal as `parse` does.
+//! Numbers as text, faster than the standard library (`benches/README.md`) and with the
+//! same results: writing an f64 as Rust's `{}` does, reading a plain decimal as `parse` does.
 //!
 //! Writing: the shortest digits that read back as the same number (Żmij, the `zmij`
 //! crate), laid out in plain decimal notation. Żmij and Rust's formatter agree on the
