@@ -369,6 +369,27 @@ def test_bad_flights_raise():
         psmodel.flight(df.to_numpy(), "A320", 69000.0)
 
 
+def test_text_columns_of_any_string_dtype_read_as_the_cli_reads_them(py_run):
+    """Numbers held as text (object, or pandas' string dtype, the default for text in
+    pandas 3) give the same bits as float columns; an unreadable cell is that row's bad
+    data, not an error for the call; a column of another non-numeric dtype is refused
+    for the call, naming the column."""
+    df = pd.read_csv(SAMPLE_FLIGHT)
+    expected, _ = py_run
+    for dtype in (object, pd.StringDtype(), "str"):
+        text = df.assign(pressure_altitude_ft=df.pressure_altitude_ft.map(repr).astype(dtype))
+        points, _ = psmodel.flight(text, aircraft="A320", initial_mass_kg=69000.0)
+        assert (bits(points.fuel_flow_kg_s) == bits(expected.fuel_flow_kg_s)).all(), dtype
+    text = df.assign(pressure_altitude_ft=df.pressure_altitude_ft.map(repr).astype("str"))
+    text.loc[3000, "pressure_altitude_ft"] = "n/a"
+    points, _ = psmodel.flight(text, aircraft="A320", initial_mass_kg=69000.0)
+    assert points.point_status[3000] == "bridged"
+    assert points.bad_data[3000] == "invalid_altitude"
+    assert np.isfinite(points.fuel_flow_kg_s[2990])
+    with pytest.raises(TypeError, match="pressure_altitude_ft"):
+        psmodel.flight(df.assign(pressure_altitude_ft=True), "A320", 69000.0)
+
+
 def test_a_record_with_more_flights_than_first_room_is_run_again_for_all():
     # Four 5-minute cruise pieces two days apart (an interval no flight has): four
     # flights in 124 rows, more than the room first given (1 + rows // 512), so the

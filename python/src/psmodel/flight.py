@@ -198,7 +198,10 @@ def _with_aliases(df: pd.DataFrame) -> pd.DataFrame:
 
 def _float_column(df: pd.DataFrame, name: str) -> np.ndarray:
     series = df[name]
-    if series.dtype == object:  # text cells: unreadable ones become NaN, as in the CLI
+    # Text cells (object, or pandas' string dtype, the default for text in pandas 3):
+    # unreadable ones become NaN, as in the CLI, and get a per-row status. Any other
+    # dtype that is not a real number (bool, datetime, ...) is refused for the call.
+    if series.dtype == object or pd.api.types.is_string_dtype(series.dtype):
         series = pd.to_numeric(series, errors="coerce")
     return np.ascontiguousarray(numeric_array(name, series), dtype=np.float64)
 
