@@ -755,8 +755,8 @@ typedef uint32_t PsmMassSource;
 typedef struct PsmAircraft PsmAircraft;
 
 /**
- * Every value of one aircraft's row of Tables 1 and 2 (units as in data/aircraft.csv)
- * and the quantities derived from it.
+ * Every value of one aircraft's row of Tables 1 and 2 (units as in data/aircraft.csv; the
+ * integer columns first) and the quantities derived from it.
  */
 typedef struct PsmAircraftInfo {
     /**
@@ -764,15 +764,15 @@ typedef struct PsmAircraftInfo {
      */
     uint32_t first_flight_year;
     /**
-     * 1 if e_LS of Eq. (35) is multiplied by 1.075 (winglets), else 0.
+     * 1 if e_LS of Eq. (35) is multiplied by 1.075 (winglets; see the CSV header).
      */
     uint32_t winglets;
     /**
-     * Nominal engine overall pressure ratio (OPR), dimensionless.
+     * Nominal engine overall pressure ratio (OPR).
      */
     double nominal_opr;
     /**
-     * Nominal engine bypass ratio (BPR), dimensionless (Eq. 29).
+     * Nominal engine bypass ratio (BPR), used by Eq. (29).
      */
     double nominal_bpr;
     /**
@@ -784,27 +784,27 @@ typedef struct PsmAircraftInfo {
      */
     double max_takeoff_fuel_flow_kg_s;
     /**
-     * Flight-idle fuel flow at sea level, all engines, kg/s (Eq. 65).
+     * Fuel flow at flight idle, sea-level static, all engines, kg/s (Eq. 65).
      */
     double flight_idle_fuel_flow_kg_s;
     /**
-     * Engine characteristic Mach number M_EC (Eq. E4), dimensionless.
+     * Engine characteristic Mach number M_EC (Eq. E4).
      */
     double m_ec;
     /**
-     * Engine characteristic throttle ratio TR_EC (Eq. E4), dimensionless.
+     * Engine characteristic throttle ratio TR_EC (Eq. E4).
      */
     double tr_ec;
     /**
-     * Overall efficiency at the design optimum (η_o)_DO, dimensionless.
+     * Overall efficiency at the design optimum (η_o)_DO.
      */
     double eta_o_do;
     /**
-     * η₁ of the engine paper (Ref. 6), dimensionless; not used by this model.
+     * η₁ of the engine paper (Ref. 6); kept for completeness, unused here.
      */
     double eta_1;
     /**
-     * Total thrust coefficient at the design optimum (C_T)_DO, dimensionless.
+     * Total thrust coefficient at the design optimum (C_T)_DO (= drag coefficient).
      */
     double c_t_do;
     /**
@@ -812,7 +812,7 @@ typedef struct PsmAircraftInfo {
      */
     double tet_mcc_k;
     /**
-     * Reference wing area S_ref, m².
+     * Reference wing area S_ref (Airbus definition), m².
      */
     double wing_area_m2;
     /**
@@ -828,11 +828,11 @@ typedef struct PsmAircraftInfo {
      */
     double sweep_deg;
     /**
-     * Zero-lift drag factor ψ₀ of Eq. (32), dimensionless.
+     * Zero-lift drag factor ψ₀ of Eq. (32).
      */
     double psi_0;
     /**
-     * Weight parameter ψ₆ of Eq. (49), dimensionless.
+     * Weight parameter ψ₆ of Eq. (49) (gives MTOM).
      */
     double psi_6;
     /**
@@ -840,11 +840,11 @@ typedef struct PsmAircraftInfo {
      */
     double m_do;
     /**
-     * Reynolds number at the design optimum (R^ac)_DO, dimensionless.
+     * Reynolds number at the design optimum (R^ac)_DO (check value, Eq. 34).
      */
     double reynolds_do;
     /**
-     * Lift coefficient at the design optimum (C_L)_DO, dimensionless.
+     * Lift coefficient at the design optimum (C_L)_DO.
      */
     double c_l_do;
     /**
@@ -852,11 +852,11 @@ typedef struct PsmAircraftInfo {
      */
     double m_tf;
     /**
-     * Wave-drag coefficient j₁ of Eq. (42), dimensionless.
+     * Wave-drag coefficient j₁ of Eq. (42).
      */
     double j_1;
     /**
-     * Wave-drag onset j₂ of Eq. (42), dimensionless.
+     * Wave-drag onset j₂ of Eq. (42).
      */
     double j_2;
     /**

@@ -123,101 +123,131 @@ impl<'de> Deserialize<'de> for IcaoCode {
 /// What a valid `icao` cell is (for messages).
 const ICAO_RULE: &str = "must be a type code of 1 to 8 characters";
 
-/// One row of the CSV, exactly as written (units in the column names).
-///
-/// Table 1 (engines; thrust and fuel flows are total-aircraft values) and Table 2
-/// (airframe and design optimum).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AircraftRecord {
-    /// ICAO aircraft type designator, e.g. "A320".
-    pub icao: IcaoCode,
-    /// Year of first flight of the type.
-    pub first_flight_year: u16,
-    /// Nominal engine overall pressure ratio (OPR).
-    pub nominal_opr: f64,
-    /// Nominal engine bypass ratio (BPR), used by Eq. (29).
-    pub nominal_bpr: f64,
-    /// Maximum take-off static thrust (F00)_ISA, all engines, kN.
-    pub max_takeoff_thrust_kn: f64,
-    /// Fuel flow at maximum take-off thrust, all engines, kg/s (Section 8).
-    pub max_takeoff_fuel_flow_kg_s: f64,
-    /// Fuel flow at flight idle, sea-level static, all engines, kg/s (Eq. 65).
-    pub flight_idle_fuel_flow_kg_s: f64,
-    /// Engine characteristic Mach number M_EC (Eq. E4).
-    pub m_ec: f64,
-    /// Engine characteristic throttle ratio TR_EC (Eq. E4).
-    pub tr_ec: f64,
-    /// Overall efficiency at the design optimum (η_o)_DO.
-    pub eta_o_do: f64,
-    /// η₁ of the engine paper (Ref. 6); kept for completeness, unused here.
-    pub eta_1: f64,
-    /// Total thrust coefficient at the design optimum (C_T)_DO (= drag coefficient).
-    pub c_t_do: f64,
-    /// Turbine entry temperature at maximum continuous climb (TET)_MCC, K.
-    pub tet_mcc_k: f64,
-    /// Reference wing area S_ref (Airbus definition), m².
-    pub wing_area_m2: f64,
-    /// Wing span s, m.
-    pub wing_span_m: f64,
-    /// Maximum fuselage width b_f, m.
-    pub fuselage_width_m: f64,
-    /// Wing quarter-chord sweep Λ_w, degrees.
-    pub sweep_deg: f64,
-    /// Zero-lift drag factor ψ₀ of Eq. (32).
-    pub psi_0: f64,
-    /// Weight parameter ψ₆ of Eq. (49) (gives MTOM).
-    pub psi_6: f64,
-    /// Design optimum Mach number M_DO.
-    pub m_do: f64,
-    /// Reynolds number at the design optimum (R^ac)_DO (check value, Eq. 34).
-    pub reynolds_do: f64,
-    /// Lift coefficient at the design optimum (C_L)_DO.
-    pub c_l_do: f64,
-    /// Technology-level Mach number (M_TF)^ac of Eq. (41).
-    pub m_tf: f64,
-    /// Wave-drag coefficient j₁ of Eq. (42).
-    pub j_1: f64,
-    /// Wave-drag onset j₂ of Eq. (42).
-    pub j_2: f64,
-    /// Maximum certified flight level (FL)_MO (cabin-pressure limit, Eq. 58).
-    pub fl_mo: f64,
-    /// Maximum operating Mach number M_MO.
-    pub m_mo: f64,
-    /// 1 if e_LS of Eq. (35) is multiplied by 1.075 (winglets; see the CSV header).
-    pub winglets: u8,
+/// The numeric columns of the aircraft record, once, in CSV order after `icao`: each
+/// column's doc, name (= the CSV header), type and physically possible range. It
+/// generates the record struct, `COLUMNS`, `NUMERIC_COLUMNS` (which the C mirror in
+/// `capi/src/aircraft_info.rs` is generated from) and the values the checks read.
+macro_rules! aircraft_record {
+    ($($(#[doc = $doc:literal])+ $name:ident: $ty:ty, $min:expr, $max:expr;)*) => {
+        /// One row of the CSV, exactly as written (units in the column names).
+        ///
+        /// Table 1 (engines; thrust and fuel flows are total-aircraft values) and Table 2
+        /// (airframe and design optimum).
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        pub struct AircraftRecord {
+            /// ICAO aircraft type designator, e.g. "A320".
+            pub icao: IcaoCode,
+            $($(#[doc = $doc])+ pub $name: $ty,)*
+        }
+
+        /// Column names in CSV order; the CSV header must match them exactly.
+        pub const COLUMNS: [&str; 1 + NUMERIC_COLUMN_COUNT] = ["icao", $(stringify!($name)),*];
+
+        /// Every numeric column with its doc, its kind and its range, in CSV order.
+        pub const NUMERIC_COLUMNS: [NumericColumn; NUMERIC_COLUMN_COUNT] = [$(NumericColumn {
+            name: stringify!($name),
+            doc: concat!($($doc),+),
+            integer: <$ty as ColumnType>::INTEGER,
+            min: $min,
+            max: $max,
+        }),*];
+
+        impl AircraftRecord {
+            /// The numeric values in the order of `NUMERIC_COLUMNS`.
+            pub fn numeric_values(&self) -> [f64; NUMERIC_COLUMN_COUNT] {
+                [$(f64::from(self.$name)),*]
+            }
+        }
+    };
 }
 
-/// Column names in CSV order; the CSV header must match them exactly.
-pub const COLUMNS: [&str; 28] = [
-    "icao",
-    "first_flight_year",
-    "nominal_opr",
-    "nominal_bpr",
-    "max_takeoff_thrust_kn",
-    "max_takeoff_fuel_flow_kg_s",
-    "flight_idle_fuel_flow_kg_s",
-    "m_ec",
-    "tr_ec",
-    "eta_o_do",
-    "eta_1",
-    "c_t_do",
-    "tet_mcc_k",
-    "wing_area_m2",
-    "wing_span_m",
-    "fuselage_width_m",
-    "sweep_deg",
-    "psi_0",
-    "psi_6",
-    "m_do",
-    "reynolds_do",
-    "c_l_do",
-    "m_tf",
-    "j_1",
-    "j_2",
-    "fl_mo",
-    "m_mo",
-    "winglets",
-];
+/// Number of numeric columns (all but `icao`).
+pub const NUMERIC_COLUMN_COUNT: usize = 27;
+
+/// One numeric column of the aircraft record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NumericColumn {
+    /// Field and CSV header name.
+    pub name: &'static str,
+    /// Meaning and unit.
+    pub doc: &'static str,
+    /// An integer column (a year, a 0/1 flag) rather than a real number.
+    pub integer: bool,
+    /// Smallest and largest physically possible value; outside is refused.
+    pub min: f64,
+    pub max: f64,
+}
+
+/// Whether a column's type is an integer (for `NumericColumn::integer`).
+trait ColumnType {
+    const INTEGER: bool;
+}
+impl ColumnType for u8 {
+    const INTEGER: bool = true;
+}
+impl ColumnType for u16 {
+    const INTEGER: bool = true;
+}
+impl ColumnType for f64 {
+    const INTEGER: bool = false;
+}
+
+aircraft_record! {
+    /// Year of first flight of the type.
+    first_flight_year: u16, 1950.0, 2100.0;
+    /// Nominal engine overall pressure ratio (OPR).
+    nominal_opr: f64, 2.0, 100.0;
+    /// Nominal engine bypass ratio (BPR), used by Eq. (29).
+    nominal_bpr: f64, 0.0, 20.0;
+    /// Maximum take-off static thrust (F00)_ISA, all engines, kN.
+    max_takeoff_thrust_kn: f64, 1.0, 5000.0;
+    /// Fuel flow at maximum take-off thrust, all engines, kg/s (Section 8).
+    max_takeoff_fuel_flow_kg_s: f64, 0.01, 50.0;
+    /// Fuel flow at flight idle, sea-level static, all engines, kg/s (Eq. 65).
+    flight_idle_fuel_flow_kg_s: f64, 0.001, 10.0;
+    /// Engine characteristic Mach number M_EC (Eq. E4).
+    m_ec: f64, 0.2, 1.0;
+    /// Engine characteristic throttle ratio TR_EC (Eq. E4).
+    tr_ec: f64, 1.0, 20.0;
+    /// Overall efficiency at the design optimum (η_o)_DO.
+    eta_o_do: f64, 0.01, 0.8;
+    /// η₁ of the engine paper (Ref. 6); kept for completeness, unused here.
+    eta_1: f64, 0.01, 0.8;
+    /// Total thrust coefficient at the design optimum (C_T)_DO (= drag coefficient).
+    c_t_do: f64, 0.001, 0.2;
+    /// Turbine entry temperature at maximum continuous climb (TET)_MCC, K.
+    tet_mcc_k: f64, 700.0, 2500.0;
+    /// Reference wing area S_ref (Airbus definition), m².
+    wing_area_m2: f64, 5.0, 2000.0;
+    /// Wing span s, m.
+    wing_span_m: f64, 5.0, 150.0;
+    /// Maximum fuselage width b_f, m.
+    fuselage_width_m: f64, 0.5, 15.0;
+    /// Wing quarter-chord sweep Λ_w, degrees.
+    sweep_deg: f64, 0.0, 60.0;
+    /// Zero-lift drag factor ψ₀ of Eq. (32).
+    psi_0: f64, 1.0, 30.0;
+    /// Weight parameter ψ₆ of Eq. (49) (gives MTOM).
+    psi_6: f64, 0.05, 3.0;
+    /// Design optimum Mach number M_DO.
+    m_do: f64, 0.3, 0.95;
+    /// Reynolds number at the design optimum (R^ac)_DO (check value, Eq. 34).
+    reynolds_do: f64, 1e6, 1e10;
+    /// Lift coefficient at the design optimum (C_L)_DO.
+    c_l_do: f64, 0.1, 1.5;
+    /// Technology-level Mach number (M_TF)^ac of Eq. (41).
+    m_tf: f64, 0.4, 1.2;
+    /// Wave-drag coefficient j₁ of Eq. (42).
+    j_1: f64, 0.0, 1.0;
+    /// Wave-drag onset j₂ of Eq. (42).
+    j_2: f64, 0.3, 1.5;
+    /// Maximum certified flight level (FL)_MO (cabin-pressure limit, Eq. 58).
+    fl_mo: f64, 100.0, 650.0;
+    /// Maximum operating Mach number M_MO.
+    m_mo: f64, 0.3, 1.2;
+    /// 1 if e_LS of Eq. (35) is multiplied by 1.075 (winglets; see the CSV header).
+    winglets: u8, 0.0, 1.0;
+}
 
 /// Lightest and heaviest mass accepted for a type, as fractions of its MTOM.
 pub const MIN_MASS_FRACTION: f64 = 0.2;
@@ -316,39 +346,6 @@ impl Aircraft {
     }
 }
 
-/// Plausible range of each numeric column; a value outside is "physically impossible".
-fn column_range(column: &str) -> (f64, f64) {
-    match column {
-        "first_flight_year" => (1950.0, 2100.0),
-        "nominal_opr" => (2.0, 100.0),
-        "nominal_bpr" => (0.0, 20.0),
-        "max_takeoff_thrust_kn" => (1.0, 5000.0),
-        "max_takeoff_fuel_flow_kg_s" => (0.01, 50.0),
-        "flight_idle_fuel_flow_kg_s" => (0.001, 10.0),
-        "m_ec" => (0.2, 1.0),
-        "tr_ec" => (1.0, 20.0),
-        "eta_o_do" | "eta_1" => (0.01, 0.8),
-        "c_t_do" => (0.001, 0.2),
-        "tet_mcc_k" => (700.0, 2500.0),
-        "wing_area_m2" => (5.0, 2000.0),
-        "wing_span_m" => (5.0, 150.0),
-        "fuselage_width_m" => (0.5, 15.0),
-        "sweep_deg" => (0.0, 60.0),
-        "psi_0" => (1.0, 30.0),
-        "psi_6" => (0.05, 3.0),
-        "m_do" => (0.3, 0.95),
-        "reynolds_do" => (1e6, 1e10),
-        "c_l_do" => (0.1, 1.5),
-        "m_tf" => (0.4, 1.2),
-        "j_1" => (0.0, 1.0),
-        "j_2" => (0.3, 1.5),
-        "fl_mo" => (100.0, 650.0),
-        "m_mo" => (0.3, 1.2),
-        "winglets" => (0.0, 1.0),
-        _ => (f64::NEG_INFINITY, f64::INFINITY),
-    }
-}
-
 fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
     let bad = |column: &str, value: String, reason: String| ModelError::Database {
         row,
@@ -359,40 +356,11 @@ fn validate(r: &AircraftRecord, row: usize) -> Result<(), ModelError> {
     if r.icao.trim().is_empty() {
         return Err(bad("icao", r.icao.to_string(), ICAO_RULE.into()));
     }
-    let values: [(&str, f64); 27] = [
-        ("first_flight_year", r.first_flight_year as f64),
-        ("nominal_opr", r.nominal_opr),
-        ("nominal_bpr", r.nominal_bpr),
-        ("max_takeoff_thrust_kn", r.max_takeoff_thrust_kn),
-        ("max_takeoff_fuel_flow_kg_s", r.max_takeoff_fuel_flow_kg_s),
-        ("flight_idle_fuel_flow_kg_s", r.flight_idle_fuel_flow_kg_s),
-        ("m_ec", r.m_ec),
-        ("tr_ec", r.tr_ec),
-        ("eta_o_do", r.eta_o_do),
-        ("eta_1", r.eta_1),
-        ("c_t_do", r.c_t_do),
-        ("tet_mcc_k", r.tet_mcc_k),
-        ("wing_area_m2", r.wing_area_m2),
-        ("wing_span_m", r.wing_span_m),
-        ("fuselage_width_m", r.fuselage_width_m),
-        ("sweep_deg", r.sweep_deg),
-        ("psi_0", r.psi_0),
-        ("psi_6", r.psi_6),
-        ("m_do", r.m_do),
-        ("reynolds_do", r.reynolds_do),
-        ("c_l_do", r.c_l_do),
-        ("m_tf", r.m_tf),
-        ("j_1", r.j_1),
-        ("j_2", r.j_2),
-        ("fl_mo", r.fl_mo),
-        ("m_mo", r.m_mo),
-        ("winglets", r.winglets as f64),
-    ];
-    for (column, value) in values {
-        let (lo, hi) = column_range(column);
+    for (column, value) in NUMERIC_COLUMNS.iter().zip(r.numeric_values()) {
+        let (lo, hi) = (column.min, column.max);
         if !(value.is_finite() && value >= lo && value <= hi) {
             return Err(bad(
-                column,
+                column.name,
                 value.to_string(),
                 format!("outside the physically possible range [{lo}, {hi}]"),
             ));

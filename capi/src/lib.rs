@@ -30,6 +30,8 @@ pub mod args;
 
 pub mod aircraft;
 
+pub mod aircraft_info;
+
 pub mod point;
 
 pub mod flags;
@@ -50,6 +52,7 @@ pub mod deprecated;
 
 pub use air_data::*;
 pub use aircraft::*;
+pub use aircraft_info::*;
 pub use batch::*;
 pub use flags::*;
 pub use fleet::*;

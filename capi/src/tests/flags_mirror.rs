@@ -30,7 +30,7 @@ fn variant(name: &str) -> String {
 }
 
 /// A doc comment, wrapped to the line length rustfmt keeps.
-fn doc(out: &mut String, indent: &str, text: &str) {
+pub(super) fn doc(out: &mut String, indent: &str, text: &str) {
     let mut line = String::new();
     for word in text.split_whitespace() {
         if !line.is_empty() && indent.len() + 4 + line.len() + 1 + word.len() > 92 {
@@ -140,7 +140,7 @@ pub fn flags_source() -> String {
 }
 
 /// `text` as `cargo fmt` leaves it (the committed file is formatted with the rest).
-fn rustfmt(text: &str) -> String {
+pub(super) fn rustfmt(text: &str) -> String {
     use std::io::Write as _;
     use std::process::{Command, Stdio};
     let mut child = Command::new("rustfmt")

@@ -55,6 +55,7 @@ fn committed_header_is_up_to_date() {
 fn regenerate() {
     // The generated Rust mirror first: the header is generated from the source files.
     super::flags_mirror::write_flags_source();
+    super::aircraft_mirror::write_aircraft_info_source();
     std::fs::write(root().join("include/psmodel.h"), generate()).unwrap();
 }
 

@@ -4,6 +4,7 @@
 //! integration tests could link (only libpsmodel.so and libpsmodel.a).
 
 mod aircraft;
+mod aircraft_mirror;
 mod batch;
 mod common;
 mod flags_mirror;
