@@ -4,6 +4,7 @@
 use super::common::DatabaseArgs;
 use super::plot::{draw_envelope, Curve, EnvelopeCurves, Line};
 use psmodel::aircraft::{MAX_MASS_FRACTION, MIN_MASS_FRACTION};
+use psmodel::engine::MIN_ENGINE_MACH;
 use psmodel::error::MessageValue;
 use psmodel::limits::{design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL};
 use psmodel::performance::CLEAN_CONFIGURATION_MIN_FL;
@@ -80,9 +81,11 @@ pub fn run(args: &Args) -> Result<(), String> {
         env = env.relaxed();
     }
     let r = &ac.record;
-    let m_max = (r.m_mo + 0.04).min(0.99);
+    // From the lowest Mach of the engine fit (Eqs 26–28) to just past M_MO, within the
+    // model's Mach range.
+    let m_max = (r.m_mo + 0.04).min(ranges::MACH.max);
     let mut machs: Vec<f64> = (0..)
-        .map(|i| 0.2 + i as f64 * MACH_STEP)
+        .map(|i| MIN_ENGINE_MACH + i as f64 * MACH_STEP)
         .take_while(|m| *m <= m_max + 1e-9)
         .collect();
     // M_MO itself, where the manoeuvre boundary's range ends.

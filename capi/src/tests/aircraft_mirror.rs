@@ -6,7 +6,7 @@
 //! `cargo test -p psmodel-capi regenerate -- --ignored`, which also regenerates the
 //! header).
 
-use super::flags_mirror::{doc, rustfmt};
+use super::flags_mirror::{assert_generated, doc, write_generated};
 use psmodel::aircraft::NUMERIC_COLUMNS;
 use std::fmt::Write;
 
@@ -84,21 +84,12 @@ pub fn aircraft_info_source() -> String {
     out
 }
 
-pub fn path() -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/aircraft_info.rs")
-}
-
 /// Writes the generated file (called by `regenerate`).
 pub fn write_aircraft_info_source() {
-    std::fs::write(path(), rustfmt(&aircraft_info_source())).unwrap();
+    write_generated("aircraft_info.rs", &aircraft_info_source());
 }
 
 #[test]
 fn aircraft_info_source_is_generated_from_the_core_table() {
-    let committed = std::fs::read_to_string(path()).unwrap();
-    assert!(
-        committed == rustfmt(&aircraft_info_source()),
-        "capi/src/aircraft_info.rs is out of date: regenerate it with \
-         `cargo test -p psmodel-capi regenerate -- --ignored`"
-    );
+    assert_generated("aircraft_info.rs", &aircraft_info_source());
 }

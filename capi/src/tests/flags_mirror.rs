@@ -140,7 +140,7 @@ pub fn flags_source() -> String {
 }
 
 /// `text` as `cargo fmt` leaves it (the committed file is formatted with the rest).
-pub(super) fn rustfmt(text: &str) -> String {
+fn rustfmt(text: &str) -> String {
     use std::io::Write as _;
     use std::process::{Command, Stdio};
     let mut child = Command::new("rustfmt")
@@ -163,23 +163,36 @@ pub(super) fn rustfmt(text: &str) -> String {
     String::from_utf8(out.stdout).expect("rustfmt writes UTF-8")
 }
 
-fn path() -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/flags.rs")
+/// `capi/src/<file>`.
+fn source_path(file: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join(file)
 }
 
-#[test]
-fn flags_source_is_generated_from_the_core_tables() {
-    let committed = std::fs::read_to_string(path()).unwrap();
+/// Writes the generated source `capi/src/<file>`, formatted (for `regenerate`).
+pub(super) fn write_generated(file: &str, text: &str) {
+    std::fs::write(source_path(file), rustfmt(text)).unwrap();
+}
+
+/// Fails unless the committed `capi/src/<file>` is `text` as generated and formatted.
+pub(super) fn assert_generated(file: &str, text: &str) {
+    let committed = std::fs::read_to_string(source_path(file)).unwrap();
     assert!(
-        committed == rustfmt(&flags_source()),
-        "capi/src/flags.rs is out of date: regenerate it with \
+        committed == rustfmt(text),
+        "capi/src/{file} is out of date: regenerate it with \
          `cargo test -p psmodel-capi regenerate -- --ignored`"
     );
 }
 
+#[test]
+fn flags_source_is_generated_from_the_core_tables() {
+    assert_generated("flags.rs", &flags_source());
+}
+
 /// Writes capi/src/flags.rs (called by the header's `regenerate`).
 pub fn write_flags_source() {
-    std::fs::write(path(), rustfmt(&flags_source())).unwrap();
+    write_generated("flags.rs", &flags_source());
 }
 
 #[test]
