@@ -1,15 +1,10 @@
 /*
- * The deprecated names of 0.2 (capi/src/deprecated.rs) still link and behave exactly as
- * the uniform names of 0.3: every alias is called next to its new name and the results
- * compared bit for bit; the A320 cruise point gives the published fuel flow either way,
- * and an error through an alias names the new function.
+ * The deprecated names of 0.2 (#define aliases in the header) still compile and behave
+ * exactly as the uniform names of 0.3: every alias is called next to its new name and
+ * the results compared bit for bit; the A320 cruise point gives the published fuel flow
+ * either way, and an error through an alias names the new function.
  */
 #include <string.h>
-
-#if defined(__GNUC__) || defined(__clang__)
-/* This program calls the deprecated names on purpose. */
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-#endif
 
 #include "example_check.h"
 

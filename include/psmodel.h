@@ -9,8 +9,8 @@
  * Conventions:
  *  - Every symbol starts with psm_ (functions), Psm (types) or PSM_ (constants).
  *    Functions are named psm_<object>_<verb> (psm_point_evaluate, psm_batch_evaluate);
- *    the names of 0.2 that were not (psm_evaluate, ...) are deprecated aliases, at the
- *    end of this header, that behave exactly as their new names.
+ *    the names of 0.2 that were not (psm_evaluate, ...) are #define aliases of the
+ *    new names, below.
  *  - A fallible function returns a PsmStatus (PSM_OK = 0). Single-value outputs are
  *    written only on PSM_OK; the batch and whole-flight functions write their row
  *    outputs also with PSM_ERR_ROWS_FAILED (each row has its status), and may leave
@@ -45,16 +45,26 @@
 /** MAJOR*10000 + MINOR*100 + PATCH: compare with psm_version_number(). */
 #define PSM_VERSION_NUMBER (PSM_VERSION_MAJOR * 10000 + PSM_VERSION_MINOR * 100 + PSM_VERSION_PATCH)
 
-/** Marks the deprecated names of 0.2: the compiler warns where one is used (its comment
- * names the new function). */
-#if defined(__cplusplus) && __cplusplus >= 201402L
-#define PSM_DEPRECATED [[deprecated]]
-#elif defined(__GNUC__) || defined(__clang__)
-#define PSM_DEPRECATED __attribute__((deprecated))
-#elif defined(_MSC_VER)
-#define PSM_DEPRECATED __declspec(deprecated)
-#else
-#define PSM_DEPRECATED
+
+/*
+ * Deprecated names of 0.2, renamed in 0.3.0 to psm_<object>_<verb>: each stands for
+ * the new function, so that source written for 0.2 still compiles (a program must be
+ * rebuilt for a new minor version anyway). They go in a later minor version; define
+ * PSM_NO_DEPRECATED_NAMES before including this header to check that a program uses
+ * none of them.
+ */
+#ifndef PSM_NO_DEPRECATED_NAMES
+#define psm_evaluate psm_point_evaluate
+#define psm_evaluate_array psm_point_evaluate_array
+#define psm_evaluate_batch psm_batch_evaluate
+#define psm_evaluate_batch_parallel psm_batch_evaluate_parallel
+#define psm_check_limits psm_limits_check
+#define psm_envelope psm_envelope_compute
+#define psm_climb_capability psm_climb_capability_compute
+#define psm_flight_idle_fuel_flow psm_flight_idle_compute
+#define psm_lto psm_lto_compute
+#define psm_isa_temperature psm_isa_temperature_from_flight_level
+#define psm_air_properties psm_air_properties_compute
 #endif
 
 /**
@@ -2648,141 +2658,6 @@ PsmStatus psm_fleet_run(const struct PsmFleetOptions *options,
                         struct PsmFleetFlight *flights,
                         size_t flights_capacity,
                         size_t *flight_count);
-
-/**
- * Deprecated name of `psm_point_evaluate` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_point_evaluate`.
- */
-PSM_DEPRECATED
-PsmStatus psm_evaluate(const struct PsmAircraft *aircraft,
-                       const struct PsmFlightState *state,
-                       const struct PsmOptions *options,
-                       struct PsmPointResult *result);
-
-/**
- * Deprecated name of `psm_point_evaluate_array` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_point_evaluate_array`.
- */
-PSM_DEPRECATED
-PsmStatus psm_evaluate_array(const struct PsmAircraft *aircraft,
-                             const struct PsmOptions *options,
-                             size_t count,
-                             const struct PsmFlightState *states,
-                             struct PsmPointResult *results,
-                             uint32_t *statuses);
-
-/**
- * Deprecated name of `psm_batch_evaluate` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_batch_evaluate`.
- */
-PSM_DEPRECATED
-PsmStatus psm_evaluate_batch(const struct PsmAircraft *aircraft,
-                             const struct PsmOptions *options,
-                             size_t count,
-                             const struct PsmBatchInput *input,
-                             const struct PsmBatchOutput *output);
-
-/**
- * Deprecated name of `psm_batch_evaluate_parallel` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_batch_evaluate_parallel`.
- */
-PSM_DEPRECATED
-PsmStatus psm_evaluate_batch_parallel(const struct PsmAircraft *aircraft,
-                                      const struct PsmOptions *options,
-                                      size_t count,
-                                      const struct PsmBatchInput *input,
-                                      const struct PsmBatchOutput *output,
-                                      size_t threads);
-
-/**
- * Deprecated name of `psm_limits_check` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_limits_check`.
- */
-PSM_DEPRECATED
-PsmStatus psm_check_limits(const struct PsmAircraft *aircraft,
-                           const struct PsmFlightState *state,
-                           const struct PsmOptions *options,
-                           uint32_t relaxed,
-                           uint32_t *limit_flags);
-
-/**
- * Deprecated name of `psm_envelope_compute` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_envelope_compute`.
- */
-PSM_DEPRECATED
-PsmStatus psm_envelope(const struct PsmAircraft *aircraft,
-                       double mass_kg,
-                       double isa_deviation_k,
-                       uint32_t relaxed,
-                       double mach,
-                       struct PsmEnvelope *envelope);
-
-/**
- * Deprecated name of `psm_climb_capability_compute` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_climb_capability_compute`.
- */
-PSM_DEPRECATED
-PsmStatus psm_climb_capability(const struct PsmAircraft *aircraft,
-                               double mass_kg,
-                               double isa_deviation_k,
-                               uint32_t relaxed,
-                               double mach,
-                               double flight_level,
-                               double *max_climb_thrust_n,
-                               double *residual_climb_rate_m_s);
-
-/**
- * Deprecated name of `psm_flight_idle_compute` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_flight_idle_compute`.
- */
-PSM_DEPRECATED
-PsmStatus psm_flight_idle_fuel_flow(const struct PsmAircraft *aircraft,
-                                    double flight_level,
-                                    double *fuel_flow_kg_s);
-
-/**
- * Deprecated name of `psm_lto_compute` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_lto_compute`.
- */
-PSM_DEPRECATED PsmStatus psm_lto(const struct PsmAircraft *aircraft, struct PsmLto *lto);
-
-/**
- * Deprecated name of `psm_isa_temperature_from_flight_level` (same arguments and
- * behaviour).
- *
- * # Safety
- * As `psm_isa_temperature_from_flight_level`.
- */
-PSM_DEPRECATED PsmStatus psm_isa_temperature(double flight_level, double *air_temperature_k);
-
-/**
- * Deprecated name of `psm_air_properties_compute` (same arguments and behaviour).
- *
- * # Safety
- * As `psm_air_properties_compute`.
- */
-PSM_DEPRECATED
-PsmStatus psm_air_properties(double static_pressure_pa,
-                             double air_temperature_k,
-                             struct PsmAirProperties *properties);
 
 #ifdef __cplusplus
 }  // extern "C"

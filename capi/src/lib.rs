@@ -14,14 +14,14 @@
 //!   (`PSM_ERR_INTERNAL`);
 //! * functions are named `psm_<object>_<verb>` (`psm_point_evaluate`,
 //!   `psm_batch_evaluate`, `psm_aircraft_free`); the names of 0.2 that did not follow
-//!   it are kept as deprecated aliases (`deprecated.rs`);
+//!   it are kept as `#define` aliases in the header (`cbindgen.toml`);
 //! * handles are opaque, immutable and thread-safe; `_free(NULL)` is a no-op;
 //! * optional inputs are selected explicitly (`*_kind`, `has_*`, or a NULL batch
 //!   column), never by a NaN sentinel.
 
 // Declared in the order of the header (cbindgen follows it): errors and version first,
 // then the aircraft, one point, many points, limits, fuel, air data, the whole flight,
-// many flights, and last the deprecated names of 0.2.
+// many flights.
 pub mod status;
 
 pub mod version;
@@ -47,8 +47,6 @@ pub mod air_data;
 pub mod flight;
 
 pub mod fleet;
-
-pub mod deprecated;
 
 pub use air_data::*;
 pub use aircraft::*;

@@ -225,8 +225,11 @@ fn every_symbol_has_the_prefix() {
             assert!(line.starts_with("enum Psm"), "{line}");
         }
         if let Some(rest) = line.strip_prefix("#define ") {
+            // Macros, and the aliases of the 0.2 names (`#define psm_old psm_new`).
+            let alias = rest.split(' ').collect::<Vec<_>>();
             assert!(
-                rest.starts_with("PSM") || rest.starts_with("PSMODEL_H"),
+                rest.starts_with("PSM")
+                    || (alias.len() == 2 && alias.iter().all(|n| n.starts_with("psm_"))),
                 "{line}"
             );
         }
