@@ -23,7 +23,7 @@ NUMBERS = (
     "drag_coefficient",
     "lift_to_drag",
     "thrust_n",
-    "overall_efficiency",
+    "overall_efficiency_in_service",
     "fuel_flow_kg_s",
     "mass_kg",
     "fuel_burned_kg",
@@ -157,7 +157,7 @@ def test_summary_equals_the_cli(cli_run, py_run):
         "long_intervals",
         "points_at_mass_floor",
         "longest_interval_s",
-        "cruise_mean_overall_efficiency",
+        "cruise_mean_overall_efficiency_in_service",
         "cruise_mean_lift_to_drag",
         "cruise_mean_fuel_flow_kg_s",
         "lto_added_fuel_kg",
@@ -367,6 +367,27 @@ def test_bad_flights_raise():
     assert "initial_mass_kg" in err.value.message
     with pytest.raises(TypeError, match="DataFrame"):
         psmodel.flight(df.to_numpy(), "A320", 69000.0)
+
+
+def test_text_columns_of_any_string_dtype_read_as_the_cli_reads_them(py_run):
+    """Numbers held as text (object, or pandas' string dtype, the default for text in
+    pandas 3) give the same bits as float columns; an unreadable cell is that row's bad
+    data, not an error for the call; a column of another non-numeric dtype is refused
+    for the call, naming the column."""
+    df = pd.read_csv(SAMPLE_FLIGHT)
+    expected, _ = py_run
+    for dtype in (object, pd.StringDtype(), "str"):
+        text = df.assign(pressure_altitude_ft=df.pressure_altitude_ft.map(repr).astype(dtype))
+        points, _ = psmodel.flight(text, aircraft="A320", initial_mass_kg=69000.0)
+        assert (bits(points.fuel_flow_kg_s) == bits(expected.fuel_flow_kg_s)).all(), dtype
+    text = df.assign(pressure_altitude_ft=df.pressure_altitude_ft.map(repr).astype("str"))
+    text.loc[3000, "pressure_altitude_ft"] = "n/a"
+    points, _ = psmodel.flight(text, aircraft="A320", initial_mass_kg=69000.0)
+    assert points.point_status[3000] == "bridged"
+    assert points.bad_data[3000] == "invalid_altitude"
+    assert np.isfinite(points.fuel_flow_kg_s[2990])
+    with pytest.raises(TypeError, match="pressure_altitude_ft"):
+        psmodel.flight(df.assign(pressure_altitude_ft=True), "A320", 69000.0)
 
 
 def test_a_record_with_more_flights_than_first_room_is_run_again_for_all():
