@@ -12,6 +12,9 @@
 //! * every pointer is checked (NULL → `PSM_ERR_NULL_POINTER`), NaN/Inf and out-of-range
 //!   values give `PSM_ERR_OUT_OF_RANGE`, and no Rust panic crosses the boundary
 //!   (`PSM_ERR_INTERNAL`);
+//! * functions are named `psm_<object>_<verb>` (`psm_point_evaluate`,
+//!   `psm_batch_evaluate`, `psm_aircraft_free`); the names of 0.2 that did not follow
+//!   it are kept as `#define` aliases in the header (`cbindgen.toml`);
 //! * handles are opaque, immutable and thread-safe; `_free(NULL)` is a no-op;
 //! * optional inputs are selected explicitly (`*_kind`, `has_*`, or a NULL batch
 //!   column), never by a NaN sentinel.
@@ -26,6 +29,8 @@ pub mod version;
 pub mod args;
 
 pub mod aircraft;
+
+pub mod aircraft_info;
 
 pub mod point;
 
@@ -45,6 +50,7 @@ pub mod fleet;
 
 pub use air_data::*;
 pub use aircraft::*;
+pub use aircraft_info::*;
 pub use batch::*;
 pub use flags::*;
 pub use fleet::*;

@@ -4,6 +4,7 @@
 use super::common::DatabaseArgs;
 use super::plot::{draw_envelope, Curve, EnvelopeCurves, Line};
 use psmodel::aircraft::{MAX_MASS_FRACTION, MIN_MASS_FRACTION};
+use psmodel::engine::MIN_ENGINE_MACH;
 use psmodel::error::MessageValue;
 use psmodel::limits::{design_optimum, Envelope, ATC_SPEED_LIMIT_BELOW_FL};
 use psmodel::performance::CLEAN_CONFIGURATION_MIN_FL;
@@ -55,12 +56,18 @@ pub fn run(args: &Args) -> Result<(), String> {
             })?;
             m
         }
-        (None, Some(f)) if f.is_finite() && f > 0.0 && f <= 1.2 => f * ac.mtom_kg,
+        // The model's own mass range (`Aircraft::check_mass`: 0.2 to 1.5 MTOM and
+        // `ranges::MASS_KG`), as for --mass-kg.
         (None, Some(f)) => {
-            let f = MessageValue(f);
-            return Err(format!(
-                "--mass-fraction = {f} is invalid (allowed: 0 < fraction <= 1.2 of MTOM)"
-            ));
+            let m = f * ac.mtom_kg;
+            ac.check_mass(m).map_err(|_| {
+                format!(
+                    "--mass-fraction = {} is invalid (allowed: {MIN_MASS_FRACTION} to {MAX_MASS_FRACTION} of the {} MTOM)",
+                    MessageValue(f),
+                    ac.icao()
+                )
+            })?;
+            m
         }
         (None, None) => return Err("give --mass-fraction or --mass-kg".into()),
     };
@@ -74,9 +81,11 @@ pub fn run(args: &Args) -> Result<(), String> {
         env = env.relaxed();
     }
     let r = &ac.record;
-    let m_max = (r.m_mo + 0.04).min(0.99);
+    // From the lowest Mach of the engine fit (Eqs 26–28) to just past M_MO, within the
+    // model's Mach range.
+    let m_max = (r.m_mo + 0.04).min(ranges::MACH.max);
     let mut machs: Vec<f64> = (0..)
-        .map(|i| 0.2 + i as f64 * MACH_STEP)
+        .map(|i| MIN_ENGINE_MACH + i as f64 * MACH_STEP)
         .take_while(|m| *m <= m_max + 1e-9)
         .collect();
     // M_MO itself, where the manoeuvre boundary's range ends.

@@ -154,7 +154,7 @@ class PsmPointResult(ctypes.Structure):
         ("thrust_coefficient_at_best_efficiency", c_double),
         ("normalised_thrust", c_double),
         ("map_overall_efficiency", c_double),
-        ("overall_efficiency", c_double),
+        ("overall_efficiency_new", c_double),
         ("overall_efficiency_in_service", c_double),
         ("fuel_flow_kg_s", c_double),
         ("flight_idle_fuel_flow_kg_s", c_double),
@@ -215,7 +215,7 @@ class PsmBatchOutput(ctypes.Structure):
         ("thrust_coefficient_at_best_efficiency", c_void_p),
         ("normalised_thrust", c_void_p),
         ("map_overall_efficiency", c_void_p),
-        ("overall_efficiency", c_void_p),
+        ("overall_efficiency_new", c_void_p),
         ("overall_efficiency_in_service", c_void_p),
         ("fuel_flow_kg_s", c_void_p),
         ("flight_idle_fuel_flow_kg_s", c_void_p),
@@ -355,7 +355,7 @@ class PsmFlightOutput(ctypes.Structure):
         ("drag_coefficient", c_void_p),
         ("lift_to_drag", c_void_p),
         ("thrust_n", c_void_p),
-        ("overall_efficiency", c_void_p),
+        ("overall_efficiency_in_service", c_void_p),
         ("fuel_flow_kg_s", c_void_p),
         ("mass_kg", c_void_p),
         ("fuel_burned_kg", c_void_p),
@@ -369,7 +369,7 @@ class PsmFlightSummary(ctypes.Structure):
         ("trip_fuel_kg", c_double),
         ("duration_s", c_double),
         ("longest_interval_s", c_double),
-        ("cruise_mean_overall_efficiency", c_double),
+        ("cruise_mean_overall_efficiency_in_service", c_double),
         ("cruise_mean_lift_to_drag", c_double),
         ("cruise_mean_fuel_flow_kg_s", c_double),
         ("lto_added_fuel_kg", c_double),
@@ -442,7 +442,7 @@ _declare("psm_aircraft_info", c_uint32, _A, POINTER(PsmAircraftInfo))
 _declare("psm_flight_state_steady", PsmFlightState, c_double, c_double, c_double)
 _declare("psm_options_default", PsmOptions)
 _declare(
-    "psm_evaluate",
+    "psm_point_evaluate",
     c_uint32,
     _A,
     POINTER(PsmFlightState),
@@ -450,7 +450,7 @@ _declare(
     POINTER(PsmPointResult),
 )
 _declare(
-    "psm_evaluate_batch",
+    "psm_batch_evaluate",
     c_uint32,
     _A,
     POINTER(PsmOptions),
@@ -459,7 +459,7 @@ _declare(
     POINTER(PsmBatchOutput),
 )
 _declare(
-    "psm_evaluate_batch_parallel",
+    "psm_batch_evaluate_parallel",
     c_uint32,
     _A,
     POINTER(PsmOptions),
@@ -469,7 +469,7 @@ _declare(
     c_size_t,
 )
 _declare(
-    "psm_check_limits",
+    "psm_limits_check",
     c_uint32,
     _A,
     POINTER(PsmFlightState),
@@ -478,7 +478,7 @@ _declare(
     _U,
 )
 _declare(
-    "psm_envelope",
+    "psm_envelope_compute",
     c_uint32,
     _A,
     c_double,
@@ -488,7 +488,7 @@ _declare(
     POINTER(PsmEnvelope),
 )
 _declare(
-    "psm_climb_capability",
+    "psm_climb_capability_compute",
     c_uint32,
     _A,
     c_double,
@@ -499,8 +499,8 @@ _declare(
     _D,
     _D,
 )
-_declare("psm_flight_idle_fuel_flow", c_uint32, _A, c_double, _D)
-_declare("psm_lto", c_uint32, _A, POINTER(PsmLto))
+_declare("psm_flight_idle_compute", c_uint32, _A, c_double, _D)
+_declare("psm_lto_compute", c_uint32, _A, POINTER(PsmLto))
 _declare("psm_flight_options_default", PsmFlightOptions)
 _declare(
     "psm_flight_run",
