@@ -30,10 +30,17 @@ fn gunzip(path: &Path) -> String {
     text
 }
 
-/// The interleaved file as plain CSV (in the temporary directory).
+/// The interleaved file as plain CSV (in the temporary directory). Written under a name
+/// of its own, then renamed into place: the tests run in parallel, and one test's run
+/// must never read the file while another test rewrites it.
 fn plain_csv() -> PathBuf {
     let path = tmp("paris_interleaved.csv");
-    std::fs::write(&path, gunzip(&adsb("paris_interleaved.csv.gz"))).unwrap();
+    let own = tmp(&format!(
+        "paris_interleaved-{:?}.csv",
+        std::thread::current().id()
+    ));
+    std::fs::write(&own, gunzip(&adsb("paris_interleaved.csv.gz"))).unwrap();
+    std::fs::rename(&own, &path).unwrap();
     path
 }
 
