@@ -28,7 +28,8 @@ pub struct Chunk {
     pub len: usize,
     /// Whether row `start + k` passed its checks and has its result in lane `k`.
     pub ok: [bool; LANES],
-    /// The checked states (lanes whose row failed hold a copy of another lane's).
+    /// The checked states (lanes whose row failed hold a copy of another lane's); not
+    /// filled for a reader that reads lanes (`BatchRows::read_lanes`).
     pub states: [FlightState; LANES],
     /// The results, lane by lane.
     pub points: PointLanes<LANES>,
@@ -59,6 +60,79 @@ pub trait BatchRows {
     /// The rows of `chunk` are evaluated: write them out. Called in row order, after
     /// `failed` for each of its failed rows.
     fn evaluated(&mut self, chunk: &Chunk);
+    /// Reads rows `start..start + len` (`len` ≤ [`LANES`]) straight into `rows`, lane
+    /// `k` holding row `start + k`, and returns true; or returns false (the default)
+    /// and the batch reads the rows one by one with `read_state`. For readers whose
+    /// rows sit in columns: no `FlightState` per row. A reader may do this only for
+    /// rows that have neither a latitude nor a ground track and whose `read_state`
+    /// cannot fail, and must give exactly the numbers `read_state` would. The batch
+    /// then fills `chunk.states` only for a chunk with a row that fails the lane
+    /// checks (it re-reads that chunk with `read_state`), so such a reader must not
+    /// read `chunk.states` in `evaluated`.
+    #[inline(always)]
+    fn read_lanes(&mut self, start: usize, len: usize, rows: &mut InputLanes) -> bool {
+        let _ = (start, len, rows);
+        false
+    }
+}
+
+/// How lane `k` of [`InputLanes`] gives its air temperature.
+pub mod temperature_kind {
+    /// The ISA temperature at the flight level (the value is ignored).
+    pub const ISA: u8 = 0;
+    /// ISA plus the value, K.
+    pub const ISA_DEVIATION: u8 = 1;
+    /// The value is the static air temperature, K.
+    pub const KELVIN: u8 = 2;
+}
+
+/// The inputs of [`LANES`] consecutive rows as read, before the checks: a
+/// `FlightState` without its latitude and ground track, one array per field.
+#[derive(Debug, Clone, Copy)]
+pub struct InputLanes {
+    pub mass_kg: [f64; LANES],
+    pub mach: [f64; LANES],
+    pub flight_level: [f64; LANES],
+    /// A [`temperature_kind`] per lane, and its value.
+    pub temperature_kind: [u8; LANES],
+    pub temperature: [f64; LANES],
+    pub rate_of_climb_m_s: [f64; LANES],
+    pub true_airspeed_rate_m_s2: [f64; LANES],
+    pub tailwind_m_s: [f64; LANES],
+    pub tailwind_rate_m_s2: [f64; LANES],
+}
+
+impl InputLanes {
+    fn zeroed() -> InputLanes {
+        InputLanes {
+            mass_kg: [0.0; LANES],
+            mach: [0.0; LANES],
+            flight_level: [0.0; LANES],
+            temperature_kind: [temperature_kind::ISA; LANES],
+            temperature: [0.0; LANES],
+            rate_of_climb_m_s: [0.0; LANES],
+            true_airspeed_rate_m_s2: [0.0; LANES],
+            tailwind_m_s: [0.0; LANES],
+            tailwind_rate_m_s2: [0.0; LANES],
+        }
+    }
+
+    /// Puts `state` into lane `k` (its latitude and ground track excepted).
+    #[inline(always)]
+    fn set(&mut self, k: usize, state: &FlightState) {
+        self.mass_kg[k] = state.mass_kg;
+        self.mach[k] = state.mach;
+        self.flight_level[k] = state.flight_level;
+        (self.temperature_kind[k], self.temperature[k]) = match state.temperature {
+            AirTemperature::Isa => (temperature_kind::ISA, 0.0),
+            AirTemperature::IsaDeviation(d) => (temperature_kind::ISA_DEVIATION, d),
+            AirTemperature::Kelvin(t) => (temperature_kind::KELVIN, t),
+        };
+        self.rate_of_climb_m_s[k] = state.rate_of_climb_m_s;
+        self.true_airspeed_rate_m_s2[k] = state.true_airspeed_rate_m_s2;
+        self.tailwind_m_s[k] = state.tailwind_m_s;
+        self.tailwind_rate_m_s2[k] = state.tailwind_rate_m_s2;
+    }
 }
 
 /// Evaluates rows `0..count` of `rows`; an error (nothing evaluated) when `options` are
@@ -189,6 +263,7 @@ fn evaluate_rows_portable<R>(
     R::Error: From<ModelError>,
 {
     let mut lanes = StateLanes::<LANES>::zeroed();
+    let mut input = InputLanes::zeroed();
     let mut chunk = Chunk {
         start: 0,
         len: 0,
@@ -197,7 +272,6 @@ fn evaluate_rows_portable<R>(
         points: PointLanes::zeroed(),
     };
     let mut read_errors: [Option<R::Error>; LANES] = std::array::from_fn(|_| None);
-    let mut temperature = [(0u8, 0.0f64); LANES];
     let mut local_gravity = [false; LANES];
     let (min_mass_kg, max_mass_kg) = aircraft.mass_range_kg();
     let mut start = 0;
@@ -205,68 +279,73 @@ fn evaluate_rows_portable<R>(
         let len = LANES.min(count - start);
         let mut first_ok = None;
         let mut any_read_error = false;
-        // Read every row of the chunk into the lanes (`read_errors` holds only `None`
-        // here: the loop below takes every error out).
-        for k in 0..len {
-            let state = &mut chunk.states[k];
-            if let Err(error) = rows.read_state(start + k, state) {
-                read_errors[k] = Some(error);
-                any_read_error = true;
-            }
-            lanes.mass_kg[k] = state.mass_kg;
-            lanes.mach[k] = state.mach;
-            lanes.flight_level[k] = state.flight_level;
-            lanes.rate_of_climb_m_s[k] = state.rate_of_climb_m_s;
-            lanes.true_airspeed_rate_m_s2[k] = state.true_airspeed_rate_m_s2;
-            lanes.tailwind_m_s[k] = state.tailwind_m_s;
-            lanes.tailwind_rate_m_s2[k] = state.tailwind_rate_m_s2;
-            temperature[k] = match state.temperature {
-                AirTemperature::Isa => (0, 0.0),
-                AirTemperature::IsaDeviation(d) => (1, d),
-                AirTemperature::Kelvin(t) => (2, t),
-            };
-            // (A latitude or ground track: `check_point` checks them and resolves g.)
-            local_gravity[k] = state.latitude_deg.is_some() || state.ground_track.is_some();
+        // Read the chunk: straight into the lanes when the reader can, else row by
+        // row (`read_errors` holds only `None` here: the loop below takes every error
+        // out).
+        let read_as_lanes = rows.read_lanes(start, len, &mut input);
+        if read_as_lanes {
+            local_gravity = [false; LANES];
+        } else {
+            read_rows(
+                rows,
+                start,
+                len,
+                &mut chunk.states,
+                &mut input,
+                &mut read_errors,
+                &mut any_read_error,
+                &mut local_gravity,
+            );
         }
         // The checks of `check_point`, lane by lane without branches: every range,
         // the type's mass range and the climb angle; T, a and V on the way.
         let mut passed = [false; LANES];
         for k in 0..LANES {
-            let (kind, value) = temperature[k];
-            let fl = lanes.flight_level[k];
+            let kind = input.temperature_kind[k];
+            let value = input.temperature[k];
+            let fl = input.flight_level[k];
             let isa = isa_temperature_k(fl);
-            let t = if kind == 0 {
+            let t = if kind == temperature_kind::ISA {
                 isa
-            } else if kind == 1 {
+            } else if kind == temperature_kind::ISA_DEVIATION {
                 isa + value
             } else {
                 value
             };
-            let given_ok = if kind == 1 {
+            let given_ok = if kind == temperature_kind::ISA_DEVIATION {
                 ranges::ISA_DEVIATION_K.contains(value)
             } else {
-                ranges::AIR_TEMPERATURE_K.contains(value) | (kind == 0)
+                ranges::AIR_TEMPERATURE_K.contains(value) | (kind == temperature_kind::ISA)
             };
             let a = speed_of_sound_m_s(t);
-            let v = lanes.mach[k] * a;
-            let sin_climb_angle = lanes.rate_of_climb_m_s[k] / v;
-            let m = lanes.mass_kg[k];
+            let mach = input.mach[k];
+            let v = mach * a;
+            let roc = input.rate_of_climb_m_s[k];
+            let sin_climb_angle = roc / v;
+            let m = input.mass_kg[k];
             passed[k] = ranges::MASS_KG.contains(m)
-                & ranges::MACH.contains(lanes.mach[k])
+                & ranges::MACH.contains(mach)
                 & ranges::FLIGHT_LEVEL.contains(fl)
                 & given_ok
                 & ranges::AIR_TEMPERATURE_K.contains(t)
-                & ranges::RATE_OF_CLIMB_M_S.contains(lanes.rate_of_climb_m_s[k])
-                & ranges::TRUE_AIRSPEED_RATE_M_S2.contains(lanes.true_airspeed_rate_m_s2[k])
-                & ranges::TAILWIND_M_S.contains(lanes.tailwind_m_s[k])
-                & ranges::TAILWIND_RATE_M_S2.contains(lanes.tailwind_rate_m_s2[k])
+                & ranges::RATE_OF_CLIMB_M_S.contains(roc)
+                & ranges::TRUE_AIRSPEED_RATE_M_S2.contains(input.true_airspeed_rate_m_s2[k])
+                & ranges::TAILWIND_M_S.contains(input.tailwind_m_s[k])
+                & ranges::TAILWIND_RATE_M_S2.contains(input.tailwind_rate_m_s2[k])
                 & (m >= min_mass_kg)
                 & (m <= max_mass_kg)
                 & climb_angle_accepted(sin_climb_angle);
+            lanes.mass_kg[k] = m;
+            lanes.mach[k] = mach;
+            lanes.flight_level[k] = fl;
             lanes.air_temperature_k[k] = t;
-            lanes.sin_climb_angle[k] = sin_climb_angle;
             lanes.speed_of_sound_m_s[k] = a;
             lanes.true_airspeed_m_s[k] = v;
+            lanes.rate_of_climb_m_s[k] = roc;
+            lanes.sin_climb_angle[k] = sin_climb_angle;
+            lanes.true_airspeed_rate_m_s2[k] = input.true_airspeed_rate_m_s2[k];
+            lanes.tailwind_m_s[k] = input.tailwind_m_s[k];
+            lanes.tailwind_rate_m_s2[k] = input.tailwind_rate_m_s2[k];
             lanes.gravity_m_s2[k] = G_ISA_M_S2;
         }
         // The common case: every row read, passed and needs no local gravity.
@@ -283,6 +362,19 @@ fn evaluate_rows_portable<R>(
         // Otherwise row by row, in order, only where the lanes could not decide: a row
         // that failed to read, failed a check (the scalar checks give the message) or
         // needs the local gravity.
+        if !all_decided && read_as_lanes {
+            // The row path needs the rows' states (and their read errors).
+            read_rows(
+                rows,
+                start,
+                len,
+                &mut chunk.states,
+                &mut input,
+                &mut read_errors,
+                &mut any_read_error,
+                &mut local_gravity,
+            );
+        }
         for k in 0..if all_decided { 0 } else { LANES } {
             chunk.ok[k] = false;
             if k >= len {
@@ -325,6 +417,32 @@ fn evaluate_rows_portable<R>(
         }
         rows.evaluated(&chunk);
         start += len;
+    }
+}
+
+/// Reads rows `start..start + len` one by one into `states` and `input`, noting read
+/// errors and the rows that need the local gravity.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn read_rows<R: BatchRows>(
+    rows: &mut R,
+    start: usize,
+    len: usize,
+    states: &mut [FlightState; LANES],
+    input: &mut InputLanes,
+    read_errors: &mut [Option<R::Error>; LANES],
+    any_read_error: &mut bool,
+    local_gravity: &mut [bool; LANES],
+) {
+    for k in 0..len {
+        let state = &mut states[k];
+        if let Err(error) = rows.read_state(start + k, state) {
+            read_errors[k] = Some(error);
+            *any_read_error = true;
+        }
+        input.set(k, state);
+        // (A latitude or ground track: `check_point` checks them and resolves g.)
+        local_gravity[k] = state.latitude_deg.is_some() || state.ground_track.is_some();
     }
 }
 

@@ -16,7 +16,7 @@ use super::point::{
 };
 use super::status::{guard, Failure, PsmStatus};
 use psmodel::aircraft::Aircraft;
-use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
+use psmodel::batch::{evaluate_rows, temperature_kind, BatchRows, Chunk, InputLanes};
 use psmodel::error::ModelError;
 use psmodel::lanes::{PointLanes, LANES};
 use psmodel::limits::check_state;
@@ -351,6 +351,49 @@ impl InputColumns {
     }
 }
 
+impl InputColumns {
+    /// Whether `read_lanes` can read these columns: the speed as a Mach number (an
+    /// airspeed is converted row by row) and no latitude or ground track.
+    fn lane_readable(&self) -> bool {
+        self.speed_kind == PsmSpeedKind::Mach
+            && self.latitude_deg.is_none()
+            && self.ground_track.is_none()
+    }
+
+    /// Reads rows `start..start + len` into `lanes`, column by column, as `read_state`
+    /// and `set_speed` would (the columns must be `lane_readable`).
+    ///
+    /// # Safety
+    /// `start + len` must not exceed the count the columns were checked for.
+    #[inline(always)]
+    unsafe fn read_lanes(&self, start: usize, len: usize, lanes: &mut InputLanes) {
+        let len = len.min(LANES);
+        // SAFETY: every column holds at least `start + len` values (caller's contract).
+        let column = |p: *const f64| unsafe { std::slice::from_raw_parts(p.add(start), len) };
+        let copy = |to: &mut [f64; LANES], from: Option<*const f64>| match from {
+            Some(p) => to[..len].copy_from_slice(column(p)),
+            None => to[..len].fill(0.0),
+        };
+        copy(&mut lanes.mass_kg, Some(self.mass_kg));
+        copy(&mut lanes.mach, Some(self.speed));
+        copy(&mut lanes.flight_level, Some(self.flight_level));
+        let (kind, values) = match self.temperature {
+            TemperatureColumn::Isa => (temperature_kind::ISA, None),
+            TemperatureColumn::Deviation(p) => (temperature_kind::ISA_DEVIATION, Some(p)),
+            TemperatureColumn::Kelvin(p) => (temperature_kind::KELVIN, Some(p)),
+        };
+        lanes.temperature_kind = [kind; LANES];
+        copy(&mut lanes.temperature, values);
+        copy(&mut lanes.rate_of_climb_m_s, self.rate_of_climb_m_s);
+        copy(
+            &mut lanes.true_airspeed_rate_m_s2,
+            self.true_airspeed_rate_m_s2,
+        );
+        copy(&mut lanes.tailwind_m_s, self.tailwind_m_s);
+        copy(&mut lanes.tailwind_rate_m_s2, self.tailwind_rate_m_s2);
+    }
+}
+
 /// Keeps the count of failed rows and the message of the first.
 #[derive(Default)]
 struct RowFailures {
@@ -431,8 +474,11 @@ fn evaluate_columns(
     let limit_flags = optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
     let relaxed = flag(inp.relaxed_limits, "input->relaxed_limits")?;
     let wanted = Columns::new(out, count)?;
+    // The limit flags read each row's `FlightState` (`chunk.states`).
+    let lanes = columns.lane_readable() && limit_flags.is_none();
     let mut rows = ColumnRows {
         aircraft: a,
+        lanes,
         columns,
         wanted,
         status,
@@ -615,6 +661,8 @@ with_result_fields!(shifted_output!());
 /// wanted output columns.
 struct ColumnRows<'a> {
     aircraft: &'a Aircraft,
+    /// Whether the rows are read straight into the lanes (`BatchRows::read_lanes`).
+    lanes: bool,
     columns: InputColumns,
     wanted: Columns,
     status: *mut u32,
@@ -635,6 +683,15 @@ impl BatchRows for ColumnRows<'_> {
         // SAFETY: as above.
         let speed = unsafe { self.columns.speed.add(row).read() };
         set_speed(state, self.columns.speed_kind, speed)
+    }
+
+    #[inline(always)]
+    fn read_lanes(&mut self, start: usize, len: usize, lanes: &mut InputLanes) -> bool {
+        if self.lanes {
+            // SAFETY: start + len <= count (see the impl's comment).
+            unsafe { self.columns.read_lanes(start, len, lanes) };
+        }
+        self.lanes
     }
 
     fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Failure {
