@@ -368,11 +368,19 @@ impl InputColumns {
     #[inline(always)]
     unsafe fn read_lanes(&self, start: usize, len: usize, lanes: &mut InputLanes) {
         let len = len.min(LANES);
-        // SAFETY: every column holds at least `start + len` values (caller's contract).
-        let column = |p: *const f64| unsafe { std::slice::from_raw_parts(p.add(start), len) };
+        // A whole chunk as one fixed-size copy (a slice copy of run-time length is a
+        // call to memmove, which cost a fifth of the batch).
         let copy = |to: &mut [f64; LANES], from: Option<*const f64>| match from {
-            Some(p) => to[..len].copy_from_slice(column(p)),
-            None => to[..len].fill(0.0),
+            // SAFETY: every column holds at least `start + len` values (caller's
+            // contract).
+            Some(p) if len == LANES => *to = unsafe { p.add(start).cast::<[f64; LANES]>().read_unaligned() },
+            Some(p) => {
+                for (k, value) in to.iter_mut().enumerate().take(len) {
+                    // SAFETY: as above, k < len.
+                    *value = unsafe { p.add(start + k).read() };
+                }
+            }
+            None => *to = [0.0; LANES],
         };
         copy(&mut lanes.mass_kg, Some(self.mass_kg));
         copy(&mut lanes.mach, Some(self.speed));
