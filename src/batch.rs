@@ -618,6 +618,11 @@ mod tests {
     struct Collect<'a> {
         states: &'a [FlightState],
         results: Vec<Option<PointResult>>,
+        /// Read whole chunks (`read_lanes`) when none of their rows has a latitude or
+        /// ground track.
+        lanes: bool,
+        /// Chunks read that way.
+        lane_reads: usize,
     }
 
     impl BatchRows for Collect<'_> {
@@ -628,6 +633,18 @@ mod tests {
         }
         fn failed(&mut self, row: usize, _: ModelError) {
             self.results[row] = None;
+        }
+        fn read_lanes(&mut self, start: usize, len: usize, rows: &mut InputLanes) -> bool {
+            let states = &self.states[start..start + len];
+            let local = |s: &FlightState| s.latitude_deg.is_some() || s.ground_track.is_some();
+            if !self.lanes || states.iter().any(local) {
+                return false;
+            }
+            for (k, s) in states.iter().enumerate() {
+                rows.set(k, s);
+            }
+            self.lane_reads += 1;
+            true
         }
         fn evaluated(&mut self, chunk: &Chunk) {
             for k in 0..chunk.len {
@@ -652,14 +669,34 @@ mod tests {
         let mut copies_run = vec!["portable"];
         for code in ["B738", "A388", "E75L", "CRJ9"] {
             let a = AircraftDatabase::embedded().get(code).unwrap();
-            let states = states(code);
+            // Then the same rows with constant gravity, so that whole chunks (invalid
+            // rows among them) can be read as lanes.
+            let mut states = states(code);
+            let constant_gravity: Vec<FlightState> = states
+                .iter()
+                .map(|s| FlightState {
+                    latitude_deg: None,
+                    ground_track: None,
+                    ..*s
+                })
+                .collect();
+            states.extend(constant_gravity);
+            // Each copy reads the rows one by one, then by whole chunks where it can:
+            // the same bits.
             let run = |copy: &dyn Fn(&mut Collect)| {
-                let mut rows = Collect {
-                    states: &states,
-                    results: vec![None; states.len()],
-                };
-                copy(&mut rows);
-                bits(&rows.results)
+                let [by_rows, by_lanes] = [false, true].map(|lanes| {
+                    let mut rows = Collect {
+                        states: &states,
+                        results: vec![None; states.len()],
+                        lanes,
+                        lane_reads: 0,
+                    };
+                    copy(&mut rows);
+                    assert_eq!(rows.lane_reads > 10, lanes, "{code}: {}", rows.lane_reads);
+                    bits(&rows.results)
+                });
+                assert_eq!(by_rows, by_lanes, "{code}: read_lanes");
+                by_rows
             };
             let expected: Vec<Option<PointResult>> = states
                 .iter()

@@ -231,6 +231,71 @@ fn every_output_column_equals_the_result_struct() {
 }
 
 #[test]
+fn columns_read_as_lanes_give_the_row_reads_results_and_messages() {
+    // Without limit flags the batch reads Mach columns a chunk at a time
+    // (`BatchRows::read_lanes`); with them, row by row. Both must give the same
+    // statuses, bits and message, with bad rows inside chunks and a partial last chunk.
+    let h = aircraft("A320");
+    let n = 1000 + 7;
+    let mut p = points(n);
+    p.mass[17] = f64::NAN;
+    p.mach[40] = 1.5;
+    p.fl[41] = -100.0;
+    p.roc[500] = 400.0; // climb angle above 30°
+    p.dev[999] = 80.0;
+    let kelvin: Vec<f64> = (0..n).map(|i| 215.0 + (i % 50) as f64).collect();
+    let wind: Vec<f64> = (0..n).map(|i| (i % 21) as f64 - 10.0).collect();
+    let run = |inp: &PsmBatchInput, with_limits: bool| {
+        let mut status = vec![77u32; n];
+        let mut fuel = vec![0.0; n];
+        let mut thrust = vec![0.0; n];
+        let mut flags = vec![0u32; n];
+        let mut limits = vec![0u32; n];
+        let mut o = empty_output(&mut status);
+        o.fuel_flow_kg_s = fuel.as_mut_ptr();
+        o.thrust_n = thrust.as_mut_ptr();
+        o.model_flags = flags.as_mut_ptr();
+        if with_limits {
+            o.limit_flags = limits.as_mut_ptr();
+        }
+        let st = batch(h, n, inp, &o);
+        let bits: Vec<u64> = fuel.iter().chain(&thrust).map(|x| x.to_bits()).collect();
+        (st, message(), status, bits, flags)
+    };
+    let mut variants = Vec::new();
+    let base = input(&p);
+    variants.push(base);
+    variants.push(PsmBatchInput {
+        isa_deviation_k: null(),
+        rate_of_climb_m_s: null(),
+        ..base
+    });
+    variants.push(PsmBatchInput {
+        isa_deviation_k: null(),
+        air_temperature_k: kelvin.as_ptr(),
+        tailwind_m_s: wind.as_ptr(),
+        ..base
+    });
+    for (v, inp) in variants.iter().enumerate() {
+        let lanes = run(inp, false);
+        let rows = run(inp, true);
+        assert_eq!(lanes.0, PsmStatus::PsmErrRowsFailed, "variant {v}");
+        assert_eq!(lanes, rows, "variant {v}");
+        // The good rows are those of the single-point call.
+        let ok = lanes.2.iter().filter(|&&s| s == 0).count();
+        assert!(ok > n - 6 && ok < n, "variant {v}: {ok}");
+    }
+    // The first variant against single calls, row by row.
+    let (_, _, status, bits, _) = run(&base, false);
+    for i in (0..n).filter(|&i| status[i] == 0) {
+        let r = single(h, &state(&p, i));
+        assert_eq!(bits[i], r.fuel_flow_kg_s.to_bits(), "row {i}");
+        assert_eq!(bits[n + i], r.thrust_n.to_bits(), "row {i}");
+    }
+    free(h);
+}
+
+#[test]
 fn optional_columns_match_the_flight_state_fields() {
     let h = aircraft("A320");
     let n = 5;
