@@ -373,7 +373,9 @@ impl InputColumns {
         let copy = |to: &mut [f64; LANES], from: Option<*const f64>| match from {
             // SAFETY: every column holds at least `start + len` values (caller's
             // contract).
-            Some(p) if len == LANES => *to = unsafe { p.add(start).cast::<[f64; LANES]>().read_unaligned() },
+            Some(p) if len == LANES => {
+                *to = unsafe { p.add(start).cast::<[f64; LANES]>().read_unaligned() }
+            }
             Some(p) => {
                 for (k, value) in to.iter_mut().enumerate().take(len) {
                     // SAFETY: as above, k < len.
