@@ -1,8 +1,10 @@
 //! Many points in one call, each with its own outcome.
 //!
-//! Rows are checked one by one (`check_point`), evaluated [`LANES`] at a time by
-//! `performance::evaluate_points`, and handed back in order; a failed row never stops the
-//! others. On x86-64 the loop runs in a copy compiled for AVX-512 or AVX2 when the
+//! Rows are read [`LANES`] at a time (row by row, or a whole chunk straight into the
+//! lanes when the reader can: `BatchRows::read_lanes`), checked in lanes (row by row
+//! with `check_point` only in a chunk with a row that fails, for its message),
+//! evaluated by `performance::evaluate_points`, and handed back in order; a failed row
+//! never stops the others. On x86-64 the loop runs in a copy compiled for AVX-512 or AVX2 when the
 //! processor has them (chosen at run time, once per call), else in the baseline (SSE2)
 //! copy. The numbers are bit-for-bit those of the baseline copy and of `evaluate`:
 //! Rust never fuses or reorders floating-point operations, and every operation used
