@@ -254,6 +254,8 @@ compiled_copy!(
     "avx2,fma"
 );
 
+// (The lane loops index many arrays by lane, the form the vectoriser turns into SIMD.)
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn evaluate_rows_portable<R>(
     aircraft: &Aircraft,
