@@ -5,21 +5,46 @@ use crate::atmosphere::{geometric_from_geopotential_m, pressure_altitude_m};
 use crate::constants::*;
 
 /// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
+#[inline]
 pub fn earth_radius_m(latitude_deg: f64) -> f64 {
+    radius_from_cos(latitude_deg.to_radians().cos())
+}
+
+/// `earth_radius_m` from cos φ (the functions below take sin φ and cos φ once).
+#[inline(always)]
+fn radius_from_cos(cos_phi: f64) -> f64 {
     let ratio_sq = (EARTH_POLAR_RADIUS_M / EARTH_EQUATORIAL_RADIUS_M).powi(2);
-    let cos_phi = latitude_deg.to_radians().cos();
     EARTH_EQUATORIAL_RADIUS_M * (ratio_sq / (1.0 - (1.0 - ratio_sq) * cos_phi * cos_phi)).sqrt()
 }
 
-/// Sea-level gravity from the International Gravity Formula, Eq. (A5), m/s².
-pub fn sea_level_gravity_m_s2(latitude_deg: f64) -> f64 {
-    let s2 = latitude_deg.to_radians().sin().powi(2);
+/// `sea_level_gravity_m_s2` from sin φ.
+#[inline(always)]
+fn sea_level_from_sin(sin_phi: f64) -> f64 {
+    let s2 = sin_phi.powi(2);
     G_ISA_M_S2 * 0.997_316 * (1.0 + 0.001_931_85 * s2) / (1.0 - 0.006_694_38 * s2).sqrt()
+}
+
+/// Local gravity at a flight level from sin φ and cos φ, and the radius and geometric
+/// height on the way (for the Eötvös term): `gravity_at_flight_level_m_s2`'s operations
+/// with each sine and cosine taken once.
+#[inline(always)]
+fn gravity_radius_height(sin_phi: f64, cos_phi: f64, flight_level: f64) -> (f64, f64, f64) {
+    let r = radius_from_cos(cos_phi);
+    let h = geometric_from_geopotential_m(pressure_altitude_m(flight_level), r);
+    let ratio = r / (r + h);
+    (sea_level_from_sin(sin_phi) * ratio * ratio, r, h)
+}
+
+/// Sea-level gravity from the International Gravity Formula, Eq. (A5), m/s².
+#[inline]
+pub fn sea_level_gravity_m_s2(latitude_deg: f64) -> f64 {
+    sea_level_from_sin(latitude_deg.to_radians().sin())
 }
 
 /// Local gravity g at a latitude and geometric height, Eqs (A2)–(A5), m/s².
 ///
 /// Uses the exact inverse-square form of Eq. (A3), r²/(r + h)².
+#[inline]
 pub fn gravity_m_s2(latitude_deg: f64, geometric_height_m: f64) -> f64 {
     let r = earth_radius_m(latitude_deg);
     let ratio = r / (r + geometric_height_m);
@@ -41,10 +66,8 @@ pub fn geometric_height_at_flight_level_m(latitude_deg: f64, flight_level: f64) 
 /// trajectory.
 #[inline]
 pub fn gravity_at_flight_level_m_s2(latitude_deg: f64, flight_level: f64) -> f64 {
-    gravity_m_s2(
-        latitude_deg,
-        geometric_height_at_flight_level_m(latitude_deg, flight_level),
-    )
+    let (sin_phi, cos_phi) = latitude_deg.to_radians().sin_cos();
+    gravity_radius_height(sin_phi, cos_phi, flight_level).0
 }
 
 /// The net vertical acceleration g_n of Eqs (8)–(9) at a latitude and flight level:
@@ -56,11 +79,17 @@ pub fn vertical_acceleration_m_s2(
     flight_level: f64,
     ground_track: Option<(f64, f64)>,
 ) -> f64 {
-    let h = geometric_height_at_flight_level_m(latitude_deg, flight_level);
-    let g = gravity_m_s2(latitude_deg, h);
+    let (sin_phi, cos_phi) = latitude_deg.to_radians().sin_cos();
+    let (g, r, h) = gravity_radius_height(sin_phi, cos_phi, flight_level);
     match ground_track {
+        // `net_gravity_m_s2`'s operations, with cos φ and r already known.
         Some((groundspeed_m_s, track_deg)) => {
-            net_gravity_m_s2(g, latitude_deg, h, groundspeed_m_s, track_deg)
+            g - 2.0
+                * EARTH_ROTATION_RAD_S
+                * groundspeed_m_s
+                * track_deg.to_radians().sin()
+                * cos_phi
+                - groundspeed_m_s * groundspeed_m_s / (r + h)
         }
         None => g,
     }

@@ -30,11 +30,23 @@ pub fn rate_of_climb_from_flight_level_rate(
         * flight_level_rate_per_s
 }
 
+/// An angle brought into [0, 360) deg: exactly `x.rem_euclid(360.0)`, without its
+/// division (a call to `fmod`) for the usual angle already in range.
+#[inline]
+pub fn degrees_0_360(x: f64) -> f64 {
+    if (0.0..360.0).contains(&x) {
+        x
+    } else {
+        x.rem_euclid(360.0)
+    }
+}
+
 /// Ground speed and track from the aircraft's air vector and the wind, Eqs (10)–(11).
 ///
 /// `wind_direction_deg` is where the wind blows *from* (meteorological convention),
 /// which is what makes Eq. (12) give a head wind when it equals the heading.
 /// Returns (V_G m/s, β_t deg in [0, 360)).
+#[inline]
 pub fn ground_vector(
     true_airspeed_m_s: f64,
     cos_climb: f64,
@@ -42,20 +54,39 @@ pub fn ground_vector(
     wind_speed_m_s: f64,
     wind_direction_deg: f64,
 ) -> (f64, f64) {
-    let v_h = true_airspeed_m_s * cos_climb;
-    let angle = (heading_deg - wind_direction_deg).to_radians();
-    let v_g = (v_h * v_h + wind_speed_m_s * wind_speed_m_s
-        - 2.0 * v_h * wind_speed_m_s * angle.cos())
-    .max(0.0)
-    .sqrt();
+    let (sin_off, cos_off) = (heading_deg - wind_direction_deg).to_radians().sin_cos();
+    ground_vector_off_wind(
+        true_airspeed_m_s * cos_climb,
+        heading_deg,
+        wind_speed_m_s,
+        sin_off,
+        cos_off,
+    )
+}
+
+/// `ground_vector` from the horizontal airspeed and the sine and cosine of the heading
+/// minus the wind direction (for a caller that has them already, e.g. from Eq. 12).
+#[inline]
+pub fn ground_vector_off_wind(
+    horizontal_airspeed_m_s: f64,
+    heading_deg: f64,
+    wind_speed_m_s: f64,
+    sin_off: f64,
+    cos_off: f64,
+) -> (f64, f64) {
+    let v_h = horizontal_airspeed_m_s;
+    let v_g = (v_h * v_h + wind_speed_m_s * wind_speed_m_s - 2.0 * v_h * wind_speed_m_s * cos_off)
+        .max(0.0)
+        .sqrt();
     if v_g == 0.0 {
-        return (0.0, heading_deg.rem_euclid(360.0));
+        return (0.0, degrees_0_360(heading_deg));
     }
-    let drift = (wind_speed_m_s / v_g * angle.sin()).clamp(-1.0, 1.0).asin();
-    (v_g, (heading_deg + drift.to_degrees()).rem_euclid(360.0))
+    let drift = (wind_speed_m_s / v_g * sin_off).clamp(-1.0, 1.0).asin();
+    (v_g, degrees_0_360(heading_deg + drift.to_degrees()))
 }
 
 /// Horizontal airspeed V∞ cos θ from ground speed, track and wind, Eq. (14), m/s.
+#[inline]
 pub fn horizontal_airspeed_m_s(
     groundspeed_m_s: f64,
     track_deg: f64,
@@ -80,7 +111,7 @@ pub fn tailwind_m_s(heading_deg: f64, wind_speed_m_s: f64, wind_direction_deg: f
 pub fn wind_from_components(u_m_s: f64, v_m_s: f64) -> (f64, f64) {
     let speed = u_m_s.hypot(v_m_s);
     // The wind blows towards atan2(u, v); it comes from the opposite direction.
-    let from = (u_m_s.atan2(v_m_s).to_degrees() + 180.0).rem_euclid(360.0);
+    let from = degrees_0_360(u_m_s.atan2(v_m_s).to_degrees() + 180.0);
     (speed, from)
 }
 
@@ -118,6 +149,33 @@ mod tests {
         assert!((vg - 190.0).abs() < 1e-9);
         assert!((tailwind_m_s(90.0, 40.0, 90.0) + 40.0).abs() < 1e-12);
         assert!((tailwind_m_s(90.0, 40.0, 270.0) - 40.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn degrees_0_360_is_rem_euclid() {
+        let cases = [
+            0.0,
+            -0.0,
+            1e-300,
+            359.999_999_999_999_94,
+            360.0,
+            -360.0,
+            720.5,
+            -1e-300,
+            -0.5,
+            1e17,
+            -1e17,
+            180.0,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for x in cases {
+            assert_eq!(
+                degrees_0_360(x).to_bits(),
+                x.rem_euclid(360.0).to_bits(),
+                "{x}"
+            );
+        }
     }
 
     #[test]

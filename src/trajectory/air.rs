@@ -5,13 +5,10 @@ use super::input::{Sample, Speed, Vertical};
 use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
 use super::status::{BadData, BadPoint, Context, Detail};
 use crate::air_data::mach_from_cas;
-use crate::atmosphere::{
-    geometric_from_geopotential_m, pressure_altitude_m, pressure_from_flight_level,
-    speed_of_sound_m_s,
-};
+use crate::atmosphere::{pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
-use crate::gravity::{earth_radius_m, gravity_m_s2};
-use crate::kinematics::{ground_vector, horizontal_airspeed_m_s, tailwind_m_s};
+use crate::gravity::gravity_at_flight_level_m_s2;
+use crate::kinematics::{degrees_0_360, ground_vector_off_wind, horizontal_airspeed_m_s};
 use crate::performance::{AirTemperature, GroundTrack};
 
 use crate::ranges::{
@@ -71,7 +68,7 @@ fn heading_from_track(
     // Wind blows towards from + 180°; its component to the right of the track:
     let across = -wind_speed_m_s * (from_deg - track_deg).to_radians().sin();
     let crab = (-across / horizontal_airspeed_m_s).clamp(-1.0, 1.0).asin();
-    (track_deg + crab.to_degrees()).rem_euclid(360.0)
+    degrees_0_360(track_deg + crab.to_degrees())
 }
 
 /// Checks a sample and derives its air state; the error names the reason, the field,
@@ -106,12 +103,12 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         None => None,
     };
     let heading = match s.heading_deg {
-        Some(h) if h.is_finite() => Some(h.rem_euclid(360.0)),
+        Some(h) if h.is_finite() => Some(degrees_0_360(h)),
         Some(h) => return Err(bad(InvalidHeading, "heading_deg", h, "any finite angle")),
         None => None,
     };
     let track = match s.track_deg {
-        Some(x) if x.is_finite() => Some(x.rem_euclid(360.0)),
+        Some(x) if x.is_finite() => Some(degrees_0_360(x)),
         Some(x) => return Err(bad(InvalidTrack, "track_deg", x, "any finite angle")),
         None => None,
     };
@@ -191,9 +188,15 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         (Some(tr), Some(w)) => Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg)),
         _ => None,
     });
-    let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading) {
-        (Some(w), Some(h)) => (
-            tailwind_m_s(h, w.speed_m_s, w.from_deg),
+    // The wind's angle off the heading, its sine and cosine taken once for Eq. (12)
+    // and the wind triangle (`tailwind_m_s`, `ground_vector`).
+    let off_heading = match (wind, heading) {
+        (Some(w), Some(h)) => Some((h - w.from_deg).to_radians().sin_cos()),
+        _ => None,
+    };
+    let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading, off_heading) {
+        (Some(w), Some(h), Some((_, cos_off))) => (
+            -w.speed_m_s * cos_off,
             -w.speed_m_s * w.from_deg.to_radians().sin(),
             -w.speed_m_s * w.from_deg.to_radians().cos(),
             Some(h),
@@ -205,9 +208,9 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     let ground = match (groundspeed, track) {
         (Some(gs), Some(tr)) => Some((gs, tr)),
         _ => match (heading, wind, track) {
-            (Some(h), Some(w), _) => {
-                Some(ground_vector(speed_m_s, 1.0, h, w.speed_m_s, w.from_deg))
-            }
+            (Some(h), Some(w), _) => off_heading.map(|(sin_off, cos_off)| {
+                ground_vector_off_wind(speed_m_s, h, w.speed_m_s, sin_off, cos_off)
+            }),
             (Some(h), None, _) => Some((speed_m_s, h)),
             (None, None, Some(tr)) => Some((speed_m_s, tr)),
             _ => None,
@@ -221,10 +224,7 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         _ => None,
     };
     let gravity_m_s2 = match (latitude_deg, constant_gravity) {
-        (Some(lat), false) => {
-            let h = geometric_from_geopotential_m(pressure_altitude_m(fl), earth_radius_m(lat));
-            gravity_m_s2(lat, h)
-        }
+        (Some(lat), false) => gravity_at_flight_level_m_s2(lat, fl),
         _ => G_ISA_M_S2,
     };
     Ok(AirPoint {
@@ -249,6 +249,7 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
 mod tests {
     use super::*;
     use crate::constants::KNOT_M_S;
+    use crate::kinematics::{ground_vector, tailwind_m_s};
     use crate::trajectory::input::Wind;
 
     #[test]

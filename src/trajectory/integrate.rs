@@ -679,7 +679,6 @@ impl<'a, T> Integrator<'a, T> {
                 o.thrust_n = p.thrust_n;
                 o.overall_efficiency = p.overall_efficiency_in_service;
                 o.status.model_flags = p.flags;
-                o.point = Some(*p);
                 o.limits = check_state(self.aircraft, &state, p, true);
                 p.fuel_flow_kg_s
             }

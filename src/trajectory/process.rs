@@ -31,7 +31,7 @@ use super::timing::TimeBook;
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::flags::LimitFlags;
-use crate::performance::{ModelOptions, PointResult};
+use crate::performance::ModelOptions;
 use std::collections::VecDeque;
 
 pub use super::spike::{
@@ -120,8 +120,6 @@ pub struct PointOutput {
     pub phase: Phase,
     pub limits: LimitFlags,
     pub status: Status,
-    /// The full point-model result when the clean model was evaluated.
-    pub point: Option<PointResult>,
 }
 
 impl PointOutput {
@@ -149,7 +147,6 @@ impl PointOutput {
             phase: Phase::Unknown,
             limits: LimitFlags::empty(),
             status,
-            point: None,
         }
     }
 }

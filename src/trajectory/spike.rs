@@ -47,6 +47,23 @@ pub const SPIKE_SCATTER_FACTOR: f64 = 5.0;
 /// with long windows.
 const SPIKE_MAX_PER_SIDE: usize = 8;
 
+/// What the spike test reads of the point under test.
+struct Quantities {
+    flight_level: f64,
+    speed_m_s: f64,
+    horizontal: bool,
+}
+
+impl Quantities {
+    fn of(a: &super::air::AirPoint) -> Self {
+        Quantities {
+            flight_level: a.flight_level,
+            speed_m_s: a.speed_m_s,
+            horizontal: a.horizontal,
+        }
+    }
+}
+
 /// The spike test's window and scratch space.
 pub(super) struct SpikeTest {
     /// Smallest half-width of the window: half the smoothing window, at least
@@ -97,7 +114,7 @@ impl SpikeTest {
     pub fn test<T>(&mut self, w: &mut Window<T>, i: u64) {
         let idx = (i - w.base) as usize;
         let (t, a) = match w.queue[idx].raw() {
-            Some(a) => (w.queue[idx].t_order, *a),
+            Some(a) => (w.queue[idx].t_order, Quantities::of(a)),
             None => return,
         };
         let half = self.half_s;
@@ -262,6 +279,11 @@ impl PairSpans {
     /// below c (at most c likewise). The margin of 1e-9 of the threshold covers the
     /// rounding of x − fit. Most points of a record pass here; the others get the exact
     /// medians, so the verdicts are the same.
+    ///
+    /// The slopes are first bounded by the sides' extremes alone (`slope_bounds`: a
+    /// handful of operations instead of every pair's slope), which is enough where the
+    /// record is level (cruise, most points); only if that does not show it are the
+    /// pair slopes computed.
     fn surely_near_line(
         &self,
         left: &[(f64, f64, f64)],
@@ -271,9 +293,29 @@ impl PairSpans {
         threshold: f64,
     ) -> bool {
         let (lv, rv) = (padded(left, &get), padded(right, &get));
+        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
+        if !(self.finite && values_finite && x.is_finite()) {
+            return false;
+        }
+        let (nl, nr) = (left.len(), right.len());
+        let (low, high) = self.slope_bounds(&lv, &rv);
+        if self.near_at_slopes(&lv, &rv, (nl, nr), (low, high), x, threshold) {
+            return true;
+        }
+        self.near_at_pair_slopes(&lv, &rv, (nl, nr), x, threshold)
+    }
+    /// The counting step with the extremes of the pair slopes themselves.
+    fn near_at_pair_slopes(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+        n: (usize, usize),
+        x: f64,
+        threshold: f64,
+    ) -> bool {
         let mut lowest = [f64::INFINITY; SPIKE_MAX_PER_SIDE];
         let mut highest = [f64::NEG_INFINITY; SPIKE_MAX_PER_SIDE];
-        for (row, l) in self.per_span.iter().zip(lv) {
+        for (row, &l) in self.per_span.iter().zip(lv) {
             for j in 0..SPIKE_MAX_PER_SIDE {
                 let slope = (rv[j] - l) * row[j];
                 lowest[j] = if slope < lowest[j] { slope } else { lowest[j] };
@@ -286,12 +328,56 @@ impl PairSpans {
         }
         let low = lowest.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let high = highest.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        self.near_at_slopes(lv, rv, n, (low, high), x, threshold)
+    }
+
+    /// Bounds on every pair slope (xr − xl)/(Δtr − Δtl) as `robust_line_at_centre`
+    /// rounds it, from the extremes of each side: the numerator lies between
+    /// min xr − max xl and max xr − min xl, the span (> 0) between the nearest points'
+    /// and the farthest points', and rounding is monotone in each operand, so the
+    /// rounded slope lies between the rounded quotients of those extremes. Looser than
+    /// the pair slopes' own extremes where the record climbs or accelerates.
+    fn slope_bounds(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+    ) -> (f64, f64) {
+        // Over the padded sides: the padding repeats a real point, the extremes are
+        // the real points'.
+        let extremes = |v: &[f64; SPIKE_MAX_PER_SIDE]| {
+            let (mut lo, mut hi) = (v[0], v[0]);
+            for &x in &v[1..] {
+                lo = if x < lo { x } else { lo };
+                hi = if x > hi { x } else { hi };
+            }
+            (lo, hi)
+        };
+        let ((lv_lo, lv_hi), (rv_lo, rv_hi)) = (extremes(lv), extremes(rv));
+        let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (extremes(&self.left_dt), extremes(&self.right_dt));
+        let (span_min, span_max) = (rt_lo - lt_hi, rt_hi - lt_lo);
+        let (rise_min, rise_max) = (rv_lo - lv_hi, rv_hi - lv_lo);
+        (
+            rise_min / if rise_min < 0.0 { span_min } else { span_max },
+            rise_max / if rise_max > 0.0 { span_min } else { span_max },
+        )
+    }
+
+    /// The counting step of `surely_near_line` for the slopes between `low` and `high`
+    /// (widened here by `SLOPE_ROUNDING`); `n` is the number of real points each side.
+    fn near_at_slopes(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+        n: (usize, usize),
+        (low, high): (f64, f64),
+        x: f64,
+        threshold: f64,
+    ) -> bool {
         let (low, high) = (
             low - low.abs() * SLOPE_ROUNDING - f64::MIN_POSITIVE,
             high + high.abs() * SLOPE_ROUNDING + f64::MIN_POSITIVE,
         );
-        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
-        if !(self.finite && values_finite && low.is_finite() && high.is_finite() && x.is_finite()) {
+        if !(low.is_finite() && high.is_finite()) {
             return false;
         }
         let inner = threshold * (1.0 - 1e-9);
@@ -312,9 +398,9 @@ impl PairSpans {
                 above += (upper > ceiling) as usize;
             }
         };
-        count(&self.left_dt, &lv, left.len(), true);
-        count(&self.right_dt, &rv, right.len(), false);
-        let allowed = (left.len() + right.len() - 1) / 2;
+        count(&self.left_dt, lv, n.0, true);
+        count(&self.right_dt, rv, n.1, false);
+        let allowed = (n.0 + n.1 - 1) / 2;
         below <= allowed && above <= allowed
     }
 }

@@ -42,10 +42,24 @@ pub(super) struct RecentTimes {
     pub len: usize,
     /// Older accepted times exist than those kept.
     pub truncated: bool,
+    /// How many of the newest intervals in a row have the bits of the newest one: when
+    /// all have, that interval is the median without building the list (a regular
+    /// record, every point).
+    equal_run: usize,
 }
 
 impl RecentTimes {
     fn push(&mut self, a: Accepted) {
+        self.equal_run = match (self.newest(0), self.newest(1)) {
+            (Some(last), Some(before))
+                if (a.time_s - last.time_s).to_bits()
+                    == (last.time_s - before.time_s).to_bits() =>
+            {
+                self.equal_run + 1
+            }
+            (Some(_), _) => 1,
+            (None, _) => 0,
+        };
         if self.len == RECENT_TIMES {
             self.start = (self.start + 1) % RECENT_TIMES;
             self.len -= 1;
@@ -53,11 +67,23 @@ impl RecentTimes {
         }
         self.items[(self.start + self.len) % RECENT_TIMES] = a;
         self.len += 1;
+        self.equal_run = self.equal_run.min(self.len - 1);
     }
 
     fn pop(&mut self) -> Option<Accepted> {
         let a = self.newest(0)?;
         self.len -= 1;
+        // Rare (a forward glitch): count the run again.
+        let interval = |k: usize| -> Option<u64> {
+            Some((self.newest(k)?.time_s - self.newest(k + 1)?.time_s).to_bits())
+        };
+        let first = interval(0);
+        self.equal_run = match first {
+            Some(_) => (0..self.len - 1)
+                .take_while(|&k| interval(k) == first)
+                .count(),
+            None => 0,
+        };
         Some(a)
     }
 
@@ -68,12 +94,15 @@ impl RecentTimes {
 
     /// Median of the intervals between the kept times (`None` with fewer than two).
     pub fn typical_interval_s(&self) -> Option<f64> {
-        let mut d = [0.0; TYPICAL_INTERVALS];
         let n = self.len.saturating_sub(1);
+        // A regular record: every interval the same (the median, without sorting).
+        if n > 0 && self.equal_run == n {
+            return Some(self.newest(0)?.time_s - self.newest(1)?.time_s);
+        }
+        let mut d = [0.0; TYPICAL_INTERVALS];
         for (k, x) in d.iter_mut().enumerate().take(n) {
             *x = self.newest(k)?.time_s - self.newest(k + 1)?.time_s;
         }
-        // A regular record: every interval the same (the median, without sorting).
         let d = &mut d[..n];
         match d.first() {
             Some(&first) if d.iter().all(|x| x.to_bits() == first.to_bits()) => Some(first),
@@ -335,5 +364,59 @@ impl TimeBook {
             }
             e.t_order = cur;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The median of the kept intervals, built and sorted from scratch.
+    fn median_from_scratch(r: &RecentTimes) -> Option<f64> {
+        let mut d: Vec<f64> = (0..r.len.saturating_sub(1))
+            .map(|k| r.newest(k).unwrap().time_s - r.newest(k + 1).unwrap().time_s)
+            .collect();
+        median(&mut d)
+    }
+
+    /// The running count of equal intervals gives the same typical interval as the
+    /// median over the kept times, through regular runs, changes of rate, jitter and
+    /// the pops of the forward-glitch test.
+    #[test]
+    fn running_equal_intervals_give_the_median() {
+        let mut r = RecentTimes::default();
+        let mut t = 1.7e9;
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut regular = 0;
+        for step in 0..5000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            if step % 97 == 50 && r.len > 2 {
+                r.pop();
+            } else {
+                t += match step / 400 % 4 {
+                    0 => 1.0,
+                    1 => 4.0,
+                    2 if u < 0.1 => 1.7,
+                    2 => 1.0,
+                    _ => 0.5 + u,
+                };
+                r.push(Accepted {
+                    time_s: t,
+                    index: step as u64,
+                });
+            }
+            let fast = r.typical_interval_s();
+            assert_eq!(
+                fast.map(f64::to_bits),
+                median_from_scratch(&r).map(f64::to_bits),
+                "step {step}"
+            );
+            regular += (r.equal_run == r.len.saturating_sub(1) && r.len > 1) as usize;
+        }
+        // The quick answer is the usual one.
+        assert!(regular > 2000, "{regular}");
     }
 }
