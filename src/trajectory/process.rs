@@ -23,7 +23,7 @@ use super::garbage::{impossible_state, BurstTest};
 use super::input::{Sample, Speed};
 use super::integrate::{Derived, Hint, Integrator};
 use super::phases::Phase;
-use super::rates::RateStage;
+use super::rates::{Neighbour, RateStage};
 use super::spike::SpikeTest;
 use super::status::{BadData, BadPoint, Status};
 use super::summary::Summary;
@@ -424,7 +424,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             {
                 break;
             }
-            if let Some(a) = e.usable().copied() {
+            if let Some(a) = e.usable() {
                 let (roc, tas) = self.rates.vertical(&self.window, i, a);
                 let e = self.window.entry_mut(i);
                 e.rate_of_climb_m_s = roc;
@@ -454,7 +454,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             {
                 break;
             }
-            let rates = e.usable().map(|a| self.rates.rates(&self.window, i, *a));
+            let rates = e.usable().map(|a| self.rates.rates(&self.window, i, a));
             self.window.next_derive += 1;
             let e = self.window.entry_mut(i);
             // Each entry is passed on exactly once (the index only moves forward).
@@ -484,16 +484,10 @@ impl<'a, T> FlightProcessor<'a, T> {
             if front.t_order >= t_ref - self.spikes.half_s && front.air.is_ok() {
                 break;
             }
-            let Some(e) = w.queue.pop_front() else {
-                break;
-            };
-            if let Some(a) = e.usable() {
-                self.rates.dropped_good = Some(super::rates::Dropped {
-                    t_order: e.t_order,
-                    air: *a,
-                    true_airspeed_m_s: e.true_airspeed_m_s,
-                });
+            if let Some(a) = front.usable() {
+                self.rates.dropped_good = Some(Neighbour::of(front, a));
             }
+            w.queue.pop_front();
             w.base += 1;
         }
     }

@@ -147,16 +147,28 @@ impl<const K: usize> SlidingLine<K> {
     }
 }
 
-/// The last usable point dropped from the window (for the secant fallback).
+/// What the secant fallback reads of a usable neighbour (also kept for the last usable
+/// point dropped from the window).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Dropped {
+pub(super) struct Neighbour {
     pub t_order: f64,
-    pub air: AirPoint,
+    pub flight_level: f64,
+    pub wind_east_m_s: f64,
+    pub wind_north_m_s: f64,
     pub true_airspeed_m_s: f64,
 }
 
-/// A neighbour for the secant: (time, air state, true airspeed).
-type Neighbour = (f64, AirPoint, f64);
+impl Neighbour {
+    pub fn of<T>(e: &Entry<T>, a: &AirPoint) -> Self {
+        Neighbour {
+            t_order: e.t_order,
+            flight_level: a.flight_level,
+            wind_east_m_s: a.wind_east_m_s,
+            wind_north_m_s: a.wind_north_m_s,
+            true_airspeed_m_s: e.true_airspeed_m_s,
+        }
+    }
+}
 
 /// The rate stages' sliding windows.
 pub(super) struct RateStage {
@@ -165,7 +177,7 @@ pub(super) struct RateStage {
     /// True airspeed, wind east, wind north.
     speed: SlidingLine<3>,
     roll: SlidingLine<1>,
-    pub dropped_good: Option<Dropped>,
+    pub dropped_good: Option<Neighbour>,
 }
 
 impl RateStage {
@@ -183,13 +195,13 @@ impl RateStage {
     /// Rate of climb at entry `i` (given, or from the smoothed flight-level slope by
     /// Eq. 15) and its true airspeed (√(V_h² + (dh/dt)²) from a horizontal speed).
     /// Every point within the window ahead has passed the spike test.
-    pub fn vertical<T>(&mut self, w: &Window<T>, i: u64, a: AirPoint) -> (f64, f64) {
+    pub fn vertical<T>(&mut self, w: &Window<T>, i: u64, a: &AirPoint) -> (f64, f64) {
         let t = w.entry(i).t_order;
         self.flight_level
             .slide(t, w, w.next_spike, |e| e.usable().map(|b| [b.flight_level]));
         let fl_rate = self.flight_level.slope(t, 0).unwrap_or_else(|| {
             let (prev, next) = self.neighbours(w, i, w.next_spike, |_| true);
-            secant(t, a.flight_level, prev, next, |(_, b, _)| b.flight_level)
+            secant(t, a.flight_level, prev, next, |n| n.flight_level)
         });
         let isa = isa_temperature_k(a.flight_level);
         let roc = match a.vertical {
@@ -217,7 +229,7 @@ impl RateStage {
 
     /// Smoothed slopes of true airspeed and tail wind at entry `i`. Every point within
     /// the window ahead has its true airspeed.
-    pub fn rates<T>(&mut self, w: &Window<T>, i: u64, a: AirPoint) -> Rates {
+    pub fn rates<T>(&mut self, w: &Window<T>, i: u64, a: &AirPoint) -> Rates {
         let e = w.entry(i);
         let t = e.t_order;
         let limit = if a.horizontal {
@@ -233,10 +245,15 @@ impl RateStage {
         });
         self.roll
             .slide(t, w, limit, |e| with_tas(e).map(|_| [e.true_airspeed_m_s]));
-        let (prev, next) =
-            self.neighbours(w, i, w.next_vertical, |e| e.true_airspeed_m_s.is_finite());
+        // The neighbours for the secant fallback, looked up only if a window is too short.
+        let neighbours =
+            || self.neighbours(w, i, w.next_vertical, |e| e.true_airspeed_m_s.is_finite());
+        let secant_of = |x: f64, f: fn(Neighbour) -> f64| {
+            let (prev, next) = neighbours();
+            secant(t, x, prev, next, f)
+        };
         let tas = e.true_airspeed_m_s;
-        let v_secant = || secant(t, tas, prev, next, |(_, _, v)| v);
+        let v_secant = || secant_of(tas, |n| n.true_airspeed_m_s);
         let v_rate = self.speed.slope(t, 0).unwrap_or_else(v_secant);
         let roll_acceleration_m_s2 = self.roll.slope(t, 0).unwrap_or_else(v_secant);
         // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
@@ -246,14 +263,14 @@ impl RateStage {
         // no force on a turning aircraft.
         let tw_rate = match a.heading_deg {
             Some(h) => {
-                let de = self.speed.slope(t, 1).unwrap_or_else(|| {
-                    secant(t, a.wind_east_m_s, prev, next, |(_, b, _)| b.wind_east_m_s)
-                });
-                let dn = self.speed.slope(t, 2).unwrap_or_else(|| {
-                    secant(t, a.wind_north_m_s, prev, next, |(_, b, _)| {
-                        b.wind_north_m_s
-                    })
-                });
+                let de = self
+                    .speed
+                    .slope(t, 1)
+                    .unwrap_or_else(|| secant_of(a.wind_east_m_s, |n| n.wind_east_m_s));
+                let dn = self
+                    .speed
+                    .slope(t, 2)
+                    .unwrap_or_else(|| secant_of(a.wind_north_m_s, |n| n.wind_north_m_s));
                 de * h.to_radians().sin() + dn * h.to_radians().cos()
             }
             None => 0.0,
@@ -305,15 +322,13 @@ impl RateStage {
         ok: impl Fn(&Entry<T>) -> bool,
     ) -> (Option<Neighbour>, Option<Neighbour>) {
         let idx = (i - w.base) as usize;
-        let pick = |e: &Entry<T>| {
-            e.usable()
-                .filter(|_| ok(e))
-                .map(|a| (e.t_order, *a, e.true_airspeed_m_s))
-        };
-        let prev = w.queue.range(..idx).rev().find_map(pick).or_else(|| {
-            self.dropped_good
-                .map(|d| (d.t_order, d.air, d.true_airspeed_m_s))
-        });
+        let pick = |e: &Entry<T>| e.usable().filter(|_| ok(e)).map(|a| Neighbour::of(e, a));
+        let prev = w
+            .queue
+            .range(..idx)
+            .rev()
+            .find_map(pick)
+            .or(self.dropped_good);
         let lim = ((limit.max(i + 1) - w.base) as usize).min(w.queue.len());
         let next = w.queue.range(idx + 1..lim).find_map(pick);
         (prev, next)
@@ -329,9 +344,9 @@ fn secant(
     f: impl Fn(Neighbour) -> f64,
 ) -> f64 {
     match (prev, next) {
-        (Some(p), Some(n)) => (f(n) - f(p)) / (n.0 - p.0),
-        (Some(p), None) => (x - f(p)) / (t - p.0),
-        (None, Some(n)) => (f(n) - x) / (n.0 - t),
+        (Some(p), Some(n)) => (f(n) - f(p)) / (n.t_order - p.t_order),
+        (Some(p), None) => (x - f(p)) / (t - p.t_order),
+        (None, Some(n)) => (f(n) - x) / (n.t_order - t),
         (None, None) => 0.0,
     }
 }

@@ -73,8 +73,8 @@ pub(super) struct SpikeTest {
     /// intervals (at most `SPIKE_MAX_HALF_WINDOW_S`) if longer, s.
     pub half_s: f64,
     /// (Δt, flight level, speed) each side, and the pair slopes.
-    left: Vec<(f64, f64, f64)>,
-    right: Vec<(f64, f64, f64)>,
+    left: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
+    right: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
     scratch: Vec<f64>,
     /// The last pair spans: a regularly sampled record has the same time offsets at
     /// every point, so they are computed once.
@@ -87,8 +87,8 @@ impl SpikeTest {
         SpikeTest {
             min_half_s,
             half_s: min_half_s,
-            left: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
-            right: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
+            left: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
+            right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
         }
@@ -118,27 +118,32 @@ impl SpikeTest {
             None => return,
         };
         let half = self.half_s;
-        let (left, right) = (&mut self.left, &mut self.right);
-        left.clear();
-        right.clear();
         let near = |e: &Entry<T>| match e.raw() {
             Some(b) if (e.t_order - t).abs() <= half && e.t_order != t => {
                 Some((e.t_order - t, b.flight_level, b.speed_m_s))
             }
             _ => None,
         };
+        let (mut nl, mut nr) = (0, 0);
         for e in w.queue.range(..idx).rev() {
-            if left.len() == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
+            if nl == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
                 break;
             }
-            left.extend(near(e));
+            if let Some(p) = near(e) {
+                self.left[nl] = p;
+                nl += 1;
+            }
         }
         for e in w.queue.range(idx + 1..) {
-            if right.len() == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
+            if nr == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
                 break;
             }
-            right.extend(near(e));
+            if let Some(p) = near(e) {
+                self.right[nr] = p;
+                nr += 1;
+            }
         }
+        let (left, right) = (&self.left[..nl], &self.right[..nr]);
         let scratch = &mut self.scratch;
         let mut verdict = None;
         let two_sided = left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE;
