@@ -263,10 +263,13 @@ impl<'a, T> Integrator<'a, T> {
     /// Integrates the held points: the accelerating ones as the take-off roll if
     /// `roll`, as ground points otherwise.
     fn release_held(&mut self, roll: bool) {
-        for d in std::mem::take(&mut self.held) {
+        // Drained in place: the buffer keeps its capacity (no allocation per roll).
+        let mut held = std::mem::take(&mut self.held);
+        for d in held.drain(..) {
             let is_roll = roll && d.is_roll_candidate();
             self.commit(d, is_roll);
         }
+        self.held = held;
     }
 
     /// Hands a finished row out, counting it for the record and its flight.
@@ -881,10 +884,15 @@ impl<'a, T> Integrator<'a, T> {
     /// overflow); a point whose time is unusable (missing, repeated, out of order)
     /// takes the mass of the row before it, so the mass column never rises.
     fn flush_pending(&mut self, span: Option<(f64, f64, f64, f64)>) {
+        if self.pending.is_empty() {
+            return;
+        }
         let mut last = self
             .anchor
             .map_or(self.initial_mass_kg, |an| an.state.mass_kg);
-        for (mut o, tag) in std::mem::take(&mut self.pending) {
+        // Drained in place: the buffer keeps its capacity (no allocation per bridged run).
+        let mut pending = std::mem::take(&mut self.pending);
+        for (mut o, tag) in pending.drain(..) {
             let time_usable = !matches!(
                 o.status.kind,
                 StatusKind::Bridged(
@@ -905,6 +913,7 @@ impl<'a, T> Integrator<'a, T> {
             o.fuel_burned_kg = self.initial_mass_kg - m;
             self.emit(o, tag);
         }
+        self.pending = pending;
     }
 
     /// Starts the next flight; `keep`: the last ground row, the start of its first

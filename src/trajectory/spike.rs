@@ -390,21 +390,18 @@ impl PairSpans {
         // x − slope·Δt at the two slopes; Δt < 0 on the left, where it grows with the
         // slope, > 0 on the right, where it falls. No NaN: every input is finite (an
         // overflow gives an infinity, compared as one).
+        // Over the padded sides, the padding masked out: a fixed length, no branch.
         let (mut below, mut above) = (0usize, 0usize);
-        let mut count = |t: &[f64], v: &[f64], n: usize, left_side: bool| {
-            for (&t, &v) in t.iter().zip(v).take(n) {
-                let (at_low, at_high) = (v - low * t, v - high * t);
-                let (lower, upper) = if left_side {
-                    (at_low, at_high)
-                } else {
-                    (at_high, at_low)
-                };
-                below += (lower < floor) as usize;
-                above += (upper > ceiling) as usize;
-            }
-        };
-        count(&self.left_dt, lv, n.0, true);
-        count(&self.right_dt, rv, n.1, false);
+        for k in 0..SPIKE_MAX_PER_SIDE {
+            let (t, v, real) = (self.left_dt[k], lv[k], (k < n.0) as usize);
+            below += real & ((v - low * t < floor) as usize);
+            above += real & ((v - high * t > ceiling) as usize);
+        }
+        for k in 0..SPIKE_MAX_PER_SIDE {
+            let (t, v, real) = (self.right_dt[k], rv[k], (k < n.1) as usize);
+            below += real & ((v - high * t < floor) as usize);
+            above += real & ((v - low * t > ceiling) as usize);
+        }
         let allowed = (n.0 + n.1 - 1) / 2;
         below <= allowed && above <= allowed
     }
@@ -513,5 +510,44 @@ mod tests {
         // It passes a good share of the near points even in this noisy mix (about
         // half; nine in ten on the sample flight), so it is worth running.
         assert!(passed * 3 > near, "passed {passed} of {near}");
+    }
+
+    /// The bounds from the sides' extremes hold every pair slope as
+    /// `robust_line_at_centre` rounds it: random sides, 1 to 8 points each, jittered
+    /// times, values from a line with noise and outliers, at magnitudes from 1e-3 to 1e6.
+    #[test]
+    fn slope_bounds_hold_every_pair_slope() {
+        let mut seed = 0x853c_49e6_748f_ea9b_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20_000 {
+            let scale = [1e-3, 1.0, 300.0, 1e6][case % 4];
+            let slope = (unit() - 0.5) * 4.0 * scale;
+            let mut side = |sign: f64| -> Vec<(f64, f64, f64)> {
+                let n = 1 + (unit() * 8.0) as usize;
+                (1..=n)
+                    .map(|k| {
+                        let t = sign * (k as f64 + 0.4 * (unit() - 0.5));
+                        let outlier = if unit() < 0.1 { 50.0 * scale } else { 0.0 };
+                        let v = 1.7e3 * scale + slope * t + scale * (unit() - 0.5) + outlier;
+                        (t, v, v)
+                    })
+                    .collect()
+            };
+            let (left, right) = (side(-1.0), side(1.0));
+            let spans = PairSpans::new(padded(&left, &|p| p.0), padded(&right, &|p| p.0));
+            let (lv, rv) = (padded(&left, &|p| p.1), padded(&right, &|p| p.1));
+            let (low, high) = spans.slope_bounds(&lv, &rv);
+            for l in &left {
+                for r in &right {
+                    let s = (r.1 - l.1) / (r.0 - l.0);
+                    assert!(low <= s && s <= high, "{low} <= {s} <= {high}");
+                }
+            }
+        }
     }
 }
