@@ -55,6 +55,7 @@ fn committed_header_is_up_to_date() {
 fn regenerate() {
     // The generated Rust mirror first: the header is generated from the source files.
     super::flags_mirror::write_flags_source();
+    super::aircraft_mirror::write_aircraft_info_source();
     std::fs::write(root().join("include/psmodel.h"), generate()).unwrap();
 }
 
@@ -198,20 +199,12 @@ fn every_core_result_quantity_is_in_the_c_result_and_the_batch_output() {
     .unwrap();
     let leaves = debug_leaves(&format!("{p:?}"));
     assert!(leaves.len() >= 30, "{leaves:?}");
-    let mut seen_overall = 0;
     for leaf in leaves {
         let c_name = match leaf.as_str() {
             "best_efficiency" => "best_overall_efficiency",
             "flags" => "model_flags",
-            // efficiency.overall_efficiency is the map value; the top-level one keeps its name.
-            "overall_efficiency" => {
-                seen_overall += 1;
-                if seen_overall == 1 {
-                    "map_overall_efficiency"
-                } else {
-                    "overall_efficiency"
-                }
-            }
+            // efficiency.overall_efficiency is the engine map's value.
+            "overall_efficiency" => "map_overall_efficiency",
             other => other,
         };
         assert!(
@@ -232,8 +225,11 @@ fn every_symbol_has_the_prefix() {
             assert!(line.starts_with("enum Psm"), "{line}");
         }
         if let Some(rest) = line.strip_prefix("#define ") {
+            // Macros, and the aliases of the 0.2 names (`#define psm_old psm_new`).
+            let alias = rest.split(' ').collect::<Vec<_>>();
             assert!(
-                rest.starts_with("PSM") || rest.starts_with("PSMODEL_H"),
+                rest.starts_with("PSM")
+                    || (alias.len() == 2 && alias.iter().all(|n| n.starts_with("psm_"))),
                 "{line}"
             );
         }

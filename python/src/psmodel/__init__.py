@@ -3,8 +3,8 @@
 A thin layer over the libpsmodel C library (bundled in the package, called through
 ctypes with the GIL released): every number comes from the Rust implementation.
 
-- :func:`evaluate` -- the point model over arrays (``psm_evaluate_batch``);
-- :func:`limits` -- the operating envelope (``psm_envelope``);
+- :func:`evaluate` -- the point model over arrays (``psm_batch_evaluate``);
+- :func:`limits` -- the operating envelope (``psm_envelope_compute``);
 - :func:`aircraft` -- the 67-type database as a DataFrame;
 - :func:`flight` -- a whole flight from a DataFrame (``psm_flight_run``);
 - :func:`fleet` -- a fuel and emissions inventory of many flights (``psm_fleet_run``);
@@ -26,7 +26,7 @@ from .evaluate import ALL_COLUMNS, DEFAULT_COLUMNS, evaluate, flight_idle_fuel_f
 from .fleet import fleet
 from .flight import flight
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 #: Version of the loaded C library ("MAJOR.MINOR.PATCH").
 library_version: str = _capi.lib.psm_version().decode()
