@@ -392,13 +392,13 @@ impl PairSpans {
         // overflow gives an infinity, compared as one).
         // Over the padded sides, the padding masked out: a fixed length, no branch.
         let (mut below, mut above) = (0usize, 0usize);
-        for k in 0..SPIKE_MAX_PER_SIDE {
-            let (t, v, real) = (self.left_dt[k], lv[k], (k < n.0) as usize);
+        for (k, (&t, &v)) in self.left_dt.iter().zip(lv).enumerate() {
+            let real = (k < n.0) as usize;
             below += real & ((v - low * t < floor) as usize);
             above += real & ((v - high * t > ceiling) as usize);
         }
-        for k in 0..SPIKE_MAX_PER_SIDE {
-            let (t, v, real) = (self.right_dt[k], rv[k], (k < n.1) as usize);
+        for (k, (&t, &v)) in self.right_dt.iter().zip(rv).enumerate() {
+            let real = (k < n.1) as usize;
             below += real & ((v - high * t < floor) as usize);
             above += real & ((v - low * t > ceiling) as usize);
         }
