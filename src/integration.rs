@@ -11,10 +11,10 @@
 use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::performance::{
-    evaluate_checked, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
-    PointResult,
+    fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
+    PreparedPoint,
 };
-use crate::point::{check_point, CheckedPoint};
+use crate::point::{check_mass, check_point, CheckedPoint};
 
 /// Result of integrating one interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -138,34 +138,30 @@ pub fn integrate_checked(
     options: &ModelOptions,
     substeps: u32,
 ) -> Result<MassStep, ModelError> {
-    let last = integrate_to_end(
+    rk4(
         aircraft,
         start,
+        None,
         end,
         duration_s,
         mass_kg,
         start_fuel_flow_kg_s,
         options,
         substeps,
-    )?;
-    let final_mass_kg = last.state().mass_kg;
-    Ok(MassStep {
-        final_mass_kg,
-        fuel_burned_kg: mass_kg - final_mass_kg,
-        end_point: evaluate_checked(aircraft, &last, options),
-    })
+        |last, final_mass_kg| {
+            Ok(MassStep {
+                final_mass_kg,
+                fuel_burned_kg: mass_kg - final_mass_kg,
+                end_point: last.evaluate_at(aircraft, options, final_mass_kg)?,
+            })
+        },
+    )
 }
 
 /// The integration of `integrate_checked` without the evaluation at the end: the end
 /// state at the final mass (its `state().mass_kg`), for a caller that evaluates it
 /// only when its outputs are wanted (an FMU step whose outputs nobody reads). Its
 /// `evaluate_checked` is `integrate_checked`'s `end_point`, bit for bit.
-///
-/// Each state along the interval is checked once (`check_point`) and evaluated at each
-/// of its masses (`CheckedPoint::with_mass` checks the mass alone): the two midpoint
-/// stages share their state, a substep starts where the last one ended, the interval
-/// ends at `end` itself, and with a constant state (`start` = `end`: a cruise, an FMU
-/// step without input derivatives) every stage has the same one.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_to_end(
     aircraft: &Aircraft,
@@ -177,55 +173,139 @@ pub fn integrate_to_end(
     options: &ModelOptions,
     substeps: u32,
 ) -> Result<CheckedPoint, ModelError> {
+    rk4(
+        aircraft,
+        start,
+        None,
+        end,
+        duration_s,
+        mass_kg,
+        start_fuel_flow_kg_s,
+        options,
+        substeps,
+        |last, final_mass_kg| last.point().with_mass(aircraft, final_mass_kg),
+    )
+}
+
+/// `integrate_to_end` from a prepared start (`start.point()`, at `mass_kg`), returning
+/// the end state prepared, at the final mass (its `point().state().mass_kg`): for an
+/// FMU whose next step with the same inputs starts where this one ended, prepared.
+/// `end` is `start.point()` itself for a constant state.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_prepared(
+    aircraft: &Aircraft,
+    start: &PreparedPoint,
+    end: &CheckedPoint,
+    duration_s: f64,
+    mass_kg: f64,
+    start_fuel_flow_kg_s: Option<f64>,
+    options: &ModelOptions,
+    substeps: u32,
+) -> Result<PreparedPoint, ModelError> {
+    rk4(
+        aircraft,
+        start.point(),
+        Some(start),
+        end,
+        duration_s,
+        mass_kg,
+        start_fuel_flow_kg_s,
+        options,
+        substeps,
+        |last, final_mass_kg| last.with_mass(aircraft, final_mass_kg),
+    )
+}
+
+/// The RK4 scheme of the three functions above; `done` gets the end state prepared and
+/// the final mass (which it checks).
+///
+/// Each state along the interval is checked once (`check_point`) and prepared once
+/// (`PreparedPoint`, the part of the point model that does not depend on the mass),
+/// then evaluated at each of its masses (`check_mass` checks the mass alone): the two
+/// midpoint stages share their state, a substep starts where the last one ended, the
+/// interval ends at `end` itself, and with a constant state (`start` = `end`: a cruise,
+/// an FMU step without input derivatives) every stage has the same one.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn rk4<R>(
+    aircraft: &Aircraft,
+    start: &CheckedPoint,
+    start_prepared: Option<&PreparedPoint>,
+    end: &CheckedPoint,
+    duration_s: f64,
+    mass_kg: f64,
+    start_fuel_flow_kg_s: Option<f64>,
+    options: &ModelOptions,
+    substeps: u32,
+    done: impl FnOnce(&PreparedPoint, f64) -> Result<R, ModelError>,
+) -> Result<R, ModelError> {
     check_duration(duration_s)?;
     let n = substeps.max(1);
     let h = duration_s / n as f64;
-    let constant = start.state() == end.state();
-    // The state a fraction `w` of the way (substep boundary `i`), at mass `m`; the
-    // interval ends at the given state.
-    let at = |i: u32, w: f64, m: f64| -> Result<CheckedPoint, ModelError> {
-        if constant {
-            start.with_mass(aircraft, m)
-        } else if i == n {
-            end.with_mass(aircraft, m)
-        } else {
-            check_point(
-                aircraft,
-                &interpolate_state(start.state(), end.state(), w, m),
-                options,
-            )
-        }
-    };
-    let flow = |p: &CheckedPoint| fuel_flow_checked(aircraft, p, options);
+    let prepare = |p: &CheckedPoint| PreparedPoint::new(aircraft, p, options);
     let mut m = mass_kg;
-    // The state at the start of a substep: `start`, then where the last one ended.
-    let mut from = *start;
     let mut k1_known = start_fuel_flow_kg_s;
-    for i in 0..n {
-        let wh = (i as f64 + 0.5) / n as f64;
-        let w1 = (i as f64 + 1.0) / n as f64;
-        let p1 = from.with_mass(aircraft, m)?;
-        let k1 = match k1_known.take() {
-            Some(k) => k,
-            None => flow(&p1),
+    if start.state() == end.state() {
+        let prepared;
+        let p = match start_prepared {
+            Some(p) => p,
+            None => {
+                prepared = prepare(start);
+                &prepared
+            }
         };
-        let p2 = if constant {
-            p1.with_mass(aircraft, m - 0.5 * h * k1)?
-        } else {
-            check_point(
-                aircraft,
-                &interpolate_state(start.state(), end.state(), wh, m - 0.5 * h * k1),
-                options,
-            )?
-        };
-        let k2 = flow(&p2);
-        let k3 = flow(&p2.with_mass(aircraft, m - 0.5 * h * k2)?);
-        let p4 = at(i + 1, w1, m - h * k3)?;
-        let k4 = flow(&p4);
-        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        from = p4;
+        let flow = |m: f64| p.fuel_flow_at(aircraft, options, m);
+        for _ in 0..n {
+            let k1 = match k1_known.take() {
+                Some(k) => {
+                    check_mass(aircraft, m)?;
+                    k
+                }
+                None => flow(m)?,
+            };
+            let k2 = flow(m - 0.5 * h * k1)?;
+            let k3 = flow(m - 0.5 * h * k2)?;
+            let k4 = flow(m - h * k3)?;
+            m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        return done(p, m);
     }
-    from.with_mass(aircraft, m)
+    // The state a fraction `w` of the way, checked at mass `m`, prepared.
+    let between = |w: f64, m: f64| -> Result<PreparedPoint, ModelError> {
+        Ok(prepare(&check_point(
+            aircraft,
+            &interpolate_state(start.state(), end.state(), w, m),
+            options,
+        )?))
+    };
+    // The interval's end (preparing cannot fail), and the state at the start of a
+    // substep after the first: where the last one ended.
+    let last = prepare(end);
+    let mut from: Option<PreparedPoint> = None;
+    for i in 0..n {
+        let k1 = match (k1_known.take(), &from, start_prepared) {
+            (Some(k), _, _) => {
+                check_mass(aircraft, m)?;
+                k
+            }
+            (None, Some(p), _) | (None, None, Some(p)) => p.fuel_flow_at(aircraft, options, m)?,
+            // `start` is needed at this one mass only.
+            (None, None, None) => fuel_flow_checked(aircraft, &start.with_mass(aircraft, m)?, options),
+        };
+        let mid = between((i as f64 + 0.5) / n as f64, m - 0.5 * h * k1)?;
+        let k2 = mid.fuel_flow_kg_s(aircraft, options);
+        let k3 = mid.fuel_flow_at(aircraft, options, m - 0.5 * h * k2)?;
+        let k4 = if i + 1 == n {
+            last.fuel_flow_at(aircraft, options, m - h * k3)?
+        } else {
+            let p4 = between((i as f64 + 1.0) / n as f64, m - h * k3)?;
+            let k4 = p4.fuel_flow_kg_s(aircraft, options);
+            from = Some(p4);
+            k4
+        };
+        m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    done(&last, m)
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ macro_rules! lane_arrays {
         $($(#[$field_meta:meta])* $field:ident: $ty:ty = $zero:expr,)*
     }) => {
         $(#[$meta])*
-        #[derive(Debug, Clone, Copy)]
+        #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct $name<const N: usize> {
             $($(#[$field_meta])* pub $field: [$ty; N],)*
         }
@@ -92,6 +92,43 @@ impl<const N: usize> StateLanes<N> {
         self.tailwind_rate_m_s2[to] = self.tailwind_rate_m_s2[from];
         self.gravity_m_s2[to] = self.gravity_m_s2[from];
     }
+}
+
+lane_arrays! {
+    /// The intermediate terms of N states that do not depend on the mass, computed once
+    /// by `performance::prepare_points` for every mass `performance::finish_points`
+    /// evaluates them at.
+    pub struct PreparedTerms {
+        /// cos θ of Eq. (4).
+        cos_climb_angle: f64 = 0.0,
+        /// 1/(q S) of Eq. (16): C_L, C_T and τ all divide by q S.
+        per_q_s: f64 = 0.0,
+        /// B of Eq. (13), T = A − B ṁ_f: V + cos θ V_tw.
+        b_term: f64 = 0.0,
+        /// V/(det LCV), the fuel flow per watt of T/η (Eq. 19 with Eq. 66).
+        flow_per_watt: f64 = 0.0,
+        /// B V/(det LCV), of the Newton step's denominator.
+        b_flow_per_watt: f64 = 0.0,
+        /// 1/(q S (C_T)_ηB): τ per newton of thrust (Eqs 17, 22).
+        tau_per_newton: f64 = 0.0,
+        /// Σ of Eq. (26) and the Appendix C coefficients at Σ (Eqs C3–C5).
+        sigma: f64 = 0.0,
+        appendix_c: [f64; 3] = [0.0; 3],
+        true_airspeed_rate_m_s2: f64 = 0.0,
+        tailwind_rate_m_s2: f64 = 0.0,
+        /// Rate of climb below zero: the flight-idle floor applies (Section 7).
+        descending: bool = false,
+    }
+}
+
+/// N states prepared for evaluation at any masses (`performance::prepare_points`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedLanes<const N: usize> {
+    /// The outputs that do not depend on the mass (air, Reynolds number, Cd₀, K, the
+    /// engine's normalising values, flight idle, the flags of the state); the others
+    /// zero.
+    pub outputs: PointLanes<N>,
+    pub terms: PreparedTerms<N>,
 }
 
 lane_arrays! {

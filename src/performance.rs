@@ -8,7 +8,7 @@
 //! takes only points that passed `point::check_point`, so it cannot fail. This is the
 //! hot path: it allocates nothing.
 
-use crate::aerodynamics::{drag_polar, reynolds_number};
+use crate::aerodynamics::{reynolds_number, wave_drag, zero_lift_and_induced};
 use crate::aircraft::Aircraft;
 use crate::atmosphere::{density_kg_m3, dynamic_viscosity_pa_s, pressure_from_flight_level};
 use crate::constants::GAMMA;
@@ -19,7 +19,8 @@ use crate::engine::{
 use crate::error::ModelError;
 use crate::flags::ModelFlags;
 use crate::flight_idle::flight_idle_fuel_flow_kg_s;
-use crate::lanes::{PointLanes, StateLanes};
+use crate::lanes::{PointLanes, PreparedLanes, PreparedTerms, StateLanes};
+use crate::point::check_mass;
 pub use crate::point::{
     check_point, validate_state, AirTemperature, CheckedPoint, FlightState, GroundTrack,
     ModelOptions, PointResult,
@@ -72,6 +73,118 @@ pub fn fuel_flow_checked(aircraft: &Aircraft, point: &CheckedPoint, options: &Mo
     out.fuel_flow_kg_s[0]
 }
 
+impl<const N: usize> PreparedLanes<N> {
+    /// [`prepare_points`] of N checked states (checked with these `options`).
+    #[inline(always)]
+    pub fn new(aircraft: &Aircraft, options: &ModelOptions, s: &StateLanes<N>) -> Self {
+        let mut outputs = PointLanes::zeroed();
+        let terms = prepare_points(aircraft, options, s, &mut outputs);
+        PreparedLanes { outputs, terms }
+    }
+
+    /// [`finish_points`] at `mass_kg` into `out` (every lane written): the bits of
+    /// [`evaluate_points`] of the states at those masses. Same `aircraft` and `options`
+    /// as [`Self::new`]; the masses must pass `CheckedPoint::with_mass`'s checks.
+    #[inline(always)]
+    pub fn finish(
+        &self,
+        aircraft: &Aircraft,
+        options: &ModelOptions,
+        mass_kg: &[f64; N],
+        out: &mut PointLanes<N>,
+    ) {
+        *out = self.outputs;
+        finish_points(aircraft, options, &self.terms, mass_kg, out);
+    }
+}
+
+/// One checked state prepared for evaluation at several masses (the whole-flight
+/// integration needs up to four per state): its mass-independent part
+/// ([`prepare_points`]) computed once, each evaluation only [`finish_points`]. Every
+/// method takes the `aircraft` and `options` it was prepared with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedPoint {
+    point: CheckedPoint,
+    lanes: PreparedLanes<1>,
+}
+
+impl PreparedPoint {
+    /// Prepares a point that passed `check_point` with these `options`.
+    #[inline]
+    pub fn new(aircraft: &Aircraft, point: &CheckedPoint, options: &ModelOptions) -> Self {
+        let mut state = StateLanes::<1>::zeroed();
+        state.set(0, point);
+        PreparedPoint {
+            point: *point,
+            lanes: PreparedLanes::new(aircraft, options, &state),
+        }
+    }
+
+    /// The checked point it was prepared from.
+    #[inline]
+    pub fn point(&self) -> &CheckedPoint {
+        &self.point
+    }
+
+    /// All lanes of the point at `mass_kg` (checked by the caller).
+    #[inline(always)]
+    fn finish(&self, aircraft: &Aircraft, options: &ModelOptions, mass_kg: f64) -> PointLanes<1> {
+        let mut out = self.lanes.outputs;
+        finish_points(aircraft, options, &self.lanes.terms, &[mass_kg], &mut out);
+        out
+    }
+
+    /// `evaluate_checked` of the point at its own mass, bit for bit.
+    #[inline]
+    pub fn evaluate(&self, aircraft: &Aircraft, options: &ModelOptions) -> PointResult {
+        self.finish(aircraft, options, self.point.state().mass_kg)
+            .result(0)
+    }
+
+    /// `fuel_flow_checked` of the point at its own mass, bit for bit.
+    #[inline]
+    pub fn fuel_flow_kg_s(&self, aircraft: &Aircraft, options: &ModelOptions) -> f64 {
+        self.finish(aircraft, options, self.point.state().mass_kg)
+            .fuel_flow_kg_s[0]
+    }
+
+    /// `evaluate_checked` of `point().with_mass(mass_kg)`, bit for bit, with the same
+    /// error for a mass out of range.
+    #[inline]
+    pub fn evaluate_at(
+        &self,
+        aircraft: &Aircraft,
+        options: &ModelOptions,
+        mass_kg: f64,
+    ) -> Result<PointResult, ModelError> {
+        check_mass(aircraft, mass_kg)?;
+        Ok(self.finish(aircraft, options, mass_kg).result(0))
+    }
+
+    /// The point at `mass_kg`, checked as `CheckedPoint::with_mass` does (the
+    /// preparation holds at every mass).
+    #[inline]
+    pub fn with_mass(&self, aircraft: &Aircraft, mass_kg: f64) -> Result<Self, ModelError> {
+        Ok(PreparedPoint {
+            point: self.point.with_mass(aircraft, mass_kg)?,
+            lanes: self.lanes,
+        })
+    }
+
+    /// `fuel_flow_checked` of `point().with_mass(mass_kg)`, bit for bit, with the same
+    /// error for a mass out of range.
+    #[inline]
+    pub fn fuel_flow_at(
+        &self,
+        aircraft: &Aircraft,
+        options: &ModelOptions,
+        mass_kg: f64,
+    ) -> Result<f64, ModelError> {
+        check_mass(aircraft, mass_kg)?;
+        Ok(self.finish(aircraft, options, mass_kg).fuel_flow_kg_s[0])
+    }
+}
+
 /// Convergence test of the mass-loss iteration (relative change of ṁ_f): far below the
 /// model's own accuracy (a few per cent); 2–3 Newton steps, rarely 4 (measured over
 /// 2.8 M random states of all 67 types).
@@ -90,12 +203,8 @@ fn flag_if(condition: bool, bit: ModelFlags) -> u32 {
 }
 
 /// Evaluates N checked points (Section 6 scheme, Section 7 flight idle; `options`
-/// checked too). Every lane of `out` is written.
-///
-/// Each stage is a loop over the lanes with no branches (the equations' cases become
-/// selects) and no library calls (`math::exp`/`math::ln`), so the compiler turns it
-/// into SIMD code; the points are independent, so the Newton iteration of one hides
-/// the division latency of another.
+/// checked too). Every lane of `out` is written: [`prepare_points`], then
+/// [`finish_points`] at the states' own masses.
 #[inline(always)]
 pub fn evaluate_points<const N: usize>(
     aircraft: &Aircraft,
@@ -103,24 +212,29 @@ pub fn evaluate_points<const N: usize>(
     s: &StateLanes<N>,
     out: &mut PointLanes<N>,
 ) {
+    let terms = prepare_points(aircraft, options, s, out);
+    finish_points(aircraft, options, &terms, &s.mass_kg, out);
+}
+
+/// The part of [`evaluate_points`] that does not depend on the mass: writes the outputs
+/// that do not depend on it into `out` (those of [`PreparedLanes::outputs`]) and
+/// returns the terms [`finish_points`] needs besides them and the masses. Only the
+/// masses of `s` are not read.
+///
+/// Each stage of the kernel is a loop over the lanes with no branches (the equations'
+/// cases become selects) and no library calls (`math::exp`/`math::ln`), so the
+/// compiler turns it into SIMD code; the points are independent, so the Newton
+/// iteration of one hides the division latency of another.
+#[inline(always)]
+pub fn prepare_points<const N: usize>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    s: &StateLanes<N>,
+    out: &mut PointLanes<N>,
+) -> PreparedTerms<N> {
     let r = &aircraft.record;
-    let det = options.deterioration_factor;
-    let lcv = options.lower_calorific_value_j_kg;
-
-    // Terms of Eq. (13), thrust = A − B ṁ_f, and the per-point constants of the
-    // iteration.
-    let mut a_term = [0.0; N];
-    let mut b_term = [0.0; N];
-    let mut flow_per_watt = [0.0; N];
-    // B c of the Newton step's denominator, and the Appendix C coefficients at Σ.
-    let mut b_flow_per_watt = [0.0; N];
-    let mut appendix_c = [[0.0; 3]; N];
-    let mut tau_per_newton = [0.0; N];
-    let mut q_s = [0.0; N];
-    let mut per_q_s = [0.0; N];
-    let per_watt = 1.0 / (det * lcv);
-    let mut sigma = [0.0; N];
-
+    let per_watt = 1.0 / (options.deterioration_factor * options.lower_calorific_value_j_kg);
+    let mut terms = PreparedTerms::<N>::zeroed();
     for k in 0..N {
         // Air: pressure from the flight level by definition; temperature, speed of
         // sound and true airspeed as the checks resolved them.
@@ -137,30 +251,30 @@ pub fn evaluate_points<const N: usize>(
         let sin_theta = s.sin_climb_angle[k];
         let cos_theta = (1.0 - sin_theta * sin_theta).sqrt();
 
-        // Eq. (9) lift, Eq. (16) lift coefficient, Eq. (34) Reynolds number, Eqs (30)–(45).
-        let m = s.mass_kg[k];
-        let g_n = s.gravity_m_s2[k];
-        // Eq. (16) with 1/(q S) computed once: C_L, C_T and τ all divide by it.
-        q_s[k] = 0.5 * GAMMA * p * mach * mach * r.wing_area_m2;
-        per_q_s[k] = 1.0 / q_s[k];
-        let c_l = m * g_n * cos_theta * per_q_s[k];
+        // Eq. (16) with 1/(q S) computed once: C_L, C_T and τ all divide by it. Eq. (34)
+        // Reynolds number, Eqs (32)–(38) the terms of the polar that do not depend on
+        // C_L.
+        let q_s = 0.5 * GAMMA * p * mach * mach * r.wing_area_m2;
+        let per_q_s = 1.0 / q_s;
         let re = reynolds_number(aircraft.reference_length_m, mach, p, a, mu);
-        let polar = drag_polar(aircraft, c_l, mach, re);
+        let (c_f, cd_0, e_ls, k_induced) = zero_lift_and_induced(aircraft, re);
 
-        // Eq. (13) without the mass-loss term; cos θ/(L/D) written as cos θ Cd/C_L: one
-        // division on the critical path, not two.
-        a_term[k] = m * g_n * (cos_theta * polar.drag_coefficient / c_l + sin_theta)
-            + m * s.true_airspeed_rate_m_s2[k]
-            + m * cos_theta * s.tailwind_rate_m_s2[k];
-        b_term[k] = v + cos_theta * s.tailwind_m_s[k];
+        // B of Eq. (13), and the divisions by quantities fixed for the point, done
+        // once, off the iteration's critical path.
+        let b_term = v + cos_theta * s.tailwind_m_s[k];
         let engine = EngineAtMach::new(aircraft, mach);
-        // Divisions by quantities fixed for the point, done once, off the iteration's
-        // critical path.
-        flow_per_watt[k] = v * per_watt;
-        b_flow_per_watt[k] = b_term[k] * flow_per_watt[k];
-        tau_per_newton[k] = per_q_s[k] / engine.thrust_coefficient_at_best_efficiency;
-        sigma[k] = engine.sigma;
-        appendix_c[k] = appendix_c_coefficients(engine.sigma);
+        let flow_per_watt = v * per_watt;
+        terms.cos_climb_angle[k] = cos_theta;
+        terms.per_q_s[k] = per_q_s;
+        terms.b_term[k] = b_term;
+        terms.flow_per_watt[k] = flow_per_watt;
+        terms.b_flow_per_watt[k] = b_term * flow_per_watt;
+        terms.tau_per_newton[k] = per_q_s / engine.thrust_coefficient_at_best_efficiency;
+        terms.sigma[k] = engine.sigma;
+        terms.appendix_c[k] = appendix_c_coefficients(engine.sigma);
+        terms.true_airspeed_rate_m_s2[k] = s.true_airspeed_rate_m_s2[k];
+        terms.tailwind_rate_m_s2[k] = s.tailwind_rate_m_s2[k];
+        terms.descending[k] = s.rate_of_climb_m_s[k] < 0.0;
 
         out.mach[k] = mach;
         out.static_pressure_pa[k] = p;
@@ -169,19 +283,13 @@ pub fn evaluate_points<const N: usize>(
         out.speed_of_sound_m_s[k] = a;
         out.dynamic_viscosity_pa_s[k] = mu;
         out.true_airspeed_m_s[k] = v;
-        out.gravity_m_s2[k] = g_n;
+        out.gravity_m_s2[k] = s.gravity_m_s2[k];
         out.sin_climb_angle[k] = sin_theta;
         out.reynolds_number[k] = re;
-        out.skin_friction_coefficient[k] = polar.skin_friction_coefficient;
-        out.zero_lift_drag_coefficient[k] = polar.zero_lift_drag_coefficient;
-        out.oswald_factor[k] = polar.oswald_factor;
-        out.lift_dependent_drag_factor[k] = polar.lift_dependent_drag_factor;
-        out.crest_critical_mach[k] = polar.crest_critical_mach;
-        out.wave_drag_variable[k] = polar.wave_drag_variable;
-        out.wave_drag_coefficient[k] = polar.wave_drag_coefficient;
-        out.lift_coefficient[k] = c_l;
-        out.drag_coefficient[k] = polar.drag_coefficient;
-        out.lift_to_drag[k] = polar.lift_to_drag;
+        out.skin_friction_coefficient[k] = c_f;
+        out.zero_lift_drag_coefficient[k] = cd_0;
+        out.oswald_factor[k] = e_ls;
+        out.lift_dependent_drag_factor[k] = k_induced;
         out.best_efficiency[k] = engine.best_efficiency;
         out.thrust_coefficient_at_best_efficiency[k] = engine.thrust_coefficient_at_best_efficiency;
         out.flight_idle_fuel_flow_kg_s[k] = flight_idle_fuel_flow_kg_s(aircraft, fl);
@@ -189,11 +297,67 @@ pub fn evaluate_points<const N: usize>(
             fl < CLEAN_CONFIGURATION_MIN_FL,
             ModelFlags::BELOW_CLEAN_ALTITUDE,
         ) | flag_if(mach < MIN_ENGINE_MACH, ModelFlags::MACH_BELOW_RANGE)
-            | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO)
-            | flag_if(
-                c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do,
-                ModelFlags::LIFT_ABOVE_MAXIMUM,
-            );
+            | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO);
+    }
+    terms
+}
+
+/// The part of [`evaluate_points`] that depends on the mass: the lift coefficient
+/// (Eqs 9, 16), the polar's C_L terms (Eqs 39–45), Eq. (13) and its mass-loss term,
+/// Eqs (17)–(24), (19), (66), the flight-idle selection (Section 7) and the flags, at
+/// `mass_kg`, from `terms` and the outputs of [`prepare_points`] in `out` (the rest of
+/// `out` is written). The same operations in the same order as at the states' own
+/// masses, so the same bits as [`evaluate_points`] of the states at `mass_kg`; the
+/// masses must have passed the checks of `CheckedPoint::with_mass`.
+#[inline(always)]
+pub fn finish_points<const N: usize>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    terms: &PreparedTerms<N>,
+    mass_kg: &[f64; N],
+    out: &mut PointLanes<N>,
+) {
+    let r = &aircraft.record;
+    let det = options.deterioration_factor;
+    let lcv = options.lower_calorific_value_j_kg;
+    let per_q_s = &terms.per_q_s;
+    let b_term = &terms.b_term;
+    let flow_per_watt = &terms.flow_per_watt;
+    let b_flow_per_watt = &terms.b_flow_per_watt;
+    let tau_per_newton = &terms.tau_per_newton;
+    let sigma = &terms.sigma;
+    let appendix_c = &terms.appendix_c;
+
+    // A of Eq. (13), thrust = A − B ṁ_f.
+    let mut a_term = [0.0; N];
+    for k in 0..N {
+        // Eq. (9) lift, Eq. (16) lift coefficient, Eqs (39)–(45) with Cd₀ and K.
+        let m = mass_kg[k];
+        let g_n = out.gravity_m_s2[k];
+        let cos_theta = terms.cos_climb_angle[k];
+        let sin_theta = out.sin_climb_angle[k];
+        let c_l = m * g_n * cos_theta * per_q_s[k];
+        let (m_cc, x, cd_w) = wave_drag(aircraft, c_l, out.mach[k]);
+        let cd = out.zero_lift_drag_coefficient[k]
+            + out.lift_dependent_drag_factor[k] * c_l * c_l
+            + cd_w;
+
+        // Eq. (13) without the mass-loss term; cos θ/(L/D) written as cos θ Cd/C_L: one
+        // division on the critical path, not two.
+        a_term[k] = m * g_n * (cos_theta * cd / c_l + sin_theta)
+            + m * terms.true_airspeed_rate_m_s2[k]
+            + m * cos_theta * terms.tailwind_rate_m_s2[k];
+
+        out.crest_critical_mach[k] = m_cc;
+        out.wave_drag_variable[k] = x;
+        out.wave_drag_coefficient[k] = cd_w;
+        out.lift_coefficient[k] = c_l;
+        out.drag_coefficient[k] = cd;
+        out.lift_to_drag[k] = c_l / cd;
+        out.flags[k] |= flag_if(
+            c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do,
+            ModelFlags::LIFT_ABOVE_MAXIMUM,
+        );
     }
 
     // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
@@ -254,7 +418,7 @@ pub fn evaluate_points<const N: usize>(
         let g = thrust[k] * flow_per_watt[k] / map_efficiency[k];
         let ff = if converged[k] { g } else { fuel_flow[k] };
         let idle = out.flight_idle_fuel_flow_kg_s[k];
-        let descending = s.rate_of_climb_m_s[k] < 0.0;
+        let descending = terms.descending[k];
         flight_idle[k] = thrust[k] <= 0.0 || (options.flight_idle_floor && descending && ff < idle);
         any_idle |= flight_idle[k];
         fuel[k] = ff;
@@ -409,6 +573,118 @@ mod tests {
             }
         }
         assert!(idle > 10_000 && low_thrust > 1_000, "{idle} {low_thrust}");
+    }
+
+    /// Bitwise equality of two results, field by field (NaN-safe).
+    fn same_bits(a: &PointResult, b: &PointResult) -> bool {
+        let bits = |r: &PointResult| {
+            let p = &r.polar;
+            let e = &r.efficiency;
+            (
+                [
+                    r.static_pressure_pa,
+                    r.air_temperature_k,
+                    r.density_kg_m3,
+                    r.speed_of_sound_m_s,
+                    r.dynamic_viscosity_pa_s,
+                    r.true_airspeed_m_s,
+                    r.gravity_m_s2,
+                    r.climb_angle_rad,
+                    r.reynolds_number,
+                    p.skin_friction_coefficient,
+                    p.zero_lift_drag_coefficient,
+                    p.oswald_factor,
+                    p.lift_dependent_drag_factor,
+                    p.crest_critical_mach,
+                    p.wave_drag_variable,
+                    p.wave_drag_coefficient,
+                    p.drag_coefficient,
+                    p.lift_to_drag,
+                    r.lift_coefficient,
+                    r.drag_coefficient,
+                    r.lift_to_drag,
+                    r.thrust_n,
+                    r.thrust_coefficient,
+                    e.best_efficiency,
+                    e.thrust_coefficient_at_best_efficiency,
+                    e.normalised_thrust,
+                    e.overall_efficiency,
+                    r.overall_efficiency,
+                    r.overall_efficiency_in_service,
+                    r.fuel_flow_kg_s,
+                    r.flight_idle_fuel_flow_kg_s,
+                ]
+                .map(f64::to_bits),
+                r.flight_idle,
+                r.flags,
+                r.iterations,
+            )
+        };
+        bits(a) == bits(b)
+    }
+
+    #[test]
+    fn prepared_states_give_the_bits_of_evaluate_checked_at_every_mass() {
+        // Random states of all 67 types, each prepared once and finished at its own
+        // mass and at masses across the type's range (the RK4 stages), against the
+        // whole kernel of `with_mass`; the lanes form as the batch would use it.
+        let points = random_checked_points(300);
+        assert!(points.len() > 67 * 240, "{}", points.len());
+        let options = ModelOptions::default();
+        let mut compared = 0;
+        for chunk in points.chunks(crate::lanes::LANES) {
+            let mut state = StateLanes::<{ crate::lanes::LANES }>::zeroed();
+            for (k, (_, p)) in chunk.iter().enumerate() {
+                state.set(k, p);
+            }
+            for (k, (a, p)) in chunk.iter().enumerate() {
+                let prepared = PreparedPoint::new(a, p, &options);
+                assert!(same_bits(
+                    &prepared.evaluate(a, &options),
+                    &evaluate_checked(a, p, &options)
+                ));
+                assert_eq!(
+                    prepared.fuel_flow_kg_s(a, &options).to_bits(),
+                    fuel_flow_checked(a, p, &options).to_bits()
+                );
+                let (min_kg, max_kg) = a.mass_range_kg();
+                for f in [0.0, 0.13, 0.5, 0.87, 1.0] {
+                    let m = min_kg + f * (max_kg - min_kg);
+                    let full = evaluate_checked(a, &p.with_mass(a, m).unwrap(), &options);
+                    let at = prepared.evaluate_at(a, &options, m).unwrap();
+                    assert!(same_bits(&at, &full), "{} {:?} at {m} kg", a.icao(), p.state());
+                    let ff = prepared.fuel_flow_at(a, &options, m).unwrap();
+                    assert_eq!(ff.to_bits(), full.fuel_flow_kg_s.to_bits());
+                    let moved = prepared.with_mass(a, m).unwrap();
+                    assert_eq!(moved.point().state().mass_kg, m);
+                    assert!(same_bits(&moved.evaluate(a, &options), &full));
+                    compared += 1;
+                }
+                // A mass out of the type's range is the error of `with_mass`.
+                let heavy = 1.5 * max_kg;
+                assert_eq!(
+                    prepared.fuel_flow_at(a, &options, heavy).unwrap_err(),
+                    p.with_mass(a, heavy).unwrap_err()
+                );
+            }
+            // All lanes of one type share the aircraft: compare the lanes form where
+            // the chunk is of one type.
+            let a = chunk[0].0;
+            if chunk.len() == crate::lanes::LANES && chunk.iter().all(|(b, _)| b.icao() == a.icao()) {
+                let prepared = PreparedLanes::new(a, &options, &state);
+                let (min_kg, max_kg) = a.mass_range_kg();
+                let masses = std::array::from_fn(|k| {
+                    min_kg + (k as f64 / 15.0) * (max_kg - min_kg)
+                });
+                let mut out = PointLanes::zeroed();
+                prepared.finish(a, &options, &masses, &mut out);
+                for (k, (_, p)) in chunk.iter().enumerate() {
+                    let full = evaluate_checked(a, &p.with_mass(a, masses[k]).unwrap(), &options);
+                    assert!(same_bits(&out.result(k), &full));
+                }
+            }
+        }
+        assert!(compared > 67 * 240 * 5, "{compared}");
     }
 
     #[test]

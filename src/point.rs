@@ -258,12 +258,20 @@ impl CheckedPoint {
     /// The same point at another mass, checked against the type's range (the rest of
     /// the state, and all it resolved, stays valid).
     pub fn with_mass(&self, aircraft: &Aircraft, mass_kg: f64) -> Result<CheckedPoint, ModelError> {
-        ranges::MASS_KG.check(mass_kg)?;
-        aircraft.check_mass(mass_kg)?;
+        check_mass(aircraft, mass_kg)?;
         let mut p = *self;
         p.state.mass_kg = mass_kg;
         Ok(p)
     }
+}
+
+/// Checks a mass for a point whose state passed [`check_point`]: in range and possible
+/// for the type (the checks of [`CheckedPoint::with_mass`]).
+#[inline]
+pub fn check_mass(aircraft: &Aircraft, mass_kg: f64) -> Result<(), ModelError> {
+    ranges::MASS_KG.check(mass_kg)?;
+    aircraft.check_mass(mass_kg)?;
+    Ok(())
 }
 
 /// The largest |sin θ| of Eq. (4) accepted: climb angles below 30°.
