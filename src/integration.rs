@@ -290,7 +290,9 @@ fn rk4<R>(
             }
             (None, Some(p), _) | (None, None, Some(p)) => p.fuel_flow_at(aircraft, options, m)?,
             // `start` is needed at this one mass only.
-            (None, None, None) => fuel_flow_checked(aircraft, &start.with_mass(aircraft, m)?, options),
+            (None, None, None) => {
+                fuel_flow_checked(aircraft, &start.with_mass(aircraft, m)?, options)
+            }
         };
         let mid = between((i as f64 + 0.5) / n as f64, m - 0.5 * h * k1)?;
         let k2 = mid.fuel_flow_kg_s(aircraft, options);

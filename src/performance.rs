@@ -652,7 +652,12 @@ mod tests {
                     let m = min_kg + f * (max_kg - min_kg);
                     let full = evaluate_checked(a, &p.with_mass(a, m).unwrap(), &options);
                     let at = prepared.evaluate_at(a, &options, m).unwrap();
-                    assert!(same_bits(&at, &full), "{} {:?} at {m} kg", a.icao(), p.state());
+                    assert!(
+                        same_bits(&at, &full),
+                        "{} {:?} at {m} kg",
+                        a.icao(),
+                        p.state()
+                    );
                     let ff = prepared.fuel_flow_at(a, &options, m).unwrap();
                     assert_eq!(ff.to_bits(), full.fuel_flow_kg_s.to_bits());
                     let moved = prepared.with_mass(a, m).unwrap();
@@ -670,12 +675,12 @@ mod tests {
             // All lanes of one type share the aircraft: compare the lanes form where
             // the chunk is of one type.
             let a = chunk[0].0;
-            if chunk.len() == crate::lanes::LANES && chunk.iter().all(|(b, _)| b.icao() == a.icao()) {
+            if chunk.len() == crate::lanes::LANES && chunk.iter().all(|(b, _)| b.icao() == a.icao())
+            {
                 let prepared = PreparedLanes::new(a, &options, &state);
                 let (min_kg, max_kg) = a.mass_range_kg();
-                let masses = std::array::from_fn(|k| {
-                    min_kg + (k as f64 / 15.0) * (max_kg - min_kg)
-                });
+                let masses =
+                    std::array::from_fn(|k| min_kg + (k as f64 / 15.0) * (max_kg - min_kg));
                 let mut out = PointLanes::zeroed();
                 prepared.finish(a, &options, &masses, &mut out);
                 for (k, (_, p)) in chunk.iter().enumerate() {

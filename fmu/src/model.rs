@@ -5,9 +5,9 @@
 
 use crate::mode::Mode;
 use crate::variables::*;
-use psmodel::integration::integrate_to_end;
+use psmodel::integration::integrate_prepared;
 use psmodel::limits::check_state;
-use psmodel::performance::evaluate_checked;
+use psmodel::performance::PreparedPoint;
 use psmodel::point::{check_point, CheckedPoint};
 use psmodel::{
     evaluate, AirTemperature, Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions,
@@ -62,11 +62,13 @@ pub struct ModelData {
     pub input_derivatives: [f64; N_VARIABLES],
 }
 
-/// The end of the last step: its checked state at the final mass, and the fuel flow
-/// there once the outputs were evaluated.
+/// The end of the last step: its checked state at the final mass, the same prepared
+/// for evaluation (`PreparedPoint`), and the fuel flow there once the outputs were
+/// evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LastEnd {
     pub point: CheckedPoint,
+    pub prepared: PreparedPoint,
     pub fuel_flow_kg_s: Option<f64>,
 }
 
@@ -143,7 +145,7 @@ impl ModelData {
         let options = self.options();
         if let Some(end) = &mut self.last_end {
             // integrate_checked's end point, bit for bit.
-            let point = evaluate_checked(self.aircraft, &end.point, &options);
+            let point = end.prepared.evaluate(self.aircraft, &options);
             end.fuel_flow_kg_s = Some(point.fuel_flow_kg_s);
             let state = *end.point.state();
             self.write_outputs(&state, &point);
@@ -250,12 +252,13 @@ impl ModelData {
     }
 
     /// `integrate_mass` from `start` to `end` (at mass `mass_kg`) without the end
-    /// point (`integrate_to_end`); sets the mass and the end of the step (`last_end`,
+    /// point (`integrate_prepared`); sets the mass and the end of the step (`last_end`,
     /// its outputs pending) and returns the fuel burned. When the inputs are those the
-    /// last step ended with, that step's checked state and, if its outputs were
-    /// evaluated, its end fuel flow (this step's first RK4 stage) are used instead of
-    /// being computed again: the same numbers, since the check resolves nothing that
-    /// depends on the mass and the parameters are fixed after initialisation.
+    /// last step ended with, that step's checked and prepared state and, if its outputs
+    /// were evaluated, its end fuel flow (this step's first RK4 stage) are used instead
+    /// of being computed again: the same numbers, since neither the check nor the
+    /// preparation depends on the mass and the parameters are fixed after
+    /// initialisation.
     #[inline]
     fn integrate(
         &mut self,
@@ -267,25 +270,26 @@ impl ModelData {
     ) -> Result<f64, ModelError> {
         let options = self.options();
         options.validate()?;
-        let (checked_start, checked_end);
+        let (prepared_start, checked_end);
         let (first, first_flow) = match &self.last_end {
             Some(last) if same_inputs(last.point.state(), start) => (
-                &last.point,
+                &last.prepared,
                 last.fuel_flow_kg_s
                     .filter(|_| last.point.state().mass_kg == mass_kg),
             ),
             _ => {
-                checked_start = check_point(self.aircraft, start, &options)?;
-                (&checked_start, None)
+                let checked = check_point(self.aircraft, start, &options)?;
+                prepared_start = PreparedPoint::new(self.aircraft, &checked, &options);
+                (&prepared_start, None)
             }
         };
         let last = if end == start {
-            first
+            first.point()
         } else {
             checked_end = check_point(self.aircraft, end, &options)?;
             &checked_end
         };
-        let point = integrate_to_end(
+        let prepared = integrate_prepared(
             self.aircraft,
             first,
             last,
@@ -295,11 +299,13 @@ impl ModelData {
             &options,
             substeps,
         )?;
+        let point = *prepared.point();
         let final_mass_kg = point.state().mass_kg;
         self.real[VR_MASS as usize] = final_mass_kg;
         self.outputs_pending = true;
         self.last_end = Some(LastEnd {
             point,
+            prepared,
             fuel_flow_kg_s: None,
         });
         Ok(mass_kg - final_mass_kg)
