@@ -1,4 +1,4 @@
-//! One flight point: the C flight state, options and result, and `psm_evaluate`.
+//! One flight point: the C flight state, options and result, and `psm_point_evaluate`.
 //!
 //! Optional inputs have an explicit selector rather than a NaN sentinel (NaN is always
 //! an error): `speed_kind` picks which speed field is read, `temperature_kind` which
@@ -165,7 +165,7 @@ pub struct PsmPointResult {
     pub map_overall_efficiency: f64,
     /// η_o before deterioration, consistent with the fuel flow by Eq. (1) (equal to
     /// map_overall_efficiency except at flight idle).
-    pub overall_efficiency: f64,
+    pub overall_efficiency_new: f64,
     /// In-service η_o, Eq. (66): the value that gives the fuel flow through Eq. (19).
     pub overall_efficiency_in_service: f64,
     /// Total fuel mass flow, Eq. (19) or flight idle, kg/s.
@@ -239,8 +239,8 @@ macro_rules! with_result_fields {
                 |l: &PointLanes<LANES>, k: usize| l.normalised_thrust[k];
             f64 map_overall_efficiency = |r: &PointResult, _m: f64| r.efficiency.overall_efficiency,
                 |l: &PointLanes<LANES>, k: usize| l.map_overall_efficiency[k];
-            f64 overall_efficiency = |r: &PointResult, _m: f64| r.overall_efficiency,
-                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency[k];
+            f64 overall_efficiency_new = |r: &PointResult, _m: f64| r.overall_efficiency_new,
+                |l: &PointLanes<LANES>, k: usize| l.overall_efficiency_new[k];
             f64 overall_efficiency_in_service = |r: &PointResult, _m: f64| r.overall_efficiency_in_service,
                 |l: &PointLanes<LANES>, k: usize| l.overall_efficiency_in_service[k];
             f64 fuel_flow_kg_s = |r: &PointResult, _m: f64| r.fuel_flow_kg_s,
@@ -422,7 +422,7 @@ impl PsmFlightState {
         Ok((kind, value))
     }
 
-    /// Evaluates this state: `psm_evaluate`'s work, shared with `psm_check_limits`.
+    /// Evaluates this state: `psm_point_evaluate`'s work, shared with `psm_limits_check`.
     pub(crate) fn evaluate(
         &self,
         aircraft: &psmodel::Aircraft,
@@ -540,13 +540,13 @@ pub extern "C" fn psm_options_default() -> PsmOptions {
 /// # Safety
 /// Each pointer must be NULL or valid for its type (`aircraft` a live handle).
 #[no_mangle]
-pub unsafe extern "C" fn psm_evaluate(
+pub unsafe extern "C" fn psm_point_evaluate(
     aircraft: *const PsmAircraft,
     state: *const PsmFlightState,
     options: *const PsmOptions,
     result: *mut PsmPointResult,
 ) -> PsmStatus {
-    guard("psm_evaluate", || {
+    guard("psm_point_evaluate", || {
         // SAFETY: forwarded contract.
         let a = unsafe { handle(aircraft) }?;
         // SAFETY: forwarded contract.
