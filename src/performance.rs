@@ -609,7 +609,7 @@ mod tests {
                     e.thrust_coefficient_at_best_efficiency,
                     e.normalised_thrust,
                     e.overall_efficiency,
-                    r.overall_efficiency,
+                    r.overall_efficiency_new,
                     r.overall_efficiency_in_service,
                     r.fuel_flow_kg_s,
                     r.flight_idle_fuel_flow_kg_s,
