@@ -637,7 +637,7 @@ mod tests {
             for (k, (_, p)) in chunk.iter().enumerate() {
                 state.set(k, p);
             }
-            for (k, (a, p)) in chunk.iter().enumerate() {
+            for (a, p) in chunk {
                 let prepared = PreparedPoint::new(a, p, &options);
                 assert!(same_bits(
                     &prepared.evaluate(a, &options),
