@@ -47,6 +47,23 @@ pub const SPIKE_SCATTER_FACTOR: f64 = 5.0;
 /// with long windows.
 const SPIKE_MAX_PER_SIDE: usize = 8;
 
+/// What the spike test reads of the point under test.
+struct Quantities {
+    flight_level: f64,
+    speed_m_s: f64,
+    horizontal: bool,
+}
+
+impl Quantities {
+    fn of(a: &super::air::AirPoint) -> Self {
+        Quantities {
+            flight_level: a.flight_level,
+            speed_m_s: a.speed_m_s,
+            horizontal: a.horizontal,
+        }
+    }
+}
+
 /// The spike test's window and scratch space.
 pub(super) struct SpikeTest {
     /// Smallest half-width of the window: half the smoothing window, at least
@@ -56,8 +73,8 @@ pub(super) struct SpikeTest {
     /// intervals (at most `SPIKE_MAX_HALF_WINDOW_S`) if longer, s.
     pub half_s: f64,
     /// (Δt, flight level, speed) each side, and the pair slopes.
-    left: Vec<(f64, f64, f64)>,
-    right: Vec<(f64, f64, f64)>,
+    left: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
+    right: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
     scratch: Vec<f64>,
     /// The last pair spans: a regularly sampled record has the same time offsets at
     /// every point, so they are computed once.
@@ -70,8 +87,8 @@ impl SpikeTest {
         SpikeTest {
             min_half_s,
             half_s: min_half_s,
-            left: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
-            right: Vec::with_capacity(SPIKE_MAX_PER_SIDE),
+            left: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
+            right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
         }
@@ -97,31 +114,36 @@ impl SpikeTest {
     pub fn test<T>(&mut self, w: &mut Window<T>, i: u64) {
         let idx = (i - w.base) as usize;
         let (t, a) = match w.queue[idx].raw() {
-            Some(a) => (w.queue[idx].t_order, *a),
+            Some(a) => (w.queue[idx].t_order, Quantities::of(a)),
             None => return,
         };
         let half = self.half_s;
-        let (left, right) = (&mut self.left, &mut self.right);
-        left.clear();
-        right.clear();
         let near = |e: &Entry<T>| match e.raw() {
             Some(b) if (e.t_order - t).abs() <= half && e.t_order != t => {
                 Some((e.t_order - t, b.flight_level, b.speed_m_s))
             }
             _ => None,
         };
+        let (mut nl, mut nr) = (0, 0);
         for e in w.queue.range(..idx).rev() {
-            if left.len() == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
+            if nl == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
                 break;
             }
-            left.extend(near(e));
+            if let Some(p) = near(e) {
+                self.left[nl] = p;
+                nl += 1;
+            }
         }
         for e in w.queue.range(idx + 1..) {
-            if right.len() == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
+            if nr == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
                 break;
             }
-            right.extend(near(e));
+            if let Some(p) = near(e) {
+                self.right[nr] = p;
+                nr += 1;
+            }
         }
+        let (left, right) = (&self.left[..nl], &self.right[..nr]);
         let scratch = &mut self.scratch;
         let mut verdict = None;
         let two_sided = left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE;
@@ -262,6 +284,11 @@ impl PairSpans {
     /// below c (at most c likewise). The margin of 1e-9 of the threshold covers the
     /// rounding of x − fit. Most points of a record pass here; the others get the exact
     /// medians, so the verdicts are the same.
+    ///
+    /// The slopes are first bounded by the sides' extremes alone (`slope_bounds`: a
+    /// handful of operations instead of every pair's slope), which is enough where the
+    /// record is level (cruise, most points); only if that does not show it are the
+    /// pair slopes computed.
     fn surely_near_line(
         &self,
         left: &[(f64, f64, f64)],
@@ -271,9 +298,29 @@ impl PairSpans {
         threshold: f64,
     ) -> bool {
         let (lv, rv) = (padded(left, &get), padded(right, &get));
+        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
+        if !(self.finite && values_finite && x.is_finite()) {
+            return false;
+        }
+        let (nl, nr) = (left.len(), right.len());
+        let (low, high) = self.slope_bounds(&lv, &rv);
+        if self.near_at_slopes(&lv, &rv, (nl, nr), (low, high), x, threshold) {
+            return true;
+        }
+        self.near_at_pair_slopes(&lv, &rv, (nl, nr), x, threshold)
+    }
+    /// The counting step with the extremes of the pair slopes themselves.
+    fn near_at_pair_slopes(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+        n: (usize, usize),
+        x: f64,
+        threshold: f64,
+    ) -> bool {
         let mut lowest = [f64::INFINITY; SPIKE_MAX_PER_SIDE];
         let mut highest = [f64::NEG_INFINITY; SPIKE_MAX_PER_SIDE];
-        for (row, l) in self.per_span.iter().zip(lv) {
+        for (row, &l) in self.per_span.iter().zip(lv) {
             for j in 0..SPIKE_MAX_PER_SIDE {
                 let slope = (rv[j] - l) * row[j];
                 lowest[j] = if slope < lowest[j] { slope } else { lowest[j] };
@@ -286,12 +333,56 @@ impl PairSpans {
         }
         let low = lowest.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let high = highest.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        self.near_at_slopes(lv, rv, n, (low, high), x, threshold)
+    }
+
+    /// Bounds on every pair slope (xr − xl)/(Δtr − Δtl) as `robust_line_at_centre`
+    /// rounds it, from the extremes of each side: the numerator lies between
+    /// min xr − max xl and max xr − min xl, the span (> 0) between the nearest points'
+    /// and the farthest points', and rounding is monotone in each operand, so the
+    /// rounded slope lies between the rounded quotients of those extremes. Looser than
+    /// the pair slopes' own extremes where the record climbs or accelerates.
+    fn slope_bounds(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+    ) -> (f64, f64) {
+        // Over the padded sides: the padding repeats a real point, the extremes are
+        // the real points'.
+        let extremes = |v: &[f64; SPIKE_MAX_PER_SIDE]| {
+            let (mut lo, mut hi) = (v[0], v[0]);
+            for &x in &v[1..] {
+                lo = if x < lo { x } else { lo };
+                hi = if x > hi { x } else { hi };
+            }
+            (lo, hi)
+        };
+        let ((lv_lo, lv_hi), (rv_lo, rv_hi)) = (extremes(lv), extremes(rv));
+        let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (extremes(&self.left_dt), extremes(&self.right_dt));
+        let (span_min, span_max) = (rt_lo - lt_hi, rt_hi - lt_lo);
+        let (rise_min, rise_max) = (rv_lo - lv_hi, rv_hi - lv_lo);
+        (
+            rise_min / if rise_min < 0.0 { span_min } else { span_max },
+            rise_max / if rise_max > 0.0 { span_min } else { span_max },
+        )
+    }
+
+    /// The counting step of `surely_near_line` for the slopes between `low` and `high`
+    /// (widened here by `SLOPE_ROUNDING`); `n` is the number of real points each side.
+    fn near_at_slopes(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+        n: (usize, usize),
+        (low, high): (f64, f64),
+        x: f64,
+        threshold: f64,
+    ) -> bool {
         let (low, high) = (
             low - low.abs() * SLOPE_ROUNDING - f64::MIN_POSITIVE,
             high + high.abs() * SLOPE_ROUNDING + f64::MIN_POSITIVE,
         );
-        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
-        if !(self.finite && values_finite && low.is_finite() && high.is_finite() && x.is_finite()) {
+        if !(low.is_finite() && high.is_finite()) {
             return false;
         }
         let inner = threshold * (1.0 - 1e-9);
@@ -299,22 +390,19 @@ impl PairSpans {
         // x − slope·Δt at the two slopes; Δt < 0 on the left, where it grows with the
         // slope, > 0 on the right, where it falls. No NaN: every input is finite (an
         // overflow gives an infinity, compared as one).
+        // Over the padded sides, the padding masked out: a fixed length, no branch.
         let (mut below, mut above) = (0usize, 0usize);
-        let mut count = |t: &[f64], v: &[f64], n: usize, left_side: bool| {
-            for (&t, &v) in t.iter().zip(v).take(n) {
-                let (at_low, at_high) = (v - low * t, v - high * t);
-                let (lower, upper) = if left_side {
-                    (at_low, at_high)
-                } else {
-                    (at_high, at_low)
-                };
-                below += (lower < floor) as usize;
-                above += (upper > ceiling) as usize;
-            }
-        };
-        count(&self.left_dt, &lv, left.len(), true);
-        count(&self.right_dt, &rv, right.len(), false);
-        let allowed = (left.len() + right.len() - 1) / 2;
+        for (k, (&t, &v)) in self.left_dt.iter().zip(lv).enumerate() {
+            let real = (k < n.0) as usize;
+            below += real & ((v - low * t < floor) as usize);
+            above += real & ((v - high * t > ceiling) as usize);
+        }
+        for (k, (&t, &v)) in self.right_dt.iter().zip(rv).enumerate() {
+            let real = (k < n.1) as usize;
+            below += real & ((v - high * t < floor) as usize);
+            above += real & ((v - low * t > ceiling) as usize);
+        }
+        let allowed = (n.0 + n.1 - 1) / 2;
         below <= allowed && above <= allowed
     }
 }
@@ -422,5 +510,44 @@ mod tests {
         // It passes a good share of the near points even in this noisy mix (about
         // half; nine in ten on the sample flight), so it is worth running.
         assert!(passed * 3 > near, "passed {passed} of {near}");
+    }
+
+    /// The bounds from the sides' extremes hold every pair slope as
+    /// `robust_line_at_centre` rounds it: random sides, 1 to 8 points each, jittered
+    /// times, values from a line with noise and outliers, at magnitudes from 1e-3 to 1e6.
+    #[test]
+    fn slope_bounds_hold_every_pair_slope() {
+        let mut seed = 0x853c_49e6_748f_ea9b_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20_000 {
+            let scale = [1e-3, 1.0, 300.0, 1e6][case % 4];
+            let slope = (unit() - 0.5) * 4.0 * scale;
+            let mut side = |sign: f64| -> Vec<(f64, f64, f64)> {
+                let n = 1 + (unit() * 8.0) as usize;
+                (1..=n)
+                    .map(|k| {
+                        let t = sign * (k as f64 + 0.4 * (unit() - 0.5));
+                        let outlier = if unit() < 0.1 { 50.0 * scale } else { 0.0 };
+                        let v = 1.7e3 * scale + slope * t + scale * (unit() - 0.5) + outlier;
+                        (t, v, v)
+                    })
+                    .collect()
+            };
+            let (left, right) = (side(-1.0), side(1.0));
+            let spans = PairSpans::new(padded(&left, &|p| p.0), padded(&right, &|p| p.0));
+            let (lv, rv) = (padded(&left, &|p| p.1), padded(&right, &|p| p.1));
+            let (low, high) = spans.slope_bounds(&lv, &rv);
+            for l in &left {
+                for r in &right {
+                    let s = (r.1 - l.1) / (r.0 - l.0);
+                    assert!(low <= s && s <= high, "{low} <= {s} <= {high}");
+                }
+            }
+        }
     }
 }
