@@ -20,6 +20,33 @@
 //! the record (see `process`, which drives the stages: `timing`, `garbage`, `spike`,
 //! `rates`, `integrate`, `summary`).
 
+/// Declares a field-less enum from one table of variants and their output names, with
+/// `ALL` (every value in declaration order, so `value as usize` indexes it) and `name`
+/// (the text written in status columns and summary keys): a variant cannot be added to
+/// one list and forgotten in another.
+macro_rules! named_enum {
+    ($(#[$meta:meta])* pub enum $enum:ident {
+        $($(#[$variant_meta:meta])* $variant:ident => $name:literal,)*
+    }) => {
+        $(#[$meta])*
+        pub enum $enum {
+            $($(#[$variant_meta])* $variant,)*
+        }
+
+        impl $enum {
+            /// Every value, in declaration order.
+            pub const ALL: [$enum; [$($enum::$variant),*].len()] = [$($enum::$variant),*];
+
+            /// The name written in outputs.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($enum::$variant => $name,)*
+                }
+            }
+        }
+    };
+}
+
 pub mod air;
 pub mod garbage;
 pub mod input;

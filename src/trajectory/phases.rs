@@ -21,46 +21,25 @@ pub const GROUND_SPEED_LIMIT_M_S: f64 = 50.0;
 /// highest airports are near FL 145); a slower point above it is bad data.
 pub const GROUND_MAX_FLIGHT_LEVEL: f64 = 150.0;
 
-/// The phase of one point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    Ground,
-    /// Take-off and initial climb below FL 30.
-    TakeOff,
-    Climb,
-    Cruise,
-    Descent,
-    /// Approach and landing below FL 30.
-    Approach,
-    /// Not known (a point with bad data).
-    Unknown,
+named_enum! {
+    /// The phase of one point.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+    #[serde(rename_all = "snake_case")]
+    pub enum Phase {
+        Ground => "ground",
+        /// Take-off and initial climb below FL 30.
+        TakeOff => "take_off",
+        Climb => "climb",
+        Cruise => "cruise",
+        Descent => "descent",
+        /// Approach and landing below FL 30.
+        Approach => "approach",
+        /// Not known (a point with bad data).
+        Unknown => "unknown",
+    }
 }
 
 impl Phase {
-    /// Every phase in flight order, with its name.
-    pub const ALL: [Phase; 7] = [
-        Phase::Ground,
-        Phase::TakeOff,
-        Phase::Climb,
-        Phase::Cruise,
-        Phase::Descent,
-        Phase::Approach,
-        Phase::Unknown,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Ground => "ground",
-            Phase::TakeOff => "take_off",
-            Phase::Climb => "climb",
-            Phase::Cruise => "cruise",
-            Phase::Descent => "descent",
-            Phase::Approach => "approach",
-            Phase::Unknown => "unknown",
-        }
-    }
-
     pub fn index(self) -> usize {
         self as usize
     }

@@ -5,90 +5,48 @@ use crate::lto::LtoMode;
 use serde::Serialize;
 use std::fmt;
 
-/// Why a point could not be used; it is bridged (the integration goes from the last
-/// good point to the next, and the point gets the interpolated mass).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BadData {
-    /// Time missing or unreadable.
-    InvalidTime,
-    /// Same time as the previous point.
-    DuplicateTime,
-    /// Earlier than the previous point; or one of at most 4 consecutive points later
-    /// than the point after them, which continues from the one before them (a forward
-    /// glitch).
-    TimeNotMonotonic,
-    /// Flight level missing, NaN or outside −20 to 650.
-    InvalidAltitude,
-    /// Speed missing, negative or impossible (above M 0.99 or 350 m/s true airspeed,
-    /// or slower than flight above FL 150).
-    InvalidSpeed,
-    /// Ground track missing (needed with a ground speed).
-    InvalidTrack,
-    /// Temperature missing or outside 150–350 K (ISA deviation beyond ±80 K).
-    InvalidTemperature,
-    /// Given rate of climb missing or beyond ±150 m/s.
-    InvalidVerticalRate,
-    /// Wind missing or above 200 m/s.
-    InvalidWind,
-    InvalidLatitude,
-    InvalidHeading,
-    /// Altitude more than 300 ft from the robust local line through its neighbours.
-    SpikeAltitude,
-    /// Airspeed more than 15 m/s from the robust local line through its neighbours.
-    SpikeSpeed,
-    /// The point model refused the derived state (e.g. climb steeper than 30°).
-    ModelRejected,
-    /// Part of an altitude burst: the altitude left the last trusted one faster than any
-    /// transport climbs or descends (`garbage`).
-    AltitudeBurst,
-    /// Above the type's (FL)MO by more than the margin (`garbage`).
-    AboveCeiling,
-    /// Airborne but far below any flight speed at that level (`garbage`).
-    BelowMinimumSpeed,
-}
-
-impl BadData {
-    pub const ALL: [BadData; 17] = [
-        BadData::InvalidTime,
-        BadData::DuplicateTime,
-        BadData::TimeNotMonotonic,
-        BadData::InvalidAltitude,
-        BadData::InvalidSpeed,
-        BadData::InvalidTrack,
-        BadData::InvalidTemperature,
-        BadData::InvalidVerticalRate,
-        BadData::InvalidWind,
-        BadData::InvalidLatitude,
-        BadData::InvalidHeading,
-        BadData::SpikeAltitude,
-        BadData::SpikeSpeed,
-        BadData::ModelRejected,
-        BadData::AltitudeBurst,
-        BadData::AboveCeiling,
-        BadData::BelowMinimumSpeed,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            BadData::InvalidTime => "invalid_time",
-            BadData::DuplicateTime => "duplicate_time",
-            BadData::TimeNotMonotonic => "time_not_monotonic",
-            BadData::InvalidAltitude => "invalid_altitude",
-            BadData::InvalidSpeed => "invalid_speed",
-            BadData::InvalidTrack => "invalid_track",
-            BadData::InvalidTemperature => "invalid_temperature",
-            BadData::InvalidVerticalRate => "invalid_vertical_rate",
-            BadData::InvalidWind => "invalid_wind",
-            BadData::InvalidLatitude => "invalid_latitude",
-            BadData::InvalidHeading => "invalid_heading",
-            BadData::SpikeAltitude => "spike_altitude",
-            BadData::SpikeSpeed => "spike_speed",
-            BadData::ModelRejected => "model_rejected",
-            BadData::AltitudeBurst => "altitude_burst",
-            BadData::AboveCeiling => "above_ceiling",
-            BadData::BelowMinimumSpeed => "below_minimum_speed",
-        }
+named_enum! {
+    /// Why a point could not be used; it is bridged (the integration goes from the last
+    /// good point to the next, and the point gets the interpolated mass).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+    #[serde(rename_all = "snake_case")]
+    pub enum BadData {
+        /// Time missing or unreadable.
+        InvalidTime => "invalid_time",
+        /// Same time as the previous point.
+        DuplicateTime => "duplicate_time",
+        /// Earlier than the previous point; or one of at most 4 consecutive points later
+        /// than the point after them, which continues from the one before them (a forward
+        /// glitch).
+        TimeNotMonotonic => "time_not_monotonic",
+        /// Flight level missing, NaN or outside −20 to 650.
+        InvalidAltitude => "invalid_altitude",
+        /// Speed missing, negative or impossible (above M 0.99 or 350 m/s true airspeed,
+        /// or slower than flight above FL 150).
+        InvalidSpeed => "invalid_speed",
+        /// Ground track missing (needed with a ground speed).
+        InvalidTrack => "invalid_track",
+        /// Temperature missing or outside 150–350 K (ISA deviation beyond ±80 K).
+        InvalidTemperature => "invalid_temperature",
+        /// Given rate of climb missing or beyond ±150 m/s.
+        InvalidVerticalRate => "invalid_vertical_rate",
+        /// Wind missing or above 200 m/s.
+        InvalidWind => "invalid_wind",
+        InvalidLatitude => "invalid_latitude",
+        InvalidHeading => "invalid_heading",
+        /// Altitude more than 300 ft from the robust local line through its neighbours.
+        SpikeAltitude => "spike_altitude",
+        /// Airspeed more than 15 m/s from the robust local line through its neighbours.
+        SpikeSpeed => "spike_speed",
+        /// The point model refused the derived state (e.g. climb steeper than 30°).
+        ModelRejected => "model_rejected",
+        /// Part of an altitude burst: the altitude left the last trusted one faster than any
+        /// transport climbs or descends (`garbage`).
+        AltitudeBurst => "altitude_burst",
+        /// Above the type's (FL)MO by more than the margin (`garbage`).
+        AboveCeiling => "above_ceiling",
+        /// Airborne but far below any flight speed at that level (`garbage`).
+        BelowMinimumSpeed => "below_minimum_speed",
     }
 }
 
@@ -197,33 +155,19 @@ impl fmt::Display for Detail {
     }
 }
 
-/// Why a point is on the ground although its airspeed alone would not say so.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum GroundReason {
-    /// The source's on-ground flag says so (its altitude and speed are not used).
-    OnGroundFlag,
-    /// No altitude (an ADS-B surface position), next to ground rows or to a touchdown
-    /// or lift-off at low altitude.
-    NoAltitude,
-    /// On the ground after a touchdown with the speed of the touchdown still repeated
-    /// (a stale ground speed).
-    StaleSpeed,
-}
-
-impl GroundReason {
-    pub const ALL: [GroundReason; 3] = [
-        GroundReason::OnGroundFlag,
-        GroundReason::NoAltitude,
-        GroundReason::StaleSpeed,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            GroundReason::OnGroundFlag => "on_ground_flag",
-            GroundReason::NoAltitude => "ground_no_altitude",
-            GroundReason::StaleSpeed => "stale_speed",
-        }
+named_enum! {
+    /// Why a point is on the ground although its airspeed alone would not say so.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+    #[serde(rename_all = "snake_case")]
+    pub enum GroundReason {
+        /// The source's on-ground flag says so (its altitude and speed are not used).
+        OnGroundFlag => "on_ground_flag",
+        /// No altitude (an ADS-B surface position), next to ground rows or to a touchdown
+        /// or lift-off at low altitude.
+        NoAltitude => "ground_no_altitude",
+        /// On the ground after a touchdown with the speed of the touchdown still repeated
+        /// (a stale ground speed).
+        StaleSpeed => "stale_speed",
     }
 }
 
