@@ -480,19 +480,7 @@ fn write_output_fields(
     o: &PointOutput,
     field_count: Option<(usize, usize)>,
 ) {
-    for x in [
-        o.mach,
-        o.true_airspeed_m_s,
-        o.rate_of_climb_m_s,
-        o.lift_coefficient,
-        o.drag_coefficient,
-        o.lift_to_drag,
-        o.thrust_n,
-        o.overall_efficiency_in_service,
-        o.fuel_flow_kg_s,
-        o.mass_kg,
-        o.fuel_burned_kg,
-    ] {
+    for x in output_numbers(o) {
         if x.is_finite() {
             write_f64(line, x);
         }
