@@ -361,6 +361,7 @@ impl Columns {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::number::tests::bits;
 
     /// `process` (the fast path, the CSV reader for blocks that are not plain) on one
     /// and two threads against `process_records` (the CSV reader throughout).
@@ -383,17 +384,6 @@ mod tests {
                     String::from_utf8_lossy(&slow[from..(at + 200).min(slow.len())])
                 );
             }
-        }
-    }
-
-    /// xorshift64*, for repeatable pseudo-random bits.
-    fn bits(seed: u64) -> impl FnMut() -> u64 {
-        let mut s = seed;
-        move || {
-            s ^= s >> 12;
-            s ^= s << 25;
-            s ^= s >> 27;
-            s.wrapping_mul(0x2545_f491_4f6c_dd1d)
         }
     }
 

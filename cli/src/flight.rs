@@ -486,18 +486,13 @@ fn write_output_fields(
         }
         line.push(b',');
     }
-    text.clear();
-    let _ = write!(text, "{}", o.flight);
-    write_csv_field(line, text.as_bytes());
-    line.push(b',');
-    text.clear();
-    let _ = write!(text, "{}", o.phase);
-    write_csv_field(line, text.as_bytes());
-    line.push(b',');
-    text.clear();
-    let _ = write!(text, "{}", o.limits);
-    write_csv_field(line, text.as_bytes());
-    line.push(b',');
+    let labels: [&dyn std::fmt::Display; 3] = [&o.flight, &o.phase, &o.limits];
+    for label in labels {
+        text.clear();
+        let _ = write!(text, "{label}");
+        write_csv_field(line, text.as_bytes());
+        line.push(b',');
+    }
     text.clear();
     let _ = write!(text, "{}", o.status);
     if let Some((fields, width)) = field_count {

@@ -188,7 +188,7 @@ pub fn parse_plain_decimal(text: &str) -> Option<f64> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn shown(x: f64) -> String {
@@ -237,8 +237,8 @@ mod tests {
         digits.trim_matches('0').to_string()
     }
 
-    /// xorshift64*, for repeatable pseudo-random bits.
-    fn bits(seed: u64) -> impl FnMut() -> u64 {
+    /// xorshift64*, for repeatable pseudo-random bits (the CLI's tests share it).
+    pub(crate) fn bits(seed: u64) -> impl FnMut() -> u64 {
         let mut s = seed;
         move || {
             s ^= s >> 12;

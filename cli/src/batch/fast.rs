@@ -512,13 +512,7 @@ mod tests {
     #[test]
     fn separators_are_every_comma_and_line_feed_in_order() {
         // Every byte value at every position of a chunk, and lengths around 64.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = crate::number::tests::bits(0x2545_f491_4f6c_dd1d);
         for len in (0..200).chain([511, 512, 513, 4096]) {
             for round in 0..20 {
                 let bytes: Vec<u8> = (0..len)
