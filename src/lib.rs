@@ -20,6 +20,7 @@ pub mod atmosphere;
 pub mod batch;
 pub mod constants;
 pub mod csv_rows;
+pub mod decimal;
 pub mod engine;
 pub mod error;
 pub mod flags;

@@ -151,7 +151,7 @@ pub fn ln(x: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// xʸ as the model computes its powers (Eqs 33, 50): exp(y ln x).
@@ -168,7 +168,7 @@ mod tests {
     }
 
     /// A repeatable pseudo-random sequence (xorshift64*), uniform in [0, 1).
-    fn uniform(n: usize, seed: u64) -> impl Iterator<Item = f64> {
+    pub(crate) fn uniform(n: usize, seed: u64) -> impl Iterator<Item = f64> {
         let mut s = seed;
         (0..n).map(move |_| {
             s ^= s >> 12;

@@ -5,7 +5,7 @@
 //! `status`.
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
-use super::number::parse_plain_decimal;
+use psmodel::decimal::parse_plain_decimal;
 
 // The path is spelled out so that the fuzz target that compiles this file in (by a
 // `#[path]`, which makes it a directory's module file) finds it too.

@@ -8,9 +8,10 @@
 
 use super::common::{csv_number, DatabaseArgs, OptionArgs};
 use super::flight::{output_fields, output_numbers, OUTPUT_COLUMNS};
-use super::number::{parse_plain_decimal, write_f64};
+use super::number::write_f64;
 use super::table_input::Table;
 use super::table_output::{Kind, TableSink};
+use psmodel::decimal::parse_cell_or_nan;
 use psmodel::error::MessageValue;
 use psmodel::fleet::assemble::{DEFAULT_MAX_ROWS_BEHIND, DEFAULT_SILENCE_S};
 use psmodel::fleet::{
@@ -714,10 +715,8 @@ fn read_all(
                         key.push_str(cell(i).unwrap_or("").trim());
                     }
                     let text = |c: Option<usize>| c.and_then(cell).map(str::trim).unwrap_or("");
-                    let num = |c: Option<usize>| {
-                        let t = text(c);
-                        parse_plain_decimal(t).unwrap_or_else(|| t.parse().unwrap_or(f64::NAN))
-                    };
+                    let num =
+                        |c: Option<usize>| c.and_then(cell).map_or(f64::NAN, parse_cell_or_nan);
                     let sample = map.parse_row(cell);
                     let add = |g: &mut Gathered| {
                         if g.samples.capacity() == 0 {

@@ -1,5 +1,5 @@
 //! Numbers as text, faster than the standard library (`benches/README.md`) and with the
-//! same results: writing an f64 as Rust's `{}` does, reading a plain decimal as `parse` does.
+//! same results: writing an f64 as Rust's `{}` does.
 //!
 //! Writing: the shortest digits that read back as the same number (Żmij, the `zmij`
 //! crate), laid out in plain decimal notation. Żmij and Rust's formatter agree on the
@@ -7,9 +7,8 @@
 //! takes the one above. That tie is detected exactly (integer arithmetic on the binary
 //! significand) and decided as Rust does.
 //!
-//! Reading: a decimal of at most 15 significant digits is an integer below 2^53 divided
-//! by a power of ten up to 10^22, both exact in an f64, so one correctly rounded
-//! division gives the correctly rounded value, as `parse` does (Clinger's fast path).
+//! Reading: `psmodel::decimal::parse_plain_decimal` (in the core, where the trajectory
+//! reader uses it too).
 
 /// Appends `x` (finite) as `format!("{x}")` would.
 pub fn write_f64(out: &mut Vec<u8>, x: f64) {
@@ -147,46 +146,6 @@ fn parse_exponent(text: &[u8]) -> i32 {
         .fold(0i32, |acc, &d| acc * 10 + i32::from(d - b'0'))
 }
 
-/// The powers of ten exact in an f64.
-const EXACT_POWERS_OF_TEN: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
-
-/// `text.parse::<f64>()` when `text` is a plain decimal (`[+-]digits[.digits]`, at
-/// most 19 digits) whose digits make an integer up to 2^53; `None` for any other text
-/// (then `parse` decides).
-#[inline]
-pub fn parse_plain_decimal(text: &str) -> Option<f64> {
-    let text = text.as_bytes();
-    let (negative, body) = match text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        Some((b'+', rest)) => (false, rest),
-        _ => (false, text),
-    };
-    if body.len() > 20 {
-        return None;
-    }
-    let mut digits: u64 = 0;
-    let mut point = None;
-    for (i, &b) in body.iter().enumerate() {
-        match b {
-            // 20 digits can wrap; such a text is refused below (at most 19).
-            b'0'..=b'9' => digits = digits.wrapping_mul(10).wrapping_add(u64::from(b - b'0')),
-            b'.' if point.is_none() => point = Some(i),
-            _ => return None,
-        }
-    }
-    let count = body.len() - usize::from(point.is_some());
-    if count == 0 || count > 19 || digits > 1 << 53 {
-        return None;
-    }
-    let after_point = point.map_or(0, |p| body.len() - p - 1);
-    // Both operands are exact: the quotient is the decimal correctly rounded.
-    let x = digits as f64 / EXACT_POWERS_OF_TEN[after_point];
-    Some(if negative { -x } else { x })
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
@@ -300,83 +259,5 @@ pub(crate) mod tests {
         }
         // The grid reaches the ties, where Żmij's digits alone would differ.
         assert!(ties > 100, "{ties}");
-    }
-
-    #[test]
-    fn plain_decimals_read_as_parse_reads_them() {
-        for text in [
-            "0",
-            "-0",
-            "+0",
-            "0.0",
-            "55000.0",
-            "0.7000799999999999",
-            "300.08",
-            "5.",
-            ".5",
-            "-.5",
-            "+7",
-            "007",
-            "9007199254740992",
-            "9007199254740993",
-            "0.1",
-            "0.30000000000000004",
-            "1234567890123456789",
-            "12345678901234567890",
-            "0.0000000000000000001",
-            ".",
-            "-",
-            "+",
-            "",
-            "1.2.3",
-            "1e5",
-            "inf",
-            "NaN",
-            "--1",
-            "1-",
-            " 1",
-            "1_0",
-        ] {
-            let want = text.parse::<f64>().ok();
-            match parse_plain_decimal(text) {
-                Some(x) => assert_eq!(Some(x.to_bits()), want.map(f64::to_bits), "{text}"),
-                None => assert!(
-                    want.is_none() || text.len() > 15 || text.contains(['e', 'i', 'N']),
-                    "{text}: not read"
-                ),
-            }
-        }
-        // Random decimals of 1 to 20 digits with the point anywhere, signs, zeros.
-        let mut next = bits(11);
-        let mut read = 0;
-        for _ in 0..1_000_000 {
-            let b = next();
-            let digits = 1 + (b % 20) as usize;
-            let mut text = String::new();
-            match (b >> 8) % 4 {
-                0 => text.push('-'),
-                1 => text.push('+'),
-                _ => {}
-            }
-            let point = ((b >> 16) % (digits as u64 + 2)) as usize;
-            let mut d = next();
-            for i in 0..digits {
-                if i == point {
-                    text.push('.');
-                }
-                text.push(char::from(b'0' + (d % 10) as u8));
-                d /= 10;
-                if d == 0 {
-                    d = next();
-                }
-            }
-            let want = text.parse::<f64>().unwrap();
-            if let Some(x) = parse_plain_decimal(&text) {
-                assert_eq!(x.to_bits(), want.to_bits(), "{text}");
-                read += 1;
-            }
-        }
-        // Most are read (those of at most 15 digits always).
-        assert!(read > 700_000, "{read}");
     }
 }

@@ -167,7 +167,7 @@ impl PlainCsv {
         rows.clear();
         self.next = 0;
         let (mut line_start, mut field_start) = (0, 0);
-        for at in separators(bytes).chain(std::iter::once(bytes.len())) {
+        for at in separators(bytes) {
             if bytes.get(at) == Some(&b',') {
                 fields.push((field_start, at));
                 field_start = at + 1;

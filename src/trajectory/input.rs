@@ -7,6 +7,7 @@
 //! never sees a knot or a foot.
 
 use crate::constants::{FOOT_M, KNOT_M_S};
+use crate::decimal::{parse_cell_or_nan, parse_plain_decimal};
 use crate::performance::AirTemperature;
 use std::fmt;
 
@@ -398,13 +399,7 @@ impl ColumnMap {
 
     /// Reads one row; an empty, missing or unreadable cell becomes NaN (never an error).
     pub fn parse_row<'r>(&self, field: impl Fn(usize) -> Option<&'r str>) -> Sample {
-        let num = |i: usize| -> f64 {
-            field(i)
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .and_then(|s| s.parse::<f64>().ok())
-                .unwrap_or(f64::NAN)
-        };
+        let num = |i: usize| -> f64 { field(i).map_or(f64::NAN, parse_cell_or_nan) };
         let time_s = match self.time.1 {
             TimeKind::Seconds => num(self.time.0),
             TimeKind::Timestamp => field(self.time.0).map_or(f64::NAN, parse_timestamp_s),
@@ -488,7 +483,7 @@ pub fn parse_timestamp_s(text: &str) -> f64 {
     if s.is_empty() {
         return f64::NAN;
     }
-    if let Ok(x) = s.parse::<f64>() {
+    if let Some(x) = parse_plain_decimal(s).or_else(|| s.parse::<f64>().ok()) {
         return if x.abs() >= MILLISECOND_TIMESTAMP_FROM {
             x * 1e-3
         } else {

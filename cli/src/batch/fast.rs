@@ -329,7 +329,7 @@ fn evaluate_block<'a>(
     let mut last: Option<(&str, &'a Aircraft)> = None;
     let (mut line_start, mut field_start) = (0, 0);
     // One pass over the commas and line feeds (the block's end ends a line too).
-    let stops = separators(bytes).chain(std::iter::once(bytes.len()));
+    let stops = separators(bytes);
     for at in stops {
         if bytes.get(at) == Some(&b',') {
             fields.push(trimmed(bytes, field_start, at));
@@ -443,28 +443,61 @@ fn evaluate_block<'a>(
     counts
 }
 
-/// The positions of the commas and line feeds in `bytes`, in order: found 64 bytes at a
-/// time as a bit mask, faster than a search per separator when they are a few bytes
-/// apart.
-pub(crate) fn separators(bytes: &[u8]) -> impl Iterator<Item = usize> + '_ {
-    bytes.chunks(64).enumerate().flat_map(|(k, chunk)| {
-        let mut mask = match <&[u8; 64]>::try_from(chunk) {
-            Ok(full) => separator_mask(full),
-            Err(_) => {
-                // The last, short chunk, padded with zeros (no separator).
-                let mut padded = [0u8; 64];
-                padded[..chunk.len()].copy_from_slice(chunk);
-                separator_mask(&padded)
-            }
-        };
-        std::iter::from_fn(move || {
-            (mask != 0).then(|| {
-                let j = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                64 * k + j
-            })
-        })
-    })
+/// The positions of the commas and line feeds in `bytes`, in order, then `bytes.len()`
+/// (the end of the last line): found 64 bytes at a time as a bit mask, faster than a
+/// search per separator when they are a few bytes apart.
+pub(crate) fn separators(bytes: &[u8]) -> Separators<'_> {
+    Separators {
+        bytes,
+        base: 0,
+        next_chunk: 0,
+        mask: 0,
+        ended: false,
+    }
+}
+
+/// The iterator of `separators`: a plain loop over the chunks' masks (an adapter chain
+/// of `flat_map` and `chain` cost about 40 instructions per separator).
+pub(crate) struct Separators<'b> {
+    bytes: &'b [u8],
+    /// Where the chunk of `mask` starts, and the next chunk.
+    base: usize,
+    next_chunk: usize,
+    /// The separators of the chunk not yet returned.
+    mask: u64,
+    ended: bool,
+}
+
+impl Iterator for Separators<'_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        while self.mask == 0 {
+            let start = self.next_chunk;
+            let Some(rest) = self.bytes.get(start..).filter(|r| !r.is_empty()) else {
+                if self.ended {
+                    return None;
+                }
+                self.ended = true;
+                return Some(self.bytes.len());
+            };
+            self.base = start;
+            self.next_chunk = start + 64;
+            self.mask = match rest.first_chunk::<64>() {
+                Some(full) => separator_mask(full),
+                None => {
+                    // The last, short chunk, padded with zeros (no separator).
+                    let mut padded = [0u8; 64];
+                    padded[..rest.len()].copy_from_slice(rest);
+                    separator_mask(&padded)
+                }
+            };
+        }
+        let j = self.mask.trailing_zeros() as usize;
+        self.mask &= self.mask - 1;
+        Some(self.base + j)
+    }
 }
 
 /// Bit j set where `chunk[j]` is a comma or a line feed: eight bytes at a time in a
@@ -510,7 +543,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn separators_are_every_comma_and_line_feed_in_order() {
+    fn separators_are_every_comma_and_line_feed_in_order_then_the_end() {
         // Every byte value at every position of a chunk, and lengths around 64.
         let mut next = crate::number::tests::bits(0x2545_f491_4f6c_dd1d);
         for len in (0..200).chain([511, 512, 513, 4096]) {
@@ -524,6 +557,7 @@ mod tests {
                     .collect();
                 let expected: Vec<usize> = (0..len)
                     .filter(|&i| bytes[i] == b',' || bytes[i] == b'\n')
+                    .chain([len])
                     .collect();
                 assert_eq!(separators(&bytes).collect::<Vec<_>>(), expected, "{len}");
             }
