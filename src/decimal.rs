@@ -27,20 +27,24 @@ pub fn parse_plain_decimal(text: &str) -> Option<f64> {
         return None;
     }
     let mut digits: u64 = 0;
-    let mut point = None;
+    // The point's index, `body.len()` while none is seen.
+    let mut point = body.len();
     for (i, &b) in body.iter().enumerate() {
-        match b {
+        let d = b.wrapping_sub(b'0');
+        if d < 10 {
             // 20 digits can wrap; such a text is refused below (at most 19).
-            b'0'..=b'9' => digits = digits.wrapping_mul(10).wrapping_add(u64::from(b - b'0')),
-            b'.' if point.is_none() => point = Some(i),
-            _ => return None,
+            digits = digits.wrapping_mul(10).wrapping_add(u64::from(d));
+        } else if b == b'.' && point == body.len() {
+            point = i;
+        } else {
+            return None;
         }
     }
-    let count = body.len() - usize::from(point.is_some());
+    let after_point = body.len().saturating_sub(point + 1);
+    let count = body.len() - usize::from(point < body.len());
     if count == 0 || count > 19 || digits > 1 << 53 {
         return None;
     }
-    let after_point = point.map_or(0, |p| body.len() - p - 1);
     // Both operands are exact: the quotient is the decimal correctly rounded.
     let x = digits as f64 / EXACT_POWERS_OF_TEN[after_point];
     Some(if negative { -x } else { x })

@@ -6,7 +6,7 @@
 //! into the order the flights finished in (the same for any number of threads) and
 //! writes the flights table, the points and the inventory.
 
-use super::common::{csv_number, DatabaseArgs, OptionArgs};
+use super::common::{csv_number, write_csv_field, DatabaseArgs, OptionArgs};
 use super::flight::{output_fields, output_numbers, OUTPUT_COLUMNS};
 use super::number::write_f64;
 use super::table_input::Table;
@@ -199,17 +199,17 @@ struct Done {
     results: Vec<FlightResult>,
 }
 
-/// Writes one row of the points table: a CSV file from `cells` (no allocation), a
+/// Writes one row of the points table: a CSV file from `line` (no allocation), a
 /// Parquet one from the same text as strings.
 fn write_point(
     w: &mut TableSink,
-    cells: &mut PointCells,
+    line: &mut PointLine,
     ids: &[String; 4],
     o: &PointOutput,
 ) -> Result<(), String> {
     if w.is_csv() {
-        cells.fill(ids, o);
-        return w.write_csv_row(cells.cells()).map(|_| ());
+        line.fill(ids, o);
+        return w.write_csv_line(&line.text).map(|_| ());
     }
     let mut row = vec![
         ids[0].clone(),
@@ -222,44 +222,39 @@ fn write_point(
     w.write_row(&row)
 }
 
-/// The cells of one row of the points table as bytes, kept from row to row (no
-/// allocation per point): the text of `csv_number`, `output_fields` and the ids.
+/// One CSV line of the points table, kept from row to row (no allocation per point):
+/// the ids as the CSV writer writes them, the numbers' text of `csv_number` (never
+/// quoted) and the words of `output_fields`.
 #[derive(Default)]
-struct PointCells {
+struct PointLine {
     text: Vec<u8>,
-    /// Where each cell ends in `text`.
-    ends: Vec<usize>,
+    /// One label's text, before it is quoted if need be.
+    label: Vec<u8>,
 }
 
-impl PointCells {
+impl PointLine {
     fn fill(&mut self, ids: &[String; 4], o: &PointOutput) {
         use std::io::Write;
-        self.text.clear();
-        self.ends.clear();
+        let (text, label) = (&mut self.text, &mut self.label);
+        text.clear();
         for id in &ids[..3] {
-            self.text.extend_from_slice(id.as_bytes());
-            self.ends.push(self.text.len());
+            write_csv_field(text, id.as_bytes());
+            text.push(b',');
         }
         let numbers = [o.time_s, o.flight_level];
         for x in numbers.into_iter().chain(output_numbers(o)) {
             if x.is_finite() {
-                write_f64(&mut self.text, x);
+                write_f64(text, x);
             }
-            self.ends.push(self.text.len());
+            text.push(b',');
         }
-        let _ = write!(self.text, "{}", o.flight);
-        self.ends.push(self.text.len());
-        let _ = write!(self.text, "{}", o.phase);
-        self.ends.push(self.text.len());
-        let _ = write!(self.text, "{}", o.limits);
-        self.ends.push(self.text.len());
-        let _ = write!(self.text, "{}", o.status);
-        self.ends.push(self.text.len());
-    }
-
-    fn cells(&self) -> impl Iterator<Item = &[u8]> + '_ {
-        let starts = std::iter::once(0).chain(self.ends.iter().copied());
-        starts.zip(&self.ends).map(|(a, &b)| &self.text[a..b])
+        let labels: [&dyn std::fmt::Display; 4] = [&o.flight, &o.phase, &o.limits, &o.status];
+        for (k, shown) in labels.into_iter().enumerate() {
+            label.clear();
+            let _ = write!(label, "{shown}");
+            write_csv_field(text, label);
+            text.push(if k == 3 { b'\n' } else { b',' });
+        }
     }
 }
 
@@ -610,7 +605,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                 ..Inventory::default()
             };
             let mut waiting: BTreeMap<u64, Done> = BTreeMap::new();
-            let mut cells = PointCells::default();
+            let mut line = PointLine::default();
             let mut next = 0u64;
             let mut last_report = Instant::now();
             for (seq, done) in done_rx {
@@ -625,7 +620,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                         }
                         if let Some(w) = points_out.as_mut() {
                             for o in &result.outputs {
-                                write_point(w, &mut cells, &done.job_ids, o).map_err(werr)?;
+                                write_point(w, &mut line, &done.job_ids, o).map_err(werr)?;
                             }
                         }
                     }
@@ -706,15 +701,16 @@ fn read_all(
         let id_columns = [ids.flight_id, ids.icao24, ids.callsign, ids.typecode];
         loop {
             let more = table
-                .next_row(|cell| {
+                .next_row(|cells| {
+                    let cell = |i: usize| cells.get(i);
                     key.clear();
                     for (n, &i) in ids.key.iter().enumerate() {
                         if n > 0 {
                             key.push('\u{1f}');
                         }
-                        key.push_str(cell(i).unwrap_or("").trim());
+                        key.push_str(trimmed(cell(i).unwrap_or("")));
                     }
-                    let text = |c: Option<usize>| c.and_then(cell).map(str::trim).unwrap_or("");
+                    let text = |c: Option<usize>| c.and_then(cell).map_or("", trimmed);
                     let num =
                         |c: Option<usize>| c.and_then(cell).map_or(f64::NAN, parse_cell_or_nan);
                     let sample = map.parse_row(cell);
@@ -750,6 +746,19 @@ fn read_all(
     send(&mut finished)
 }
 
+/// `text.trim()`, without the look at each end's character when both end bytes are
+/// ASCII other than white space (the usual identifier).
+#[inline]
+fn trimmed(text: &str) -> &str {
+    let plain = |b: &u8| (b'!'..=b'~').contains(b);
+    let bytes = text.as_bytes();
+    if bytes.first().is_some_and(plain) && bytes.last().is_some_and(plain) {
+        text
+    } else {
+        text.trim()
+    }
+}
+
 /// A flight's rows as a job; without a flight_id column the flight's id is its key
 /// (`icao24-callsign`), without a type the `--aircraft` one.
 fn job(seq: u64, key: &str, rows: Gathered, default_type: &str) -> Job {
@@ -773,5 +782,34 @@ fn job(seq: u64, key: &str, rows: Gathered, default_type: &str) -> Job {
             longitude_deg: rows.longitude_deg,
             samples: rows.samples,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::trimmed;
+
+    #[test]
+    fn trimmed_is_str_trim() {
+        for text in [
+            "",
+            " ",
+            "a",
+            "3c6444",
+            " DLH4AB",
+            "DLH4AB ",
+            "\tA320\n",
+            "\u{a0}A320",
+            "A320\u{2003}",
+            "\u{b}x",
+            "x\u{c}",
+            "\u{7f}x",
+            "~!",
+            "é",
+            " é ",
+            "a b",
+        ] {
+            assert_eq!(trimmed(text), text.trim(), "{text:?}");
+        }
     }
 }

@@ -4,7 +4,7 @@
 //! export would hold (numbers in Rust's shortest form, booleans as `true`/`false`,
 //! timestamps as Unix seconds).
 
-use crate::batch::fast::{plain_lines, read_block, separators};
+use crate::batch::fast::{plain_line_feeds, read_block, separators};
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
@@ -31,12 +31,67 @@ impl FileKind {
     }
 }
 
+/// One row's cells: the text they are in and where each one is (a cell that is not
+/// UTF-8 has an inverted range and reads as missing). A plain type rather than a
+/// `dyn Fn`, so that reading a cell is inlined where the row is read.
+#[derive(Clone, Copy)]
+pub struct Cells<'c> {
+    text: &'c str,
+    ranges: &'c [(usize, usize)],
+}
+
+impl<'c> Cells<'c> {
+    /// Cell `i`; `None` past the row's end or for a cell that is not UTF-8.
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<&'c str> {
+        let &(a, b) = self.ranges.get(i)?;
+        self.text.get(a..b)
+    }
+}
+
+/// A row gathered cell by cell into one text (the CSV reader's and Parquet's rows).
+#[derive(Default)]
+pub struct RowText {
+    text: String,
+    ranges: Vec<(usize, usize)>,
+    /// Where the next cell starts in `text`.
+    cell_start: usize,
+}
+
+impl RowText {
+    fn clear(&mut self) {
+        self.text.clear();
+        self.ranges.clear();
+        self.cell_start = 0;
+    }
+
+    /// Ends the cell written since the last one ended.
+    fn end_cell(&mut self) {
+        let start = self.cell_start;
+        self.cell_start = self.text.len();
+        self.ranges.push((start, self.cell_start));
+    }
+
+    /// A cell that reads as missing.
+    fn missing_cell(&mut self) {
+        let at = self.text.len();
+        self.ranges.push((at + 1, at));
+    }
+
+    fn cells(&self) -> Cells<'_> {
+        Cells {
+            text: &self.text,
+            ranges: &self.ranges,
+        }
+    }
+}
+
 /// Rows of one file.
 pub enum Table {
     Csv(Box<PlainCsv>),
     Parquet {
         rows: parquet::record::reader::RowIter<'static>,
-        cells: Vec<String>,
+        cells: RowText,
         /// Per column: ticks per second of an integer timestamp (nanosecond timestamps
         /// come as plain integers), else `None`.
         timestamp_ticks: Vec<Option<f64>>,
@@ -59,8 +114,9 @@ pub struct PlainCsv {
     rows: Vec<(usize, usize)>,
     /// The next row of `rows`.
     next: usize,
-    /// The CSV reader, once it has taken over.
+    /// The CSV reader, once it has taken over, its record and the record's cells.
     reader: Option<(csv::Reader<Box<dyn Read + Send>>, csv::ByteRecord)>,
+    cells: RowText,
 }
 
 /// The names of a plain header line (UTF-8, no quote, no byte-order mark, no carriage
@@ -90,6 +146,7 @@ impl PlainCsv {
             rows: Vec::new(),
             next: 0,
             reader: None,
+            cells: RowText::default(),
         };
         if let Some(header) = plain_header(&first) {
             return Ok((table, header));
@@ -108,24 +165,33 @@ impl PlainCsv {
         Ok((table, header))
     }
 
-    /// Reads the next row and calls `each` with a cell getter; `Ok(false)` at the end.
-    fn next_row<F>(&mut self, each: F) -> Result<bool, String>
-    where
-        F: for<'c> FnOnce(&dyn Fn(usize) -> Option<&'c str>),
-    {
+    /// Reads the next row and calls `each` with its cells; `Ok(false)` at the end.
+    fn next_row<F: FnOnce(Cells<'_>)>(&mut self, each: F) -> Result<bool, String> {
         loop {
             if let Some((reader, record)) = &mut self.reader {
                 if !reader.read_byte_record(record).map_err(|e| e.to_string())? {
                     return Ok(false);
                 }
-                let r: &csv::ByteRecord = record;
-                each(&|i| r.get(i).and_then(|b| std::str::from_utf8(b).ok()));
+                let cells = &mut self.cells;
+                cells.clear();
+                for field in record.iter() {
+                    match std::str::from_utf8(field) {
+                        Ok(text) => {
+                            cells.text.push_str(text);
+                            cells.end_cell();
+                        }
+                        Err(_) => cells.missing_cell(),
+                    }
+                }
+                each(cells.cells());
                 return Ok(true);
             }
             if let Some(&(a, b)) = self.rows.get(self.next) {
                 self.next += 1;
-                let (text, fields) = (self.block.as_str(), &self.fields[a..b]);
-                each(&|i| fields.get(i).map(|&(x, y)| &text[x..y]));
+                each(Cells {
+                    text: &self.block,
+                    ranges: &self.fields[a..b],
+                });
                 return Ok(true);
             }
             let mut bytes = std::mem::take(&mut self.block).into_bytes();
@@ -133,16 +199,15 @@ impl PlainCsv {
             if bytes.is_empty() {
                 return Ok(false);
             }
-            if plain_lines(&bytes).is_some() {
-                match String::from_utf8(bytes) {
-                    Ok(text) => {
-                        self.block = text;
-                        self.split_block();
-                        continue;
-                    }
-                    Err(e) => bytes = e.into_bytes(),
+            let bytes = match String::from_utf8(bytes) {
+                Ok(text) if plain_line_feeds(text.as_bytes()).is_some() => {
+                    self.block = text;
+                    self.split_block();
+                    continue;
                 }
-            }
+                Ok(text) => text.into_bytes(),
+                Err(e) => e.into_bytes(),
+            };
             // The CSV reader from this block on, after a line feed so that the block is
             // not at the reader's start (where a byte-order mark would be dropped).
             let mut rest = Vec::with_capacity(bytes.len() + 1);
@@ -225,7 +290,7 @@ impl Table {
                     })
                     .collect();
                 let rows = parquet::record::reader::RowIter::from_file_into(Box::new(reader));
-                let cells = vec![String::new(); header.len()];
+                let cells = RowText::default();
                 Ok((
                     Table::Parquet {
                         rows,
@@ -238,12 +303,9 @@ impl Table {
         }
     }
 
-    /// Reads the next row and calls `each` with a cell getter; `Ok(false)` at the end.
+    /// Reads the next row and calls `each` with its cells; `Ok(false)` at the end.
     /// A cell that is not UTF-8 reads as missing.
-    pub fn next_row<F>(&mut self, each: F) -> Result<bool, String>
-    where
-        F: for<'c> FnOnce(&dyn Fn(usize) -> Option<&'c str>),
-    {
+    pub fn next_row<F: FnOnce(Cells<'_>)>(&mut self, each: F) -> Result<bool, String> {
         match self {
             Table::Csv(table) => table.next_row(each),
             Table::Parquet {
@@ -255,13 +317,12 @@ impl Table {
                     return Ok(false);
                 };
                 let row = row.map_err(|e| e.to_string())?;
-                let columns = row.get_column_iter().zip(timestamp_ticks.iter());
-                for (((_, field), ticks), cell) in columns.zip(cells.iter_mut()) {
-                    cell.clear();
-                    write_field(cell, field, *ticks);
+                cells.clear();
+                for ((_, field), ticks) in row.get_column_iter().zip(timestamp_ticks.iter()) {
+                    write_field(&mut cells.text, field, *ticks);
+                    cells.end_cell();
                 }
-                let c: &[String] = cells;
-                each(&|i| c.get(i).map(String::as_str));
+                each(cells.cells());
                 Ok(true)
             }
         }
@@ -310,9 +371,9 @@ mod tests {
         loop {
             let mut row = Vec::new();
             let more = table
-                .next_row(|cell| {
+                .next_row(|cells| {
                     // One past the widest row, to see that missing cells read as None.
-                    row = (0..6).map(|i| cell(i).map(String::from)).collect();
+                    row = (0..6).map(|i| cells.get(i).map(String::from)).collect();
                 })
                 .unwrap();
             if !more {

@@ -3,6 +3,7 @@
 //! doubles), an empty cell as null. The numbers are written by `csv_number` in their
 //! shortest round-trip form, so the Parquet doubles are exactly the CSV's numbers.
 
+use super::common::write_csv_field;
 use super::table_input::FileKind;
 use parquet::basic::{LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
@@ -26,8 +27,33 @@ const ROWS_PER_GROUP: usize = 65_536;
 
 /// A table being written.
 pub enum TableSink {
-    Csv(Box<csv::Writer<Box<dyn Write + Send>>>),
+    Csv(Box<CsvTable>),
     Parquet(Box<ParquetTable>),
+}
+
+/// A CSV file written a line at a time, in the `csv` crate's default dialect (a field is
+/// quoted when it holds a comma, a quote or a line break; `\n` ends a line) for rows of
+/// more than one column, without its per-byte state machine.
+pub struct CsvTable {
+    out: Box<dyn Write + Send>,
+    line: Vec<u8>,
+}
+
+impl CsvTable {
+    fn write_cells<'c>(
+        &mut self,
+        cells: impl IntoIterator<Item = &'c [u8]>,
+    ) -> std::io::Result<()> {
+        self.line.clear();
+        for (k, cell) in cells.into_iter().enumerate() {
+            if k > 0 {
+                self.line.push(b',');
+            }
+            write_csv_field(&mut self.line, cell);
+        }
+        self.line.push(b'\n');
+        self.out.write_all(&self.line)
+    }
 }
 
 impl TableSink {
@@ -41,13 +67,19 @@ impl TableSink {
                 .map_err(|e| format!("{name}: {e}"));
         }
         let out: Box<dyn Write + Send> = if path.as_os_str() == "-" {
-            Box::new(std::io::BufWriter::new(std::io::stdout()))
+            Box::new(std::io::BufWriter::with_capacity(
+                1 << 16,
+                std::io::stdout(),
+            ))
         } else {
             let f = std::fs::File::create(path).map_err(|e| format!("{name}: {e}"))?;
-            Box::new(std::io::BufWriter::new(f))
+            Box::new(std::io::BufWriter::with_capacity(1 << 16, f))
         };
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(columns.iter().map(|c| c.0))
+        let mut w = CsvTable {
+            out,
+            line: Vec::new(),
+        };
+        w.write_cells(columns.iter().map(|c| c.0.as_bytes()))
             .map_err(|e| format!("{name}: {e}"))?;
         Ok(TableSink::Csv(Box::new(w)))
     }
@@ -55,7 +87,9 @@ impl TableSink {
     /// Writes one row (as many cells as columns).
     pub fn write_row(&mut self, cells: &[String]) -> Result<(), String> {
         match self {
-            TableSink::Csv(w) => w.write_record(cells).map_err(|e| e.to_string()),
+            TableSink::Csv(w) => w
+                .write_cells(cells.iter().map(String::as_bytes))
+                .map_err(|e| e.to_string()),
             TableSink::Parquet(t) => t.write_row(cells).map_err(|e| e.to_string()),
         }
     }
@@ -65,15 +99,14 @@ impl TableSink {
         matches!(self, TableSink::Csv(_))
     }
 
-    /// Writes one row of cells given as bytes if the table is a CSV file (the same
-    /// bytes as `write_row` of the same text); `Ok(false)` for a Parquet table.
-    pub fn write_csv_row<'c>(
-        &mut self,
-        cells: impl IntoIterator<Item = &'c [u8]>,
-    ) -> Result<bool, String> {
+    /// Writes one CSV line as given (its cells already written as `write_row` writes
+    /// them, with the commas and the final line feed) if the table is a CSV file;
+    /// `Ok(false)` for a Parquet table.
+    pub fn write_csv_line(&mut self, line: &[u8]) -> Result<bool, String> {
         match self {
             TableSink::Csv(w) => w
-                .write_record(cells)
+                .out
+                .write_all(line)
                 .map(|_| true)
                 .map_err(|e| e.to_string()),
             TableSink::Parquet(_) => Ok(false),
@@ -83,7 +116,7 @@ impl TableSink {
     /// Flushes and closes the file.
     pub fn finish(self) -> Result<(), String> {
         match self {
-            TableSink::Csv(mut w) => w.flush().map_err(|e| e.to_string()),
+            TableSink::Csv(mut w) => w.out.flush().map_err(|e| e.to_string()),
             TableSink::Parquet(t) => t.finish().map_err(|e| e.to_string()),
         }
     }

@@ -389,11 +389,12 @@ pub fn run_flight(
         MassRule::Estimate(_) => None,
     };
     if let Some((mass, source)) = fixed {
-        let run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
+        let mut run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
             Ok(run) => run,
             Err(e) => return vec![failed(result, e.to_string())],
         };
         let split = run.flights.len() > 1;
+        let mut outputs = std::mem::take(&mut run.outputs);
         return run
             .flights
             .iter()
@@ -410,7 +411,12 @@ pub fn run_flight(
                 r.emissions = options.emissions.of(flight.trip_fuel_kg);
                 r.flight = Some(flight);
                 if keep_points {
-                    r.outputs = run.outputs[rows.clone()].to_vec();
+                    // The whole record's points are moved, not copied.
+                    r.outputs = if *rows == (0..outputs.len()) {
+                        std::mem::take(&mut outputs)
+                    } else {
+                        outputs[rows.clone()].to_vec()
+                    };
                 }
                 r
             })

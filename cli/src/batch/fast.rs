@@ -221,7 +221,15 @@ pub(crate) fn read_block(input: &mut impl BufRead, block: &mut Vec<u8>) -> io::R
 /// quote, a carriage return only before a line feed, every line shorter than
 /// `PLAIN_LINE_BYTES`. `None` if not.
 pub(crate) fn plain_lines(block: &[u8]) -> Option<u64> {
-    if memchr(b'"', block).is_some() || std::str::from_utf8(block).is_err() {
+    if std::str::from_utf8(block).is_err() {
+        return None;
+    }
+    plain_line_feeds(block)
+}
+
+/// `plain_lines` of a block known to be UTF-8.
+pub(crate) fn plain_line_feeds(block: &[u8]) -> Option<u64> {
+    if memchr(b'"', block).is_some() {
         return None;
     }
     if memchr_iter(b'\r', block).any(|i| block.get(i + 1) != Some(&b'\n')) {
