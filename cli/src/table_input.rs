@@ -253,6 +253,64 @@ impl PlainCsv {
     }
 }
 
+/// Bytes inflated by a thread of their own, a few blocks ahead of the reader (the
+/// inflation and the reading of the rows run at the same time).
+struct Inflated {
+    blocks: std::sync::mpsc::Receiver<std::io::Result<Vec<u8>>>,
+    block: Vec<u8>,
+    /// Bytes of `block` already read.
+    at: usize,
+}
+
+/// Bytes per inflated block, and blocks inflated ahead.
+const INFLATED_BLOCK_BYTES: usize = 1 << 17;
+const INFLATED_BLOCKS_AHEAD: usize = 4;
+
+impl Inflated {
+    fn spawn(mut source: impl Read + Send + 'static) -> Inflated {
+        let (tx, blocks) = std::sync::mpsc::sync_channel(INFLATED_BLOCKS_AHEAD);
+        // Ends at the input's end, at an error, or when the reader is dropped.
+        std::thread::spawn(move || loop {
+            let mut block = vec![0u8; INFLATED_BLOCK_BYTES];
+            let read = loop {
+                match source.read(&mut block) {
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                    other => break other,
+                }
+            };
+            let last = !matches!(read, Ok(n) if n > 0);
+            let sent = tx.send(read.map(|n| {
+                block.truncate(n);
+                block
+            }));
+            if last || sent.is_err() {
+                return;
+            }
+        });
+        Inflated {
+            blocks,
+            block: Vec::new(),
+            at: 0,
+        }
+    }
+}
+
+impl Read for Inflated {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.at == self.block.len() {
+            match self.blocks.recv() {
+                Ok(block) => (self.block, self.at) = (block?, 0),
+                // The thread has ended after the last block: the end of the input.
+                Err(_) => return Ok(0),
+            }
+        }
+        let n = buf.len().min(self.block.len() - self.at);
+        buf[..n].copy_from_slice(&self.block[self.at..self.at + n]);
+        self.at += n;
+        Ok(n)
+    }
+}
+
 impl Table {
     /// Opens `path` and reads its header.
     pub fn open(path: &Path) -> Result<(Table, Vec<String>), String> {
@@ -262,7 +320,7 @@ impl Table {
             FileKind::Csv | FileKind::CsvGzip => {
                 let input: Box<dyn BufRead + Send> = if FileKind::of(path) == FileKind::CsvGzip {
                     let gz = flate2::read::MultiGzDecoder::new(BufReader::new(file));
-                    Box::new(BufReader::with_capacity(1 << 16, gz))
+                    Box::new(BufReader::with_capacity(1 << 16, Inflated::spawn(gz)))
                 } else {
                     Box::new(BufReader::with_capacity(1 << 16, file))
                 };
@@ -407,6 +465,33 @@ mod tests {
             })
             .collect();
         (header, rows)
+    }
+
+    #[test]
+    fn inflated_on_a_thread_reads_the_same_bytes_and_errors() {
+        let bytes: Vec<u8> = (0..3 * INFLATED_BLOCK_BYTES + 17)
+            .map(|i| i as u8)
+            .collect();
+        let mut read = Vec::new();
+        Inflated::spawn(std::io::Cursor::new(bytes.clone()))
+            .read_to_end(&mut read)
+            .unwrap();
+        assert_eq!(read, bytes);
+        // An error of the source reaches the reader, after the bytes before it.
+        let failing = std::io::Cursor::new(vec![7u8; 10]).chain(FailingRead);
+        let mut inflated = Inflated::spawn(failing);
+        let mut first = [0u8; 10];
+        inflated.read_exact(&mut first).unwrap();
+        let e = inflated.read(&mut first).unwrap_err();
+        assert_eq!(e.to_string(), "corrupt deflate stream");
+    }
+
+    struct FailingRead;
+
+    impl Read for FailingRead {
+        fn read(&mut self, _: &mut [u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("corrupt deflate stream"))
+        }
     }
 
     #[test]

@@ -152,7 +152,8 @@ fn run_samples(
     keep_points: bool,
 ) -> Result<Run, ModelError> {
     let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
-    let mut outputs = Vec::new();
+    // One output per row: sized once rather than grown (and copied) by doubling.
+    let mut outputs = Vec::with_capacity(if keep_points { samples.len() } else { 0 });
     // First row of each flight; `in_order` stays true while rows come out in input
     // order with non-decreasing flight numbers (always, but checked, not assumed).
     let mut starts: Vec<usize> = Vec::new();
