@@ -9,10 +9,13 @@
 //! Breguet solution); `substeps` splits long intervals further.
 
 use crate::aircraft::Aircraft;
+use crate::batch::SimdCopy;
 use crate::error::ModelError;
+use crate::kinematics::degrees_0_360;
+use crate::lanes::{PreparedLanes, StateLanes, LANES};
 use crate::performance::{
-    fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions, PointResult,
-    PreparedPoint,
+    finish_points, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
+    PointResult, PreparedPoint,
 };
 use crate::point::{check_mass, check_point, CheckedPoint};
 
@@ -61,10 +64,12 @@ pub fn interpolate_state(
     let ground_track = match (start.ground_track, end.ground_track) {
         (Some(a), Some(b)) => {
             // Interpolate the track the short way round.
-            let d = (b.track_deg - a.track_deg + 540.0).rem_euclid(360.0) - 180.0;
+            // (`degrees_0_360` is `rem_euclid(360.0)` without its `fmod` call when
+            // the angle is in range already, the usual case.)
+            let d = degrees_0_360(b.track_deg - a.track_deg + 540.0) - 180.0;
             Some(GroundTrack {
                 groundspeed_m_s: lerp(a.groundspeed_m_s, b.groundspeed_m_s, w),
-                track_deg: (a.track_deg + d * w).rem_euclid(360.0),
+                track_deg: degrees_0_360(a.track_deg + d * w),
             })
         }
         (a, _) => a,
@@ -309,6 +314,107 @@ fn rk4<R>(
     }
     done(&last, m)
 }
+
+/// One RK4 interval of `integrate_checked` (one substep) from its midpoint and end
+/// state prepared beforehand, lanes `mid` and `end` of `prepared` (their masses are
+/// not read): the same stages at the same masses, each checked as there, so the same
+/// final mass and end point, bit for bit, and an error exactly when
+/// `integrate_checked` fails. For the whole-flight integration, which prepares the
+/// states of several intervals at once ([`prepare_lanes`]) before it knows their
+/// masses. `mid` is the state halfway (`interpolate_state` at ½) between the
+/// interval's start and `end`; the fuel flow at the start with `mass_kg` is
+/// `start_fuel_flow_kg_s`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn integrate_prepared_interval<const N: usize>(
+    aircraft: &Aircraft,
+    prepared: &PreparedLanes<N>,
+    mid: usize,
+    end: usize,
+    duration_s: f64,
+    mass_kg: f64,
+    start_fuel_flow_kg_s: f64,
+    options: &ModelOptions,
+) -> Result<(f64, PointResult), ModelError> {
+    check_duration(duration_s)?;
+    // `rk4` with n = 1: h = duration / 1, the midpoint at (0 + ½)/1.
+    let h = duration_s / 1.0;
+    let m = mass_kg;
+    let k1 = start_fuel_flow_kg_s;
+    check_mass(aircraft, m)?;
+    // Lane `k` at mass `m` (checked), all in locals: the compiler reads only what the
+    // fuel flow needs.
+    let finish = |k: usize, m: f64| {
+        let p = prepared.lane(k);
+        let mut out = p.outputs;
+        finish_points(aircraft, options, &p.terms, &[m], &mut out);
+        out
+    };
+    let flow = |k: usize, m: f64| -> Result<f64, ModelError> {
+        check_mass(aircraft, m)?;
+        Ok(finish(k, m).fuel_flow_kg_s[0])
+    };
+    let k2 = flow(mid, m - 0.5 * h * k1)?;
+    let k3 = flow(mid, m - 0.5 * h * k2)?;
+    let k4 = flow(end, m - h * k3)?;
+    let final_mass_kg = m - h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    check_mass(aircraft, final_mass_kg)?;
+    Ok((final_mass_kg, finish(end, final_mass_kg).result(0)))
+}
+
+/// `PreparedLanes::prepare` of `LANES` states (checked with these `options`; their
+/// masses are not read) into `out`, compiled for the fastest instructions this processor has
+/// (`batch::SimdCopy::selected`; the copies give the same bits).
+pub fn prepare_lanes(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    states: &StateLanes<LANES>,
+    out: &mut PreparedLanes<LANES>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => {
+                return unsafe { prepare_lanes_avx512(aircraft, options, states, out) }
+            }
+            SimdCopy::Avx2 => return unsafe { prepare_lanes_avx2(aircraft, options, states, out) },
+            SimdCopy::Portable => {}
+        }
+    }
+    prepare_lanes_portable(aircraft, options, states, out)
+}
+
+#[inline(always)]
+fn prepare_lanes_portable(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    states: &StateLanes<LANES>,
+    out: &mut PreparedLanes<LANES>,
+) {
+    out.prepare(aircraft, options, states);
+}
+
+/// Declares a copy of `prepare_lanes_portable` compiled for the given target features.
+macro_rules! compiled_copy {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The processor must support the features named in `target_feature`.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(
+            aircraft: &Aircraft,
+            options: &ModelOptions,
+            states: &StateLanes<LANES>,
+            out: &mut PreparedLanes<LANES>,
+        ) {
+            prepare_lanes_portable(aircraft, options, states, out)
+        }
+    };
+}
+
+compiled_copy!(prepare_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+compiled_copy!(prepare_lanes_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {

@@ -29,6 +29,12 @@ macro_rules! lane_arrays {
             pub fn zeroed() -> Self {
                 $name { $($field: [$zero; N],)* }
             }
+
+            /// Lane `k` alone, as one-lane arrays.
+            #[inline(always)]
+            pub fn lane(&self, k: usize) -> $name<1> {
+                $name { $($field: [self.$field[k]],)* }
+            }
         }
     };
 }
@@ -129,6 +135,18 @@ pub struct PreparedLanes<const N: usize> {
     /// zero.
     pub outputs: PointLanes<N>,
     pub terms: PreparedTerms<N>,
+}
+
+impl<const N: usize> PreparedLanes<N> {
+    /// Lane `k` alone: the preparation of that lane's state by itself (each lane is
+    /// computed on its own, so its bits are those of a one-lane preparation).
+    #[inline(always)]
+    pub fn lane(&self, k: usize) -> PreparedLanes<1> {
+        PreparedLanes {
+            outputs: self.outputs.lane(k),
+            terms: self.terms.lane(k),
+        }
+    }
 }
 
 lane_arrays! {

@@ -82,6 +82,15 @@ impl<const N: usize> PreparedLanes<N> {
         PreparedLanes { outputs, terms }
     }
 
+    /// [`Self::new`] in place: the outputs that do not depend on the mass and the
+    /// terms of `s` written over the last ones (the outputs that depend on the mass
+    /// are not written: zero if they were), for a caller that prepares many states
+    /// into one buffer (the whole-flight integration).
+    #[inline(always)]
+    pub fn prepare(&mut self, aircraft: &Aircraft, options: &ModelOptions, s: &StateLanes<N>) {
+        self.terms = prepare_points(aircraft, options, s, &mut self.outputs);
+    }
+
     /// [`finish_points`] at `mass_kg` into `out` (every lane written): the bits of
     /// [`evaluate_points`] of the states at those masses. Same `aircraft` and `options`
     /// as [`Self::new`]; the masses must pass `CheckedPoint::with_mass`'s checks.

@@ -182,6 +182,12 @@ pub fn validate_state(state: &FlightState) -> Result<(), ModelError> {
 #[inline]
 fn validated_temperature_k(state: &FlightState) -> Result<f64, ModelError> {
     ranges::MASS_KG.check(state.mass_kg)?;
+    validated_temperature_except_mass_k(state)
+}
+
+/// `validated_temperature_k` without the mass: the checks of every other field.
+#[inline]
+fn validated_temperature_except_mass_k(state: &FlightState) -> Result<f64, ModelError> {
     ranges::MACH.check(state.mach)?;
     ranges::FLIGHT_LEVEL.check(state.flight_level)?;
     match state.temperature {
@@ -302,6 +308,62 @@ pub fn check_point(
         sin_climb_angle,
         gravity_m_s2: gravity_for(state, options),
     })
+}
+
+/// A flight state that passed every check of [`check_point`] but those of its mass: for
+/// a caller that checks a state once and meets its masses later (the whole-flight
+/// integration checks and prepares the states of several intervals before it knows
+/// their masses). [`Self::at_mass`] makes it a [`CheckedPoint`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedExceptMass(CheckedPoint);
+
+impl CheckedExceptMass {
+    /// The state as given (its mass unchecked).
+    #[inline]
+    pub fn state(&self) -> &FlightState {
+        self.0.state()
+    }
+
+    /// The point at `mass_kg`: `check_point` of the state at that mass, with the same
+    /// result and the same error (the other fields passed, so only the mass can fail,
+    /// and `check_point` checks it first against `ranges::MASS_KG`, then against the
+    /// type, as `check_mass` does).
+    #[inline]
+    pub fn at_mass(&self, aircraft: &Aircraft, mass_kg: f64) -> Result<CheckedPoint, ModelError> {
+        self.0.with_mass(aircraft, mass_kg)
+    }
+
+    /// The checked point whose mass is not checked: for the lanes of the mass-independent
+    /// preparation (`performance::prepare_points`), which do not read the mass.
+    #[inline]
+    pub(crate) fn point_ignoring_mass(&self) -> &CheckedPoint {
+        &self.0
+    }
+}
+
+/// The checks of [`check_point`] but those of the mass (range and type): `Ok` exactly
+/// when `check_point` of the state at a mass that passes `check_mass` is `Ok`, with the
+/// same T, a, V, sin θ and g_n.
+#[inline]
+pub fn check_point_except_mass(
+    state: &FlightState,
+    options: &ModelOptions,
+) -> Result<CheckedExceptMass, ModelError> {
+    let t = validated_temperature_except_mass_k(state)?;
+    let a = speed_of_sound_m_s(t);
+    let v = state.mach * a;
+    let sin_climb_angle = state.rate_of_climb_m_s / v;
+    if !climb_angle_accepted(sin_climb_angle) {
+        return Err(climb_angle_error(state.rate_of_climb_m_s));
+    }
+    Ok(CheckedExceptMass(CheckedPoint {
+        state: *state,
+        air_temperature_k: t,
+        speed_of_sound_m_s: a,
+        true_airspeed_m_s: v,
+        sin_climb_angle,
+        gravity_m_s2: gravity_for(state, options),
+    }))
 }
 
 /// Whether sin θ = (dh/dt)/V of Eq. (4) gives a climb angle below 30° (false for NaN).

@@ -34,14 +34,17 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
-use crate::integration::integrate_checked;
+use crate::integration::{
+    integrate_checked, integrate_prepared_interval, interpolate_state, prepare_lanes,
+};
+use crate::lanes::{PreparedLanes, StateLanes, LANES};
 use crate::limits::check_state;
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
     evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
     CLEAN_CONFIGURATION_MIN_FL,
 };
-use crate::point::{check_point, CheckedPoint};
+use crate::point::{check_point, check_point_except_mass, CheckedExceptMass, CheckedPoint};
 use std::collections::VecDeque;
 
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
@@ -95,6 +98,47 @@ impl<T> Derived<T> {
     }
 }
 
+/// Points whose states are prepared together: each brings its own state and the
+/// midpoint of the interval that ends at it, so a window fills the lanes once.
+const WINDOW_POINTS: usize = LANES / 2;
+
+/// What the window prepared for one point (`Integrator::run_window`): the lanes of
+/// `Integrator::prepared` that hold its state and its interval's midpoint.
+#[derive(Debug, Clone, Copy)]
+struct Ahead {
+    /// The point's state (`point_state`), checked but for the mass, and its lane.
+    end: Option<(CheckedExceptMass, usize)>,
+    /// The state the midpoint was interpolated from (the previous point's) and the
+    /// midpoint's lane.
+    mid: Option<(FlightState, usize)>,
+}
+
+/// The flight state of a point from its air state and rates, at `mass_kg`.
+#[inline]
+fn point_state(a: &AirPoint, r: &Rates, mass_kg: f64) -> FlightState {
+    FlightState {
+        mass_kg,
+        mach: r.true_airspeed_m_s / speed_of_sound_m_s(a.air_temperature_k),
+        flight_level: a.flight_level,
+        temperature: a.temperature,
+        rate_of_climb_m_s: r.rate_of_climb_m_s,
+        true_airspeed_rate_m_s2: r.true_airspeed_rate_m_s2,
+        tailwind_m_s: a.tailwind_m_s,
+        tailwind_rate_m_s2: r.tailwind_rate_m_s2,
+        latitude_deg: a.latitude_deg,
+        ground_track: a.ground_track,
+    }
+}
+
+/// Whether two states are the same but perhaps for their masses.
+#[inline]
+fn same_but_mass(a: &FlightState, b: &FlightState) -> bool {
+    FlightState {
+        mass_kg: b.mass_kg,
+        ..*a
+    } == *b
+}
+
 /// How the fuel flow of an integrated point is found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
@@ -106,6 +150,8 @@ enum Kind {
 /// The last integrated point.
 #[derive(Debug, Clone, Copy)]
 struct Anchor {
+    /// The point's place in the order of the points integrated (`Integrator::seq`).
+    seq: u64,
     time_s: f64,
     state: FlightState,
     kind: Kind,
@@ -154,8 +200,20 @@ pub(super) struct Integrator<'a, T> {
     mass_floor_kg: f64,
     spike_min_half_s: f64,
     /// Accelerating ground points (and anything after them) waiting to see whether a
-    /// lift-off follows.
-    held: Vec<Derived<T>>,
+    /// lift-off follows, with their places in the order.
+    held: Vec<(Derived<T>, u64)>,
+    /// The points waiting for their states to be prepared together (`run_window`);
+    /// the first one's place in the order is `window_seq`.
+    window: Vec<Derived<T>>,
+    window_seq: u64,
+    /// What `run_window` prepared for the points from `ahead_seq` on, and the lanes.
+    ahead: Vec<Ahead>,
+    ahead_seq: u64,
+    prepared: Box<PreparedLanes<LANES>>,
+    states: Box<StateLanes<LANES>>,
+    /// The state of the latest point the window saw, with its place and time, for the
+    /// midpoint of the next interval.
+    last_state: Option<(u64, f64, CheckedExceptMass)>,
     tracker: PhaseTracker,
     anchor: Option<Anchor>,
     pending: Vec<(PointOutput, T)>,
@@ -200,6 +258,16 @@ impl<'a, T> Integrator<'a, T> {
             mass_floor_kg: MASS_FLOOR_FRACTION * mtom,
             spike_min_half_s,
             held: Vec::new(),
+            window: Vec::with_capacity(WINDOW_POINTS),
+            window_seq: 0,
+            ahead: Vec::with_capacity(WINDOW_POINTS),
+            ahead_seq: 0,
+            prepared: Box::new(PreparedLanes {
+                outputs: crate::lanes::PointLanes::zeroed(),
+                terms: crate::lanes::PreparedTerms::zeroed(),
+            }),
+            states: Box::new(StateLanes::zeroed()),
+            last_state: None,
             tracker: PhaseTracker::default(),
             anchor: None,
             pending: Vec::new(),
@@ -228,31 +296,113 @@ impl<'a, T> Integrator<'a, T> {
     }
 
     pub fn buffered_points(&self) -> usize {
-        self.held.len() + self.pending.len() + self.out.len()
+        self.window.len() + self.held.len() + self.pending.len() + self.out.len()
     }
 
     pub fn summary(&self) -> &Summary {
         &self.summary
     }
 
+    /// Takes the next point: into the window, which goes on (`run_window`) when full.
+    pub fn route(&mut self, d: Derived<T>) {
+        self.window.push(d);
+        if self.window.len() == WINDOW_POINTS {
+            self.run_window();
+        }
+    }
+
+    /// Prepares the states of the window's points and their intervals' midpoints
+    /// together in the lanes (the part of the point model that does not depend on the
+    /// mass, `prepare_lanes`), then routes the points in order. The preparation is a
+    /// guess at what the integration will need: a point that turns out to be on the
+    /// ground, or an interval that does not start at the point before, simply does not
+    /// use it (`commit` checks that the states are those it prepared).
+    fn run_window(&mut self) {
+        let opts = self.options.model;
+        let mut ahead = std::mem::take(&mut self.ahead);
+        ahead.clear();
+        let mut lanes = 0;
+        for (i, d) in self.window.iter().enumerate() {
+            let seq = self.window_seq + i as u64;
+            let end = match (&d.air, &d.rates) {
+                (Ok(a), Some(r))
+                    if !d.hint.on_ground_flag
+                        && r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S
+                        && !(self.options.lto && a.flight_level < CLEAN_CONFIGURATION_MIN_FL) =>
+                {
+                    check_point_except_mass(&point_state(a, r, self.initial_mass_kg), &opts).ok()
+                }
+                _ => None,
+            };
+            let mut next = Ahead {
+                end: None,
+                mid: None,
+            };
+            if let Some(c) = end {
+                if let Some((prev_seq, prev_time_s, prev)) = &self.last_state {
+                    let dt = d.time_s - prev_time_s;
+                    if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
+                        let mid =
+                            interpolate_state(prev.state(), c.state(), 0.5, c.state().mass_kg);
+                        if let Ok(m) = check_point_except_mass(&mid, &opts) {
+                            self.states.set(lanes, m.point_ignoring_mass());
+                            next.mid = Some((*prev.state(), lanes));
+                            lanes += 1;
+                        }
+                    }
+                }
+                self.states.set(lanes, c.point_ignoring_mass());
+                next.end = Some((c, lanes));
+                lanes += 1;
+                self.last_state = Some((seq, d.time_s, c));
+            } else {
+                self.last_state = None;
+            }
+            ahead.push(next);
+        }
+        if lanes > 0 {
+            // Unused lanes compute on a valid state.
+            for k in lanes..LANES {
+                self.states.copy_lane(0, k);
+            }
+            prepare_lanes(self.aircraft, &opts, &self.states, &mut self.prepared);
+        }
+        self.ahead = ahead;
+        self.ahead_seq = self.window_seq;
+        // Drained in place: the buffer keeps its capacity.
+        let mut window = std::mem::take(&mut self.window);
+        for (i, d) in window.drain(..).enumerate() {
+            let seq = self.window_seq + i as u64;
+            self.route_now(d, seq);
+        }
+        self.window_seq += self.ahead.len() as u64;
+        self.window = window;
+    }
+
+    /// What the window prepared for the point at `seq`, if it is still there.
+    fn ahead_of(&self, seq: u64) -> Option<Ahead> {
+        let i = seq.checked_sub(self.ahead_seq)?;
+        self.ahead.get(i as usize).copied()
+    }
+
     /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
     /// was; everything else goes straight to the integration.
-    pub fn route(&mut self, d: Derived<T>) {
+    fn route_now(&mut self, d: Derived<T>, seq: u64) {
         let candidate = d.is_roll_candidate();
         if self.held.is_empty() && !candidate {
-            return self.commit(d, false);
+            return self.commit(d, false, seq);
         }
         match (&d.air, &d.rates) {
             (Ok(_), Some(r)) if !candidate && !d.hint.on_ground_flag => {
                 let lift_off = r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S;
                 self.release_held(lift_off);
-                self.commit(d, false);
+                self.commit(d, false, seq);
             }
             _ => {
                 // A candidate, or a bad point within the roll.
-                let t0 = self.held.first().map_or(d.time_s, |h| h.time_s);
+                let t0 = self.held.first().map_or(d.time_s, |h| h.0.time_s);
                 let too_long = d.time_s - t0 > ROLL_MAX_S || self.held.len() >= MAX_PENDING_POINTS;
-                self.held.push(d);
+                self.held.push((d, seq));
                 if too_long {
                     self.release_held(false);
                 }
@@ -265,9 +415,9 @@ impl<'a, T> Integrator<'a, T> {
     fn release_held(&mut self, roll: bool) {
         // Drained in place: the buffer keeps its capacity (no allocation per roll).
         let mut held = std::mem::take(&mut self.held);
-        for d in held.drain(..) {
+        for (d, seq) in held.drain(..) {
             let is_roll = roll && d.is_roll_candidate();
-            self.commit(d, is_roll);
+            self.commit(d, is_roll, seq);
         }
         self.held = held;
     }
@@ -407,7 +557,7 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Phase, fuel flow and mass of one point; it becomes the new anchor unless bad
     /// or filtered. `roll`: a ground point that is part of the take-off roll.
-    fn commit(&mut self, d: Derived<T>, roll: bool) {
+    fn commit(&mut self, d: Derived<T>, roll: bool, seq: u64) {
         let Derived {
             tag,
             time_s,
@@ -540,18 +690,7 @@ impl<'a, T> Integrator<'a, T> {
         } else {
             Kind::Clean
         };
-        let state = FlightState {
-            mass_kg: self.initial_mass_kg,
-            mach: r.true_airspeed_m_s / speed_of_sound_m_s(a.air_temperature_k),
-            flight_level: a.flight_level,
-            temperature: a.temperature,
-            rate_of_climb_m_s: r.rate_of_climb_m_s,
-            true_airspeed_rate_m_s2: r.true_airspeed_rate_m_s2,
-            tailwind_m_s: a.tailwind_m_s,
-            tailwind_rate_m_s2: r.tailwind_rate_m_s2,
-            latitude_deg: a.latitude_deg,
-            ground_track: a.ground_track,
-        };
+        let state = point_state(&a, &r, self.initial_mass_kg);
         let opts = self.options.model;
         let eval = |m: f64| {
             evaluate(
@@ -572,17 +711,22 @@ impl<'a, T> Integrator<'a, T> {
             Kind::Clean => f64::NAN,
         };
         let floor = self.mass_floor_kg;
-        // A clean point's state is checked once, at a first mass; the point model then
-        // runs at each mass the integration needs (`with_mass`).
-        let checked_at = |m: f64| {
-            check_point(
+        // A clean point's state is checked once (by the window, or here at a first
+        // mass); the point model then runs at each mass the integration needs
+        // (`with_mass`).
+        let ahead = self.ahead_of(seq).filter(|_| forced.is_none());
+        let ahead_end = ahead.and_then(|x| x.end);
+        debug_assert!(ahead_end.is_none_or(|(c, _)| same_but_mass(c.state(), &state)));
+        let checked_at = |m: f64| match &ahead_end {
+            Some((c, _)) => c.at_mass(self.aircraft, m),
+            None => check_point(
                 self.aircraft,
                 &FlightState {
                     mass_kg: m,
                     ..state
                 },
                 &opts,
-            )
+            ),
         };
 
         // Mass here: from the anchor over the interval, or the initial mass.
@@ -608,23 +752,49 @@ impl<'a, T> Integrator<'a, T> {
                     };
                     let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
                     // RK4 from the previous clean point, whose fuel flow at its own mass
-                    // is the first stage.
+                    // is the first stage: from the window's prepared midpoint and end
+                    // when it has them for this interval (the same bits).
                     let rk4 = match (an.kind, &an.checked) {
-                        (Kind::Clean, Some(start)) => integrate_checked(
-                            self.aircraft,
-                            start,
-                            &end,
-                            dt,
-                            m0,
-                            Some(an.fuel_flow_kg_s),
-                            &opts,
-                            steps,
-                        )
-                        .ok(),
+                        (Kind::Clean, Some(start)) => {
+                            match (ahead_end, ahead.and_then(|x| x.mid)) {
+                                (Some((_, end_lane)), Some((from, mid_lane)))
+                                    if steps == 1
+                                        && an.seq + 1 == seq
+                                        && same_but_mass(&from, start.state())
+                                        && start.state() != end.state() =>
+                                {
+                                    integrate_prepared_interval(
+                                        self.aircraft,
+                                        &self.prepared,
+                                        mid_lane,
+                                        end_lane,
+                                        dt,
+                                        m0,
+                                        an.fuel_flow_kg_s,
+                                        &opts,
+                                    )
+                                    .ok()
+                                }
+                                _ => integrate_checked(
+                                    self.aircraft,
+                                    start,
+                                    &end,
+                                    dt,
+                                    m0,
+                                    Some(an.fuel_flow_kg_s),
+                                    &opts,
+                                    steps,
+                                )
+                                .ok()
+                                .map(|step| (step.final_mass_kg, step.end_point)),
+                            }
+                        }
                         _ => None,
                     };
                     match rk4 {
-                        Some(step) => (step.final_mass_kg, Some(step.end_point), Some(end)),
+                        Some((final_mass_kg, end_point)) => {
+                            (final_mass_kg, Some(end_point), Some(end))
+                        }
                         // Mixed interval (or RK4 refused an interior state): trapezoid.
                         None => {
                             let guess = evaluate_checked(self.aircraft, &end, &opts);
@@ -818,6 +988,7 @@ impl<'a, T> Integrator<'a, T> {
         o.fuel_burned_kg = self.initial_mass_kg - mass;
         self.emit(o, tag);
         self.anchor = Some(Anchor {
+            seq,
             time_s,
             state,
             kind,
@@ -1010,6 +1181,7 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Processes what is held and closes the summary.
     pub fn finish(&mut self) {
+        self.run_window();
         self.release_held(false);
         self.flush_pending(None);
         self.close_flight();
