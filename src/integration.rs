@@ -35,6 +35,22 @@ fn lerp(a: f64, b: f64, w: f64) -> f64 {
     a + (b - a) * w
 }
 
+/// `x.rem_euclid(360.0)`, bit for bit, without its `fmod` call for x in [0, 1080) (the
+/// difference of two tracks plus 540°, the usual case): there x − 360° and x − 720°
+/// are exact (Sterbenz), as `fmod`'s result is, so they are the same number.
+#[inline]
+fn track_difference_0_360(x: f64) -> f64 {
+    if (0.0..360.0).contains(&x) {
+        x
+    } else if (360.0..720.0).contains(&x) {
+        x - 360.0
+    } else if (720.0..1080.0).contains(&x) {
+        x - 720.0
+    } else {
+        x.rem_euclid(360.0)
+    }
+}
+
 /// The state a fraction `w` (0..1) of the way from `start` to `end`, with mass `mass_kg`.
 ///
 /// Optional fields (latitude, ground track) are interpolated when both ends have them,
@@ -64,9 +80,7 @@ pub fn interpolate_state(
     let ground_track = match (start.ground_track, end.ground_track) {
         (Some(a), Some(b)) => {
             // Interpolate the track the short way round.
-            // (`degrees_0_360` is `rem_euclid(360.0)` without its `fmod` call when
-            // the angle is in range already, the usual case.)
-            let d = degrees_0_360(b.track_deg - a.track_deg + 540.0) - 180.0;
+            let d = track_difference_0_360(b.track_deg - a.track_deg + 540.0) - 180.0;
             Some(GroundTrack {
                 groundspeed_m_s: lerp(a.groundspeed_m_s, b.groundspeed_m_s, w),
                 track_deg: degrees_0_360(a.track_deg + d * w),
@@ -436,6 +450,120 @@ mod tests {
             coarse.fuel_burned_kg
         );
         assert!((coarse.final_mass_kg + coarse.fuel_burned_kg - 65_000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn track_difference_is_rem_euclid() {
+        let mut cases = vec![
+            0.0, -0.0, 180.0, 359.5, 360.0, 540.0, 720.0, 1080.0, -1.0, 1e17,
+        ];
+        for edge in [0.0f64, 360.0, 720.0, 1080.0] {
+            cases.push(f64::from_bits(edge.to_bits() + 1));
+            cases.push(f64::from_bits(edge.to_bits().max(1) - 1));
+        }
+        // Differences of tracks across the accepted range (-360..720) plus 540.
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            let v = (x.rotate_left(21) >> 11) as f64 / (1u64 << 53) as f64;
+            cases.push((-360.0 + 1080.0 * u) - (-360.0 + 1080.0 * v) + 540.0);
+            cases.push(1080.0 * u);
+        }
+        for c in cases {
+            assert_eq!(
+                track_difference_0_360(c).to_bits(),
+                c.rem_euclid(360.0).to_bits(),
+                "{c}"
+            );
+        }
+    }
+
+    #[test]
+    fn prepared_interval_gives_the_bits_of_integrate_checked() {
+        // Climbs, descents and turns (tracks across North) of an A320 over 1 to 60 s,
+        // with latitude and ground track (the Eötvös term), ISA and kelvin: the lanes
+        // path against the one-state path, bit for bit, and the same errors.
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let o = ModelOptions::default();
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut compared = 0;
+        for _ in 0..400 {
+            let mut states = [FlightState::steady(0.0, 0.0, 0.0); 2];
+            for s in &mut states {
+                *s = FlightState::steady(0.0, 0.3 + 0.5 * uniform(), 50.0 + 350.0 * uniform());
+                s.rate_of_climb_m_s = -15.0 + 30.0 * uniform();
+                s.true_airspeed_rate_m_s2 = -0.5 + uniform();
+                s.tailwind_m_s = -40.0 + 80.0 * uniform();
+                s.latitude_deg = Some(-80.0 + 160.0 * uniform());
+                s.ground_track = Some(GroundTrack {
+                    groundspeed_m_s: 100.0 + 150.0 * uniform(),
+                    track_deg: if uniform() < 0.5 {
+                        350.0 + 9.0 * uniform()
+                    } else {
+                        10.0 * uniform()
+                    },
+                });
+                if uniform() < 0.3 {
+                    s.temperature = AirTemperature::Kelvin(210.0 + 60.0 * uniform());
+                }
+            }
+            let dt = 1.0 + 59.0 * uniform();
+            let m0 = a.mtom_kg * (0.45 + 0.6 * uniform());
+            let (start, end) = (&states[0], &states[1]);
+            let Ok(c_end) = crate::point::check_point_except_mass(end, &o) else {
+                continue;
+            };
+            let mid_state = interpolate_state(start, end, 0.5, 0.0);
+            let Ok(c_mid) = crate::point::check_point_except_mass(&mid_state, &o) else {
+                continue;
+            };
+            let mut lanes = StateLanes::<LANES>::zeroed();
+            lanes.set(0, c_mid.point_ignoring_mass());
+            lanes.set(1, c_end.point_ignoring_mass());
+            for k in 2..LANES {
+                lanes.copy_lane(0, k);
+            }
+            let mut prepared = PreparedLanes {
+                outputs: crate::lanes::PointLanes::zeroed(),
+                terms: crate::lanes::PreparedTerms::zeroed(),
+            };
+            prepare_lanes(a, &o, &lanes, &mut prepared);
+            let Ok(c_start) = check_point(
+                a,
+                &FlightState {
+                    mass_kg: m0,
+                    ..*start
+                },
+                &o,
+            ) else {
+                continue;
+            };
+            let k1 = fuel_flow_checked(a, &c_start, &o);
+            let Ok(c_end_m) = c_end.at_mass(a, m0) else {
+                continue;
+            };
+            let reference = integrate_checked(a, &c_start, &c_end_m, dt, m0, Some(k1), &o, 1);
+            let fast = integrate_prepared_interval(a, &prepared, 0, 1, dt, m0, k1, &o);
+            match (reference, fast) {
+                (Ok(r), Ok((m, p))) => {
+                    assert_eq!(r.final_mass_kg.to_bits(), m.to_bits());
+                    assert_eq!(format!("{:?}", r.end_point), format!("{p:?}"));
+                    compared += 1;
+                }
+                (Err(e), Err(f)) => assert_eq!(e, f),
+                (r, f) => panic!("{r:?} vs {f:?}"),
+            }
+        }
+        assert!(compared > 200, "{compared}");
     }
 
     #[test]

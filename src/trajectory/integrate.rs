@@ -206,9 +206,9 @@ pub(super) struct Integrator<'a, T> {
     /// the first one's place in the order is `window_seq`.
     window: Vec<Derived<T>>,
     window_seq: u64,
-    /// What `run_window` prepared for the points from `ahead_seq` on, and the lanes.
+    /// What `run_window` prepared for the window's points (a buffer kept for its
+    /// capacity), and the lanes.
     ahead: Vec<Ahead>,
-    ahead_seq: u64,
     prepared: Box<PreparedLanes<LANES>>,
     states: Box<StateLanes<LANES>>,
     /// The state of the latest point the window saw, with its place and time, for the
@@ -261,7 +261,6 @@ impl<'a, T> Integrator<'a, T> {
             window: Vec::with_capacity(WINDOW_POINTS),
             window_seq: 0,
             ahead: Vec::with_capacity(WINDOW_POINTS),
-            ahead_seq: 0,
             prepared: Box::new(PreparedLanes {
                 outputs: crate::lanes::PointLanes::zeroed(),
                 terms: crate::lanes::PreparedTerms::zeroed(),
@@ -367,36 +366,30 @@ impl<'a, T> Integrator<'a, T> {
             }
             prepare_lanes(self.aircraft, &opts, &self.states, &mut self.prepared);
         }
-        self.ahead = ahead;
-        self.ahead_seq = self.window_seq;
-        // Drained in place: the buffer keeps its capacity.
+        // Drained in place: the buffers keep their capacity.
         let mut window = std::mem::take(&mut self.window);
         for (i, d) in window.drain(..).enumerate() {
             let seq = self.window_seq + i as u64;
-            self.route_now(d, seq);
+            self.route_now(d, seq, &ahead[i]);
         }
-        self.window_seq += self.ahead.len() as u64;
+        self.window_seq += ahead.len() as u64;
         self.window = window;
-    }
-
-    /// What the window prepared for the point at `seq`, if it is still there.
-    fn ahead_of(&self, seq: u64) -> Option<Ahead> {
-        let i = seq.checked_sub(self.ahead_seq)?;
-        self.ahead.get(i as usize).copied()
+        self.ahead = ahead;
     }
 
     /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
     /// was; everything else goes straight to the integration.
-    fn route_now(&mut self, d: Derived<T>, seq: u64) {
+    /// `ahead`: what the window prepared for the point.
+    fn route_now(&mut self, d: Derived<T>, seq: u64, ahead: &Ahead) {
         let candidate = d.is_roll_candidate();
         if self.held.is_empty() && !candidate {
-            return self.commit(d, false, seq);
+            return self.commit(d, false, seq, Some(ahead));
         }
         match (&d.air, &d.rates) {
             (Ok(_), Some(r)) if !candidate && !d.hint.on_ground_flag => {
                 let lift_off = r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S;
                 self.release_held(lift_off);
-                self.commit(d, false, seq);
+                self.commit(d, false, seq, Some(ahead));
             }
             _ => {
                 // A candidate, or a bad point within the roll.
@@ -417,7 +410,8 @@ impl<'a, T> Integrator<'a, T> {
         let mut held = std::mem::take(&mut self.held);
         for (d, seq) in held.drain(..) {
             let is_roll = roll && d.is_roll_candidate();
-            self.commit(d, is_roll, seq);
+            // (Ground points: nothing was prepared for them.)
+            self.commit(d, is_roll, seq, None);
         }
         self.held = held;
     }
@@ -557,7 +551,8 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Phase, fuel flow and mass of one point; it becomes the new anchor unless bad
     /// or filtered. `roll`: a ground point that is part of the take-off roll.
-    fn commit(&mut self, d: Derived<T>, roll: bool, seq: u64) {
+    /// `seq`: its place in the order; `ahead`: what the window prepared for it.
+    fn commit(&mut self, d: Derived<T>, roll: bool, seq: u64, ahead: Option<&Ahead>) {
         let Derived {
             tag,
             time_s,
@@ -714,10 +709,10 @@ impl<'a, T> Integrator<'a, T> {
         // A clean point's state is checked once (by the window, or here at a first
         // mass); the point model then runs at each mass the integration needs
         // (`with_mass`).
-        let ahead = self.ahead_of(seq).filter(|_| forced.is_none());
-        let ahead_end = ahead.and_then(|x| x.end);
+        let ahead = ahead.filter(|_| forced.is_none());
+        let ahead_end = ahead.and_then(|x| x.end.as_ref());
         debug_assert!(ahead_end.is_none_or(|(c, _)| same_but_mass(c.state(), &state)));
-        let checked_at = |m: f64| match &ahead_end {
+        let checked_at = |m: f64| match ahead_end {
             Some((c, _)) => c.at_mass(self.aircraft, m),
             None => check_point(
                 self.aircraft,
@@ -756,11 +751,11 @@ impl<'a, T> Integrator<'a, T> {
                     // when it has them for this interval (the same bits).
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
-                            match (ahead_end, ahead.and_then(|x| x.mid)) {
-                                (Some((_, end_lane)), Some((from, mid_lane)))
+                            match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
+                                (Some(&(_, end_lane)), Some(&(ref from, mid_lane)))
                                     if steps == 1
                                         && an.seq + 1 == seq
-                                        && same_but_mass(&from, start.state())
+                                        && same_but_mass(from, start.state())
                                         && start.state() != end.state() =>
                                 {
                                     integrate_prepared_interval(

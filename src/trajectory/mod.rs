@@ -9,8 +9,10 @@
 //!
 //! **Mass integration.** dm/dt = −ṁ_f(m, state(t)). Between two consecutive good points
 //! the state is taken to vary linearly and the ODE is integrated with the classical RK4
-//! scheme (`integration::integrate_checked`, one step per interval up to 60 s, more beyond);
-//! its error is far below the model's (a 20-minute step agrees with 1-s steps to 1 g).
+//! scheme (`integration::integrate_checked`, one step per interval up to 60 s, more beyond;
+//! for the usual short interval `integration::integrate_prepared_interval`, from states
+//! prepared eight intervals at a time in SIMD lanes, with the same bits); its error is far
+//! below the model's (a 20-minute step agrees with 1-s steps to 1 g).
 //! Intervals touching a ground or Section 8 point use the trapezoidal rule on the two
 //! end fuel flows. Bad points and, with `filter_envelope`, points outside the envelope
 //! are bridged: the interval runs from the last good point to the next one, and the
