@@ -756,7 +756,9 @@ impl<'a, T> Integrator<'a, T> {
                                     if steps == 1
                                         && an.seq + 1 == seq
                                         && same_but_mass(from, start.state())
-                                        && start.state() != end.state() =>
+                                        // (A constant state takes `rk4`'s own path.)
+                                        && (start.state().mass_kg != end.state().mass_kg
+                                            || start.state() != end.state()) =>
                                 {
                                     integrate_prepared_interval(
                                         self.aircraft,
