@@ -9,6 +9,7 @@
 //! Breguet solution); `substeps` splits long intervals further.
 
 use crate::aircraft::Aircraft;
+#[cfg(target_arch = "x86_64")]
 use crate::batch::SimdCopy;
 use crate::error::ModelError;
 use crate::kinematics::degrees_0_360;
