@@ -16,7 +16,7 @@ use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::ModelError;
 use crate::lanes::{PointLanes, StateLanes, LANES};
-use crate::performance::evaluate_points;
+use crate::performance::{evaluate_fuel_flow_points, evaluate_points};
 use crate::point::{
     check_point, climb_angle_accepted, AirTemperature, FlightState, ModelOptions, PointResult,
 };
@@ -55,6 +55,14 @@ pub trait BatchRows {
     {
         let _ = (row, state);
         error.into()
+    }
+    /// Whether `evaluated` reads only `chunk.points.fuel_flow_kg_s` (and `chunk.ok`):
+    /// then the kernel computes only the fuel flow (`evaluate_fuel_flow_points`, the
+    /// same bits) and the other fields of `chunk.points` hold no meaningful values.
+    /// Default false.
+    #[inline(always)]
+    fn fuel_flow_only(&self) -> bool {
+        false
     }
     /// `row` failed (from `read_state` or from the model's checks).
     fn failed(&mut self, row: usize, error: Self::Error);
@@ -253,10 +261,30 @@ compiled_copy!(
     "avx2,fma"
 );
 
+/// The batch loop, with the kernel of all outputs or of the fuel flow only
+/// (`BatchRows::fuel_flow_only`).
+#[inline(always)]
+fn evaluate_rows_portable<R>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    count: usize,
+    rows: &mut R,
+) where
+    R: BatchRows,
+    R::Error: From<ModelError>,
+{
+    if rows.fuel_flow_only() {
+        evaluate_rows_with::<R, false>(aircraft, options, count, rows)
+    } else {
+        evaluate_rows_with::<R, true>(aircraft, options, count, rows)
+    }
+}
+
+/// [`evaluate_rows_portable`] with all outputs (`ALL`) or the fuel flow only.
 // (The lane loops index many arrays by lane, the form the vectoriser turns into SIMD.)
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn evaluate_rows_portable<R>(
+fn evaluate_rows_with<R, const ALL: bool>(
     aircraft: &Aircraft,
     options: &ModelOptions,
     count: usize,
@@ -416,7 +444,11 @@ fn evaluate_rows_portable<R>(
                     chunk.states[k] = chunk.states[good];
                 }
             }
-            evaluate_points(aircraft, options, &lanes, &mut chunk.points);
+            if ALL {
+                evaluate_points(aircraft, options, &lanes, &mut chunk.points);
+            } else {
+                evaluate_fuel_flow_points(aircraft, options, &lanes, &mut chunk.points);
+            }
         }
         rows.evaluated(&chunk);
         start += len;
@@ -737,6 +769,90 @@ mod tests {
         copies_run.dedup();
         // Shown with --nocapture: which copies this machine could check.
         println!("compiled copies checked: {}", copies_run.join(", "));
+    }
+
+    /// A reader that wants only the fuel flow (`BatchRows::fuel_flow_only`).
+    struct FuelFlows<'a> {
+        states: &'a [FlightState],
+        fuel_flow_bits: Vec<Option<u64>>,
+    }
+
+    impl BatchRows for FuelFlows<'_> {
+        type Error = ModelError;
+        fn read_state(&mut self, row: usize, state: &mut FlightState) -> Result<(), ModelError> {
+            *state = self.states[row];
+            Ok(())
+        }
+        fn fuel_flow_only(&self) -> bool {
+            true
+        }
+        fn failed(&mut self, row: usize, _: ModelError) {
+            self.fuel_flow_bits[row] = None;
+        }
+        fn evaluated(&mut self, chunk: &Chunk) {
+            for k in 0..chunk.len {
+                if chunk.ok[k] {
+                    self.fuel_flow_bits[chunk.start + k] =
+                        Some(chunk.points.fuel_flow_kg_s[k].to_bits());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_fuel_flow_only_kernel_gives_the_fuel_flow_bits_on_every_copy() {
+        let options = ModelOptions::default();
+        let no_floor = ModelOptions {
+            flight_idle_floor: false,
+            ..options
+        };
+        for code in ["A320", "A388", "CRJ9"] {
+            let a = AircraftDatabase::embedded().get(code).unwrap();
+            let states = states(code);
+            for options in [options, no_floor] {
+                let expected: Vec<Option<u64>> = states
+                    .iter()
+                    .map(|s| {
+                        evaluate(a, s, &options)
+                            .ok()
+                            .map(|r| r.fuel_flow_kg_s.to_bits())
+                    })
+                    .collect();
+                // Valid rows, failed rows and rows at flight idle among them.
+                let valid = expected.iter().filter(|f| f.is_some()).count();
+                let idle = states
+                    .iter()
+                    .filter(|s| evaluate(a, s, &options).is_ok_and(|r| r.flight_idle))
+                    .count();
+                assert!(valid > 250 && valid < states.len(), "{code}: {valid}");
+                assert!(idle > 20 || !options.flight_idle_floor, "{code}: {idle}");
+                let run = |copy: &dyn Fn(&mut FuelFlows)| {
+                    let mut rows = FuelFlows {
+                        states: &states,
+                        fuel_flow_bits: vec![Some(0); states.len()],
+                    };
+                    copy(&mut rows);
+                    rows.fuel_flow_bits
+                };
+                let portable = run(&|rows| evaluate_rows_portable(a, &options, states.len(), rows));
+                assert_eq!(portable, expected, "{code} portable");
+                #[cfg(target_arch = "x86_64")]
+                for copy in SimdCopy::available() {
+                    let got = match copy {
+                        SimdCopy::Portable => continue,
+                        // SAFETY: `available` lists only the copies this processor runs.
+                        SimdCopy::Avx2 => run(&|rows| unsafe {
+                            evaluate_rows_avx2(a, &options, states.len(), rows)
+                        }),
+                        // SAFETY: as above.
+                        SimdCopy::Avx512 => run(&|rows| unsafe {
+                            evaluate_rows_avx512(a, &options, states.len(), rows)
+                        }),
+                    };
+                    assert_eq!(got, expected, "{code} {}", copy.name());
+                }
+            }
+        }
     }
 
     #[test]

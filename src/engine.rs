@@ -80,15 +80,19 @@ pub fn normalised_efficiency_with_slope_from(
             tau * (h1 + tau * (h2 + tau * h3)),
             h1 + tau * (2.0 * h2 + tau * 3.0 * h3),
         )
-    } else if tau <= EQ24_MAX_NORMALISED_THRUST {
-        let u = tau - 1.0;
+    } else {
+        // Beyond τ = 1.8 held at its value there, slope 0 (see `normalised_efficiency`,
+        // whose expressions these are): one polynomial for both cases.
+        let u = tau.min(EQ24_MAX_NORMALISED_THRUST) - 1.0;
         let u2 = u * u;
         let a = 1.0 - 0.43 * u2;
         let b = 1.0 + sigma * u2;
-        (a * b, 2.0 * u * (sigma * a - 0.43 * b))
-    } else {
-        // Held at its τ = 1.8 value beyond the fit (see `normalised_efficiency`).
-        (normalised_efficiency(tau, sigma), 0.0)
+        let slope = if tau <= EQ24_MAX_NORMALISED_THRUST {
+            2.0 * u * (sigma * a - 0.43 * b)
+        } else {
+            0.0
+        };
+        (a * b, slope)
     }
 }
 

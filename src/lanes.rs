@@ -111,13 +111,16 @@ lane_arrays! {
         b_flow_per_watt: f64 = 0.0,
         /// 1/(q S (C_T)_ηB): τ per newton of thrust (Eqs 17, 22).
         tau_per_newton: f64 = 0.0,
-        /// Σ of Eq. (26) and the Appendix C coefficients at Σ (Eqs C3–C5).
+        /// Σ of Eq. (26) and the Appendix C coefficients h₁, h₂, h₃ at Σ (Eqs C3–C5),
+        /// one array each (the Newton step reads them lane by lane).
         sigma: f64 = 0.0,
-        appendix_c: [f64; 3] = [0.0; 3],
+        appendix_c_h1: f64 = 0.0,
+        appendix_c_h2: f64 = 0.0,
+        appendix_c_h3: f64 = 0.0,
         true_airspeed_rate_m_s2: f64 = 0.0,
         tailwind_rate_m_s2: f64 = 0.0,
-        /// Rate of climb below zero: the flight-idle floor applies (Section 7).
-        descending: bool = false,
+        /// Below zero the flight-idle floor applies (Section 7).
+        rate_of_climb_m_s: f64 = 0.0,
     }
 }
 

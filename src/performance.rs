@@ -63,13 +63,13 @@ pub fn evaluate_checked(
 /// for callers that want nothing else (the whole-flight integration evaluates it at
 /// every RK4 stage). The same equations in the same order, so the same bits; the
 /// quantities that only feed other outputs (density, L/D, Oswald factor, the η_o of
-/// Eq. 1, the flags) are left out by the compiler, the result being all it reads.
+/// Eq. 1, the flags) are left out ([`evaluate_fuel_flow_points`]).
 #[inline]
 pub fn fuel_flow_checked(aircraft: &Aircraft, point: &CheckedPoint, options: &ModelOptions) -> f64 {
     let mut lanes = StateLanes::<1>::zeroed();
     lanes.set(0, point);
     let mut out = PointLanes::<1>::zeroed();
-    evaluate_points(aircraft, options, &lanes, &mut out);
+    evaluate_fuel_flow_points(aircraft, options, &lanes, &mut out);
     out.fuel_flow_kg_s[0]
 }
 
@@ -134,6 +134,15 @@ impl PreparedPoint {
         out
     }
 
+    /// The fuel flow of the point at `mass_kg` (checked by the caller), computing only
+    /// what it needs (`finish_lanes` without the other outputs).
+    #[inline(always)]
+    fn finish_fuel_flow(&self, aircraft: &Aircraft, options: &ModelOptions, mass_kg: f64) -> f64 {
+        let mut out = self.lanes.outputs;
+        finish_lanes::<1, false>(aircraft, options, &self.lanes.terms, &[mass_kg], &mut out);
+        out.fuel_flow_kg_s[0]
+    }
+
     /// `evaluate_checked` of the point at its own mass, bit for bit.
     #[inline]
     pub fn evaluate(&self, aircraft: &Aircraft, options: &ModelOptions) -> PointResult {
@@ -144,8 +153,7 @@ impl PreparedPoint {
     /// `fuel_flow_checked` of the point at its own mass, bit for bit.
     #[inline]
     pub fn fuel_flow_kg_s(&self, aircraft: &Aircraft, options: &ModelOptions) -> f64 {
-        self.finish(aircraft, options, self.point.state().mass_kg)
-            .fuel_flow_kg_s[0]
+        self.finish_fuel_flow(aircraft, options, self.point.state().mass_kg)
     }
 
     /// `evaluate_checked` of `point().with_mass(mass_kg)`, bit for bit, with the same
@@ -181,7 +189,7 @@ impl PreparedPoint {
         mass_kg: f64,
     ) -> Result<f64, ModelError> {
         check_mass(aircraft, mass_kg)?;
-        Ok(self.finish(aircraft, options, mass_kg).fuel_flow_kg_s[0])
+        Ok(self.finish_fuel_flow(aircraft, options, mass_kg))
     }
 }
 
@@ -202,6 +210,14 @@ fn flag_if(condition: bool, bit: ModelFlags) -> u32 {
     }
 }
 
+/// A lane's yes/no held as 64 bits, all ones or all zeros: the width of the f64 lanes
+/// and of their comparisons, so that the vectoriser keeps it in a register (a `bool`
+/// lane is a byte, packed and unpacked at every use).
+#[inline(always)]
+fn lane_mask(condition: bool) -> u64 {
+    u64::from(condition).wrapping_neg()
+}
+
 /// Evaluates N checked points (Section 6 scheme, Section 7 flight idle; `options`
 /// checked too). Every lane of `out` is written: [`prepare_points`], then
 /// [`finish_points`] at the states' own masses.
@@ -212,8 +228,23 @@ pub fn evaluate_points<const N: usize>(
     s: &StateLanes<N>,
     out: &mut PointLanes<N>,
 ) {
-    let terms = prepare_points(aircraft, options, s, out);
-    finish_points(aircraft, options, &terms, &s.mass_kg, out);
+    let terms = prepare_lanes::<N, true>(aircraft, options, s, out);
+    finish_lanes::<N, true>(aircraft, options, &terms, &s.mass_kg, out);
+}
+
+/// [`evaluate_points`] for a caller that wants only the fuel flow: `out.fuel_flow_kg_s`
+/// gets the same bits, the outputs that only feed other outputs (density, Oswald
+/// factor, L/D, C_T, the η_o of Eq. 1, the flags, ...) are not computed and the other
+/// fields of `out` hold no meaningful values.
+#[inline(always)]
+pub fn evaluate_fuel_flow_points<const N: usize>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    s: &StateLanes<N>,
+    out: &mut PointLanes<N>,
+) {
+    let terms = prepare_lanes::<N, false>(aircraft, options, s, out);
+    finish_lanes::<N, false>(aircraft, options, &terms, &s.mass_kg, out);
 }
 
 /// The part of [`evaluate_points`] that does not depend on the mass: writes the outputs
@@ -227,6 +258,18 @@ pub fn evaluate_points<const N: usize>(
 /// iteration of one hides the division latency of another.
 #[inline(always)]
 pub fn prepare_points<const N: usize>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    s: &StateLanes<N>,
+    out: &mut PointLanes<N>,
+) -> PreparedTerms<N> {
+    prepare_lanes::<N, true>(aircraft, options, s, out)
+}
+
+/// [`prepare_points`]; with `ALL` false only the outputs [`finish_lanes`] reads are
+/// written (those the fuel flow depends on).
+#[inline(always)]
+fn prepare_lanes<const N: usize, const ALL: bool>(
     aircraft: &Aircraft,
     options: &ModelOptions,
     s: &StateLanes<N>,
@@ -264,6 +307,7 @@ pub fn prepare_points<const N: usize>(
         let b_term = v + cos_theta * s.tailwind_m_s[k];
         let engine = EngineAtMach::new(aircraft, mach);
         let flow_per_watt = v * per_watt;
+        let [h1, h2, h3] = appendix_c_coefficients(engine.sigma);
         terms.cos_climb_angle[k] = cos_theta;
         terms.per_q_s[k] = per_q_s;
         terms.b_term[k] = b_term;
@@ -271,33 +315,38 @@ pub fn prepare_points<const N: usize>(
         terms.b_flow_per_watt[k] = b_term * flow_per_watt;
         terms.tau_per_newton[k] = per_q_s / engine.thrust_coefficient_at_best_efficiency;
         terms.sigma[k] = engine.sigma;
-        terms.appendix_c[k] = appendix_c_coefficients(engine.sigma);
+        terms.appendix_c_h1[k] = h1;
+        terms.appendix_c_h2[k] = h2;
+        terms.appendix_c_h3[k] = h3;
         terms.true_airspeed_rate_m_s2[k] = s.true_airspeed_rate_m_s2[k];
         terms.tailwind_rate_m_s2[k] = s.tailwind_rate_m_s2[k];
-        terms.descending[k] = s.rate_of_climb_m_s[k] < 0.0;
+        terms.rate_of_climb_m_s[k] = s.rate_of_climb_m_s[k];
 
+        // What `finish_lanes` reads.
         out.mach[k] = mach;
-        out.static_pressure_pa[k] = p;
-        out.air_temperature_k[k] = t;
-        out.density_kg_m3[k] = density_kg_m3(p, t);
-        out.speed_of_sound_m_s[k] = a;
-        out.dynamic_viscosity_pa_s[k] = mu;
         out.true_airspeed_m_s[k] = v;
         out.gravity_m_s2[k] = s.gravity_m_s2[k];
         out.sin_climb_angle[k] = sin_theta;
-        out.reynolds_number[k] = re;
-        out.skin_friction_coefficient[k] = c_f;
         out.zero_lift_drag_coefficient[k] = cd_0;
-        out.oswald_factor[k] = e_ls;
         out.lift_dependent_drag_factor[k] = k_induced;
         out.best_efficiency[k] = engine.best_efficiency;
         out.thrust_coefficient_at_best_efficiency[k] = engine.thrust_coefficient_at_best_efficiency;
         out.flight_idle_fuel_flow_kg_s[k] = flight_idle_fuel_flow_kg_s(aircraft, fl);
-        out.flags[k] = flag_if(
-            fl < CLEAN_CONFIGURATION_MIN_FL,
-            ModelFlags::BELOW_CLEAN_ALTITUDE,
-        ) | flag_if(mach < MIN_ENGINE_MACH, ModelFlags::MACH_BELOW_RANGE)
-            | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO);
+        if ALL {
+            out.static_pressure_pa[k] = p;
+            out.air_temperature_k[k] = t;
+            out.density_kg_m3[k] = density_kg_m3(p, t);
+            out.speed_of_sound_m_s[k] = a;
+            out.dynamic_viscosity_pa_s[k] = mu;
+            out.reynolds_number[k] = re;
+            out.skin_friction_coefficient[k] = c_f;
+            out.oswald_factor[k] = e_ls;
+            out.flags[k] = flag_if(
+                fl < CLEAN_CONFIGURATION_MIN_FL,
+                ModelFlags::BELOW_CLEAN_ALTITUDE,
+            ) | flag_if(mach < MIN_ENGINE_MACH, ModelFlags::MACH_BELOW_RANGE)
+                | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO);
+        }
     }
     terms
 }
@@ -317,6 +366,19 @@ pub fn finish_points<const N: usize>(
     mass_kg: &[f64; N],
     out: &mut PointLanes<N>,
 ) {
+    finish_lanes::<N, true>(aircraft, options, terms, mass_kg, out)
+}
+
+/// [`finish_points`]; with `ALL` false only `out.fuel_flow_kg_s` is written (from
+/// the outputs `prepare_lanes::<N, false>` wrote).
+#[inline(always)]
+fn finish_lanes<const N: usize, const ALL: bool>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    terms: &PreparedTerms<N>,
+    mass_kg: &[f64; N],
+    out: &mut PointLanes<N>,
+) {
     let r = &aircraft.record;
     let det = options.deterioration_factor;
     let lcv = options.lower_calorific_value_j_kg;
@@ -326,7 +388,6 @@ pub fn finish_points<const N: usize>(
     let b_flow_per_watt = &terms.b_flow_per_watt;
     let tau_per_newton = &terms.tau_per_newton;
     let sigma = &terms.sigma;
-    let appendix_c = &terms.appendix_c;
 
     // A of Eq. (13), thrust = A − B ṁ_f.
     let mut a_term = [0.0; N];
@@ -348,16 +409,18 @@ pub fn finish_points<const N: usize>(
             + m * terms.true_airspeed_rate_m_s2[k]
             + m * cos_theta * terms.tailwind_rate_m_s2[k];
 
-        out.crest_critical_mach[k] = m_cc;
-        out.wave_drag_variable[k] = x;
-        out.wave_drag_coefficient[k] = cd_w;
-        out.lift_coefficient[k] = c_l;
-        out.drag_coefficient[k] = cd;
-        out.lift_to_drag[k] = c_l / cd;
-        out.flags[k] |= flag_if(
-            c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do,
-            ModelFlags::LIFT_ABOVE_MAXIMUM,
-        );
+        if ALL {
+            out.crest_critical_mach[k] = m_cc;
+            out.wave_drag_variable[k] = x;
+            out.wave_drag_coefficient[k] = cd_w;
+            out.lift_coefficient[k] = c_l;
+            out.drag_coefficient[k] = cd;
+            out.lift_to_drag[k] = c_l / cd;
+            out.flags[k] |= flag_if(
+                c_l > LOW_SPEED_MAX_LIFT_RATIO * r.c_l_do,
+                ModelFlags::LIFT_ABOVE_MAXIMUM,
+            );
+        }
     }
 
     // Solve ṁ = g(ṁ) = T V/(det η(T) LCV) with T = A − B ṁ (Eqs 13, 17, 24, 19) by
@@ -371,17 +434,27 @@ pub fn finish_points<const N: usize>(
     let mut thrust = a_term;
     let mut normalised_thrust = [0.0; N];
     let mut map_efficiency = [0.0; N];
-    let mut done = [false; N];
-    let mut converged = [false; N];
-    let mut iterations = [0u32; N];
+    // Lane masks (`lane_mask`): finished (converged or thrust not positive), converged.
+    let mut done = [0u64; N];
+    let mut converged = [0u64; N];
+    let mut iterations = [0u64; N];
     for _ in 0..MASS_LOSS_MAX_ITERATIONS {
+        let mut all_done = u64::MAX;
         for k in 0..N {
-            let active = !done[k];
+            let active = done[k] == 0;
             let ff = fuel_flow[k];
             let th = a_term[k] - b_term[k] * ff;
             let not_positive = th <= 0.0;
             let tau = th * tau_per_newton[k];
-            let (h0, slope) = normalised_efficiency_with_slope_from(tau, sigma[k], appendix_c[k]);
+            let (h0, slope) = normalised_efficiency_with_slope_from(
+                tau,
+                sigma[k],
+                [
+                    terms.appendix_c_h1[k],
+                    terms.appendix_c_h2[k],
+                    terms.appendix_c_h3[k],
+                ],
+            );
             let best = out.best_efficiency[k];
             let eta = best * h0;
             let eta_slope = best * slope;
@@ -392,44 +465,47 @@ pub fn finish_points<const N: usize>(
                 / (eta * eta + b_flow_per_watt[k] * (eta - tau * eta_slope));
             let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
             let update = active && !not_positive;
-            iterations[k] += u32::from(active);
+            iterations[k] += u64::from(active);
             thrust[k] = if active { th } else { thrust[k] };
             normalised_thrust[k] = if update { tau } else { normalised_thrust[k] };
             map_efficiency[k] = if update { eta } else { map_efficiency[k] };
             fuel_flow[k] = if update && !small { ff + step } else { ff };
-            converged[k] = converged[k] || (update && small);
-            done[k] = done[k] || not_positive || small;
+            converged[k] |= lane_mask(update && small);
+            done[k] |= lane_mask(not_positive || small);
+            all_done &= done[k];
         }
-        if done.iter().all(|&d| d) {
+        if all_done != 0 {
             break;
         }
     }
 
     // The fuel flow, thrust and efficiency of each point: the converged g, or flight
     // idle (Section 7) whenever thrust is not positive, and as the floor in descent.
-    let mut flight_idle = [false; N];
-    let mut any_idle = false;
+    let mut flight_idle = [0u64; N];
+    let mut any_idle = 0;
     let mut fuel = [0.0; N];
-    let mut th = [0.0; N];
-    let mut tau = [0.0; N];
-    let mut eta_map = [0.0; N];
-    let mut eta_in_service = [0.0; N];
     for k in 0..N {
         let g = thrust[k] * flow_per_watt[k] / map_efficiency[k];
-        let ff = if converged[k] { g } else { fuel_flow[k] };
+        let ff = if converged[k] != 0 { g } else { fuel_flow[k] };
         let idle = out.flight_idle_fuel_flow_kg_s[k];
-        let descending = terms.descending[k];
-        flight_idle[k] = thrust[k] <= 0.0 || (options.flight_idle_floor && descending && ff < idle);
+        let descending = terms.rate_of_climb_m_s[k] < 0.0;
+        flight_idle[k] =
+            lane_mask(thrust[k] <= 0.0 || (options.flight_idle_floor && descending && ff < idle));
         any_idle |= flight_idle[k];
-        fuel[k] = ff;
-        th[k] = thrust[k];
-        tau[k] = normalised_thrust[k];
-        eta_map[k] = map_efficiency[k];
-        eta_in_service[k] = det * map_efficiency[k];
+        fuel[k] = if flight_idle[k] != 0 { idle } else { ff };
+    }
+    let mut th = thrust;
+    let mut tau = normalised_thrust;
+    let mut eta_map = map_efficiency;
+    let mut eta_in_service = [0.0; N];
+    if ALL {
+        for k in 0..N {
+            eta_in_service[k] = det * map_efficiency[k];
+        }
     }
     // Only when some point is at flight idle (rare in a batch): its thrust, the map's
     // efficiency there, and the η_o of Eq. (1).
-    if any_idle {
+    if ALL && any_idle != 0 {
         for k in 0..N {
             let idle = out.flight_idle_fuel_flow_kg_s[k];
             let idle_thrust = a_term[k] - b_term[k] * idle;
@@ -448,8 +524,7 @@ pub fn finish_points<const N: usize>(
             // there).
             let v = out.true_airspeed_m_s[k];
             let idle_eta = (idle_thrust.max(0.0) * v) / (idle * lcv);
-            let at = flight_idle[k];
-            fuel[k] = if at { idle } else { fuel[k] };
+            let at = flight_idle[k] != 0;
             th[k] = if at { idle_thrust } else { th[k] };
             tau[k] = if at {
                 at_idle.normalised_thrust
@@ -466,28 +541,30 @@ pub fn finish_points<const N: usize>(
     }
 
     for k in 0..N {
-        let not_positive = thrust[k] <= 0.0;
-        let c_t = th[k] * per_q_s[k];
-        out.flags[k] |= flag_if(!done[k], ModelFlags::MASS_LOSS_NOT_CONVERGED)
-            | flag_if(not_positive, ModelFlags::THRUST_NOT_POSITIVE)
-            | flag_if(flight_idle[k], ModelFlags::FLIGHT_IDLE)
-            | flag_if(
-                c_t > 0.0 && tau[k] < EQ24_MIN_NORMALISED_THRUST,
-                ModelFlags::THRUST_BELOW_EQ24_RANGE,
-            )
-            | flag_if(
-                tau[k] >= EQ24_MAX_NORMALISED_THRUST,
-                ModelFlags::THRUST_ABOVE_EQ24_RANGE,
-            );
-        out.thrust_n[k] = th[k];
-        out.thrust_coefficient[k] = c_t;
-        out.normalised_thrust[k] = tau[k];
-        out.map_overall_efficiency[k] = eta_map[k];
-        out.overall_efficiency_new[k] = eta_in_service[k] / det;
-        out.overall_efficiency_in_service[k] = eta_in_service[k];
         out.fuel_flow_kg_s[k] = fuel[k];
-        out.flight_idle[k] = flight_idle[k];
-        out.iterations[k] = iterations[k];
+        if ALL {
+            let not_positive = thrust[k] <= 0.0;
+            let c_t = th[k] * per_q_s[k];
+            out.flags[k] |= flag_if(done[k] == 0, ModelFlags::MASS_LOSS_NOT_CONVERGED)
+                | flag_if(not_positive, ModelFlags::THRUST_NOT_POSITIVE)
+                | flag_if(flight_idle[k] != 0, ModelFlags::FLIGHT_IDLE)
+                | flag_if(
+                    c_t > 0.0 && tau[k] < EQ24_MIN_NORMALISED_THRUST,
+                    ModelFlags::THRUST_BELOW_EQ24_RANGE,
+                )
+                | flag_if(
+                    tau[k] >= EQ24_MAX_NORMALISED_THRUST,
+                    ModelFlags::THRUST_ABOVE_EQ24_RANGE,
+                );
+            out.thrust_n[k] = th[k];
+            out.thrust_coefficient[k] = c_t;
+            out.normalised_thrust[k] = tau[k];
+            out.map_overall_efficiency[k] = eta_map[k];
+            out.overall_efficiency_new[k] = eta_in_service[k] / det;
+            out.overall_efficiency_in_service[k] = eta_in_service[k];
+            out.flight_idle[k] = flight_idle[k] != 0;
+            out.iterations[k] = iterations[k] as u32;
+        }
     }
 }
 

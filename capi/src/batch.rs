@@ -177,6 +177,12 @@ macro_rules! output_columns {
                 })
             }
 
+            /// Whether no column but `fuel_flow_kg_s` is wanted (the kernel can then
+            /// compute the fuel flow only).
+            fn fuel_flow_at_most(&self) -> bool {
+                true $(&& (self.$name.is_none() || stringify!($name) == "fuel_flow_kg_s"))*
+            }
+
             /// Writes the rows of `chunk` into every wanted column, column by column
             /// (NaN/0 for the rows that failed).
             ///
@@ -486,9 +492,12 @@ fn evaluate_columns(
     let wanted = Columns::new(out, count)?;
     // The limit flags read each row's `FlightState` (`chunk.states`).
     let lanes = columns.lane_readable() && limit_flags.is_none();
+    // (The limit flags read the whole result.)
+    let fuel_flow_only = wanted.fuel_flow_at_most() && limit_flags.is_none();
     let mut rows = ColumnRows {
         aircraft: a,
         lanes,
+        fuel_flow_only,
         columns,
         wanted,
         status,
@@ -673,6 +682,9 @@ struct ColumnRows<'a> {
     aircraft: &'a Aircraft,
     /// Whether the rows are read straight into the lanes (`BatchRows::read_lanes`).
     lanes: bool,
+    /// Whether the only output column wanted (besides the status) is the fuel flow
+    /// (`BatchRows::fuel_flow_only`).
+    fuel_flow_only: bool,
     columns: InputColumns,
     wanted: Columns,
     status: *mut u32,
@@ -702,6 +714,11 @@ impl BatchRows for ColumnRows<'_> {
             unsafe { self.columns.read_lanes(start, len, lanes) };
         }
         self.lanes
+    }
+
+    #[inline(always)]
+    fn fuel_flow_only(&self) -> bool {
+        self.fuel_flow_only
     }
 
     fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Failure {
