@@ -39,8 +39,9 @@ pub fn reynolds_number(
 /// Mean skin-friction coefficient, Eq. (33).
 #[inline(always)]
 pub fn skin_friction_coefficient(reynolds_number: f64) -> f64 {
-    // a·R^−b as exp(−b ln R), with the vectorisable exp and ln of `math`.
-    SKIN_FRICTION_A * math::exp(-SKIN_FRICTION_B * math::ln(reynolds_number))
+    // a·R^−b as exp(−b ln R), with the vectorisable exp and ln of `math` (a positive
+    // finite Reynolds number keeps both arguments normal).
+    SKIN_FRICTION_A * math::exp_normal(-SKIN_FRICTION_B * math::ln_normal(reynolds_number))
 }
 
 /// Everything the drag polar gives at one lift coefficient, Mach and Reynolds number.

@@ -38,11 +38,13 @@ pub fn flight_level_from_pressure(static_pressure_pa: f64) -> f64 {
 pub fn pressure_from_flight_level(flight_level: f64) -> f64 {
     // One ln and one exp whichever the branch (a select, so the batch loop vectorises):
     // the troposphere's power as exp(ln(·)/n), the stratosphere's exponential as is.
+    // Their results stay normal doubles below ~FL 147,000 (`exp_normal`, `ln_normal`;
+    // above, the pressure is held at ~3e-303 Pa rather than 0).
     let tropo = flight_level < SWITCH_FLIGHT_LEVEL;
     let tropo_log =
-        math::ln(1.0 - flight_level * (1.0 / FL_TROPO_COEFF)) * (1.0 / FL_TROPO_EXPONENT);
+        math::ln_normal(1.0 - flight_level * (1.0 / FL_TROPO_COEFF)) * (1.0 / FL_TROPO_EXPONENT);
     let strato_log = (1.0 - flight_level * (1.0 / FL_STRATO_COEFF)) * (1.0 / FL_STRATO_LOG);
-    math::exp(if tropo { tropo_log } else { strato_log }) * P_SL_ISA_PA
+    math::exp_normal(if tropo { tropo_log } else { strato_log }) * P_SL_ISA_PA
 }
 
 /// Pressure altitude (ISA geopotential altitude H_ISA) in metres for a flight level.

@@ -15,8 +15,8 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::ModelError;
-use crate::lanes::{PointLanes, StateLanes, LANES};
-use crate::performance::{evaluate_fuel_flow_points, evaluate_points};
+use crate::lanes::{PointLanes, PreparedTerms, StateLanes, LANES};
+use crate::performance::evaluate_lanes;
 use crate::point::{
     check_point, climb_angle_accepted, AirTemperature, FlightState, ModelOptions, PointResult,
 };
@@ -57,8 +57,8 @@ pub trait BatchRows {
         error.into()
     }
     /// Whether `evaluated` reads only `chunk.points.fuel_flow_kg_s` (and `chunk.ok`):
-    /// then the kernel computes only the fuel flow (`evaluate_fuel_flow_points`, the
-    /// same bits) and the other fields of `chunk.points` hold no meaningful values.
+    /// then the kernel computes only the fuel flow (`performance::evaluate_fuel_flow_points`,
+    /// the same bits) and the other fields of `chunk.points` hold no meaningful values.
     /// Default false.
     #[inline(always)]
     fn fuel_flow_only(&self) -> bool {
@@ -294,6 +294,7 @@ fn evaluate_rows_with<R, const ALL: bool>(
     R::Error: From<ModelError>,
 {
     let mut lanes = StateLanes::<LANES>::zeroed();
+    let mut terms = PreparedTerms::<LANES>::zeroed();
     let mut input = InputLanes::zeroed();
     let mut chunk = Chunk {
         start: 0,
@@ -304,7 +305,9 @@ fn evaluate_rows_with<R, const ALL: bool>(
     };
     let mut read_errors: [Option<R::Error>; LANES] = std::array::from_fn(|_| None);
     let mut local_gravity = [false; LANES];
+    // The mass's range and the type's as one (`InputRange::within`).
     let (min_mass_kg, max_mass_kg) = aircraft.mass_range_kg();
+    let (min_mass_kg, max_mass_kg) = ranges::MASS_KG.within(min_mass_kg, max_mass_kg);
     let mut start = 0;
     while start < count {
         let len = LANES.min(count - start);
@@ -354,8 +357,7 @@ fn evaluate_rows_with<R, const ALL: bool>(
             let roc = input.rate_of_climb_m_s[k];
             let sin_climb_angle = roc / v;
             let m = input.mass_kg[k];
-            passed[k] = ranges::MASS_KG.contains(m)
-                & ranges::MACH.contains(mach)
+            passed[k] = ranges::MACH.contains(mach)
                 & ranges::FLIGHT_LEVEL.contains(fl)
                 & given_ok
                 & ranges::AIR_TEMPERATURE_K.contains(t)
@@ -444,11 +446,7 @@ fn evaluate_rows_with<R, const ALL: bool>(
                     chunk.states[k] = chunk.states[good];
                 }
             }
-            if ALL {
-                evaluate_points(aircraft, options, &lanes, &mut chunk.points);
-            } else {
-                evaluate_fuel_flow_points(aircraft, options, &lanes, &mut chunk.points);
-            }
+            evaluate_lanes::<LANES, ALL>(aircraft, options, &lanes, &mut terms, &mut chunk.points);
         }
         rows.evaluated(&chunk);
         start += len;

@@ -99,8 +99,9 @@ pub fn normalised_efficiency_with_slope_from(
 /// h₁ = (η_o)_B/(η_o)_DO = (M/M_DO)^η₂, Eq. (27).
 #[inline(always)]
 pub fn best_efficiency_ratio(aircraft: &Aircraft, mach: f64) -> f64 {
-    // x^η₂ as exp(η₂ ln x), with the vectorisable exp and ln of `math`.
-    math::exp(aircraft.eta_2 * math::ln(mach * (1.0 / aircraft.record.m_do)))
+    // x^η₂ as exp(η₂ ln x), with the vectorisable exp and ln of `math` (a positive
+    // Mach number keeps both arguments normal).
+    math::exp_normal(aircraft.eta_2 * math::ln_normal(mach * (1.0 / aircraft.record.m_do)))
 }
 
 /// h₂ = (C_T)_ηB/(C_T)_DO, Eq. (28).

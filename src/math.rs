@@ -88,22 +88,43 @@ fn power_of_two(n_rounded_magic: f64) -> f64 {
     f64::from_bits(n.wrapping_add(1023) << 52)
 }
 
+/// eˣ = 2ⁿ p: n (as `ROUND_MAGIC + n`, and as a double) and p, for a finite or NaN x.
+#[inline(always)]
+fn exp_parts(x: f64) -> (f64, f64, f64) {
+    let n_magic = x * std::f64::consts::LOG2_E + ROUND_MAGIC;
+    let n = n_magic - ROUND_MAGIC;
+    // |r| ≤ ln 2 / 2 (+ a rounding): the Taylor series to r¹³ is exact to 3e-18.
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // 1 + r + r² tail: the two leading terms added last, so the tree's rounding
+    // errors are those of a term below 0.07.
+    let p = 1.0 + (r + r * r * estrin(&EXP_TAYLOR_TAIL, r));
+    (n_magic, n, p)
+}
+
 /// eˣ, within 1 ulp of the correctly rounded value.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
     // (clamp keeps NaN, which flows through to a NaN result.)
-    let x_clamped = x.clamp(EXP_MIN_ARG, EXP_MAX_ARG);
-    let n_magic = x_clamped * std::f64::consts::LOG2_E + ROUND_MAGIC;
-    let n = n_magic - ROUND_MAGIC;
-    // |r| ≤ ln 2 / 2 (+ a rounding): the Taylor series to r¹³ is exact to 3e-18.
-    let r = (x_clamped - n * LN2_HI) - n * LN2_LO;
-    // 1 + r + r² tail: the two leading terms added last, so the tree's rounding
-    // errors are those of a term below 0.07.
-    let p = 1.0 + (r + r * r * estrin(&EXP_TAYLOR_TAIL, r));
+    let (_, n, p) = exp_parts(x.clamp(EXP_MIN_ARG, EXP_MAX_ARG));
     // 2ⁿ as two factors so that n up to 1025 and down to −1075 stay representable;
     // a subnormal result is rounded once, in the last product.
     let half = ((n * 0.5) + ROUND_MAGIC) - ROUND_MAGIC;
     p * power_of_two(half + ROUND_MAGIC) * power_of_two((n - half) + ROUND_MAGIC)
+}
+
+/// Arguments of [`exp_normal`]: within them eˣ is a normal double.
+const EXP_NORMAL_MIN_ARG: f64 = -708.0;
+const EXP_NORMAL_MAX_ARG: f64 = 709.0;
+
+/// eˣ for −708 ≤ x ≤ 709, where the result is a normal double: the bits of [`exp`]
+/// (both products by powers of two are exact there, so one gives the same), with one
+/// scaling instead of two. Outside, the value at the nearer end (not 0 or inf); NaN
+/// gives NaN. For the model's powers (Eqs 27, 33, 50), whose arguments its checked
+/// inputs keep far inside.
+#[inline(always)]
+pub fn exp_normal(x: f64) -> f64 {
+    let (n_magic, _, p) = exp_parts(x.clamp(EXP_NORMAL_MIN_ARG, EXP_NORMAL_MAX_ARG));
+    p * power_of_two(n_magic)
 }
 
 const SQRT_2: f64 = std::f64::consts::SQRT_2;
@@ -119,12 +140,41 @@ const TWO_POW_54: f64 = 18_014_398_509_481_984.0;
 pub fn ln(x: f64) -> f64 {
     let subnormal = x < MIN_NORMAL;
     let scaled = if subnormal { x * TWO_POW_54 } else { x };
+    let value = ln_of_normal(scaled, if subnormal { 1023.0 + 54.0 } else { 1023.0 });
+    // IEEE special values: ln(±0) = −inf, ln(x < 0) = NaN, ln(inf) = inf, NaN → NaN.
+    if x == 0.0 {
+        f64::NEG_INFINITY
+    } else if x < 0.0 {
+        f64::NAN
+    } else if x == f64::INFINITY || x.is_nan() {
+        x
+    } else {
+        value
+    }
+}
+
+/// ln x for a positive normal x: the bits of [`ln`], without its subnormal scaling
+/// and special values; NaN for any other x (0, subnormal, negative, inf, NaN). For the
+/// model's powers (Eqs 27, 33, 50), whose arguments its checked inputs keep normal.
+#[inline(always)]
+pub fn ln_normal(x: f64) -> f64 {
+    let value = ln_of_normal(x, 1023.0);
+    if (x >= MIN_NORMAL) & (x <= f64::MAX) {
+        value
+    } else {
+        f64::NAN
+    }
+}
+
+/// ln of `scaled` = 2^(exponent field − `bias`) (1 + f), a positive normal double.
+#[inline(always)]
+fn ln_of_normal(scaled: f64, bias: f64) -> f64 {
     let bits = scaled.to_bits();
     // The biased exponent as a double, without an integer-to-float conversion (which
     // AVX2 lacks for 64-bit lanes): OR it into the mantissa of 2⁵².
     let exponent_field =
         f64::from_bits((bits >> 52) | 0x4330_0000_0000_0000) - 4_503_599_627_370_496.0;
-    let mut e = exponent_field - if subnormal { 1023.0 + 54.0 } else { 1023.0 };
+    let mut e = exponent_field - bias;
     // Mantissa in [1, 2), then moved to [√½, √2) so that |f| ≤ 0.4143.
     let mut m = f64::from_bits((bits & MANTISSA_MASK) | ONE_BITS);
     let big = m > SQRT_2;
@@ -137,17 +187,7 @@ pub fn ln(x: f64) -> f64 {
     let z = s * s;
     let r = z * estrin(&LN_SERIES, z);
     let half_f_squared = 0.5 * f * f;
-    let value = e * LN2_HI - ((half_f_squared - (s * (half_f_squared + r) + e * LN2_LO)) - f);
-    // IEEE special values: ln(±0) = −inf, ln(x < 0) = NaN, ln(inf) = inf, NaN → NaN.
-    if x == 0.0 {
-        f64::NEG_INFINITY
-    } else if x < 0.0 {
-        f64::NAN
-    } else if x == f64::INFINITY || x.is_nan() {
-        x
-    } else {
-        value
-    }
+    e * LN2_HI - ((half_f_squared - (s * (half_f_squared + r) + e * LN2_LO)) - f)
 }
 
 #[cfg(test)]
@@ -241,6 +281,36 @@ mod tests {
         assert!(ulps(ln(f64::MAX), f64::MAX.ln()) <= 1);
         for x in [5e-324, 1e-310, 2.2e-308] {
             assert!(ulps(ln(x), x.ln()) <= 1, "{x:e}");
+        }
+    }
+
+    #[test]
+    fn exp_normal_and_ln_normal_give_the_bits_of_exp_and_ln_where_normal() {
+        for u in uniform(1_000_000, 6) {
+            let x = -708.0 + 1417.0 * u;
+            assert_eq!(exp_normal(x).to_bits(), exp(x).to_bits(), "{x}");
+            // Log-uniform over the positive normal doubles.
+            let y = (-708.0 + 1417.0 * u).exp();
+            assert_eq!(ln_normal(y).to_bits(), ln(y).to_bits(), "{y:e}");
+        }
+        for u in uniform(1_000_000, 7) {
+            let x = -5.0 + 10.0 * u;
+            assert_eq!(exp_normal(x).to_bits(), exp(x).to_bits(), "{x}");
+            let y = 0.5 + 1.5 * u;
+            assert_eq!(ln_normal(y).to_bits(), ln(y).to_bits(), "{y}");
+        }
+        for x in [-708.0, 0.0, 709.0] {
+            assert_eq!(exp_normal(x).to_bits(), exp(x).to_bits(), "{x}");
+        }
+        for y in [f64::MIN_POSITIVE, 1.0, f64::MAX] {
+            assert_eq!(ln_normal(y).to_bits(), ln(y).to_bits(), "{y:e}");
+        }
+        // Outside: the end values, and NaN, never garbage.
+        assert_eq!(exp_normal(-1e4), exp(-708.0));
+        assert_eq!(exp_normal(1e4), exp(709.0));
+        assert!(exp_normal(f64::NAN).is_nan());
+        for y in [0.0, -0.0, 1e-310, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(ln_normal(y).is_nan(), "{y:e}");
         }
     }
 

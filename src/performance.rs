@@ -228,8 +228,7 @@ pub fn evaluate_points<const N: usize>(
     s: &StateLanes<N>,
     out: &mut PointLanes<N>,
 ) {
-    let terms = prepare_lanes::<N, true>(aircraft, options, s, out);
-    finish_lanes::<N, true>(aircraft, options, &terms, &s.mass_kg, out);
+    evaluate_lanes::<N, true>(aircraft, options, s, &mut PreparedTerms::zeroed(), out);
 }
 
 /// [`evaluate_points`] for a caller that wants only the fuel flow: `out.fuel_flow_kg_s`
@@ -243,8 +242,22 @@ pub fn evaluate_fuel_flow_points<const N: usize>(
     s: &StateLanes<N>,
     out: &mut PointLanes<N>,
 ) {
-    let terms = prepare_lanes::<N, false>(aircraft, options, s, out);
-    finish_lanes::<N, false>(aircraft, options, &terms, &s.mass_kg, out);
+    evaluate_lanes::<N, false>(aircraft, options, s, &mut PreparedTerms::zeroed(), out);
+}
+
+/// [`evaluate_points`] (`ALL`) or [`evaluate_fuel_flow_points`] with the room for the
+/// prepared terms given: a batch keeps one for all its chunks, which spares filling it
+/// with zeros per chunk (every lane is written).
+#[inline(always)]
+pub(crate) fn evaluate_lanes<const N: usize, const ALL: bool>(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    s: &StateLanes<N>,
+    terms: &mut PreparedTerms<N>,
+    out: &mut PointLanes<N>,
+) {
+    prepare_lanes::<N, ALL>(aircraft, options, s, terms, out);
+    finish_lanes::<N, ALL>(aircraft, options, terms, &s.mass_kg, out);
 }
 
 /// The part of [`evaluate_points`] that does not depend on the mass: writes the outputs
@@ -263,21 +276,23 @@ pub fn prepare_points<const N: usize>(
     s: &StateLanes<N>,
     out: &mut PointLanes<N>,
 ) -> PreparedTerms<N> {
-    prepare_lanes::<N, true>(aircraft, options, s, out)
+    let mut terms = PreparedTerms::<N>::zeroed();
+    prepare_lanes::<N, true>(aircraft, options, s, &mut terms, out);
+    terms
 }
 
-/// [`prepare_points`]; with `ALL` false only the outputs [`finish_lanes`] reads are
-/// written (those the fuel flow depends on).
+/// [`prepare_points`] into `terms` (every lane written); with `ALL` false only the
+/// outputs [`finish_lanes`] reads are written (those the fuel flow depends on).
 #[inline(always)]
 fn prepare_lanes<const N: usize, const ALL: bool>(
     aircraft: &Aircraft,
     options: &ModelOptions,
     s: &StateLanes<N>,
+    terms: &mut PreparedTerms<N>,
     out: &mut PointLanes<N>,
-) -> PreparedTerms<N> {
+) {
     let r = &aircraft.record;
     let per_watt = 1.0 / (options.deterioration_factor * options.lower_calorific_value_j_kg);
-    let mut terms = PreparedTerms::<N>::zeroed();
     for k in 0..N {
         // Air: pressure from the flight level by definition; temperature, speed of
         // sound and true airspeed as the checks resolved them.
@@ -348,7 +363,6 @@ fn prepare_lanes<const N: usize, const ALL: bool>(
                 | flag_if(mach > r.m_mo, ModelFlags::MACH_ABOVE_MMO);
         }
     }
-    terms
 }
 
 /// The part of [`evaluate_points`] that depends on the mass: the lift coefficient

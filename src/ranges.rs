@@ -45,6 +45,20 @@ impl InputRange {
         above_min & (value <= self.max)
     }
 
+    /// The closed bounds [a, b] of the values this range accepts that also lie in
+    /// [`lo`, `hi`]: `a <= x && x <= b` exactly when `self.contains(x) && lo <= x &&
+    /// x <= hi` (NaN in neither), two comparisons instead of four for a loop over many
+    /// values.
+    #[inline]
+    pub fn within(&self, lo: f64, hi: f64) -> (f64, f64) {
+        let min = if self.min_exclusive {
+            self.min.next_up()
+        } else {
+            self.min
+        };
+        (min.max(lo), self.max.min(hi))
+    }
+
     /// `value` when accepted, else the error naming the field, the value and the range.
     #[inline]
     pub fn check(&self, value: f64) -> Result<f64, ModelError> {
@@ -188,6 +202,45 @@ mod tests {
             );
         }
         assert!(MASS_KG.contains(f64::MIN_POSITIVE) && !MASS_KG.contains(0.0));
+    }
+
+    #[test]
+    fn within_accepts_exactly_what_the_range_and_the_bounds_accept() {
+        let values = [
+            -1.0,
+            -0.0,
+            0.0,
+            5e-324,
+            1e-300,
+            1.0,
+            0.001,
+            0.99,
+            0.990_000_000_000_000_1,
+            14_000.0,
+            20_000.0,
+            2.0e6,
+            2.000_000_000_000_001e6,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        for r in ALL {
+            for (lo, hi) in [
+                (f64::MIN, f64::MAX),
+                (0.0, 1.0),
+                (14_000.0, 20_000.0),
+                (-1.0, 0.0),
+            ] {
+                let (a, b) = r.within(lo, hi);
+                for x in values {
+                    assert_eq!(
+                        (a <= x) & (x <= b),
+                        r.contains(x) & (lo <= x) & (x <= hi),
+                        "{} {x} in [{lo}, {hi}]",
+                        r.field
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -382,12 +382,8 @@ impl InputColumns {
             Some(p) if len == LANES => {
                 *to = unsafe { p.add(start).cast::<[f64; LANES]>().read_unaligned() }
             }
-            Some(p) => {
-                for (k, value) in to.iter_mut().enumerate().take(len) {
-                    // SAFETY: as above, k < len.
-                    *value = unsafe { p.add(start + k).read() };
-                }
-            }
+            // SAFETY: as above.
+            Some(p) => unsafe { copy_part(to, p.add(start), len) },
             None => *to = [0.0; LANES],
         };
         copy(&mut lanes.mass_kg, Some(self.mass_kg));
@@ -407,6 +403,21 @@ impl InputColumns {
         );
         copy(&mut lanes.tailwind_m_s, self.tailwind_m_s);
         copy(&mut lanes.tailwind_rate_m_s2, self.tailwind_rate_m_s2);
+    }
+}
+
+/// The first `len` lanes of `to` from `from` (the last, partial chunk of a batch).
+/// Out of line: inlined, the compiler merged the whole-chunk copies into this loop,
+/// as a call to memcpy of run-time length.
+///
+/// # Safety
+/// `from` must point to at least `len` values.
+#[cold]
+#[inline(never)]
+unsafe fn copy_part(to: &mut [f64; LANES], from: *const f64, len: usize) {
+    for (k, value) in to.iter_mut().enumerate().take(len) {
+        // SAFETY: k < len (caller's contract).
+        *value = unsafe { from.add(k).read() };
     }
 }
 
@@ -735,6 +746,25 @@ impl BatchRows for ColumnRows<'_> {
 
     #[inline]
     fn evaluated(&mut self, chunk: &Chunk) {
+        if self.fuel_flow_only && chunk.len == LANES && chunk.ok == [true; LANES] {
+            // The common chunk of the fuel-flow-only call: whole arrays, no test per row.
+            // SAFETY: the columns have room for every row of the chunk (checked for the
+            // count, `evaluate_rows` asks only for rows below it).
+            unsafe {
+                let ok = [PsmStatus::PsmOk as u32; LANES];
+                self.status
+                    .add(chunk.start)
+                    .cast::<[u32; LANES]>()
+                    .write_unaligned(ok);
+                if let Some(column) = self.wanted.fuel_flow_kg_s {
+                    column
+                        .add(chunk.start)
+                        .cast::<[f64; LANES]>()
+                        .write_unaligned(chunk.points.fuel_flow_kg_s);
+                }
+            }
+            return;
+        }
         for k in 0..chunk.len {
             let row = chunk.start + k;
             if chunk.ok[k] {
