@@ -159,7 +159,7 @@ pub fn ln(x: f64) -> f64 {
 #[inline(always)]
 pub fn ln_normal(x: f64) -> f64 {
     let value = ln_of_normal(x, 1023.0);
-    if (x >= MIN_NORMAL) & (x <= f64::MAX) {
+    if (MIN_NORMAL..=f64::MAX).contains(&x) {
         value
     } else {
         f64::NAN
