@@ -439,8 +439,13 @@ fn evaluate_rows_with<R, const ALL: bool>(
         chunk.start = start;
         chunk.len = len;
         if let Some(good) = first_ok {
-            // Lanes without a valid row compute on a copy of a valid one.
-            for k in 0..LANES {
+            // Lanes without a valid row compute on a copy of a valid one (none to fill
+            // in the common, full chunk of valid rows).
+            for k in 0..if all_decided && len == LANES {
+                0
+            } else {
+                LANES
+            } {
                 if !chunk.ok[k] {
                     lanes.copy_lane(good, k);
                     chunk.states[k] = chunk.states[good];
