@@ -177,6 +177,12 @@ macro_rules! output_columns {
                 })
             }
 
+            /// Whether no column but `fuel_flow_kg_s` is wanted (the kernel can then
+            /// compute the fuel flow only).
+            fn fuel_flow_at_most(&self) -> bool {
+                true $(&& (self.$name.is_none() || stringify!($name) == "fuel_flow_kg_s"))*
+            }
+
             /// Writes the rows of `chunk` into every wanted column, column by column
             /// (NaN/0 for the rows that failed).
             ///
@@ -376,12 +382,8 @@ impl InputColumns {
             Some(p) if len == LANES => {
                 *to = unsafe { p.add(start).cast::<[f64; LANES]>().read_unaligned() }
             }
-            Some(p) => {
-                for (k, value) in to.iter_mut().enumerate().take(len) {
-                    // SAFETY: as above, k < len.
-                    *value = unsafe { p.add(start + k).read() };
-                }
-            }
+            // SAFETY: as above.
+            Some(p) => unsafe { copy_part(to, p.add(start), len) },
             None => *to = [0.0; LANES],
         };
         copy(&mut lanes.mass_kg, Some(self.mass_kg));
@@ -401,6 +403,21 @@ impl InputColumns {
         );
         copy(&mut lanes.tailwind_m_s, self.tailwind_m_s);
         copy(&mut lanes.tailwind_rate_m_s2, self.tailwind_rate_m_s2);
+    }
+}
+
+/// The first `len` lanes of `to` from `from` (the last, partial chunk of a batch).
+/// Out of line: inlined, the compiler merged the whole-chunk copies into this loop,
+/// as a call to memcpy of run-time length.
+///
+/// # Safety
+/// `from` must point to at least `len` values.
+#[cold]
+#[inline(never)]
+unsafe fn copy_part(to: &mut [f64; LANES], from: *const f64, len: usize) {
+    for (k, value) in to.iter_mut().enumerate().take(len) {
+        // SAFETY: k < len (caller's contract).
+        *value = unsafe { from.add(k).read() };
     }
 }
 
@@ -486,9 +503,12 @@ fn evaluate_columns(
     let wanted = Columns::new(out, count)?;
     // The limit flags read each row's `FlightState` (`chunk.states`).
     let lanes = columns.lane_readable() && limit_flags.is_none();
+    // (The limit flags read the whole result.)
+    let fuel_flow_only = wanted.fuel_flow_at_most() && limit_flags.is_none();
     let mut rows = ColumnRows {
         aircraft: a,
         lanes,
+        fuel_flow_only,
         columns,
         wanted,
         status,
@@ -673,6 +693,9 @@ struct ColumnRows<'a> {
     aircraft: &'a Aircraft,
     /// Whether the rows are read straight into the lanes (`BatchRows::read_lanes`).
     lanes: bool,
+    /// Whether the only output column wanted (besides the status) is the fuel flow
+    /// (`BatchRows::fuel_flow_only`).
+    fuel_flow_only: bool,
     columns: InputColumns,
     wanted: Columns,
     status: *mut u32,
@@ -704,6 +727,11 @@ impl BatchRows for ColumnRows<'_> {
         self.lanes
     }
 
+    #[inline(always)]
+    fn fuel_flow_only(&self) -> bool {
+        self.fuel_flow_only
+    }
+
     fn rejected(&mut self, row: usize, state: &FlightState, error: ModelError) -> Failure {
         // SAFETY: as above.
         let speed = unsafe { self.columns.speed.add(row).read() };
@@ -718,6 +746,25 @@ impl BatchRows for ColumnRows<'_> {
 
     #[inline]
     fn evaluated(&mut self, chunk: &Chunk) {
+        if self.fuel_flow_only && chunk.len == LANES && chunk.ok == [true; LANES] {
+            // The common chunk of the fuel-flow-only call: whole arrays, no test per row.
+            // SAFETY: the columns have room for every row of the chunk (checked for the
+            // count, `evaluate_rows` asks only for rows below it).
+            unsafe {
+                let ok = [PsmStatus::PsmOk as u32; LANES];
+                self.status
+                    .add(chunk.start)
+                    .cast::<[u32; LANES]>()
+                    .write_unaligned(ok);
+                if let Some(column) = self.wanted.fuel_flow_kg_s {
+                    column
+                        .add(chunk.start)
+                        .cast::<[f64; LANES]>()
+                        .write_unaligned(chunk.points.fuel_flow_kg_s);
+                }
+            }
+            return;
+        }
         for k in 0..chunk.len {
             let row = chunk.start + k;
             if chunk.ok[k] {
