@@ -357,8 +357,7 @@ pub fn integrate_prepared_interval<const N: usize>(
     let m = mass_kg;
     let k1 = start_fuel_flow_kg_s;
     check_mass(aircraft, m)?;
-    // Lane `k` at mass `m` (checked), all in locals: the compiler reads only what the
-    // fuel flow needs.
+    // Lane `k` at mass `m` (checked): every output, for the interval's end.
     let finish = |k: usize, m: f64| {
         let p = prepared.lane(k);
         let mut out = p.outputs;
@@ -367,7 +366,7 @@ pub fn integrate_prepared_interval<const N: usize>(
     };
     let flow = |k: usize, m: f64| -> Result<f64, ModelError> {
         check_mass(aircraft, m)?;
-        Ok(finish(k, m).fuel_flow_kg_s[0])
+        Ok(prepared.lane_fuel_flow_kg_s(aircraft, options, k, m))
     };
     let k2 = flow(mid, m - 0.5 * h * k1)?;
     let k3 = flow(mid, m - 0.5 * h * k2)?;

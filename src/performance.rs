@@ -105,6 +105,24 @@ impl<const N: usize> PreparedLanes<N> {
         *out = self.outputs;
         finish_points(aircraft, options, &self.terms, mass_kg, out);
     }
+
+    /// The fuel flow of lane `k` at `mass_kg`: the bits of [`Self::finish`]'s
+    /// `fuel_flow_kg_s[k]`, computing only what the fuel flow needs (the whole-flight
+    /// integration's RK4 stages want nothing else). The mass must pass
+    /// `CheckedPoint::with_mass`'s checks.
+    #[inline(always)]
+    pub fn lane_fuel_flow_kg_s(
+        &self,
+        aircraft: &Aircraft,
+        options: &ModelOptions,
+        k: usize,
+        mass_kg: f64,
+    ) -> f64 {
+        let lane = self.lane(k);
+        let mut out = lane.outputs;
+        finish_lanes::<1, false>(aircraft, options, &lane.terms, &[mass_kg], &mut out);
+        out.fuel_flow_kg_s[0]
+    }
 }
 
 /// One checked state prepared for evaluation at several masses (the whole-flight
