@@ -195,12 +195,15 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         _ => None,
     };
     let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading, off_heading) {
-        (Some(w), Some(h), Some((_, cos_off))) => (
-            -w.speed_m_s * cos_off,
-            -w.speed_m_s * w.from_deg.to_radians().sin(),
-            -w.speed_m_s * w.from_deg.to_radians().cos(),
-            Some(h),
-        ),
+        (Some(w), Some(h), Some((_, cos_off))) => {
+            let (sin_from, cos_from) = w.from_deg.to_radians().sin_cos();
+            (
+                -w.speed_m_s * cos_off,
+                -w.speed_m_s * sin_from,
+                -w.speed_m_s * cos_from,
+                Some(h),
+            )
+        }
         _ => (0.0, 0.0, 0.0, None),
     };
 

@@ -178,6 +178,38 @@ pub(super) struct RateStage {
     speed: SlidingLine<3>,
     roll: SlidingLine<1>,
     pub dropped_good: Option<Neighbour>,
+    heading: LastSinCos,
+}
+
+/// sin and cos of the latest angle (degrees), kept: a record's heading repeats from one
+/// point to the next along every straight leg, and the same bits give the same values.
+#[derive(Debug, Clone, Copy)]
+struct LastSinCos {
+    deg_bits: u64,
+    sin: f64,
+    cos: f64,
+}
+
+impl LastSinCos {
+    fn new() -> Self {
+        // NaN bits no angle given here has (headings are finite).
+        LastSinCos {
+            deg_bits: f64::NAN.to_bits(),
+            sin: f64::NAN,
+            cos: f64::NAN,
+        }
+    }
+
+    /// `deg.to_radians().sin()` and `.cos()`.
+    #[inline]
+    fn sin_cos(&mut self, deg: f64) -> (f64, f64) {
+        if deg.to_bits() != self.deg_bits {
+            let r = deg.to_radians();
+            (self.sin, self.cos) = (r.sin(), r.cos());
+            self.deg_bits = deg.to_bits();
+        }
+        (self.sin, self.cos)
+    }
 }
 
 impl RateStage {
@@ -189,6 +221,7 @@ impl RateStage {
             speed: SlidingLine::new(half_s),
             roll: SlidingLine::new(half_s.min(ROLL_HALF_WINDOW_S)),
             dropped_good: None,
+            heading: LastSinCos::new(),
         }
     }
 
@@ -271,7 +304,8 @@ impl RateStage {
                     .speed
                     .slope(t, 2)
                     .unwrap_or_else(|| secant_of(a.wind_north_m_s, |n| n.wind_north_m_s));
-                de * h.to_radians().sin() + dn * h.to_radians().cos()
+                let (sin_h, cos_h) = self.heading.sin_cos(h);
+                de * sin_h + dn * cos_h
             }
             None => 0.0,
         };

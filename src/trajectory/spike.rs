@@ -2,9 +2,10 @@
 //! values (Theil–Sen), for small spikes of altitude and airspeed. Large altitude
 //! bursts, whatever their length, are `garbage`'s.
 
-use super::process::{Entry, Window, DEFAULT_SMOOTHING_WINDOW_S};
+use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
+use std::collections::VecDeque;
 
 /// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
@@ -79,6 +80,23 @@ pub(super) struct SpikeTest {
     /// The last pair spans: a regularly sampled record has the same time offsets at
     /// every point, so they are computed once.
     spans: Option<PairSpans>,
+    /// The raw points (an air state, not on the ground by the flag) taken in so far,
+    /// oldest first, while they are in the window: the neighbours are read from here
+    /// instead of from the window's entries (most of which they are).
+    raw: VecDeque<RawPoint>,
+    /// The first window index not yet looked at for `raw`.
+    raw_next: u64,
+    /// Position in `raw` of the last point tested (tests go forward).
+    cursor: usize,
+}
+
+/// A point the spike test can use as a neighbour: its window index, time and raw values.
+#[derive(Debug, Clone, Copy)]
+struct RawPoint {
+    index: u64,
+    t_order: f64,
+    flight_level: f64,
+    speed_m_s: f64,
 }
 
 impl SpikeTest {
@@ -91,6 +109,9 @@ impl SpikeTest {
             right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
+            raw: VecDeque::new(),
+            raw_next: 0,
+            cursor: 0,
         }
     }
 
@@ -118,28 +139,60 @@ impl SpikeTest {
             None => return,
         };
         let half = self.half_s;
-        let near = |e: &Entry<T>| match e.raw() {
-            Some(b) if (e.t_order - t).abs() <= half && e.t_order != t => {
-                Some((e.t_order - t, b.flight_level, b.speed_m_s))
-            }
-            _ => None,
-        };
-        let (mut nl, mut nr) = (0, 0);
-        for e in w.queue.range(..idx).rev() {
-            if nl == SPIKE_MAX_PER_SIDE || e.t_order < t - half {
+        // Let go of the points the window has dropped, and take in those up to half the
+        // window ahead: they are final (trusted, before the horizon), and the entries'
+        // times never decrease, so none is missed or looked at twice.
+        while self.raw.front().is_some_and(|p| p.index < w.base) {
+            self.raw.pop_front();
+            self.cursor = self.cursor.saturating_sub(1);
+        }
+        let mut j = self.raw_next.max(w.base);
+        while j < w.end() {
+            let e = w.entry(j);
+            if e.t_order > t + half {
                 break;
             }
-            if let Some(p) = near(e) {
-                self.left[nl] = p;
+            if let Some(b) = e.raw() {
+                self.raw.push_back(RawPoint {
+                    index: j,
+                    t_order: e.t_order,
+                    flight_level: b.flight_level,
+                    speed_m_s: b.speed_m_s,
+                });
+            }
+            j += 1;
+        }
+        self.raw_next = j;
+        while self.raw[self.cursor].index < i {
+            self.cursor += 1;
+        }
+        debug_assert_eq!(self.raw[self.cursor].index, i);
+        // The nearest neighbours within the window each side, as the window's entries
+        // would give them (the entries in between that are not raw points are skipped
+        // there too).
+        let near = |p: &RawPoint| {
+            ((p.t_order - t).abs() <= half && p.t_order != t).then_some((
+                p.t_order - t,
+                p.flight_level,
+                p.speed_m_s,
+            ))
+        };
+        let (mut nl, mut nr) = (0, 0);
+        for p in self.raw.range(..self.cursor).rev() {
+            if nl == SPIKE_MAX_PER_SIDE || p.t_order < t - half {
+                break;
+            }
+            if let Some(q) = near(p) {
+                self.left[nl] = q;
                 nl += 1;
             }
         }
-        for e in w.queue.range(idx + 1..) {
-            if nr == SPIKE_MAX_PER_SIDE || e.t_order > t + half {
+        for p in self.raw.range(self.cursor + 1..) {
+            if nr == SPIKE_MAX_PER_SIDE || p.t_order > t + half {
                 break;
             }
-            if let Some(p) = near(e) {
-                self.right[nr] = p;
+            if let Some(q) = near(p) {
+                self.right[nr] = q;
                 nr += 1;
             }
         }
@@ -246,6 +299,9 @@ impl SpikeTest {
 struct PairSpans {
     left_dt: [f64; SPIKE_MAX_PER_SIDE],
     right_dt: [f64; SPIKE_MAX_PER_SIDE],
+    /// The extremes (lowest, highest) of `left_dt` and of `right_dt`.
+    left_dt_range: (f64, f64),
+    right_dt_range: (f64, f64),
     per_span: [[f64; SPIKE_MAX_PER_SIDE]; SPIKE_MAX_PER_SIDE],
     finite: bool,
 }
@@ -253,6 +309,29 @@ struct PairSpans {
 /// Relative error allowed for a slope computed as Δx · (1/Δt) instead of Δx/Δt (two
 /// roundings against one: under 2.5 units in the last place), with room to spare.
 const SLOPE_ROUNDING: f64 = 8.0 * f64::EPSILON;
+
+/// The lowest and the highest of the values of a padded side (the padding repeats a
+/// real point, so they are the real points').
+#[inline(always)]
+fn extremes(v: &[f64; SPIKE_MAX_PER_SIDE]) -> (f64, f64) {
+    // Pairwise, halves first: a short dependency chain.
+    let mut lo = [0.0; SPIKE_MAX_PER_SIDE / 2];
+    let mut hi = [0.0; SPIKE_MAX_PER_SIDE / 2];
+    for k in 0..SPIKE_MAX_PER_SIDE / 2 {
+        let (a, b) = (v[k], v[k + SPIKE_MAX_PER_SIDE / 2]);
+        lo[k] = if b < a { b } else { a };
+        hi[k] = if b > a { b } else { a };
+    }
+    let (lo01, lo23) = (lo[0].min(lo[1]), lo[2].min(lo[3]));
+    let (hi01, hi23) = (hi[0].max(hi[1]), hi[2].max(hi[3]));
+    (lo01.min(lo23), hi01.max(hi23))
+}
+
+/// Whether every value of a padded side is finite (no branch).
+#[inline(always)]
+fn all_finite(v: &[f64; SPIKE_MAX_PER_SIDE]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
+}
 
 impl PairSpans {
     /// From the padded time offsets of each side.
@@ -270,6 +349,8 @@ impl PairSpans {
         PairSpans {
             left_dt: lt,
             right_dt: rt,
+            left_dt_range: extremes(&lt),
+            right_dt_range: extremes(&rt),
             per_span,
             finite,
         }
@@ -286,9 +367,10 @@ impl PairSpans {
     /// medians, so the verdicts are the same.
     ///
     /// The slopes are first bounded by the sides' extremes alone (`slope_bounds`: a
-    /// handful of operations instead of every pair's slope), which is enough where the
+    /// handful of operations instead of every pair's slope), and the values at those
+    /// slopes by the extremes too (`near_at_extremes`), which is enough where the
     /// record is level (cruise, most points); only if that does not show it are the
-    /// pair slopes computed.
+    /// points counted, and then the pair slopes computed.
     fn surely_near_line(
         &self,
         left: &[(f64, f64, f64)],
@@ -298,25 +380,30 @@ impl PairSpans {
         threshold: f64,
     ) -> bool {
         let (lv, rv) = (padded(left, &get), padded(right, &get));
-        let values_finite = lv.iter().chain(&rv).all(|v| v.is_finite());
-        if !(self.finite && values_finite && x.is_finite()) {
+        if !(self.finite && all_finite(&lv) && all_finite(&rv) && x.is_finite()) {
             return false;
         }
         let (nl, nr) = (left.len(), right.len());
-        let (low, high) = self.slope_bounds(&lv, &rv);
-        if self.near_at_slopes(&lv, &rv, (nl, nr), (low, high), x, threshold) {
-            return true;
+        let (lv_range, rv_range) = (extremes(&lv), extremes(&rv));
+        let inner = threshold * (1.0 - 1e-9);
+        let band = (x - inner, x + inner);
+        if let Some(slopes) = widened(self.slope_bounds(lv_range, rv_range)) {
+            if self.near_at_extremes(lv_range, rv_range, slopes, band)
+                || self.near_at_slopes(&lv, &rv, (nl, nr), slopes, band)
+            {
+                return true;
+            }
         }
-        self.near_at_pair_slopes(&lv, &rv, (nl, nr), x, threshold)
+        self.near_at_pair_slopes(&lv, &rv, (nl, nr), band)
     }
+
     /// The counting step with the extremes of the pair slopes themselves.
     fn near_at_pair_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
         rv: &[f64; SPIKE_MAX_PER_SIDE],
         n: (usize, usize),
-        x: f64,
-        threshold: f64,
+        band: (f64, f64),
     ) -> bool {
         let mut lowest = [f64::INFINITY; SPIKE_MAX_PER_SIDE];
         let mut highest = [f64::NEG_INFINITY; SPIKE_MAX_PER_SIDE];
@@ -333,32 +420,21 @@ impl PairSpans {
         }
         let low = lowest.iter().fold(f64::INFINITY, |a, &b| a.min(b));
         let high = highest.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-        self.near_at_slopes(lv, rv, n, (low, high), x, threshold)
+        match widened((low, high)) {
+            Some(slopes) => self.near_at_slopes(lv, rv, n, slopes, band),
+            None => false,
+        }
     }
 
     /// Bounds on every pair slope (xr − xl)/(Δtr − Δtl) as `robust_line_at_centre`
-    /// rounds it, from the extremes of each side: the numerator lies between
-    /// min xr − max xl and max xr − min xl, the span (> 0) between the nearest points'
-    /// and the farthest points', and rounding is monotone in each operand, so the
-    /// rounded slope lies between the rounded quotients of those extremes. Looser than
-    /// the pair slopes' own extremes where the record climbs or accelerates.
-    fn slope_bounds(
-        &self,
-        lv: &[f64; SPIKE_MAX_PER_SIDE],
-        rv: &[f64; SPIKE_MAX_PER_SIDE],
-    ) -> (f64, f64) {
-        // Over the padded sides: the padding repeats a real point, the extremes are
-        // the real points'.
-        let extremes = |v: &[f64; SPIKE_MAX_PER_SIDE]| {
-            let (mut lo, mut hi) = (v[0], v[0]);
-            for &x in &v[1..] {
-                lo = if x < lo { x } else { lo };
-                hi = if x > hi { x } else { hi };
-            }
-            (lo, hi)
-        };
-        let ((lv_lo, lv_hi), (rv_lo, rv_hi)) = (extremes(lv), extremes(rv));
-        let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (extremes(&self.left_dt), extremes(&self.right_dt));
+    /// rounds it, from the extremes of each side's values (`lv`, `rv`: lowest, highest)
+    /// and times: the numerator lies between min xr − max xl and max xr − min xl, the
+    /// span (> 0) between the nearest points' and the farthest points', and rounding is
+    /// monotone in each operand, so the rounded slope lies between the rounded quotients
+    /// of those extremes. Looser than the pair slopes' own extremes where the record
+    /// climbs or accelerates.
+    fn slope_bounds(&self, (lv_lo, lv_hi): (f64, f64), (rv_lo, rv_hi): (f64, f64)) -> (f64, f64) {
+        let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (self.left_dt_range, self.right_dt_range);
         let (span_min, span_max) = (rt_lo - lt_hi, rt_hi - lt_lo);
         let (rise_min, rise_max) = (rv_lo - lv_hi, rv_hi - lv_lo);
         (
@@ -367,26 +443,44 @@ impl PairSpans {
         )
     }
 
+    /// The counting step of `surely_near_line` with no point outside the band, shown
+    /// from the extremes of each side (`lv`, `rv`: lowest, highest value) and of its
+    /// times: v − slope·Δt, rounded, is monotone in v and in the product slope·Δt, and
+    /// that product is monotone in Δt, so over a side it lies between its values at the
+    /// extremes. A few operations instead of one per point.
+    fn near_at_extremes(
+        &self,
+        (lv_lo, lv_hi): (f64, f64),
+        (rv_lo, rv_hi): (f64, f64),
+        (low, high): (f64, f64),
+        (floor, ceiling): (f64, f64),
+    ) -> bool {
+        let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (self.left_dt_range, self.right_dt_range);
+        let most = |a: f64, b: f64| if a > b { a } else { b };
+        let least = |a: f64, b: f64| if a < b { a } else { b };
+        // As `near_at_slopes` counts: left below at `low`, above at `high`; right below
+        // at `high`, above at `low`.
+        let left_lowest = lv_lo - most(low * lt_lo, low * lt_hi);
+        let left_highest = lv_hi - least(high * lt_lo, high * lt_hi);
+        let right_lowest = rv_lo - most(high * rt_lo, high * rt_hi);
+        let right_highest = rv_hi - least(low * rt_lo, low * rt_hi);
+        (left_lowest >= floor)
+            & (right_lowest >= floor)
+            & (left_highest <= ceiling)
+            & (right_highest <= ceiling)
+    }
+
     /// The counting step of `surely_near_line` for the slopes between `low` and `high`
-    /// (widened here by `SLOPE_ROUNDING`); `n` is the number of real points each side.
+    /// (already widened by `widened`), and the band (`floor`, `ceiling`) about x; `n`
+    /// is the number of real points each side.
     fn near_at_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
         rv: &[f64; SPIKE_MAX_PER_SIDE],
         n: (usize, usize),
         (low, high): (f64, f64),
-        x: f64,
-        threshold: f64,
+        (floor, ceiling): (f64, f64),
     ) -> bool {
-        let (low, high) = (
-            low - low.abs() * SLOPE_ROUNDING - f64::MIN_POSITIVE,
-            high + high.abs() * SLOPE_ROUNDING + f64::MIN_POSITIVE,
-        );
-        if !(low.is_finite() && high.is_finite()) {
-            return false;
-        }
-        let inner = threshold * (1.0 - 1e-9);
-        let (floor, ceiling) = (x - inner, x + inner);
         // x − slope·Δt at the two slopes; Δt < 0 on the left, where it grows with the
         // slope, > 0 on the right, where it falls. No NaN: every input is finite (an
         // overflow gives an infinity, compared as one).
@@ -405,6 +499,17 @@ impl PairSpans {
         let allowed = (n.0 + n.1 - 1) / 2;
         below <= allowed && above <= allowed
     }
+}
+
+/// The slope bounds widened by `SLOPE_ROUNDING` (and the smallest normal), or `None`
+/// if they are not finite.
+#[inline(always)]
+fn widened((low, high): (f64, f64)) -> Option<(f64, f64)> {
+    let (low, high) = (
+        low - low.abs() * SLOPE_ROUNDING - f64::MIN_POSITIVE,
+        high + high.abs() * SLOPE_ROUNDING + f64::MIN_POSITIVE,
+    );
+    (low.is_finite() && high.is_finite()).then_some((low, high))
 }
 
 /// `get` of the nearest `SPIKE_MAX_PER_SIDE` points of a side (at least one), padded
@@ -512,6 +617,64 @@ mod tests {
         assert!(passed * 3 > near, "passed {passed} of {near}");
     }
 
+    /// The test from the extremes passes only where every point, counted one by one as
+    /// `near_at_slopes` counts them, is inside the band at both slopes: random sides
+    /// (1 to 8 points, jittered times), slopes, bands and magnitudes, and points on the
+    /// band's edges.
+    #[test]
+    fn extremes_pass_only_where_no_point_is_outside() {
+        let mut seed = 0x6a09_e667_f3bc_c908_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut passed = 0;
+        for case in 0..50_000 {
+            let scale = [1e-3, 1.0, 300.0, 1e6][case % 4];
+            let slope = (unit() - 0.5) * 0.2 * scale;
+            let mut side = |sign: f64| -> Vec<(f64, f64, f64)> {
+                let n = 1 + (unit() * 8.0) as usize;
+                (1..=n)
+                    .map(|k| {
+                        let t = sign * (k as f64 + 0.4 * (unit() - 0.5));
+                        let v = 1.7e3 * scale + slope * t + 0.5 * scale * (unit() - 0.5);
+                        (t, v, v)
+                    })
+                    .collect()
+            };
+            let (left, right) = (side(-1.0), side(1.0));
+            let spans = PairSpans::new(padded(&left, &|p| p.0), padded(&right, &|p| p.0));
+            let (lv, rv) = (padded(&left, &|p| p.1), padded(&right, &|p| p.1));
+            let spread = (unit() * 0.02) * scale;
+            let slopes = (slope - spread, slope + spread * unit());
+            let x = 1.7e3 * scale + (unit() - 0.5) * scale;
+            let inner = scale * unit();
+            let band = (x - inner, x + inner);
+            if !spans.near_at_extremes(extremes(&lv), extremes(&rv), slopes, band) {
+                continue;
+            }
+            passed += 1;
+            let (low, high) = slopes;
+            for p in &left {
+                assert!(
+                    p.1 - low * p.0 >= band.0 && p.1 - high * p.0 <= band.1,
+                    "{p:?}"
+                );
+            }
+            for p in &right {
+                assert!(
+                    p.1 - high * p.0 >= band.0 && p.1 - low * p.0 <= band.1,
+                    "{p:?}"
+                );
+            }
+            let n = (left.len(), right.len());
+            assert!(n.0 + n.1 < 2 || spans.near_at_slopes(&lv, &rv, n, slopes, band));
+        }
+        assert!(passed > 5_000, "{passed}");
+    }
+
     /// The bounds from the sides' extremes hold every pair slope as
     /// `robust_line_at_centre` rounds it: random sides, 1 to 8 points each, jittered
     /// times, values from a line with noise and outliers, at magnitudes from 1e-3 to 1e6.
@@ -541,7 +704,7 @@ mod tests {
             let (left, right) = (side(-1.0), side(1.0));
             let spans = PairSpans::new(padded(&left, &|p| p.0), padded(&right, &|p| p.0));
             let (lv, rv) = (padded(&left, &|p| p.1), padded(&right, &|p| p.1));
-            let (low, high) = spans.slope_bounds(&lv, &rv);
+            let (low, high) = spans.slope_bounds(extremes(&lv), extremes(&rv));
             for l in &left {
                 for r in &right {
                     let s = (r.1 - l.1) / (r.0 - l.0);

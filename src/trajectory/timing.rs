@@ -46,6 +46,9 @@ pub(super) struct RecentTimes {
     /// all have, that interval is the median without building the list (a regular
     /// record, every point).
     equal_run: usize,
+    /// `typical_interval_s` of the times kept, found when they change (it is read
+    /// twice per row).
+    typical_s: Option<f64>,
 }
 
 impl RecentTimes {
@@ -68,6 +71,7 @@ impl RecentTimes {
         self.items[(self.start + self.len) % RECENT_TIMES] = a;
         self.len += 1;
         self.equal_run = self.equal_run.min(self.len - 1);
+        self.typical_s = self.median_interval_s();
     }
 
     fn pop(&mut self) -> Option<Accepted> {
@@ -84,6 +88,7 @@ impl RecentTimes {
                 .count(),
             None => 0,
         };
+        self.typical_s = self.median_interval_s();
         Some(a)
     }
 
@@ -93,7 +98,13 @@ impl RecentTimes {
     }
 
     /// Median of the intervals between the kept times (`None` with fewer than two).
+    #[inline]
     pub fn typical_interval_s(&self) -> Option<f64> {
+        self.typical_s
+    }
+
+    /// `typical_interval_s` found from the kept times.
+    fn median_interval_s(&self) -> Option<f64> {
         let n = self.len.saturating_sub(1);
         // A regular record: every interval the same (the median, without sorting).
         if n > 0 && self.equal_run == n {
