@@ -5,7 +5,6 @@
 use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
-use std::collections::VecDeque;
 
 /// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
@@ -73,7 +72,8 @@ pub(super) struct SpikeTest {
     /// Half-width now: `min_half_s`, or `SPIKE_WINDOW_INTERVALS` typical sampling
     /// intervals (at most `SPIKE_MAX_HALF_WINDOW_S`) if longer, s.
     pub half_s: f64,
-    /// (Δt, flight level, speed) each side, and the pair slopes.
+    /// (Δt, flight level, speed) each side, for the exact lines (`Side` holds them for
+    /// the quick test).
     left: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
     right: [(f64, f64, f64); SPIKE_MAX_PER_SIDE],
     scratch: Vec<f64>,
@@ -81,13 +81,67 @@ pub(super) struct SpikeTest {
     /// every point, so they are computed once.
     spans: Option<PairSpans>,
     /// The raw points (an air state, not on the ground by the flag) taken in so far,
-    /// oldest first, while they are in the window: the neighbours are read from here
-    /// instead of from the window's entries (most of which they are).
-    raw: VecDeque<RawPoint>,
+    /// oldest first, from `raw_start` on while they are in the window: the neighbours
+    /// are read from here instead of from the window's entries (most of which they
+    /// are). The points let go of are removed in bulk (`RAW_COMPACT_AT`).
+    raw: Vec<RawPoint>,
+    raw_start: usize,
     /// The first window index not yet looked at for `raw`.
     raw_next: u64,
     /// Position in `raw` of the last point tested (tests go forward).
     cursor: usize,
+}
+
+/// Points let go of at the front of `SpikeTest::raw` before they are removed, when they
+/// are also at least half of it (amortised O(1) per point, the buffer keeps its
+/// capacity).
+const RAW_COMPACT_AT: usize = 1024;
+
+/// One side's nearest neighbours for the quick test, each series padded to
+/// `SPIKE_MAX_PER_SIDE` with the nearest point's value.
+#[derive(Debug, Clone, Copy)]
+struct Side {
+    n: usize,
+    dt: [f64; SPIKE_MAX_PER_SIDE],
+    flight_level: [f64; SPIKE_MAX_PER_SIDE],
+    speed_m_s: [f64; SPIKE_MAX_PER_SIDE],
+}
+
+impl Side {
+    const EMPTY: Side = Side {
+        n: 0,
+        dt: [0.0; SPIKE_MAX_PER_SIDE],
+        flight_level: [0.0; SPIKE_MAX_PER_SIDE],
+        speed_m_s: [0.0; SPIKE_MAX_PER_SIDE],
+    };
+
+    #[inline(always)]
+    fn push(&mut self, dt: f64, p: &RawPoint) {
+        let k = self.n;
+        self.dt[k] = dt;
+        self.flight_level[k] = p.flight_level;
+        self.speed_m_s[k] = p.speed_m_s;
+        self.n = k + 1;
+    }
+
+    /// Pads each series with its nearest point's value (as `padded`).
+    #[inline(always)]
+    fn pad(&mut self) {
+        for k in 1..SPIKE_MAX_PER_SIDE {
+            if k >= self.n {
+                self.dt[k] = self.dt[0];
+                self.flight_level[k] = self.flight_level[0];
+                self.speed_m_s[k] = self.speed_m_s[0];
+            }
+        }
+    }
+
+    /// The points as (Δt, flight level, speed), nearest first.
+    fn write_tuples(&self, out: &mut [(f64, f64, f64); SPIKE_MAX_PER_SIDE]) {
+        for (k, o) in out.iter_mut().enumerate().take(self.n) {
+            *o = (self.dt[k], self.flight_level[k], self.speed_m_s[k]);
+        }
+    }
 }
 
 /// A point the spike test can use as a neighbour: its window index, time and raw values.
@@ -109,7 +163,8 @@ impl SpikeTest {
             right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
-            raw: VecDeque::new(),
+            raw: Vec::new(),
+            raw_start: 0,
             raw_next: 0,
             cursor: 0,
         }
@@ -142,10 +197,15 @@ impl SpikeTest {
         // Let go of the points the window has dropped, and take in those up to half the
         // window ahead: they are final (trusted, before the horizon), and the entries'
         // times never decrease, so none is missed or looked at twice.
-        while self.raw.front().is_some_and(|p| p.index < w.base) {
-            self.raw.pop_front();
-            self.cursor = self.cursor.saturating_sub(1);
+        while self.raw_start < self.raw.len() && self.raw[self.raw_start].index < w.base {
+            self.raw_start += 1;
         }
+        if self.raw_start >= RAW_COMPACT_AT && 2 * self.raw_start >= self.raw.len() {
+            self.raw.drain(..self.raw_start);
+            self.cursor = self.cursor.saturating_sub(self.raw_start);
+            self.raw_start = 0;
+        }
+        self.cursor = self.cursor.max(self.raw_start);
         let mut j = self.raw_next.max(w.base);
         while j < w.end() {
             let e = w.entry(j);
@@ -153,7 +213,7 @@ impl SpikeTest {
                 break;
             }
             if let Some(b) = e.raw() {
-                self.raw.push_back(RawPoint {
+                self.raw.push(RawPoint {
                     index: j,
                     t_order: e.t_order,
                     flight_level: b.flight_level,
@@ -170,38 +230,63 @@ impl SpikeTest {
         // The nearest neighbours within the window each side, as the window's entries
         // would give them (the entries in between that are not raw points are skipped
         // there too).
-        let near = |p: &RawPoint| {
-            ((p.t_order - t).abs() <= half && p.t_order != t).then_some((
-                p.t_order - t,
-                p.flight_level,
-                p.speed_m_s,
-            ))
-        };
-        let (mut nl, mut nr) = (0, 0);
-        for p in self.raw.range(..self.cursor).rev() {
-            if nl == SPIKE_MAX_PER_SIDE || p.t_order < t - half {
+        let near = |p: &RawPoint| (p.t_order - t).abs() <= half && p.t_order != t;
+        let (mut left, mut right) = (Side::EMPTY, Side::EMPTY);
+        for p in self.raw[self.raw_start..self.cursor].iter().rev() {
+            if left.n == SPIKE_MAX_PER_SIDE || p.t_order < t - half {
                 break;
             }
-            if let Some(q) = near(p) {
-                self.left[nl] = q;
-                nl += 1;
+            if near(p) {
+                left.push(p.t_order - t, p);
             }
         }
-        for p in self.raw.range(self.cursor + 1..) {
-            if nr == SPIKE_MAX_PER_SIDE || p.t_order > t + half {
+        for p in &self.raw[self.cursor + 1..] {
+            if right.n == SPIKE_MAX_PER_SIDE || p.t_order > t + half {
                 break;
             }
-            if let Some(q) = near(p) {
-                self.right[nr] = q;
-                nr += 1;
+            if near(p) {
+                right.push(p.t_order - t, p);
             }
         }
-        let (left, right) = (&self.left[..nl], &self.right[..nr]);
-        let scratch = &mut self.scratch;
+        left.pad();
+        right.pad();
+        let (nl, nr) = (left.n, right.n);
         let mut verdict = None;
-        let two_sided = left.len() >= SPIKE_MIN_PER_SIDE && right.len() >= SPIKE_MIN_PER_SIDE;
-        let one_sided = !two_sided && left.len().max(right.len()) >= SPIKE_MIN_ONE_SIDE;
-        if two_sided || one_sided {
+        let two_sided = nl >= SPIKE_MIN_PER_SIDE && nr >= SPIKE_MIN_PER_SIDE;
+        let one_sided = !two_sided && nl.max(nr) >= SPIKE_MIN_ONE_SIDE;
+        // The quick tests (two-sided only), both first: most points pass them, and then
+        // the exact lines are not needed.
+        let mut quick = [false; 2];
+        if two_sided {
+            match &self.spans {
+                Some(s) if s.left_dt == left.dt && s.right_dt == right.dt => {}
+                _ => self.spans = Some(PairSpans::new(left.dt, right.dt)),
+            }
+            if let Some(spans) = &self.spans {
+                let n = (nl, nr);
+                quick = [
+                    spans.surely_near_padded(
+                        &left.flight_level,
+                        &right.flight_level,
+                        n,
+                        a.flight_level,
+                        SPIKE_FLIGHT_LEVEL,
+                    ),
+                    spans.surely_near_padded(
+                        &left.speed_m_s,
+                        &right.speed_m_s,
+                        n,
+                        a.speed_m_s,
+                        SPIKE_SPEED_M_S,
+                    ),
+                ];
+            }
+        }
+        if (two_sided || one_sided) && !(quick[0] && quick[1]) {
+            left.write_tuples(&mut self.left);
+            right.write_tuples(&mut self.right);
+            let (left, right) = (&self.left[..nl], &self.right[..nr]);
+            let scratch = &mut self.scratch;
             let speed_field = if a.horizontal {
                 "horizontal_airspeed_m_s"
             } else {
@@ -224,24 +309,10 @@ impl SpikeTest {
                     speed_field,
                 ),
             ];
-            // The pairs' time spans, shared by the two quick tests.
-            let spans = if two_sided {
-                let (lt, rt) = (padded(left, &|p| p.0), padded(right, &|p| p.0));
-                match &self.spans {
-                    Some(s) if s.left_dt == lt && s.right_dt == rt => {}
-                    _ => self.spans = Some(PairSpans::new(lt, rt)),
-                }
-                self.spans.as_ref()
-            } else {
-                None
-            };
             for (q, (get, x, threshold, reason, field)) in tests.into_iter().enumerate() {
                 let all = || left.iter().chain(right.iter()).map(|p| (p.0, get(p)));
-                if let Some(spans) = spans {
-                    let quantity = |p: &(f64, f64, f64)| if q == 0 { p.1 } else { p.2 };
-                    if spans.surely_near_line(left, right, quantity, x, threshold) {
-                        continue;
-                    }
+                if quick[q] {
+                    continue;
                 }
                 let line = if two_sided {
                     robust_line_at_centre(
@@ -322,15 +393,20 @@ fn extremes(v: &[f64; SPIKE_MAX_PER_SIDE]) -> (f64, f64) {
         lo[k] = if b < a { b } else { a };
         hi[k] = if b > a { b } else { a };
     }
-    let (lo01, lo23) = (lo[0].min(lo[1]), lo[2].min(lo[3]));
-    let (hi01, hi23) = (hi[0].max(hi[1]), hi[2].max(hi[3]));
-    (lo01.min(lo23), hi01.max(hi23))
+    let least = |a: f64, b: f64| if b < a { b } else { a };
+    let most = |a: f64, b: f64| if b > a { b } else { a };
+    let (lo01, lo23) = (least(lo[0], lo[1]), least(lo[2], lo[3]));
+    let (hi01, hi23) = (most(hi[0], hi[1]), most(hi[2], hi[3]));
+    (least(lo01, lo23), most(hi01, hi23))
 }
 
-/// Whether every value of a padded side is finite (no branch).
+/// Whether every value of two padded sides is finite, or conservatively not: their sum
+/// is finite only if they all are (a NaN or an infinity makes it NaN or infinite; an
+/// overflow of finite values says no too, which only sends the test the exact way).
 #[inline(always)]
-fn all_finite(v: &[f64; SPIKE_MAX_PER_SIDE]) -> bool {
-    v.iter().fold(true, |ok, x| ok & x.is_finite())
+fn all_finite(a: &[f64; SPIKE_MAX_PER_SIDE], b: &[f64; SPIKE_MAX_PER_SIDE]) -> bool {
+    let sum: f64 = a.iter().zip(b).map(|(x, y)| x + y).sum();
+    sum.is_finite()
 }
 
 impl PairSpans {
@@ -371,6 +447,7 @@ impl PairSpans {
     /// slopes by the extremes too (`near_at_extremes`), which is enough where the
     /// record is level (cruise, most points); only if that does not show it are the
     /// points counted, and then the pair slopes computed.
+    #[cfg(test)]
     fn surely_near_line(
         &self,
         left: &[(f64, f64, f64)],
@@ -380,21 +457,32 @@ impl PairSpans {
         threshold: f64,
     ) -> bool {
         let (lv, rv) = (padded(left, &get), padded(right, &get));
-        if !(self.finite && all_finite(&lv) && all_finite(&rv) && x.is_finite()) {
+        self.surely_near_padded(&lv, &rv, (left.len(), right.len()), x, threshold)
+    }
+
+    /// `surely_near_line` on the padded values of each side (`n`: the real points).
+    fn surely_near_padded(
+        &self,
+        lv: &[f64; SPIKE_MAX_PER_SIDE],
+        rv: &[f64; SPIKE_MAX_PER_SIDE],
+        (nl, nr): (usize, usize),
+        x: f64,
+        threshold: f64,
+    ) -> bool {
+        if !(self.finite && all_finite(lv, rv) && x.is_finite()) {
             return false;
         }
-        let (nl, nr) = (left.len(), right.len());
-        let (lv_range, rv_range) = (extremes(&lv), extremes(&rv));
+        let (lv_range, rv_range) = (extremes(lv), extremes(rv));
         let inner = threshold * (1.0 - 1e-9);
         let band = (x - inner, x + inner);
         if let Some(slopes) = widened(self.slope_bounds(lv_range, rv_range)) {
             if self.near_at_extremes(lv_range, rv_range, slopes, band)
-                || self.near_at_slopes(&lv, &rv, (nl, nr), slopes, band)
+                || self.near_at_slopes(lv, rv, (nl, nr), slopes, band)
             {
                 return true;
             }
         }
-        self.near_at_pair_slopes(&lv, &rv, (nl, nr), band)
+        self.near_at_pair_slopes(lv, rv, (nl, nr), band)
     }
 
     /// The counting step with the extremes of the pair slopes themselves.
@@ -514,7 +602,7 @@ fn widened((low, high): (f64, f64)) -> Option<(f64, f64)> {
 
 /// `get` of the nearest `SPIKE_MAX_PER_SIDE` points of a side (at least one), padded
 /// with the nearest one's.
-#[inline(always)]
+#[cfg(test)]
 fn padded(
     points: &[(f64, f64, f64)],
     get: &impl Fn(&(f64, f64, f64)) -> f64,
