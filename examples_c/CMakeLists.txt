@@ -178,6 +178,9 @@ psm_example(aliases aliases.c)
 # The benchmark runs as a smoke test only (a few points, no timing checked); run it by
 # hand for the figures: build/c/benchmark_shared 2000000 5
 psm_example(benchmark benchmark.c 2000 1)
+# The same for psm_batch_evaluate_parallel (scaling with the cores; benches/README.md):
+# build/c/parallel_benchmark_shared 10000000 9
+psm_example(parallel_benchmark parallel_benchmark.c 20000 1)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
   psm_example(flight flight.c "${PSMODEL_ROOT}/data/sample_flight.csv")
 endif()

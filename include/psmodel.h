@@ -2355,10 +2355,11 @@ PsmStatus psm_batch_evaluate(const struct PsmAircraft *aircraft,
                              const struct PsmBatchOutput *output);
 
 /**
- * `psm_batch_evaluate` on several threads: the rows are split into `threads`
- * contiguous parts (0: one per available core; fewer when a part would have fewer
- * than 4096 rows), each evaluated on its own thread, which returns before this call
- * does. Statuses, outputs and the returned status and message are those of
+ * `psm_batch_evaluate` on `threads` threads (0: one per available core; fewer when
+ * there would be fewer than 4096 rows per thread), the calling thread among them; every
+ * thread has returned before this call does. The rows are handed out in parts of 4096,
+ * each thread taking the next part when it has finished one, so a faster core does
+ * more of them. Statuses, outputs and the returned status and message are those of
  * `psm_batch_evaluate`, bit for bit, for any number of threads.
  *
  * # Safety

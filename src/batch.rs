@@ -16,6 +16,7 @@ use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::ModelError;
 use crate::lanes::{PointLanes, StateLanes, LANES};
+use crate::parallel;
 use crate::performance::evaluate_points;
 use crate::point::{
     check_point, climb_angle_accepted, AirTemperature, FlightState, ModelOptions, PointResult,
@@ -496,10 +497,11 @@ pub fn evaluate_batch(
     )
 }
 
-/// `evaluate_batch` on several threads: the rows are split into `threads` contiguous
-/// parts (0: one per available core; fewer when the parts would be small), each
-/// evaluated by `evaluate_batch` on its own scoped thread. The results are those of
-/// `evaluate_batch`, bit for bit, whatever the number of threads.
+/// `evaluate_batch` on several threads (0: one per available core; fewer when the rows
+/// are few), the calling thread among them: the rows are handed out in parts of
+/// `parallel::PART_ROWS`, each thread taking the next part when it has finished one, so
+/// a faster core does more of them. The results are those of `evaluate_batch`, bit for
+/// bit, whatever the number of threads.
 pub fn evaluate_batch_parallel(
     aircraft: &Aircraft,
     states: &[FlightState],
@@ -511,15 +513,16 @@ pub fn evaluate_batch_parallel(
         return evaluate_batch(aircraft, states, options, results);
     }
     options.validate()?;
-    let parts = thread_count(threads, states.len());
-    if parts <= 1 {
+    let threads = thread_count(threads, states.len());
+    if threads <= 1 {
         return evaluate_batch(aircraft, states, options, results);
     }
-    let per_part = states.len().div_ceil(parts);
-    std::thread::scope(|scope| {
-        for (states, results) in states.chunks(per_part).zip(results.chunks_mut(per_part)) {
-            scope.spawn(move || evaluate_batch(aircraft, states, options, results));
-        }
+    let parts = states
+        .chunks(parallel::PART_ROWS)
+        .zip(results.chunks_mut(parallel::PART_ROWS));
+    parallel::share_out(parts, threads, |(states, results)| {
+        // Cannot fail: the lengths are equal and the options were validated above.
+        let _ = evaluate_batch(aircraft, states, options, results);
     });
     Ok(())
 }

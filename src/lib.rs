@@ -32,6 +32,7 @@ pub mod lanes;
 pub mod limits;
 pub mod lto;
 pub mod math;
+pub mod parallel;
 pub mod performance;
 pub mod point;
 pub mod ranges;

@@ -20,8 +20,10 @@ use psmodel::batch::{evaluate_rows, temperature_kind, BatchRows, Chunk, InputLan
 use psmodel::error::ModelError;
 use psmodel::lanes::{PointLanes, LANES};
 use psmodel::limits::check_state;
+use psmodel::parallel::{share_out, PART_ROWS};
 use psmodel::point::ModelOptions;
 use psmodel::point::{AirTemperature, FlightState, GroundTrack};
+use std::sync::{Mutex, PoisonError};
 
 /// Input columns of `psm_batch_evaluate`: each a pointer to `count` values, or NULL.
 ///
@@ -408,7 +410,8 @@ impl InputColumns {
 #[derive(Default)]
 struct RowFailures {
     count: usize,
-    first: Option<String>,
+    /// The first failed row (the caller's number) and its message.
+    first: Option<(usize, String)>,
     /// The caller's number of row 0 (a part of `psm_batch_evaluate_parallel`).
     first_row: usize,
 }
@@ -418,14 +421,24 @@ impl RowFailures {
         self.count += 1;
         if self.first.is_none() {
             let row = self.first_row + row;
-            self.first = Some(format!("row {row}: {}", failure.message));
+            self.first = Some((row, format!("row {row}: {}", failure.message)));
+        }
+    }
+
+    /// Adds another part's failures; the first message stays the lowest row's.
+    fn merge(&mut self, other: RowFailures) {
+        self.count += other.count;
+        if let Some((row, message)) = other.first {
+            if self.first.as_ref().is_none_or(|(mine, _)| row < *mine) {
+                self.first = Some((row, message));
+            }
         }
     }
 
     fn finish(self, total: usize) -> Result<(), Failure> {
         match self.first {
             None => Ok(()),
-            Some(first) => Err(Failure {
+            Some((_, first)) => Err(Failure {
                 status: PsmStatus::PsmErrRowsFailed,
                 message: format!("{} of {total} rows failed; first: {first}", self.count),
             }),
@@ -503,10 +516,11 @@ fn evaluate_columns(
     Ok(rows.failures)
 }
 
-/// `psm_batch_evaluate` on several threads: the rows are split into `threads`
-/// contiguous parts (0: one per available core; fewer when a part would have fewer
-/// than 4096 rows), each evaluated on its own thread, which returns before this call
-/// does. Statuses, outputs and the returned status and message are those of
+/// `psm_batch_evaluate` on `threads` threads (0: one per available core; fewer when
+/// there would be fewer than 4096 rows per thread), the calling thread among them; every
+/// thread has returned before this call does. The rows are handed out in parts of 4096,
+/// each thread taking the next part when it has finished one, so a faster core does
+/// more of them. Statuses, outputs and the returned status and message are those of
 /// `psm_batch_evaluate`, bit for bit, for any number of threads.
 ///
 /// # Safety
@@ -535,49 +549,46 @@ pub unsafe extern "C" fn psm_batch_evaluate_parallel(
         optional_array_mut(out.limit_flags, count, "output->limit_flags")?;
         flag(inp.relaxed_limits, "input->relaxed_limits")?;
         Columns::new(out, count)?;
-        let parts = psmodel::batch::thread_count(threads, count);
-        if parts <= 1 {
+        let threads = psmodel::batch::thread_count(threads, count);
+        if threads <= 1 {
             return evaluate_columns(a, &o, count, inp, out, 0)?.finish(count);
         }
-        let per_part = count.div_ceil(parts);
-        let results: Vec<Result<RowFailures, Failure>> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..count)
-                .step_by(per_part)
-                .map(|start| {
-                    let part = Part {
-                        // SAFETY: start < count, within every column.
-                        input: unsafe { inp.shifted(start) },
-                        // SAFETY: as above.
-                        output: unsafe { out.shifted(start) },
-                        start,
-                        len: per_part.min(count - start),
-                    };
-                    let o = &o;
-                    scope.spawn(move || {
-                        let part = part;
-                        evaluate_columns(a, o, part.len, &part.input, &part.output, part.start)
-                    })
-                })
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-                .collect()
-        });
-        let mut all = RowFailures::default();
-        for part in results {
-            let part = part?;
-            all.count += part.count;
-            if all.first.is_none() {
-                all.first = part.first;
+        // The parts' row failures added up, and the error of the lowest part that
+        // returned one (none is expected once the arguments are checked).
+        let merged = Mutex::new((RowFailures::default(), None::<(usize, Failure)>));
+        let all = Part {
+            input: *inp,
+            output: *out,
+            start: 0,
+            len: count,
+        };
+        share_out((0..count).step_by(PART_ROWS), threads, |start| {
+            // SAFETY: start < count; each start is handed to one thread only.
+            let part = unsafe { all.rows(start, PART_ROWS) };
+            let result = evaluate_columns(a, &o, part.len, &part.input, &part.output, part.start);
+            let mut merged = merged.lock().unwrap_or_else(PoisonError::into_inner);
+            match result {
+                Ok(failures) => merged.0.merge(failures),
+                Err(e)
+                    if merged
+                        .1
+                        .as_ref()
+                        .is_none_or(|(start, _)| part.start < *start) =>
+                {
+                    merged.1 = Some((part.start, e));
+                }
+                Err(_) => {}
             }
+        });
+        match merged.into_inner().unwrap_or_else(PoisonError::into_inner) {
+            (_, Some((_, e))) => Err(e),
+            (failures, None) => failures.finish(count),
         }
-        all.finish(count)
     })
 }
 
-/// One thread's rows of `psm_batch_evaluate_parallel`: the caller's columns from row
-/// `start` on.
+/// One part of `psm_batch_evaluate_parallel`'s rows: the caller's columns from row
+/// `start` on, `len` rows.
 struct Part {
     input: PsmBatchInput,
     output: PsmBatchOutput,
@@ -585,9 +596,29 @@ struct Part {
     len: usize,
 }
 
-// SAFETY: the parts cover disjoint rows of the caller's columns (inputs only read),
-// and the scope joins every thread before `psm_batch_evaluate_parallel` returns.
-unsafe impl Send for Part {}
+impl Part {
+    /// Rows `start..start + len` of these rows (fewer at the end).
+    ///
+    /// # Safety
+    /// `start` must be below `self.len`.
+    unsafe fn rows(&self, start: usize, len: usize) -> Part {
+        // SAFETY: caller's contract: within every column.
+        unsafe {
+            Part {
+                input: self.input.shifted(start),
+                output: self.output.shifted(start),
+                start: self.start + start,
+                len: len.min(self.len - start),
+            }
+        }
+    }
+}
+
+// SAFETY: the whole call's `Part` is shared between the threads only to be read (its
+// pointers copied and shifted); the parts made from it cover disjoint rows of the
+// caller's columns (the inputs only read), each part is evaluated by one thread, and
+// `share_out` joins every thread before `psm_batch_evaluate_parallel` returns.
+unsafe impl Sync for Part {}
 
 /// `p + start` when `p` is not NULL.
 ///
