@@ -31,7 +31,7 @@ where
     };
     std::thread::scope(|scope| {
         for _ in 1..threads {
-            scope.spawn(&worker);
+            scope.spawn(worker);
         }
         worker();
     });
