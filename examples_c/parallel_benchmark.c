@@ -258,26 +258,31 @@ int main(int argc, char **argv) {
     double *speedup_parts = speedup + 3 * rounds;
     Way parts = {"own two threads, parts, reused", {1e30, 0, 0, 0}};
     for (int r = 0; r < rounds; r++) {
+        /* The library's parallel call and our own parts swap places every round. */
         Cost s = run(&job, SERIAL, fuel, status);
+        Cost q = r % 2 ? run(&job, PARTS, fuel, status) : (Cost){0, 0, 0, 0};
         Cost p = run(&job, PARALLEL, fuel, status);
+        if (r % 2 == 0) {
+            q = run(&job, PARTS, fuel, status);
+        }
+        Cost h = run(&job, HALVES, fuel, status);
+        double h_cpu[2] = {half_cpu[0], half_cpu[1]};
         Cost sf = run_fresh(&job, SERIAL);
         Cost pf = run_fresh(&job, PARALLEL);
         keep(&serial, s);
         keep(&parallel, p);
         keep(&serial_fresh, sf);
         keep(&parallel_fresh, pf);
-        speedup[r] = s.wall / p.wall;
-        speedup_fresh[r] = sf.wall / pf.wall;
-        Cost h = run(&job, HALVES, fuel, status);
-        speedup_halves[r] = s.wall / h.wall;
+        keep(&parts, q);
         if (h.wall < halves.best.wall) {
-            halves_cpu[0] = half_cpu[0];
-            halves_cpu[1] = half_cpu[1];
+            halves_cpu[0] = h_cpu[0];
+            halves_cpu[1] = h_cpu[1];
         }
         keep(&halves, h);
-        Cost q = run(&job, PARTS, fuel, status);
+        speedup[r] = s.wall / p.wall;
+        speedup_fresh[r] = sf.wall / pf.wall;
+        speedup_halves[r] = s.wall / h.wall;
         speedup_parts[r] = s.wall / q.wall;
-        keep(&parts, q);
     }
 
     /* The fixed cost: two threads' minimum of rows (PSM_BATCH_MIN_ROWS_PER_THREAD each). */
