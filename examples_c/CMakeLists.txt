@@ -180,7 +180,7 @@ psm_example(aliases aliases.c)
 psm_example(benchmark benchmark.c 2000 1)
 # The same for psm_batch_evaluate_parallel (scaling with the cores; benches/README.md):
 # build/c/parallel_benchmark_shared 10000000 9
-psm_example(parallel_benchmark parallel_benchmark.c 20000 1)
+psm_example(parallel_benchmark parallel_benchmark.c 10000 1)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/flight.c")
   psm_example(flight flight.c "${PSMODEL_ROOT}/data/sample_flight.csv")
 endif()

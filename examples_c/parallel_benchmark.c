@@ -290,7 +290,7 @@ int main(int argc, char **argv) {
     small.n = n < 2 * 4096 ? n : 2 * 4096;
     small.reference = NULL;
     double small_serial = 1e30, small_parallel = 1e30;
-    for (int r = 0; r < 50 * rounds; r++) {
+    for (int r = 0; r < 20 * rounds; r++) {
         Cost s = run(&small, SERIAL, fuel, status);
         small.threads = 2;
         Cost p = run(&small, PARALLEL, fuel, status);
