@@ -152,7 +152,8 @@ fn run_samples(
     keep_points: bool,
 ) -> Result<Run, ModelError> {
     let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
-    let mut outputs = Vec::new();
+    // One output per row: sized once rather than grown (and copied) by doubling.
+    let mut outputs = Vec::with_capacity(if keep_points { samples.len() } else { 0 });
     // First row of each flight; `in_order` stays true while rows come out in input
     // order with non-decreasing flight numbers (always, but checked, not assumed).
     let mut starts: Vec<usize> = Vec::new();
@@ -389,11 +390,12 @@ pub fn run_flight(
         MassRule::Estimate(_) => None,
     };
     if let Some((mass, source)) = fixed {
-        let run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
+        let mut run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
             Ok(run) => run,
             Err(e) => return vec![failed(result, e.to_string())],
         };
         let split = run.flights.len() > 1;
+        let mut outputs = std::mem::take(&mut run.outputs);
         return run
             .flights
             .iter()
@@ -410,7 +412,12 @@ pub fn run_flight(
                 r.emissions = options.emissions.of(flight.trip_fuel_kg);
                 r.flight = Some(flight);
                 if keep_points {
-                    r.outputs = run.outputs[rows.clone()].to_vec();
+                    // The whole record's points are moved, not copied.
+                    r.outputs = if *rows == (0..outputs.len()) {
+                        std::mem::take(&mut outputs)
+                    } else {
+                        outputs[rows.clone()].to_vec()
+                    };
                 }
                 r
             })
