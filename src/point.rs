@@ -294,6 +294,17 @@ pub fn check_point(
 ) -> Result<CheckedPoint, ModelError> {
     let t = validated_temperature_k(state)?;
     aircraft.check_mass(state.mass_kg)?;
+    checked_with_temperature(state, t, options)
+}
+
+/// The last check of [`check_point`] and [`check_point_except_mass`], once the fields
+/// passed and T is known: a, V and the climb angle of Eq. (4), then g_n.
+#[inline(always)]
+fn checked_with_temperature(
+    state: &FlightState,
+    t: f64,
+    options: &ModelOptions,
+) -> Result<CheckedPoint, ModelError> {
     let a = speed_of_sound_m_s(t);
     let v = state.mach * a;
     let sin_climb_angle = state.rate_of_climb_m_s / v;
@@ -350,20 +361,7 @@ pub fn check_point_except_mass(
     options: &ModelOptions,
 ) -> Result<CheckedExceptMass, ModelError> {
     let t = validated_temperature_except_mass_k(state)?;
-    let a = speed_of_sound_m_s(t);
-    let v = state.mach * a;
-    let sin_climb_angle = state.rate_of_climb_m_s / v;
-    if !climb_angle_accepted(sin_climb_angle) {
-        return Err(climb_angle_error(state.rate_of_climb_m_s));
-    }
-    Ok(CheckedExceptMass(CheckedPoint {
-        state: *state,
-        air_temperature_k: t,
-        speed_of_sound_m_s: a,
-        true_airspeed_m_s: v,
-        sin_climb_angle,
-        gravity_m_s2: gravity_for(state, options),
-    }))
+    checked_with_temperature(state, t, options).map(CheckedExceptMass)
 }
 
 /// Whether sin θ = (dh/dt)/V of Eq. (4) gives a climb angle below 30° (false for NaN).
