@@ -283,10 +283,7 @@ fn rk4<R>(
                 }
                 None => flow(m)?,
             };
-            let k2 = flow(m - 0.5 * h * k1)?;
-            let k3 = flow(m - 0.5 * h * k2)?;
-            let k4 = flow(m - h * k3)?;
-            m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            m = rk4_stages(m, h, k1, flow, flow)?;
         }
         return done(p, m);
     }
@@ -325,9 +322,27 @@ fn rk4<R>(
             from = Some(p4);
             k4
         };
+        // `rk4_stages`' sums, with the midpoint built at k2's mass.
         m -= h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     done(&last, m)
+}
+
+/// Stages 2–4 of one RK4 step of dm/dt = −ṁ_f over `h` from mass `m`, whose first
+/// stage `k1` is known: `mid` is the fuel flow at the step's midpoint state at a given
+/// mass (k2, k3), `end` at its end state (k4). Returns the mass at the step's end.
+#[inline(always)]
+fn rk4_stages(
+    m: f64,
+    h: f64,
+    k1: f64,
+    mid: impl Fn(f64) -> Result<f64, ModelError>,
+    end: impl FnOnce(f64) -> Result<f64, ModelError>,
+) -> Result<f64, ModelError> {
+    let k2 = mid(m - 0.5 * h * k1)?;
+    let k3 = mid(m - 0.5 * h * k2)?;
+    let k4 = end(m - h * k3)?;
+    Ok(m - h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4))
 }
 
 /// One RK4 interval of `integrate_checked` (one substep) from its midpoint and end
@@ -368,10 +383,7 @@ pub fn integrate_prepared_interval<const N: usize>(
         check_mass(aircraft, m)?;
         Ok(prepared.lane_fuel_flow_kg_s(aircraft, options, k, m))
     };
-    let k2 = flow(mid, m - 0.5 * h * k1)?;
-    let k3 = flow(mid, m - 0.5 * h * k2)?;
-    let k4 = flow(end, m - h * k3)?;
-    let final_mass_kg = m - h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    let final_mass_kg = rk4_stages(m, h, k1, |m| flow(mid, m), |m| flow(end, m))?;
     check_mass(aircraft, final_mass_kg)?;
     Ok((final_mass_kg, finish(end, final_mass_kg).result(0)))
 }
