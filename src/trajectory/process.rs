@@ -32,7 +32,6 @@ use crate::aircraft::Aircraft;
 use crate::error::ModelError;
 use crate::flags::LimitFlags;
 use crate::performance::ModelOptions;
-use std::collections::VecDeque;
 
 pub use super::spike::{
     SPIKE_FLIGHT_LEVEL, SPIKE_MAX_HALF_WINDOW_S, SPIKE_MIN_HALF_WINDOW_S, SPIKE_SCATTER_FACTOR,
@@ -199,9 +198,66 @@ impl<T> Entry<T> {
     }
 }
 
+/// A first-in, first-out queue kept in one `Vec`: taking the front only moves a start
+/// index, and the items let go of are removed in bulk once they are at least
+/// `QUEUE_COMPACT_AT` and as many as the live ones (amortised O(1) per item, the buffer
+/// keeps its capacity: no allocation per point). Unlike a `VecDeque` the live items
+/// are one slice (`Deref`), so the stages index and iterate them without the ring's
+/// wrap-around.
+#[derive(Debug)]
+pub(super) struct Queue<T> {
+    items: Vec<T>,
+    start: usize,
+}
+
+/// Items let go of at the front of a `Queue` before they are removed (and dropped).
+const QUEUE_COMPACT_AT: usize = 512;
+
+impl<T> Queue<T> {
+    pub fn new() -> Self {
+        Queue {
+            items: Vec::new(),
+            start: 0,
+        }
+    }
+
+    pub fn push_back(&mut self, item: T) {
+        if self.start >= QUEUE_COMPACT_AT && 2 * self.start >= self.items.len() {
+            self.items.drain(..self.start);
+            self.start = 0;
+        }
+        self.items.push(item);
+    }
+
+    pub fn front(&self) -> Option<&T> {
+        self.first()
+    }
+
+    /// Lets go of the front item (dropped at the next compaction).
+    pub fn pop_front(&mut self) {
+        if self.start < self.items.len() {
+            self.start += 1;
+        }
+    }
+}
+
+impl<T> std::ops::Deref for Queue<T> {
+    type Target = [T];
+
+    fn deref(&self) -> &[T] {
+        &self.items[self.start..]
+    }
+}
+
+impl<T> std::ops::DerefMut for Queue<T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        &mut self.items[self.start..]
+    }
+}
+
 /// The points waiting for the stages, oldest first, and how far each stage has got.
 pub(super) struct Window<T> {
-    pub queue: VecDeque<Entry<T>>,
+    pub queue: Queue<Entry<T>>,
     /// Input index of `queue[0]`.
     pub base: u64,
     /// The first index not yet spike-tested, without a rate of climb, without rates.
@@ -273,7 +329,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             options,
             half_s: 0.5 * w,
             window: Window {
-                queue: VecDeque::new(),
+                queue: Queue::new(),
                 base: 0,
                 next_spike: 0,
                 next_vertical: 0,

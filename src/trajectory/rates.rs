@@ -10,10 +10,9 @@
 
 use super::air::AirPoint;
 use super::input::Vertical;
-use super::process::{Entry, Window, MAX_PENDING_POINTS};
+use super::process::{Entry, Queue, Window, MAX_PENDING_POINTS};
 use crate::atmosphere::isa_temperature_k;
 use crate::kinematics::rate_of_climb_from_flight_level_rate;
-use std::collections::VecDeque;
 
 /// Half-width of the window for the roll's acceleration (at most the smoothing
 /// window's), s.
@@ -39,7 +38,7 @@ pub(super) struct Rates {
 #[derive(Debug)]
 pub(super) struct SlidingLine<const K: usize> {
     half_s: f64,
-    items: VecDeque<(f64, [f64; K])>,
+    items: Queue<(f64, [f64; K])>,
     origin_t: f64,
     origin_x: [f64; K],
     s0: f64,
@@ -55,7 +54,7 @@ impl<const K: usize> SlidingLine<K> {
     pub fn new(half_s: f64) -> Self {
         SlidingLine {
             half_s,
-            items: VecDeque::new(),
+            items: Queue::new(),
             origin_t: f64::NAN,
             origin_x: [0.0; K],
             s0: 0.0,
@@ -336,13 +335,13 @@ impl RateStage {
         let half = self.half_s;
         let usable = |e: &&Entry<T>| e.usable().is_some() && ok(e);
         let in_window = |e: &&Entry<T>| (e.t_order - t).abs() <= half && e.t_order != t;
-        let before = w.queue.range(..idx).rev();
+        let before = w.queue[..idx].iter().rev();
         let fit = before
             .take_while(|e| e.t_order >= t - half)
             .filter(usable)
             .any(|e| in_window(&e));
         let lim = ((limit.max(i + 1) - w.base) as usize).min(w.queue.len());
-        fit || w.queue.range(idx + 1..lim).any(|e| usable(&e))
+        fit || w.queue[idx + 1..lim].iter().any(|e| usable(&e))
             || limit.saturating_sub(i) > MAX_PENDING_POINTS as u64
     }
 
@@ -357,14 +356,13 @@ impl RateStage {
     ) -> (Option<Neighbour>, Option<Neighbour>) {
         let idx = (i - w.base) as usize;
         let pick = |e: &Entry<T>| e.usable().filter(|_| ok(e)).map(|a| Neighbour::of(e, a));
-        let prev = w
-            .queue
-            .range(..idx)
+        let prev = w.queue[..idx]
+            .iter()
             .rev()
             .find_map(pick)
             .or(self.dropped_good);
         let lim = ((limit.max(i + 1) - w.base) as usize).min(w.queue.len());
-        let next = w.queue.range(idx + 1..lim).find_map(pick);
+        let next = w.queue[idx + 1..lim].iter().find_map(pick);
         (prev, next)
     }
 }

@@ -124,6 +124,51 @@ impl Side {
         self.n = k + 1;
     }
 
+    /// The side of a point at `t`: the nearest `SPIKE_MAX_PER_SIDE` points that are
+    /// `near` it, from `points` (nearest first) up to the first one `past` the window's
+    /// edge; padded.
+    fn scan<'a>(
+        points: impl Iterator<Item = &'a RawPoint>,
+        t: f64,
+        near: impl Fn(&RawPoint) -> bool,
+        past: impl Fn(&RawPoint) -> bool,
+    ) -> Side {
+        let mut side = Side::EMPTY;
+        for p in points {
+            if side.n == SPIKE_MAX_PER_SIDE || past(p) {
+                break;
+            }
+            if near(p) {
+                side.push(p.t_order - t, p);
+            }
+        }
+        side.pad();
+        side
+    }
+
+    /// `scan` when its first `SPIKE_MAX_PER_SIDE` points (`at(k)`, nearest first) are
+    /// all `near` and none is `past` the edge: then it takes exactly these, and they are
+    /// taken in one pass without branches. `None` otherwise.
+    #[inline(always)]
+    fn all_of<'a>(
+        at: impl Fn(usize) -> &'a RawPoint,
+        t: f64,
+        near: impl Fn(&RawPoint) -> bool,
+        past: impl Fn(&RawPoint) -> bool,
+    ) -> Option<Side> {
+        let mut side = Side::EMPTY;
+        let mut taken = true;
+        for k in 0..SPIKE_MAX_PER_SIDE {
+            let p = at(k);
+            taken &= near(p) & !past(p);
+            side.dt[k] = p.t_order - t;
+            side.flight_level[k] = p.flight_level;
+            side.speed_m_s[k] = p.speed_m_s;
+        }
+        side.n = SPIKE_MAX_PER_SIDE;
+        taken.then_some(side)
+    }
+
     /// Pads each series with its nearest point's value (as `padded`).
     #[inline(always)]
     fn pad(&mut self) {
@@ -231,25 +276,22 @@ impl SpikeTest {
         // would give them (the entries in between that are not raw points are skipped
         // there too).
         let near = |p: &RawPoint| (p.t_order - t).abs() <= half && p.t_order != t;
-        let (mut left, mut right) = (Side::EMPTY, Side::EMPTY);
-        for p in self.raw[self.raw_start..self.cursor].iter().rev() {
-            if left.n == SPIKE_MAX_PER_SIDE || p.t_order < t - half {
-                break;
-            }
-            if near(p) {
-                left.push(p.t_order - t, p);
-            }
+        let before = &self.raw[self.raw_start..self.cursor];
+        let after = &self.raw[self.cursor + 1..];
+        let past_left = |p: &RawPoint| p.t_order < t - half;
+        let past_right = |p: &RawPoint| p.t_order > t + half;
+        // Most points (a regular record) have the most neighbours on each side, the
+        // nearest ones in a row: taken at once, without the scan.
+        let left = match before.last_chunk::<SPIKE_MAX_PER_SIDE>() {
+            Some(p) => Side::all_of(|k| &p[SPIKE_MAX_PER_SIDE - 1 - k], t, near, past_left),
+            None => None,
         }
-        for p in &self.raw[self.cursor + 1..] {
-            if right.n == SPIKE_MAX_PER_SIDE || p.t_order > t + half {
-                break;
-            }
-            if near(p) {
-                right.push(p.t_order - t, p);
-            }
+        .unwrap_or_else(|| Side::scan(before.iter().rev(), t, near, past_left));
+        let right = match after.first_chunk::<SPIKE_MAX_PER_SIDE>() {
+            Some(p) => Side::all_of(|k| &p[k], t, near, past_right),
+            None => None,
         }
-        left.pad();
-        right.pad();
+        .unwrap_or_else(|| Side::scan(after.iter(), t, near, past_right));
         let (nl, nr) = (left.n, right.n);
         let mut verdict = None;
         let two_sided = nl >= SPIKE_MIN_PER_SIDE && nr >= SPIKE_MIN_PER_SIDE;

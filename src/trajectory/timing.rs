@@ -322,7 +322,7 @@ impl TimeBook {
         }
         // The run and the bad rows after it are windowed at the time before the run.
         let from = (first - w.base) as usize;
-        for e in w.queue.range_mut(from..) {
+        for e in w.queue[from..].iter_mut() {
             e.t_order = before_s;
         }
         self.glitch = Some(run);
@@ -369,7 +369,7 @@ impl TimeBook {
         // Each row is windowed at the latest accepted time at or before it again.
         let mut cur = run.before_s;
         let mut next = rows.iter().flatten().peekable();
-        for (k, e) in w.queue.range_mut((from - base) as usize..).enumerate() {
+        for (k, e) in w.queue[(from - base) as usize..].iter_mut().enumerate() {
             if let Some(u) = next.next_if(|u| u.at.index == from + k as u64) {
                 cur = u.at.time_s;
             }
