@@ -278,6 +278,15 @@ impl<T> Window<T> {
     pub fn entry_mut(&mut self, index: u64) -> &mut Entry<T> {
         &mut self.queue[(index - self.base) as usize]
     }
+
+    /// The entries from index `from` (at least `base`) up to `to` (at most `end`),
+    /// empty if none: one slice, so a loop over them needs no index checks.
+    pub fn entries(&self, from: u64, to: u64) -> &[Entry<T>] {
+        let live: &[Entry<T>] = &self.queue;
+        let lo = from.saturating_sub(self.base) as usize;
+        let hi = (to.saturating_sub(self.base) as usize).min(live.len());
+        live.get(lo..hi).unwrap_or(&[])
+    }
 }
 
 /// Processes a trajectory point by point. Push samples in order, take results with

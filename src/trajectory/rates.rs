@@ -108,8 +108,7 @@ impl<const K: usize> SlidingLine<K> {
             self.rebase(c);
         }
         let mut j = self.next_index.max(w.base);
-        while j < limit.min(w.end()) {
-            let e = w.entry(j);
+        for e in w.entries(j, limit) {
             if e.t_order - c > self.half_s {
                 break;
             }

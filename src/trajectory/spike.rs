@@ -234,8 +234,9 @@ impl SpikeTest {
     /// the lines through each side's (a corner, a step).
     pub fn test<T>(&mut self, w: &mut Window<T>, i: u64) {
         let idx = (i - w.base) as usize;
-        let (t, a) = match w.queue[idx].raw() {
-            Some(a) => (w.queue[idx].t_order, Quantities::of(a)),
+        let e = &w.queue[idx];
+        let (t, a) = match e.raw() {
+            Some(a) => (e.t_order, Quantities::of(a)),
             None => return,
         };
         let half = self.half_s;
@@ -252,8 +253,7 @@ impl SpikeTest {
         }
         self.cursor = self.cursor.max(self.raw_start);
         let mut j = self.raw_next.max(w.base);
-        while j < w.end() {
-            let e = w.entry(j);
+        for e in w.entries(j, w.end()) {
             if e.t_order > t + half {
                 break;
             }
@@ -401,8 +401,9 @@ impl SpikeTest {
                 break;
             }
         }
-        w.queue[idx].spike = verdict;
-        w.queue[idx].spike_unchecked = !(two_sided || one_sided);
+        let e = &mut w.queue[idx];
+        e.spike = verdict;
+        e.spike_unchecked = !(two_sided || one_sided);
     }
 }
 
