@@ -301,7 +301,7 @@ impl SpikeTest {
         let mut quick = [false; 2];
         if two_sided {
             match &self.spans {
-                Some(s) if s.left_dt == left.dt && s.right_dt == right.dt => {}
+                Some(s) if same_bits(&s.left_dt, &left.dt) & same_bits(&s.right_dt, &right.dt) => {}
                 _ => self.spans = Some(PairSpans::new(left.dt, right.dt)),
             }
             if let Some(spans) = &self.spans {
@@ -504,6 +504,7 @@ impl PairSpans {
     }
 
     /// `surely_near_line` on the padded values of each side (`n`: the real points).
+    #[inline(always)]
     fn surely_near_padded(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
@@ -630,6 +631,17 @@ impl PairSpans {
         let allowed = (n.0 + n.1 - 1) / 2;
         below <= allowed && above <= allowed
     }
+}
+
+/// Whether two padded series have the same bits: the spans of one are the spans of the
+/// other (they are computed from the bits). One pass without branches, unlike `==`,
+/// which stops at the first difference.
+#[inline(always)]
+fn same_bits(a: &[f64; SPIKE_MAX_PER_SIDE], b: &[f64; SPIKE_MAX_PER_SIDE]) -> bool {
+    a.iter()
+        .zip(b)
+        .fold(0, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+        == 0
 }
 
 /// The slope bounds widened by `SLOPE_ROUNDING` (and the smallest normal), or `None`
