@@ -2,7 +2,7 @@
 //! values (Theil–Sen), for small spikes of altitude and airspeed. Large altitude
 //! bursts, whatever their length, are `garbage`'s.
 
-use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
+use super::process::{Queue, Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
 
@@ -81,21 +81,14 @@ pub(super) struct SpikeTest {
     /// every point, so they are computed once.
     spans: Option<PairSpans>,
     /// The raw points (an air state, not on the ground by the flag) taken in so far,
-    /// oldest first, from `raw_start` on while they are in the window: the neighbours
-    /// are read from here instead of from the window's entries (most of which they
-    /// are). The points let go of are removed in bulk (`RAW_COMPACT_AT`).
-    raw: Vec<RawPoint>,
-    raw_start: usize,
+    /// oldest first, while they are in the window: the neighbours are read from here
+    /// instead of from the window's entries (most of which they are).
+    raw: Queue<RawPoint>,
     /// The first window index not yet looked at for `raw`.
     raw_next: u64,
     /// Position in `raw` of the last point tested (tests go forward).
     cursor: usize,
 }
-
-/// Points let go of at the front of `SpikeTest::raw` before they are removed, when they
-/// are also at least half of it (amortised O(1) per point, the buffer keeps its
-/// capacity).
-const RAW_COMPACT_AT: usize = 1024;
 
 /// One side's nearest neighbours for the quick test, each series padded to
 /// `SPIKE_MAX_PER_SIDE` with the nearest point's value.
@@ -208,8 +201,7 @@ impl SpikeTest {
             right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
-            raw: Vec::new(),
-            raw_start: 0,
+            raw: Queue::new(),
             raw_next: 0,
             cursor: 0,
         }
@@ -243,22 +235,15 @@ impl SpikeTest {
         // Let go of the points the window has dropped, and take in those up to half the
         // window ahead: they are final (trusted, before the horizon), and the entries'
         // times never decrease, so none is missed or looked at twice.
-        while self.raw_start < self.raw.len() && self.raw[self.raw_start].index < w.base {
-            self.raw_start += 1;
-        }
-        if self.raw_start >= RAW_COMPACT_AT && 2 * self.raw_start >= self.raw.len() {
-            self.raw.drain(..self.raw_start);
-            self.cursor = self.cursor.saturating_sub(self.raw_start);
-            self.raw_start = 0;
-        }
-        self.cursor = self.cursor.max(self.raw_start);
+        let gone = self.raw.pop_front_while(|p| p.index < w.base);
+        self.cursor = self.cursor.saturating_sub(gone);
         let mut j = self.raw_next.max(w.base);
         for e in w.entries(j, w.end()) {
             if e.t_order > t + half {
                 break;
             }
             if let Some(b) = e.raw() {
-                self.raw.push(RawPoint {
+                self.raw.push_back(RawPoint {
                     index: j,
                     t_order: e.t_order,
                     flight_level: b.flight_level,
@@ -268,16 +253,19 @@ impl SpikeTest {
             j += 1;
         }
         self.raw_next = j;
-        while self.raw[self.cursor].index < i {
-            self.cursor += 1;
+        let raw: &[RawPoint] = &self.raw;
+        let mut cursor = self.cursor;
+        while raw[cursor].index < i {
+            cursor += 1;
         }
-        debug_assert_eq!(self.raw[self.cursor].index, i);
+        debug_assert_eq!(raw[cursor].index, i);
+        self.cursor = cursor;
         // The nearest neighbours within the window each side, as the window's entries
         // would give them (the entries in between that are not raw points are skipped
         // there too).
         let near = |p: &RawPoint| (p.t_order - t).abs() <= half && p.t_order != t;
-        let before = &self.raw[self.raw_start..self.cursor];
-        let after = &self.raw[self.cursor + 1..];
+        let before = &raw[..cursor];
+        let after = &raw[cursor + 1..];
         let past_left = |p: &RawPoint| p.t_order < t - half;
         let past_right = |p: &RawPoint| p.t_order > t + half;
         // Most points (a regular record) have the most neighbours on each side, the
