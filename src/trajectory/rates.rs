@@ -131,17 +131,22 @@ impl<const K: usize> SlidingLine<K> {
     /// Slope of series `k` at centre `c`, or `None` with fewer than two distinct times
     /// (as `LineFit::slope`).
     pub fn slope(&self, c: f64, k: usize) -> Option<f64> {
+        self.slopes(c)[k]
+    }
+
+    /// `slope` of every series, the sums of the times moved to `c` once.
+    #[inline]
+    pub fn slopes(&self, c: f64) -> [Option<f64>; K] {
         let d = c - self.origin_t;
         let n = self.s0;
         let s1 = self.s1 - n * d;
         let s2 = self.s2 - 2.0 * d * self.s1 + n * d * d;
-        let stx = self.stx[k] - d * self.sx[k];
         let det = n * s2 - s1 * s1;
-        if n > 0.0 && det > 1e-12 * n * s2.max(1e-300) {
-            Some((n * stx - s1 * self.sx[k]) / det)
-        } else {
-            None
-        }
+        let fit = n > 0.0 && det > 1e-12 * n * s2.max(1e-300);
+        std::array::from_fn(|k| {
+            let stx = self.stx[k] - d * self.sx[k];
+            fit.then(|| (n * stx - s1 * self.sx[k]) / det)
+        })
     }
 }
 
@@ -285,7 +290,8 @@ impl RateStage {
         };
         let tas = e.true_airspeed_m_s;
         let v_secant = || secant_of(tas, |n| n.true_airspeed_m_s);
-        let v_rate = self.speed.slope(t, 0).unwrap_or_else(v_secant);
+        let [v_slope, east_slope, north_slope] = self.speed.slopes(t);
+        let v_rate = v_slope.unwrap_or_else(v_secant);
         let roll_acceleration_m_s2 = self.roll.slope(t, 0).unwrap_or_else(v_secant);
         // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
         // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
@@ -294,13 +300,9 @@ impl RateStage {
         // no force on a turning aircraft.
         let tw_rate = match a.heading_deg {
             Some(h) => {
-                let de = self
-                    .speed
-                    .slope(t, 1)
+                let de = east_slope
                     .unwrap_or_else(|| secant_of(a.wind_east_m_s, |n| n.wind_east_m_s));
-                let dn = self
-                    .speed
-                    .slope(t, 2)
+                let dn = north_slope
                     .unwrap_or_else(|| secant_of(a.wind_north_m_s, |n| n.wind_north_m_s));
                 let (sin_h, cos_h) = self.heading.sin_cos(h);
                 de * sin_h + dn * cos_h

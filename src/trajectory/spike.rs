@@ -149,17 +149,13 @@ impl Side {
         near: impl Fn(&RawPoint) -> bool,
         past: impl Fn(&RawPoint) -> bool,
     ) -> Option<Side> {
-        let mut side = Side::EMPTY;
-        let mut taken = true;
-        for k in 0..SPIKE_MAX_PER_SIDE {
-            let p = at(k);
-            taken &= near(p) & !past(p);
-            side.dt[k] = p.t_order - t;
-            side.flight_level[k] = p.flight_level;
-            side.speed_m_s[k] = p.speed_m_s;
-        }
-        side.n = SPIKE_MAX_PER_SIDE;
-        taken.then_some(side)
+        let taken = (0..SPIKE_MAX_PER_SIDE).fold(true, |all, k| all & near(at(k)) & !past(at(k)));
+        taken.then(|| Side {
+            n: SPIKE_MAX_PER_SIDE,
+            dt: std::array::from_fn(|k| at(k).t_order - t),
+            flight_level: std::array::from_fn(|k| at(k).flight_level),
+            speed_m_s: std::array::from_fn(|k| at(k).speed_m_s),
+        })
     }
 
     /// Pads each series with its nearest point's value (as `padded`).
