@@ -300,8 +300,8 @@ impl RateStage {
         // no force on a turning aircraft.
         let tw_rate = match a.heading_deg {
             Some(h) => {
-                let de = east_slope
-                    .unwrap_or_else(|| secant_of(a.wind_east_m_s, |n| n.wind_east_m_s));
+                let de =
+                    east_slope.unwrap_or_else(|| secant_of(a.wind_east_m_s, |n| n.wind_east_m_s));
                 let dn = north_slope
                     .unwrap_or_else(|| secant_of(a.wind_north_m_s, |n| n.wind_north_m_s));
                 let (sin_h, cos_h) = self.heading.sin_cos(h);
