@@ -5,8 +5,9 @@
 //! empty mass), the trip fuel is what the model computes for the flight at that take-off
 //! mass, and the reserve is a contingency share of the trip fuel plus a final reserve of
 //! 30 minutes of holding. The trip fuel depends on the take-off mass (about in
-//! proportion, Section 9 of the paper), so the equation is solved by fixed-point
-//! iteration; it converges fast because the trip fuel is a small share of the mass. The
+//! proportion, Section 9 of the paper), so the equation is solved by iteration: a
+//! fixed-point step, then secant steps (the trip fuel is close to linear in the mass,
+//! so the third run usually confirms the mass found from the first two). The
 //! result is capped at the maximum take-off mass (the model's, Eq. 49) and at the
 //! maximum landing mass plus the trip fuel (an airline offloads payload first).
 //!
@@ -213,8 +214,7 @@ pub struct MassEstimate {
 /// Stop when the take-off mass changes by less than this, kg (far below what any input
 /// of the estimate is known to).
 const CONVERGED_KG: f64 = 0.5;
-/// Most runs of the flight (the iteration contracts by about the trip fuel's share of
-/// the mass, so 3–4 runs are typical).
+/// Most runs of the flight (with the secant step 3 runs are typical).
 const MAX_RUNS: u32 = 12;
 
 /// The fuel flow of the final-reserve hold at a mass, kg/s.
@@ -261,11 +261,14 @@ pub fn estimate_take_off_mass(
     // Start from a trip fuel of 5 % of MTOM (a medium-haul flight).
     let (mut mass, _) = target(0.05 * mtom);
     let mut iterations = 0;
+    // The previous run's mass and residual (target − mass), for the secant step.
+    let mut previous: Option<(f64, f64)> = None;
     loop {
         let trip = trip_fuel_kg(mass)?;
         iterations += 1;
         let (next, capped) = target(trip);
-        if (next - mass).abs() < CONVERGED_KG || iterations >= MAX_RUNS {
+        let residual = next - mass;
+        if residual.abs() < CONVERGED_KG || iterations >= MAX_RUNS {
             let reserve = final_reserve + rule.contingency_fraction * trip;
             return Ok(MassEstimate {
                 take_off_mass_kg: mass,
@@ -277,8 +280,26 @@ pub fn estimate_take_off_mass(
                 capped,
             });
         }
-        mass = next;
+        let step = previous
+            .and_then(|(m0, r0)| secant_root(m0, r0, mass, residual))
+            .filter(|m| (zero_fuel..=mtom).contains(m));
+        previous = Some((mass, residual));
+        mass = step.unwrap_or(next);
     }
+}
+
+/// The root of the line through (m0, r0) and (m1, r1), if the line is not flat.
+///
+/// The trip fuel is close to linear in the take-off mass, so after two runs the secant
+/// of the residual lands within a fraction of a kilogram of the fixed point, and the
+/// third run only confirms it (plain fixed-point iteration contracts by the trip fuel's
+/// share of the mass per run, which takes a run more on most flights). Near a cap the
+/// residual has a kink; a secant step that leaves [zero-fuel mass, MTOM] falls back to
+/// the fixed-point step.
+fn secant_root(m0: f64, r0: f64, m1: f64, r1: f64) -> Option<f64> {
+    let slope = (r1 - r0) / (m1 - m0);
+    let root = m1 - r1 / slope;
+    (slope.is_finite() && slope != 0.0 && root.is_finite()).then_some(root)
 }
 
 #[cfg(test)]
@@ -324,7 +345,9 @@ mod tests {
         let exact = (masses.oem_kg + 0.7 * masses.max_payload_kg() + hold) / (1.0 - 1.05 * 0.06);
         assert!((e.take_off_mass_kg - exact).abs() < 1.0, "{e:?} vs {exact}");
         assert!((e.trip_fuel_kg - 0.06 * e.take_off_mass_kg).abs() < 1e-6);
-        assert!(e.capped.is_none() && e.iterations <= 5, "{e:?}");
+        // A linear trip fuel: the secant through the first two runs is the fixed point,
+        // and the third run confirms it.
+        assert!(e.capped.is_none() && e.iterations == 3, "{e:?}");
         // A 30-minute hold of an A320 at 1,500 ft burns about a tonne (the final reserve
         // airlines plan for the type is 1.0–1.2 t at typical landing masses; here at
         // the zero-fuel mass, ~57 t).
