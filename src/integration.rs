@@ -13,7 +13,7 @@ use crate::aircraft::Aircraft;
 use crate::batch::SimdCopy;
 use crate::error::ModelError;
 use crate::kinematics::degrees_0_360;
-use crate::lanes::{PreparedLanes, StateLanes, LANES};
+use crate::lanes::{PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
 use crate::performance::{
     finish_points, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
     PointResult, PreparedPoint,
@@ -388,6 +388,400 @@ pub fn integrate_prepared_interval<const N: usize>(
     Ok((final_mass_kg, finish(end, final_mass_kg).result(0)))
 }
 
+/// One interval of a chain for [`integrate_prepared_chain`]: the lanes of its midpoint
+/// and end state in the prepared lanes, and its duration (one RK4 step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainInterval {
+    pub mid: usize,
+    pub end: usize,
+    pub duration_s: f64,
+}
+
+/// The point model's outputs of [`integrate_prepared_chain`]'s predictor passes (kept
+/// between calls for their room) and, lane `end` of each interval integrated, the end
+/// point at the interval's final mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainLanes {
+    passes: PointLanes<LANES>,
+    pub end_points: PointLanes<LANES>,
+}
+
+impl ChainLanes {
+    pub fn zeroed() -> Self {
+        ChainLanes {
+            passes: PointLanes::zeroed(),
+            end_points: PointLanes::zeroed(),
+        }
+    }
+}
+
+/// What [`integrate_prepared_chain`] keeps of a predictor pass, per lane.
+#[derive(Debug, Clone, Copy)]
+struct Pass {
+    fuel_flow_kg_s: [f64; LANES],
+    /// A of Eq. (13): T + B ṁ.
+    a_n: [f64; LANES],
+    idle: [bool; LANES],
+    /// At idle: Eq. (19) at the idle thrust (the fuel flow the engine map would give)
+    /// below idle by more than `CHAIN_IDLE_MARGIN`.
+    below_idle: [bool; LANES],
+}
+
+impl Pass {
+    #[inline(always)]
+    fn of(out: &PointLanes<LANES>, terms: &PreparedTerms<LANES>) -> Self {
+        let mut p = Pass {
+            fuel_flow_kg_s: out.fuel_flow_kg_s,
+            a_n: [0.0; LANES],
+            idle: out.flight_idle,
+            below_idle: [false; LANES],
+        };
+        for k in 0..LANES {
+            p.a_n[k] = out.thrust_n[k] + terms.b_term[k] * out.fuel_flow_kg_s[k];
+            let g = out.thrust_n[k] * terms.flow_per_watt[k] / out.map_overall_efficiency[k];
+            p.below_idle[k] = g < (1.0 - CHAIN_IDLE_MARGIN) * out.flight_idle_fuel_flow_kg_s[k];
+        }
+        p
+    }
+}
+
+/// Masses closer than this, kg, would make the secant of [`integrate_prepared_chain`]
+/// a difference of two nearly equal fuel flows; its second mass is then moved this far
+/// from the first. Small against the aircraft's mass (the secant's error grows with
+/// the spread), large against the kernel's own noise (the Newton iteration stops
+/// within `MASS_LOSS_TOLERANCE`, which moves ṁ by far less than 1e-12 relative).
+const CHAIN_MIN_SPREAD_KG: f64 = 0.01;
+
+/// How far from zero, relative to its size, A of Eq. (13) must be for
+/// [`integrate_prepared_chain`] to trust which side of a kink of ṁ a stage is on: far
+/// above the secant's error and the Newton iteration's noise (~1e-10 relative).
+const CHAIN_A_MARGIN: f64 = 1e-6;
+
+/// A lane's fuel flow and A of Eq. (13) as lines in the mass, through the two
+/// predictor passes of [`integrate_prepared_chain`]; `idle`: at flight idle in both
+/// (`Some(true)`), in neither (`Some(false)`).
+#[derive(Debug, Clone, Copy, Default)]
+struct Line {
+    mass_kg: f64,
+    fuel_flow_kg_s: f64,
+    fuel_flow_slope: f64,
+    a_n: f64,
+    a_slope: f64,
+    a_margin_n: f64,
+    idle: Option<bool>,
+    /// At idle in both passes, Eq. (19) at the idle thrust gives a fuel flow below
+    /// idle by more than `CHAIN_IDLE_MARGIN` in both.
+    below_idle: bool,
+}
+
+/// How far below flight idle (relative) the engine map's fuel flow at the idle thrust
+/// must be for [`integrate_prepared_chain`] to take a stage near the passes' masses
+/// (within `CHAIN_IDLE_NEAR_KG`) at idle without evaluating it: a kilogram moves the
+/// fuel flow by ~3e-5 of itself (the induced drag, ~2 ṁ/m), far less than this.
+const CHAIN_IDLE_MARGIN: f64 = 1e-3;
+const CHAIN_IDLE_NEAR_KG: f64 = 1.0;
+
+/// The RK4 steps of consecutive intervals from `mass_kg` (where the fuel flow is
+/// `start_fuel_flow_kg_s`), whose midpoints and ends are prepared in `prepared`
+/// (lanes `mid` and `end`, distinct, their masses not read), the point model run for
+/// all of them at once in the SIMD lanes instead of at each stage in turn.
+///
+/// The stages of an RK4 step need the masses that the earlier stages give, so they
+/// cannot be computed together as they are. A predictor–corrector over the mass makes
+/// them independent:
+/// 1. every lane at a predicted mass, from the start's fuel flow held constant
+///    (`first`, one kernel call for all lanes);
+/// 2. the RK4 recurrence with each lane's fuel flow held at that value, which predicts
+///    every stage's mass to within a few grams; every lane again there (`second`);
+/// 3. the RK4 recurrence with each stage's fuel flow from the secant through the two
+///    evaluations of its lane: f(m) ≈ f(m₂) + (m − m₂)(f(m₂) − f(m₁))/(m₂ − m₁);
+/// 4. the end points at their final masses (`end_points`, one kernel call).
+///
+/// The secant's error is ½|f''| |m − m₁| |m − m₂|: the fuel flow's curvature in the
+/// mass is that of the induced drag, |f''| ≲ 2 f/m², m − m₂ is grams and m − m₁ at most
+/// kilograms, so each stage is within ~1e-12 relative of the exact evaluation
+/// ([`integrate_prepared_interval`]), and the final masses likewise (tested). Where the
+/// secant does not hold — a lane at flight idle or without thrust in either pass (ṁ
+/// has a kink there), or a secant value not above flight idle — the stage is
+/// evaluated exactly. The end points are the point model at the final masses, so
+/// every output is consistent with the mass reported.
+///
+/// Returns how many intervals, from the first, were integrated (their final masses in
+/// `final_mass_kg`): the chain stops before an interval that is not positive in time,
+/// or whose mass would fail the checks of [`integrate_prepared_interval`] or fall below
+/// `floor_mass_kg`.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_prepared_chain(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    prepared: &PreparedLanes<LANES>,
+    intervals: &[ChainInterval],
+    mass_kg: f64,
+    start_fuel_flow_kg_s: f64,
+    floor_mass_kg: f64,
+    lanes: &mut ChainLanes,
+    final_mass_kg: &mut [f64],
+) -> usize {
+    // `check_mass` and the floor, as one range.
+    let (lightest, heaviest) = aircraft.mass_range_kg();
+    let lightest = lightest.max(floor_mass_kg);
+    let ok = |m: f64| {
+        let ok = m >= lightest && m <= heaviest;
+        debug_assert!(!ok || check_mass(aircraft, m).is_ok());
+        ok
+    };
+    if !ok(mass_kg) || !start_fuel_flow_kg_s.is_finite() {
+        return 0;
+    }
+    let mut n = intervals.len().min(final_mass_kg.len()).min(LANES / 2);
+    if let Some(bad) = intervals[..n]
+        .iter()
+        .position(|c| !(c.duration_s > 0.0 && c.duration_s.is_finite()))
+    {
+        n = bad;
+    }
+    if n == 0 {
+        return 0;
+    }
+
+    // 1. Every lane at the mass the start's fuel flow predicts (the lanes outside the
+    // chain at the start mass: valid, unused).
+    let mut masses = [mass_kg; LANES];
+    let mut t = 0.0;
+    for (i, c) in intervals[..n].iter().enumerate() {
+        let m_mid = mass_kg - start_fuel_flow_kg_s * (t + 0.5 * c.duration_s);
+        t += c.duration_s;
+        let m_end = mass_kg - start_fuel_flow_kg_s * t;
+        if !ok(m_mid) || !ok(m_end) {
+            n = i;
+            break;
+        }
+        masses[c.mid] = m_mid;
+        masses[c.end] = m_end;
+    }
+    if n == 0 {
+        return 0;
+    }
+    finish_lanes(
+        aircraft,
+        options,
+        prepared,
+        &masses,
+        &mut lanes.passes,
+        true,
+    );
+    let first_masses = masses;
+    let a = Pass::of(&lanes.passes, &prepared.terms);
+
+    // 2. The recurrence with each lane's fuel flow at that mass: every stage's mass
+    // nearly; every lane again there (at least `CHAIN_MIN_SPREAD_KG` away).
+    let f1 = &a.fuel_flow_kg_s;
+    let mut m = mass_kg;
+    let mut k1 = start_fuel_flow_kg_s;
+    for (i, c) in intervals[..n].iter().enumerate() {
+        let h = c.duration_s;
+        let (k2, k4) = (f1[c.mid], f1[c.end]);
+        let m_mid = m - 0.25 * h * (k1 + k2);
+        m -= h / 6.0 * (k1 + 4.0 * k2 + k4);
+        let mut spread = |k: usize, target: f64| {
+            masses[k] = if (target - first_masses[k]).abs() >= CHAIN_MIN_SPREAD_KG {
+                target
+            } else {
+                first_masses[k] - CHAIN_MIN_SPREAD_KG
+            };
+            ok(masses[k])
+        };
+        if !(spread(c.mid, m_mid) & spread(c.end, m)) {
+            n = i;
+            break;
+        }
+        k1 = k4;
+    }
+    if n == 0 {
+        return 0;
+    }
+    // (In place: the kernel reads only the mass-independent outputs.)
+    finish_lanes(
+        aircraft,
+        options,
+        prepared,
+        &masses,
+        &mut lanes.passes,
+        false,
+    );
+    let b = Pass::of(&lanes.passes, &prepared.terms);
+
+    // The secant of each lane's fuel flow and of its thrust without the mass-loss term
+    // (A of Eq. 13, T + B ṁ), where they hold.
+    let terms = &prepared.terms;
+    let idle_fuel_flow_kg_s = &lanes.passes.flight_idle_fuel_flow_kg_s;
+    let idle_floor = |k: usize| options.flight_idle_floor && terms.rate_of_climb_m_s[k] < 0.0;
+    let mut line = [Line::default(); LANES];
+    for (k, l) in line.iter_mut().enumerate() {
+        let spread = masses[k] - first_masses[k];
+        let (a_1, a_2) = (a.a_n[k], b.a_n[k]);
+        *l = Line {
+            mass_kg: masses[k],
+            fuel_flow_kg_s: b.fuel_flow_kg_s[k],
+            fuel_flow_slope: (b.fuel_flow_kg_s[k] - a.fuel_flow_kg_s[k]) / spread,
+            a_n: a_2,
+            a_slope: (a_2 - a_1) / spread,
+            a_margin_n: CHAIN_A_MARGIN * a_1.abs().max(a_2.abs()),
+            idle: match (a.idle[k], b.idle[k]) {
+                (false, false) => Some(false),
+                (true, true) => Some(true),
+                _ => None,
+            },
+            below_idle: a.below_idle[k] && b.below_idle[k],
+        };
+    }
+    // The fuel flow of lane `k` at `m`: from the secant where it surely holds, else
+    // the point model.
+    let flow = |k: usize, m: f64| -> Option<f64> {
+        if !ok(m) {
+            return None;
+        }
+        let l = &line[k];
+        let a_n = l.a_n + (m - l.mass_kg) * l.a_slope;
+        let idle = idle_fuel_flow_kg_s[k];
+        match l.idle {
+            // Clear of both kinks: the thrust positive, the fuel flow above idle.
+            Some(false) if a_n > l.a_margin_n => {
+                let f = l.fuel_flow_kg_s + (m - l.mass_kg) * l.fuel_flow_slope;
+                if f > idle && f.is_finite() {
+                    return Some(f);
+                }
+            }
+            // Surely at idle: no thrust (A ≤ 0), or in a descent with the floor, A ≤ B
+            // ṁ_idle (then the converged ṁ is below idle: T = A − B ṁ > 0), or the
+            // engine map at the idle thrust well below idle in both passes and the
+            // mass near them (ṁ moves by ~3e-5 of itself per kg).
+            Some(true)
+                if a_n < -l.a_margin_n
+                    || (idle_floor(k)
+                        && (a_n - terms.b_term[k] * idle < -l.a_margin_n
+                            || (l.below_idle && (m - l.mass_kg).abs() <= CHAIN_IDLE_NEAR_KG))) =>
+            {
+                return Some(idle);
+            }
+            _ => {}
+        }
+        Some(prepared.lane_fuel_flow_kg_s(aircraft, options, k, m))
+    };
+
+    // 3. The RK4 steps (`rk4_stages`' sums) with the stages from the secants.
+    let mut end_masses = masses;
+    let mut m = mass_kg;
+    let mut k1 = start_fuel_flow_kg_s;
+    let mut done = 0;
+    for (c, out) in intervals[..n].iter().zip(final_mass_kg.iter_mut()) {
+        let h = c.duration_s;
+        let Some(k2) = flow(c.mid, m - 0.5 * h * k1) else {
+            break;
+        };
+        let Some(k3) = flow(c.mid, m - 0.5 * h * k2) else {
+            break;
+        };
+        let Some(k4) = flow(c.end, m - h * k3) else {
+            break;
+        };
+        let next = m - h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        let Some(k1_next) = flow(c.end, next) else {
+            break;
+        };
+        m = next;
+        k1 = k1_next;
+        *out = m;
+        end_masses[c.end] = m;
+        done += 1;
+    }
+    if done == 0 {
+        return 0;
+    }
+
+    // 4. The end points at their final masses (the other lanes at valid masses).
+    finish_lanes(
+        aircraft,
+        options,
+        prepared,
+        &end_masses,
+        &mut lanes.end_points,
+        true,
+    );
+    done
+}
+
+/// `PreparedLanes::finish` of every lane (`fresh`), or `finish_points` into `out` when
+/// it holds that finish at other masses already (its flags then gather those of both),
+/// compiled for the fastest instructions this
+/// processor has (as [`prepare_lanes`]; the copies give the same bits).
+fn finish_lanes(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    prepared: &PreparedLanes<LANES>,
+    mass_kg: &[f64; LANES],
+    out: &mut PointLanes<LANES>,
+    fresh: bool,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => {
+                return unsafe {
+                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, fresh)
+                }
+            }
+            SimdCopy::Avx2 => {
+                return unsafe {
+                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, fresh)
+                }
+            }
+            SimdCopy::Portable => {}
+        }
+    }
+    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, fresh)
+}
+
+#[inline(always)]
+fn finish_lanes_portable(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    prepared: &PreparedLanes<LANES>,
+    mass_kg: &[f64; LANES],
+    out: &mut PointLanes<LANES>,
+    fresh: bool,
+) {
+    if fresh {
+        prepared.finish(aircraft, options, mass_kg, out);
+    } else {
+        finish_points(aircraft, options, &prepared.terms, mass_kg, out);
+    }
+}
+
+/// Declares a copy of `finish_lanes_portable` compiled for the given target features.
+macro_rules! compiled_finish {
+    ($name:ident, $features:literal) => {
+        /// # Safety
+        /// The processor must support the features named in `target_feature`.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name(
+            aircraft: &Aircraft,
+            options: &ModelOptions,
+            prepared: &PreparedLanes<LANES>,
+            mass_kg: &[f64; LANES],
+            out: &mut PointLanes<LANES>,
+            fresh: bool,
+        ) {
+            finish_lanes_portable(aircraft, options, prepared, mass_kg, out, fresh)
+        }
+    };
+}
+
+compiled_finish!(finish_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+compiled_finish!(finish_lanes_avx2, "avx2,fma");
+
 /// `PreparedLanes::prepare` of `LANES` states (checked with these `options`; their
 /// masses are not read) into `out`, compiled for the fastest instructions this processor has
 /// (`batch::SimdCopy::selected`; the copies give the same bits).
@@ -576,6 +970,143 @@ mod tests {
             }
         }
         assert!(compared > 200, "{compared}");
+    }
+
+    #[test]
+    fn chain_matches_the_exact_steps() {
+        // Runs of 8 intervals of 1 to 10 s (climbs, descents at and near
+        // flight idle, turns), with and without the idle floor: the chain's final
+        // masses against `integrate_prepared_interval` step by step (the exact stages),
+        // its end points against the point model at its masses, bit for bit.
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let mut x = 0x51_7cc1_b727_220au64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut chains, mut steps, mut worst) = (0, 0, 0.0f64);
+        for run in 0..300 {
+            let o = ModelOptions {
+                flight_idle_floor: run % 3 != 0,
+                ..ModelOptions::default()
+            };
+            let mut s = FlightState::steady(0.0, 0.3 + 0.5 * uniform(), 20.0 + 380.0 * uniform());
+            let descent = uniform() < 0.4;
+            let mut states = Vec::new();
+            for _ in 0..9 {
+                s.mach = (s.mach + 0.01 * (uniform() - 0.5)).clamp(0.25, 0.85);
+                s.rate_of_climb_m_s = if descent {
+                    (s.rate_of_climb_m_s.min(0.0) - 3.0 + 6.0 * uniform()).clamp(-20.0, 0.0)
+                } else {
+                    (s.rate_of_climb_m_s + 4.0 * (uniform() - 0.5)).clamp(-2.0, 15.0)
+                };
+                s.flight_level = (s.flight_level + 0.2 * s.rate_of_climb_m_s).clamp(5.0, 410.0);
+                s.true_airspeed_rate_m_s2 = -0.5 + uniform();
+                s.tailwind_m_s = -30.0 + 60.0 * uniform();
+                states.push(s);
+            }
+            let dt: Vec<f64> = (0..8).map(|_| 1.0 + 9.0 * uniform()).collect();
+            let mut lanes = StateLanes::<LANES>::zeroed();
+            let mut intervals = Vec::new();
+            let mut filled = 0;
+            for i in 0..8 {
+                let mid = interpolate_state(&states[i], &states[i + 1], 0.5, 0.0);
+                let (Ok(c_mid), Ok(c_end)) = (
+                    crate::point::check_point_except_mass(&mid, &o),
+                    crate::point::check_point_except_mass(&states[i + 1], &o),
+                ) else {
+                    break;
+                };
+                lanes.set(2 * i, c_mid.point_ignoring_mass());
+                lanes.set(2 * i + 1, c_end.point_ignoring_mass());
+                intervals.push(ChainInterval {
+                    mid: 2 * i,
+                    end: 2 * i + 1,
+                    duration_s: dt[i],
+                });
+                filled = 2 * i + 2;
+            }
+            if filled == 0 {
+                continue;
+            }
+            for k in filled..LANES {
+                lanes.copy_lane(0, k);
+            }
+            let mut prepared = PreparedLanes {
+                outputs: PointLanes::zeroed(),
+                terms: PreparedTerms::zeroed(),
+            };
+            prepare_lanes(a, &o, &lanes, &mut prepared);
+            let m0 = a.mtom_kg * (0.5 + 0.5 * uniform());
+            let Ok(start) = check_point(
+                a,
+                &FlightState {
+                    mass_kg: m0,
+                    ..states[0]
+                },
+                &o,
+            ) else {
+                continue;
+            };
+            let k1 = fuel_flow_checked(a, &start, &o);
+            let floor = 0.4 * a.mtom_kg;
+            let mut chain = ChainLanes::zeroed();
+            let mut final_mass_kg = [0.0; LANES / 2];
+            let n = integrate_prepared_chain(
+                a,
+                &o,
+                &prepared,
+                &intervals,
+                m0,
+                k1,
+                floor,
+                &mut chain,
+                &mut final_mass_kg,
+            );
+            // The exact steps, each from the chain's own start (the mass and the end
+            // point's fuel flow of the step before), so that each error is the step's.
+            let (mut m, mut f) = (m0, k1);
+            for (i, c) in intervals.iter().enumerate() {
+                let Ok((m_exact, p)) =
+                    integrate_prepared_interval(a, &prepared, c.mid, c.end, c.duration_s, m, f, &o)
+                else {
+                    assert!(n <= i, "the chain went past a failing step");
+                    break;
+                };
+                if i >= n {
+                    // The chain stops only where a stage or the end would leave the
+                    // mass range or pass the floor.
+                    assert!(m_exact < floor + 1.0 || i > 0 || n == 0, "{run} {i} {n}");
+                    break;
+                }
+                let err = (final_mass_kg[i] - m_exact).abs() / m_exact;
+                worst = worst.max(err);
+                // Far below the model's and RK4's own errors (1e-11 of the mass is
+                // half a gram).
+                assert!(
+                    err < 1e-11,
+                    "run {run} step {i}: {} vs {m_exact}",
+                    final_mass_kg[i]
+                );
+                let end = crate::point::check_point_except_mass(&states[i + 1], &o)
+                    .unwrap()
+                    .at_mass(a, final_mass_kg[i])
+                    .unwrap();
+                let reference = crate::performance::evaluate_checked(a, &end, &o);
+                assert_eq!(
+                    format!("{reference:?}"),
+                    format!("{:?}", chain.end_points.result(c.end))
+                );
+                steps += 1;
+                let _ = p;
+                (m, f) = (final_mass_kg[i], reference.fuel_flow_kg_s);
+            }
+            chains += 1;
+        }
+        assert!(chains > 150 && steps > 1000, "{chains} {steps}");
+        assert!(worst > 0.0 && worst < 1e-11, "{worst}");
     }
 
     #[test]

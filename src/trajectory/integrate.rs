@@ -35,7 +35,8 @@ use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
 use crate::integration::{
-    integrate_checked, integrate_prepared_interval, interpolate_state, prepare_lanes,
+    integrate_checked, integrate_prepared_chain, integrate_prepared_interval, interpolate_state,
+    prepare_lanes, ChainInterval, ChainLanes,
 };
 use crate::lanes::{PreparedLanes, StateLanes, LANES};
 use crate::limits::check_state;
@@ -111,6 +112,20 @@ struct Ahead {
     /// The state the midpoint was interpolated from (the previous point's) and the
     /// midpoint's lane.
     mid: Option<(FlightState, usize)>,
+    /// The RK4 step of the interval that ends here, integrated with the window's other
+    /// intervals (`Integrator::predict_window`): valid for an interval that starts
+    /// where the prediction did.
+    predicted: Option<Predicted>,
+}
+
+/// The interval's step from `integration::integrate_prepared_chain`, its end point in
+/// lane `end` of `Integrator::chain`'s `end_points`.
+#[derive(Debug, Clone, Copy)]
+struct Predicted {
+    /// The start the chain assumed: the previous point's mass and fuel flow.
+    start_mass_kg: f64,
+    start_fuel_flow_kg_s: f64,
+    final_mass_kg: f64,
 }
 
 /// The flight state of a point from its air state and rates, at `mass_kg`.
@@ -211,6 +226,8 @@ pub(super) struct Integrator<'a, T> {
     ahead: Vec<Ahead>,
     prepared: Box<PreparedLanes<LANES>>,
     states: Box<StateLanes<LANES>>,
+    /// The window's intervals integrated together (`predict_window`).
+    chain: Box<ChainLanes>,
     /// The state of the latest point the window saw, with its place and time, for the
     /// midpoint of the next interval.
     last_state: Option<(u64, f64, CheckedExceptMass)>,
@@ -266,6 +283,7 @@ impl<'a, T> Integrator<'a, T> {
                 terms: crate::lanes::PreparedTerms::zeroed(),
             }),
             states: Box::new(StateLanes::zeroed()),
+            chain: Box::new(ChainLanes::zeroed()),
             last_state: None,
             tracker: PhaseTracker::default(),
             anchor: None,
@@ -336,6 +354,7 @@ impl<'a, T> Integrator<'a, T> {
             let mut next = Ahead {
                 end: None,
                 mid: None,
+                predicted: None,
             };
             if let Some(c) = end {
                 if let Some((prev_seq, prev_time_s, prev)) = &self.last_state {
@@ -365,6 +384,7 @@ impl<'a, T> Integrator<'a, T> {
                 self.states.copy_lane(0, k);
             }
             prepare_lanes(self.aircraft, &opts, &self.states, &mut self.prepared);
+            self.predict_window(&mut ahead);
         }
         // Drained in place: the buffers keep their capacity.
         let mut window = std::mem::take(&mut self.window);
@@ -375,6 +395,64 @@ impl<'a, T> Integrator<'a, T> {
         self.window_seq += ahead.len() as u64;
         self.window = window;
         self.ahead = ahead;
+    }
+
+    /// Integrates the window's intervals together (`integrate_prepared_chain`) from the
+    /// anchor, for the points that will turn out to be clean points integrated one
+    /// after the other (most are): the run of leading points with a prepared midpoint
+    /// and end. `commit` takes a point's step when its interval starts where the
+    /// chain's did (the same mass and fuel flow, bit for bit), which holds exactly when
+    /// every point before it in the window took its own; any other point (ground, LTO,
+    /// the roll, a bridged run, the mass floor) is integrated as before and the rest
+    /// of the window with it.
+    fn predict_window(&mut self, ahead: &mut [Ahead]) {
+        let Some(an) = self.anchor else {
+            return;
+        };
+        if an.kind != Kind::Clean || an.checked.is_none() || an.seq + 1 != self.window_seq {
+            return;
+        }
+        let mut intervals = [ChainInterval {
+            mid: 0,
+            end: 0,
+            duration_s: 0.0,
+        }; WINDOW_POINTS];
+        let mut n = 0;
+        let mut t0 = an.time_s;
+        for (x, d) in ahead.iter().zip(&self.window) {
+            let (Some((_, end)), Some((_, mid))) = (x.end, x.mid) else {
+                break;
+            };
+            intervals[n] = ChainInterval {
+                mid,
+                end,
+                duration_s: d.time_s - t0,
+            };
+            t0 = d.time_s;
+            n += 1;
+        }
+        let mut final_mass_kg = [0.0; WINDOW_POINTS];
+        let done = integrate_prepared_chain(
+            self.aircraft,
+            &self.options.model,
+            &self.prepared,
+            &intervals[..n],
+            an.state.mass_kg,
+            an.fuel_flow_kg_s,
+            self.mass_floor_kg,
+            &mut self.chain,
+            &mut final_mass_kg,
+        );
+        let (mut m, mut f) = (an.state.mass_kg, an.fuel_flow_kg_s);
+        for i in 0..done {
+            ahead[i].predicted = Some(Predicted {
+                start_mass_kg: m,
+                start_fuel_flow_kg_s: f,
+                final_mass_kg: final_mass_kg[i],
+            });
+            m = final_mass_kg[i];
+            f = self.chain.end_points.fuel_flow_kg_s[intervals[i].end];
+        }
     }
 
     /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
@@ -760,17 +838,29 @@ impl<'a, T> Integrator<'a, T> {
                                         && (start.state().mass_kg != end.state().mass_kg
                                             || start.state() != end.state()) =>
                                 {
-                                    integrate_prepared_interval(
-                                        self.aircraft,
-                                        &self.prepared,
-                                        mid_lane,
-                                        end_lane,
-                                        dt,
-                                        m0,
-                                        an.fuel_flow_kg_s,
-                                        &opts,
-                                    )
-                                    .ok()
+                                    match ahead.and_then(|x| x.predicted) {
+                                        Some(p)
+                                            if p.start_mass_kg.to_bits() == m0.to_bits()
+                                                && p.start_fuel_flow_kg_s.to_bits()
+                                                    == an.fuel_flow_kg_s.to_bits() =>
+                                        {
+                                            Some((
+                                                p.final_mass_kg,
+                                                self.chain.end_points.result(end_lane),
+                                            ))
+                                        }
+                                        _ => integrate_prepared_interval(
+                                            self.aircraft,
+                                            &self.prepared,
+                                            mid_lane,
+                                            end_lane,
+                                            dt,
+                                            m0,
+                                            an.fuel_flow_kg_s,
+                                            &opts,
+                                        )
+                                        .ok(),
+                                    }
                                 }
                                 _ => integrate_checked(
                                     self.aircraft,
