@@ -11,7 +11,9 @@
 //! the state is taken to vary linearly and the ODE is integrated with the classical RK4
 //! scheme (`integration::integrate_checked`, one step per interval up to 60 s, more beyond;
 //! for the usual short interval `integration::integrate_prepared_interval`, from states
-//! prepared eight intervals at a time in SIMD lanes, with the same bits); its error is far
+//! prepared eight intervals at a time in SIMD lanes, and the runs of consecutive clean
+//! intervals by `integration::integrate_prepared_chain`, all eight steps' stages in the
+//! lanes at once, to ~1e-12 of the exact stages' mass); its error is far
 //! below the model's (a 20-minute step agrees with 1-s steps to 1 g).
 //! Intervals touching a ground or Section 8 point use the trapezoidal rule on the two
 //! end fuel flows. Bad points and, with `filter_envelope`, points outside the envelope
