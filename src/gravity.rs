@@ -1,13 +1,15 @@
 //! Gravity: local g from latitude and height (Appendix A) and the Eötvös/Coriolis
-//! correction for an aircraft moving over the rotating Earth (Eq. 7).
+//! correction for an aircraft moving over the rotating Earth (Eq. 7). Sines and cosines
+//! of the latitude and track from `trig::sin_cos_deg`.
 
 use crate::atmosphere::{geometric_from_geopotential_m, pressure_altitude_m};
 use crate::constants::*;
+use crate::trig::sin_cos_deg;
 
 /// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
 #[inline]
 pub fn earth_radius_m(latitude_deg: f64) -> f64 {
-    radius_from_cos(latitude_deg.to_radians().cos())
+    radius_from_cos(sin_cos_deg(latitude_deg).1)
 }
 
 /// `earth_radius_m` from cos φ (the functions below take sin φ and cos φ once).
@@ -38,7 +40,7 @@ fn gravity_radius_height(sin_phi: f64, cos_phi: f64, flight_level: f64) -> (f64,
 /// Sea-level gravity from the International Gravity Formula, Eq. (A5), m/s².
 #[inline]
 pub fn sea_level_gravity_m_s2(latitude_deg: f64) -> f64 {
-    sea_level_from_sin(latitude_deg.to_radians().sin())
+    sea_level_from_sin(sin_cos_deg(latitude_deg).0)
 }
 
 /// Local gravity g at a latitude and geometric height, Eqs (A2)–(A5), m/s².
@@ -66,7 +68,7 @@ pub fn geometric_height_at_flight_level_m(latitude_deg: f64, flight_level: f64) 
 /// trajectory.
 #[inline]
 pub fn gravity_at_flight_level_m_s2(latitude_deg: f64, flight_level: f64) -> f64 {
-    let (sin_phi, cos_phi) = latitude_deg.to_radians().sin_cos();
+    let (sin_phi, cos_phi) = sin_cos_deg(latitude_deg);
     gravity_radius_height(sin_phi, cos_phi, flight_level).0
 }
 
@@ -79,16 +81,12 @@ pub fn vertical_acceleration_m_s2(
     flight_level: f64,
     ground_track: Option<(f64, f64)>,
 ) -> f64 {
-    let (sin_phi, cos_phi) = latitude_deg.to_radians().sin_cos();
+    let (sin_phi, cos_phi) = sin_cos_deg(latitude_deg);
     let (g, r, h) = gravity_radius_height(sin_phi, cos_phi, flight_level);
     match ground_track {
         // `net_gravity_m_s2`'s operations, with cos φ and r already known.
         Some((groundspeed_m_s, track_deg)) => {
-            g - 2.0
-                * EARTH_ROTATION_RAD_S
-                * groundspeed_m_s
-                * track_deg.to_radians().sin()
-                * cos_phi
+            g - 2.0 * EARTH_ROTATION_RAD_S * groundspeed_m_s * sin_cos_deg(track_deg).0 * cos_phi
                 - groundspeed_m_s * groundspeed_m_s / (r + h)
         }
         None => g,
@@ -111,8 +109,8 @@ pub fn net_gravity_m_s2(
         - 2.0
             * EARTH_ROTATION_RAD_S
             * groundspeed_m_s
-            * track_deg.to_radians().sin()
-            * latitude_deg.to_radians().cos()
+            * sin_cos_deg(track_deg).0
+            * sin_cos_deg(latitude_deg).1
         - groundspeed_m_s * groundspeed_m_s / (r + geometric_height_m)
 }
 

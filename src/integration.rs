@@ -452,6 +452,13 @@ impl Pass {
 /// within `MASS_LOSS_TOLERANCE`, which moves ṁ by far less than 1e-12 relative).
 const CHAIN_MIN_SPREAD_KG: f64 = 0.01;
 
+/// The longest interval [`integrate_prepared_chain`] takes, s. The secant's error
+/// grows with the fifth power of the step (the predicted masses' errors grow with its
+/// square and cube): below 5e-13 of the mass per step up to 10 s, ~1e-10 at 30 s. The
+/// 1-Hz records that are most of the work are well inside; coarser ones take the exact
+/// stages.
+const CHAIN_MAX_STEP_S: f64 = 10.0;
+
 /// How far from zero, relative to its size, A of Eq. (13) must be for
 /// [`integrate_prepared_chain`] to trust which side of a kink of ṁ a stage is on: far
 /// above the secant's error and the Newton iteration's noise (~1e-10 relative).
@@ -507,8 +514,8 @@ const CHAIN_IDLE_NEAR_KG: f64 = 1.0;
 /// every output is consistent with the mass reported.
 ///
 /// Returns how many intervals, from the first, were integrated (their final masses in
-/// `final_mass_kg`): the chain stops before an interval that is not positive in time,
-/// or whose mass would fail the checks of [`integrate_prepared_interval`] or fall below
+/// `final_mass_kg`): the chain stops before an interval that is not positive in time
+/// or longer than `CHAIN_MAX_STEP_S`, or whose mass would fail the checks of [`integrate_prepared_interval`] or fall below
 /// `floor_mass_kg`.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_prepared_chain(
@@ -536,7 +543,7 @@ pub fn integrate_prepared_chain(
     let mut n = intervals.len().min(final_mass_kg.len()).min(LANES / 2);
     if let Some(bad) = intervals[..n]
         .iter()
-        .position(|c| !(c.duration_s > 0.0 && c.duration_s.is_finite()))
+        .position(|c| !(c.duration_s > 0.0 && c.duration_s <= CHAIN_MAX_STEP_S))
     {
         n = bad;
     }

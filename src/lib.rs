@@ -38,6 +38,7 @@ pub mod performance;
 pub mod point;
 pub mod ranges;
 pub mod trajectory;
+pub mod trig;
 
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
 pub use atmosphere::Atmosphere;

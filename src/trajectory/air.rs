@@ -10,6 +10,7 @@ use crate::constants::G_ISA_M_S2;
 use crate::gravity::gravity_at_flight_level_m_s2;
 use crate::kinematics::{degrees_0_360, ground_vector_off_wind, horizontal_airspeed_m_s};
 use crate::performance::{AirTemperature, GroundTrack};
+use crate::trig::sin_cos_deg;
 
 use crate::ranges::{
     InputRange, AIR_TEMPERATURE_K, FLIGHT_LEVEL, ISA_DEVIATION_K, LATITUDE_DEG, RATE_OF_CLIMB_M_S,
@@ -66,7 +67,7 @@ fn heading_from_track(
         return track_deg;
     }
     // Wind blows towards from + 180°; its component to the right of the track:
-    let across = -wind_speed_m_s * (from_deg - track_deg).to_radians().sin();
+    let across = -wind_speed_m_s * sin_cos_deg(from_deg - track_deg).0;
     let crab = (-across / horizontal_airspeed_m_s).clamp(-1.0, 1.0).asin();
     degrees_0_360(track_deg + crab.to_degrees())
 }
@@ -191,12 +192,12 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     // The wind's angle off the heading, its sine and cosine taken once for Eq. (12)
     // and the wind triangle (`tailwind_m_s`, `ground_vector`).
     let off_heading = match (wind, heading) {
-        (Some(w), Some(h)) => Some((h - w.from_deg).to_radians().sin_cos()),
+        (Some(w), Some(h)) => Some(sin_cos_deg(h - w.from_deg)),
         _ => None,
     };
     let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading, off_heading) {
         (Some(w), Some(h), Some((_, cos_off))) => {
-            let (sin_from, cos_from) = w.from_deg.to_radians().sin_cos();
+            let (sin_from, cos_from) = sin_cos_deg(w.from_deg);
             (
                 -w.speed_m_s * cos_off,
                 -w.speed_m_s * sin_from,
