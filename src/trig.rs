@@ -47,7 +47,8 @@ fn sin_cos_kernel(x: f64) -> (f64, f64) {
 /// NaN, as the library's functions do.
 #[inline]
 pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
-    if !(deg.abs() < REDUCED_MAX_DEG) {
+    // Huge, infinite and not-a-number angles: the library.
+    if deg.abs() >= REDUCED_MAX_DEG || deg.is_nan() {
         return deg.to_radians().sin_cos();
     }
     if deg == 0.0 {

@@ -13,7 +13,7 @@
 //! for the usual short interval `integration::integrate_prepared_interval`, from states
 //! prepared eight intervals at a time in SIMD lanes, and the runs of consecutive clean
 //! intervals by `integration::integrate_prepared_chain`, all eight steps' stages in the
-//! lanes at once, to ~1e-12 of the exact stages' mass); its error is far
+//! lanes at once, to ~5e-13 of the exact stages' mass per step); its error is far
 //! below the model's (a 20-minute step agrees with 1-s steps to 1 g).
 //! Intervals touching a ground or Section 8 point use the trapezoidal rule on the two
 //! end fuel flows. Bad points and, with `filter_envelope`, points outside the envelope
