@@ -496,27 +496,29 @@ const CHAIN_IDLE_NEAR_KG: f64 = 1.0;
 /// The stages of an RK4 step need the masses that the earlier stages give, so they
 /// cannot be computed together as they are. A predictor–corrector over the mass makes
 /// them independent:
-/// 1. every lane at a predicted mass, from the start's fuel flow held constant
-///    (`first`, one kernel call for all lanes);
+/// 1. every lane at a predicted mass, from the start's fuel flow held constant (one
+///    kernel call for all lanes);
 /// 2. the RK4 recurrence with each lane's fuel flow held at that value, which predicts
-///    every stage's mass to within a few grams; every lane again there (`second`);
+///    every stage's mass to within grams; every lane again there (one more call);
 /// 3. the RK4 recurrence with each stage's fuel flow from the secant through the two
 ///    evaluations of its lane: f(m) ≈ f(m₂) + (m − m₂)(f(m₂) − f(m₁))/(m₂ − m₁);
 /// 4. the end points at their final masses (`end_points`, one kernel call).
 ///
 /// The secant's error is ½|f''| |m − m₁| |m − m₂|: the fuel flow's curvature in the
 /// mass is that of the induced drag, |f''| ≲ 2 f/m², m − m₂ is grams and m − m₁ at most
-/// kilograms, so each stage is within ~1e-12 relative of the exact evaluation
-/// ([`integrate_prepared_interval`]), and the final masses likewise (tested). Where the
-/// secant does not hold — a lane at flight idle or without thrust in either pass (ṁ
-/// has a kink there), or a secant value not above flight idle — the stage is
+/// kilograms, so each final mass is within 5e-13 of the exact stages'
+/// ([`integrate_prepared_interval`]) for steps up to `CHAIN_MAX_STEP_S` (tested).
+/// Flight idle and zero thrust are kinks of ṁ, where a secant does not hold: a lane at
+/// idle in both passes is taken at idle where that is sure (A of Eq. 13, itself a line
+/// through the passes, says so with a margin), a lane at idle in neither takes the
+/// secant where A stays positive and the value above idle, and every other stage is
 /// evaluated exactly. The end points are the point model at the final masses, so
 /// every output is consistent with the mass reported.
 ///
 /// Returns how many intervals, from the first, were integrated (their final masses in
 /// `final_mass_kg`): the chain stops before an interval that is not positive in time
-/// or longer than `CHAIN_MAX_STEP_S`, or whose mass would fail the checks of [`integrate_prepared_interval`] or fall below
-/// `floor_mass_kg`.
+/// or longer than `CHAIN_MAX_STEP_S`, or whose mass would fail the checks of
+/// [`integrate_prepared_interval`] or fall below `floor_mass_kg`.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_prepared_chain(
     aircraft: &Aircraft,

@@ -826,7 +826,9 @@ impl<'a, T> Integrator<'a, T> {
                     let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
                     // RK4 from the previous clean point, whose fuel flow at its own mass
                     // is the first stage: from the window's prepared midpoint and end
-                    // when it has them for this interval (the same bits).
+                    // when it has them for this interval (the same bits), and the step
+                    // the window's chain took when it started from this point's anchor
+                    // (`predict_window`; to ~5e-13 of the mass).
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
