@@ -126,6 +126,13 @@ struct Counts {
     ok: usize,
 }
 
+impl Counts {
+    fn add(&mut self, other: Counts) {
+        self.rows += other.rows;
+        self.ok += other.ok;
+    }
+}
+
 /// What turns an input row into its output row: the model, the input's columns.
 struct Table<'a> {
     db: &'a AircraftDatabase,
@@ -370,7 +377,7 @@ mod tests {
         let options = ModelOptions::default();
         let mut slow = Vec::new();
         let want = process_records(db, &options, input, &mut slow);
-        for threads in [1, 2] {
+        for threads in [1, 2, 3] {
             let mut fast = Vec::new();
             let got = process(db, &options, threads, input, &mut fast);
             assert_eq!(got, want, "{threads} threads");

@@ -13,6 +13,7 @@ use psmodel::csv_rows::CsvRows;
 use psmodel::{Aircraft, AircraftDatabase, FlightState, ModelError, ModelOptions};
 use std::cell::Cell;
 use std::io::{self, BufRead, BufReader, Read, Write};
+use std::sync::{mpsc, Mutex};
 
 /// Bytes read per block (then to the end of its last line).
 pub(super) const BLOCK_BYTES: usize = 1 << 17;
@@ -45,74 +46,215 @@ pub fn process(
         table.write_header(&mut writer)?;
         writer.flush().map_err(|e| e.to_string())?;
     }
-    let threads = threads.max(1);
-    let mut blocks: Vec<Vec<u8>> = vec![Vec::new(); threads];
-    let mut outs: Vec<Vec<u8>> = vec![Vec::new(); threads];
-    let mut scratch: Vec<Scratch> = (0..threads).map(|_| Scratch::default()).collect();
     let mut counts = Counts::default();
     // Line feeds read so far (the CSV reader's messages name lines).
-    let mut lines = header_lines.get();
-    loop {
-        // Up to `threads` plain blocks, then (if it came) the one that is not.
-        let (mut filled, mut odd, mut end) = (0, None, false);
-        while filled < threads {
-            read_block(&mut input, &mut blocks[filled]).map_err(super::read_error)?;
-            let block = &blocks[filled];
-            if block.is_empty() {
-                end = true;
-                break;
-            }
-            match plain_lines(block) {
-                Some(n) => lines += n,
-                None => {
-                    odd = Some(filled);
-                    break;
-                }
-            }
-            filled += 1;
-        }
-        let mut work = blocks[..filled]
-            .iter()
-            .zip(outs.iter_mut())
-            .zip(scratch.iter_mut());
-        // The first block on this thread, the others on threads of their own.
-        let block_counts: Vec<Counts> = std::thread::scope(|scope| {
-            let table = &table;
-            let first = work.next();
-            let handles: Vec<_> = work
-                .map(|((b, o), s)| scope.spawn(move || evaluate_block(table, b, o, s)))
-                .collect();
-            let first = first.map(|((b, o), s)| evaluate_block(table, b, o, s));
-            first
-                .into_iter()
-                .chain(
-                    handles
-                        .into_iter()
-                        .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))),
-                )
-                .collect()
-        });
-        for (c, out) in block_counts.iter().zip(&outs) {
-            output.write_all(out).map_err(|e| e.to_string())?;
-            counts.rows += c.rows;
-            counts.ok += c.ok;
-        }
-        if let Some(k) = odd {
-            lines += through_csv_reader(
-                &table,
-                &blocks[k],
-                &mut input,
-                &mut output,
-                &mut counts,
-                lines,
-            )?;
-        }
-        if end {
-            break;
-        }
+    let lines = header_lines.get();
+    let mut source = Source { input, lines };
+    if threads <= 1 {
+        serial(&table, &mut source, &mut output, &mut counts)?;
+    } else {
+        pipelined(&table, threads, &mut source, &mut output, &mut counts)?;
     }
     output.flush().map_err(|e| e.to_string())?;
     Ok((counts.rows, counts.ok))
+}
+
+/// The input after the header, and the line feeds read from it so far.
+struct Source<R> {
+    input: R,
+    lines: u64,
+}
+
+/// What `Source::next_block` read.
+enum Block {
+    /// Plain lines, for `evaluate_block`.
+    Plain,
+    /// Lines for the CSV reader (`Source::through_csv_reader`).
+    Odd,
+    /// The end of the input.
+    End,
+}
+
+impl<R: BufRead> Source<R> {
+    /// Reads the next block into `block` and says what it is.
+    fn next_block(&mut self, block: &mut Vec<u8>) -> Result<Block, String> {
+        read_block(&mut self.input, block).map_err(super::read_error)?;
+        if block.is_empty() {
+            return Ok(Block::End);
+        }
+        Ok(match plain_lines(block) {
+            Some(n) => {
+                self.lines += n;
+                Block::Plain
+            }
+            None => Block::Odd,
+        })
+    }
+
+    /// An odd block (and the rest of its last row) through the CSV reader and writer.
+    fn through_csv_reader<W: Write>(
+        &mut self,
+        table: &Table,
+        block: &[u8],
+        output: &mut W,
+        counts: &mut Counts,
+    ) -> Result<(), String> {
+        self.lines +=
+            through_csv_reader(table, block, &mut self.input, output, counts, self.lines)?;
+        Ok(())
+    }
+}
+
+/// Every block on the calling thread.
+fn serial<R: BufRead, W: Write>(
+    table: &Table,
+    source: &mut Source<R>,
+    output: &mut W,
+    counts: &mut Counts,
+) -> Result<(), String> {
+    let (mut block, mut out, mut scratch) = (Vec::new(), Vec::new(), Scratch::default());
+    loop {
+        match source.next_block(&mut block)? {
+            Block::End => return Ok(()),
+            Block::Plain => {
+                let c = evaluate_block(table, &block, &mut out, &mut scratch);
+                output.write_all(&out).map_err(|e| e.to_string())?;
+                counts.add(c);
+            }
+            Block::Odd => source.through_csv_reader(table, &block, output, counts)?,
+        }
+    }
+}
+
+/// A plain block handed to a worker, with the buffer for its output.
+struct Job {
+    seq: u64,
+    block: Vec<u8>,
+    out: Vec<u8>,
+}
+
+/// A block evaluated by a worker (or the worker's panic, passed on).
+struct Done {
+    job: Job,
+    counts: std::thread::Result<Counts>,
+}
+
+/// Blocks in flight per worker: enough that a worker finding its next block waiting is
+/// the rule while the calling thread reads and writes.
+const BLOCKS_IN_FLIGHT_PER_WORKER: usize = 3;
+
+/// `threads` workers evaluating plain blocks (each keeps its own `Scratch` for the
+/// whole input); the calling thread only reads blocks, hands them out and writes the
+/// finished ones in the input's order. A block that is not plain waits until every
+/// block before it is written, then goes through the CSV reader on the calling thread.
+fn pipelined<R: BufRead, W: Write>(
+    table: &Table,
+    threads: usize,
+    source: &mut Source<R>,
+    output: &mut W,
+    counts: &mut Counts,
+) -> Result<(), String> {
+    let in_flight = BLOCKS_IN_FLIGHT_PER_WORKER * threads;
+    let (job_tx, job_rx) = mpsc::channel::<Job>();
+    let job_rx = Mutex::new(job_rx);
+    let (done_tx, done_rx) = mpsc::channel::<Done>();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            let (job_rx, done_tx) = (&job_rx, done_tx.clone());
+            scope.spawn(move || {
+                let mut scratch = Scratch::default();
+                loop {
+                    let job = match job_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => return,
+                    };
+                    let Ok(mut job) = job else { return };
+                    let counts = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        evaluate_block(table, &job.block, &mut job.out, &mut scratch)
+                    }));
+                    let failed = counts.is_err();
+                    if done_tx.send(Done { job, counts }).is_err() || failed {
+                        return;
+                    }
+                }
+            });
+        }
+        drop(done_tx);
+        let mut order = InOrder {
+            done_rx,
+            waiting: Vec::new(),
+            free: Vec::new(),
+            sent: 0,
+            written: 0,
+        };
+        // Returning (an error, or the end) drops `job_tx`: the workers stop.
+        let job_tx = job_tx;
+        loop {
+            if order.sent - order.written < in_flight as u64 {
+                let (mut block, out) = order.free.pop().unwrap_or_default();
+                match source.next_block(&mut block)? {
+                    Block::End => {
+                        while order.written < order.sent {
+                            order.write_next(output, counts)?;
+                        }
+                        return Ok(());
+                    }
+                    Block::Plain => {
+                        let seq = order.sent;
+                        job_tx
+                            .send(Job { seq, block, out })
+                            .map_err(|_| "a batch worker stopped".to_string())?;
+                        order.sent += 1;
+                    }
+                    Block::Odd => {
+                        while order.written < order.sent {
+                            order.write_next(output, counts)?;
+                        }
+                        source.through_csv_reader(table, &block, output, counts)?;
+                        order.free.push((block, out));
+                    }
+                }
+            } else {
+                order.write_next(output, counts)?;
+            }
+        }
+    })
+}
+
+/// The blocks the workers have finished, written in the order they were handed out.
+struct InOrder {
+    done_rx: mpsc::Receiver<Done>,
+    /// Finished blocks that wait for an earlier one.
+    waiting: Vec<Job>,
+    /// Buffers (block, output) to reuse.
+    free: Vec<(Vec<u8>, Vec<u8>)>,
+    sent: u64,
+    written: u64,
+}
+
+impl InOrder {
+    /// Waits for the next block in order and writes it (with any finished ones after it).
+    fn write_next<W: Write>(&mut self, output: &mut W, counts: &mut Counts) -> Result<(), String> {
+        let written = self.written;
+        while !self.waiting.iter().any(|j| j.seq == written) {
+            let done = self
+                .done_rx
+                .recv()
+                .map_err(|_| "the batch workers stopped".to_string())?;
+            match done.counts {
+                Ok(c) => counts.add(c),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+            self.waiting.push(done.job);
+        }
+        while let Some(k) = self.waiting.iter().position(|j| j.seq == self.written) {
+            let job = self.waiting.swap_remove(k);
+            output.write_all(&job.out).map_err(|e| e.to_string())?;
+            self.written += 1;
+            self.free.push((job.block, job.out));
+        }
+        Ok(())
+    }
 }
 
 /// The rows of `block` and, if its last row runs on, the rest of that row from `input`,
