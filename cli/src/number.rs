@@ -14,19 +14,129 @@
 pub fn write_f64(out: &mut Vec<u8>, x: f64) {
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x).as_bytes();
-    // The common case: Żmij wrote plain notation and no tie is possible; Rust's text is
-    // the same but for a trailing ".0". Żmij writes plain notation when the leading
-    // digit's power of ten is -5 to 15, which 1e-4 <= |x| < 1e15 guarantees without
-    // looking for an 'e' (the shortest digits of such an x round to at most 10^15).
+    match common_text(x, text) {
+        Some(text) => out.extend_from_slice(text),
+        None => write_f64_other(out, x, text),
+    }
+}
+
+/// Rust's text of `x` in the common case, from Żmij's `text`: Żmij wrote plain notation
+/// and no tie is possible, so Rust's text is the same but for a trailing ".0". Żmij
+/// writes plain notation when the leading digit's power of ten is -5 to 15, which
+/// 1e-4 <= |x| < 1e15 guarantees without looking for an 'e' (the shortest digits of
+/// such an x round to at most 10^15). `None` otherwise (`write_f64_other` decides).
+#[inline(always)]
+fn common_text(x: f64, text: &[u8]) -> Option<&[u8]> {
     let abs = x.abs();
     if (1e-4..1e15).contains(&abs) && !tie_possible(x) {
-        let text = match text {
+        Some(match text {
             [head @ .., b'.', b'0'] => head,
             _ => text,
-        };
-        out.extend_from_slice(text);
-        return;
+        })
+    } else {
+        None
     }
+}
+
+/// Bytes of a line gathered on the stack and appended to a `Vec` in one copy: each
+/// number's text is moved by two fixed-size copies (that may overlap) instead of a
+/// `memcpy` call of its length, and the `Vec`'s capacity is checked once per line.
+pub struct LineBuffer {
+    bytes: [u8; LINE_BUFFER_BYTES],
+    len: usize,
+}
+
+const LINE_BUFFER_BYTES: usize = 256;
+
+/// The longest piece a `LineBuffer` takes in its array: more than the longest text of
+/// an f64 (24 bytes).
+const PIECE_BYTES: usize = 32;
+
+impl Default for LineBuffer {
+    fn default() -> Self {
+        LineBuffer {
+            bytes: [0; LINE_BUFFER_BYTES],
+            len: 0,
+        }
+    }
+}
+
+impl LineBuffer {
+    /// Appends what was gathered to `out` and starts again.
+    #[inline]
+    pub fn flush(&mut self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.bytes[..self.len]);
+        self.len = 0;
+    }
+
+    /// Flushes to `out` unless a piece fits.
+    #[inline(always)]
+    fn make_room(&mut self, out: &mut Vec<u8>) {
+        if self.len + PIECE_BYTES > LINE_BUFFER_BYTES {
+            self.flush(out);
+        }
+    }
+
+    #[inline(always)]
+    pub fn push(&mut self, out: &mut Vec<u8>, byte: u8) {
+        self.make_room(out);
+        self.bytes[self.len] = byte;
+        self.len += 1;
+    }
+
+    /// Appends `text` (gathered if it is at most `PIECE_BYTES`, else straight to `out`).
+    #[inline(always)]
+    pub fn push_bytes(&mut self, out: &mut Vec<u8>, text: &[u8]) {
+        self.make_room(out);
+        let (at, n) = (self.len, text.len());
+        let bytes = &mut self.bytes;
+        match n {
+            16..=PIECE_BYTES => {
+                bytes[at..at + 16].copy_from_slice(&text[..16]);
+                bytes[at + n - 16..at + n].copy_from_slice(&text[n - 16..]);
+            }
+            8..=15 => {
+                bytes[at..at + 8].copy_from_slice(&text[..8]);
+                bytes[at + n - 8..at + n].copy_from_slice(&text[n - 8..]);
+            }
+            4..=7 => {
+                bytes[at..at + 4].copy_from_slice(&text[..4]);
+                bytes[at + n - 4..at + n].copy_from_slice(&text[n - 4..]);
+            }
+            0..=3 => {
+                for (k, &b) in text.iter().enumerate() {
+                    bytes[at + k] = b;
+                }
+            }
+            _ => {
+                self.flush(out);
+                out.extend_from_slice(text);
+                return;
+            }
+        }
+        self.len += n;
+    }
+
+    /// Appends `x` (finite) as `write_f64` does.
+    #[inline(always)]
+    pub fn push_f64(&mut self, out: &mut Vec<u8>, x: f64) {
+        let mut buffer = zmij::Buffer::new();
+        let text = buffer.format_finite(x).as_bytes();
+        match common_text(x, text) {
+            Some(text) => self.push_bytes(out, text),
+            None => {
+                self.flush(out);
+                write_f64_other(out, x, text);
+            }
+        }
+    }
+}
+
+/// `write_f64` where Żmij may have written an exponent or a tie is possible: `text` is
+/// Żmij's.
+#[cold]
+#[inline(never)]
+fn write_f64_other(out: &mut Vec<u8>, x: f64, text: &[u8]) {
     if !tie_possible(x) && !text.contains(&b'e') {
         out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
@@ -150,10 +260,36 @@ fn parse_exponent(text: &[u8]) -> i32 {
 pub(crate) mod tests {
     use super::*;
 
+    /// `x` by `write_f64`, checked against `LineBuffer::push_f64` (alone and after
+    /// other pieces, so that the buffer also flushes).
     fn shown(x: f64) -> String {
         let mut out = Vec::new();
         write_f64(&mut out, x);
+        for before in [0, 7, 230] {
+            let (mut line, mut gathered) = (LineBuffer::default(), Vec::new());
+            for _ in 0..before {
+                line.push(&mut gathered, b',');
+            }
+            line.push_f64(&mut gathered, x);
+            line.flush(&mut gathered);
+            assert_eq!(&gathered[..before], &b",".repeat(before)[..], "{x:e}");
+            assert_eq!(gathered[before..], out[..], "{x:e}");
+        }
         String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn a_line_buffer_gathers_pieces_of_any_length_in_order() {
+        let mut next = bits(5);
+        let (mut line, mut gathered, mut want) = (LineBuffer::default(), Vec::new(), Vec::new());
+        for _ in 0..10_000 {
+            let n = (next() % 70) as usize;
+            let piece: Vec<u8> = (0..n).map(|_| next() as u8).collect();
+            line.push_bytes(&mut gathered, &piece);
+            want.extend_from_slice(&piece);
+        }
+        line.flush(&mut gathered);
+        assert_eq!(gathered, want);
     }
 
     #[test]

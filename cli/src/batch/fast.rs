@@ -6,7 +6,7 @@
 
 use super::{Counts, Table, OUTPUT_COLUMNS};
 use crate::common::write_csv_field;
-use crate::number::write_f64;
+use crate::number::LineBuffer;
 use memchr::{memchr, memchr_iter};
 use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
 use psmodel::csv_rows::CsvRows;
@@ -547,6 +547,7 @@ fn evaluate_block<'a>(
         let _ = evaluate_rows(aircraft, table.options, end - first, &mut run);
     }
     let mut counts = Counts::default();
+    let mut line = LineBuffer::default();
     for row in rows.iter() {
         counts.rows += 1;
         if row.verbatim {
@@ -571,17 +572,21 @@ fn evaluate_block<'a>(
             Ok((values, flight_idle)) => {
                 counts.ok += 1;
                 for &x in values {
-                    out.push(b',');
+                    line.push(out, b',');
                     if x.is_finite() {
                         // The text of `csv_number` (`{}`).
-                        write_f64(out, x);
+                        line.push_f64(out, x);
                     }
                 }
-                out.extend_from_slice(if *flight_idle {
-                    b",true,ok\n"
-                } else {
-                    b",false,ok\n"
-                });
+                line.push_bytes(
+                    out,
+                    if *flight_idle {
+                        b",true,ok\n"
+                    } else {
+                        b",false,ok\n"
+                    },
+                );
+                line.flush(out);
             }
             Err(message) => {
                 out.extend(std::iter::repeat_n(b',', OUTPUT_COLUMNS.len()));
