@@ -49,8 +49,8 @@ pub struct LineBuffer {
 const LINE_BUFFER_BYTES: usize = 256;
 
 /// The longest piece a `LineBuffer` takes in its array: more than the longest text of
-/// an f64 (24 bytes).
-const PIECE_BYTES: usize = 32;
+/// an f64 (24 bytes) and a short input line.
+const PIECE_BYTES: usize = 64;
 
 impl Default for LineBuffer {
     fn default() -> Self {
@@ -91,7 +91,11 @@ impl LineBuffer {
         let (at, n) = (self.len, text.len());
         let bytes = &mut self.bytes;
         match n {
-            16..=PIECE_BYTES => {
+            32..=PIECE_BYTES => {
+                bytes[at..at + 32].copy_from_slice(&text[..32]);
+                bytes[at + n - 32..at + n].copy_from_slice(&text[n - 32..]);
+            }
+            16..=31 => {
                 bytes[at..at + 16].copy_from_slice(&text[..16]);
                 bytes[at + n - 16..at + n].copy_from_slice(&text[n - 16..]);
             }

@@ -535,24 +535,31 @@ fn evaluate_block<'a>(
     }
     // The runs through the batch kernel: the numbers and messages of `evaluate`, bit
     // for bit.
-    outcomes.clear();
-    outcomes.resize(states.len(), Ok(([0.0; 7], false)));
+    // The kernel gives every row of a run its outcome (`evaluated` or `failed`), so the
+    // previous block's outcomes are overwritten, not cleared first.
+    if outcomes.len() < states.len() {
+        outcomes.resize(states.len(), Ok(([0.0; 7], false)));
+    }
     for (r, &(first, aircraft)) in runs.iter().enumerate() {
         let end = runs.get(r + 1).map_or(states.len(), |next| next.0);
         let mut run = Run {
             states: &states[first..end],
             outcomes: &mut outcomes[first..end],
         };
-        // The options were checked when read, so the call itself cannot fail.
-        let _ = evaluate_rows(aircraft, table.options, end - first, &mut run);
+        // The options were checked when read, so the call itself does not fail; if it
+        // did, its rows would say why.
+        if let Err(e) = evaluate_rows(aircraft, table.options, end - first, &mut run) {
+            run.outcomes.fill(Err(e.to_string()));
+        }
     }
     let mut counts = Counts::default();
     let mut line = LineBuffer::default();
     for row in rows.iter() {
         counts.rows += 1;
         if row.verbatim {
-            out.extend_from_slice(&bytes[row.line.0..row.line.1]);
+            line.push_bytes(out, &bytes[row.line.0..row.line.1]);
         } else {
+            line.flush(out);
             // Trimmed, padded or cut to the header's width.
             let row_fields = &fields[row.fields.clone()];
             for k in 0..width {
@@ -589,6 +596,7 @@ fn evaluate_block<'a>(
                 line.flush(out);
             }
             Err(message) => {
+                line.flush(out);
                 out.extend(std::iter::repeat_n(b',', OUTPUT_COLUMNS.len()));
                 write_csv_field(out, message.as_bytes());
                 out.push(b'\n');
