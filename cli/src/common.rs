@@ -65,10 +65,7 @@ pub fn csv_number(x: f64) -> String {
 /// A field as the CSV writer writes it: quoted (quotes doubled) when it holds a comma,
 /// a quote or a line break.
 pub fn write_csv_field(out: &mut Vec<u8>, field: &[u8]) {
-    if field
-        .iter()
-        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
-    {
+    if needs_quotes(field) {
         out.push(b'"');
         for &b in field {
             if b == b'"' {
@@ -79,5 +76,55 @@ pub fn write_csv_field(out: &mut Vec<u8>, field: &[u8]) {
         out.push(b'"');
     } else {
         out.extend_from_slice(field);
+    }
+}
+
+/// Whether `field` holds a comma, a quote, a carriage return or a line feed: eight bytes
+/// at a time in a 64-bit word, then byte by byte.
+#[inline]
+pub fn needs_quotes(field: &[u8]) -> bool {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    // The high bit of each byte of `word` that equals `b` (no carry crosses a byte:
+    // the low seven bits are added apart from the high one).
+    let equal = |word: u64, b: u8| {
+        let x = word ^ (ONES * u64::from(b));
+        !(((x & LOW7) + LOW7) | x) & HIGH
+    };
+    let mut words = field.chunks_exact(8);
+    for word in &mut words {
+        let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));
+        if equal(word, b',') | equal(word, b'"') | equal(word, b'\r') | equal(word, b'\n') != 0 {
+            return true;
+        }
+    }
+    words
+        .remainder()
+        .iter()
+        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn needs_quotes_finds_each_special_byte_anywhere() {
+        let mut next = crate::number::tests::bits(3);
+        for len in 0..40 {
+            for _ in 0..2_000 {
+                let field: Vec<u8> = (0..len)
+                    .map(|_| match next() % 16 {
+                        0 => [b',', b'"', b'\r', b'\n'][(next() % 4) as usize],
+                        _ => next() as u8,
+                    })
+                    .collect();
+                let want = field
+                    .iter()
+                    .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'));
+                assert_eq!(needs_quotes(&field), want, "{field:?}");
+            }
+        }
     }
 }

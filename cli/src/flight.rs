@@ -4,8 +4,8 @@
 //! result next to its input columns as soon as it is ready (memory does not grow with
 //! the file), and prints the summary.
 
-use super::common::{csv_number, write_csv_field, DatabaseArgs, OptionArgs};
-use super::number::write_f64;
+use super::common::{csv_number, needs_quotes, write_csv_field, DatabaseArgs, OptionArgs};
+use super::number::LineBuffer;
 use psmodel::error::MessageValue;
 use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
@@ -427,10 +427,19 @@ pub struct InputCells {
 impl InputCells {
     fn of(record: &csv::ByteRecord, width: usize, scratch: &mut Vec<u8>) -> InputCells {
         scratch.clear();
+        // The common row has no field to quote: its fields gathered as they are.
+        let plain = !needs_quotes(record.as_slice());
+        let mut gathered = LineBuffer::default();
         for i in 0..width {
-            write_csv_field(scratch, record.get(i).unwrap_or(b""));
-            scratch.push(b',');
+            let field = record.get(i).unwrap_or(b"");
+            if plain {
+                gathered.push_bytes(scratch, field);
+            } else {
+                write_csv_field(scratch, field);
+            }
+            gathered.push(scratch, b',');
         }
+        gathered.flush(scratch);
         let head = scratch.len();
         for field in record.iter().skip(width) {
             scratch.push(b',');
@@ -480,19 +489,24 @@ fn write_output_fields(
     o: &PointOutput,
     field_count: Option<(usize, usize)>,
 ) {
+    let mut gathered = LineBuffer::default();
     for x in output_numbers(o) {
         if x.is_finite() {
-            write_f64(line, x);
+            gathered.push_f64(line, x);
         }
-        line.push(b',');
+        gathered.push(line, b',');
     }
-    let labels: [&dyn std::fmt::Display; 3] = [&o.flight, &o.phase, &o.limits];
-    for label in labels {
-        text.clear();
-        let _ = write!(text, "{label}");
-        write_csv_field(line, text.as_bytes());
-        line.push(b',');
-    }
+    // The flight's number and the phase's name: the text of their `Display`.
+    let mut digits = [0u8; 10];
+    gathered.push_bytes(line, decimal_digits(o.flight, &mut digits));
+    gathered.push(line, b',');
+    gathered.push_bytes(line, o.phase.name().as_bytes());
+    gathered.push(line, b',');
+    gathered.flush(line);
+    text.clear();
+    let _ = write!(text, "{}", o.limits);
+    write_csv_field(line, text.as_bytes());
+    line.push(b',');
     text.clear();
     let _ = write!(text, "{}", o.status);
     if let Some((fields, width)) = field_count {
@@ -501,9 +515,47 @@ fn write_output_fields(
     write_csv_field(line, text.as_bytes());
 }
 
+/// The decimal digits of `n` (its `Display`), written at the end of `room`.
+fn decimal_digits(mut n: u32, room: &mut [u8; 10]) -> &[u8] {
+    let mut start = room.len();
+    loop {
+        start -= 1;
+        room[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            return &room[start..];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimal_digits_are_the_display_of_u32() {
+        let mut next = crate::number::tests::bits(11);
+        for n in [0, 1, 9, 10, 99, 100, 4_294_967_295]
+            .into_iter()
+            .chain((0..10_000).map(|_| {
+                let b = next();
+                (b as u32) >> (b >> 59)
+            }))
+        {
+            let mut room = [0; 10];
+            assert_eq!(decimal_digits(n, &mut room), n.to_string().as_bytes());
+        }
+    }
+
+    #[test]
+    fn phase_names_are_their_display_and_need_no_quotes() {
+        for phase in psmodel::trajectory::Phase::ALL {
+            assert_eq!(phase.name(), phase.to_string());
+            let mut quoted = Vec::new();
+            write_csv_field(&mut quoted, phase.name().as_bytes());
+            assert_eq!(quoted, phase.name().as_bytes());
+        }
+    }
 
     /// A pipe whose reader has gone after `room` bytes.
     struct ClosedAfter {
