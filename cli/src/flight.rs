@@ -428,18 +428,19 @@ impl InputCells {
     fn of(record: &csv::ByteRecord, width: usize, scratch: &mut Vec<u8>) -> InputCells {
         scratch.clear();
         // The common row has no field to quote: its fields gathered as they are.
-        let plain = !needs_quotes(record.as_slice());
-        let mut gathered = LineBuffer::default();
-        for i in 0..width {
-            let field = record.get(i).unwrap_or(b"");
-            if plain {
-                gathered.push_bytes(scratch, field);
-            } else {
-                write_csv_field(scratch, field);
+        if needs_quotes(record.as_slice()) {
+            for i in 0..width {
+                write_csv_field(scratch, record.get(i).unwrap_or(b""));
+                scratch.push(b',');
             }
-            gathered.push(scratch, b',');
+        } else {
+            let mut gathered = LineBuffer::default();
+            for i in 0..width {
+                gathered.push_bytes(scratch, record.get(i).unwrap_or(b""));
+                gathered.push(scratch, b',');
+            }
+            gathered.flush(scratch);
         }
-        gathered.flush(scratch);
         let head = scratch.len();
         for field in record.iter().skip(width) {
             scratch.push(b',');
