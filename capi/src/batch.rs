@@ -206,6 +206,28 @@ macro_rules! output_columns {
                     }
                 )*
             }
+
+            /// [`Self::write_chunk`] of a full chunk whose rows all passed: each wanted
+            /// column as one whole-chunk write, with no test per row.
+            ///
+            /// # Safety
+            /// Every column must have room for `chunk.start + LANES` values.
+            #[inline(always)]
+            unsafe fn write_full_chunk(&self, chunk: &Chunk) {
+                $(
+                    if let Some(column) = self.$name {
+                        let values: [$ty; LANES] =
+                            std::array::from_fn(|k| ($lane)(&chunk.points, k));
+                        // SAFETY: in bounds by the caller's contract.
+                        unsafe {
+                            column
+                                .add(chunk.start)
+                                .cast::<[$ty; LANES]>()
+                                .write_unaligned(values)
+                        };
+                    }
+                )*
+            }
         }
 
         impl PsmPointResult {
@@ -775,10 +797,11 @@ impl BatchRows for ColumnRows<'_> {
         self.failures.add(row, &failure);
     }
 
-    #[inline]
+    #[inline(always)]
     fn evaluated(&mut self, chunk: &Chunk) {
-        if self.fuel_flow_only && chunk.len == LANES && chunk.ok == [true; LANES] {
-            // The common chunk of the fuel-flow-only call: whole arrays, no test per row.
+        if chunk.len == LANES && chunk.ok == [true; LANES] && self.limit_flags.is_none() {
+            // The common chunk: whole arrays, no test per row (compiled into the batch
+            // loop's SIMD copy).
             // SAFETY: the columns have room for every row of the chunk (checked for the
             // count, `evaluate_rows` asks only for rows below it).
             unsafe {
@@ -787,15 +810,26 @@ impl BatchRows for ColumnRows<'_> {
                     .add(chunk.start)
                     .cast::<[u32; LANES]>()
                     .write_unaligned(ok);
-                if let Some(column) = self.wanted.fuel_flow_kg_s {
-                    column
+                match (self.fuel_flow_only, self.wanted.fuel_flow_kg_s) {
+                    (true, Some(column)) => column
                         .add(chunk.start)
                         .cast::<[f64; LANES]>()
-                        .write_unaligned(chunk.points.fuel_flow_kg_s);
+                        .write_unaligned(chunk.points.fuel_flow_kg_s),
+                    (true, None) => {}
+                    (false, _) => self.wanted.write_full_chunk(chunk),
                 }
             }
             return;
         }
+        self.evaluated_row_by_row(chunk);
+    }
+}
+
+impl ColumnRows<'_> {
+    /// [`BatchRows::evaluated`] of a chunk with a failed row, a short chunk or limit
+    /// flags wanted: row by row.
+    #[inline(never)]
+    fn evaluated_row_by_row(&mut self, chunk: &Chunk) {
         for k in 0..chunk.len {
             let row = chunk.start + k;
             if chunk.ok[k] {
