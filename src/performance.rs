@@ -507,10 +507,17 @@ fn finish_lanes<const N: usize, const ALL: bool>(
             let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
             let update = active && !not_positive;
             iterations[k] += u64::from(active);
-            thrust[k] = if active { th } else { thrust[k] };
-            normalised_thrust[k] = if update { tau } else { normalised_thrust[k] };
-            map_efficiency[k] = if update { eta } else { map_efficiency[k] };
-            fuel_flow[k] = if update && !small { ff + step } else { ff };
+            // A finished lane keeps its ṁ, so it computes the same T, τ and η again:
+            // they are written whatever the lane's state, as plain stores (a store of
+            // "new or the old value" becomes a masked store, which later loads of the
+            // array cannot forward from). A lane that ended with T ≤ 0 gets the τ and η
+            // of that T, which only flight idle reads, and it replaces them.
+            thrust[k] = th;
+            normalised_thrust[k] = tau;
+            map_efficiency[k] = eta;
+            // ṁ + 0 is ṁ (never −0: it starts at +0 and x + y is −0 only for two −0).
+            let taken = f64::from_bits(step.to_bits() & lane_mask(update && !small));
+            fuel_flow[k] = ff + taken;
             converged[k] |= lane_mask(update && small);
             done[k] |= lane_mask(not_positive || small);
             all_done &= done[k];
