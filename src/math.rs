@@ -54,28 +54,42 @@ const LN_SERIES: [f64; 9] = [
 
 /// The polynomial Σ cₖ xᵏ by Estrin's scheme: pairs c₂ⱼ + c₂ⱼ₊₁ x combined with x², x⁴,
 /// x⁸ in a tree: a few more products than Horner's rule (and different rounding,
-/// tested below) but a dependency chain of depth log₂ K instead of K, so one point alone is not held up by the latency of 13
-/// dependent multiply-adds. K ≤ 16.
+/// tested below) but a dependency chain of depth log₂ K instead of K, so one point
+/// alone is not held up by the latency of 13 dependent multiply-adds. K ≤ 16. Terms
+/// beyond c_{K−1} are left out of the tree, not added as zeros: the compiler may not
+/// drop a 0 · x (it is NaN for an infinite x), so each would cost a product and a sum.
 #[inline(always)]
 fn estrin<const K: usize>(c: &[f64; K], x: f64) -> f64 {
     let x2 = x * x;
     let x4 = x2 * x2;
     let x8 = x4 * x4;
+    // (The conditions are constants: each `K` compiles to its own straight tree.)
     let pair = |j: usize| {
         if 2 * j + 1 < K {
             c[2 * j] + c[2 * j + 1] * x
-        } else if 2 * j < K {
-            c[2 * j]
         } else {
-            0.0
+            c[2 * j]
         }
     };
-    let quad = |j: usize| pair(2 * j) + pair(2 * j + 1) * x2;
-    let low = quad(0) + quad(1) * x4;
-    if K <= 8 {
-        low
+    // Pairs 2j and 2j + 1 (the first must exist).
+    let quad = |j: usize| {
+        if 4 * j + 2 < K {
+            pair(2 * j) + pair(2 * j + 1) * x2
+        } else {
+            pair(2 * j)
+        }
+    };
+    if K <= 4 {
+        quad(0)
     } else {
-        low + (quad(2) + quad(3) * x4) * x8
+        let low = quad(0) + quad(1) * x4;
+        if K <= 8 {
+            low
+        } else if K <= 12 {
+            low + quad(2) * x8
+        } else {
+            low + (quad(2) + quad(3) * x4) * x8
+        }
     }
 }
 
