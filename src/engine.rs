@@ -83,17 +83,28 @@ pub fn normalised_efficiency_with_slope_from(
     } else {
         // Beyond τ = 1.8 held at its value there, slope 0 (see `normalised_efficiency`,
         // whose expressions these are): one polynomial for both cases.
-        let u = tau.min(EQ24_MAX_NORMALISED_THRUST) - 1.0;
-        let u2 = u * u;
-        let a = 1.0 - 0.43 * u2;
-        let b = 1.0 + sigma * u2;
-        let slope = if tau <= EQ24_MAX_NORMALISED_THRUST {
-            2.0 * u * (sigma * a - 0.43 * b)
-        } else {
-            0.0
-        };
-        (a * b, slope)
+        let (h0, slope) = eq24_efficiency_with_slope(tau.min(EQ24_MAX_NORMALISED_THRUST), sigma);
+        (
+            h0,
+            if tau <= EQ24_MAX_NORMALISED_THRUST {
+                slope
+            } else {
+                0.0
+            },
+        )
     }
+}
+
+/// h₀ and dh₀/dτ of Eq. (24) alone, for 0.3 ≤ τ ≤ 1.8: there the bits of
+/// [`normalised_efficiency_with_slope_from`], without its selects between the cases
+/// (the mass-loss iteration uses it when every point of a chunk is in that range).
+#[inline(always)]
+pub fn eq24_efficiency_with_slope(normalised_thrust: f64, sigma: f64) -> (f64, f64) {
+    let u = normalised_thrust - 1.0;
+    let u2 = u * u;
+    let a = 1.0 - 0.43 * u2;
+    let b = 1.0 + sigma * u2;
+    (a * b, 2.0 * u * (sigma * a - 0.43 * b))
 }
 
 /// h₁ = (η_o)_B/(η_o)_DO = (M/M_DO)^η₂, Eq. (27).

@@ -13,8 +13,8 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{density_kg_m3, dynamic_viscosity_pa_s, pressure_from_flight_level};
 use crate::constants::GAMMA;
 use crate::engine::{
-    appendix_c_coefficients, normalised_efficiency_with_slope_from, EngineAtMach,
-    EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST, MIN_ENGINE_MACH,
+    appendix_c_coefficients, eq24_efficiency_with_slope, normalised_efficiency_with_slope_from,
+    EngineAtMach, EQ24_MAX_NORMALISED_THRUST, EQ24_MIN_NORMALISED_THRUST, MIN_ENGINE_MACH,
 };
 use crate::error::ModelError;
 use crate::flags::ModelFlags;
@@ -426,7 +426,6 @@ fn finish_lanes<const N: usize, const ALL: bool>(
     let per_q_s = &terms.per_q_s;
     let b_term = &terms.b_term;
     let flow_per_watt = &terms.flow_per_watt;
-    let b_flow_per_watt = &terms.b_flow_per_watt;
     let tau_per_newton = &terms.tau_per_newton;
     let sigma = &terms.sigma;
 
@@ -471,61 +470,47 @@ fn finish_lanes<const N: usize, const ALL: bool>(
     // which a slope taken at fixed η suffers. A lane that has converged keeps its
     // values while the others finish; the last iterate reports g itself (computed
     // once, after the loop), so thrust, η and ṁ satisfy Eq. (19) exactly.
-    let mut fuel_flow = [0.0; N];
-    let mut thrust = a_term;
-    let mut normalised_thrust = [0.0; N];
-    let mut map_efficiency = [0.0; N];
-    // Lane masks (`lane_mask`): finished (converged or thrust not positive), converged.
-    let mut done = [0u64; N];
-    let mut converged = [0u64; N];
-    let mut iterations = [0u64; N];
+    let mut it = MassLossIteration {
+        fuel_flow: [0.0; N],
+        thrust: a_term,
+        normalised_thrust: [0.0; N],
+        map_efficiency: [0.0; N],
+        done: [0; N],
+        converged: [0; N],
+        iterations: [0; N],
+    };
     for _ in 0..MASS_LOSS_MAX_ITERATIONS {
-        let mut all_done = u64::MAX;
+        // T and τ of every lane at its ṁ first: where all lie within Eq. (24)'s range
+        // (most chunks of a batch), the step needs neither Appendix C nor the hold
+        // beyond τ = 1.8.
+        let mut all_eq24 = u64::MAX;
         for k in 0..N {
-            let active = done[k] == 0;
-            let ff = fuel_flow[k];
-            let th = a_term[k] - b_term[k] * ff;
-            let not_positive = th <= 0.0;
+            let th = a_term[k] - b_term[k] * it.fuel_flow[k];
             let tau = th * tau_per_newton[k];
-            let (h0, slope) = normalised_efficiency_with_slope_from(
-                tau,
-                sigma[k],
-                [
-                    terms.appendix_c_h1[k],
-                    terms.appendix_c_h2[k],
-                    terms.appendix_c_h3[k],
-                ],
+            it.thrust[k] = th;
+            it.normalised_thrust[k] = tau;
+            all_eq24 &= lane_mask(
+                (tau >= EQ24_MIN_NORMALISED_THRUST) & (tau <= EQ24_MAX_NORMALISED_THRUST),
             );
-            let best = out.best_efficiency[k];
-            let eta = best * h0;
-            let eta_slope = best * slope;
-            // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
-            // g' = −B c (η − τ η')/η², over the common denominator: one division.
-            let c = flow_per_watt[k];
-            let step = (th * c - ff * eta) * eta
-                / (eta * eta + b_flow_per_watt[k] * (eta - tau * eta_slope));
-            let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
-            let update = active && !not_positive;
-            iterations[k] += u64::from(active);
-            // A finished lane keeps its ṁ, so it computes the same T, τ and η again:
-            // they are written whatever the lane's state, as plain stores (a store of
-            // "new or the old value" becomes a masked store, which later loads of the
-            // array cannot forward from). A lane that ended with T ≤ 0 gets the τ and η
-            // of that T, which only flight idle reads, and it replaces them.
-            thrust[k] = th;
-            normalised_thrust[k] = tau;
-            map_efficiency[k] = eta;
-            // ṁ + 0 is ṁ (never −0: it starts at +0 and x + y is −0 only for two −0).
-            let taken = f64::from_bits(step.to_bits() & lane_mask(update && !small));
-            fuel_flow[k] = ff + taken;
-            converged[k] |= lane_mask(update && small);
-            done[k] |= lane_mask(not_positive || small);
-            all_done &= done[k];
         }
+        let all_done = if all_eq24 != 0 {
+            it.step::<true>(terms, &out.best_efficiency)
+        } else {
+            it.step::<false>(terms, &out.best_efficiency)
+        };
         if all_done != 0 {
             break;
         }
     }
+    let MassLossIteration {
+        fuel_flow,
+        thrust,
+        normalised_thrust,
+        map_efficiency,
+        done,
+        converged,
+        iterations,
+    } = it;
 
     // The fuel flow, thrust and efficiency of each point: the converged g, or flight
     // idle (Section 7) whenever thrust is not positive, and as the floor in descent.
@@ -613,6 +598,74 @@ fn finish_lanes<const N: usize, const ALL: bool>(
             out.flight_idle[k] = flight_idle[k] != 0;
             out.iterations[k] = iterations[k] as u32;
         }
+    }
+}
+
+/// The mass-loss iteration of [`finish_lanes`], lane by lane. Lane masks
+/// (`lane_mask`): `done` (converged or thrust not positive), `converged`.
+struct MassLossIteration<const N: usize> {
+    fuel_flow: [f64; N],
+    /// T and τ at `fuel_flow`, written by the caller before each step.
+    thrust: [f64; N],
+    normalised_thrust: [f64; N],
+    /// η_o at that τ, written by the step.
+    map_efficiency: [f64; N],
+    done: [u64; N],
+    converged: [u64; N],
+    iterations: [u64; N],
+}
+
+impl<const N: usize> MassLossIteration<N> {
+    /// One Newton step of every lane from its T and τ; returns all ones when every
+    /// lane is done. `EQ24_ONLY`: every τ lies in 0.3 ≤ τ ≤ 1.8, where Eq. (24) alone
+    /// gives h₀ and its slope (the bits of the general case there).
+    #[inline(always)]
+    fn step<const EQ24_ONLY: bool>(&mut self, terms: &PreparedTerms<N>, best: &[f64; N]) -> u64 {
+        let mut all_done = u64::MAX;
+        for k in 0..N {
+            let active = self.done[k] == 0;
+            let ff = self.fuel_flow[k];
+            let th = self.thrust[k];
+            let tau = self.normalised_thrust[k];
+            // (τ ≥ 0.3 needs T > 0: τ is T times a positive factor.)
+            let not_positive = !EQ24_ONLY && th <= 0.0;
+            let (h0, slope) = if EQ24_ONLY {
+                eq24_efficiency_with_slope(tau, terms.sigma[k])
+            } else {
+                normalised_efficiency_with_slope_from(
+                    tau,
+                    terms.sigma[k],
+                    [
+                        terms.appendix_c_h1[k],
+                        terms.appendix_c_h2[k],
+                        terms.appendix_c_h3[k],
+                    ],
+                )
+            };
+            let eta = best[k] * h0;
+            let eta_slope = best[k] * slope;
+            // The Newton step (g − ṁ)/(1 − g') with g = T c/η, c = V/(det LCV), and
+            // g' = −B c (η − τ η')/η², over the common denominator: one division.
+            let c = terms.flow_per_watt[k];
+            let step = (th * c - ff * eta) * eta
+                / (eta * eta + terms.b_flow_per_watt[k] * (eta - tau * eta_slope));
+            let small = step.abs() <= MASS_LOSS_TOLERANCE * (ff + step);
+            let update = active && !not_positive;
+            self.iterations[k] += u64::from(active);
+            // A finished lane keeps its ṁ, so it computes the same T, τ and η again:
+            // they are written whatever the lane's state, as plain stores (a store of
+            // "new or the old value" becomes a masked store, which later loads of the
+            // array cannot forward from). A lane that ended with T ≤ 0 gets the τ and η
+            // of that T, which only flight idle reads, and it replaces them.
+            self.map_efficiency[k] = eta;
+            // ṁ + 0 is ṁ (never −0: it starts at +0 and x + y is −0 only for two −0).
+            let taken = f64::from_bits(step.to_bits() & lane_mask(update && !small));
+            self.fuel_flow[k] = ff + taken;
+            self.converged[k] |= lane_mask(update && small);
+            self.done[k] |= lane_mask(not_positive || small);
+            all_done &= self.done[k];
+        }
+        all_done
     }
 }
 
