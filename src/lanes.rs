@@ -9,8 +9,9 @@ use crate::point::{CheckedPoint, PointResult};
 
 /// Points evaluated together by the batch paths: two AVX-512 or four AVX2 registers per
 /// quantity. One register's worth would leave the Newton step waiting on its division;
-/// with several independent registers in flight the processor overlaps them (figures
-/// in `benches/README.md`).
+/// with several independent registers in flight the processor overlaps them (the lane
+/// loops are interleaved two registers at a time, `.cargo/config.toml`; figures in
+/// `benches/README.md`).
 pub const LANES: usize = 16;
 
 /// Declares a struct of `[T; N]` arrays with a constructor that fills them with zeros.
