@@ -489,9 +489,8 @@ fn finish_lanes<const N: usize, const ALL: bool>(
             let tau = th * tau_per_newton[k];
             it.thrust[k] = th;
             it.normalised_thrust[k] = tau;
-            all_eq24 &= lane_mask(
-                (tau >= EQ24_MIN_NORMALISED_THRUST) & (tau <= EQ24_MAX_NORMALISED_THRUST),
-            );
+            all_eq24 &=
+                lane_mask((EQ24_MIN_NORMALISED_THRUST..=EQ24_MAX_NORMALISED_THRUST).contains(&tau));
         }
         let all_done = if all_eq24 != 0 {
             it.step::<true>(terms, &out.best_efficiency)
@@ -619,6 +618,8 @@ impl<const N: usize> MassLossIteration<N> {
     /// One Newton step of every lane from its T and τ; returns all ones when every
     /// lane is done. `EQ24_ONLY`: every τ lies in 0.3 ≤ τ ≤ 1.8, where Eq. (24) alone
     /// gives h₀ and its slope (the bits of the general case there).
+    // (The lane loop indexes many arrays by lane, the form the vectoriser turns into SIMD.)
+    #[allow(clippy::needless_range_loop)]
     #[inline(always)]
     fn step<const EQ24_ONLY: bool>(&mut self, terms: &PreparedTerms<N>, best: &[f64; N]) -> u64 {
         let mut all_done = u64::MAX;
