@@ -768,28 +768,40 @@ fn finish_lanes_portable(
     }
 }
 
-/// Declares a copy of `finish_lanes_portable` compiled for the given target features.
-macro_rules! compiled_finish {
-    ($name:ident, $features:literal) => {
+/// Declares `$name`, a copy of the `#[inline(always)]` function `$portable` compiled
+/// for the given target features (the lane loops then use those instructions).
+macro_rules! compiled_copy {
+    ($name:ident, $features:literal, $portable:ident($($arg:ident: $ty:ty),*)) => {
         /// # Safety
         /// The processor must support the features named in `target_feature`.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name(
-            aircraft: &Aircraft,
-            options: &ModelOptions,
-            prepared: &PreparedLanes<LANES>,
-            mass_kg: &[f64; LANES],
-            out: &mut PointLanes<LANES>,
-            fresh: bool,
-        ) {
-            finish_lanes_portable(aircraft, options, prepared, mass_kg, out, fresh)
+        unsafe fn $name($($arg: $ty),*) {
+            $portable($($arg),*)
         }
     };
 }
 
-compiled_finish!(finish_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
-compiled_finish!(finish_lanes_avx2, "avx2,fma");
+/// The arguments of `finish_lanes_portable`, for its compiled copies.
+macro_rules! finish_copy {
+    ($name:ident, $features:literal) => {
+        compiled_copy!(
+            $name,
+            $features,
+            finish_lanes_portable(
+                aircraft: &Aircraft,
+                options: &ModelOptions,
+                prepared: &PreparedLanes<LANES>,
+                mass_kg: &[f64; LANES],
+                out: &mut PointLanes<LANES>,
+                fresh: bool
+            )
+        );
+    };
+}
+
+finish_copy!(finish_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+finish_copy!(finish_lanes_avx2, "avx2,fma");
 
 /// `PreparedLanes::prepare` of `LANES` states (checked with these `options`; their
 /// masses are not read) into `out`, compiled for the fastest instructions this processor has
@@ -824,26 +836,24 @@ fn prepare_lanes_portable(
     out.prepare(aircraft, options, states);
 }
 
-/// Declares a copy of `prepare_lanes_portable` compiled for the given target features.
-macro_rules! compiled_copy {
+/// The arguments of `prepare_lanes_portable`, for its compiled copies.
+macro_rules! prepare_copy {
     ($name:ident, $features:literal) => {
-        /// # Safety
-        /// The processor must support the features named in `target_feature`.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name(
-            aircraft: &Aircraft,
-            options: &ModelOptions,
-            states: &StateLanes<LANES>,
-            out: &mut PreparedLanes<LANES>,
-        ) {
-            prepare_lanes_portable(aircraft, options, states, out)
-        }
+        compiled_copy!(
+            $name,
+            $features,
+            prepare_lanes_portable(
+                aircraft: &Aircraft,
+                options: &ModelOptions,
+                states: &StateLanes<LANES>,
+                out: &mut PreparedLanes<LANES>
+            )
+        );
     };
 }
 
-compiled_copy!(prepare_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
-compiled_copy!(prepare_lanes_avx2, "avx2,fma");
+prepare_copy!(prepare_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+prepare_copy!(prepare_lanes_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {

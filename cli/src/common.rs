@@ -79,19 +79,23 @@ pub fn write_csv_field(out: &mut Vec<u8>, field: &[u8]) {
     }
 }
 
+/// The high bit of each byte of `word` that equals `b`, the others zero (exact: no carry
+/// crosses a byte, since the low seven bits are added apart from the high one). Eight
+/// bytes tested at once in plain 64-bit arithmetic.
+#[inline(always)]
+pub fn bytes_equal(word: u64, b: u8) -> u64 {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    let x = word ^ (ONES * u64::from(b));
+    !(((x & LOW7) + LOW7) | x) & HIGH
+}
+
 /// Whether `field` holds a comma, a quote, a carriage return or a line feed: eight bytes
 /// at a time in a 64-bit word, then byte by byte.
 #[inline]
 pub fn needs_quotes(field: &[u8]) -> bool {
-    const ONES: u64 = 0x0101_0101_0101_0101;
-    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
-    const HIGH: u64 = 0x8080_8080_8080_8080;
-    // The high bit of each byte of `word` that equals `b` (no carry crosses a byte:
-    // the low seven bits are added apart from the high one).
-    let equal = |word: u64, b: u8| {
-        let x = word ^ (ONES * u64::from(b));
-        !(((x & LOW7) + LOW7) | x) & HIGH
-    };
+    let equal = bytes_equal;
     let mut words = field.chunks_exact(8);
     for word in &mut words {
         let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));

@@ -5,7 +5,7 @@
 //! row there. The output is the bytes of `process_records` (tested).
 
 use super::{Counts, Table, OUTPUT_COLUMNS};
-use crate::common::write_csv_field;
+use crate::common::{bytes_equal, write_csv_field};
 use crate::number::LineBuffer;
 use memchr::{memchr, memchr_iter};
 use psmodel::batch::{evaluate_rows, BatchRows, Chunk};
@@ -667,15 +667,7 @@ impl Iterator for Separators<'_> {
 /// 64-bit word (portable code of about two instructions per byte).
 #[inline]
 fn separator_mask(chunk: &[u8; 64]) -> u64 {
-    const ONES: u64 = 0x0101_0101_0101_0101;
-    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
-    const HIGH: u64 = 0x8080_8080_8080_8080;
-    // The high bit of each byte of `word` that equals `b` (exact: no carry crosses a
-    // byte, since the low seven bits are added apart from the high one).
-    let equal = |word: u64, b: u8| {
-        let x = word ^ (ONES * u64::from(b));
-        !(((x & LOW7) + LOW7) | x) & HIGH
-    };
+    let equal = bytes_equal;
     let mut mask = 0u64;
     for (w, word) in chunk.chunks_exact(8).enumerate() {
         let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));
