@@ -16,6 +16,12 @@
 //! inside, `\n`, `\r\n` or `\r` ends a row, blank lines are skipped, a UTF-8 byte-order
 //! mark is dropped; optionally lines starting with a comment byte are skipped and fields
 //! are trimmed of ASCII white space.
+//!
+//! Most rows are plain: no quote and no carriage return before the line feed that ends
+//! them, inside the input's buffer. Such a row is split at its commas here, eight bytes
+//! at a time, without the CSV parser ([`Row::plain_line`]); any other row goes through
+//! `csv_core`. Both give the same fields and spans (tested against each other and
+//! against the `csv` crate).
 
 use crate::error::shown_text;
 use std::fmt;
@@ -179,6 +185,64 @@ pub struct CsvRows<R> {
     newlines: u64,
     /// Whether anything was read yet (the byte-order mark is looked for then).
     started: bool,
+    /// Whether the row just read is plain: `data` holds its line as it was (commas
+    /// between the fields), not the parser's fields end to end.
+    plain: bool,
+    /// Whether plain rows may skip the parser (off only to test the two paths).
+    plain_rows: bool,
+}
+
+/// The fields of the row just read ([`CsvRows::row`]), borrowed from the reader.
+#[derive(Clone, Copy)]
+pub struct Row<'a> {
+    data: &'a [u8],
+    ends: &'a [usize],
+    /// Bytes between a field's end and the next one's start (1 for the comma of a plain
+    /// row, 0 for the parser's fields end to end).
+    gap: usize,
+    trim: bool,
+}
+
+impl<'a> Row<'a> {
+    /// Fields in the row.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// Whether the row has no field (only a row that was not read).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// Field `i` (trimmed if the reader trims), `None` past the row's end.
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<&'a [u8]> {
+        let end = *self.ends.get(i)?;
+        let start = match i {
+            0 => 0,
+            _ => self.ends[i - 1] + self.gap,
+        };
+        let field = &self.data[start..end];
+        Some(if self.trim { field.trim_ascii() } else { field })
+    }
+
+    /// The fields in order.
+    pub fn iter(&self) -> impl Iterator<Item = &'a [u8]> + '_ {
+        (0..self.len()).map(|i| self.get(i).unwrap_or_default())
+    }
+
+    /// The row's line without its line break, when the row is plain and not trimmed:
+    /// its fields joined by commas, none of them holding a comma, a quote or a line
+    /// break (so the line is also how a CSV writer writes these fields).
+    #[inline]
+    pub fn plain_line(&self) -> Option<&'a [u8]> {
+        match (self.gap, self.trim, self.ends.last()) {
+            (1, false, Some(&end)) => Some(&self.data[..end]),
+            _ => None,
+        }
+    }
 }
 
 impl<R: BufRead> CsvRows<R> {
@@ -194,6 +258,33 @@ impl<R: BufRead> CsvRows<R> {
             field_count: 0,
             newlines: 0,
             started: false,
+            plain: false,
+            plain_rows: true,
+        }
+    }
+
+    /// Every row through the CSV parser (to test the plain rows against it).
+    #[cfg(test)]
+    fn parser_only(mut self) -> Self {
+        self.plain_rows = false;
+        self
+    }
+
+    /// Reads the next row; its fields are then [`row`](Self::row). `Ok(None)` at the
+    /// end of the input; `Ok(Some(Err(_)))` for a row that was too large (then the row
+    /// has no field); `Err` only when the input cannot be read.
+    pub fn next_row(&mut self) -> io::Result<Option<RowResult>> {
+        self.read_row()
+    }
+
+    /// The fields of the row just read.
+    #[inline]
+    pub fn row(&self) -> Row<'_> {
+        Row {
+            data: &self.data,
+            ends: &self.ends[..self.field_count],
+            gap: usize::from(self.plain),
+            trim: self.trim,
         }
     }
 
@@ -253,16 +344,8 @@ impl<R: BufRead> CsvRows<R> {
 
     /// The fields of the row just read (trimmed if asked).
     fn fields(&self) -> impl Iterator<Item = &[u8]> {
-        let mut start = 0;
-        self.ends[..self.field_count].iter().map(move |&end| {
-            let field = &self.data[start..end];
-            start = end;
-            if self.trim {
-                field.trim_ascii()
-            } else {
-                field
-            }
-        })
+        let row = self.row();
+        (0..row.len()).map(move |i| row.get(i).unwrap_or_default())
     }
 
     /// Skips blank lines and comment lines before a row.
@@ -311,6 +394,13 @@ impl<R: BufRead> CsvRows<R> {
             }
         }
         self.skip_to_row()?;
+        self.plain = false;
+        // The first row goes through the parser: it must see the input's start.
+        if !first_read && self.plain_rows {
+            if let Some(span) = self.read_plain_row()? {
+                return Ok(Some(Ok(span)));
+            }
+        }
         let first_line = self.newlines + 1;
         let (mut nout, mut nend) = (0usize, 0usize);
         let (mut bytes, mut row_newlines, mut fields) = (0u64, 0u64, 0u64);
@@ -386,6 +476,91 @@ impl<R: BufRead> CsvRows<R> {
         self.field_count = nend;
         Ok(Some(Ok(span)))
     }
+
+    /// Reads the row at the start of the input's buffer if it is plain: its line ends
+    /// in the buffer, with `\n` or `\r`, and holds no quote (the parser would read it
+    /// as its text split at the commas, and end it at the same byte). `None`, with
+    /// nothing consumed, for any other row. The line is scanned eight bytes at a time:
+    /// the commas found by `bytes_equal`, and a word with any byte below `#` (the
+    /// quote, the line breaks, but also spaces) looked at byte by byte.
+    fn read_plain_row(&mut self) -> io::Result<Option<RowSpan>> {
+        let buf = self.input.fill_buf()?;
+        // A line longer than this goes to the parser, which enforces the limits.
+        let limit = buf.len().min(MAX_ROW_BYTES / 2).min(MAX_FIELDS / 2);
+        let ends = &mut self.ends;
+        if ends.len() < limit + 1 {
+            ends.resize(limit + 1, 0);
+        }
+        let mut nend = 0;
+        let mut i = 0;
+        let end = 'scan: loop {
+            if let Some(word) = buf.get(i..i + 8).filter(|_| i + 8 <= limit) {
+                let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));
+                if bytes_below(word, b'#') == 0 {
+                    let mut commas = bytes_equal(word, b',');
+                    while commas != 0 {
+                        ends[nend] = i + commas.trailing_zeros() as usize / 8;
+                        nend += 1;
+                        commas &= commas - 1;
+                    }
+                    i += 8;
+                    continue;
+                }
+            }
+            // Byte by byte, to the end of the word.
+            let stop = (i + 8).min(limit);
+            if i >= stop {
+                return Ok(None);
+            }
+            while i < stop {
+                match buf[i] {
+                    b',' => {
+                        ends[nend] = i;
+                        nend += 1;
+                    }
+                    b'"' => return Ok(None),
+                    b'\n' | b'\r' => break 'scan i,
+                    _ => {}
+                }
+                i += 1;
+            }
+        };
+        ends[nend] = end;
+        let line_feed = buf[end] == b'\n';
+        if self.data.len() < end {
+            self.data.resize(end.next_power_of_two(), 0);
+        }
+        self.data[..end].copy_from_slice(&buf[..end]);
+        self.input.consume(end + 1);
+        self.field_count = nend + 1;
+        self.plain = true;
+        let first_line = self.newlines + 1;
+        self.newlines += u64::from(line_feed);
+        Ok(Some(RowSpan {
+            first_line,
+            last_line: first_line,
+            bytes: end as u64 + 1,
+        }))
+    }
+}
+
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGH: u64 = 0x8080_8080_8080_8080;
+
+/// The high bit of each byte of `word` that equals `b`, the others zero (exact: the low
+/// seven bits are added apart from the high one, so no carry crosses a byte).
+#[inline(always)]
+fn bytes_equal(word: u64, b: u8) -> u64 {
+    const LOW7: u64 = 0x7f7f_7f7f_7f7f_7f7f;
+    let x = word ^ (ONES * u64::from(b));
+    !(((x & LOW7) + LOW7) | x) & HIGH
+}
+
+/// Nonzero exactly when some byte of `word` is below `n` (at most 128); which bits are
+/// set is not exact (a borrow may mark a byte above the first one below `n`).
+#[inline(always)]
+fn bytes_below(word: u64, n: u8) -> u64 {
+    word.wrapping_sub(ONES * u64::from(n)) & !word & HIGH
 }
 
 #[cfg(test)]
@@ -474,6 +649,88 @@ mod tests {
                         .map(|f| String::from_utf8_lossy(f).into_owned())
                         .collect()
                 })
+                .collect();
+            assert_eq!(ours, theirs, "{}", String::from_utf8_lossy(text));
+        }
+    }
+
+    /// Every row of `reader` as (fields, span) or the error.
+    fn all_rows<R: BufRead>(
+        mut reader: CsvRows<R>,
+    ) -> Vec<Result<(Vec<Vec<u8>>, RowSpan), RowError>> {
+        let mut out = Vec::new();
+        while let Some(row) = reader.next_row().unwrap() {
+            let fields: Vec<Vec<u8>> = reader.row().iter().map(<[u8]>::to_vec).collect();
+            if let Some(line) = reader.row().plain_line() {
+                assert_eq!(line, fields.join(&b","[..]));
+            }
+            out.push(row.map(|span| (fields, span)));
+        }
+        out
+    }
+
+    #[test]
+    fn plain_rows_read_as_the_parser_reads_them() {
+        // Random bytes rich in separators, quotes, line breaks, spaces and comment
+        // bytes, read through small and large buffers (rows cut at a buffer's end),
+        // with and without comments and trimming: the same fields and spans.
+        let alphabet = b"a1,,,\"\r\n\n  #\xff\xef\xbb\xbf.-";
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut plain_seen = 0;
+        for case in 0..20_000 {
+            let len = (next() % 120) as usize;
+            let text: Vec<u8> = (0..len)
+                .map(|_| match next() % 4 {
+                    0 => alphabet[(next() % alphabet.len() as u64) as usize],
+                    _ => b"0123456789,"[(next() % 11) as usize],
+                })
+                .collect();
+            let comment = (case % 3 == 0).then_some(b'#');
+            let trim = case % 5 == 0;
+            for capacity in [3, 16, 1 << 16] {
+                let fast = CsvRows::new(io::BufReader::with_capacity(capacity, &text[..]))
+                    .comment(comment)
+                    .trim(trim);
+                let slow = CsvRows::new(io::BufReader::with_capacity(capacity, &text[..]))
+                    .comment(comment)
+                    .trim(trim)
+                    .parser_only();
+                let (a, b) = (all_rows(fast), all_rows(slow));
+                assert_eq!(
+                    a,
+                    b,
+                    "{:?} capacity {capacity}",
+                    String::from_utf8_lossy(&text)
+                );
+            }
+            let mut reader = CsvRows::new(&text[..]);
+            while reader.next_row().unwrap().is_some() {
+                plain_seen += usize::from(reader.row().plain_line().is_some());
+            }
+        }
+        assert!(plain_seen > 10_000, "{plain_seen}");
+        // Tricky lines, each with the csv crate's fields.
+        for text in [
+            &b"h\na,b,c\r\n,,\r\n\"q\",x\n1,\"2\"\"\",3\n,\n\n\n1\r2\r\n"[..],
+            b"h\n1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16\n\xff\xfe,\xc3\xa9\n",
+            b"h\n   ,  a  ,\t\n#x,y\nlast,row",
+        ] {
+            let ours: Vec<Vec<Vec<u8>>> = all_rows(CsvRows::new(text))
+                .into_iter()
+                .map(|r| r.unwrap().0)
+                .collect();
+            let theirs: Vec<Vec<Vec<u8>>> = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .flexible(true)
+                .from_reader(text)
+                .byte_records()
+                .map(|r| r.unwrap().iter().map(<[u8]>::to_vec).collect())
                 .collect();
             assert_eq!(ours, theirs, "{}", String::from_utf8_lossy(text));
         }

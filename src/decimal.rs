@@ -17,7 +17,12 @@ const EXACT_POWERS_OF_TEN: [f64; 23] = [
 /// (then `parse` decides).
 #[inline]
 pub fn parse_plain_decimal(text: &str) -> Option<f64> {
-    let text = text.as_bytes();
+    parse_plain_decimal_bytes(text.as_bytes())
+}
+
+/// [`parse_plain_decimal`] of bytes (a plain decimal is ASCII: no UTF-8 check needed).
+#[inline]
+pub fn parse_plain_decimal_bytes(text: &[u8]) -> Option<f64> {
     let (negative, body) = match text.split_first() {
         Some((b'-', rest)) => (true, rest),
         Some((b'+', rest)) => (false, rest),
@@ -59,6 +64,20 @@ pub fn parse_cell_or_nan(text: &str) -> f64 {
         // A plain decimal has no white space: only the other texts need the trim.
         None => text.trim().parse().unwrap_or(f64::NAN),
     }
+}
+
+/// [`parse_cell_or_nan`] of a cell's bytes; NaN too when they are not UTF-8.
+#[inline]
+pub fn parse_cell_bytes_or_nan(bytes: &[u8]) -> f64 {
+    match parse_plain_decimal_bytes(bytes) {
+        Some(x) => x,
+        None => parse_other_cell(bytes),
+    }
+}
+
+#[cold]
+fn parse_other_cell(bytes: &[u8]) -> f64 {
+    std::str::from_utf8(bytes).map_or(f64::NAN, parse_cell_or_nan)
 }
 
 #[cfg(test)]
@@ -168,6 +187,13 @@ mod tests {
                 want.to_bits(),
                 "{text:?}"
             );
+            assert_eq!(
+                parse_cell_bytes_or_nan(text.as_bytes()).to_bits(),
+                want.to_bits(),
+                "{text:?}"
+            );
         }
+        // Bytes that are not UTF-8 read as missing.
+        assert!(parse_cell_bytes_or_nan(b"1\xff").is_nan());
     }
 }

@@ -7,7 +7,7 @@
 //! never sees a knot or a foot.
 
 use crate::constants::{FOOT_M, KNOT_M_S};
-use crate::decimal::{parse_cell_or_nan, parse_plain_decimal};
+use crate::decimal::{parse_cell_bytes_or_nan, parse_plain_decimal, parse_plain_decimal_bytes};
 use crate::performance::AirTemperature;
 use std::fmt;
 
@@ -399,10 +399,17 @@ impl ColumnMap {
 
     /// Reads one row; an empty, missing or unreadable cell becomes NaN (never an error).
     pub fn parse_row<'r>(&self, field: impl Fn(usize) -> Option<&'r str>) -> Sample {
-        let num = |i: usize| -> f64 { field(i).map_or(f64::NAN, parse_cell_or_nan) };
+        self.parse_row_bytes(|i| field(i).map(str::as_bytes))
+    }
+
+    /// [`parse_row`](Self::parse_row) of cells as bytes (a cell that is not UTF-8 reads
+    /// as missing): numbers and timestamps are read from the bytes, without a UTF-8
+    /// check of cells that are plain ASCII numbers.
+    pub fn parse_row_bytes<'r>(&self, field: impl Fn(usize) -> Option<&'r [u8]>) -> Sample {
+        let num = |i: usize| -> f64 { field(i).map_or(f64::NAN, parse_cell_bytes_or_nan) };
         let time_s = match self.time.1 {
             TimeKind::Seconds => num(self.time.0),
-            TimeKind::Timestamp => field(self.time.0).map_or(f64::NAN, parse_timestamp_s),
+            TimeKind::Timestamp => field(self.time.0).map_or(f64::NAN, parse_timestamp_bytes_s),
         };
         let raw = num(self.altitude.0);
         let flight_level = match self.altitude.1 {
@@ -451,9 +458,11 @@ impl ColumnMap {
             latitude_deg: self.latitude.map(num),
             heading_deg: self.heading.map(num),
             track_deg: self.track.map(num),
-            on_ground: self
-                .on_ground
-                .and_then(|i| field(i).and_then(parse_on_ground)),
+            on_ground: self.on_ground.and_then(|i| {
+                field(i)
+                    .and_then(|b| std::str::from_utf8(b).ok())
+                    .and_then(parse_on_ground)
+            }),
         }
     }
 }
@@ -478,17 +487,138 @@ pub const MILLISECOND_TIMESTAMP_FROM: f64 = 1e11;
 /// (`2024-05-14T08:00:00Z`, with an offset, or without one meaning UTC; a space for the
 /// `T`). NaN if neither.
 pub fn parse_timestamp_s(text: &str) -> f64 {
+    match iso_timestamp_s(text.as_bytes()) {
+        Some(t) => t,
+        None => parse_other_timestamp_s(text),
+    }
+}
+
+/// [`parse_timestamp_s`] of a cell's bytes; NaN too when they are not UTF-8.
+#[inline]
+pub fn parse_timestamp_bytes_s(bytes: &[u8]) -> f64 {
+    if let Some(t) = iso_timestamp_s(bytes) {
+        return t;
+    }
+    if let Some(x) = parse_plain_decimal_bytes(bytes) {
+        return unix_seconds(x);
+    }
+    std::str::from_utf8(bytes).map_or(f64::NAN, parse_other_timestamp_s)
+}
+
+/// A plain-number timestamp in seconds (milliseconds from `MILLISECOND_TIMESTAMP_FROM`).
+#[inline]
+fn unix_seconds(x: f64) -> f64 {
+    if x.abs() >= MILLISECOND_TIMESTAMP_FROM {
+        x * 1e-3
+    } else {
+        x
+    }
+}
+
+/// The common timestamps read directly: `YYYY-MM-DDTHH:MM:SS` (or a space for the
+/// `T`), then `.` and 1 to 9 digits of the second, then `Z`, `+HH:MM`, `-HH:MM` or
+/// nothing (UTC), a valid date and time of the years 1900 to 2200; `None` for any other
+/// text (then the `time` crate's parsers decide). The seconds are theirs to the bit:
+/// the same integer of nanoseconds, converted and scaled the same way.
+#[inline]
+fn iso_timestamp_s(b: &[u8]) -> Option<f64> {
+    if b.len() < 19 {
+        return None;
+    }
+    let digit = |i: usize| -> Option<i64> {
+        let d = b[i].wrapping_sub(b'0');
+        (d < 10).then_some(i64::from(d))
+    };
+    let two = |i: usize| Some(digit(i)? * 10 + digit(i + 1)?);
+    if b[4] != b'-'
+        || b[7] != b'-'
+        || !matches!(b[10], b'T' | b' ')
+        || b[13] != b':'
+        || b[16] != b':'
+    {
+        return None;
+    }
+    let year = two(0)? * 100 + two(2)?;
+    let (month, day) = (two(5)?, two(8)?);
+    let (hour, minute, second) = (two(11)?, two(14)?, two(17)?);
+    if !(1900..=2200).contains(&year)
+        || !(1..=12).contains(&month)
+        || day < 1
+        || day > days_in_month(year, month)
+        || hour > 23
+        || minute > 59
+        || second > 59
+    {
+        return None;
+    }
+    let mut rest = &b[19..];
+    let mut nanos = 0i64;
+    if let [b'.', tail @ ..] = rest {
+        let n = tail.iter().take_while(|c| c.is_ascii_digit()).count();
+        if n == 0 || n > 9 {
+            return None;
+        }
+        for &c in &tail[..n] {
+            nanos = nanos * 10 + i64::from(c - b'0');
+        }
+        nanos *= 10i64.pow(9 - n as u32);
+        rest = &tail[n..];
+    }
+    let offset_s = match *rest {
+        [] | [b'Z'] => 0,
+        [sign @ (b'+' | b'-'), h1, h2, b':', m1, m2] => {
+            let two = |a: u8, b: u8| {
+                let (a, b) = (a.wrapping_sub(b'0'), b.wrapping_sub(b'0'));
+                (a < 10 && b < 10).then_some(i64::from(a) * 10 + i64::from(b))
+            };
+            let (h, m) = (two(h1, h2)?, two(m1, m2)?);
+            if h > 23 || m > 59 {
+                return None;
+            }
+            let s = h * 3600 + m * 60;
+            if sign == b'-' {
+                -s
+            } else {
+                s
+            }
+        }
+        _ => return None,
+    };
+    let days = days_from_civil(year, month, day);
+    let seconds = days * 86_400 + hour * 3600 + minute * 60 + second - offset_s;
+    // As `time`: `unix_timestamp_nanos() as f64 * 1e-9` (exact in i64 up to 2262).
+    Some((seconds * 1_000_000_000 + nanos) as f64 * 1e-9)
+}
+
+/// Days in `month` (1 to 12) of `year` (Gregorian).
+fn days_in_month(year: i64, month: i64) -> i64 {
+    const DAYS: [i64; 12] = [31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
+    let leap = year % 4 == 0 && (year % 100 != 0 || year % 400 == 0);
+    DAYS[(month - 1) as usize] + i64::from(leap && month == 2)
+}
+
+/// Days from 1970-01-01 to a Gregorian date (years counted from March, so that the
+/// leap day ends the year: the usual civil-calendar arithmetic).
+fn days_from_civil(year: i64, month: i64, day: i64) -> i64 {
+    let y = if month <= 2 { year - 1 } else { year };
+    let era = y.div_euclid(400);
+    let year_of_era = y - era * 400;
+    let day_of_year = (153 * ((month + 9) % 12) + 2) / 5 + day - 1;
+    let day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
+    era * 146_097 + day_of_era - 719_468
+}
+
+/// The timestamps `iso_timestamp_s` leaves: plain numbers, then the `time` crate's
+/// RFC 3339 and ISO 8601 parsers.
+#[cold]
+fn parse_other_timestamp_s(text: &str) -> f64 {
     use time::format_description::well_known::{Iso8601, Rfc3339};
     let s = text.trim();
     if s.is_empty() {
         return f64::NAN;
     }
     if let Some(x) = parse_plain_decimal(s).or_else(|| s.parse::<f64>().ok()) {
-        return if x.abs() >= MILLISECOND_TIMESTAMP_FROM {
-            x * 1e-3
-        } else {
-            x
-        };
+        return unix_seconds(x);
     }
     let to_s = |t: time::OffsetDateTime| t.unix_timestamp_nanos() as f64 * 1e-9;
     // A space instead of the 'T' is common in exports (`2021-10-07 13:45:04+00:00`).
@@ -532,6 +662,97 @@ mod tests {
         assert_eq!(parse_timestamp_s("1633614304500"), 1_633_614_304.5);
         assert_eq!(parse_timestamp_s("99999999999"), 99_999_999_999.0);
         assert!(parse_timestamp_s("").is_nan());
+    }
+
+    #[test]
+    fn common_timestamps_read_as_the_time_crate_reads_them() {
+        // Dates and times valid and not (month 13, 31 April, 29 February of 1900, 2023,
+        // 2024 and 2000, hour 24, second 60), fractions of 0 to 12 digits, offsets
+        // of every hour 0 to 29, Z and z, the T, t or a space: wherever the direct
+        // reading answers, the time crate gives the same bits.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        let mut direct = 0;
+        for _ in 0..200_000 {
+            let year = match next(2) {
+                0 => [1899, 1900, 1970, 2000, 2023, 2024, 2100, 2200, 2201][next(9) as usize],
+                _ => 1890 + next(320),
+            };
+            let (month, day) = (next(14), next(33));
+            let (hour, minute, second) = (next(26), next(62), next(62));
+            let sep = [" ", "T", "T", "t"][next(4) as usize];
+            let mut text =
+                format!("{year:04}-{month:02}-{day:02}{sep}{hour:02}:{minute:02}:{second:02}");
+            let digits = next(13);
+            if digits > 0 && next(2) == 0 {
+                text.push('.');
+                for _ in 0..digits {
+                    text.push(char::from(b'0' + next(10) as u8));
+                }
+            }
+            match next(6) {
+                0 => {}
+                1 => text.push('Z'),
+                2 => text.push('z'),
+                3 => text.push_str("+00:00"),
+                _ => {
+                    let sign = ["+", "-"][next(2) as usize];
+                    text.push_str(&format!("{sign}{:02}:{:02}", next(30), next(62)));
+                }
+            }
+            let general = parse_other_timestamp_s(&text);
+            if let Some(t) = iso_timestamp_s(text.as_bytes()) {
+                assert_eq!(t.to_bits(), general.to_bits(), "{text}");
+                direct += 1;
+            }
+            assert_eq!(
+                parse_timestamp_s(&text).to_bits(),
+                general.to_bits(),
+                "{text}"
+            );
+            assert_eq!(
+                parse_timestamp_bytes_s(text.as_bytes()).to_bits(),
+                general.to_bits(),
+                "{text}"
+            );
+        }
+        assert!(direct > 10_000, "{direct}");
+        // The leap days, the ends of months and years.
+        for (text, want) in [
+            ("2024-02-29T00:00:00Z", 1_709_164_800.0),
+            ("2000-02-29 23:59:59+00:00", 951_868_799.0),
+            ("1999-12-31T23:59:59.999999999Z", 946_684_799.999_999_999),
+            ("1970-01-01T00:00:00Z", 0.0),
+            ("1969-12-31T23:59:59Z", -1.0),
+            ("2024-05-14T10:00:00+02:00", 1_715_673_600.0),
+            ("2024-05-14T05:30:00-02:30", 1_715_673_600.0),
+        ] {
+            assert!(iso_timestamp_s(text.as_bytes()).is_some(), "{text}");
+            assert_eq!(parse_timestamp_s(text), want, "{text}");
+            assert_eq!(parse_other_timestamp_s(text), want, "{text}");
+        }
+        for text in [
+            "2023-02-29T00:00:00Z",
+            "1900-02-29T00:00:00Z",
+            "2024-04-31T00:00:00Z",
+        ] {
+            assert!(iso_timestamp_s(text.as_bytes()).is_none(), "{text}");
+            assert!(parse_timestamp_s(text).is_nan(), "{text}");
+        }
+        // Bytes that are not UTF-8, white space, numbers.
+        assert!(parse_timestamp_bytes_s(b"2024-05-14T08:00:00\xff").is_nan());
+        assert_eq!(
+            parse_timestamp_bytes_s(b" 2024-05-14T08:00:00Z "),
+            1_715_673_600.0
+        );
+        assert_eq!(parse_timestamp_bytes_s(b"1633614304500"), 1_633_614_304.5);
+        assert_eq!(parse_timestamp_bytes_s(b" 1e3"), 1000.0);
+        assert!(parse_timestamp_bytes_s(b"").is_nan());
     }
 
     #[test]
