@@ -491,29 +491,30 @@ impl<R: BufRead> CsvRows<R> {
         if ends.len() < limit + 1 {
             ends.resize(limit + 1, 0);
         }
+        let scan = &buf[..limit];
         let mut nend = 0;
         let mut i = 0;
         let end = 'scan: loop {
-            if let Some(word) = buf.get(i..i + 8).filter(|_| i + 8 <= limit) {
-                let word = u64::from_le_bytes(word.try_into().unwrap_or([0; 8]));
-                if bytes_below(word, b'#') == 0 {
-                    let mut commas = bytes_equal(word, b',');
-                    while commas != 0 {
-                        ends[nend] = i + commas.trailing_zeros() as usize / 8;
-                        nend += 1;
-                        commas &= commas - 1;
-                    }
-                    i += 8;
-                    continue;
+            while i + 8 <= scan.len() {
+                let word = u64::from_le_bytes(scan[i..i + 8].try_into().unwrap_or([0; 8]));
+                if bytes_below(word, b'#') != 0 {
+                    break;
                 }
+                let mut commas = bytes_equal(word, b',');
+                while commas != 0 {
+                    ends[nend] = i + commas.trailing_zeros() as usize / 8;
+                    nend += 1;
+                    commas &= commas - 1;
+                }
+                i += 8;
             }
             // Byte by byte, to the end of the word.
-            let stop = (i + 8).min(limit);
+            let stop = (i + 8).min(scan.len());
             if i >= stop {
                 return Ok(None);
             }
             while i < stop {
-                match buf[i] {
+                match scan[i] {
                     b',' => {
                         ends[nend] = i;
                         nend += 1;

@@ -31,22 +31,33 @@ pub fn parse_plain_decimal_bytes(text: &[u8]) -> Option<f64> {
     if body.len() > 20 {
         return None;
     }
+    // The digits before the point, then those after it (if there is a point).
     let mut digits: u64 = 0;
-    // The point's index, `body.len()` while none is seen.
-    let mut point = body.len();
-    for (i, &b) in body.iter().enumerate() {
+    let mut i = 0;
+    while let Some(&b) = body.get(i) {
         let d = b.wrapping_sub(b'0');
-        if d < 10 {
-            // 20 digits can wrap; such a text is refused below (at most 19).
-            digits = digits.wrapping_mul(10).wrapping_add(u64::from(d));
-        } else if b == b'.' && point == body.len() {
-            point = i;
-        } else {
+        if d >= 10 {
+            break;
+        }
+        // 20 digits can wrap; such a text is refused below (at most 19).
+        digits = digits.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let mut after_point = 0;
+    if let Some((&b, fraction)) = body[i..].split_first() {
+        if b != b'.' {
             return None;
         }
+        for &b in fraction {
+            let d = b.wrapping_sub(b'0');
+            if d >= 10 {
+                return None;
+            }
+            digits = digits.wrapping_mul(10).wrapping_add(u64::from(d));
+        }
+        after_point = fraction.len();
     }
-    let after_point = body.len().saturating_sub(point + 1);
-    let count = body.len() - usize::from(point < body.len());
+    let count = i + after_point;
     if count == 0 || count > 19 || digits > 1 << 53 {
         return None;
     }

@@ -6,10 +6,14 @@
 
 use super::common::{csv_number, needs_quotes, write_csv_field, DatabaseArgs, OptionArgs};
 use super::number::LineBuffer;
+use psmodel::csv_rows::Row;
 use psmodel::error::MessageValue;
+use psmodel::flags::LimitFlags;
 use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
-use psmodel::trajectory::{ColumnMap, FlightProcessor, PointOutput, Summary, TrajectoryOptions};
+use psmodel::trajectory::{
+    ColumnMap, FlightProcessor, PointOutput, Status, Summary, TrajectoryOptions,
+};
 use std::fmt::Write as _;
 use std::io::{ErrorKind, Read, Write};
 use std::path::PathBuf;
@@ -285,27 +289,27 @@ pub fn write_ignoring_broken_pipe(w: &mut impl Write, text: &str) -> Result<(), 
 /// sees every result in order. Returns the summary. Fails only on a whole-file problem
 /// (unreadable file, unusable header); bad rows get a status. Every input cell is
 /// written back byte for byte (a cell that is not UTF-8 reads as missing).
-pub fn process(
+pub fn process<W: Write>(
     aircraft: &psmodel::Aircraft,
     initial_mass_kg: f64,
     options: TrajectoryOptions,
     roles: &[(String, String)],
     input: impl Read,
-    output: Option<impl Write>,
+    output: Option<W>,
     mut each: impl FnMut(&PointOutput),
 ) -> Result<Summary, String> {
     // Bounded rows (psmodel::csv_rows): memory follows the data, not the longest row, and
     // a row over 1 MiB is a row of its own with a status, never an abort.
     let mut reader = psmodel::csv_rows::CsvRows::new(std::io::BufReader::new(input));
-    let mut headers = csv::ByteRecord::new();
     match reader
-        .next_byte_row(&mut headers)
+        .next_row()
         .map_err(|e| format!("reading the header: {e}"))?
     {
         None => return Err("the trajectory is empty: it has no header row".into()),
         Some(Err(e)) => return Err(format!("reading the header: {e}")),
         Some(Ok(_)) => {}
     }
+    let headers: Vec<Vec<u8>> = reader.row().iter().map(<[u8]>::to_vec).collect();
     let names: Vec<String> = headers
         .iter()
         .map(|h| String::from_utf8_lossy(h).into_owned())
@@ -318,45 +322,48 @@ pub fn process(
     let width = headers.len();
     let mut writer = output.map(|w| RowWriter {
         output: w,
-        line: Vec::new(),
+        lines: Vec::with_capacity(RowWriter::<W>::BLOCK_BYTES + 4096),
     });
-    let mut header: Vec<&[u8]> = headers.iter().collect();
+    let mut header: Vec<&[u8]> = headers.iter().map(Vec::as_slice).collect();
     header.extend(OUTPUT_COLUMNS.iter().map(|c| c.as_bytes()));
-    let mut line = Vec::new();
-    for (i, name) in header.iter().enumerate() {
-        if i > 0 {
-            line.push(b',');
+    RowWriter::write_or_stop(&mut writer, |line| {
+        for (i, name) in header.iter().enumerate() {
+            if i > 0 {
+                line.push(b',');
+            }
+            write_csv_field(line, name);
         }
-        write_csv_field(&mut line, name);
-    }
-    line.push(b'\n');
-    RowWriter::write_or_stop(&mut writer, |l| l.extend_from_slice(&line))?;
+        line.push(b'\n');
+    })?;
     let mut processor: FlightProcessor<InputCells> =
         FlightProcessor::new(aircraft, initial_mass_kg, options).map_err(|e| e.to_string())?;
     let mut odd_rows = 0u64;
-    let mut text = String::new();
-    let mut write_ready =
-        |p: &mut FlightProcessor<InputCells>, w: &mut Option<RowWriter<_>>| -> Result<(), String> {
-            while let Some((o, cells)) = p.next_output() {
-                each(&o);
-                // Input cells as read (padded to the header's width), the results, then any
-                // fields beyond the header's.
-                RowWriter::write_or_stop(w, |line| {
-                    line.extend_from_slice(&cells.text[..cells.head]);
-                    let odd = (cells.fields != width).then_some((cells.fields, width));
-                    write_output_fields(line, &mut text, &o, odd);
-                    line.extend_from_slice(&cells.text[cells.head..]);
-                    line.push(b'\n');
-                })?;
-            }
-            Ok(())
-        };
-    let mut record = csv::ByteRecord::new();
+    let mut texts = LastTexts::default();
+    // The cells' buffers of rows written, for the rows to come: no allocation per row.
+    let mut spare: Vec<Vec<u8>> = Vec::new();
+    let mut write_ready = |p: &mut FlightProcessor<InputCells>,
+                           w: &mut Option<RowWriter<W>>,
+                           spare: &mut Vec<Vec<u8>>|
+     -> Result<(), String> {
+        while let Some((o, cells)) = p.next_output() {
+            each(&o);
+            // Input cells as read (padded to the header's width), the results, then any
+            // fields beyond the header's.
+            RowWriter::write_or_stop(w, |line| {
+                line.extend_from_slice(&cells.text[..cells.head]);
+                let odd = (cells.fields != width).then_some((cells.fields, width));
+                write_output_fields(line, &mut texts, &o, odd);
+                line.extend_from_slice(&cells.text[cells.head..]);
+                line.push(b'\n');
+            })?;
+            spare.push(cells.text);
+        }
+        Ok(())
+    };
     let mut row_warnings: Vec<String> = Vec::new();
-    let mut cells = Vec::new();
     loop {
         let row = reader
-            .next_byte_row(&mut record)
+            .next_row()
             .map_err(|e| format!("reading the trajectory: {e}"))?;
         let sample = match row {
             None => break,
@@ -364,10 +371,11 @@ pub fn process(
                 if let Some(w) = span.quote_warning() {
                     row_warnings.push(w);
                 }
-                if record.len() != width {
+                let row = reader.row();
+                if row.len() != width {
                     odd_rows += 1;
                 }
-                map.parse_row(|i| record.get(i).and_then(|b| std::str::from_utf8(b).ok()))
+                map.parse_row_bytes(|i| row.get(i))
             }
             // Not read: the row keeps its place, with no time (status invalid_time).
             Some(Err(e)) => {
@@ -379,18 +387,13 @@ pub fn process(
                 )
             }
         };
-        processor.push(sample, InputCells::of(&record, width, &mut cells));
-        write_ready(&mut processor, &mut writer)?;
+        let cells = InputCells::of(reader.row(), width, spare.pop().unwrap_or_default());
+        processor.push(sample, cells);
+        write_ready(&mut processor, &mut writer, &mut spare)?;
     }
     processor.finish();
-    write_ready(&mut processor, &mut writer)?;
-    if let Some(mut w) = writer {
-        if let Err(e) = w.output.flush() {
-            if e.kind() != ErrorKind::BrokenPipe {
-                return Err(format!("writing the output: {e}"));
-            }
-        }
-    }
+    write_ready(&mut processor, &mut writer, &mut spare)?;
+    RowWriter::finish(writer)?;
     let mut summary = processor.summary().clone();
     const SHOWN: usize = 5;
     let more = row_warnings.len().saturating_sub(SHOWN);
@@ -412,12 +415,12 @@ pub fn process(
 }
 
 /// The input cells of a row as CSV text, kept with the row until its results are
-/// written: one allocation of the row's size (a clone of the reused record would carry
-/// the capacity of the longest row read so far).
+/// written, in a buffer reused from a row written before (a clone of the reader's row
+/// would carry the capacity of the longest row read so far, a new one an allocation).
 pub struct InputCells {
     /// The first `width` cells (padded with empty ones), each followed by a comma, then
     /// the cells beyond the header's, each after a comma.
-    text: Box<[u8]>,
+    text: Vec<u8>,
     /// Where the cells beyond the header's start in `text`.
     head: usize,
     /// The fields the row had.
@@ -425,44 +428,58 @@ pub struct InputCells {
 }
 
 impl InputCells {
-    fn of(record: &csv::ByteRecord, width: usize, scratch: &mut Vec<u8>) -> InputCells {
-        scratch.clear();
-        // The common row has no field to quote: its fields gathered as they are.
-        if needs_quotes(record.as_slice()) {
-            for i in 0..width {
-                write_csv_field(scratch, record.get(i).unwrap_or(b""));
-                scratch.push(b',');
+    fn of(row: Row<'_>, width: usize, mut text: Vec<u8>) -> InputCells {
+        text.clear();
+        match row.plain_line() {
+            // A plain line is its cells as the CSV writer writes them.
+            Some(line) if row.len() <= width => {
+                text.extend_from_slice(line);
+                for _ in row.len()..=width {
+                    text.push(b',');
+                }
             }
-        } else {
-            let mut gathered = LineBuffer::default();
-            for i in 0..width {
-                gathered.push_bytes(scratch, record.get(i).unwrap_or(b""));
-                gathered.push(scratch, b',');
+            _ if row.iter().any(needs_quotes) => {
+                for i in 0..width {
+                    write_csv_field(&mut text, row.get(i).unwrap_or(b""));
+                    text.push(b',');
+                }
             }
-            gathered.flush(scratch);
+            _ => {
+                let mut gathered = LineBuffer::default();
+                for i in 0..width {
+                    gathered.push_bytes(&mut text, row.get(i).unwrap_or(b""));
+                    gathered.push(&mut text, b',');
+                }
+                gathered.flush(&mut text);
+            }
         }
-        let head = scratch.len();
-        for field in record.iter().skip(width) {
-            scratch.push(b',');
-            write_csv_field(scratch, field);
+        let head = text.len();
+        for i in width..row.len() {
+            text.push(b',');
+            write_csv_field(&mut text, row.get(i).unwrap_or(b""));
         }
         InputCells {
-            text: scratch.as_slice().into(),
+            text,
             head,
-            fields: record.len(),
+            fields: row.len(),
         }
     }
 }
 
-/// Writes the output rows, a line at a time; stops writing (not the run) when the
+/// Writes the output rows, gathered in blocks; stops writing (not the run) when the
 /// reader has gone (`-o - | head`).
 struct RowWriter<W> {
     output: W,
-    line: Vec<u8>,
+    /// The lines not yet written.
+    lines: Vec<u8>,
 }
 
 impl<W: Write> RowWriter<W> {
-    /// Writes the line `fill` makes, if the writer is still there.
+    /// Lines are written in blocks of about this size.
+    const BLOCK_BYTES: usize = 1 << 16;
+
+    /// Adds the line `fill` makes, if the writer is still there.
+    #[inline]
     fn write_or_stop(
         writer: &mut Option<RowWriter<W>>,
         fill: impl FnOnce(&mut Vec<u8>),
@@ -470,23 +487,56 @@ impl<W: Write> RowWriter<W> {
         let Some(w) = writer.as_mut() else {
             return Ok(());
         };
-        w.line.clear();
-        fill(&mut w.line);
-        match w.output.write_all(&w.line) {
+        fill(&mut w.lines);
+        if w.lines.len() >= Self::BLOCK_BYTES {
+            Self::write_block(writer)?;
+        }
+        Ok(())
+    }
+
+    fn write_block(writer: &mut Option<RowWriter<W>>) -> Result<(), String> {
+        let Some(w) = writer.as_mut() else {
+            return Ok(());
+        };
+        let result = w.output.write_all(&w.lines);
+        w.lines.clear();
+        match result {
             Err(e) if e.kind() == ErrorKind::BrokenPipe => *writer = None,
             Err(e) => return Err(format!("writing the output: {e}")),
             Ok(()) => {}
         }
         Ok(())
     }
+
+    /// Writes the last lines and flushes.
+    fn finish(mut writer: Option<RowWriter<W>>) -> Result<(), String> {
+        Self::write_block(&mut writer)?;
+        if let Some(mut w) = writer {
+            if let Err(e) = w.output.flush() {
+                if e.kind() != ErrorKind::BrokenPipe {
+                    return Err(format!("writing the output: {e}"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The CSV text of the last limits and status written, reused while they repeat (as
+/// they do along a flight).
+#[derive(Default)]
+struct LastTexts {
+    limits: Option<(LimitFlags, Vec<u8>)>,
+    status: Option<(Status, Option<(usize, usize)>, Vec<u8>)>,
+    scratch: String,
 }
 
 /// The values of `output_fields`, comma-separated, as the CSV writer writes them
 /// (numbers by `write_f64`, the text of `csv_number`), the status followed by
-/// `|field_count=N (header M)` for a row of N fields; `text` is scratch space.
+/// `|field_count=N (header M)` for a row of N fields.
 fn write_output_fields(
     line: &mut Vec<u8>,
-    text: &mut String,
+    texts: &mut LastTexts,
     o: &PointOutput,
     field_count: Option<(usize, usize)>,
 ) {
@@ -503,17 +553,39 @@ fn write_output_fields(
     gathered.push(line, b',');
     gathered.push_bytes(line, o.phase.name().as_bytes());
     gathered.push(line, b',');
-    gathered.flush(line);
-    text.clear();
-    let _ = write!(text, "{}", o.limits);
-    write_csv_field(line, text.as_bytes());
-    line.push(b',');
-    text.clear();
-    let _ = write!(text, "{}", o.status);
-    if let Some((fields, width)) = field_count {
-        let _ = write!(text, "|field_count={fields} (header {width})");
+    let scratch = &mut texts.scratch;
+    match &texts.limits {
+        Some((limits, text)) if *limits == o.limits => gathered.push_bytes(line, text),
+        _ => {
+            scratch.clear();
+            let _ = write!(scratch, "{}", o.limits);
+            let mut text = Vec::new();
+            write_csv_field(&mut text, scratch.as_bytes());
+            gathered.push_bytes(line, &text);
+            texts.limits = Some((o.limits, text));
+        }
     }
-    write_csv_field(line, text.as_bytes());
+    gathered.push(line, b',');
+    match &texts.status {
+        // A detail holds numbers (0 and -0 are equal, their texts not): never reused.
+        Some((status, count, text))
+            if o.status.detail.is_none() && *status == o.status && *count == field_count =>
+        {
+            gathered.push_bytes(line, text)
+        }
+        _ => {
+            scratch.clear();
+            let _ = write!(scratch, "{}", o.status);
+            if let Some((fields, width)) = field_count {
+                let _ = write!(scratch, "|field_count={fields} (header {width})");
+            }
+            let mut text = Vec::new();
+            write_csv_field(&mut text, scratch.as_bytes());
+            gathered.push_bytes(line, &text);
+            texts.status = Some((o.status, field_count, text));
+        }
+    }
+    gathered.flush(line);
 }
 
 /// The decimal digits of `n` (its `Display`), written at the end of `room`.

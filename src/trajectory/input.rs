@@ -522,25 +522,28 @@ fn unix_seconds(x: f64) -> f64 {
 /// the same integer of nanoseconds, converted and scaled the same way.
 #[inline]
 fn iso_timestamp_s(b: &[u8]) -> Option<f64> {
-    if b.len() < 19 {
-        return None;
-    }
-    let digit = |i: usize| -> Option<i64> {
-        let d = b[i].wrapping_sub(b'0');
-        (d < 10).then_some(i64::from(d))
-    };
-    let two = |i: usize| Some(digit(i)? * 10 + digit(i + 1)?);
-    if b[4] != b'-'
-        || b[7] != b'-'
-        || !matches!(b[10], b'T' | b' ')
-        || b[13] != b':'
-        || b[16] != b':'
+    let (head, rest) = b.split_first_chunk::<19>()?;
+    if head[4] != b'-'
+        || head[7] != b'-'
+        || !matches!(head[10], b'T' | b' ')
+        || head[13] != b':'
+        || head[16] != b':'
     {
         return None;
     }
-    let year = two(0)? * 100 + two(2)?;
-    let (month, day) = (two(5)?, two(8)?);
-    let (hour, minute, second) = (two(11)?, two(14)?, two(17)?);
+    // Each of the 14 digits below 10 (any other byte wraps to 10 or more).
+    let d = head.map(|c| c.wrapping_sub(b'0'));
+    let mut largest = 0;
+    for i in [0, 1, 2, 3, 5, 6, 8, 9, 11, 12, 14, 15, 17, 18] {
+        largest = largest.max(d[i]);
+    }
+    if largest > 9 {
+        return None;
+    }
+    let two = |i: usize| i64::from(d[i]) * 10 + i64::from(d[i + 1]);
+    let year = two(0) * 100 + two(2);
+    let (month, day) = (two(5), two(8));
+    let (hour, minute, second) = (two(11), two(14), two(17));
     if !(1900..=2200).contains(&year)
         || !(1..=12).contains(&month)
         || day < 1
@@ -551,7 +554,7 @@ fn iso_timestamp_s(b: &[u8]) -> Option<f64> {
     {
         return None;
     }
-    let mut rest = &b[19..];
+    let mut rest = rest;
     let mut nanos = 0i64;
     if let [b'.', tail @ ..] = rest {
         let n = tail.iter().take_while(|c| c.is_ascii_digit()).count();
@@ -590,22 +593,27 @@ fn iso_timestamp_s(b: &[u8]) -> Option<f64> {
     Some((seconds * 1_000_000_000 + nanos) as f64 * 1e-9)
 }
 
-/// Days in `month` (1 to 12) of `year` (Gregorian).
+/// Days in `month` (1 to 12) of `year` (Gregorian, from 1900 on).
+#[inline(always)]
 fn days_in_month(year: i64, month: i64) -> i64 {
     const DAYS: [i64; 12] = [31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
-    let leap = year % 4 == 0 && (year % 100 != 0 || year % 400 == 0);
-    DAYS[(month - 1) as usize] + i64::from(leap && month == 2)
+    let y = year as u64;
+    let leap = y % 4 == 0 && (y % 100 != 0 || y % 400 == 0);
+    DAYS[(month - 1) as usize % 12] + i64::from(leap && month == 2)
 }
 
-/// Days from 1970-01-01 to a Gregorian date (years counted from March, so that the
-/// leap day ends the year: the usual civil-calendar arithmetic).
+/// Days from 1970-01-01 to a Gregorian date of the years 1900 to 2200 (years counted
+/// from March, so that the leap day ends the year: the usual civil-calendar
+/// arithmetic, here in unsigned integers).
+#[inline(always)]
 fn days_from_civil(year: i64, month: i64, day: i64) -> i64 {
-    let y = if month <= 2 { year - 1 } else { year };
-    let era = y.div_euclid(400);
-    let year_of_era = y - era * 400;
-    let day_of_year = (153 * ((month + 9) % 12) + 2) / 5 + day - 1;
+    let y = (if month <= 2 { year - 1 } else { year }) as u64;
+    let m = month as u64;
+    let era = y / 400;
+    let year_of_era = y % 400;
+    let day_of_year = (153 * ((m + 9) % 12) + 2) / 5 + day as u64 - 1;
     let day_of_era = year_of_era * 365 + year_of_era / 4 - year_of_era / 100 + day_of_year;
-    era * 146_097 + day_of_era - 719_468
+    (era * 146_097 + day_of_era) as i64 - 719_468
 }
 
 /// The timestamps `iso_timestamp_s` leaves: plain numbers, then the `time` crate's
