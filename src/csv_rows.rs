@@ -655,10 +655,11 @@ mod tests {
         }
     }
 
-    /// Every row of `reader` as (fields, span) or the error.
-    fn all_rows<R: BufRead>(
-        mut reader: CsvRows<R>,
-    ) -> Vec<Result<(Vec<Vec<u8>>, RowSpan), RowError>> {
+    /// A row's fields and span, or its error.
+    type ReadRow = Result<(Vec<Vec<u8>>, RowSpan), RowError>;
+
+    /// Every row of `reader`.
+    fn all_rows<R: BufRead>(mut reader: CsvRows<R>) -> Vec<ReadRow> {
         let mut out = Vec::new();
         while let Some(row) = reader.next_row().unwrap() {
             let fields: Vec<Vec<u8>> = reader.row().iter().map(<[u8]>::to_vec).collect();

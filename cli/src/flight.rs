@@ -434,9 +434,7 @@ impl InputCells {
             // A plain line is its cells as the CSV writer writes them.
             Some(line) if row.len() <= width => {
                 text.extend_from_slice(line);
-                for _ in row.len()..=width {
-                    text.push(b',');
-                }
+                text.resize(text.len() + width + 1 - row.len(), b',');
             }
             _ if row.iter().any(needs_quotes) => {
                 for i in 0..width {
@@ -522,12 +520,16 @@ impl<W: Write> RowWriter<W> {
     }
 }
 
+/// A row's field count and the header's, when they differ.
+type FieldCount = Option<(usize, usize)>;
+
 /// The CSV text of the last limits and status written, reused while they repeat (as
 /// they do along a flight).
 #[derive(Default)]
 struct LastTexts {
     limits: Option<(LimitFlags, Vec<u8>)>,
-    status: Option<(Status, Option<(usize, usize)>, Vec<u8>)>,
+    /// The status, the row's odd field count (`write_output_fields`) and their text.
+    status: Option<(Status, FieldCount, Vec<u8>)>,
     scratch: String,
 }
 
@@ -538,7 +540,7 @@ fn write_output_fields(
     line: &mut Vec<u8>,
     texts: &mut LastTexts,
     o: &PointOutput,
-    field_count: Option<(usize, usize)>,
+    field_count: FieldCount,
 ) {
     let mut gathered = LineBuffer::default();
     for x in output_numbers(o) {

@@ -598,7 +598,7 @@ fn iso_timestamp_s(b: &[u8]) -> Option<f64> {
 fn days_in_month(year: i64, month: i64) -> i64 {
     const DAYS: [i64; 12] = [31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
     let y = year as u64;
-    let leap = y % 4 == 0 && (y % 100 != 0 || y % 400 == 0);
+    let leap = y.is_multiple_of(4) && (!y.is_multiple_of(100) || y.is_multiple_of(400));
     DAYS[(month - 1) as usize % 12] + i64::from(leap && month == 2)
 }
 
