@@ -4,6 +4,7 @@
 
 use crate::atmosphere::{geometric_from_geopotential_m, pressure_altitude_m};
 use crate::constants::*;
+use crate::lanes::GravityLanes;
 use crate::trig::sin_cos_deg;
 
 /// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
@@ -93,6 +94,91 @@ pub fn vertical_acceleration_m_s2(
     }
 }
 
+/// `trig::sin_cos_deg` of a finite angle below `trig`'s reduction limit (1e15°), bit
+/// for bit, without a branch: the same reduction, polynomials and quadrant, the
+/// quadrant picked by comparisons (q − 4⌊q/4⌋ is `(q as i64) & 3`, exactly), so that
+/// a loop over many angles runs in the processor's vector lanes.
+#[inline(always)]
+fn sin_cos_deg_lane(deg: f64) -> (f64, f64) {
+    // The coefficients of `trig`'s kernel: 1/n! with the sign of the series' term.
+    const S: [f64; 7] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+    ];
+    const C: [f64; 8] = [
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+    ];
+    const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
+    let q = (deg / 90.0 + ROUNDING_SHIFT) - ROUNDING_SHIFT;
+    let x = (deg - 90.0 * q).to_radians();
+    let z = x * x;
+    let s = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * (S[5] + z * S[6])))));
+    let c = C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * (C[5] + z * (C[6] + z * C[7])))));
+    let (s, c) = (x + x * z * s, 1.0 + z * (C[0] + z * c));
+    let quadrant = q - 4.0 * (0.25 * q).floor();
+    let (s, c) = if quadrant == 0.0 {
+        (s, c)
+    } else if quadrant == 1.0 {
+        (c, -s)
+    } else if quadrant == 2.0 {
+        (-s, -c)
+    } else {
+        (-c, s)
+    };
+    // sin(±0) = ±0, as `sin_cos_deg` returns it.
+    if deg == 0.0 {
+        (deg, 1.0)
+    } else {
+        (s, c)
+    }
+}
+
+/// [`vertical_acceleration_m_s2`] of N points at once, bit for bit, for the
+/// processor's vector lanes (the whole-flight integration computes g_n for the states
+/// of a window together): lane k at `latitude_deg[k]` and `flight_level[k]`, with the
+/// Eötvös term of ground speed `groundspeed_m_s[k]` and track `track_deg[k]` (a ground
+/// speed and track of zero make that term exactly zero, as no ground track does);
+/// (g_SL)_ISA where `local[k]` is false. Every angle must be finite (a checked
+/// state's); a lane with an angle beyond 1e15° takes the one-point function.
+#[inline(always)]
+pub fn vertical_acceleration_lanes<const N: usize>(lanes: &GravityLanes<N>, out: &mut [f64; N]) {
+    let mut far = false;
+    for k in 0..N {
+        let (lat, track) = (lanes.latitude_deg[k], lanes.track_deg[k]);
+        let (sin_phi, cos_phi) = sin_cos_deg_lane(lat);
+        let (g, r, h) = gravity_radius_height(sin_phi, cos_phi, lanes.flight_level[k]);
+        let v = lanes.groundspeed_m_s[k];
+        let net = g
+            - 2.0 * EARTH_ROTATION_RAD_S * v * sin_cos_deg_lane(track).0 * cos_phi
+            - v * v / (r + h);
+        out[k] = if lanes.local[k] { net } else { G_ISA_M_S2 };
+        far |= !(lat.abs() < 1e15) | !(track.abs() < 1e15);
+    }
+    if far {
+        for k in 0..N {
+            if lanes.local[k] {
+                out[k] = vertical_acceleration_m_s2(
+                    lanes.latitude_deg[k],
+                    lanes.flight_level[k],
+                    Some((lanes.groundspeed_m_s[k], lanes.track_deg[k])),
+                );
+            }
+        }
+    }
+}
+
 /// Net vertical acceleration g_n including the Eötvös effect, Eq. (7), m/s².
 ///
 /// `track_deg` is the ground track β_t from true North; eastward flight (β_t = 90°)
@@ -139,6 +225,68 @@ mod tests {
         let g = gravity_m_s2(0.0, 15_000.0) / G_ISA_M_S2 - 1.0;
         // Paper: -0.75 % at 15,000 m at the equator.
         assert!((g + 0.0074).abs() < 5e-4, "{g}");
+    }
+
+    #[test]
+    fn lanes_give_the_bits_of_the_one_point_functions() {
+        // Latitudes, flight levels, ground speeds and tracks across the accepted ranges
+        // (and the edges, the quadrant boundaries, ±0): the lane versions against
+        // `trig::sin_cos_deg` and `vertical_acceleration_m_s2`, bit for bit.
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut angles = vec![0.0, -0.0, 90.0, -90.0, 180.0, 270.0, 360.0, 720.0, -360.0];
+        for k in -16..=16 {
+            let edge = 45.0 * k as f64;
+            angles.push(edge);
+            angles.push(f64::from_bits(edge.to_bits() + 1));
+            angles.push(f64::from_bits(edge.to_bits().max(1) - 1));
+        }
+        for _ in 0..100_000 {
+            angles.push(-360.0 + 1080.0 * uniform());
+        }
+        for &d in &angles {
+            let (s, c) = sin_cos_deg_lane(d);
+            let (ls, lc) = sin_cos_deg(d);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (ls.to_bits(), lc.to_bits()),
+                "{d}"
+            );
+        }
+        let mut lanes = GravityLanes::<16>::zeroed();
+        let mut out = [0.0; 16];
+        for round in 0..5_000 {
+            let mut expected = [0.0; 16];
+            for k in 0..16 {
+                let lat = if round == 0 {
+                    angles[k] / 8.0
+                } else {
+                    -90.0 + 180.0 * uniform()
+                };
+                let fl = -20.0 + 670.0 * uniform();
+                let track = (uniform() < 0.8)
+                    .then(|| (600.0 * uniform(), angles[(round * 16 + k) % angles.len()]));
+                let local = uniform() < 0.9;
+                lanes.latitude_deg[k] = lat;
+                lanes.flight_level[k] = fl;
+                (lanes.groundspeed_m_s[k], lanes.track_deg[k]) = track.unwrap_or((0.0, 0.0));
+                lanes.local[k] = local;
+                expected[k] = if local {
+                    vertical_acceleration_m_s2(lat, fl, track)
+                } else {
+                    G_ISA_M_S2
+                };
+            }
+            vertical_acceleration_lanes(&lanes, &mut out);
+            for k in 0..16 {
+                assert_eq!(out[k].to_bits(), expected[k].to_bits(), "{round} {k}");
+            }
+        }
     }
 
     #[test]

@@ -12,8 +12,9 @@ use crate::aircraft::Aircraft;
 #[cfg(target_arch = "x86_64")]
 use crate::batch::SimdCopy;
 use crate::error::ModelError;
+use crate::gravity::vertical_acceleration_lanes;
 use crate::kinematics::degrees_0_360;
-use crate::lanes::{PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
+use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
 use crate::performance::{
     finish_points, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
     PointResult, PreparedPoint,
@@ -854,6 +855,41 @@ macro_rules! prepare_copy {
 
 prepare_copy!(prepare_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
 prepare_copy!(prepare_lanes_avx2, "avx2,fma");
+
+/// `gravity::vertical_acceleration_lanes` of `LANES` states into `out`, compiled for
+/// the fastest instructions this processor has (as [`prepare_lanes`]; the copies give
+/// the same bits).
+pub fn gravity_lanes(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => return unsafe { gravity_lanes_avx512(lanes, out) },
+            SimdCopy::Avx2 => return unsafe { gravity_lanes_avx2(lanes, out) },
+            SimdCopy::Portable => {}
+        }
+    }
+    gravity_lanes_portable(lanes, out)
+}
+
+#[inline(always)]
+fn gravity_lanes_portable(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES]) {
+    vertical_acceleration_lanes(lanes, out);
+}
+
+/// The arguments of `gravity_lanes_portable`, for its compiled copies.
+macro_rules! gravity_copy {
+    ($name:ident, $features:literal) => {
+        compiled_copy!(
+            $name,
+            $features,
+            gravity_lanes_portable(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES])
+        );
+    };
+}
+
+gravity_copy!(gravity_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+gravity_copy!(gravity_lanes_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {

@@ -102,6 +102,20 @@ impl<const N: usize> StateLanes<N> {
 }
 
 lane_arrays! {
+    /// The inputs of the net vertical acceleration g_n (Eq. 7 with Appendix A) of N
+    /// states, for `gravity::vertical_acceleration_lanes`.
+    pub struct GravityLanes {
+        latitude_deg: f64 = 0.0,
+        flight_level: f64 = 0.0,
+        /// Ground speed and track of the Eötvös term (both zero without a track).
+        groundspeed_m_s: f64 = 0.0,
+        track_deg: f64 = 0.0,
+        /// False: the constant (g_SL)_ISA (no latitude, or `constant_gravity`).
+        local: bool = false,
+    }
+}
+
+lane_arrays! {
     /// The intermediate terms of N states that do not depend on the mass, computed once
     /// by `performance::prepare_points` for every mass `performance::finish_points`
     /// evaluates them at.

@@ -10,6 +10,7 @@ use crate::engine::Efficiency;
 use crate::error::ModelError;
 use crate::flags::ModelFlags;
 use crate::gravity::vertical_acceleration_m_s2;
+use crate::lanes::GravityLanes;
 use crate::ranges;
 use serde::{Deserialize, Serialize};
 
@@ -305,6 +306,12 @@ fn checked_with_temperature(
     t: f64,
     options: &ModelOptions,
 ) -> Result<CheckedPoint, ModelError> {
+    checked_but_gravity(state, t).map(|c| c.with_gravity(gravity_for(state, options)))
+}
+
+/// [`checked_with_temperature`] but for g_n (which never fails): g_n NaN.
+#[inline(always)]
+fn checked_but_gravity(state: &FlightState, t: f64) -> Result<CheckedPoint, ModelError> {
     let a = speed_of_sound_m_s(t);
     let v = state.mach * a;
     let sin_climb_angle = state.rate_of_climb_m_s / v;
@@ -317,8 +324,17 @@ fn checked_with_temperature(
         speed_of_sound_m_s: a,
         true_airspeed_m_s: v,
         sin_climb_angle,
-        gravity_m_s2: gravity_for(state, options),
+        gravity_m_s2: f64::NAN,
     })
+}
+
+impl CheckedPoint {
+    /// The point with its g_n.
+    #[inline(always)]
+    fn with_gravity(mut self, gravity_m_s2: f64) -> CheckedPoint {
+        self.gravity_m_s2 = gravity_m_s2;
+        self
+    }
 }
 
 /// A flight state that passed every check of [`check_point`] but those of its mass: for
@@ -347,9 +363,69 @@ impl CheckedExceptMass {
     /// The checked point whose mass is not checked: for the lanes of the mass-independent
     /// preparation (`performance::prepare_points`), which do not read the mass.
     #[inline]
+    #[cfg(test)]
     pub(crate) fn point_ignoring_mass(&self) -> &CheckedPoint {
         &self.0
     }
+}
+
+/// A flight state that passed every check of [`check_point_except_mass`], its net
+/// vertical acceleration g_n not yet computed: for a caller that computes g_n of many
+/// states at once (`gravity::vertical_acceleration_lanes`; the whole-flight
+/// integration's window). [`Self::with_gravity`] with that g_n is
+/// `check_point_except_mass` of the state, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CheckedExceptGravity(CheckedPoint);
+
+impl CheckedExceptGravity {
+    /// The state as given (its mass unchecked).
+    #[inline]
+    pub fn state(&self) -> &FlightState {
+        self.0.state()
+    }
+
+    /// Puts the inputs of the state's g_n into lane `k` (the choice of `gravity_for`:
+    /// the constant without a latitude or with `constant_gravity`).
+    #[inline(always)]
+    pub fn set_gravity_lane<const N: usize>(
+        &self,
+        lanes: &mut GravityLanes<N>,
+        k: usize,
+        options: &ModelOptions,
+    ) {
+        let s = self.state();
+        let track = s
+            .ground_track
+            .map_or((0.0, 0.0), |g| (g.groundspeed_m_s, g.track_deg));
+        lanes.latitude_deg[k] = s.latitude_deg.unwrap_or(0.0);
+        lanes.flight_level[k] = s.flight_level;
+        lanes.groundspeed_m_s[k] = track.0;
+        lanes.track_deg[k] = track.1;
+        lanes.local[k] = s.latitude_deg.is_some() && !options.constant_gravity;
+    }
+
+    /// The checked point whose mass is not checked and whose g_n is NaN: for the
+    /// lanes of `performance::prepare_points` before their g_n is written.
+    #[inline]
+    pub fn point_ignoring_mass_and_gravity(&self) -> &CheckedPoint {
+        &self.0
+    }
+
+    /// The state checked but for its mass, with its g_n (the lane that
+    /// [`Self::set_gravity_lane`] filled).
+    #[inline]
+    pub fn with_gravity(self, gravity_m_s2: f64) -> CheckedExceptMass {
+        CheckedExceptMass(self.0.with_gravity(gravity_m_s2))
+    }
+}
+
+/// [`check_point_except_mass`] without g_n: `Ok` exactly when it is.
+#[inline]
+pub(crate) fn check_point_except_mass_and_gravity(
+    state: &FlightState,
+) -> Result<CheckedExceptGravity, ModelError> {
+    let t = validated_temperature_except_mass_k(state)?;
+    checked_but_gravity(state, t).map(CheckedExceptGravity)
 }
 
 /// The checks of [`check_point`] but those of the mass (range and type): `Ok` exactly

@@ -35,17 +35,19 @@ use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
 use crate::integration::{
-    integrate_checked, integrate_prepared_chain, integrate_prepared_interval, interpolate_state,
-    prepare_lanes, ChainInterval, ChainLanes,
+    gravity_lanes, integrate_checked, integrate_prepared_chain, integrate_prepared_interval,
+    interpolate_state, prepare_lanes, ChainInterval, ChainLanes,
 };
-use crate::lanes::{PreparedLanes, StateLanes, LANES};
+use crate::lanes::{GravityLanes, PreparedLanes, StateLanes, LANES};
 use crate::limits::check_state;
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
     evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
     CLEAN_CONFIGURATION_MIN_FL,
 };
-use crate::point::{check_point, check_point_except_mass, CheckedExceptMass, CheckedPoint};
+use crate::point::{
+    check_point, check_point_except_mass_and_gravity, CheckedExceptMass, CheckedPoint,
+};
 use std::collections::VecDeque;
 
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
@@ -230,7 +232,7 @@ pub(super) struct Integrator<'a, T> {
     chain: Box<ChainLanes>,
     /// The state of the latest point the window saw, with its place and time, for the
     /// midpoint of the next interval.
-    last_state: Option<(u64, f64, CheckedExceptMass)>,
+    last_state: Option<(u64, f64, FlightState)>,
     tracker: PhaseTracker,
     anchor: Option<Anchor>,
     pending: Vec<(PointOutput, T)>,
@@ -338,6 +340,10 @@ impl<'a, T> Integrator<'a, T> {
         let opts = self.options.model;
         let mut ahead = std::mem::take(&mut self.ahead);
         ahead.clear();
+        // The window's states checked but for their masses and g_n, which is computed
+        // for all lanes at once below (`gravity_lanes`).
+        let mut ends = [None; WINDOW_POINTS];
+        let mut gravity = GravityLanes::zeroed();
         let mut lanes = 0;
         for (i, d) in self.window.iter().enumerate() {
             let seq = self.window_seq + i as u64;
@@ -347,7 +353,8 @@ impl<'a, T> Integrator<'a, T> {
                         && r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S
                         && !(self.options.lto && a.flight_level < CLEAN_CONFIGURATION_MIN_FL) =>
                 {
-                    check_point_except_mass(&point_state(a, r, self.initial_mass_kg), &opts).ok()
+                    check_point_except_mass_and_gravity(&point_state(a, r, self.initial_mass_kg))
+                        .ok()
                 }
                 _ => None,
             };
@@ -360,25 +367,30 @@ impl<'a, T> Integrator<'a, T> {
                 if let Some((prev_seq, prev_time_s, prev)) = &self.last_state {
                     let dt = d.time_s - prev_time_s;
                     if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
-                        let mid =
-                            interpolate_state(prev.state(), c.state(), 0.5, c.state().mass_kg);
-                        if let Ok(m) = check_point_except_mass(&mid, &opts) {
-                            self.states.set(lanes, m.point_ignoring_mass());
-                            next.mid = Some((*prev.state(), lanes));
+                        let mid = interpolate_state(prev, c.state(), 0.5, c.state().mass_kg);
+                        if let Ok(m) = check_point_except_mass_and_gravity(&mid) {
+                            self.states.set(lanes, m.point_ignoring_mass_and_gravity());
+                            m.set_gravity_lane(&mut gravity, lanes, &opts);
+                            next.mid = Some((*prev, lanes));
                             lanes += 1;
                         }
                     }
                 }
-                self.states.set(lanes, c.point_ignoring_mass());
-                next.end = Some((c, lanes));
+                self.states.set(lanes, c.point_ignoring_mass_and_gravity());
+                c.set_gravity_lane(&mut gravity, lanes, &opts);
+                ends[i] = Some((c, lanes));
                 lanes += 1;
-                self.last_state = Some((seq, d.time_s, c));
+                self.last_state = Some((seq, d.time_s, *c.state()));
             } else {
                 self.last_state = None;
             }
             ahead.push(next);
         }
         if lanes > 0 {
+            gravity_lanes(&gravity, &mut self.states.gravity_m_s2);
+            for (x, end) in ahead.iter_mut().zip(ends) {
+                x.end = end.map(|(c, k)| (c.with_gravity(self.states.gravity_m_s2[k]), k));
+            }
             // Unused lanes compute on a valid state.
             for k in lanes..LANES {
                 self.states.copy_lane(0, k);
