@@ -409,6 +409,45 @@ pub fn check_state(
     point: &PointResult,
     relaxed: bool,
 ) -> LimitFlags {
+    check_envelope(
+        aircraft,
+        state.mach,
+        state.flight_level,
+        &LimitInputs {
+            lift_coefficient: point.lift_coefficient,
+            drag_coefficient: point.drag_coefficient,
+            thrust_coefficient: point.thrust_coefficient,
+            flight_idle: point.flight_idle,
+            air_temperature_k: point.air_temperature_k,
+            true_airspeed_m_s: point.true_airspeed_m_s,
+            static_pressure_pa: point.static_pressure_pa,
+        },
+        relaxed,
+    )
+}
+
+/// What [`check_envelope`] reads of a point's `PointResult` (the fields of the same
+/// names), for a caller that holds them elsewhere (the whole-flight integration's
+/// lanes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitInputs {
+    pub lift_coefficient: f64,
+    pub drag_coefficient: f64,
+    pub thrust_coefficient: f64,
+    pub flight_idle: bool,
+    pub air_temperature_k: f64,
+    pub true_airspeed_m_s: f64,
+    pub static_pressure_pa: f64,
+}
+
+/// [`check_state`] of a point at `mach` and `flight_level` whose results are `point`.
+pub fn check_envelope(
+    aircraft: &Aircraft,
+    mach: f64,
+    fl: f64,
+    point: &LimitInputs,
+    relaxed: bool,
+) -> LimitFlags {
     let r = &aircraft.record;
     let mut flags = LimitFlags::empty();
     let (lift_ratio, throttle) = if relaxed {
@@ -419,8 +458,6 @@ pub fn check_state(
     } else {
         (LOW_SPEED_MAX_LIFT_RATIO, 1.0)
     };
-    let mach = state.mach;
-    let fl = state.flight_level;
     if fl > CLEAN_CONFIGURATION_MIN_FL
         && point.lift_coefficient > r.c_l_do * max_usable_lift_ratio(aircraft, mach, lift_ratio)
     {

@@ -34,12 +34,13 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
+use crate::flags::{LimitFlags, ModelFlags};
 use crate::integration::{
     gravity_lanes, integrate_checked, integrate_prepared_chain, integrate_prepared_interval,
     interpolate_state, prepare_lanes, ChainInterval, ChainLanes,
 };
-use crate::lanes::{GravityLanes, PreparedLanes, StateLanes, LANES};
-use crate::limits::check_state;
+use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, StateLanes, LANES};
+use crate::limits::{check_envelope, check_state, LimitInputs};
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
     evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
@@ -154,6 +155,62 @@ fn same_but_mass(a: &FlightState, b: &FlightState) -> bool {
         mass_kg: b.mass_kg,
         ..*a
     } == *b
+}
+
+/// What a clean point's row and the cruise means keep of the point model at the
+/// point's mass, and the envelope (`limits::check_envelope`, relaxed): taken from a
+/// `PointResult`, or straight from the lanes that hold the chain's end points.
+#[derive(Debug, Clone, Copy)]
+struct Evaluated {
+    lift_coefficient: f64,
+    drag_coefficient: f64,
+    lift_to_drag: f64,
+    thrust_n: f64,
+    overall_efficiency_in_service: f64,
+    fuel_flow_kg_s: f64,
+    flags: ModelFlags,
+    limits: LimitFlags,
+}
+
+impl Evaluated {
+    /// Of the point model's result `p` at `state` (whose mass is not read).
+    #[inline]
+    fn of(aircraft: &Aircraft, state: &FlightState, p: &PointResult) -> Self {
+        Evaluated {
+            lift_coefficient: p.lift_coefficient,
+            drag_coefficient: p.drag_coefficient,
+            lift_to_drag: p.lift_to_drag,
+            thrust_n: p.thrust_n,
+            overall_efficiency_in_service: p.overall_efficiency_in_service,
+            fuel_flow_kg_s: p.fuel_flow_kg_s,
+            flags: p.flags,
+            limits: check_state(aircraft, state, p, true),
+        }
+    }
+
+    /// `Self::of` lane `k`'s `PointLanes::result`, without building it.
+    #[inline]
+    fn of_lane(aircraft: &Aircraft, state: &FlightState, l: &PointLanes<LANES>, k: usize) -> Self {
+        let envelope = LimitInputs {
+            lift_coefficient: l.lift_coefficient[k],
+            drag_coefficient: l.drag_coefficient[k],
+            thrust_coefficient: l.thrust_coefficient[k],
+            flight_idle: l.flight_idle[k],
+            air_temperature_k: l.air_temperature_k[k],
+            true_airspeed_m_s: l.true_airspeed_m_s[k],
+            static_pressure_pa: l.static_pressure_pa[k],
+        };
+        Evaluated {
+            lift_coefficient: l.lift_coefficient[k],
+            drag_coefficient: l.drag_coefficient[k],
+            lift_to_drag: l.lift_to_drag[k],
+            thrust_n: l.thrust_n[k],
+            overall_efficiency_in_service: l.overall_efficiency_in_service[k],
+            fuel_flow_kg_s: l.fuel_flow_kg_s[k],
+            flags: ModelFlags(l.flags[k]),
+            limits: check_envelope(aircraft, state.mach, state.flight_level, &envelope, true),
+        }
+    }
 }
 
 /// How the fuel flow of an integrated point is found.
@@ -816,12 +873,16 @@ impl<'a, T> Integrator<'a, T> {
 
         // Mass here: from the anchor over the interval, or the initial mass.
         let start_mass = self.initial_mass_kg - added.0;
-        let (mass, result, checked): (f64, Option<PointResult>, Option<CheckedPoint>) =
+        let (mass, result, checked): (f64, Option<Evaluated>, Option<CheckedPoint>) =
             match (&self.anchor, kind) {
                 (None, Kind::Clean) => match checked_at(start_mass.max(floor)) {
                     Ok(c) => {
                         let p = evaluate_checked(self.aircraft, &c, &opts);
-                        (start_mass, Some(p), Some(c))
+                        (
+                            start_mass,
+                            Some(Evaluated::of(self.aircraft, &state, &p)),
+                            Some(c),
+                        )
                     }
                     Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
                 },
@@ -860,7 +921,12 @@ impl<'a, T> Integrator<'a, T> {
                                         {
                                             Some((
                                                 p.final_mass_kg,
-                                                self.chain.end_points.result(end_lane),
+                                                Evaluated::of_lane(
+                                                    self.aircraft,
+                                                    &state,
+                                                    &self.chain.end_points,
+                                                    end_lane,
+                                                ),
                                             ))
                                         }
                                         _ => integrate_prepared_interval(
@@ -873,7 +939,10 @@ impl<'a, T> Integrator<'a, T> {
                                             an.fuel_flow_kg_s,
                                             &opts,
                                         )
-                                        .ok(),
+                                        .ok()
+                                        .map(|(m, p)| {
+                                            (m, Evaluated::of(self.aircraft, &state, &p))
+                                        }),
                                     }
                                 }
                                 _ => integrate_checked(
@@ -887,7 +956,12 @@ impl<'a, T> Integrator<'a, T> {
                                     steps,
                                 )
                                 .ok()
-                                .map(|step| (step.final_mass_kg, step.end_point)),
+                                .map(|step| {
+                                    (
+                                        step.final_mass_kg,
+                                        Evaluated::of(self.aircraft, &state, &step.end_point),
+                                    )
+                                }),
                             }
                         }
                         _ => None,
@@ -925,7 +999,10 @@ impl<'a, T> Integrator<'a, T> {
                     None => checked_at(mass),
                 };
                 match c {
-                    Ok(c) => (Some(evaluate_checked(self.aircraft, &c, &opts)), Some(c)),
+                    Ok(c) => {
+                        let p = evaluate_checked(self.aircraft, &c, &opts);
+                        (Some(Evaluated::of(self.aircraft, &state, &p)), Some(c))
+                    }
                     Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
                 }
             }
@@ -953,7 +1030,7 @@ impl<'a, T> Integrator<'a, T> {
                 o.thrust_n = p.thrust_n;
                 o.overall_efficiency_in_service = p.overall_efficiency_in_service;
                 o.status.model_flags = p.flags;
-                o.limits = check_state(self.aircraft, &state, p, true);
+                o.limits = p.limits;
                 p.fuel_flow_kg_s
             }
             (Kind::Lto(mode), _) => {
