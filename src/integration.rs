@@ -578,7 +578,7 @@ pub fn integrate_prepared_chain(
         prepared,
         &masses,
         &mut lanes.passes,
-        true,
+        LaneFinish::FirstPass,
     );
     let first_masses = masses;
     let a = Pass::of(&lanes.passes, &prepared.terms);
@@ -617,7 +617,7 @@ pub fn integrate_prepared_chain(
         prepared,
         &masses,
         &mut lanes.passes,
-        false,
+        LaneFinish::SecondPass,
     );
     let b = Pass::of(&lanes.passes, &prepared.terms);
 
@@ -716,22 +716,32 @@ pub fn integrate_prepared_chain(
         prepared,
         &end_masses,
         &mut lanes.end_points,
-        true,
+        LaneFinish::EndPoints,
     );
     done
 }
 
-/// `PreparedLanes::finish` of every lane (`fresh`), or `finish_points` into `out` when
-/// it holds that finish at other masses already (its flags then gather those of both),
-/// compiled for the fastest instructions this
-/// processor has (as [`prepare_lanes`]; the copies give the same bits).
+/// What [`finish_lanes`] computes for [`integrate_prepared_chain`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LaneFinish {
+    /// `PreparedLanes::finish_thrust` (what `Pass::of` reads), into fresh lanes.
+    FirstPass,
+    /// The same into the lanes of the first pass, at other masses.
+    SecondPass,
+    /// `PreparedLanes::finish`: every output.
+    EndPoints,
+}
+
+/// `PreparedLanes::finish` or `finish_thrust` of every lane (`what`), compiled for the
+/// fastest instructions this processor has (as [`prepare_lanes`]; the copies give the
+/// same bits).
 fn finish_lanes(
     aircraft: &Aircraft,
     options: &ModelOptions,
     prepared: &PreparedLanes<LANES>,
     mass_kg: &[f64; LANES],
     out: &mut PointLanes<LANES>,
-    fresh: bool,
+    what: LaneFinish,
 ) {
     #[cfg(target_arch = "x86_64")]
     {
@@ -739,18 +749,18 @@ fn finish_lanes(
             // SAFETY: `selected` names only copies whose features this processor has.
             SimdCopy::Avx512 => {
                 return unsafe {
-                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, fresh)
+                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, what)
                 }
             }
             SimdCopy::Avx2 => {
                 return unsafe {
-                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, fresh)
+                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, what)
                 }
             }
             SimdCopy::Portable => {}
         }
     }
-    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, fresh)
+    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, what)
 }
 
 #[inline(always)]
@@ -760,12 +770,12 @@ fn finish_lanes_portable(
     prepared: &PreparedLanes<LANES>,
     mass_kg: &[f64; LANES],
     out: &mut PointLanes<LANES>,
-    fresh: bool,
+    what: LaneFinish,
 ) {
-    if fresh {
-        prepared.finish(aircraft, options, mass_kg, out);
-    } else {
-        finish_points(aircraft, options, &prepared.terms, mass_kg, out);
+    match what {
+        LaneFinish::FirstPass => prepared.finish_thrust(aircraft, options, mass_kg, out, true),
+        LaneFinish::SecondPass => prepared.finish_thrust(aircraft, options, mass_kg, out, false),
+        LaneFinish::EndPoints => prepared.finish(aircraft, options, mass_kg, out),
     }
 }
 
@@ -795,7 +805,7 @@ macro_rules! finish_copy {
                 prepared: &PreparedLanes<LANES>,
                 mass_kg: &[f64; LANES],
                 out: &mut PointLanes<LANES>,
-                fresh: bool
+                what: LaneFinish
             )
         );
     };

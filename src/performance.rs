@@ -106,6 +106,36 @@ impl<const N: usize> PreparedLanes<N> {
         finish_points(aircraft, options, &self.terms, mass_kg, out);
     }
 
+    /// [`Self::finish`]'s `fuel_flow_kg_s`, `thrust_n`, `map_overall_efficiency` and
+    /// `flight_idle` alone, the same bits, into those fields of `out` (the others
+    /// are not written): for the whole-flight integration's predictor passes, which
+    /// read nothing else. `out` must hold the mass-independent outputs the kernel
+    /// reads (g_n, sin θ, M, Cd₀, K, the engine's normalising values, flight idle) of
+    /// this preparation: with `fresh` they are copied from [`Self::outputs`] first
+    /// (those alone), else they are there from an earlier call.
+    #[inline(always)]
+    pub fn finish_thrust(
+        &self,
+        aircraft: &Aircraft,
+        options: &ModelOptions,
+        mass_kg: &[f64; N],
+        out: &mut PointLanes<N>,
+        fresh: bool,
+    ) {
+        if fresh {
+            let given = &self.outputs;
+            out.gravity_m_s2 = given.gravity_m_s2;
+            out.sin_climb_angle = given.sin_climb_angle;
+            out.mach = given.mach;
+            out.zero_lift_drag_coefficient = given.zero_lift_drag_coefficient;
+            out.lift_dependent_drag_factor = given.lift_dependent_drag_factor;
+            out.best_efficiency = given.best_efficiency;
+            out.thrust_coefficient_at_best_efficiency = given.thrust_coefficient_at_best_efficiency;
+            out.flight_idle_fuel_flow_kg_s = given.flight_idle_fuel_flow_kg_s;
+        }
+        finish_lanes::<N, false, true>(aircraft, options, &self.terms, mass_kg, out);
+    }
+
     /// The fuel flow of lane `k` at `mass_kg`: the bits of [`Self::finish`]'s
     /// `fuel_flow_kg_s[k]`, computing only what the fuel flow needs (the whole-flight
     /// integration's RK4 stages want nothing else). The mass must pass
@@ -120,7 +150,7 @@ impl<const N: usize> PreparedLanes<N> {
     ) -> f64 {
         let lane = self.lane(k);
         let mut out = lane.outputs;
-        finish_lanes::<1, false>(aircraft, options, &lane.terms, &[mass_kg], &mut out);
+        finish_lanes::<1, false, false>(aircraft, options, &lane.terms, &[mass_kg], &mut out);
         out.fuel_flow_kg_s[0]
     }
 }
@@ -166,7 +196,7 @@ impl PreparedPoint {
     #[inline(always)]
     fn finish_fuel_flow(&self, aircraft: &Aircraft, options: &ModelOptions, mass_kg: f64) -> f64 {
         let mut out = self.lanes.outputs;
-        finish_lanes::<1, false>(aircraft, options, &self.lanes.terms, &[mass_kg], &mut out);
+        finish_lanes::<1, false, false>(aircraft, options, &self.lanes.terms, &[mass_kg], &mut out);
         out.fuel_flow_kg_s[0]
     }
 
@@ -284,7 +314,7 @@ pub(crate) fn evaluate_lanes<const N: usize, const ALL: bool>(
     out: &mut PointLanes<N>,
 ) {
     prepare_lanes::<N, ALL>(aircraft, options, s, terms, out);
-    finish_lanes::<N, ALL>(aircraft, options, terms, &s.mass_kg, out);
+    finish_lanes::<N, ALL, false>(aircraft, options, terms, &s.mass_kg, out);
 }
 
 /// The part of [`evaluate_points`] that does not depend on the mass: writes the outputs
@@ -407,13 +437,14 @@ pub fn finish_points<const N: usize>(
     mass_kg: &[f64; N],
     out: &mut PointLanes<N>,
 ) {
-    finish_lanes::<N, true>(aircraft, options, terms, mass_kg, out)
+    finish_lanes::<N, true, false>(aircraft, options, terms, mass_kg, out)
 }
 
 /// [`finish_points`]; with `ALL` false only `out.fuel_flow_kg_s` is written (from
-/// the outputs `prepare_lanes::<N, false>` wrote).
+/// the outputs `prepare_lanes::<N, false>` wrote), and with `PASS` also `thrust_n`,
+/// `map_overall_efficiency` and `flight_idle` (`PreparedLanes::finish_thrust`).
 #[inline(always)]
-fn finish_lanes<const N: usize, const ALL: bool>(
+fn finish_lanes<const N: usize, const ALL: bool, const PASS: bool>(
     aircraft: &Aircraft,
     options: &ModelOptions,
     terms: &PreparedTerms<N>,
@@ -537,7 +568,7 @@ fn finish_lanes<const N: usize, const ALL: bool>(
     }
     // Only when some point is at flight idle (rare in a batch): its thrust, the map's
     // efficiency there, and the η_o of Eq. (1).
-    if ALL && any_idle != 0 {
+    if (ALL || PASS) && any_idle != 0 {
         for k in 0..N {
             let idle = out.flight_idle_fuel_flow_kg_s[k];
             let idle_thrust = a_term[k] - b_term[k] * idle;
@@ -596,6 +627,10 @@ fn finish_lanes<const N: usize, const ALL: bool>(
             out.overall_efficiency_in_service[k] = eta_in_service[k];
             out.flight_idle[k] = flight_idle[k] != 0;
             out.iterations[k] = iterations[k] as u32;
+        } else if PASS {
+            out.thrust_n[k] = th[k];
+            out.map_overall_efficiency[k] = eta_map[k];
+            out.flight_idle[k] = flight_idle[k] != 0;
         }
     }
 }
