@@ -112,9 +112,12 @@ const WINDOW_POINTS: usize = LANES / 2;
 struct Ahead {
     /// The point's state (`point_state`), checked but for the mass, and its lane.
     end: Option<(CheckedExceptMass, usize)>,
-    /// The state the midpoint was interpolated from (the previous point's) and the
-    /// midpoint's lane.
-    mid: Option<(FlightState, usize)>,
+    /// The place in the order of the point whose state the midpoint was
+    /// interpolated from (the previous one), and the midpoint's lane. A clean anchor
+    /// at that place has that state but for its mass: both are `point_state` of that
+    /// row's air state and rates (a point whose air state is replaced, `ground_air`,
+    /// is a ground point).
+    mid: Option<(u64, usize)>,
     /// The RK4 step of the interval that ends here, integrated with the window's other
     /// intervals (`Integrator::predict_window`): valid for an interval that starts
     /// where the prediction did.
@@ -428,7 +431,7 @@ impl<'a, T> Integrator<'a, T> {
                         if let Ok(m) = check_point_except_mass_and_gravity(&mid) {
                             self.states.set(lanes, m.point_ignoring_mass_and_gravity());
                             m.set_gravity_lane(&mut gravity, lanes, &opts);
-                            next.mid = Some((*prev, lanes));
+                            next.mid = Some((*prev_seq, lanes));
                             lanes += 1;
                         }
                     }
@@ -905,10 +908,10 @@ impl<'a, T> Integrator<'a, T> {
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
-                                (Some(&(_, end_lane)), Some(&(ref from, mid_lane)))
+                                (Some(&(_, end_lane)), Some(&(from_seq, mid_lane)))
                                     if steps == 1
                                         && an.seq + 1 == seq
-                                        && same_but_mass(from, start.state())
+                                        && from_seq == an.seq
                                         // (A constant state takes `rk4`'s own path.)
                                         && (start.state().mass_kg != end.state().mass_kg
                                             || start.state() != end.state()) =>
