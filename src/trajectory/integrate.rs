@@ -230,7 +230,7 @@ struct Anchor {
     /// The point's place in the order of the points integrated (`Integrator::seq`).
     seq: u64,
     time_s: f64,
-    state: FlightState,
+    mass_kg: f64,
     kind: Kind,
     fuel_flow_kg_s: f64,
     /// The checked state of a clean point at its mass: the start of the next RK4 step,
@@ -509,13 +509,13 @@ impl<'a, T> Integrator<'a, T> {
             &self.options.model,
             &self.prepared,
             &intervals[..n],
-            an.state.mass_kg,
+            an.mass_kg,
             an.fuel_flow_kg_s,
             self.mass_floor_kg,
             &mut self.chain,
             &mut final_mass_kg,
         );
-        let (mut m, mut f) = (an.state.mass_kg, an.fuel_flow_kg_s);
+        let (mut m, mut f) = (an.mass_kg, an.fuel_flow_kg_s);
         for i in 0..done {
             ahead[i].predicted = Some(Predicted {
                 start_mass_kg: m,
@@ -891,10 +891,10 @@ impl<'a, T> Integrator<'a, T> {
                 },
                 (None, _) => (start_mass, None, None),
                 // A ground stop: parked, no fuel.
-                (Some(an), _) if stop_interval => (an.state.mass_kg, None, None),
+                (Some(an), _) if stop_interval => (an.mass_kg, None, None),
                 (Some(an), Kind::Clean) => {
                     let dt = time_s - an.time_s;
-                    let m0 = an.state.mass_kg;
+                    let m0 = an.mass_kg;
                     let end = match checked_at((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
                         Ok(c) => c,
                         Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
@@ -986,7 +986,7 @@ impl<'a, T> Integrator<'a, T> {
                 }
                 (Some(an), k) => {
                     let dt = time_s - an.time_s;
-                    let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
+                    let m = an.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
                     (m, None, None)
                 }
             };
@@ -1014,10 +1014,6 @@ impl<'a, T> Integrator<'a, T> {
         let checked = checked.and_then(|c| c.with_mass(self.aircraft, mass).ok());
 
         // Output of this point.
-        let state = FlightState {
-            mass_kg: mass,
-            ..state
-        };
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
         fill_air(&mut o, &a, &r);
         o.mach = state.mach;
@@ -1131,7 +1127,7 @@ impl<'a, T> Integrator<'a, T> {
         let (t0, m0) = match &self.anchor {
             Some(an) => {
                 let dt = time_s - an.time_s;
-                let fuel = an.state.mass_kg - mass;
+                let fuel = an.mass_kg - mass;
                 if stop_interval {
                     totals.add(Phase::Ground, 0.0, dt);
                 } else {
@@ -1148,7 +1144,7 @@ impl<'a, T> Integrator<'a, T> {
                         o.status.long_interval = true;
                     }
                 }
-                (an.time_s, an.state.mass_kg)
+                (an.time_s, an.mass_kg)
             }
             None => {
                 totals.first_time_s = Some(time_s);
@@ -1171,7 +1167,7 @@ impl<'a, T> Integrator<'a, T> {
         self.anchor = Some(Anchor {
             seq,
             time_s,
-            state,
+            mass_kg: mass,
             kind,
             fuel_flow_kg_s: fuel_flow,
             checked,
@@ -1239,9 +1235,7 @@ impl<'a, T> Integrator<'a, T> {
         if self.pending.is_empty() {
             return;
         }
-        let mut last = self
-            .anchor
-            .map_or(self.initial_mass_kg, |an| an.state.mass_kg);
+        let mut last = self.anchor.map_or(self.initial_mass_kg, |an| an.mass_kg);
         // Drained in place: the buffer keeps its capacity (no allocation per bridged run).
         let mut pending = std::mem::take(&mut self.pending);
         for (mut o, tag) in pending.drain(..) {
@@ -1277,10 +1271,7 @@ impl<'a, T> Integrator<'a, T> {
             ..Flight::default()
         };
         self.anchor = keep.map(|an| Anchor {
-            state: FlightState {
-                mass_kg: self.initial_mass_kg,
-                ..an.state
-            },
+            mass_kg: self.initial_mass_kg,
             checked: None,
             ..an
         });
@@ -1293,9 +1284,7 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Closes the flight under way: the LTO approach it lacks, its summary, the totals.
     fn close_flight(&mut self) {
-        let mut final_mass = self
-            .anchor
-            .map_or(self.initial_mass_kg, |a| a.state.mass_kg);
+        let mut final_mass = self.anchor.map_or(self.initial_mass_kg, |a| a.mass_kg);
         if self.options.lto {
             if let Some(an) = self.anchor {
                 if an.phase != Phase::Ground && is_descending(an.rate_of_climb_m_s) {
