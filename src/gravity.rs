@@ -153,6 +153,7 @@ fn sin_cos_deg_lane(deg: f64) -> (f64, f64) {
 /// (g_SL)_ISA where `local[k]` is false. Every angle must be finite (a checked
 /// state's); a lane with an angle beyond 1e15° takes the one-point function.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 pub fn vertical_acceleration_lanes<const N: usize>(lanes: &GravityLanes<N>, out: &mut [f64; N]) {
     let mut far = false;
     for k in 0..N {
@@ -164,7 +165,9 @@ pub fn vertical_acceleration_lanes<const N: usize>(lanes: &GravityLanes<N>, out:
             - 2.0 * EARTH_ROTATION_RAD_S * v * sin_cos_deg_lane(track).0 * cos_phi
             - v * v / (r + h);
         out[k] = if lanes.local[k] { net } else { G_ISA_M_S2 };
-        far |= !(lat.abs() < 1e15) | !(track.abs() < 1e15);
+        // (False for NaN too.)
+        let reduced = (lat.abs() < 1e15) & (track.abs() < 1e15);
+        far |= !reduced;
     }
     if far {
         for k in 0..N {

@@ -718,23 +718,26 @@ impl<'a, T> Integrator<'a, T> {
                 && self.near_field(an.flight_level)
                 && !is_climbing(an.rate_of_climb_m_s)
         });
-        let (a, r, forced) = match (air, rates) {
-            (Err(bad), _) if is_time_reason(&bad) => {
-                return self.bridged(tag, time_s, bad, after_gap, None)
+        // The row's own air state and rates, read where they are (no copy), or those
+        // standing in for them (`ground_air`).
+        let ground;
+        let (a, r, forced) = match (&air, &rates) {
+            (Err(bad), _) if is_time_reason(bad) => {
+                return self.bridged(tag, time_s, *bad, after_gap, None)
             }
             (_, _) if hint.on_ground_flag => {
-                let (a, r) = self.ground_air();
-                (a, r, Some(GroundReason::OnGroundFlag))
+                ground = self.ground_air();
+                (&ground.0, &ground.1, Some(GroundReason::OnGroundFlag))
             }
             (Err(bad), _)
                 if hint.no_altitude
                     && bad.reason == BadData::InvalidAltitude
                     && (on_ground || touchdown) =>
             {
-                let (a, r) = self.ground_air();
-                (a, r, Some(GroundReason::NoAltitude))
+                ground = self.ground_air();
+                (&ground.0, &ground.1, Some(GroundReason::NoAltitude))
             }
-            (Err(bad), _) => return self.bridged(tag, time_s, bad, after_gap, None),
+            (Err(bad), _) => return self.bridged(tag, time_s, *bad, after_gap, None),
             // Rates are computed for every good point; keep the row if that ever fails.
             (Ok(_), None) => {
                 let bad = BadPoint::new(BadData::ModelRejected, "rates", f64::NAN, "derived");
@@ -835,7 +838,7 @@ impl<'a, T> Integrator<'a, T> {
         } else {
             Kind::Clean
         };
-        let state = point_state(&a, &r, self.initial_mass_kg);
+        let state = point_state(a, r, self.initial_mass_kg);
         let opts = self.options.model;
         let eval = |m: f64| {
             evaluate(
@@ -887,7 +890,7 @@ impl<'a, T> Integrator<'a, T> {
                             Some(c),
                         )
                     }
-                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                 },
                 (None, _) => (start_mass, None, None),
                 // A ground stop: parked, no fuel.
@@ -897,7 +900,7 @@ impl<'a, T> Integrator<'a, T> {
                     let m0 = an.mass_kg;
                     let end = match checked_at((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
                         Ok(c) => c,
-                        Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                        Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                     };
                     let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
                     // RK4 from the previous clean point, whose fuel flow at its own mass
@@ -1006,7 +1009,7 @@ impl<'a, T> Integrator<'a, T> {
                         let p = evaluate_checked(self.aircraft, &c, &opts);
                         (Some(Evaluated::of(self.aircraft, &state, &p)), Some(c))
                     }
-                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                 }
             }
             _ => (None, None),
@@ -1015,7 +1018,7 @@ impl<'a, T> Integrator<'a, T> {
 
         // Output of this point.
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
-        fill_air(&mut o, &a, &r);
+        fill_air(&mut o, a, r);
         o.mach = state.mach;
         o.phase = phase;
         o.status.after_gap = after_gap;
