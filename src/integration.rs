@@ -12,8 +12,9 @@ use crate::aircraft::Aircraft;
 #[cfg(target_arch = "x86_64")]
 use crate::batch::SimdCopy;
 use crate::error::ModelError;
+use crate::gravity::vertical_acceleration_lanes;
 use crate::kinematics::degrees_0_360;
-use crate::lanes::{PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
+use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
 use crate::performance::{
     finish_points, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
     PointResult, PreparedPoint,
@@ -577,7 +578,7 @@ pub fn integrate_prepared_chain(
         prepared,
         &masses,
         &mut lanes.passes,
-        true,
+        LaneFinish::FirstPass,
     );
     let first_masses = masses;
     let a = Pass::of(&lanes.passes, &prepared.terms);
@@ -616,7 +617,7 @@ pub fn integrate_prepared_chain(
         prepared,
         &masses,
         &mut lanes.passes,
-        false,
+        LaneFinish::SecondPass,
     );
     let b = Pass::of(&lanes.passes, &prepared.terms);
 
@@ -715,22 +716,32 @@ pub fn integrate_prepared_chain(
         prepared,
         &end_masses,
         &mut lanes.end_points,
-        true,
+        LaneFinish::EndPoints,
     );
     done
 }
 
-/// `PreparedLanes::finish` of every lane (`fresh`), or `finish_points` into `out` when
-/// it holds that finish at other masses already (its flags then gather those of both),
-/// compiled for the fastest instructions this
-/// processor has (as [`prepare_lanes`]; the copies give the same bits).
+/// What [`finish_lanes`] computes for [`integrate_prepared_chain`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LaneFinish {
+    /// `PreparedLanes::finish_thrust` (what `Pass::of` reads), into fresh lanes.
+    FirstPass,
+    /// The same into the lanes of the first pass, at other masses.
+    SecondPass,
+    /// `PreparedLanes::finish`: every output.
+    EndPoints,
+}
+
+/// `PreparedLanes::finish` or `finish_thrust` of every lane (`what`), compiled for the
+/// fastest instructions this processor has (as [`prepare_lanes`]; the copies give the
+/// same bits).
 fn finish_lanes(
     aircraft: &Aircraft,
     options: &ModelOptions,
     prepared: &PreparedLanes<LANES>,
     mass_kg: &[f64; LANES],
     out: &mut PointLanes<LANES>,
-    fresh: bool,
+    what: LaneFinish,
 ) {
     #[cfg(target_arch = "x86_64")]
     {
@@ -738,18 +749,18 @@ fn finish_lanes(
             // SAFETY: `selected` names only copies whose features this processor has.
             SimdCopy::Avx512 => {
                 return unsafe {
-                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, fresh)
+                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, what)
                 }
             }
             SimdCopy::Avx2 => {
                 return unsafe {
-                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, fresh)
+                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, what)
                 }
             }
             SimdCopy::Portable => {}
         }
     }
-    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, fresh)
+    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, what)
 }
 
 #[inline(always)]
@@ -759,12 +770,12 @@ fn finish_lanes_portable(
     prepared: &PreparedLanes<LANES>,
     mass_kg: &[f64; LANES],
     out: &mut PointLanes<LANES>,
-    fresh: bool,
+    what: LaneFinish,
 ) {
-    if fresh {
-        prepared.finish(aircraft, options, mass_kg, out);
-    } else {
-        finish_points(aircraft, options, &prepared.terms, mass_kg, out);
+    match what {
+        LaneFinish::FirstPass => prepared.finish_thrust(aircraft, options, mass_kg, out, true),
+        LaneFinish::SecondPass => prepared.finish_thrust(aircraft, options, mass_kg, out, false),
+        LaneFinish::EndPoints => prepared.finish(aircraft, options, mass_kg, out),
     }
 }
 
@@ -794,7 +805,7 @@ macro_rules! finish_copy {
                 prepared: &PreparedLanes<LANES>,
                 mass_kg: &[f64; LANES],
                 out: &mut PointLanes<LANES>,
-                fresh: bool
+                what: LaneFinish
             )
         );
     };
@@ -854,6 +865,41 @@ macro_rules! prepare_copy {
 
 prepare_copy!(prepare_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
 prepare_copy!(prepare_lanes_avx2, "avx2,fma");
+
+/// `gravity::vertical_acceleration_lanes` of `LANES` states into `out`, compiled for
+/// the fastest instructions this processor has (as [`prepare_lanes`]; the copies give
+/// the same bits).
+pub fn gravity_lanes(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => return unsafe { gravity_lanes_avx512(lanes, out) },
+            SimdCopy::Avx2 => return unsafe { gravity_lanes_avx2(lanes, out) },
+            SimdCopy::Portable => {}
+        }
+    }
+    gravity_lanes_portable(lanes, out)
+}
+
+#[inline(always)]
+fn gravity_lanes_portable(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES]) {
+    vertical_acceleration_lanes(lanes, out);
+}
+
+/// The arguments of `gravity_lanes_portable`, for its compiled copies.
+macro_rules! gravity_copy {
+    ($name:ident, $features:literal) => {
+        compiled_copy!(
+            $name,
+            $features,
+            gravity_lanes_portable(lanes: &GravityLanes<LANES>, out: &mut [f64; LANES])
+        );
+    };
+}
+
+gravity_copy!(gravity_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+gravity_copy!(gravity_lanes_avx2, "avx2,fma");
 
 #[cfg(test)]
 mod tests {
