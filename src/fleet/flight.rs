@@ -6,6 +6,7 @@ use super::mass::{estimate_take_off_mass, MassCap, MassEstimateRule, MassTable, 
 use super::types::{Resolution, TypeTable};
 use crate::aircraft::{Aircraft, AircraftDatabase};
 use crate::error::ModelError;
+use crate::trajectory::process::Cleaned;
 use crate::trajectory::{
     FlightProcessor, FlightStart, FlightSummary, PointOutput, Sample, Summary, TrajectoryOptions,
 };
@@ -144,14 +145,16 @@ struct Run {
 
 /// Runs the samples through a processor from `initial_mass_kg`; each row is tagged with
 /// its index, so the rows of each flight are known from the outputs' flight numbers.
+/// With `tape`, the first run keeps the cleaned stream (`Cleaned`) there and later runs
+/// integrate it again instead of cleaning the samples again (the same bits).
 fn run_samples(
     aircraft: &Aircraft,
     initial_mass_kg: f64,
     samples: &[Sample],
     options: TrajectoryOptions,
     keep_points: bool,
+    tape: Option<&mut Option<Cleaned>>,
 ) -> Result<Run, ModelError> {
-    let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
     // One output per row: sized once rather than grown (and copied) by doubling.
     let mut outputs = Vec::with_capacity(if keep_points { samples.len() } else { 0 });
     // First row of each flight; `in_order` stays true while rows come out in input
@@ -172,12 +175,28 @@ fn run_samples(
             }
         }
     };
-    for (i, s) in samples.iter().enumerate() {
-        p.push(*s, i);
-        take(&mut p);
-    }
+    let (mut p, record) = match tape {
+        Some(Some(cleaned)) if cleaned.rows() == samples.len() as u64 => {
+            let p = FlightProcessor::replay(aircraft, initial_mass_kg, cleaned, 0.., &mut take)?;
+            (p, None)
+        }
+        tape => {
+            let mut p = FlightProcessor::new(aircraft, initial_mass_kg, options)?;
+            if tape.is_some() {
+                p.record_cleaned();
+            }
+            for (i, s) in samples.iter().enumerate() {
+                p.push(*s, i);
+                take(&mut p);
+            }
+            (p, tape)
+        }
+    };
     p.finish();
     take(&mut p);
+    if let Some(tape) = record {
+        *tape = p.take_cleaned();
+    }
     let summary = p.summary().clone();
     let consistent = in_order
         && next_row == samples.len()
@@ -307,8 +326,17 @@ fn estimated_mass(
     mut on_run: impl FnMut(&Run) -> Result<(), ModelError>,
 ) -> Result<(f64, MassSource, Option<Run>), ModelError> {
     let mut last: Option<(f64, Run)> = None;
+    // The samples are cleaned in the first run only; the later runs replay them.
+    let mut tape = None;
     let estimate = estimate_take_off_mass(aircraft, masses, rule, &trajectory.model, |m| {
-        let run = run_samples(aircraft, m, samples, trajectory, keep_points)?;
+        let run = run_samples(
+            aircraft,
+            m,
+            samples,
+            trajectory,
+            keep_points,
+            Some(&mut tape),
+        )?;
         on_run(&run)?;
         let trip_fuel_kg = run.summary.trip_fuel_kg;
         last = Some((m, run));
@@ -390,7 +418,14 @@ pub fn run_flight(
         MassRule::Estimate(_) => None,
     };
     if let Some((mass, source)) = fixed {
-        let mut run = match run_samples(aircraft, mass, &input.samples, trajectory, keep_points) {
+        let mut run = match run_samples(
+            aircraft,
+            mass,
+            &input.samples,
+            trajectory,
+            keep_points,
+            None,
+        ) {
             Ok(run) => run,
             Err(e) => return vec![failed(result, e.to_string())],
         };
@@ -495,7 +530,7 @@ pub fn run_flight(
             r.mass_source = Some(source);
             let run = match last_run {
                 Some(run) => Ok(run),
-                None => run_samples(aircraft, mass, samples, trajectory, keep_points),
+                None => run_samples(aircraft, mass, samples, trajectory, keep_points, None),
             };
             match run {
                 Ok(run) => {

@@ -33,6 +33,9 @@ use crate::error::ModelError;
 use crate::flags::LimitFlags;
 use crate::performance::ModelOptions;
 
+mod replay;
+pub use replay::Cleaned;
+
 pub use super::spike::{
     SPIKE_FLIGHT_LEVEL, SPIKE_MAX_HALF_WINDOW_S, SPIKE_MIN_HALF_WINDOW_S, SPIKE_SCATTER_FACTOR,
     SPIKE_SPEED_M_S, SPIKE_WINDOW_INTERVALS,
@@ -309,6 +312,8 @@ pub struct FlightProcessor<'a, T> {
     rates: RateStage,
     integrator: Integrator<'a, T>,
     finished: bool,
+    /// The points handed to the integration, when kept (`replay`).
+    tape: Option<Cleaned>,
 }
 
 impl<'a, T> FlightProcessor<'a, T> {
@@ -357,6 +362,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             spikes,
             rates: RateStage::new(w),
             finished: false,
+            tape: None,
         })
     }
 
@@ -542,6 +548,9 @@ impl<'a, T> FlightProcessor<'a, T> {
                 spike_unchecked: e.spike_unchecked && e.usable().is_some(),
                 hint: e.hint,
             };
+            if let Some(tape) = &mut self.tape {
+                tape.record(self.window.end(), &d);
+            }
             self.integrator.route(d);
         }
         // Drop what no later window can reach (the spike test's is the widest).
