@@ -9,23 +9,25 @@
 use super::common::{csv_number, write_csv_field, DatabaseArgs, OptionArgs};
 use super::flight::{output_fields, output_numbers, OUTPUT_COLUMNS};
 use super::number::write_f64;
-use super::table_input::Table;
 use super::table_output::{Kind, TableSink};
-use psmodel::decimal::parse_cell_or_nan;
 use psmodel::error::MessageValue;
-use psmodel::fleet::assemble::{DEFAULT_MAX_ROWS_BEHIND, DEFAULT_SILENCE_S};
+use psmodel::fleet::assemble::DEFAULT_SILENCE_S;
 use psmodel::fleet::{
-    run_flight, AssembledFlight, EmissionIndices, FleetData, FleetOptions, FlightAssembler,
-    FlightInput, FlightResult, MassEstimateRule, MassRule, MassTable, TypeTable,
+    run_flight, EmissionIndices, FleetData, FleetOptions, FlightResult, MassEstimateRule, MassRule,
+    MassTable, TypeTable,
 };
-use psmodel::trajectory::{ColumnMap, PointOutput, Sample, TrajectoryOptions};
+use psmodel::trajectory::{PointOutput, TrajectoryOptions};
+use read::{read_all, Done, Exec, Job, Layout, Parsed, Spare, Split};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
+use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+mod read;
 
 /// Arguments of `psmodel fleet`.
 #[derive(clap::Args)]
@@ -154,49 +156,6 @@ fn point_columns() -> Vec<(&'static str, Kind)> {
         (name, if text { Kind::Text } else { Kind::Number })
     }));
     c
-}
-
-/// Where the identifying columns of a file are.
-struct IdColumns {
-    key: Vec<usize>,
-    flight_id: Option<usize>,
-    icao24: Option<usize>,
-    callsign: Option<usize>,
-    typecode: Option<usize>,
-    mass: Option<usize>,
-    longitude: Option<usize>,
-}
-
-/// The rows of a flight as they are read, in the form the flight runs from (handed
-/// over without a copy), with the first non-empty identifiers and mass seen.
-#[derive(Default)]
-struct Gathered {
-    samples: Vec<Sample>,
-    longitude_deg: Vec<f64>,
-    mass_kg: Option<f64>,
-    /// The first non-empty flight_id, icao24, callsign and type designator.
-    ids: [String; 4],
-}
-
-/// The emptied vectors of a flight that has run, for a new flight.
-struct Spare {
-    samples: Vec<Sample>,
-    longitude_deg: Vec<f64>,
-}
-
-/// A flight ready to run, with what the flights table repeats of its input.
-struct Job {
-    seq: u64,
-    flight_id: String,
-    icao24: String,
-    callsign: String,
-    input: FlightInput,
-}
-
-/// A record's outcomes (one per flight in it), with their identification.
-struct Done {
-    job_ids: [String; 4],
-    results: Vec<FlightResult>,
 }
 
 /// Writes one row of the points table: a CSV file from `line` (no allocation), a
@@ -358,64 +317,6 @@ impl Inventory {
     }
 }
 
-fn find(header: &[String], name: &str) -> Option<usize> {
-    header.iter().position(|h| h == name)
-}
-
-impl IdColumns {
-    fn from_header(header: &[String], args: &Args) -> Result<IdColumns, String> {
-        let key = if !args.flight_id.is_empty() {
-            args.flight_id
-                .iter()
-                .map(|c| {
-                    find(header, c).ok_or_else(|| {
-                        format!(
-                            "--flight-id: no column '{c}' (columns: {})",
-                            header.join(", ")
-                        )
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?
-        } else if let Some(i) = find(header, "flight_id") {
-            vec![i]
-        } else {
-            match (find(header, "icao24"), find(header, "callsign")) {
-                (Some(a), Some(c)) => vec![a, c],
-                (Some(a), None) => vec![a],
-                _ => {
-                    return Err(format!(
-                        "no flight id column (flight_id, or icao24 and callsign): give \
-                         --flight-id (columns: {})",
-                        header.join(", ")
-                    ))
-                }
-            }
-        };
-        let typecode = find(header, &args.aircraft_column);
-        if typecode.is_none() && args.aircraft.is_none() {
-            return Err(format!(
-                "no type column '{}': give --aircraft-column or --aircraft",
-                args.aircraft_column
-            ));
-        }
-        let mass = match &args.mass_column {
-            Some(c) => {
-                Some(find(header, c).ok_or_else(|| format!("--mass-column: no column '{c}'"))?)
-            }
-            None => None,
-        };
-        Ok(IdColumns {
-            key,
-            flight_id: find(header, "flight_id"),
-            icao24: find(header, "icao24"),
-            callsign: find(header, "callsign"),
-            typecode,
-            mass,
-            longitude: find(header, "longitude_deg").or_else(|| find(header, "longitude")),
-        })
-    }
-}
-
 /// The fleet options from the arguments; the errors name the option.
 fn options(args: &Args) -> Result<FleetOptions, String> {
     let bad = |name: &str, v: f64, allowed: &str| {
@@ -538,118 +439,41 @@ pub fn run(args: &Args) -> Result<(), String> {
         types: &types,
         masses: &masses,
     };
-    let keep_points = args.points.is_some();
-    let mut flights_out = match &args.output {
-        Some(p) => Some(TableSink::create(p, &FLIGHT_COLUMNS)?),
-        None => None,
-    };
-    let mut points_out = match &args.points {
-        Some(p) => Some(TableSink::create(p, &point_columns())?),
-        None => None,
-    };
-    let werr = |e: String| format!("writing the output: {e}");
     let progress = std::io::stderr().is_terminal();
-    let started = Instant::now();
-
-    let inventory = std::thread::scope(|scope| -> Result<Inventory, String> {
-        let (job_tx, job_rx) = mpsc::sync_channel::<Job>(2 * threads);
-        let job_rx = Arc::new(Mutex::new(job_rx));
-        let (done_tx, done_rx) = mpsc::channel::<(u64, Done)>();
-        // The vectors of finished flights, emptied, go back to the reader for new ones
-        // (a few dozen at most: the rest are dropped).
-        let (spare_tx, spare_rx) = mpsc::sync_channel::<Spare>(64);
-        for _ in 0..threads {
-            let (rx, tx) = (Arc::clone(&job_rx), done_tx.clone());
-            let spare_tx = spare_tx.clone();
-            let (data, options) = (&data, &options);
-            scope.spawn(move || loop {
-                let job = match rx.lock() {
-                    Ok(guard) => guard.recv(),
-                    Err(_) => return,
-                };
-                let Ok(job) = job else { return };
-                let results = run_flight(data, options, &job.input, keep_points);
-                let FlightInput {
-                    designator,
-                    mut samples,
-                    mut longitude_deg,
-                    ..
-                } = job.input;
-                samples.clear();
-                longitude_deg.clear();
-                let _ = spare_tx.try_send(Spare {
-                    samples,
-                    longitude_deg,
-                });
-                let ids = [job.flight_id, job.icao24, job.callsign, designator];
-                if tx
-                    .send((
-                        job.seq,
-                        Done {
-                            job_ids: ids,
-                            results,
-                        },
-                    ))
-                    .is_err()
-                {
-                    return;
-                }
-            });
-        }
-        drop(done_tx);
-        // Writes the results in flight order as they come.
-        let writer = scope.spawn(move || -> Result<Inventory, String> {
-            let mut inventory = Inventory {
-                threads,
-                emission_indices: options.emissions,
-                ..Inventory::default()
-            };
-            let mut waiting: BTreeMap<u64, Done> = BTreeMap::new();
-            let mut line = PointLine::default();
-            let mut next = 0u64;
-            let mut last_report = Instant::now();
-            for (seq, done) in done_rx {
-                waiting.insert(seq, done);
-                while let Some(done) = waiting.remove(&next) {
-                    next += 1;
-                    for result in &done.results {
-                        inventory.add(&done.job_ids[3], result);
-                        if let Some(w) = flights_out.as_mut() {
-                            w.write_row(&flight_fields(&done.job_ids, result))
-                                .map_err(werr)?;
-                        }
-                        if let Some(w) = points_out.as_mut() {
-                            for o in &result.outputs {
-                                write_point(w, &mut line, &done.job_ids, o).map_err(werr)?;
-                            }
-                        }
-                    }
-                    if progress && last_report.elapsed().as_millis() >= 500 {
-                        last_report = Instant::now();
-                        let secs = started.elapsed().as_secs_f64();
-                        eprint!(
-                            "\r{} flights, {} rows, {:.0} rows/s   ",
-                            inventory.flights,
-                            inventory.rows,
-                            inventory.rows as f64 / secs
-                        );
-                    }
-                }
-            }
-            for w in [flights_out, points_out].into_iter().flatten() {
-                w.finish().map_err(werr)?;
-            }
-            Ok(inventory)
-        });
-        drop(spare_tx);
-        let read = read_all(args, &job_tx, &spare_rx);
-        drop(job_tx);
-        let inventory = writer
-            .join()
-            .map_err(|_| "internal error: the writing thread panicked".to_string())??;
-        read?;
-        Ok(inventory)
-    })?;
+    let writer = Writer {
+        inventory: Inventory {
+            threads,
+            emission_indices: options.emissions,
+            ..Inventory::default()
+        },
+        flights_out: match &args.output {
+            Some(p) => Some(TableSink::create(p, &FLIGHT_COLUMNS)?),
+            None => None,
+        },
+        points_out: match &args.points {
+            Some(p) => Some(TableSink::create(p, &point_columns())?),
+            None => None,
+        },
+        line: PointLine::default(),
+        started: progress.then(Instant::now),
+        last_report: Instant::now(),
+    };
+    let keep_points = args.points.is_some();
+    let inventory = if threads == 1 {
+        let mut serial = Serial {
+            data: &data,
+            options: &options,
+            keep_points,
+            writer,
+            split: Split::default(),
+            parsed: None,
+            spare: None,
+        };
+        read_all(args, &mut serial)?;
+        serial.writer.finish()?
+    } else {
+        pooled(args, threads, &data, &options, keep_points, writer)?
+    };
     if progress {
         eprintln!();
     }
@@ -668,148 +492,255 @@ pub fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// Reads every file, assembles the flights and sends each finished one to the workers.
-/// Per row: one hash look-up of the flight's key, the sample parsed into its flight's
-/// vector, the identifiers copied only while the flight has none (no allocation once
-/// the vectors of the flights in progress have grown).
-fn read_all(
-    args: &Args,
-    jobs: &mpsc::SyncSender<Job>,
-    spare: &mpsc::Receiver<Spare>,
-) -> Result<(), String> {
-    let mut assembler: FlightAssembler<Gathered> =
-        FlightAssembler::new(args.silence_s, DEFAULT_MAX_ROWS_BEHIND);
-    let default_type = args.aircraft.as_deref().unwrap_or("");
-    let mut finished = Vec::new();
-    let mut seq = 0u64;
-    let mut key = String::new();
-    let mut send = |finished: &mut Vec<AssembledFlight<Gathered>>| -> Result<(), String> {
-        for f in finished.drain(..) {
-            let job = job(seq, &f.key, f.rows, default_type);
-            seq += 1;
-            jobs.send(job)
-                .map_err(|_| "internal error: the workers stopped".to_string())?;
+/// Writes the flights' outcomes in the order it is given them, and adds them up.
+struct Writer {
+    inventory: Inventory,
+    flights_out: Option<TableSink>,
+    points_out: Option<TableSink>,
+    line: PointLine,
+    /// When the run started, if a progress line is shown.
+    started: Option<Instant>,
+    last_report: Instant,
+}
+
+impl Writer {
+    fn write(&mut self, done: &Done) -> Result<(), String> {
+        let werr = |e: String| format!("writing the output: {e}");
+        for result in &done.results {
+            self.inventory.add(&done.job_ids[3], result);
+            if let Some(w) = self.flights_out.as_mut() {
+                w.write_row(&flight_fields(&done.job_ids, result))
+                    .map_err(werr)?;
+            }
+            if let Some(w) = self.points_out.as_mut() {
+                for o in &result.outputs {
+                    write_point(w, &mut self.line, &done.job_ids, o).map_err(werr)?;
+                }
+            }
+        }
+        if let Some(started) = self.started {
+            if self.last_report.elapsed().as_millis() >= 500 {
+                self.last_report = Instant::now();
+                let i = &self.inventory;
+                eprint!(
+                    "\r{} flights, {} rows, {:.0} rows/s   ",
+                    i.flights,
+                    i.rows,
+                    i.rows as f64 / started.elapsed().as_secs_f64()
+                );
+            }
         }
         Ok(())
-    };
-    for path in &args.inputs {
-        let (mut table, header) = Table::open(path)?;
-        let refs: Vec<&str> = header.iter().map(String::as_str).collect();
-        let map = ColumnMap::from_header(&refs).map_err(|e| format!("{}: {e}", path.display()))?;
-        let ids = IdColumns::from_header(&header, args)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        let id_columns = [ids.flight_id, ids.icao24, ids.callsign, ids.typecode];
-        loop {
-            let more = table
-                .next_row(|cells| {
-                    let cell = |i: usize| cells.get(i);
-                    key.clear();
-                    for (n, &i) in ids.key.iter().enumerate() {
-                        if n > 0 {
-                            key.push('\u{1f}');
-                        }
-                        key.push_str(trimmed(cell(i).unwrap_or("")));
-                    }
-                    let text = |c: Option<usize>| c.and_then(cell).map_or("", trimmed);
-                    let num =
-                        |c: Option<usize>| c.and_then(cell).map_or(f64::NAN, parse_cell_or_nan);
-                    let sample = map.parse_row(cell);
-                    let add = |g: &mut Gathered| {
-                        if g.samples.capacity() == 0 {
-                            if let Ok(s) = spare.try_recv() {
-                                (g.samples, g.longitude_deg) = (s.samples, s.longitude_deg);
-                            }
-                        }
-                        g.samples.push(sample);
-                        g.longitude_deg.push(num(ids.longitude));
-                        if g.mass_kg.is_none() && ids.mass.is_some() {
-                            g.mass_kg = Some(num(ids.mass)).filter(|m| m.is_finite());
-                        }
-                        for (kept, &column) in g.ids.iter_mut().zip(&id_columns) {
-                            if kept.is_empty() {
-                                kept.push_str(text(column));
-                            }
-                        }
+    }
+
+    fn finish(self) -> Result<Inventory, String> {
+        for w in [self.flights_out, self.points_out].into_iter().flatten() {
+            w.finish().map_err(|e| format!("writing the output: {e}"))?;
+        }
+        Ok(self.inventory)
+    }
+}
+
+/// Everything on the calling thread (`--threads 1`): each block parsed when read, each
+/// finished flight run and written at once.
+struct Serial<'d> {
+    data: &'d FleetData<'d>,
+    options: &'d FleetOptions,
+    keep_points: bool,
+    writer: Writer,
+    split: Split,
+    /// The block parsed and not yet taken.
+    parsed: Option<Parsed>,
+    spare: Option<Spare>,
+}
+
+impl Exec for Serial<'_> {
+    fn parse(&mut self, layout: &Arc<Layout>, mut parsed: Parsed) -> Result<(), String> {
+        parsed.parse_block(layout, &mut self.split);
+        self.parsed = Some(parsed);
+        Ok(())
+    }
+
+    fn parsing(&self) -> usize {
+        usize::from(self.parsed.is_some())
+    }
+
+    fn capacity(&self) -> usize {
+        1
+    }
+
+    fn next_parsed(&mut self) -> Result<Parsed, String> {
+        self.parsed
+            .take()
+            .ok_or_else(|| "internal error: no block parsed".to_string())
+    }
+
+    fn run(&mut self, job: Job) -> Result<(), String> {
+        let results = run_flight(self.data, self.options, &job.input, self.keep_points);
+        let (done, spare) = job.done(results);
+        self.spare = Some(spare);
+        self.writer.write(&done)
+    }
+
+    fn spare(&mut self) -> Option<Spare> {
+        self.spare.take()
+    }
+}
+
+/// Work for the pool's workers.
+enum Work {
+    /// A block of plain lines to parse: its place in the order of blocks.
+    Parse(u64, Arc<Layout>, Parsed),
+    Flight(Job),
+}
+
+/// Blocks being parsed at once, per worker: enough that a worker finding its next
+/// block waiting is the rule while the calling thread gathers the rows of another.
+const BLOCKS_IN_FLIGHT_PER_WORKER: usize = 3;
+
+/// The calling thread's side of the pool: it reads the blocks and hands them out,
+/// gathers the parsed rows in the order of the blocks and hands the finished flights
+/// out; the workers parse blocks and run flights; a writing thread puts the outcomes
+/// back into the order the flights finished in.
+struct Pool {
+    work: mpsc::SyncSender<Work>,
+    parsed: mpsc::Receiver<(u64, std::thread::Result<Parsed>)>,
+    spare: mpsc::Receiver<Spare>,
+    /// Blocks parsed before an earlier one, by place.
+    early: BTreeMap<u64, Parsed>,
+    /// The next block's place, and the next one to take back.
+    sent: u64,
+    taken: u64,
+    capacity: usize,
+}
+
+impl Exec for Pool {
+    fn parse(&mut self, layout: &Arc<Layout>, parsed: Parsed) -> Result<(), String> {
+        let work = Work::Parse(self.sent, Arc::clone(layout), parsed);
+        self.work.send(work).map_err(|_| stopped())?;
+        self.sent += 1;
+        Ok(())
+    }
+
+    fn parsing(&self) -> usize {
+        (self.sent - self.taken) as usize
+    }
+
+    fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    fn next_parsed(&mut self) -> Result<Parsed, String> {
+        let next = self.taken;
+        let parsed = loop {
+            if let Some(p) = self.early.remove(&next) {
+                break p;
+            }
+            let (k, parsed) = self.parsed.recv().map_err(|_| stopped())?;
+            // A panic in a worker is a bug: carried on to the calling thread.
+            let parsed = parsed.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            self.early.insert(k, parsed);
+        };
+        self.taken += 1;
+        Ok(parsed)
+    }
+
+    fn run(&mut self, job: Job) -> Result<(), String> {
+        self.work.send(Work::Flight(job)).map_err(|_| stopped())
+    }
+
+    fn spare(&mut self) -> Option<Spare> {
+        self.spare.try_recv().ok()
+    }
+}
+
+fn stopped() -> String {
+    "internal error: the workers stopped".to_string()
+}
+
+/// `read_all` on `threads` workers (see `Pool`).
+fn pooled(
+    args: &Args,
+    threads: usize,
+    data: &FleetData,
+    options: &FleetOptions,
+    keep_points: bool,
+    mut writer: Writer,
+) -> Result<Inventory, String> {
+    let capacity = BLOCKS_IN_FLIGHT_PER_WORKER * threads;
+    let (work_tx, work_rx) = mpsc::sync_channel::<Work>(capacity + 2 * threads);
+    let work_rx = Mutex::new(work_rx);
+    std::thread::scope(|scope| -> Result<Inventory, String> {
+        let (parsed_tx, parsed_rx) = mpsc::channel();
+        let (done_tx, done_rx) = mpsc::channel::<(u64, Done)>();
+        // The vectors of finished flights, emptied, go back to the reader for new ones
+        // (a few dozen at most: the rest are dropped).
+        let (spare_tx, spare_rx) = mpsc::sync_channel::<Spare>(64);
+        for _ in 0..threads {
+            let (work_rx, parsed_tx, done_tx) = (&work_rx, parsed_tx.clone(), done_tx.clone());
+            let spare_tx = spare_tx.clone();
+            scope.spawn(move || {
+                let mut split = Split::default();
+                loop {
+                    let work = match work_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => return,
                     };
-                    assembler.push(&key, sample.time_s, add, &mut finished);
-                })
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-            if !more {
-                break;
-            }
-            if !finished.is_empty() {
-                send(&mut finished)?;
-            }
+                    match work {
+                        Err(_) => return,
+                        Ok(Work::Parse(k, layout, mut parsed)) => {
+                            let parsed = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                                parsed.parse_block(&layout, &mut split);
+                                parsed
+                            }));
+                            let failed = parsed.is_err();
+                            if parsed_tx.send((k, parsed)).is_err() || failed {
+                                return;
+                            }
+                        }
+                        Ok(Work::Flight(job)) => {
+                            let results = run_flight(data, options, &job.input, keep_points);
+                            let seq = job.seq;
+                            let (done, spare) = job.done(results);
+                            let _ = spare_tx.try_send(spare);
+                            if done_tx.send((seq, done)).is_err() {
+                                return;
+                            }
+                        }
+                    }
+                }
+            });
         }
-    }
-    finished.extend(assembler.finish());
-    send(&mut finished)
-}
-
-/// `text.trim()`, without the look at each end's character when both end bytes are
-/// ASCII other than white space (the usual identifier).
-#[inline]
-fn trimmed(text: &str) -> &str {
-    let plain = |b: &u8| (b'!'..=b'~').contains(b);
-    let bytes = text.as_bytes();
-    if bytes.first().is_some_and(plain) && bytes.last().is_some_and(plain) {
-        text
-    } else {
-        text.trim()
-    }
-}
-
-/// A flight's rows as a job; without a flight_id column the flight's id is its key
-/// (`icao24-callsign`), without a type the `--aircraft` one.
-fn job(seq: u64, key: &str, rows: Gathered, default_type: &str) -> Job {
-    let [flight_id, icao24, callsign, designator] = rows.ids;
-    let flight_id = match flight_id {
-        given if !given.is_empty() => given,
-        _ => key.replace('\u{1f}', "-"),
-    };
-    Job {
-        seq,
-        flight_id,
-        icao24,
-        callsign,
-        input: FlightInput {
-            designator: if designator.is_empty() {
-                default_type.to_string()
-            } else {
-                designator
-            },
-            mass_kg: rows.mass_kg,
-            longitude_deg: rows.longitude_deg,
-            samples: rows.samples,
-        },
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::trimmed;
-
-    #[test]
-    fn trimmed_is_str_trim() {
-        for text in [
-            "",
-            " ",
-            "a",
-            "3c6444",
-            " DLH4AB",
-            "DLH4AB ",
-            "\tA320\n",
-            "\u{a0}A320",
-            "A320\u{2003}",
-            "\u{b}x",
-            "x\u{c}",
-            "\u{7f}x",
-            "~!",
-            "é",
-            " é ",
-            "a b",
-        ] {
-            assert_eq!(trimmed(text), text.trim(), "{text:?}");
-        }
-    }
+        drop((parsed_tx, done_tx, spare_tx));
+        // Writes the outcomes in flight order as they come.
+        let writing = scope.spawn(move || -> Result<Inventory, String> {
+            let mut waiting: BTreeMap<u64, Done> = BTreeMap::new();
+            let mut next = 0u64;
+            for (seq, done) in done_rx {
+                waiting.insert(seq, done);
+                while let Some(done) = waiting.remove(&next) {
+                    next += 1;
+                    writer.write(&done)?;
+                }
+            }
+            writer.finish()
+        });
+        let mut pool = Pool {
+            work: work_tx,
+            parsed: parsed_rx,
+            spare: spare_rx,
+            early: BTreeMap::new(),
+            sent: 0,
+            taken: 0,
+            capacity,
+        };
+        let read = read_all(args, &mut pool);
+        // The workers stop once the work is done.
+        drop(pool);
+        let inventory = writing
+            .join()
+            .map_err(|_| "internal error: the writing thread panicked".to_string())??;
+        read?;
+        Ok(inventory)
+    })
 }

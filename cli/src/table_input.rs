@@ -41,6 +41,12 @@ pub struct Cells<'c> {
 }
 
 impl<'c> Cells<'c> {
+    /// The cells of `text` at `ranges`.
+    #[inline]
+    pub fn new(text: &'c str, ranges: &'c [(usize, usize)]) -> Self {
+        Cells { text, ranges }
+    }
+
     /// Cell `i`; `None` past the row's end or for a cell that is not UTF-8.
     #[inline]
     pub fn get(&self, i: usize) -> Option<&'c str> {
@@ -84,6 +90,17 @@ impl RowText {
             ranges: &self.ranges,
         }
     }
+}
+
+/// What `Table::next_block` read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Next {
+    /// A block of plain lines.
+    Plain,
+    /// The rest is read row by row (`Table::next_row`).
+    Rows,
+    /// The end of the file.
+    End,
 }
 
 /// Rows of one file.
@@ -199,57 +216,101 @@ impl PlainCsv {
             if bytes.is_empty() {
                 return Ok(false);
             }
-            let bytes = match String::from_utf8(bytes) {
-                Ok(text) if plain_line_feeds(text.as_bytes()).is_some() => {
+            match plain_block(bytes) {
+                Ok(text) => {
                     self.block = text;
                     self.split_block();
-                    continue;
                 }
-                Ok(text) => text.into_bytes(),
-                Err(e) => e.into_bytes(),
-            };
-            // The CSV reader from this block on, after a line feed so that the block is
-            // not at the reader's start (where a byte-order mark would be dropped).
-            let mut rest = Vec::with_capacity(bytes.len() + 1);
-            rest.push(b'\n');
-            rest.extend_from_slice(&bytes);
-            let input = std::mem::replace(&mut self.input, Box::new(std::io::empty()));
-            let source: Box<dyn Read + Send> = Box::new(std::io::Cursor::new(rest).chain(input));
-            let reader = csv::ReaderBuilder::new()
-                .flexible(true)
-                .has_headers(false)
-                .from_reader(source);
-            self.reader = Some((reader, csv::ByteRecord::new()));
+                Err(bytes) => self.switch_to_reader(bytes),
+            }
         }
     }
 
-    /// Splits the plain block into rows of fields (blank lines skipped, a `\r` before
-    /// the line feed dropped), as the CSV reader does.
-    fn split_block(&mut self) {
-        let bytes = self.block.as_bytes();
-        let (fields, rows) = (&mut self.fields, &mut self.rows);
-        fields.clear();
-        rows.clear();
-        self.next = 0;
-        let (mut line_start, mut field_start) = (0, 0);
-        for at in separators(bytes) {
-            if bytes.get(at) == Some(&b',') {
-                fields.push((field_start, at));
-                field_start = at + 1;
-                continue;
-            }
-            let end = if at > line_start && bytes[at - 1] == b'\r' {
-                at - 1
-            } else {
-                at
-            };
-            if end > line_start {
-                let first = rows.last().map_or(0, |r| r.1);
-                fields.push((field_start, end));
-                rows.push((first, fields.len()));
-            }
-            (line_start, field_start) = (at + 1, at + 1);
+    /// Reads the next block of plain lines into `block` (`Next::Plain`); from the first
+    /// block that is not plain, `Next::Rows`: the rest of the file is read by
+    /// `next_row`, through the CSV reader. Only before any `next_row`.
+    fn next_block(&mut self, block: &mut String) -> Result<Next, String> {
+        if self.reader.is_some() || self.next < self.rows.len() {
+            return Ok(Next::Rows);
         }
+        let mut bytes = std::mem::take(block).into_bytes();
+        read_block(&mut self.input, &mut bytes).map_err(|e| e.to_string())?;
+        if bytes.is_empty() {
+            *block = String::from_utf8(bytes).unwrap_or_default();
+            return Ok(Next::End);
+        }
+        match plain_block(bytes) {
+            Ok(text) => {
+                *block = text;
+                Ok(Next::Plain)
+            }
+            Err(bytes) => {
+                self.switch_to_reader(bytes);
+                Ok(Next::Rows)
+            }
+        }
+    }
+
+    /// The CSV reader from `bytes` (a block read, not plain) on, after a line feed so
+    /// that the block is not at the reader's start (where a byte-order mark would be
+    /// dropped).
+    fn switch_to_reader(&mut self, bytes: Vec<u8>) {
+        let mut rest = Vec::with_capacity(bytes.len() + 1);
+        rest.push(b'\n');
+        rest.extend_from_slice(&bytes);
+        let input = std::mem::replace(&mut self.input, Box::new(std::io::empty()));
+        let source: Box<dyn Read + Send> = Box::new(std::io::Cursor::new(rest).chain(input));
+        let reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .has_headers(false)
+            .from_reader(source);
+        self.reader = Some((reader, csv::ByteRecord::new()));
+    }
+
+    /// Splits the plain block into rows of fields.
+    fn split_block(&mut self) {
+        split_plain_lines(self.block.as_bytes(), &mut self.fields, &mut self.rows);
+        self.next = 0;
+    }
+}
+
+/// A block read as plain lines (`plain_line_feeds`), or its bytes if it is not plain.
+fn plain_block(bytes: Vec<u8>) -> Result<String, Vec<u8>> {
+    match String::from_utf8(bytes) {
+        Ok(text) if plain_line_feeds(text.as_bytes()).is_some() => Ok(text),
+        Ok(text) => Err(text.into_bytes()),
+        Err(e) => Err(e.into_bytes()),
+    }
+}
+
+/// Splits a block of plain lines into rows of fields, as the CSV reader reads them
+/// (blank lines skipped, a `\r` before the line feed dropped): the byte ranges of the
+/// fields, row after row, and each row's range of `fields`.
+pub fn split_plain_lines(
+    bytes: &[u8],
+    fields: &mut Vec<(usize, usize)>,
+    rows: &mut Vec<(usize, usize)>,
+) {
+    fields.clear();
+    rows.clear();
+    let (mut line_start, mut field_start) = (0, 0);
+    for at in separators(bytes) {
+        if bytes.get(at) == Some(&b',') {
+            fields.push((field_start, at));
+            field_start = at + 1;
+            continue;
+        }
+        let end = if at > line_start && bytes[at - 1] == b'\r' {
+            at - 1
+        } else {
+            at
+        };
+        if end > line_start {
+            let first = rows.last().map_or(0, |r| r.1);
+            fields.push((field_start, end));
+            rows.push((first, fields.len()));
+        }
+        (line_start, field_start) = (at + 1, at + 1);
     }
 }
 
@@ -361,6 +422,17 @@ impl Table {
         }
     }
 
+    /// Reads the next block of plain lines of a CSV file into `block` (to be split by
+    /// `split_plain_lines`): `Next::Plain`; `Next::Rows` from the first block that is
+    /// not plain, and for Parquet: read the rest by `next_row`. Call it until it says
+    /// `Rows` or `End`, then only `next_row`.
+    pub fn next_block(&mut self, block: &mut String) -> Result<Next, String> {
+        match self {
+            Table::Csv(table) => table.next_block(block),
+            Table::Parquet { .. } => Ok(Next::Rows),
+        }
+    }
+
     /// Reads the next row and calls `each` with its cells; `Ok(false)` at the end.
     /// A cell that is not UTF-8 reads as missing.
     pub fn next_row<F: FnOnce(Cells<'_>)>(&mut self, each: F) -> Result<bool, String> {
@@ -431,6 +503,41 @@ mod tests {
             let more = table
                 .next_row(|cells| {
                     // One past the widest row, to see that missing cells read as None.
+                    row = (0..6).map(|i| cells.get(i).map(String::from)).collect();
+                })
+                .unwrap();
+            if !more {
+                return (header, rows);
+            }
+            rows.push(row);
+        }
+    }
+
+    /// The same read as the fleet's workers read it: blocks of plain lines split by
+    /// `split_plain_lines`, then the rest row by row.
+    fn through_blocks(text: &[u8]) -> (Vec<String>, Vec<Vec<Option<String>>>) {
+        let input: Box<dyn BufRead + Send> = Box::new(std::io::Cursor::new(text.to_vec()));
+        let (table, header) = PlainCsv::open(input).unwrap();
+        let mut table = Table::Csv(Box::new(table));
+        let (mut rows, mut block) = (Vec::new(), String::new());
+        let (mut fields, mut lines) = (Vec::new(), Vec::new());
+        loop {
+            match table.next_block(&mut block).unwrap() {
+                Next::End => return (header, rows),
+                Next::Plain => {
+                    split_plain_lines(block.as_bytes(), &mut fields, &mut lines);
+                    for &(a, b) in &lines {
+                        let cells = Cells::new(&block, &fields[a..b]);
+                        rows.push((0..6).map(|i| cells.get(i).map(String::from)).collect());
+                    }
+                }
+                Next::Rows => break,
+            }
+        }
+        loop {
+            let mut row = Vec::new();
+            let more = table
+                .next_row(|cells| {
                     row = (0..6).map(|i| cells.get(i).map(String::from)).collect();
                 })
                 .unwrap();
@@ -517,6 +624,12 @@ mod tests {
             format!("t,a\n1,2\n{long_cell},3\n4,5\n").into_bytes(),
         ];
         for text in cases {
+            assert_eq!(
+                through_blocks(&text),
+                through_csv_reader(&text),
+                "blocks: {:?}",
+                String::from_utf8_lossy(&text[..text.len().min(80)])
+            );
             assert_eq!(
                 through_table(&text),
                 through_csv_reader(&text),
