@@ -166,6 +166,71 @@ fn csv_gzip_and_parquet_give_the_same_bytes_with_any_thread_count() {
     }
 }
 
+/// Blocks parsed on the workers and the CSV reader's rows after them come back in the
+/// input's order: a file of several blocks (the sample's aircraft six times over, under
+/// other addresses) gives the same bytes for 1, 2 and 3 threads, and so does the same
+/// file with a quoted cell two thirds in (the CSV reader reads the rest, from the block
+/// of that row on).
+#[test]
+fn blocks_and_rows_of_the_csv_reader_keep_their_order_on_any_thread_count() {
+    let text = std::fs::read_to_string(data("fleet_sample.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let mut plain = format!("{header}\n");
+    for line in lines {
+        for k in 0..6 {
+            plain.push_str(&format!("{k}{line}\n"));
+        }
+    }
+    assert!(
+        plain.len() > 4 << 17,
+        "{} bytes: several blocks",
+        plain.len()
+    );
+    // The same values, one cell quoted about two thirds in.
+    let at = plain[2 * plain.len() / 3..].find("\n").unwrap() + 2 * plain.len() / 3 + 1;
+    let comma = plain[at..].find(',').unwrap() + at + 1;
+    let end = plain[comma..].find(',').unwrap() + comma;
+    let quoted = format!(
+        "{}\"{}\"{}",
+        &plain[..comma],
+        &plain[comma..end],
+        &plain[end..]
+    );
+    let (plain_path, quoted_path) = (tmp("blocks-plain.csv"), tmp("blocks-quoted.csv"));
+    std::fs::write(&plain_path, &plain).unwrap();
+    std::fs::write(&quoted_path, &quoted).unwrap();
+    let mass = ["--initial-mass-fraction", "0.8"];
+    let run = |path: &Path, threads: &str, tag: &str| {
+        let extra = [&mass[..], &["--threads", threads]].concat();
+        let (f, p, _) = fleet(path, &extra, tag);
+        (f, p)
+    };
+    let one = run(&plain_path, "1", "b1");
+    let flights = rows(&one.0);
+    assert_eq!(flights.len(), 4 * 6);
+    let points: usize = flights
+        .iter()
+        .map(|r| r["points"].parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(points, plain.lines().count() - 1);
+    let computed = flights.iter().filter(|r| r["status"] == "computed");
+    let computed: usize = computed
+        .map(|r| r["points"].parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(one.1.lines().count(), 1 + computed);
+    for threads in ["2", "3"] {
+        assert_eq!(run(&plain_path, threads, "bn"), one, "{threads} threads");
+    }
+    for threads in ["1", "2", "3"] {
+        assert_eq!(
+            run(&quoted_path, threads, "bq"),
+            one,
+            "quoted, {threads} threads"
+        );
+    }
+}
+
 #[test]
 fn bad_arguments_are_named() {
     let run = |args: &[&str]| {
