@@ -1,10 +1,12 @@
 //! `psmodel fleet`: a fuel and emissions inventory of many flights in one run.
 //!
-//! A thin adapter over `psmodel::fleet`: the reading thread parses the rows of every
-//! file, puts them together into flights (`FlightAssembler`) and hands each finished
-//! flight to a pool of workers (`run_flight`); a writing thread puts the results back
-//! into the order the flights finished in (the same for any number of threads) and
-//! writes the flights table, the points and the inventory.
+//! A thin adapter over `psmodel::fleet`. The calling thread reads every file in blocks
+//! of plain lines; the workers parse the blocks (`read`) and run the flights
+//! (`run_flight`); the calling thread puts the parsed rows together into flights
+//! (`FlightAssembler`) in the input's order and hands each finished flight out; a
+//! writing thread puts the outcomes back into the order the flights finished in (the
+//! same for any number of threads) and writes the flights table, the points and the
+//! inventory. With one thread, all of it runs on the calling thread.
 
 use super::common::{csv_number, write_csv_field, DatabaseArgs, OptionArgs};
 use super::flight::{output_fields, output_numbers, OUTPUT_COLUMNS};
