@@ -10,9 +10,10 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The rows of each flight id, in the order of the ids' first rows; within a record,
-/// in input order.
+/// in input order. (One ahash look-up per row: the ids come from the caller's data, so
+/// the hasher is keyed at random, as the assembler's.)
 pub fn records_by_id(ids: &[u64]) -> Vec<Vec<usize>> {
-    let mut index: HashMap<u64, usize> = HashMap::new();
+    let mut index: HashMap<u64, usize, ahash::RandomState> = HashMap::default();
     let mut records: Vec<Vec<usize>> = Vec::new();
     for (row, id) in ids.iter().enumerate() {
         let k = *index.entry(*id).or_insert_with(|| {
