@@ -596,9 +596,12 @@ enum Work {
     Flight(Job),
 }
 
-/// Blocks being parsed at once, per worker: enough that a worker finding its next
-/// block waiting is the rule while the calling thread gathers the rows of another.
-const BLOCKS_IN_FLIGHT_PER_WORKER: usize = 3;
+/// Blocks being parsed at once, and flights waiting to run, per worker: enough that a
+/// worker finds work waiting while the calling thread gathers rows or waits for the
+/// processor (on a busy machine it may lose it for a few milliseconds at a time: 8
+/// blocks are about 3 ms of parsing).
+const BLOCKS_IN_FLIGHT_PER_WORKER: usize = 8;
+const FLIGHTS_WAITING_PER_WORKER: usize = 4;
 
 /// The calling thread's side of the pool: it reads the blocks and hands them out,
 /// gathers the parsed rows in the order of the blocks and hands the finished flights
@@ -670,7 +673,7 @@ fn pooled(
     mut writer: Writer,
 ) -> Result<Inventory, String> {
     let capacity = BLOCKS_IN_FLIGHT_PER_WORKER * threads;
-    let (work_tx, work_rx) = mpsc::sync_channel::<Work>(capacity + 2 * threads);
+    let (work_tx, work_rx) = mpsc::sync_channel::<Work>(capacity + FLIGHTS_WAITING_PER_WORKER * threads);
     let work_rx = Mutex::new(work_rx);
     std::thread::scope(|scope| -> Result<Inventory, String> {
         let (parsed_tx, parsed_rx) = mpsc::channel();
