@@ -673,7 +673,8 @@ fn pooled(
     mut writer: Writer,
 ) -> Result<Inventory, String> {
     let capacity = BLOCKS_IN_FLIGHT_PER_WORKER * threads;
-    let (work_tx, work_rx) = mpsc::sync_channel::<Work>(capacity + FLIGHTS_WAITING_PER_WORKER * threads);
+    let (work_tx, work_rx) =
+        mpsc::sync_channel::<Work>(capacity + FLIGHTS_WAITING_PER_WORKER * threads);
     let work_rx = Mutex::new(work_rx);
     std::thread::scope(|scope| -> Result<Inventory, String> {
         let (parsed_tx, parsed_rx) = mpsc::channel();
