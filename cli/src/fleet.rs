@@ -675,7 +675,9 @@ fn pooled(
     let capacity = BLOCKS_IN_FLIGHT_PER_WORKER * threads;
     let (work_tx, work_rx) =
         mpsc::sync_channel::<Work>(capacity + FLIGHTS_WAITING_PER_WORKER * threads);
-    let work_rx = Mutex::new(work_rx);
+    // Held by the workers alone: once they have all stopped (the writer failed), handing
+    // out more work fails instead of waiting.
+    let work_rx = Arc::new(Mutex::new(work_rx));
     std::thread::scope(|scope| -> Result<Inventory, String> {
         let (parsed_tx, parsed_rx) = mpsc::channel();
         let (done_tx, done_rx) = mpsc::channel::<(u64, Done)>();
@@ -683,7 +685,8 @@ fn pooled(
         // (a few dozen at most: the rest are dropped).
         let (spare_tx, spare_rx) = mpsc::sync_channel::<Spare>(64);
         for _ in 0..threads {
-            let (work_rx, parsed_tx, done_tx) = (&work_rx, parsed_tx.clone(), done_tx.clone());
+            let (work_rx, parsed_tx, done_tx) =
+                (Arc::clone(&work_rx), parsed_tx.clone(), done_tx.clone());
             let spare_tx = spare_tx.clone();
             scope.spawn(move || {
                 let mut split = Split::default();
@@ -717,7 +720,7 @@ fn pooled(
                 }
             });
         }
-        drop((parsed_tx, done_tx, spare_tx));
+        drop((parsed_tx, done_tx, spare_tx, work_rx));
         // Writes the outcomes in flight order as they come.
         let writing = scope.spawn(move || -> Result<Inventory, String> {
             let mut waiting: BTreeMap<u64, Done> = BTreeMap::new();
