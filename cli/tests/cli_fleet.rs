@@ -231,6 +231,52 @@ fn blocks_and_rows_of_the_csv_reader_keep_their_order_on_any_thread_count() {
     }
 }
 
+/// A failing output ends the run with the error, whatever the thread count: the
+/// workers stop, and the reading stops with them (it once waited for them forever).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_failing_output_ends_the_run_with_its_error() {
+    let text = std::fs::read_to_string(data("fleet_sample.csv")).unwrap();
+    let mut lines = text.lines();
+    let mut big = format!("{}\n", lines.next().unwrap());
+    for line in lines {
+        for k in 0..6 {
+            big.push_str(&format!("{k}{line}\n"));
+        }
+    }
+    let path = tmp("full.csv");
+    std::fs::write(&path, &big).unwrap();
+    for threads in ["1", "2"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_psmodel"))
+            .arg("fleet")
+            .arg(&path)
+            .args(["--initial-mass-fraction", "0.8", "--threads", threads])
+            .args(["--points", "/dev/full"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if started.elapsed().as_secs() > 60 {
+                let _ = child.kill();
+                panic!("{threads} threads: still running after 60 s");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert!(!status.success(), "{threads} threads");
+        assert!(
+            err.contains("writing the output"),
+            "{threads} threads: {err}"
+        );
+    }
+}
+
 #[test]
 fn bad_arguments_are_named() {
     let run = |args: &[&str]| {
