@@ -557,6 +557,10 @@ struct Serial<'d> {
 }
 
 impl Exec for Serial<'_> {
+    fn inline(&self) -> bool {
+        true
+    }
+
     fn parse(&mut self, layout: &Arc<Layout>, mut parsed: Parsed) -> Result<(), String> {
         parsed.parse_block(layout, &mut self.split);
         self.parsed = Some(parsed);
@@ -620,6 +624,10 @@ struct Pool {
 }
 
 impl Exec for Pool {
+    fn inline(&self) -> bool {
+        false
+    }
+
     fn parse(&mut self, layout: &Arc<Layout>, parsed: Parsed) -> Result<(), String> {
         let work = Work::Parse(self.sent, Arc::clone(layout), parsed);
         self.work.send(work).map_err(|_| stopped())?;

@@ -170,44 +170,57 @@ impl Parsed {
         &mut self,
         layout: &Layout,
         cells: Cells<'_>,
-        mut place: impl FnMut(&str) -> (usize, usize),
+        place: impl FnMut(&str) -> (usize, usize),
     ) {
-        let ids = &layout.ids;
-        let cell = |column: Option<usize>| column.and_then(|i| cells.get(i)).map_or("", trimmed);
-        self.joined_keys = ids.key.len() > 1;
-        let key = if let [only] = ids.key[..] {
-            place(cell(Some(only)))
-        } else {
-            let start = self.keys.len();
-            for (n, &i) in ids.key.iter().enumerate() {
-                if n > 0 {
-                    self.keys.push('\u{1f}');
-                }
-                self.keys.push_str(cell(Some(i)));
+        self.joined_keys = layout.ids.key.len() > 1;
+        let row = parse_row(layout, cells, &mut self.keys, place);
+        self.rows.push(row);
+    }
+}
+
+/// Parses one row: a key of several columns is written into `keys`; `place` gives an
+/// identifier's range in the block.
+#[inline]
+fn parse_row(
+    layout: &Layout,
+    cells: Cells<'_>,
+    keys: &mut String,
+    mut place: impl FnMut(&str) -> (usize, usize),
+) -> ParsedRow {
+    let ids = &layout.ids;
+    let cell = |column: Option<usize>| column.and_then(|i| cells.get(i)).map_or("", trimmed);
+    let key = if let [only] = ids.key[..] {
+        place(cell(Some(only)))
+    } else {
+        let start = keys.len();
+        for (n, &i) in ids.key.iter().enumerate() {
+            if n > 0 {
+                keys.push('\u{1f}');
             }
-            (start, self.keys.len())
-        };
-        let ids_at = [
-            place(cell(ids.flight_id)),
-            place(cell(ids.icao24)),
-            place(cell(ids.callsign)),
-            place(cell(ids.typecode)),
-        ];
-        let num = |c: Option<usize>| {
-            c.and_then(|i| cells.get(i))
-                .map_or(f64::NAN, parse_cell_or_nan)
-        };
-        self.rows.push(ParsedRow {
-            sample: layout.map.parse_row(|i| cells.get(i)),
-            longitude_deg: num(ids.longitude),
-            mass_kg: if ids.mass.is_some() {
-                num(ids.mass)
-            } else {
-                f64::NAN
-            },
-            key,
-            ids: ids_at,
-        });
+            keys.push_str(cell(Some(i)));
+        }
+        (start, keys.len())
+    };
+    let ids_at = [
+        place(cell(ids.flight_id)),
+        place(cell(ids.icao24)),
+        place(cell(ids.callsign)),
+        place(cell(ids.typecode)),
+    ];
+    let num = |c: Option<usize>| {
+        c.and_then(|i| cells.get(i))
+            .map_or(f64::NAN, parse_cell_or_nan)
+    };
+    ParsedRow {
+        sample: layout.map.parse_row(|i| cells.get(i)),
+        longitude_deg: num(ids.longitude),
+        mass_kg: if ids.mass.is_some() {
+            num(ids.mass)
+        } else {
+            f64::NAN
+        },
+        key,
+        ids: ids_at,
     }
 }
 
@@ -271,6 +284,9 @@ impl Job {
 /// Where `read_all` has its blocks parsed and its flights run: on the calling thread,
 /// or on a pool of workers.
 pub(super) trait Exec {
+    /// Whether blocks are parsed on the calling thread (then `read_all` parses each
+    /// row straight into its flight, and `parse` is not used).
+    fn inline(&self) -> bool;
     /// Parses the block in `parsed.block`, now or on a worker. The parsed blocks come
     /// back from `next_parsed` in the order they were given.
     fn parse(&mut self, layout: &Arc<Layout>, parsed: Parsed) -> Result<(), String>;
@@ -297,6 +313,7 @@ pub(super) fn read_all(args: &Args, exec: &mut impl Exec) -> Result<(), String> 
         seq: 0,
         default_type: args.aircraft.as_deref().unwrap_or(""),
         free: Vec::new(),
+        split: Split::default(),
     };
     for path in &args.inputs {
         let name = path.display();
@@ -312,6 +329,7 @@ pub(super) fn read_all(args: &Args, exec: &mut impl Exec) -> Result<(), String> 
             }
             let mut parsed = reading.free.pop().unwrap_or_default();
             match table.next_block(&mut parsed.block)? {
+                Next::Plain if exec.inline() => reading.parse_and_gather(parsed, &layout, exec)?,
                 Next::Plain => exec.parse(&layout, parsed)?,
                 Next::End => {
                     reading.free.push(parsed);
@@ -358,6 +376,8 @@ struct Reading<'a> {
     default_type: &'a str,
     /// Parsed blocks to reuse.
     free: Vec<Parsed>,
+    /// For `parse_and_gather`.
+    split: Split,
 }
 
 impl Reading<'_> {
@@ -377,29 +397,96 @@ impl Reading<'_> {
             text
         };
         for row in &parsed.rows {
-            let key = &keys[row.key.0..row.key.1];
-            let add = |g: &mut Gathered| {
-                if g.samples.capacity() == 0 {
-                    if let Some(s) = exec.spare() {
-                        (g.samples, g.longitude_deg) = (s.samples, s.longitude_deg);
-                    }
-                }
-                g.samples.push(row.sample);
-                g.longitude_deg.push(row.longitude_deg);
-                if has_mass && g.mass_kg.is_none() {
-                    g.mass_kg = Some(row.mass_kg).filter(|m| m.is_finite());
-                }
-                for (kept, &(a, b)) in g.ids.iter_mut().zip(&row.ids) {
-                    if kept.is_empty() {
-                        kept.push_str(&text[a..b]);
-                    }
-                }
-            };
-            self.assembler
-                .push(key, row.sample.time_s, add, &mut self.finished);
+            self.gather_row(row, text, keys, has_mass, exec);
         }
         self.free.push(parsed);
         self.send(exec)
+    }
+
+    /// Parses the block of `parsed` and puts each row into its flight at once (one
+    /// thread: the row goes from the text to its flight without a stop in between),
+    /// then runs the flights it finishes (and keeps `parsed` for reuse).
+    fn parse_and_gather(
+        &mut self,
+        mut parsed: Parsed,
+        layout: &Layout,
+        exec: &mut impl Exec,
+    ) -> Result<(), String> {
+        let has_mass = layout.ids.mass.is_some();
+        let joined = layout.ids.key.len() > 1;
+        let split = &mut self.split;
+        split_plain_lines(parsed.block.as_bytes(), &mut split.fields, &mut split.rows);
+        let block = parsed.block.as_str();
+        for &(a, b) in &self.split.rows {
+            let cells = Cells::new(block, &self.split.fields[a..b]);
+            parsed.keys.clear();
+            let row = parse_row(layout, cells, &mut parsed.keys, |t| range_in(block, t));
+            let keys = if joined { parsed.keys.as_str() } else { block };
+            let key = &keys[row.key.0..row.key.1];
+            Self::gather_into(
+                &mut self.assembler,
+                &mut self.finished,
+                key,
+                &row,
+                block,
+                has_mass,
+                exec,
+            );
+        }
+        self.free.push(parsed);
+        self.send(exec)
+    }
+
+    /// Puts one parsed row into its flight.
+    #[inline]
+    fn gather_row(
+        &mut self,
+        row: &ParsedRow,
+        text: &str,
+        keys: &str,
+        has_mass: bool,
+        exec: &mut impl Exec,
+    ) {
+        let key = &keys[row.key.0..row.key.1];
+        Self::gather_into(
+            &mut self.assembler,
+            &mut self.finished,
+            key,
+            row,
+            text,
+            has_mass,
+            exec,
+        );
+    }
+
+    #[inline]
+    fn gather_into(
+        assembler: &mut FlightAssembler<Gathered>,
+        finished: &mut Vec<AssembledFlight<Gathered>>,
+        key: &str,
+        row: &ParsedRow,
+        text: &str,
+        has_mass: bool,
+        exec: &mut impl Exec,
+    ) {
+        let add = |g: &mut Gathered| {
+            if g.samples.capacity() == 0 {
+                if let Some(s) = exec.spare() {
+                    (g.samples, g.longitude_deg) = (s.samples, s.longitude_deg);
+                }
+            }
+            g.samples.push(row.sample);
+            g.longitude_deg.push(row.longitude_deg);
+            if has_mass && g.mass_kg.is_none() {
+                g.mass_kg = Some(row.mass_kg).filter(|m| m.is_finite());
+            }
+            for (kept, &(a, b)) in g.ids.iter_mut().zip(&row.ids) {
+                if kept.is_empty() {
+                    kept.push_str(&text[a..b]);
+                }
+            }
+        };
+        assembler.push(key, row.sample.time_s, add, finished);
     }
 
     /// Runs the finished flights.
