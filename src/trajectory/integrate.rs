@@ -34,18 +34,21 @@ use crate::aircraft::Aircraft;
 use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
+use crate::flags::{LimitFlags, ModelFlags};
 use crate::integration::{
-    integrate_checked, integrate_prepared_chain, integrate_prepared_interval, interpolate_state,
-    prepare_lanes, ChainInterval, ChainLanes,
+    gravity_lanes, integrate_checked, integrate_prepared_chain, integrate_prepared_interval,
+    interpolate_state, prepare_lanes, ChainInterval, ChainLanes,
 };
-use crate::lanes::{PreparedLanes, StateLanes, LANES};
-use crate::limits::check_state;
+use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, StateLanes, LANES};
+use crate::limits::{check_envelope, check_state, LimitInputs};
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
     evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
     CLEAN_CONFIGURATION_MIN_FL,
 };
-use crate::point::{check_point, check_point_except_mass, CheckedExceptMass, CheckedPoint};
+use crate::point::{
+    check_point, check_point_except_mass_and_gravity, CheckedExceptMass, CheckedPoint,
+};
 use std::collections::VecDeque;
 
 /// Longest stretch of accelerating ground points held while waiting for the lift-off;
@@ -109,9 +112,12 @@ const WINDOW_POINTS: usize = LANES / 2;
 struct Ahead {
     /// The point's state (`point_state`), checked but for the mass, and its lane.
     end: Option<(CheckedExceptMass, usize)>,
-    /// The state the midpoint was interpolated from (the previous point's) and the
-    /// midpoint's lane.
-    mid: Option<(FlightState, usize)>,
+    /// The place in the order of the point whose state the midpoint was
+    /// interpolated from (the previous one), and the midpoint's lane. A clean anchor
+    /// at that place has that state but for its mass: both are `point_state` of that
+    /// row's air state and rates (a point whose air state is replaced, `ground_air`,
+    /// is a ground point).
+    mid: Option<(u64, usize)>,
     /// The RK4 step of the interval that ends here, integrated with the window's other
     /// intervals (`Integrator::predict_window`): valid for an interval that starts
     /// where the prediction did.
@@ -154,6 +160,62 @@ fn same_but_mass(a: &FlightState, b: &FlightState) -> bool {
     } == *b
 }
 
+/// What a clean point's row and the cruise means keep of the point model at the
+/// point's mass, and the envelope (`limits::check_envelope`, relaxed): taken from a
+/// `PointResult`, or straight from the lanes that hold the chain's end points.
+#[derive(Debug, Clone, Copy)]
+struct Evaluated {
+    lift_coefficient: f64,
+    drag_coefficient: f64,
+    lift_to_drag: f64,
+    thrust_n: f64,
+    overall_efficiency_in_service: f64,
+    fuel_flow_kg_s: f64,
+    flags: ModelFlags,
+    limits: LimitFlags,
+}
+
+impl Evaluated {
+    /// Of the point model's result `p` at `state` (whose mass is not read).
+    #[inline]
+    fn of(aircraft: &Aircraft, state: &FlightState, p: &PointResult) -> Self {
+        Evaluated {
+            lift_coefficient: p.lift_coefficient,
+            drag_coefficient: p.drag_coefficient,
+            lift_to_drag: p.lift_to_drag,
+            thrust_n: p.thrust_n,
+            overall_efficiency_in_service: p.overall_efficiency_in_service,
+            fuel_flow_kg_s: p.fuel_flow_kg_s,
+            flags: p.flags,
+            limits: check_state(aircraft, state, p, true),
+        }
+    }
+
+    /// `Self::of` lane `k`'s `PointLanes::result`, without building it.
+    #[inline]
+    fn of_lane(aircraft: &Aircraft, state: &FlightState, l: &PointLanes<LANES>, k: usize) -> Self {
+        let envelope = LimitInputs {
+            lift_coefficient: l.lift_coefficient[k],
+            drag_coefficient: l.drag_coefficient[k],
+            thrust_coefficient: l.thrust_coefficient[k],
+            flight_idle: l.flight_idle[k],
+            air_temperature_k: l.air_temperature_k[k],
+            true_airspeed_m_s: l.true_airspeed_m_s[k],
+            static_pressure_pa: l.static_pressure_pa[k],
+        };
+        Evaluated {
+            lift_coefficient: l.lift_coefficient[k],
+            drag_coefficient: l.drag_coefficient[k],
+            lift_to_drag: l.lift_to_drag[k],
+            thrust_n: l.thrust_n[k],
+            overall_efficiency_in_service: l.overall_efficiency_in_service[k],
+            fuel_flow_kg_s: l.fuel_flow_kg_s[k],
+            flags: ModelFlags(l.flags[k]),
+            limits: check_envelope(aircraft, state.mach, state.flight_level, &envelope, true),
+        }
+    }
+}
+
 /// How the fuel flow of an integrated point is found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
@@ -168,7 +230,7 @@ struct Anchor {
     /// The point's place in the order of the points integrated (`Integrator::seq`).
     seq: u64,
     time_s: f64,
-    state: FlightState,
+    mass_kg: f64,
     kind: Kind,
     fuel_flow_kg_s: f64,
     /// The checked state of a clean point at its mass: the start of the next RK4 step,
@@ -230,7 +292,7 @@ pub(super) struct Integrator<'a, T> {
     chain: Box<ChainLanes>,
     /// The state of the latest point the window saw, with its place and time, for the
     /// midpoint of the next interval.
-    last_state: Option<(u64, f64, CheckedExceptMass)>,
+    last_state: Option<(u64, f64, FlightState)>,
     tracker: PhaseTracker,
     anchor: Option<Anchor>,
     pending: Vec<(PointOutput, T)>,
@@ -338,6 +400,10 @@ impl<'a, T> Integrator<'a, T> {
         let opts = self.options.model;
         let mut ahead = std::mem::take(&mut self.ahead);
         ahead.clear();
+        // The window's states checked but for their masses and g_n, which is computed
+        // for all lanes at once below (`gravity_lanes`).
+        let mut ends = [None; WINDOW_POINTS];
+        let mut gravity = GravityLanes::zeroed();
         let mut lanes = 0;
         for (i, d) in self.window.iter().enumerate() {
             let seq = self.window_seq + i as u64;
@@ -347,7 +413,8 @@ impl<'a, T> Integrator<'a, T> {
                         && r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S
                         && !(self.options.lto && a.flight_level < CLEAN_CONFIGURATION_MIN_FL) =>
                 {
-                    check_point_except_mass(&point_state(a, r, self.initial_mass_kg), &opts).ok()
+                    check_point_except_mass_and_gravity(&point_state(a, r, self.initial_mass_kg))
+                        .ok()
                 }
                 _ => None,
             };
@@ -360,25 +427,30 @@ impl<'a, T> Integrator<'a, T> {
                 if let Some((prev_seq, prev_time_s, prev)) = &self.last_state {
                     let dt = d.time_s - prev_time_s;
                     if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
-                        let mid =
-                            interpolate_state(prev.state(), c.state(), 0.5, c.state().mass_kg);
-                        if let Ok(m) = check_point_except_mass(&mid, &opts) {
-                            self.states.set(lanes, m.point_ignoring_mass());
-                            next.mid = Some((*prev.state(), lanes));
+                        let mid = interpolate_state(prev, c.state(), 0.5, c.state().mass_kg);
+                        if let Ok(m) = check_point_except_mass_and_gravity(&mid) {
+                            self.states.set(lanes, m.point_ignoring_mass_and_gravity());
+                            m.set_gravity_lane(&mut gravity, lanes, &opts);
+                            next.mid = Some((*prev_seq, lanes));
                             lanes += 1;
                         }
                     }
                 }
-                self.states.set(lanes, c.point_ignoring_mass());
-                next.end = Some((c, lanes));
+                self.states.set(lanes, c.point_ignoring_mass_and_gravity());
+                c.set_gravity_lane(&mut gravity, lanes, &opts);
+                ends[i] = Some((c, lanes));
                 lanes += 1;
-                self.last_state = Some((seq, d.time_s, c));
+                self.last_state = Some((seq, d.time_s, *c.state()));
             } else {
                 self.last_state = None;
             }
             ahead.push(next);
         }
         if lanes > 0 {
+            gravity_lanes(&gravity, &mut self.states.gravity_m_s2);
+            for (x, end) in ahead.iter_mut().zip(ends) {
+                x.end = end.map(|(c, k)| (c.with_gravity(self.states.gravity_m_s2[k]), k));
+            }
             // Unused lanes compute on a valid state.
             for k in lanes..LANES {
                 self.states.copy_lane(0, k);
@@ -437,13 +509,13 @@ impl<'a, T> Integrator<'a, T> {
             &self.options.model,
             &self.prepared,
             &intervals[..n],
-            an.state.mass_kg,
+            an.mass_kg,
             an.fuel_flow_kg_s,
             self.mass_floor_kg,
             &mut self.chain,
             &mut final_mass_kg,
         );
-        let (mut m, mut f) = (an.state.mass_kg, an.fuel_flow_kg_s);
+        let (mut m, mut f) = (an.mass_kg, an.fuel_flow_kg_s);
         for i in 0..done {
             ahead[i].predicted = Some(Predicted {
                 start_mass_kg: m,
@@ -646,23 +718,26 @@ impl<'a, T> Integrator<'a, T> {
                 && self.near_field(an.flight_level)
                 && !is_climbing(an.rate_of_climb_m_s)
         });
-        let (a, r, forced) = match (air, rates) {
-            (Err(bad), _) if is_time_reason(&bad) => {
-                return self.bridged(tag, time_s, bad, after_gap, None)
+        // The row's own air state and rates, read where they are (no copy), or those
+        // standing in for them (`ground_air`).
+        let ground;
+        let (a, r, forced) = match (&air, &rates) {
+            (Err(bad), _) if is_time_reason(bad) => {
+                return self.bridged(tag, time_s, *bad, after_gap, None)
             }
             (_, _) if hint.on_ground_flag => {
-                let (a, r) = self.ground_air();
-                (a, r, Some(GroundReason::OnGroundFlag))
+                ground = self.ground_air();
+                (&ground.0, &ground.1, Some(GroundReason::OnGroundFlag))
             }
             (Err(bad), _)
                 if hint.no_altitude
                     && bad.reason == BadData::InvalidAltitude
                     && (on_ground || touchdown) =>
             {
-                let (a, r) = self.ground_air();
-                (a, r, Some(GroundReason::NoAltitude))
+                ground = self.ground_air();
+                (&ground.0, &ground.1, Some(GroundReason::NoAltitude))
             }
-            (Err(bad), _) => return self.bridged(tag, time_s, bad, after_gap, None),
+            (Err(bad), _) => return self.bridged(tag, time_s, *bad, after_gap, None),
             // Rates are computed for every good point; keep the row if that ever fails.
             (Ok(_), None) => {
                 let bad = BadPoint::new(BadData::ModelRejected, "rates", f64::NAN, "derived");
@@ -763,7 +838,7 @@ impl<'a, T> Integrator<'a, T> {
         } else {
             Kind::Clean
         };
-        let state = point_state(&a, &r, self.initial_mass_kg);
+        let state = point_state(a, r, self.initial_mass_kg);
         let opts = self.options.model;
         let eval = |m: f64| {
             evaluate(
@@ -804,24 +879,28 @@ impl<'a, T> Integrator<'a, T> {
 
         // Mass here: from the anchor over the interval, or the initial mass.
         let start_mass = self.initial_mass_kg - added.0;
-        let (mass, result, checked): (f64, Option<PointResult>, Option<CheckedPoint>) =
+        let (mass, result, checked): (f64, Option<Evaluated>, Option<CheckedPoint>) =
             match (&self.anchor, kind) {
                 (None, Kind::Clean) => match checked_at(start_mass.max(floor)) {
                     Ok(c) => {
                         let p = evaluate_checked(self.aircraft, &c, &opts);
-                        (start_mass, Some(p), Some(c))
+                        (
+                            start_mass,
+                            Some(Evaluated::of(self.aircraft, &state, &p)),
+                            Some(c),
+                        )
                     }
-                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                 },
                 (None, _) => (start_mass, None, None),
                 // A ground stop: parked, no fuel.
-                (Some(an), _) if stop_interval => (an.state.mass_kg, None, None),
+                (Some(an), _) if stop_interval => (an.mass_kg, None, None),
                 (Some(an), Kind::Clean) => {
                     let dt = time_s - an.time_s;
-                    let m0 = an.state.mass_kg;
+                    let m0 = an.mass_kg;
                     let end = match checked_at((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
                         Ok(c) => c,
-                        Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                        Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                     };
                     let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
                     // RK4 from the previous clean point, whose fuel flow at its own mass
@@ -832,10 +911,10 @@ impl<'a, T> Integrator<'a, T> {
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
-                                (Some(&(_, end_lane)), Some(&(ref from, mid_lane)))
+                                (Some(&(_, end_lane)), Some(&(from_seq, mid_lane)))
                                     if steps == 1
                                         && an.seq + 1 == seq
-                                        && same_but_mass(from, start.state())
+                                        && from_seq == an.seq
                                         // (A constant state takes `rk4`'s own path.)
                                         && (start.state().mass_kg != end.state().mass_kg
                                             || start.state() != end.state()) =>
@@ -848,7 +927,12 @@ impl<'a, T> Integrator<'a, T> {
                                         {
                                             Some((
                                                 p.final_mass_kg,
-                                                self.chain.end_points.result(end_lane),
+                                                Evaluated::of_lane(
+                                                    self.aircraft,
+                                                    &state,
+                                                    &self.chain.end_points,
+                                                    end_lane,
+                                                ),
                                             ))
                                         }
                                         _ => integrate_prepared_interval(
@@ -861,7 +945,10 @@ impl<'a, T> Integrator<'a, T> {
                                             an.fuel_flow_kg_s,
                                             &opts,
                                         )
-                                        .ok(),
+                                        .ok()
+                                        .map(|(m, p)| {
+                                            (m, Evaluated::of(self.aircraft, &state, &p))
+                                        }),
                                     }
                                 }
                                 _ => integrate_checked(
@@ -875,7 +962,12 @@ impl<'a, T> Integrator<'a, T> {
                                     steps,
                                 )
                                 .ok()
-                                .map(|step| (step.final_mass_kg, step.end_point)),
+                                .map(|step| {
+                                    (
+                                        step.final_mass_kg,
+                                        Evaluated::of(self.aircraft, &state, &step.end_point),
+                                    )
+                                }),
                             }
                         }
                         _ => None,
@@ -897,7 +989,7 @@ impl<'a, T> Integrator<'a, T> {
                 }
                 (Some(an), k) => {
                     let dt = time_s - an.time_s;
-                    let m = an.state.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
+                    let m = an.mass_kg - 0.5 * dt * (an.fuel_flow_kg_s + rate_of(k));
                     (m, None, None)
                 }
             };
@@ -913,8 +1005,11 @@ impl<'a, T> Integrator<'a, T> {
                     None => checked_at(mass),
                 };
                 match c {
-                    Ok(c) => (Some(evaluate_checked(self.aircraft, &c, &opts)), Some(c)),
-                    Err(e) => return self.rejected(tag, time_s, e, after_gap, a, r),
+                    Ok(c) => {
+                        let p = evaluate_checked(self.aircraft, &c, &opts);
+                        (Some(Evaluated::of(self.aircraft, &state, &p)), Some(c))
+                    }
+                    Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                 }
             }
             _ => (None, None),
@@ -922,12 +1017,8 @@ impl<'a, T> Integrator<'a, T> {
         let checked = checked.and_then(|c| c.with_mass(self.aircraft, mass).ok());
 
         // Output of this point.
-        let state = FlightState {
-            mass_kg: mass,
-            ..state
-        };
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
-        fill_air(&mut o, &a, &r);
+        fill_air(&mut o, a, r);
         o.mach = state.mach;
         o.phase = phase;
         o.status.after_gap = after_gap;
@@ -941,7 +1032,7 @@ impl<'a, T> Integrator<'a, T> {
                 o.thrust_n = p.thrust_n;
                 o.overall_efficiency_in_service = p.overall_efficiency_in_service;
                 o.status.model_flags = p.flags;
-                o.limits = check_state(self.aircraft, &state, p, true);
+                o.limits = p.limits;
                 p.fuel_flow_kg_s
             }
             (Kind::Lto(mode), _) => {
@@ -1039,7 +1130,7 @@ impl<'a, T> Integrator<'a, T> {
         let (t0, m0) = match &self.anchor {
             Some(an) => {
                 let dt = time_s - an.time_s;
-                let fuel = an.state.mass_kg - mass;
+                let fuel = an.mass_kg - mass;
                 if stop_interval {
                     totals.add(Phase::Ground, 0.0, dt);
                 } else {
@@ -1056,7 +1147,7 @@ impl<'a, T> Integrator<'a, T> {
                         o.status.long_interval = true;
                     }
                 }
-                (an.time_s, an.state.mass_kg)
+                (an.time_s, an.mass_kg)
             }
             None => {
                 totals.first_time_s = Some(time_s);
@@ -1079,7 +1170,7 @@ impl<'a, T> Integrator<'a, T> {
         self.anchor = Some(Anchor {
             seq,
             time_s,
-            state,
+            mass_kg: mass,
             kind,
             fuel_flow_kg_s: fuel_flow,
             checked,
@@ -1147,9 +1238,7 @@ impl<'a, T> Integrator<'a, T> {
         if self.pending.is_empty() {
             return;
         }
-        let mut last = self
-            .anchor
-            .map_or(self.initial_mass_kg, |an| an.state.mass_kg);
+        let mut last = self.anchor.map_or(self.initial_mass_kg, |an| an.mass_kg);
         // Drained in place: the buffer keeps its capacity (no allocation per bridged run).
         let mut pending = std::mem::take(&mut self.pending);
         for (mut o, tag) in pending.drain(..) {
@@ -1185,10 +1274,7 @@ impl<'a, T> Integrator<'a, T> {
             ..Flight::default()
         };
         self.anchor = keep.map(|an| Anchor {
-            state: FlightState {
-                mass_kg: self.initial_mass_kg,
-                ..an.state
-            },
+            mass_kg: self.initial_mass_kg,
             checked: None,
             ..an
         });
@@ -1201,9 +1287,7 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Closes the flight under way: the LTO approach it lacks, its summary, the totals.
     fn close_flight(&mut self) {
-        let mut final_mass = self
-            .anchor
-            .map_or(self.initial_mass_kg, |a| a.state.mass_kg);
+        let mut final_mass = self.anchor.map_or(self.initial_mass_kg, |a| a.mass_kg);
         if self.options.lto {
             if let Some(an) = self.anchor {
                 if an.phase != Phase::Ground && is_descending(an.rate_of_climb_m_s) {
