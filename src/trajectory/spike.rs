@@ -602,6 +602,16 @@ impl PairSpans {
         // overflow gives an infinity, compared as one).
         // Over the padded sides, the padding masked out: a fixed length, no branch.
         let (mut below, mut above) = (0usize, 0usize);
+        if n == (SPIKE_MAX_PER_SIDE, SPIKE_MAX_PER_SIDE) {
+            // Every point real (most tests): no mask, the same counts.
+            for k in 0..SPIKE_MAX_PER_SIDE {
+                let (tl, vl, tr, vr) = (self.left_dt[k], lv[k], self.right_dt[k], rv[k]);
+                below += (vl - low * tl < floor) as usize + (vr - high * tr < floor) as usize;
+                above += (vl - high * tl > ceiling) as usize + (vr - low * tr > ceiling) as usize;
+            }
+            let allowed = SPIKE_MAX_PER_SIDE - 1;
+            return below <= allowed && above <= allowed;
+        }
         for (k, (&t, &v)) in self.left_dt.iter().zip(lv).enumerate() {
             let real = (k < n.0) as usize;
             below += real & ((v - low * t < floor) as usize);
