@@ -233,13 +233,6 @@ impl<T> Queue<T> {
         self.first()
     }
 
-    /// Lets go of the items at the front while `pred` holds; returns how many.
-    pub fn pop_front_while(&mut self, pred: impl Fn(&T) -> bool) -> usize {
-        let n = self.iter().take_while(|x| pred(x)).count();
-        self.start += n;
-        n
-    }
-
     /// Lets go of the front item (dropped at the next compaction).
     pub fn pop_front(&mut self) {
         if self.start < self.items.len() {

@@ -2,7 +2,7 @@
 //! values (Theil–Sen), for small spikes of altitude and airspeed. Large altitude
 //! bursts, whatever their length, are `garbage`'s.
 
-use super::process::{Queue, Window, DEFAULT_SMOOTHING_WINDOW_S};
+use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
 
@@ -80,10 +80,13 @@ pub(super) struct SpikeTest {
     /// The last pair spans: a regularly sampled record has the same time offsets at
     /// every point, so they are computed once.
     spans: Option<PairSpans>,
+    /// The pair spans of the full sides in the columns' order (`full_sides`).
+    full_spans: Option<PairSpans>,
     /// The raw points (an air state, not on the ground by the flag) taken in so far,
     /// oldest first, while they are in the window: the neighbours are read from here
-    /// instead of from the window's entries (most of which they are).
-    raw: Queue<RawPoint>,
+    /// instead of from the window's entries (most of which they are), one column per
+    /// quantity, so that a side's neighbours are one slice of each.
+    raw: RawColumns,
     /// The first window index not yet looked at for `raw`.
     raw_next: u64,
     /// Position in `raw` of the last point tested (tests go forward).
@@ -117,45 +120,26 @@ impl Side {
         self.n = k + 1;
     }
 
-    /// The side of a point at `t`: the nearest `SPIKE_MAX_PER_SIDE` points that are
-    /// `near` it, from `points` (nearest first) up to the first one `past` the window's
-    /// edge; padded.
-    fn scan<'a>(
-        points: impl Iterator<Item = &'a RawPoint>,
+    /// The side of a point at `t`: the nearest `SPIKE_MAX_PER_SIDE` points whose time
+    /// is `near` it, from `points` (nearest first) up to the first one `past` the
+    /// window's edge; padded.
+    fn scan(
+        points: impl Iterator<Item = RawPoint>,
         t: f64,
-        near: impl Fn(&RawPoint) -> bool,
-        past: impl Fn(&RawPoint) -> bool,
+        near: impl Fn(f64) -> bool,
+        past: impl Fn(f64) -> bool,
     ) -> Side {
         let mut side = Side::EMPTY;
         for p in points {
-            if side.n == SPIKE_MAX_PER_SIDE || past(p) {
+            if side.n == SPIKE_MAX_PER_SIDE || past(p.t_order) {
                 break;
             }
-            if near(p) {
-                side.push(p.t_order - t, p);
+            if near(p.t_order) {
+                side.push(p.t_order - t, &p);
             }
         }
         side.pad();
         side
-    }
-
-    /// `scan` when its first `SPIKE_MAX_PER_SIDE` points (`at(k)`, nearest first) are
-    /// all `near` and none is `past` the edge: then it takes exactly these, and they are
-    /// taken in one pass without branches. `None` otherwise.
-    #[inline(always)]
-    fn all_of<'a>(
-        at: impl Fn(usize) -> &'a RawPoint,
-        t: f64,
-        near: impl Fn(&RawPoint) -> bool,
-        past: impl Fn(&RawPoint) -> bool,
-    ) -> Option<Side> {
-        let taken = (0..SPIKE_MAX_PER_SIDE).fold(true, |all, k| all & near(at(k)) & !past(at(k)));
-        taken.then(|| Side {
-            n: SPIKE_MAX_PER_SIDE,
-            dt: std::array::from_fn(|k| at(k).t_order - t),
-            flight_level: std::array::from_fn(|k| at(k).flight_level),
-            speed_m_s: std::array::from_fn(|k| at(k).speed_m_s),
-        })
     }
 
     /// Pads each series with its nearest point's value (as `padded`).
@@ -187,6 +171,79 @@ struct RawPoint {
     speed_m_s: f64,
 }
 
+/// The raw points as columns (`RawPoint`'s fields), a first-in, first-out queue like
+/// `process::Queue`: taking the front moves a start index, and the columns are
+/// compacted together once at least `RAW_COMPACT_AT` items, and as many as the live
+/// ones, were let go of (amortised O(1), no allocation once grown).
+#[derive(Debug, Default)]
+struct RawColumns {
+    start: usize,
+    index: Vec<u64>,
+    t_order: Vec<f64>,
+    flight_level: Vec<f64>,
+    speed_m_s: Vec<f64>,
+}
+
+/// Items let go of at the front of `RawColumns` before they are removed.
+const RAW_COMPACT_AT: usize = 512;
+
+impl RawColumns {
+    #[inline]
+    fn push(&mut self, p: RawPoint) {
+        if self.start >= RAW_COMPACT_AT && 2 * self.start >= self.index.len() {
+            let s = self.start;
+            self.index.drain(..s);
+            self.t_order.drain(..s);
+            self.flight_level.drain(..s);
+            self.speed_m_s.drain(..s);
+            self.start = 0;
+        }
+        self.index.push(p.index);
+        self.t_order.push(p.t_order);
+        self.flight_level.push(p.flight_level);
+        self.speed_m_s.push(p.speed_m_s);
+    }
+
+    /// Lets go of the points before window index `base`; returns how many.
+    #[inline]
+    fn pop_before(&mut self, base: u64) -> usize {
+        let live = self.index.get(self.start..).unwrap_or(&[]);
+        let n = live.iter().take_while(|&&j| j < base).count();
+        self.start += n;
+        n
+    }
+
+    /// Live point `k` (from the front).
+    #[inline]
+    fn at(&self, k: usize) -> RawPoint {
+        let k = self.start + k;
+        RawPoint {
+            index: self.index[k],
+            t_order: self.t_order[k],
+            flight_level: self.flight_level[k],
+            speed_m_s: self.speed_m_s[k],
+        }
+    }
+
+    /// The number of live points.
+    #[inline]
+    fn len(&self) -> usize {
+        self.index.len() - self.start
+    }
+
+    /// The live points `k..k + SPIKE_MAX_PER_SIDE` as (time, flight level, speed)
+    /// columns, oldest first, if there are as many.
+    #[inline]
+    fn run_of(&self, k: usize) -> Option<[&[f64; SPIKE_MAX_PER_SIDE]; 3]> {
+        let range = self.start + k..self.start + k + SPIKE_MAX_PER_SIDE;
+        Some([
+            self.t_order.get(range.clone())?.try_into().ok()?,
+            self.flight_level.get(range.clone())?.try_into().ok()?,
+            self.speed_m_s.get(range)?.try_into().ok()?,
+        ])
+    }
+}
+
 impl SpikeTest {
     pub fn new(smoothing_window_s: f64) -> Self {
         let min_half_s = (0.5 * smoothing_window_s).max(SPIKE_MIN_HALF_WINDOW_S);
@@ -197,7 +254,8 @@ impl SpikeTest {
             right: [(0.0, 0.0, 0.0); SPIKE_MAX_PER_SIDE],
             scratch: Vec::with_capacity(SPIKE_MAX_PER_SIDE * SPIKE_MAX_PER_SIDE * 2),
             spans: None,
-            raw: Queue::new(),
+            full_spans: None,
+            raw: RawColumns::default(),
             raw_next: 0,
             cursor: 0,
         }
@@ -208,6 +266,42 @@ impl SpikeTest {
         self.half_s = self
             .min_half_s
             .max((SPIKE_WINDOW_INTERVALS * typical_s).min(SPIKE_MAX_HALF_WINDOW_S));
+    }
+
+    /// The quick tests (flight level, speed) of the point at `cursor` in the columns
+    /// (time `t`, values `x_fl`, `x_speed`) when the `SPIKE_MAX_PER_SIDE` points on
+    /// each side are all `near` it and none is past the window's edge (the sides
+    /// `Side::scan` takes then), on the columns as they are (oldest first); `None`
+    /// otherwise.
+    #[inline]
+    fn full_sides(
+        &mut self,
+        cursor: usize,
+        t: f64,
+        x_fl: f64,
+        x_speed: f64,
+        near: impl Fn(f64) -> bool,
+    ) -> Option<[bool; 2]> {
+        let [lt, lfl, lsp] = self.raw.run_of(cursor.checked_sub(SPIKE_MAX_PER_SIDE)?)?;
+        let [rt, rfl, rsp] = self.raw.run_of(cursor + 1)?;
+        let (far_left, far_right) = (t - self.half_s, t + self.half_s);
+        let taken = lt.iter().fold(true, |all, &u| all & near(u) & !(u < far_left))
+            & rt.iter().fold(true, |all, &u| all & near(u) & !(u > far_right));
+        if !taken {
+            return None;
+        }
+        let left_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| lt[k] - t);
+        let right_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| rt[k] - t);
+        match &self.full_spans {
+            Some(s) if same_bits(&s.left_dt, &left_dt) & same_bits(&s.right_dt, &right_dt) => {}
+            _ => self.full_spans = Some(PairSpans::new(left_dt, right_dt)),
+        }
+        let spans = self.full_spans.as_ref()?;
+        let n = (SPIKE_MAX_PER_SIDE, SPIKE_MAX_PER_SIDE);
+        Some([
+            spans.surely_near_padded(lfl, rfl, n, x_fl, SPIKE_FLIGHT_LEVEL),
+            spans.surely_near_padded(lsp, rsp, n, x_speed, SPIKE_SPEED_M_S),
+        ])
     }
 
     /// Compares point `i` with the robust local line through its neighbours' raw
@@ -231,7 +325,7 @@ impl SpikeTest {
         // Let go of the points the window has dropped, and take in those up to half the
         // window ahead: they are final (trusted, before the horizon), and the entries'
         // times never decrease, so none is missed or looked at twice.
-        let gone = self.raw.pop_front_while(|p| p.index < w.base);
+        let gone = self.raw.pop_before(w.base);
         self.cursor = self.cursor.saturating_sub(gone);
         let mut j = self.raw_next.max(w.base);
         for e in w.entries(j, w.end()) {
@@ -239,7 +333,7 @@ impl SpikeTest {
                 break;
             }
             if let Some(b) = e.raw() {
-                self.raw.push_back(RawPoint {
+                self.raw.push(RawPoint {
                     index: j,
                     t_order: e.t_order,
                     flight_level: b.flight_level,
@@ -249,33 +343,30 @@ impl SpikeTest {
             j += 1;
         }
         self.raw_next = j;
-        let raw: &[RawPoint] = &self.raw;
         let mut cursor = self.cursor;
-        while raw[cursor].index < i {
+        while self.raw.at(cursor).index < i {
             cursor += 1;
         }
-        debug_assert_eq!(raw[cursor].index, i);
+        debug_assert_eq!(self.raw.at(cursor).index, i);
         self.cursor = cursor;
         // The nearest neighbours within the window each side, as the window's entries
         // would give them (the entries in between that are not raw points are skipped
         // there too).
-        let near = |p: &RawPoint| (p.t_order - t).abs() <= half && p.t_order != t;
-        let before = &raw[..cursor];
-        let after = &raw[cursor + 1..];
-        let past_left = |p: &RawPoint| p.t_order < t - half;
-        let past_right = |p: &RawPoint| p.t_order > t + half;
+        let near = |u: f64| (u - t).abs() <= half && u != t;
+        let past_left = |u: f64| u < t - half;
+        let past_right = |u: f64| u > t + half;
         // Most points (a regular record) have the most neighbours on each side, the
-        // nearest ones in a row: taken at once, without the scan.
-        let left = match before.last_chunk::<SPIKE_MAX_PER_SIDE>() {
-            Some(p) => Side::all_of(|k| &p[SPIKE_MAX_PER_SIDE - 1 - k], t, near, past_left),
-            None => None,
+        // nearest ones in a row: tested at once on the columns, in their order.
+        let full = self.full_sides(cursor, t, a.flight_level, a.speed_m_s, near);
+        if full == Some([true, true]) {
+            let e = &mut w.queue[idx];
+            e.spike = None;
+            e.spike_unchecked = false;
+            return;
         }
-        .unwrap_or_else(|| Side::scan(before.iter().rev(), t, near, past_left));
-        let right = match after.first_chunk::<SPIKE_MAX_PER_SIDE>() {
-            Some(p) => Side::all_of(|k| &p[k], t, near, past_right),
-            None => None,
-        }
-        .unwrap_or_else(|| Side::scan(after.iter(), t, near, past_right));
+        let raw = &self.raw;
+        let left = Side::scan((0..cursor).rev().map(|k| raw.at(k)), t, near, past_left);
+        let right = Side::scan((cursor + 1..raw.len()).map(|k| raw.at(k)), t, near, past_right);
         let (nl, nr) = (left.n, right.n);
         let mut verdict = None;
         let two_sided = nl >= SPIKE_MIN_PER_SIDE && nr >= SPIKE_MIN_PER_SIDE;
@@ -283,7 +374,11 @@ impl SpikeTest {
         // The quick tests (two-sided only), both first: most points pass them, and then
         // the exact lines are not needed.
         let mut quick = [false; 2];
-        if two_sided {
+        if let Some(q) = full {
+            // The same tests as below on the same points (in another order, which none
+            // of them depends on).
+            quick = q;
+        } else if two_sided {
             match &self.spans {
                 Some(s) if same_bits(&s.left_dt, &left.dt) & same_bits(&s.right_dt, &right.dt) => {}
                 _ => self.spans = Some(PairSpans::new(left.dt, right.dt)),
