@@ -285,8 +285,11 @@ impl SpikeTest {
         let [lt, lfl, lsp] = self.raw.run_of(cursor.checked_sub(SPIKE_MAX_PER_SIDE)?)?;
         let [rt, rfl, rsp] = self.raw.run_of(cursor + 1)?;
         let (far_left, far_right) = (t - self.half_s, t + self.half_s);
-        let taken = lt.iter().fold(true, |all, &u| all & near(u) & !(u < far_left))
-            & rt.iter().fold(true, |all, &u| all & near(u) & !(u > far_right));
+        let taken = lt
+            .iter()
+            .fold(true, |all, &u| all & near(u) & !(u < far_left))
+            & rt.iter()
+                .fold(true, |all, &u| all & near(u) & !(u > far_right));
         if !taken {
             return None;
         }
@@ -366,7 +369,12 @@ impl SpikeTest {
         }
         let raw = &self.raw;
         let left = Side::scan((0..cursor).rev().map(|k| raw.at(k)), t, near, past_left);
-        let right = Side::scan((cursor + 1..raw.len()).map(|k| raw.at(k)), t, near, past_right);
+        let right = Side::scan(
+            (cursor + 1..raw.len()).map(|k| raw.at(k)),
+            t,
+            near,
+            past_right,
+        );
         let (nl, nr) = (left.n, right.n);
         let mut verdict = None;
         let two_sided = nl >= SPIKE_MIN_PER_SIDE && nr >= SPIKE_MIN_PER_SIDE;
