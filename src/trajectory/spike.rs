@@ -269,27 +269,28 @@ impl SpikeTest {
     }
 
     /// The quick tests (flight level, speed) of the point at `cursor` in the columns
-    /// (time `t`, values `x_fl`, `x_speed`) when the `SPIKE_MAX_PER_SIDE` points on
-    /// each side are all `near` it and none is past the window's edge (the sides
-    /// `Side::scan` takes then), on the columns as they are (oldest first); `None`
+    /// (time `t`, flight level and speed `x_fl`, `x_speed`) when the
+    /// `SPIKE_MAX_PER_SIDE` points on each side are all `near` it and none is past the
+    /// window's edge (`past_left`, `past_right`: the sides `Side::scan` takes then), on
+    /// the columns as they are (oldest first; no test depends on the order); `None`
     /// otherwise.
     #[inline]
     fn full_sides(
         &mut self,
         cursor: usize,
         t: f64,
-        x_fl: f64,
-        x_speed: f64,
+        [x_fl, x_speed]: [f64; 2],
         near: impl Fn(f64) -> bool,
+        past_left: impl Fn(f64) -> bool,
+        past_right: impl Fn(f64) -> bool,
     ) -> Option<[bool; 2]> {
         let [lt, lfl, lsp] = self.raw.run_of(cursor.checked_sub(SPIKE_MAX_PER_SIDE)?)?;
         let [rt, rfl, rsp] = self.raw.run_of(cursor + 1)?;
-        let (far_left, far_right) = (t - self.half_s, t + self.half_s);
         let taken = lt
             .iter()
-            .fold(true, |all, &u| all & near(u) & !(u < far_left))
+            .fold(true, |all, &u| all & near(u) & !past_left(u))
             & rt.iter()
-                .fold(true, |all, &u| all & near(u) & !(u > far_right));
+                .fold(true, |all, &u| all & near(u) & !past_right(u));
         if !taken {
             return None;
         }
@@ -360,7 +361,14 @@ impl SpikeTest {
         let past_right = |u: f64| u > t + half;
         // Most points (a regular record) have the most neighbours on each side, the
         // nearest ones in a row: tested at once on the columns, in their order.
-        let full = self.full_sides(cursor, t, a.flight_level, a.speed_m_s, near);
+        let full = self.full_sides(
+            cursor,
+            t,
+            [a.flight_level, a.speed_m_s],
+            near,
+            past_left,
+            past_right,
+        );
         if full == Some([true, true]) {
             let e = &mut w.queue[idx];
             e.spike = None;
