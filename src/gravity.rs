@@ -5,7 +5,7 @@
 use crate::atmosphere::{geometric_from_geopotential_m, pressure_altitude_m};
 use crate::constants::*;
 use crate::lanes::GravityLanes;
-use crate::trig::sin_cos_deg;
+use crate::trig::{sin_cos_deg, sin_cos_deg_lane};
 
 /// Local geocentric radius of the sea-level ellipsoid at a latitude, Eq. (A4), m.
 #[inline]
@@ -91,57 +91,6 @@ pub fn vertical_acceleration_m_s2(
                 - groundspeed_m_s * groundspeed_m_s / (r + h)
         }
         None => g,
-    }
-}
-
-/// `trig::sin_cos_deg` of a finite angle below `trig`'s reduction limit (1e15°), bit
-/// for bit, without a branch: the same reduction, polynomials and quadrant, the
-/// quadrant picked by comparisons (q − 4⌊q/4⌋ is `(q as i64) & 3`, exactly), so that
-/// a loop over many angles runs in the processor's vector lanes.
-#[inline(always)]
-fn sin_cos_deg_lane(deg: f64) -> (f64, f64) {
-    // The coefficients of `trig`'s kernel: 1/n! with the sign of the series' term.
-    const S: [f64; 7] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-        -1.0 / 1_307_674_368_000.0,
-    ];
-    const C: [f64; 8] = [
-        -0.5,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-        1.0 / 20_922_789_888_000.0,
-    ];
-    const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
-    let q = (deg / 90.0 + ROUNDING_SHIFT) - ROUNDING_SHIFT;
-    let x = (deg - 90.0 * q).to_radians();
-    let z = x * x;
-    let s = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * (S[5] + z * S[6])))));
-    let c = C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * (C[5] + z * (C[6] + z * C[7])))));
-    let (s, c) = (x + x * z * s, 1.0 + z * (C[0] + z * c));
-    let quadrant = q - 4.0 * (0.25 * q).floor();
-    let (s, c) = if quadrant == 0.0 {
-        (s, c)
-    } else if quadrant == 1.0 {
-        (c, -s)
-    } else if quadrant == 2.0 {
-        (-s, -c)
-    } else {
-        (-c, s)
-    };
-    // sin(±0) = ±0, as `sin_cos_deg` returns it.
-    if deg == 0.0 {
-        (deg, 1.0)
-    } else {
-        (s, c)
     }
 }
 

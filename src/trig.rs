@@ -69,6 +69,32 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos_deg`] of a finite angle below the reduction limit (1e15°), bit for bit,
+/// without a branch: the same reduction, kernel and quadrant, the quadrant picked by
+/// comparisons (q − 4⌊q/4⌋ is `(q as i64) & 3`, exactly), so that a loop over many
+/// angles runs in the processor's vector lanes (the integration's gravity, Eq. 7).
+#[inline(always)]
+pub fn sin_cos_deg_lane(deg: f64) -> (f64, f64) {
+    let q = (deg / 90.0 + ROUNDING_SHIFT) - ROUNDING_SHIFT;
+    let (s, c) = sin_cos_kernel((deg - 90.0 * q).to_radians());
+    let quadrant = q - 4.0 * (0.25 * q).floor();
+    let (s, c) = if quadrant == 0.0 {
+        (s, c)
+    } else if quadrant == 1.0 {
+        (c, -s)
+    } else if quadrant == 2.0 {
+        (-s, -c)
+    } else {
+        (-c, s)
+    };
+    // sin(±0) = ±0, as `sin_cos_deg` returns it.
+    if deg == 0.0 {
+        (deg, 1.0)
+    } else {
+        (s, c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
