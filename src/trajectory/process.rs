@@ -374,23 +374,21 @@ impl<'a, T> FlightProcessor<'a, T> {
                 | Speed::Ground(v) => v,
             },
         };
-        // The air state is written once and tested where it lies (it is the largest
-        // part of an entry: moving it costs more than the tests).
-        let mut air = match verdict.check {
-            Ok(()) => air_point(&sample, self.options.model.constant_gravity),
-            Err(bad) => Err(bad),
-        };
-        if let (Ok(a), false) = (&air, hint.on_ground_flag) {
-            // Only rows valid otherwise can be trusted for the burst test; on the ground
-            // by the flag the altitude is not tested (nor used).
-            let bad = match self.bursts.check(t, a.flight_level) {
-                Some(bad) => Some(bad),
-                None => impossible_state(self.aircraft, a, sample.wind.is_none()),
-            };
-            if let Some(bad) = bad {
-                air = Err(bad);
+        let air = verdict.check.and_then(|()| {
+            if hint.on_ground_flag {
+                // On the ground by the flag: the altitude is not tested (nor used).
+                return air_point(&sample, self.options.model.constant_gravity);
             }
-        }
+            // Only rows valid otherwise can be trusted for the burst test.
+            let a = air_point(&sample, self.options.model.constant_gravity)?;
+            if let Some(bad) = self.bursts.check(t, a.flight_level) {
+                return Err(bad);
+            }
+            match impossible_state(self.aircraft, &a, sample.wind.is_none()) {
+                Some(bad) => Err(bad),
+                None => Ok(a),
+            }
+        });
         let true_airspeed_m_s = match &air {
             Ok(a) if !a.horizontal => a.speed_m_s,
             _ => f64::NAN,
