@@ -498,16 +498,22 @@ mod tests {
         let (table, header) = PlainCsv::open(input).unwrap();
         let mut table = Table::Csv(Box::new(table));
         let mut rows = Vec::new();
+        rest_row_by_row(&mut table, &mut rows);
+        (header, rows)
+    }
+
+    /// The table's remaining rows, read one by one, as the first six cells of each (one
+    /// past the widest row, to see that missing cells read as None).
+    fn rest_row_by_row(table: &mut Table, rows: &mut Vec<Vec<Option<String>>>) {
         loop {
             let mut row = Vec::new();
             let more = table
                 .next_row(|cells| {
-                    // One past the widest row, to see that missing cells read as None.
                     row = (0..6).map(|i| cells.get(i).map(String::from)).collect();
                 })
                 .unwrap();
             if !more {
-                return (header, rows);
+                return;
             }
             rows.push(row);
         }
@@ -534,18 +540,8 @@ mod tests {
                 Next::Rows => break,
             }
         }
-        loop {
-            let mut row = Vec::new();
-            let more = table
-                .next_row(|cells| {
-                    row = (0..6).map(|i| cells.get(i).map(String::from)).collect();
-                })
-                .unwrap();
-            if !more {
-                return (header, rows);
-            }
-            rows.push(row);
-        }
+        rest_row_by_row(&mut table, &mut rows);
+        (header, rows)
     }
 
     /// The same through the `csv` crate's reader alone (as `Table` read every file

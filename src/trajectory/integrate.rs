@@ -93,6 +93,20 @@ pub(super) struct Derived<T> {
 }
 
 impl<T> Derived<T> {
+    /// The same point with another tag (the replay keeps the points without their
+    /// tags and gives each back its row's).
+    pub fn with_tag<U>(&self, tag: U) -> Derived<U> {
+        Derived {
+            tag,
+            time_s: self.time_s,
+            air: self.air,
+            rates: self.rates,
+            after_gap: self.after_gap,
+            spike_unchecked: self.spike_unchecked,
+            hint: self.hint,
+        }
+    }
+
     /// A ground point accelerating like a take-off roll.
     fn is_roll_candidate(&self) -> bool {
         !self.hint.on_ground_flag

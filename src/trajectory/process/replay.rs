@@ -33,18 +33,7 @@ impl Cleaned {
     }
 
     pub(super) fn record<T>(&mut self, rows: u64, d: &Derived<T>) {
-        self.points.push((
-            rows,
-            Derived {
-                tag: (),
-                time_s: d.time_s,
-                air: d.air,
-                rates: d.rates,
-                after_gap: d.after_gap,
-                spike_unchecked: d.spike_unchecked,
-                hint: d.hint,
-            },
-        ));
+        self.points.push((rows, d.with_tag(())));
     }
 }
 
@@ -95,15 +84,7 @@ impl<'a, T> FlightProcessor<'a, T> {
                 counted += 1;
             }
             let Some(tag) = tags.next() else { break };
-            p.integrator.route(Derived {
-                tag,
-                time_s: d.time_s,
-                air: d.air,
-                rates: d.rates,
-                after_gap: d.after_gap,
-                spike_unchecked: d.spike_unchecked,
-                hint: d.hint,
-            });
+            p.integrator.route(d.with_tag(tag));
             take(&mut p);
         }
         while counted < cleaned.rows {
