@@ -546,6 +546,28 @@ fn iso_timestamp(unix_s: i64) -> String {
     )
 }
 
+/// The sample file's rows as samples, read with the CLI's column mapping (the
+/// header's names): the embedded sample flight for tests and examples.
+pub fn sample_flight_samples() -> Vec<super::Sample> {
+    let text = sample_flight_csv();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let names: Vec<String> = reader
+        .headers()
+        .expect("the sample's header")
+        .iter()
+        .map(String::from)
+        .collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let map = super::ColumnMap::from_header(&refs).expect("the sample's columns");
+    reader
+        .records()
+        .map(|r| {
+            let r = r.expect("a sample row");
+            map.parse_row(|i| r.get(i))
+        })
+        .collect()
+}
+
 /// The sample file's text (`data/sample_flight.csv`).
 pub fn sample_flight_csv() -> String {
     let rows = record(&sample_flight_truth(), 20_240_514);

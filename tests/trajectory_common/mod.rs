@@ -2,10 +2,7 @@
 #![allow(dead_code)]
 
 use psmodel::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
-use psmodel::trajectory::synthetic::sample_flight_csv;
-use psmodel::trajectory::{
-    run_trajectory, ColumnMap, PointOutput, Sample, Speed, Summary, TrajectoryOptions,
-};
+use psmodel::trajectory::{run_trajectory, PointOutput, Sample, Speed, Summary, TrajectoryOptions};
 use psmodel::{evaluate, Aircraft, AircraftDatabase, FlightState, ModelOptions};
 
 /// The A320 of the embedded database.
@@ -23,18 +20,7 @@ pub const TAS_M_S: f64 = 230.0;
 /// The embedded sample flight (1 Hz A320 record, `data/sample_flight.csv`), parsed
 /// with the CLI's column mapping.
 pub fn sample_flight_samples() -> Vec<Sample> {
-    let text = sample_flight_csv();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
-    let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let map = ColumnMap::from_header(&refs).unwrap();
-    reader
-        .records()
-        .map(|r| {
-            let r = r.unwrap();
-            map.parse_row(|i| r.get(i))
-        })
-        .collect()
+    psmodel::trajectory::synthetic::sample_flight_samples()
 }
 
 /// Steady cruise at FL 350 and 230 m/s TAS at the given times.

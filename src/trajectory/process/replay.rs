@@ -99,20 +99,8 @@ impl<'a, T> FlightProcessor<'a, T> {
 mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
-    use crate::trajectory::synthetic::sample_flight_csv;
-    use crate::trajectory::{ColumnMap, PointOutput, Sample};
-
-    fn samples() -> Vec<Sample> {
-        let text = sample_flight_csv();
-        let mut reader = csv::Reader::from_reader(text.as_bytes());
-        let names: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
-        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        let map = ColumnMap::from_header(&refs).unwrap();
-        reader
-            .records()
-            .map(|r| map.parse_row(|i| r.as_ref().ok().and_then(|r| r.get(i))))
-            .collect()
-    }
+    use crate::trajectory::synthetic::sample_flight_samples;
+    use crate::trajectory::PointOutput;
 
     /// Every output (with its tag) and the summary, as Debug text: every number to
     /// the bit, NaN included.
@@ -126,7 +114,7 @@ mod tests {
     fn a_replay_is_the_run_from_the_samples_to_the_bit() {
         let db = AircraftDatabase::embedded();
         let a320 = db.get("A320").unwrap();
-        let mut rows = samples();
+        let mut rows = sample_flight_samples();
         // Bad rows and a gap, so that the cleaning has something to do.
         rows[300].flight_level = f64::NAN;
         rows[301].time_s = rows[299].time_s;
