@@ -709,14 +709,21 @@ pub fn integrate_prepared_chain(
         return 0;
     }
 
-    // 4. The end points at their final masses (the other lanes at valid masses).
+    // 4. The end points at their final masses (the other lanes at valid masses): only
+    // the first half of the lanes when the ends are all there (the whole-flight
+    // window's layout), every lane otherwise.
+    let what = if intervals[..done].iter().all(|c| c.end < LANES / 2) {
+        LaneFinish::EndPointsFirstHalf
+    } else {
+        LaneFinish::EndPoints
+    };
     finish_lanes(
         aircraft,
         options,
         prepared,
         &end_masses,
         &mut lanes.end_points,
-        LaneFinish::EndPoints,
+        what,
     );
     done
 }
@@ -730,6 +737,8 @@ enum LaneFinish {
     SecondPass,
     /// `PreparedLanes::finish`: every output.
     EndPoints,
+    /// The same of lanes `0..LANES / 2` alone (the other lanes are not written).
+    EndPointsFirstHalf,
 }
 
 /// `PreparedLanes::finish` or `finish_thrust` of every lane (`what`), compiled for the
@@ -776,6 +785,15 @@ fn finish_lanes_portable(
         LaneFinish::FirstPass => prepared.finish_thrust(aircraft, options, mass_kg, out, true),
         LaneFinish::SecondPass => prepared.finish_thrust(aircraft, options, mass_kg, out, false),
         LaneFinish::EndPoints => prepared.finish(aircraft, options, mass_kg, out),
+        LaneFinish::EndPointsFirstHalf => {
+            // Each lane is computed on its own: the same bits as in all lanes.
+            const HALF: usize = LANES / 2;
+            let terms: PreparedTerms<HALF> = prepared.terms.head();
+            let mut half: PointLanes<HALF> = prepared.outputs.head();
+            let masses: [f64; HALF] = std::array::from_fn(|k| mass_kg[k]);
+            finish_points(aircraft, options, &terms, &masses, &mut half);
+            out.set_head(&half);
+        }
     }
 }
 

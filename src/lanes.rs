@@ -27,6 +27,7 @@ macro_rules! lane_arrays {
 
         impl<const N: usize> $name<N> {
             /// Every lane zero.
+            #[inline]
             pub fn zeroed() -> Self {
                 $name { $($field: [$zero; N],)* }
             }
@@ -35,6 +36,20 @@ macro_rules! lane_arrays {
             #[inline(always)]
             pub fn lane(&self, k: usize) -> $name<1> {
                 $name { $($field: [self.$field[k]],)* }
+            }
+
+            /// Lanes `0..M` alone (M ≤ N).
+            #[inline(always)]
+            pub fn head<const M: usize>(&self) -> $name<M> {
+                let mut h = $name::<M>::zeroed();
+                $(h.$field.copy_from_slice(&self.$field[..M]);)*
+                h
+            }
+
+            /// Lanes `0..M` (M ≤ N) set to those of `from`, the others kept.
+            #[inline(always)]
+            pub fn set_head<const M: usize>(&mut self, from: &$name<M>) {
+                $(self.$field[..M].copy_from_slice(&from.$field);)*
             }
         }
     };

@@ -416,9 +416,11 @@ impl<'a, T> Integrator<'a, T> {
         ahead.clear();
         // The window's states checked but for their masses and g_n, which is computed
         // for all lanes at once below (`gravity_lanes`).
+        // Ends in lanes `0..WINDOW_POINTS` (in order), midpoints in the others: the
+        // chain then finishes its end points in those lanes alone.
         let mut ends = [None; WINDOW_POINTS];
         let mut gravity = GravityLanes::zeroed();
-        let mut lanes = 0;
+        let (mut end_lanes, mut mid_lanes) = (0, WINDOW_POINTS);
         for (i, d) in self.window.iter().enumerate() {
             let seq = self.window_seq + i as u64;
             let end = match (&d.air, &d.rates) {
@@ -443,30 +445,32 @@ impl<'a, T> Integrator<'a, T> {
                     if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
                         let mid = interpolate_state(prev, c.state(), 0.5, c.state().mass_kg);
                         if let Ok(m) = check_point_except_mass_and_gravity(&mid) {
-                            self.states.set(lanes, m.point_ignoring_mass_and_gravity());
-                            m.set_gravity_lane(&mut gravity, lanes, &opts);
-                            next.mid = Some((*prev_seq, lanes));
-                            lanes += 1;
+                            self.states
+                                .set(mid_lanes, m.point_ignoring_mass_and_gravity());
+                            m.set_gravity_lane(&mut gravity, mid_lanes, &opts);
+                            next.mid = Some((*prev_seq, mid_lanes));
+                            mid_lanes += 1;
                         }
                     }
                 }
-                self.states.set(lanes, c.point_ignoring_mass_and_gravity());
-                c.set_gravity_lane(&mut gravity, lanes, &opts);
-                ends[i] = Some((c, lanes));
-                lanes += 1;
+                self.states
+                    .set(end_lanes, c.point_ignoring_mass_and_gravity());
+                c.set_gravity_lane(&mut gravity, end_lanes, &opts);
+                ends[i] = Some((c, end_lanes));
+                end_lanes += 1;
                 self.last_state = Some((seq, d.time_s, *c.state()));
             } else {
                 self.last_state = None;
             }
             ahead.push(next);
         }
-        if lanes > 0 {
+        if end_lanes > 0 {
             gravity_lanes(&gravity, &mut self.states.gravity_m_s2);
             for (x, end) in ahead.iter_mut().zip(ends) {
                 x.end = end.map(|(c, k)| (c.with_gravity(self.states.gravity_m_s2[k]), k));
             }
-            // Unused lanes compute on a valid state.
-            for k in lanes..LANES {
+            // Unused lanes compute on a valid state (every midpoint has its end).
+            for k in (end_lanes..WINDOW_POINTS).chain(mid_lanes..LANES) {
                 self.states.copy_lane(0, k);
             }
             prepare_lanes(self.aircraft, &opts, &self.states, &mut self.prepared);
