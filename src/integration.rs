@@ -12,9 +12,11 @@ use crate::aircraft::Aircraft;
 #[cfg(target_arch = "x86_64")]
 use crate::batch::SimdCopy;
 use crate::error::ModelError;
+use crate::flags::LimitFlags;
 use crate::gravity::vertical_acceleration_lanes;
 use crate::kinematics::degrees_0_360;
 use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, PreparedTerms, StateLanes, LANES};
+use crate::limits::check_envelope_lanes;
 use crate::performance::{
     finish_points, fuel_flow_checked, AirTemperature, FlightState, GroundTrack, ModelOptions,
     PointResult, PreparedPoint,
@@ -520,8 +522,75 @@ const CHAIN_IDLE_NEAR_KG: f64 = 1.0;
 /// `final_mass_kg`): the chain stops before an interval that is not positive in time
 /// or longer than `CHAIN_MAX_STEP_S`, or whose mass would fail the checks of
 /// [`integrate_prepared_interval`] or fall below `floor_mass_kg`.
+///
+/// Compiled for the fastest instructions this processor has, kernel passes and
+/// secants alike (as [`prepare_lanes`]; the copies give the same bits).
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_prepared_chain(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    prepared: &PreparedLanes<LANES>,
+    intervals: &[ChainInterval],
+    mass_kg: f64,
+    start_fuel_flow_kg_s: f64,
+    floor_mass_kg: f64,
+    lanes: &mut ChainLanes,
+    final_mass_kg: &mut [f64],
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => {
+                return unsafe {
+                    chain_avx512(
+                        aircraft,
+                        options,
+                        prepared,
+                        intervals,
+                        mass_kg,
+                        start_fuel_flow_kg_s,
+                        floor_mass_kg,
+                        lanes,
+                        final_mass_kg,
+                    )
+                }
+            }
+            SimdCopy::Avx2 => {
+                return unsafe {
+                    chain_avx2(
+                        aircraft,
+                        options,
+                        prepared,
+                        intervals,
+                        mass_kg,
+                        start_fuel_flow_kg_s,
+                        floor_mass_kg,
+                        lanes,
+                        final_mass_kg,
+                    )
+                }
+            }
+            SimdCopy::Portable => {}
+        }
+    }
+    chain_portable(
+        aircraft,
+        options,
+        prepared,
+        intervals,
+        mass_kg,
+        start_fuel_flow_kg_s,
+        floor_mass_kg,
+        lanes,
+        final_mass_kg,
+    )
+}
+
+/// The body of [`integrate_prepared_chain`], for its compiled copies.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn chain_portable(
     aircraft: &Aircraft,
     options: &ModelOptions,
     prepared: &PreparedLanes<LANES>,
@@ -572,7 +641,7 @@ pub fn integrate_prepared_chain(
     if n == 0 {
         return 0;
     }
-    finish_lanes(
+    finish_lanes_portable(
         aircraft,
         options,
         prepared,
@@ -611,7 +680,7 @@ pub fn integrate_prepared_chain(
         return 0;
     }
     // (In place: the kernel reads only the mass-independent outputs.)
-    finish_lanes(
+    finish_lanes_portable(
         aircraft,
         options,
         prepared,
@@ -717,7 +786,7 @@ pub fn integrate_prepared_chain(
     } else {
         LaneFinish::EndPoints
     };
-    finish_lanes(
+    finish_lanes_portable(
         aircraft,
         options,
         prepared,
@@ -728,7 +797,7 @@ pub fn integrate_prepared_chain(
     done
 }
 
-/// What [`finish_lanes`] computes for [`integrate_prepared_chain`].
+/// What [`finish_lanes_portable`] computes for [`integrate_prepared_chain`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum LaneFinish {
     /// `PreparedLanes::finish_thrust` (what `Pass::of` reads), into fresh lanes.
@@ -741,37 +810,8 @@ enum LaneFinish {
     EndPointsFirstHalf,
 }
 
-/// `PreparedLanes::finish` or `finish_thrust` of every lane (`what`), compiled for the
-/// fastest instructions this processor has (as [`prepare_lanes`]; the copies give the
-/// same bits).
-fn finish_lanes(
-    aircraft: &Aircraft,
-    options: &ModelOptions,
-    prepared: &PreparedLanes<LANES>,
-    mass_kg: &[f64; LANES],
-    out: &mut PointLanes<LANES>,
-    what: LaneFinish,
-) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        match SimdCopy::selected() {
-            // SAFETY: `selected` names only copies whose features this processor has.
-            SimdCopy::Avx512 => {
-                return unsafe {
-                    finish_lanes_avx512(aircraft, options, prepared, mass_kg, out, what)
-                }
-            }
-            SimdCopy::Avx2 => {
-                return unsafe {
-                    finish_lanes_avx2(aircraft, options, prepared, mass_kg, out, what)
-                }
-            }
-            SimdCopy::Portable => {}
-        }
-    }
-    finish_lanes_portable(aircraft, options, prepared, mass_kg, out, what)
-}
-
+/// `PreparedLanes::finish` or `finish_thrust` of every lane (`what`), inlined into the
+/// compiled copies of [`integrate_prepared_chain`].
 #[inline(always)]
 fn finish_lanes_portable(
     aircraft: &Aircraft,
@@ -800,37 +840,104 @@ fn finish_lanes_portable(
 /// Declares `$name`, a copy of the `#[inline(always)]` function `$portable` compiled
 /// for the given target features (the lane loops then use those instructions).
 macro_rules! compiled_copy {
-    ($name:ident, $features:literal, $portable:ident($($arg:ident: $ty:ty),*)) => {
+    ($name:ident, $features:literal, $portable:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)?) => {
         /// # Safety
         /// The processor must support the features named in `target_feature`.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name($($arg: $ty),*) {
+        #[allow(clippy::too_many_arguments)]
+        unsafe fn $name($($arg: $ty),*) $(-> $ret)? {
             $portable($($arg),*)
         }
     };
 }
 
-/// The arguments of `finish_lanes_portable`, for its compiled copies.
-macro_rules! finish_copy {
+/// The arguments of `chain_portable`, for its compiled copies.
+macro_rules! chain_copy {
     ($name:ident, $features:literal) => {
         compiled_copy!(
             $name,
             $features,
-            finish_lanes_portable(
+            chain_portable(
                 aircraft: &Aircraft,
                 options: &ModelOptions,
                 prepared: &PreparedLanes<LANES>,
-                mass_kg: &[f64; LANES],
-                out: &mut PointLanes<LANES>,
-                what: LaneFinish
-            )
+                intervals: &[ChainInterval],
+                mass_kg: f64,
+                start_fuel_flow_kg_s: f64,
+                floor_mass_kg: f64,
+                lanes: &mut ChainLanes,
+                final_mass_kg: &mut [f64]
+            ) -> usize
         );
     };
 }
 
-finish_copy!(finish_lanes_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
-finish_copy!(finish_lanes_avx2, "avx2,fma");
+chain_copy!(chain_avx512, "avx512f,avx512dq,avx512vl,avx2,fma");
+chain_copy!(chain_avx2, "avx2,fma");
+
+/// The operating limits of the chain's end points in lanes `0..LANES / 2`
+/// (`limits::check_envelope_lanes`, `relaxed` or not), at their states' Mach numbers
+/// and flight levels (lanes `0..LANES / 2` of `states`): lane `k` the flags of
+/// `check_envelope` of that end point. Compiled for the fastest instructions this
+/// processor has (as [`prepare_lanes`]; the copies give the same bits).
+pub fn end_point_limits(
+    aircraft: &Aircraft,
+    states: &StateLanes<LANES>,
+    chain: &ChainLanes,
+    relaxed: bool,
+) -> [LimitFlags; LANES / 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match SimdCopy::selected() {
+            // SAFETY: `selected` names only copies whose features this processor has.
+            SimdCopy::Avx512 => {
+                return unsafe { end_point_limits_avx512(aircraft, states, chain, relaxed) }
+            }
+            SimdCopy::Avx2 => {
+                return unsafe { end_point_limits_avx2(aircraft, states, chain, relaxed) }
+            }
+            SimdCopy::Portable => {}
+        }
+    }
+    end_point_limits_portable(aircraft, states, chain, relaxed)
+}
+
+#[inline(always)]
+fn end_point_limits_portable(
+    aircraft: &Aircraft,
+    states: &StateLanes<LANES>,
+    chain: &ChainLanes,
+    relaxed: bool,
+) -> [LimitFlags; LANES / 2] {
+    const HALF: usize = LANES / 2;
+    let mach: [f64; HALF] = std::array::from_fn(|k| states.mach[k]);
+    let fl: [f64; HALF] = std::array::from_fn(|k| states.flight_level[k]);
+    let points: PointLanes<HALF> = chain.end_points.head();
+    check_envelope_lanes(aircraft, &mach, &fl, &points, relaxed)
+}
+
+/// The arguments of `end_point_limits_portable`, for its compiled copies.
+macro_rules! limits_copy {
+    ($name:ident, $features:literal) => {
+        compiled_copy!(
+            $name,
+            $features,
+            end_point_limits_portable(
+                aircraft: &Aircraft,
+                states: &StateLanes<LANES>,
+                chain: &ChainLanes,
+                relaxed: bool
+            ) -> [LimitFlags; LANES / 2]
+        );
+    };
+}
+
+limits_copy!(
+    end_point_limits_avx512,
+    "avx512f,avx512dq,avx512vl,avx2,fma"
+);
+limits_copy!(end_point_limits_avx2, "avx2,fma");
 
 /// `PreparedLanes::prepare` of `LANES` states (checked with these `options`; their
 /// masses are not read) into `out`, compiled for the fastest instructions this processor has

@@ -16,6 +16,7 @@ use crate::constants::*;
 use crate::engine::max_climb_thrust_coefficient;
 use crate::error::{check_range, ModelError};
 use crate::flags::LimitFlags;
+use crate::lanes::PointLanes;
 use crate::performance::{
     FlightState, PointResult, CLEAN_CONFIGURATION_MIN_FL, LOW_SPEED_MAX_LIFT_RATIO,
 };
@@ -488,6 +489,66 @@ pub fn check_envelope(
     flags
 }
 
+/// [`check_envelope`] of N points at once, lane `k` the flags of `check_envelope(
+/// aircraft, mach[k], fl[k], lane k of point, relaxed)`: the same operations in the
+/// same order, written without branches (every test computed, the results masked)
+/// so that the lane loop compiles to vector instructions; only the 250-kt test, whose
+/// calibrated airspeed needs a power, runs for the lanes below FL100 alone. For the
+/// whole-flight integration's end points (`PointLanes`).
+#[inline(always)]
+pub fn check_envelope_lanes<const N: usize>(
+    aircraft: &Aircraft,
+    mach: &[f64; N],
+    fl: &[f64; N],
+    point: &PointLanes<N>,
+    relaxed: bool,
+) -> [LimitFlags; N] {
+    let r = &aircraft.record;
+    let (lift_ratio, throttle) = if relaxed {
+        (
+            LOW_SPEED_MAX_LIFT_RATIO * RELAXATION_FACTOR,
+            RELAXATION_FACTOR,
+        )
+    } else {
+        (LOW_SPEED_MAX_LIFT_RATIO, 1.0)
+    };
+    let max_eas = max_operating_eas_m_s(aircraft);
+    let flag = |on: bool, f: LimitFlags| f.bits() & (on as u32).wrapping_neg();
+    let mut bits = [0u32; N];
+    let mut any_low = false;
+    for k in 0..N {
+        let (m, f) = (mach[k], fl[k]);
+        let c_l = point.lift_coefficient[k];
+        let manoeuvre = (f > CLEAN_CONFIGURATION_MIN_FL)
+            & (c_l > r.c_l_do * max_usable_lift_ratio(aircraft, m, lift_ratio));
+        let c_t_max =
+            max_climb_thrust_coefficient(aircraft, point.air_temperature_k[k], m, throttle);
+        let thrust = !point.flight_idle[k] & (point.thrust_coefficient[k] > c_t_max);
+        let residual = point.true_airspeed_m_s[k] * (c_t_max - point.drag_coefficient[k]) / c_l;
+        let p = point.static_pressure_pa[k];
+        bits[k] = flag(manoeuvre, LimitFlags::MANOEUVRE)
+            | flag(thrust, LimitFlags::THRUST)
+            | flag(
+                residual < SERVICE_CEILING_CLIMB_RATE_M_S,
+                LimitFlags::SERVICE_CEILING,
+            )
+            | flag(f > r.fl_mo, LimitFlags::CABIN_PRESSURE)
+            | flag(eas_from_mach_m_s(m, p) > max_eas, LimitFlags::MAX_EAS)
+            | flag(m > r.m_mo, LimitFlags::MAX_MACH);
+        any_low |= f < ATC_SPEED_LIMIT_BELOW_FL;
+    }
+    if any_low {
+        for k in 0..N {
+            if fl[k] < ATC_SPEED_LIMIT_BELOW_FL
+                && cas_from_mach_m_s(mach[k], point.static_pressure_pa[k]) > ATC_SPEED_LIMIT_CAS_M_S
+            {
+                bits[k] |= LimitFlags::ATC_250_KT.bits();
+            }
+        }
+    }
+    bits.map(LimitFlags)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -496,6 +557,60 @@ mod tests {
 
     fn a320() -> &'static Aircraft {
         AircraftDatabase::embedded().get("A320").unwrap()
+    }
+
+    #[test]
+    fn envelope_in_lanes_is_check_state_lane_by_lane() {
+        // Random states from the ground to above FL_MO, from slow to beyond M_MO, light
+        // to heavy, climbing and descending, eight at a time, strict and relaxed: the
+        // lanes' flags are `check_state`'s, and every flag occurs.
+        let a = a320();
+        let o = ModelOptions::default();
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seen = 0u32;
+        let mut compared = 0;
+        for run in 0..400 {
+            let relaxed = run % 2 == 0;
+            let mut lanes = PointLanes::<8>::zeroed();
+            let (mut mach, mut fl) = ([0.0; 8], [0.0; 8]);
+            let mut expected = [LimitFlags::empty(); 8];
+            let mut k = 0;
+            while k < 8 {
+                let mut s = FlightState::steady(
+                    a.mtom_kg * (0.45 + 0.6 * uniform()),
+                    0.2 + 0.75 * uniform(),
+                    450.0 * uniform(),
+                );
+                s.rate_of_climb_m_s = -20.0 + 40.0 * uniform();
+                let Ok(p) = evaluate(a, &s, &o) else {
+                    continue;
+                };
+                lanes.lift_coefficient[k] = p.lift_coefficient;
+                lanes.drag_coefficient[k] = p.drag_coefficient;
+                lanes.thrust_coefficient[k] = p.thrust_coefficient;
+                lanes.flight_idle[k] = p.flight_idle;
+                lanes.air_temperature_k[k] = p.air_temperature_k;
+                lanes.true_airspeed_m_s[k] = p.true_airspeed_m_s;
+                lanes.static_pressure_pa[k] = p.static_pressure_pa;
+                (mach[k], fl[k]) = (s.mach, s.flight_level);
+                expected[k] = check_state(a, &s, &p, relaxed);
+                k += 1;
+            }
+            let got = check_envelope_lanes(a, &mach, &fl, &lanes, relaxed);
+            assert_eq!(got, expected, "run {run}");
+            for f in expected {
+                seen |= f.bits();
+            }
+            compared += 8;
+        }
+        assert_eq!(seen, (1 << 7) - 1, "{seen:b}");
+        assert_eq!(compared, 3200);
     }
 
     #[test]

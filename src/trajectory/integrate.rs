@@ -36,11 +36,11 @@ use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
 use crate::flags::{LimitFlags, ModelFlags};
 use crate::integration::{
-    gravity_lanes, integrate_checked, integrate_prepared_chain, integrate_prepared_interval,
-    interpolate_state, prepare_lanes, ChainInterval, ChainLanes,
+    end_point_limits, gravity_lanes, integrate_checked, integrate_prepared_chain,
+    integrate_prepared_interval, interpolate_state, prepare_lanes, ChainInterval, ChainLanes,
 };
 use crate::lanes::{GravityLanes, PointLanes, PreparedLanes, StateLanes, LANES};
-use crate::limits::{check_envelope, check_state, LimitInputs};
+use crate::limits::check_state;
 use crate::lto::{mode_fuel_flow_kg_s, mode_thrust_n, LtoMode, APPROACH, CLIMB_OUT, TAKE_OFF};
 use crate::performance::{
     evaluate, evaluate_checked, AirTemperature, FlightState, PointResult,
@@ -205,18 +205,10 @@ impl Evaluated {
         }
     }
 
-    /// `Self::of` lane `k`'s `PointLanes::result`, without building it.
+    /// `Self::of` lane `k`'s `PointLanes::result`, without building it; `limits`: its
+    /// envelope, computed with the other lanes' (`integration::end_point_limits`).
     #[inline]
-    fn of_lane(aircraft: &Aircraft, state: &FlightState, l: &PointLanes<LANES>, k: usize) -> Self {
-        let envelope = LimitInputs {
-            lift_coefficient: l.lift_coefficient[k],
-            drag_coefficient: l.drag_coefficient[k],
-            thrust_coefficient: l.thrust_coefficient[k],
-            flight_idle: l.flight_idle[k],
-            air_temperature_k: l.air_temperature_k[k],
-            true_airspeed_m_s: l.true_airspeed_m_s[k],
-            static_pressure_pa: l.static_pressure_pa[k],
-        };
+    fn of_lane(l: &PointLanes<LANES>, k: usize, limits: LimitFlags) -> Self {
         Evaluated {
             lift_coefficient: l.lift_coefficient[k],
             drag_coefficient: l.drag_coefficient[k],
@@ -225,7 +217,7 @@ impl Evaluated {
             overall_efficiency_in_service: l.overall_efficiency_in_service[k],
             fuel_flow_kg_s: l.fuel_flow_kg_s[k],
             flags: ModelFlags(l.flags[k]),
-            limits: check_envelope(aircraft, state.mach, state.flight_level, &envelope, true),
+            limits,
         }
     }
 }
@@ -302,8 +294,11 @@ pub(super) struct Integrator<'a, T> {
     ahead: Vec<Ahead>,
     prepared: Box<PreparedLanes<LANES>>,
     states: Box<StateLanes<LANES>>,
-    /// The window's intervals integrated together (`predict_window`).
+    /// The window's intervals integrated together (`predict_window`), and the
+    /// envelope of each end point it integrated (relaxed, as `check_state` in
+    /// `Evaluated::of`).
     chain: Box<ChainLanes>,
+    end_limits: [LimitFlags; WINDOW_POINTS],
     /// The state of the latest point the window saw, with its place and time, for the
     /// midpoint of the next interval.
     last_state: Option<(u64, f64, FlightState)>,
@@ -360,6 +355,7 @@ impl<'a, T> Integrator<'a, T> {
             }),
             states: Box::new(StateLanes::zeroed()),
             chain: Box::new(ChainLanes::zeroed()),
+            end_limits: [LimitFlags::empty(); WINDOW_POINTS],
             last_state: None,
             tracker: PhaseTracker::default(),
             anchor: None,
@@ -533,6 +529,9 @@ impl<'a, T> Integrator<'a, T> {
             &mut self.chain,
             &mut final_mass_kg,
         );
+        if done > 0 {
+            self.end_limits = end_point_limits(self.aircraft, &self.states, &self.chain, true);
+        }
         let (mut m, mut f) = (an.mass_kg, an.fuel_flow_kg_s);
         for i in 0..done {
             ahead[i].predicted = Some(Predicted {
@@ -946,10 +945,9 @@ impl<'a, T> Integrator<'a, T> {
                                             Some((
                                                 p.final_mass_kg,
                                                 Evaluated::of_lane(
-                                                    self.aircraft,
-                                                    &state,
                                                     &self.chain.end_points,
                                                     end_lane,
+                                                    self.end_limits[end_lane],
                                                 ),
                                             ))
                                         }
