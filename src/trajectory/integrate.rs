@@ -47,7 +47,7 @@ use crate::performance::{
     CLEAN_CONFIGURATION_MIN_FL,
 };
 use crate::point::{
-    check_point, check_point_except_mass_and_gravity, CheckedExceptMass, CheckedPoint,
+    check_point, check_point_except_mass_and_gravity, CheckedExceptGravity, CheckedPoint,
 };
 use std::collections::VecDeque;
 
@@ -124,8 +124,10 @@ const WINDOW_POINTS: usize = LANES / 2;
 /// `Integrator::prepared` that hold its state and its interval's midpoint.
 #[derive(Debug, Clone, Copy)]
 struct Ahead {
-    /// The point's state (`point_state`), checked but for the mass, and its lane.
-    end: Option<(CheckedExceptMass, usize)>,
+    /// The point's state (`point_state`), checked but for the mass and g_n, and its
+    /// lane; its g_n (`gravity_lanes`).
+    end: Option<(CheckedExceptGravity, usize)>,
+    gravity_m_s2: f64,
     /// The place in the order of the point whose state the midpoint was
     /// interpolated from (the previous one), and the midpoint's lane. A clean anchor
     /// at that place has that state but for its mass: both are `point_state` of that
@@ -414,11 +416,16 @@ impl<'a, T> Integrator<'a, T> {
         // for all lanes at once below (`gravity_lanes`).
         // Ends in lanes `0..WINDOW_POINTS` (in order), midpoints in the others: the
         // chain then finishes its end points in those lanes alone.
-        let mut ends = [None; WINDOW_POINTS];
         let mut gravity = GravityLanes::zeroed();
         let (mut end_lanes, mut mid_lanes) = (0, WINDOW_POINTS);
         for (i, d) in self.window.iter().enumerate() {
             let seq = self.window_seq + i as u64;
+            ahead.push(Ahead {
+                end: None,
+                gravity_m_s2: f64::NAN,
+                mid: None,
+                predicted: None,
+            });
             let end = match (&d.air, &d.rates) {
                 (Ok(a), Some(r))
                     if !d.hint.on_ground_flag
@@ -430,40 +437,60 @@ impl<'a, T> Integrator<'a, T> {
                 }
                 _ => None,
             };
-            let mut next = Ahead {
-                end: None,
-                mid: None,
-                predicted: None,
+            let Some(c) = end else {
+                continue;
             };
-            if let Some(c) = end {
-                if let Some((prev_seq, prev_time_s, prev)) = &self.last_state {
-                    let dt = d.time_s - prev_time_s;
-                    if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
-                        let mid = interpolate_state(prev, c.state(), 0.5, c.state().mass_kg);
-                        if let Ok(m) = check_point_except_mass_and_gravity(&mid) {
-                            self.states
-                                .set(mid_lanes, m.point_ignoring_mass_and_gravity());
-                            m.set_gravity_lane(&mut gravity, mid_lanes, &opts);
-                            next.mid = Some((*prev_seq, mid_lanes));
-                            mid_lanes += 1;
-                        }
+            // The state of the point before, when it has one (the window's, or the
+            // last one of the window before).
+            let prev = match i {
+                0 => self.last_state.as_ref().map(|(s, t, x)| (*s, *t, x)),
+                _ => ahead[i - 1]
+                    .end
+                    .as_ref()
+                    .map(|(p, _)| (seq - 1, self.window[i - 1].time_s, p.state())),
+            };
+            let mut mid = None;
+            if let Some((prev_seq, prev_time_s, prev)) = prev {
+                let dt = d.time_s - prev_time_s;
+                if prev_seq + 1 == seq && dt > 0.0 && dt <= MAX_INTEGRATION_STEP_S {
+                    let m = interpolate_state(prev, c.state(), 0.5, c.state().mass_kg);
+                    if let Ok(m) = check_point_except_mass_and_gravity(&m) {
+                        self.states
+                            .set(mid_lanes, m.point_ignoring_mass_and_gravity());
+                        m.set_gravity_lane(&mut gravity, mid_lanes, &opts);
+                        mid = Some((prev_seq, mid_lanes));
+                        mid_lanes += 1;
                     }
                 }
-                self.states
-                    .set(end_lanes, c.point_ignoring_mass_and_gravity());
-                c.set_gravity_lane(&mut gravity, end_lanes, &opts);
-                ends[i] = Some((c, end_lanes));
-                end_lanes += 1;
-                self.last_state = Some((seq, d.time_s, *c.state()));
-            } else {
-                self.last_state = None;
             }
-            ahead.push(next);
+            self.states
+                .set(end_lanes, c.point_ignoring_mass_and_gravity());
+            c.set_gravity_lane(&mut gravity, end_lanes, &opts);
+            let x = &mut ahead[i];
+            x.mid = mid;
+            x.end = Some((c, end_lanes));
+            end_lanes += 1;
         }
+        // The window's last state, for the first midpoint of the next one.
+        self.last_state = match (ahead.last(), self.window.last()) {
+            (
+                Some(Ahead {
+                    end: Some((c, _)), ..
+                }),
+                Some(d),
+            ) => Some((
+                self.window_seq + ahead.len() as u64 - 1,
+                d.time_s,
+                *c.state(),
+            )),
+            _ => None,
+        };
         if end_lanes > 0 {
             gravity_lanes(&gravity, &mut self.states.gravity_m_s2);
-            for (x, end) in ahead.iter_mut().zip(ends) {
-                x.end = end.map(|(c, k)| (c.with_gravity(self.states.gravity_m_s2[k]), k));
+            for x in ahead.iter_mut() {
+                if let Some((_, k)) = x.end {
+                    x.gravity_m_s2 = self.states.gravity_m_s2[k];
+                }
             }
             // Unused lanes compute on a valid state (every midpoint has its end).
             for k in (end_lanes..WINDOW_POINTS).chain(mid_lanes..LANES) {
@@ -720,11 +747,12 @@ impl<'a, T> Integrator<'a, T> {
     /// or filtered. `roll`: a ground point that is part of the take-off roll.
     /// `seq`: its place in the order; `ahead`: what the window prepared for it.
     fn commit(&mut self, d: Derived<T>, roll: bool, seq: u64, ahead: Option<&Ahead>) {
+        // The air state and rates read where they are (no copy).
         let Derived {
             tag,
             time_s,
-            air,
-            rates,
+            ref air,
+            ref rates,
             after_gap,
             spike_unchecked,
             hint,
@@ -738,7 +766,7 @@ impl<'a, T> Integrator<'a, T> {
         // The row's own air state and rates, read where they are (no copy), or those
         // standing in for them (`ground_air`).
         let ground;
-        let (a, r, forced) = match (&air, &rates) {
+        let (a, r, forced) = match (air, rates) {
             (Err(bad), _) if is_time_reason(bad) => {
                 return self.bridged(tag, time_s, *bad, after_gap, None)
             }
@@ -880,10 +908,10 @@ impl<'a, T> Integrator<'a, T> {
         // mass); the point model then runs at each mass the integration needs
         // (`with_mass`).
         let ahead = ahead.filter(|_| forced.is_none());
-        let ahead_end = ahead.and_then(|x| x.end.as_ref());
-        debug_assert!(ahead_end.is_none_or(|(c, _)| same_but_mass(c.state(), &state)));
+        let ahead_end = ahead.and_then(|x| x.end.as_ref().map(|e| (e, x.gravity_m_s2)));
+        debug_assert!(ahead_end.is_none_or(|((c, _), _)| same_but_mass(c.state(), &state)));
         let checked_at = |m: f64| match ahead_end {
-            Some((c, _)) => c.at_mass(self.aircraft, m),
+            Some(((c, _), g)) => c.with_gravity(g).at_mass(self.aircraft, m),
             None => check_point(
                 self.aircraft,
                 &FlightState {
@@ -928,7 +956,7 @@ impl<'a, T> Integrator<'a, T> {
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
-                                (Some(&(_, end_lane)), Some(&(from_seq, mid_lane)))
+                                (Some((&(_, end_lane), _)), Some(&(from_seq, mid_lane)))
                                     if steps == 1
                                         && an.seq + 1 == seq
                                         && from_seq == an.seq
