@@ -47,7 +47,8 @@ use crate::performance::{
     CLEAN_CONFIGURATION_MIN_FL,
 };
 use crate::point::{
-    check_point, check_point_except_mass_and_gravity, CheckedExceptGravity, CheckedPoint,
+    check_mass, check_point, check_point_except_mass_and_gravity, CheckedExceptGravity,
+    CheckedPoint,
 };
 use std::collections::VecDeque;
 
@@ -611,6 +612,7 @@ impl<'a, T> Integrator<'a, T> {
     }
 
     /// Hands a finished row out, counting it for the record and its flight.
+    #[inline(always)]
     fn emit(&mut self, mut o: PointOutput, tag: T) {
         o.flight = self.flight.number;
         let s = &mut self.summary;
@@ -940,19 +942,53 @@ impl<'a, T> Integrator<'a, T> {
                 (None, _) => (start_mass, None, None),
                 // A ground stop: parked, no fuel.
                 (Some(an), _) if stop_interval => (an.mass_kg, None, None),
-                (Some(an), Kind::Clean) => {
+                (Some(an), Kind::Clean) => 'clean: {
                     let dt = time_s - an.time_s;
                     let m0 = an.mass_kg;
-                    let end = match checked_at((m0 - an.fuel_flow_kg_s * dt).max(floor)) {
+                    let guess = (m0 - an.fuel_flow_kg_s * dt).max(floor);
+                    let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
+                    // The step the window's chain took when it started from this
+                    // point's anchor (`predict_window`; to ~5e-13 of the mass): the
+                    // end state needs only its masses checked (at the guess, as
+                    // below, and at the final mass).
+                    if let (
+                        (Kind::Clean, Some(start)),
+                        Some(((c, end_lane), g)),
+                        Some(&Ahead {
+                            mid: Some((from_seq, _)),
+                            predicted: Some(p),
+                            ..
+                        }),
+                    ) = ((an.kind, &an.checked), ahead_end, ahead)
+                    {
+                        if steps == 1
+                            && an.seq + 1 == seq
+                            && from_seq == an.seq
+                            // (A constant state takes `rk4`'s own path.)
+                            && (start.state().mass_kg != guess
+                                || !same_but_mass(start.state(), c.state()))
+                            && p.start_mass_kg.to_bits() == m0.to_bits()
+                            && p.start_fuel_flow_kg_s.to_bits() == an.fuel_flow_kg_s.to_bits()
+                        {
+                            if let Err(e) = check_mass(self.aircraft, guess) {
+                                return self.rejected(tag, time_s, e, after_gap, *a, *r);
+                            }
+                            let end_point = Evaluated::of_lane(
+                                &self.chain.end_points,
+                                *end_lane,
+                                self.end_limits[*end_lane],
+                            );
+                            let end = c.with_gravity(g).at_mass(self.aircraft, p.final_mass_kg);
+                            break 'clean (p.final_mass_kg, Some(end_point), end.ok());
+                        }
+                    }
+                    let end = match checked_at(guess) {
                         Ok(c) => c,
                         Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                     };
-                    let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
                     // RK4 from the previous clean point, whose fuel flow at its own mass
                     // is the first stage: from the window's prepared midpoint and end
-                    // when it has them for this interval (the same bits), and the step
-                    // the window's chain took when it started from this point's anchor
-                    // (`predict_window`; to ~5e-13 of the mass).
+                    // when it has them for this interval (the same bits).
                     let rk4 = match (an.kind, &an.checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
@@ -964,36 +1000,18 @@ impl<'a, T> Integrator<'a, T> {
                                         && (start.state().mass_kg != end.state().mass_kg
                                             || start.state() != end.state()) =>
                                 {
-                                    match ahead.and_then(|x| x.predicted) {
-                                        Some(p)
-                                            if p.start_mass_kg.to_bits() == m0.to_bits()
-                                                && p.start_fuel_flow_kg_s.to_bits()
-                                                    == an.fuel_flow_kg_s.to_bits() =>
-                                        {
-                                            Some((
-                                                p.final_mass_kg,
-                                                Evaluated::of_lane(
-                                                    &self.chain.end_points,
-                                                    end_lane,
-                                                    self.end_limits[end_lane],
-                                                ),
-                                            ))
-                                        }
-                                        _ => integrate_prepared_interval(
-                                            self.aircraft,
-                                            &self.prepared,
-                                            mid_lane,
-                                            end_lane,
-                                            dt,
-                                            m0,
-                                            an.fuel_flow_kg_s,
-                                            &opts,
-                                        )
-                                        .ok()
-                                        .map(|(m, p)| {
-                                            (m, Evaluated::of(self.aircraft, &state, &p))
-                                        }),
-                                    }
+                                    integrate_prepared_interval(
+                                        self.aircraft,
+                                        &self.prepared,
+                                        mid_lane,
+                                        end_lane,
+                                        dt,
+                                        m0,
+                                        an.fuel_flow_kg_s,
+                                        &opts,
+                                    )
+                                    .ok()
+                                    .map(|(m, p)| (m, Evaluated::of(self.aircraft, &state, &p)))
                                 }
                                 _ => integrate_checked(
                                     self.aircraft,
