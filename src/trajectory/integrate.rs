@@ -242,9 +242,6 @@ struct Anchor {
     mass_kg: f64,
     kind: Kind,
     fuel_flow_kg_s: f64,
-    /// The checked state of a clean point at its mass: the start of the next RK4 step,
-    /// whose first stage is `fuel_flow_kg_s`.
-    checked: Option<CheckedPoint>,
     phase: Phase,
     flight_level: f64,
     rate_of_climb_m_s: f64,
@@ -307,6 +304,10 @@ pub(super) struct Integrator<'a, T> {
     last_state: Option<(u64, f64, FlightState)>,
     tracker: PhaseTracker,
     anchor: Option<Anchor>,
+    /// The checked state of a clean anchor at its mass: the start of the next RK4 step,
+    /// whose first stage is its `fuel_flow_kg_s` (kept apart from the anchor, which is
+    /// copied often).
+    anchor_checked: Option<CheckedPoint>,
     pending: Vec<(PointOutput, T)>,
     out: VecDeque<(PointOutput, T)>,
     departure_start_s: Option<f64>,
@@ -362,6 +363,7 @@ impl<'a, T> Integrator<'a, T> {
             last_state: None,
             tracker: PhaseTracker::default(),
             anchor: None,
+            anchor_checked: None,
             pending: Vec::new(),
             out: VecDeque::new(),
             departure_start_s: None,
@@ -523,7 +525,8 @@ impl<'a, T> Integrator<'a, T> {
         let Some(an) = self.anchor else {
             return;
         };
-        if an.kind != Kind::Clean || an.checked.is_none() || an.seq + 1 != self.window_seq {
+        if an.kind != Kind::Clean || self.anchor_checked.is_none() || an.seq + 1 != self.window_seq
+        {
             return;
         }
         let mut intervals = [ChainInterval {
@@ -959,7 +962,7 @@ impl<'a, T> Integrator<'a, T> {
                             predicted: Some(p),
                             ..
                         }),
-                    ) = ((an.kind, &an.checked), ahead_end, ahead)
+                    ) = ((an.kind, &self.anchor_checked), ahead_end, ahead)
                     {
                         if steps == 1
                             && an.seq + 1 == seq
@@ -989,7 +992,7 @@ impl<'a, T> Integrator<'a, T> {
                     // RK4 from the previous clean point, whose fuel flow at its own mass
                     // is the first stage: from the window's prepared midpoint and end
                     // when it has them for this interval (the same bits).
-                    let rk4 = match (an.kind, &an.checked) {
+                    let rk4 = match (an.kind, &self.anchor_checked) {
                         (Kind::Clean, Some(start)) => {
                             match (ahead_end, ahead.and_then(|x| x.mid.as_ref())) {
                                 (Some((&(_, end_lane), _)), Some(&(from_seq, mid_lane)))
@@ -1235,12 +1238,12 @@ impl<'a, T> Integrator<'a, T> {
             mass_kg: mass,
             kind,
             fuel_flow_kg_s: fuel_flow,
-            checked,
             phase,
             flight_level: a.flight_level,
             rate_of_climb_m_s: r.rate_of_climb_m_s,
             cruise,
         });
+        self.anchor_checked = checked;
     }
 
     /// Whether the mass-floor warning has been given.
@@ -1337,9 +1340,9 @@ impl<'a, T> Integrator<'a, T> {
         };
         self.anchor = keep.map(|an| Anchor {
             mass_kg: self.initial_mass_kg,
-            checked: None,
             ..an
         });
+        self.anchor_checked = None;
         self.flight.totals.first_time_s = keep.map(|an| an.time_s);
         self.tracker = PhaseTracker::default();
         self.departure_start_s = None;
