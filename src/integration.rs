@@ -60,6 +60,7 @@ fn track_difference_0_360(x: f64) -> f64 {
 /// Optional fields (latitude, ground track) are interpolated when both ends have them,
 /// otherwise the start's value is kept; the temperature likewise when both ends use the
 /// same kind, otherwise both are turned into kelvin first.
+#[inline]
 pub fn interpolate_state(
     start: &FlightState,
     end: &FlightState,
