@@ -264,6 +264,7 @@ impl CheckedPoint {
 
     /// The same point at another mass, checked against the type's range (the rest of
     /// the state, and all it resolved, stays valid).
+    #[inline]
     pub fn with_mass(&self, aircraft: &Aircraft, mass_kg: f64) -> Result<CheckedPoint, ModelError> {
         check_mass(aircraft, mass_kg)?;
         let mut p = *self;

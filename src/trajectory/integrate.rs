@@ -949,7 +949,12 @@ impl<'a, T> Integrator<'a, T> {
                     let dt = time_s - an.time_s;
                     let m0 = an.mass_kg;
                     let guess = (m0 - an.fuel_flow_kg_s * dt).max(floor);
-                    let steps = (dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32;
+                    // `(dt / MAX_INTEGRATION_STEP_S).ceil().max(1.0) as u32`, without
+                    // the call for the usual interval (one step).
+                    let steps = match dt / MAX_INTEGRATION_STEP_S {
+                        x if x > 1.0 => x.ceil() as u32,
+                        _ => 1,
+                    };
                     // The step the window's chain took when it started from this
                     // point's anchor (`predict_window`; to ~5e-13 of the mass): the
                     // end state needs only its masses checked (at the guess, as
@@ -1079,7 +1084,14 @@ impl<'a, T> Integrator<'a, T> {
             }
             _ => (None, None),
         };
-        let checked = checked.and_then(|c| c.with_mass(self.aircraft, mass).ok());
+        // (A point checked at this mass already is that point.)
+        let checked = checked.and_then(|c| {
+            if c.state().mass_kg.to_bits() == mass.to_bits() {
+                Some(c)
+            } else {
+                c.with_mass(self.aircraft, mass).ok()
+            }
+        });
 
         // Output of this point.
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
