@@ -275,7 +275,7 @@ impl CheckedPoint {
 
 /// Checks a mass for a point whose state passed [`check_point`]: in range and possible
 /// for the type (the checks of [`CheckedPoint::with_mass`]).
-#[inline]
+#[inline(always)]
 pub fn check_mass(aircraft: &Aircraft, mass_kg: f64) -> Result<(), ModelError> {
     ranges::MASS_KG.check(mass_kg)?;
     aircraft.check_mass(mass_kg)?;

@@ -1311,10 +1311,16 @@ impl<'a, T> Integrator<'a, T> {
     /// around them (by the fraction of the interval, so no product of times can
     /// overflow); a point whose time is unusable (missing, repeated, out of order)
     /// takes the mass of the row before it, so the mass column never rises.
+    #[inline(always)]
     fn flush_pending(&mut self, span: Option<(f64, f64, f64, f64)>) {
-        if self.pending.is_empty() {
-            return;
+        if !self.pending.is_empty() {
+            self.flush_pending_now(span);
         }
+    }
+
+    /// `flush_pending` of the points waiting (the rare case, out of line).
+    #[inline(never)]
+    fn flush_pending_now(&mut self, span: Option<(f64, f64, f64, f64)>) {
         let mut last = self.anchor.map_or(self.initial_mass_kg, |an| an.mass_kg);
         // Drained in place: the buffer keeps its capacity (no allocation per bridged run).
         let mut pending = std::mem::take(&mut self.pending);
