@@ -693,9 +693,7 @@ fn chain_portable(
 
     // The secant of each lane's fuel flow and of its thrust without the mass-loss term
     // (A of Eq. 13, T + B ṁ), where they hold.
-    let terms = &prepared.terms;
     let idle_fuel_flow_kg_s = &lanes.passes.flight_idle_fuel_flow_kg_s;
-    let idle_floor = |k: usize| options.flight_idle_floor && terms.rate_of_climb_m_s[k] < 0.0;
     let mut line = [Line::default(); LANES];
     for (k, l) in line.iter_mut().enumerate() {
         let spread = masses[k] - first_masses[k];
@@ -715,40 +713,15 @@ fn chain_portable(
             below_idle: a.below_idle[k] && b.below_idle[k],
         };
     }
-    // The fuel flow of lane `k` at `m`: from the secant where it surely holds, else
-    // the point model.
-    let flow = |k: usize, m: f64| -> Option<f64> {
-        if !ok(m) {
-            return None;
-        }
-        let l = &line[k];
-        let a_n = l.a_n + (m - l.mass_kg) * l.a_slope;
-        let idle = idle_fuel_flow_kg_s[k];
-        match l.idle {
-            // Clear of both kinks: the thrust positive, the fuel flow above idle.
-            Some(false) if a_n > l.a_margin_n => {
-                let f = l.fuel_flow_kg_s + (m - l.mass_kg) * l.fuel_flow_slope;
-                if f > idle && f.is_finite() {
-                    return Some(f);
-                }
-            }
-            // Surely at idle: no thrust (A ≤ 0), or in a descent with the floor, A ≤ B
-            // ṁ_idle (then the converged ṁ is below idle: T = A − B ṁ > 0), or the
-            // engine map at the idle thrust well below idle in both passes and the
-            // mass near them (ṁ moves by ~3e-5 of itself per kg).
-            Some(true)
-                if a_n < -l.a_margin_n
-                    || (idle_floor(k)
-                        && (a_n - terms.b_term[k] * idle < -l.a_margin_n
-                            || (l.below_idle && (m - l.mass_kg).abs() <= CHAIN_IDLE_NEAR_KG))) =>
-            {
-                return Some(idle);
-            }
-            _ => {}
-        }
-        Some(prepared.lane_fuel_flow_kg_s(aircraft, options, k, m))
+    let secants = Secants {
+        aircraft,
+        options,
+        prepared,
+        line: &line,
+        idle_fuel_flow_kg_s,
+        lightest,
+        heaviest,
     };
-
     // 3. The RK4 steps (`rk4_stages`' sums) with the stages from the secants.
     let mut end_masses = masses;
     let mut m = mass_kg;
@@ -756,17 +729,17 @@ fn chain_portable(
     let mut done = 0;
     for (c, out) in intervals[..n].iter().zip(final_mass_kg.iter_mut()) {
         let h = c.duration_s;
-        let Some(k2) = flow(c.mid, m - 0.5 * h * k1) else {
+        let Some(k2) = secants.flow(c.mid, m - 0.5 * h * k1) else {
             break;
         };
-        let Some(k3) = flow(c.mid, m - 0.5 * h * k2) else {
+        let Some(k3) = secants.flow(c.mid, m - 0.5 * h * k2) else {
             break;
         };
-        let Some(k4) = flow(c.end, m - h * k3) else {
+        let Some(k4) = secants.flow(c.end, m - h * k3) else {
             break;
         };
         let next = m - h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        let Some(k1_next) = flow(c.end, next) else {
+        let Some(k1_next) = secants.flow(c.end, next) else {
             break;
         };
         m = next;
@@ -796,6 +769,83 @@ fn chain_portable(
         what,
     );
     done
+}
+
+/// The secants of [`integrate_prepared_chain`] (`Line`, one per lane), with what
+/// their stages need.
+struct Secants<'a> {
+    aircraft: &'a Aircraft,
+    options: &'a ModelOptions,
+    prepared: &'a PreparedLanes<LANES>,
+    line: &'a [Line; LANES],
+    idle_fuel_flow_kg_s: &'a [f64; LANES],
+    /// `check_mass` and the floor, as one range.
+    lightest: f64,
+    heaviest: f64,
+}
+
+impl Secants<'_> {
+    /// In a descent with the flight-idle floor.
+    #[inline(always)]
+    fn idle_floor(&self, k: usize) -> bool {
+        self.options.flight_idle_floor && self.prepared.terms.rate_of_climb_m_s[k] < 0.0
+    }
+
+    /// The fuel flow of lane `k` at `m`: from the secant where it surely holds, else
+    /// the point model; `None` outside the mass range.
+    #[inline(always)]
+    fn flow(&self, k: usize, m: f64) -> Option<f64> {
+        let ok = m >= self.lightest && m <= self.heaviest;
+        debug_assert!(!ok || check_mass(self.aircraft, m).is_ok());
+        if !ok {
+            return None;
+        }
+        let l = &self.line[k];
+        let a_n = l.a_n + (m - l.mass_kg) * l.a_slope;
+        let idle = self.idle_fuel_flow_kg_s[k];
+        match l.idle {
+            // Clear of both kinks: the thrust positive, the fuel flow above idle.
+            Some(false) if a_n > l.a_margin_n => {
+                let f = l.fuel_flow_kg_s + (m - l.mass_kg) * l.fuel_flow_slope;
+                if f > idle && f.is_finite() {
+                    return Some(f);
+                }
+            }
+            // Surely at idle: no thrust (A ≤ 0), or in a descent with the floor, A ≤ B
+            // ṁ_idle (then the converged ṁ is below idle: T = A − B ṁ > 0), or the
+            // engine map at the idle thrust well below idle in both passes and the
+            // mass near them (ṁ moves by ~3e-5 of itself per kg).
+            Some(true)
+                if a_n < -l.a_margin_n
+                    || (self.idle_floor(k)
+                        && (a_n - self.prepared.terms.b_term[k] * idle < -l.a_margin_n
+                            || (l.below_idle && (m - l.mass_kg).abs() <= CHAIN_IDLE_NEAR_KG))) =>
+            {
+                return Some(idle);
+            }
+            _ => {}
+        }
+        Some(exact_lane_fuel_flow_kg_s(
+            self.aircraft,
+            self.options,
+            self.prepared,
+            k,
+            m,
+        ))
+    }
+}
+
+/// `PreparedLanes::lane_fuel_flow_kg_s`, out of line: the chain's stages where the
+/// secant does not hold (few), so that the test of the others stays small.
+#[inline(never)]
+fn exact_lane_fuel_flow_kg_s(
+    aircraft: &Aircraft,
+    options: &ModelOptions,
+    prepared: &PreparedLanes<LANES>,
+    k: usize,
+    mass_kg: f64,
+) -> f64 {
+    prepared.lane_fuel_flow_kg_s(aircraft, options, k, mass_kg)
 }
 
 /// What [`finish_lanes_portable`] computes for [`integrate_prepared_chain`].
