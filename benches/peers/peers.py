@@ -11,10 +11,13 @@ Jobs:
   csv     the same points as a CSV file: `psmodel batch` against pandas read_csv +
           the pycontrails chain + to_csv.
   flight  the sample flight (data/sample_flight.csv, 6,661 points at 1 Hz): `psmodel
-          flight` (the CLI, CPU time of the process) against PSFlight.eval.
+          flight` (the CLI, CPU time of the process) and psm_flight_run (in process)
+          against PSFlight.eval. A flight takes milliseconds, so each round runs the
+          three flight jobs `--flight-repeats` times, interleaved: the best of
+          rounds x repeats, the same number of tries for each side.
 
 Run through benches/peers/run.sh (builds, creates the venv). Usage:
-  peers.py [--points N] [--rounds R]
+  peers.py [--points N] [--rounds R] [--flight-repeats K]
 """
 
 import argparse
@@ -257,6 +260,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--points", type=int, default=1_000_000)
     ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--flight-repeats", type=int, default=10)
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
@@ -274,7 +278,8 @@ def main():
 
     print(f"pycontrails {version('pycontrails')}, openap {version('openap')}, "
           f"numpy {np.__version__}, python {platform.python_version()}")
-    print(f"{args.points} points, {args.rounds} rounds interleaved, best round, CPU time\n")
+    print(f"{args.points} points, {args.rounds} rounds interleaved, best round, CPU time; "
+          f"flights best of {args.rounds} x {args.flight_repeats}\n")
 
     n = args.points
     mass, mach, fl = points(n)
@@ -333,11 +338,12 @@ def main():
                 df["flight_level"].to_numpy())
             df.to_csv(out, index=False)
         keep("pandas + pycontrails + to_csv", cpu(pandas_chain)[0])
-        keep("psmodel flight CLI", child_cpu([CLI, "flight", SAMPLE, "--aircraft", "A320",
-                                              "--initial-mass-kg", "68000",
-                                              "-o", os.path.join(tmp, "flight.csv")]))
-        keep("psmodel psm_flight_run (in process)", cpu(sample.run)[0])
-        keep("pycontrails PSFlight.eval", cpu(lambda: ps.eval(fl_obj.copy()))[0])
+        for _ in range(args.flight_repeats):
+            keep("psmodel flight CLI", child_cpu([CLI, "flight", SAMPLE, "--aircraft", "A320",
+                                                  "--initial-mass-kg", "68000",
+                                                  "-o", os.path.join(tmp, "flight.csv")]))
+            keep("psmodel psm_flight_run (in process)", cpu(sample.run)[0])
+            keep("pycontrails PSFlight.eval", cpu(lambda: ps.eval(fl_obj.copy()))[0])
     for w in workers.values():
         w.stdin.write("stop\n")
         w.stdin.close()
