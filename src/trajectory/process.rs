@@ -215,11 +215,15 @@ pub(super) struct Queue<T> {
 
 /// Items let go of at the front of a `Queue` before they are removed (and dropped).
 const QUEUE_COMPACT_AT: usize = 512;
+/// Room a `Queue` starts with: the let-go items before a compaction and as many live
+/// ones, so that a flight's queue is allocated once rather than grown (and copied) by
+/// doubling, which for many short flights (a fleet) cost more than the compactions.
+const QUEUE_INITIAL_CAPACITY: usize = 2 * QUEUE_COMPACT_AT;
 
 impl<T> Queue<T> {
     pub fn new() -> Self {
         Queue {
-            items: Vec::new(),
+            items: Vec::with_capacity(QUEUE_INITIAL_CAPACITY),
             start: 0,
         }
     }
