@@ -10,6 +10,7 @@ use crate::trajectory::process::Cleaned;
 use crate::trajectory::{
     FlightProcessor, FlightStart, FlightSummary, PointOutput, Sample, Summary, TrajectoryOptions,
 };
+use crate::trig::sin_cos_deg;
 use std::ops::Range;
 
 /// Mean Earth radius for the distance along the track (IUGG), m.
@@ -254,7 +255,7 @@ pub fn track_distance_km(times_s: &[f64], latitudes: &[f64], longitudes: &[f64])
         if !(t.is_finite() && lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0) {
             continue;
         }
-        let cos_lat = lat.to_radians().cos();
+        let cos_lat = sin_cos_deg(lat).1;
         if let Some((t0, lat0, lon0, cos_lat0)) = last {
             if t <= t0 {
                 continue;
@@ -271,11 +272,45 @@ pub fn track_distance_km(times_s: &[f64], latitudes: &[f64], longitudes: &[f64])
 }
 
 /// The haversine distance between two positions, each latitude with its cosine, m.
+/// The half differences are taken in degrees, where the difference of two nearby
+/// latitudes is exact (their radians would each be rounded first, an error of 1e-16
+/// rad on a step of 1e-5 rad).
 fn haversine_m(lat0: (f64, f64), lon0: f64, lat1: (f64, f64), lon1: f64) -> f64 {
-    let dp = lat1.0.to_radians() - lat0.0.to_radians();
-    let dl = (lon1 - lon0).to_radians();
-    let h = (dp / 2.0).sin().powi(2) + lat0.1 * lat1.1 * (dl / 2.0).sin().powi(2);
-    2.0 * EARTH_MEAN_RADIUS_M * h.sqrt().min(1.0).asin()
+    let sin_half_lat = sin_deg(0.5 * (lat1.0 - lat0.0));
+    let sin_half_lon = sin_deg(0.5 * (lon1 - lon0));
+    let h = sin_half_lat * sin_half_lat + lat0.1 * lat1.1 * sin_half_lon * sin_half_lon;
+    2.0 * EARTH_MEAN_RADIUS_M * asin_of_root(h)
+}
+
+/// Below this, degrees, `sin_deg` takes the series: its first left-out term, x⁹/9!,
+/// is below 1e-22 of x (x ≤ 0.0087 rad; a step of up to 110 km).
+const SIN_SERIES_MAX_DEG: f64 = 0.5;
+
+/// sin d of an angle in degrees: the series for the small half differences of the
+/// positions of one step, else `trig::sin_cos_deg`.
+fn sin_deg(d: f64) -> f64 {
+    if d.abs() <= SIN_SERIES_MAX_DEG {
+        let x = d.to_radians();
+        let z = x * x;
+        x + x * z * (-1.0 / 6.0 + z * (1.0 / 120.0 - z * (1.0 / 5040.0)))
+    } else {
+        sin_cos_deg(d).0
+    }
+}
+
+/// Below this, `asin_of_root` takes the series: its first left-out term, 35 s⁹/1152,
+/// is below 4e-18 of s (a step of up to 127 km on the sphere, every sampled one).
+const ASIN_SERIES_MAX: f64 = 0.01;
+
+/// asin(√h) for h ≥ 0 (√h capped at 1): the haversine's central half-angle, rad.
+fn asin_of_root(h: f64) -> f64 {
+    let s = h.sqrt().min(1.0);
+    if s <= ASIN_SERIES_MAX {
+        // asin s = s + s³/6 + 3 s⁵/40 + 5 s⁷/112 + …
+        s + s * h * (1.0 / 6.0 + h * (3.0 / 40.0 + h * (5.0 / 112.0)))
+    } else {
+        s.asin()
+    }
 }
 
 /// A flight's outcome before its mass and fuel: its rows' times, distance and count.
@@ -797,6 +832,39 @@ mod tests {
         )
         .unwrap();
         r.fuel_flow_kg_s * rule.final_reserve_s
+    }
+
+    #[test]
+    fn haversine_matches_the_library_formula() {
+        // The same formula on the library's sine and arcsine (half differences in
+        // degrees): steps from 1 m to 2,000 km, anywhere, across the antimeridian.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let lat0 = 170.0 * uniform() - 85.0;
+            let lon0 = 360.0 * uniform() - 180.0;
+            let step_deg = 10f64.powf(-5.0 + 6.3 * uniform());
+            let bearing = std::f64::consts::TAU * uniform();
+            let lat1 = (lat0 + step_deg * bearing.cos()).clamp(-90.0, 90.0);
+            let lon1 = lon0 + step_deg * bearing.sin();
+            let lon1 = if lon1 > 180.0 { lon1 - 360.0 } else { lon1 };
+            let cos = |d: f64| d.to_radians().cos();
+            let ours = haversine_m((lat0, cos(lat0)), lon0, (lat1, cos(lat1)), lon1);
+            let sin_half = |d: f64| (0.5 * d).to_radians().sin();
+            let h = sin_half(lat1 - lat0).powi(2)
+                + cos(lat0) * cos(lat1) * sin_half(lon1 - lon0).powi(2);
+            let library = 2.0 * EARTH_MEAN_RADIUS_M * h.sqrt().min(1.0).asin();
+            // A few units in the last place of each factor.
+            assert!(
+                (ours - library).abs() <= 1e-14 * library,
+                "{lat0} {lon0} -> {lat1} {lon1}: {ours} vs {library}"
+            );
+        }
     }
 
     #[test]
