@@ -287,7 +287,9 @@ pub(super) struct Integrator<'a, T> {
     held: Vec<(Derived<T>, u64)>,
     /// The points waiting for their states to be prepared together (`run_window`);
     /// the first one's place in the order is `window_seq`.
-    window: Vec<Derived<T>>,
+    window: Vec<Derived<()>>,
+    /// The tags of the window's points (apart, so that the points are read in place).
+    window_tags: Vec<T>,
     window_seq: u64,
     /// What `run_window` prepared for the window's points (a buffer kept for its
     /// capacity), and the lanes.
@@ -351,6 +353,7 @@ impl<'a, T> Integrator<'a, T> {
             spike_min_half_s,
             held: Vec::new(),
             window: Vec::with_capacity(WINDOW_POINTS),
+            window_tags: Vec::with_capacity(WINDOW_POINTS),
             window_seq: 0,
             ahead: Vec::with_capacity(WINDOW_POINTS),
             prepared: Box::new(PreparedLanes {
@@ -399,7 +402,25 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Takes the next point: into the window, which goes on (`run_window`) when full.
     pub fn route(&mut self, d: Derived<T>) {
-        self.window.push(d);
+        let Derived {
+            tag,
+            time_s,
+            air,
+            rates,
+            after_gap,
+            spike_unchecked,
+            hint,
+        } = d;
+        self.window.push(Derived {
+            tag: (),
+            time_s,
+            air,
+            rates,
+            after_gap,
+            spike_unchecked,
+            hint,
+        });
+        self.window_tags.push(tag);
         if self.window.len() == WINDOW_POINTS {
             self.run_window();
         }
@@ -502,14 +523,17 @@ impl<'a, T> Integrator<'a, T> {
             prepare_lanes(self.aircraft, &opts, &self.states, &mut self.prepared);
             self.predict_window(&mut ahead);
         }
-        // Drained in place: the buffers keep their capacity.
+        // Read in place, then cleared: the buffers keep their capacity.
         let mut window = std::mem::take(&mut self.window);
-        for (i, d) in window.drain(..).enumerate() {
+        let mut tags = std::mem::take(&mut self.window_tags);
+        for (i, (d, tag)) in window.iter().zip(tags.drain(..)).enumerate() {
             let seq = self.window_seq + i as u64;
-            self.route_now(d, seq, &ahead[i]);
+            self.route_now(d, tag, seq, &ahead[i]);
         }
+        window.clear();
         self.window_seq += ahead.len() as u64;
         self.window = window;
+        self.window_tags = tags;
         self.ahead = ahead;
     }
 
@@ -578,22 +602,22 @@ impl<'a, T> Integrator<'a, T> {
     /// Holds a possible take-off roll until the lift-off (or its absence) shows what it
     /// was; everything else goes straight to the integration.
     /// `ahead`: what the window prepared for the point.
-    fn route_now(&mut self, d: Derived<T>, seq: u64, ahead: &Ahead) {
+    fn route_now(&mut self, d: &Derived<()>, tag: T, seq: u64, ahead: &Ahead) {
         let candidate = d.is_roll_candidate();
         if self.held.is_empty() && !candidate {
-            return self.commit(d, false, seq, Some(ahead));
+            return self.commit(d, tag, false, seq, Some(ahead));
         }
         match (&d.air, &d.rates) {
             (Ok(_), Some(r)) if !candidate && !d.hint.on_ground_flag => {
                 let lift_off = r.true_airspeed_m_s >= GROUND_SPEED_LIMIT_M_S;
                 self.release_held(lift_off);
-                self.commit(d, false, seq, Some(ahead));
+                self.commit(d, tag, false, seq, Some(ahead));
             }
             _ => {
                 // A candidate, or a bad point within the roll.
                 let t0 = self.held.first().map_or(d.time_s, |h| h.0.time_s);
                 let too_long = d.time_s - t0 > ROLL_MAX_S || self.held.len() >= MAX_PENDING_POINTS;
-                self.held.push((d, seq));
+                self.held.push((d.with_tag(tag), seq));
                 if too_long {
                     self.release_held(false);
                 }
@@ -609,7 +633,8 @@ impl<'a, T> Integrator<'a, T> {
         for (d, seq) in held.drain(..) {
             let is_roll = roll && d.is_roll_candidate();
             // (Ground points: nothing was prepared for them.)
-            self.commit(d, is_roll, seq, None);
+            let plain = d.with_tag(());
+            self.commit(&plain, d.tag, is_roll, seq, None);
         }
         self.held = held;
     }
@@ -749,12 +774,13 @@ impl<'a, T> Integrator<'a, T> {
     }
 
     /// Phase, fuel flow and mass of one point; it becomes the new anchor unless bad
-    /// or filtered. `roll`: a ground point that is part of the take-off roll.
-    /// `seq`: its place in the order; `ahead`: what the window prepared for it.
-    fn commit(&mut self, d: Derived<T>, roll: bool, seq: u64, ahead: Option<&Ahead>) {
+    /// or filtered. `tag`: its row's tag. `roll`: a ground point that is part of the
+    /// take-off roll. `seq`: its place in the order; `ahead`: what the window prepared
+    /// for it.
+    fn commit(&mut self, d: &Derived<()>, tag: T, roll: bool, seq: u64, ahead: Option<&Ahead>) {
         // The air state and rates read where they are (no copy).
-        let Derived {
-            tag,
+        let &Derived {
+            tag: (),
             time_s,
             ref air,
             ref rates,
