@@ -468,21 +468,23 @@ const CHAIN_MAX_STEP_S: f64 = 10.0;
 /// above the secant's error and the Newton iteration's noise (~1e-10 relative).
 const CHAIN_A_MARGIN: f64 = 1e-6;
 
-/// A lane's fuel flow and A of Eq. (13) as lines in the mass, through the two
-/// predictor passes of [`integrate_prepared_chain`]; `idle`: at flight idle in both
-/// (`Some(true)`), in neither (`Some(false)`).
-#[derive(Debug, Clone, Copy, Default)]
-struct Line {
-    mass_kg: f64,
-    fuel_flow_kg_s: f64,
-    fuel_flow_slope: f64,
-    a_n: f64,
-    a_slope: f64,
-    a_margin_n: f64,
-    idle: Option<bool>,
+/// Each lane's fuel flow and A of Eq. (13) as lines in the mass, through the two
+/// predictor passes of [`integrate_prepared_chain`] (one array per quantity, so
+/// that they are found for all lanes at once); `idle_in_both`, `idle_in_neither`:
+/// at flight idle in both passes, in neither.
+#[derive(Debug, Clone, Copy)]
+struct Lines {
+    mass_kg: [f64; LANES],
+    fuel_flow_kg_s: [f64; LANES],
+    fuel_flow_slope: [f64; LANES],
+    a_n: [f64; LANES],
+    a_slope: [f64; LANES],
+    a_margin_n: [f64; LANES],
+    idle_in_both: [bool; LANES],
+    idle_in_neither: [bool; LANES],
     /// At idle in both passes, Eq. (19) at the idle thrust gives a fuel flow below
     /// idle by more than `CHAIN_IDLE_MARGIN` in both.
-    below_idle: bool,
+    below_idle: [bool; LANES],
 }
 
 /// How far below flight idle (relative) the engine map's fuel flow at the idle thrust
@@ -694,24 +696,26 @@ fn chain_portable(
     // The secant of each lane's fuel flow and of its thrust without the mass-loss term
     // (A of Eq. 13, T + B ṁ), where they hold.
     let idle_fuel_flow_kg_s = &lanes.passes.flight_idle_fuel_flow_kg_s;
-    let mut line = [Line::default(); LANES];
-    for (k, l) in line.iter_mut().enumerate() {
+    let mut line = Lines {
+        mass_kg: masses,
+        fuel_flow_kg_s: b.fuel_flow_kg_s,
+        fuel_flow_slope: [0.0; LANES],
+        a_n: b.a_n,
+        a_slope: [0.0; LANES],
+        a_margin_n: [0.0; LANES],
+        idle_in_both: [false; LANES],
+        idle_in_neither: [false; LANES],
+        below_idle: [false; LANES],
+    };
+    for k in 0..LANES {
         let spread = masses[k] - first_masses[k];
         let (a_1, a_2) = (a.a_n[k], b.a_n[k]);
-        *l = Line {
-            mass_kg: masses[k],
-            fuel_flow_kg_s: b.fuel_flow_kg_s[k],
-            fuel_flow_slope: (b.fuel_flow_kg_s[k] - a.fuel_flow_kg_s[k]) / spread,
-            a_n: a_2,
-            a_slope: (a_2 - a_1) / spread,
-            a_margin_n: CHAIN_A_MARGIN * a_1.abs().max(a_2.abs()),
-            idle: match (a.idle[k], b.idle[k]) {
-                (false, false) => Some(false),
-                (true, true) => Some(true),
-                _ => None,
-            },
-            below_idle: a.below_idle[k] && b.below_idle[k],
-        };
+        line.fuel_flow_slope[k] = (b.fuel_flow_kg_s[k] - a.fuel_flow_kg_s[k]) / spread;
+        line.a_slope[k] = (a_2 - a_1) / spread;
+        line.a_margin_n[k] = CHAIN_A_MARGIN * a_1.abs().max(a_2.abs());
+        line.idle_in_both[k] = a.idle[k] & b.idle[k];
+        line.idle_in_neither[k] = !(a.idle[k] | b.idle[k]);
+        line.below_idle[k] = a.below_idle[k] & b.below_idle[k];
     }
     let secants = Secants {
         aircraft,
@@ -777,7 +781,7 @@ struct Secants<'a> {
     aircraft: &'a Aircraft,
     options: &'a ModelOptions,
     prepared: &'a PreparedLanes<LANES>,
-    line: &'a [Line; LANES],
+    line: &'a Lines,
     idle_fuel_flow_kg_s: &'a [f64; LANES],
     /// `check_mass` and the floor, as one range.
     lightest: f64,
@@ -800,30 +804,28 @@ impl Secants<'_> {
         if !ok {
             return None;
         }
-        let l = &self.line[k];
-        let a_n = l.a_n + (m - l.mass_kg) * l.a_slope;
+        let l = self.line;
+        let dm = m - l.mass_kg[k];
+        let a_n = l.a_n[k] + dm * l.a_slope[k];
+        let margin = l.a_margin_n[k];
         let idle = self.idle_fuel_flow_kg_s[k];
-        match l.idle {
+        if l.idle_in_neither[k] && a_n > margin {
             // Clear of both kinks: the thrust positive, the fuel flow above idle.
-            Some(false) if a_n > l.a_margin_n => {
-                let f = l.fuel_flow_kg_s + (m - l.mass_kg) * l.fuel_flow_slope;
-                if f > idle && f.is_finite() {
-                    return Some(f);
-                }
+            let f = l.fuel_flow_kg_s[k] + dm * l.fuel_flow_slope[k];
+            if f > idle && f.is_finite() {
+                return Some(f);
             }
+        } else if l.idle_in_both[k]
             // Surely at idle: no thrust (A ≤ 0), or in a descent with the floor, A ≤ B
             // ṁ_idle (then the converged ṁ is below idle: T = A − B ṁ > 0), or the
             // engine map at the idle thrust well below idle in both passes and the
             // mass near them (ṁ moves by ~3e-5 of itself per kg).
-            Some(true)
-                if a_n < -l.a_margin_n
-                    || (self.idle_floor(k)
-                        && (a_n - self.prepared.terms.b_term[k] * idle < -l.a_margin_n
-                            || (l.below_idle && (m - l.mass_kg).abs() <= CHAIN_IDLE_NEAR_KG))) =>
-            {
-                return Some(idle);
-            }
-            _ => {}
+            && (a_n < -margin
+                || (self.idle_floor(k)
+                    && (a_n - self.prepared.terms.b_term[k] * idle < -margin
+                        || (l.below_idle[k] && dm.abs() <= CHAIN_IDLE_NEAR_KG))))
+        {
+            return Some(idle);
         }
         Some(exact_lane_fuel_flow_kg_s(
             self.aircraft,
