@@ -914,14 +914,16 @@ impl<'a, T> Integrator<'a, T> {
         } else {
             Kind::Clean
         };
-        let state = point_state(a, r, self.initial_mass_kg);
+        // The point's flight state, built where it is read (the chain's step reads
+        // only its Mach number).
+        let state = || point_state(a, r, self.initial_mass_kg);
         let opts = self.options.model;
         let eval = |m: f64| {
             evaluate(
                 self.aircraft,
                 &FlightState {
                     mass_kg: m,
-                    ..state
+                    ..state()
                 },
                 &opts,
             )
@@ -940,14 +942,14 @@ impl<'a, T> Integrator<'a, T> {
         // (`with_mass`).
         let ahead = ahead.filter(|_| forced.is_none());
         let ahead_end = ahead.and_then(|x| x.end.as_ref().map(|e| (e, x.gravity_m_s2)));
-        debug_assert!(ahead_end.is_none_or(|((c, _), _)| same_but_mass(c.state(), &state)));
+        debug_assert!(ahead_end.is_none_or(|((c, _), _)| same_but_mass(c.state(), &state())));
         let checked_at = |m: f64| match ahead_end {
             Some(((c, _), g)) => c.with_gravity(g).at_mass(self.aircraft, m),
             None => check_point(
                 self.aircraft,
                 &FlightState {
                     mass_kg: m,
-                    ..state
+                    ..state()
                 },
                 &opts,
             ),
@@ -962,7 +964,7 @@ impl<'a, T> Integrator<'a, T> {
                         let p = evaluate_checked(self.aircraft, &c, &opts);
                         (
                             start_mass,
-                            Some(Evaluated::of(self.aircraft, &state, &p)),
+                            Some(Evaluated::of(self.aircraft, &state(), &p)),
                             Some(c),
                         )
                     }
@@ -1045,7 +1047,7 @@ impl<'a, T> Integrator<'a, T> {
                                         &opts,
                                     )
                                     .ok()
-                                    .map(|(m, p)| (m, Evaluated::of(self.aircraft, &state, &p)))
+                                    .map(|(m, p)| (m, Evaluated::of(self.aircraft, &state(), &p)))
                                 }
                                 _ => integrate_checked(
                                     self.aircraft,
@@ -1061,7 +1063,7 @@ impl<'a, T> Integrator<'a, T> {
                                 .map(|step| {
                                     (
                                         step.final_mass_kg,
-                                        Evaluated::of(self.aircraft, &state, &step.end_point),
+                                        Evaluated::of(self.aircraft, &state(), &step.end_point),
                                     )
                                 }),
                             }
@@ -1103,7 +1105,7 @@ impl<'a, T> Integrator<'a, T> {
                 match c {
                     Ok(c) => {
                         let p = evaluate_checked(self.aircraft, &c, &opts);
-                        (Some(Evaluated::of(self.aircraft, &state, &p)), Some(c))
+                        (Some(Evaluated::of(self.aircraft, &state(), &p)), Some(c))
                     }
                     Err(e) => return self.rejected(tag, time_s, e, after_gap, *a, *r),
                 }
@@ -1122,7 +1124,7 @@ impl<'a, T> Integrator<'a, T> {
         // Output of this point.
         let mut o = PointOutput::blank(time_s, Status::new(StatusKind::Ok));
         fill_air(&mut o, a, r);
-        o.mach = state.mach;
+        o.mach = state().mach;
         o.phase = phase;
         o.status.after_gap = after_gap;
         o.status.spike_unchecked = spike_unchecked;
