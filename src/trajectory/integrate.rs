@@ -957,6 +957,7 @@ impl<'a, T> Integrator<'a, T> {
 
         // Mass here: from the anchor over the interval, or the initial mass.
         let start_mass = self.initial_mass_kg - added.0;
+        let mut chained_end = None;
         let (mass, result, checked): (f64, Option<Evaluated>, Option<CheckedPoint>) =
             match (&self.anchor, kind) {
                 (None, Kind::Clean) => match checked_at(start_mass.max(floor)) {
@@ -1014,8 +1015,9 @@ impl<'a, T> Integrator<'a, T> {
                                 *end_lane,
                                 self.end_limits[*end_lane],
                             );
-                            let end = c.with_gravity(g).at_mass(self.aircraft, p.final_mass_kg);
-                            break 'clean (p.final_mass_kg, Some(end_point), end.ok());
+                            // Its checked end state is built once, for the anchor.
+                            chained_end = Some((c, g));
+                            break 'clean (p.final_mass_kg, Some(end_point), None);
                         }
                     }
                     let end = match checked_at(guess) {
@@ -1283,7 +1285,12 @@ impl<'a, T> Integrator<'a, T> {
             rate_of_climb_m_s: r.rate_of_climb_m_s,
             cruise,
         });
-        self.anchor_checked = checked;
+        // (At the floor, the chain's end state was checked at the floor above, as
+        // `checked_at` does.)
+        self.anchor_checked = match chained_end {
+            Some((c, g)) if !at_floor => c.with_gravity(g).at_mass(self.aircraft, mass).ok(),
+            _ => checked,
+        };
     }
 
     /// Whether the mass-floor warning has been given.
