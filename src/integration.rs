@@ -1216,6 +1216,110 @@ mod tests {
     }
 
     #[test]
+    fn chain_with_its_ends_in_the_first_half_gives_the_same_bits() {
+        // The whole-flight window's layout (ends in lanes 0..8, midpoints in 8..16,
+        // whose end points are finished in those 8 lanes alone) against the same
+        // intervals interleaved (mid, end, mid, end, ...: every lane finished): the
+        // same final masses and end points, bit for bit, on climbs and descents.
+        let a = AircraftDatabase::embedded().get("A320").unwrap();
+        let o = ModelOptions::default();
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut compared = 0;
+        for _ in 0..100 {
+            let mut s = FlightState::steady(0.0, 0.4 + 0.4 * uniform(), 50.0 + 330.0 * uniform());
+            let climb = uniform() < 0.5;
+            let mut states = Vec::new();
+            for _ in 0..9 {
+                s.mach = (s.mach + 0.01 * (uniform() - 0.5)).clamp(0.3, 0.82);
+                s.rate_of_climb_m_s = if climb {
+                    5.0 + 5.0 * uniform()
+                } else {
+                    -15.0 * uniform()
+                };
+                s.flight_level = (s.flight_level + 0.2 * s.rate_of_climb_m_s).clamp(20.0, 400.0);
+                s.true_airspeed_rate_m_s2 = -0.3 + 0.6 * uniform();
+                states.push(s);
+            }
+            let checked = |s: &FlightState| crate::point::check_point_except_mass(s, &o);
+            let (Ok(ends), Ok(mids)) = (
+                (1..9)
+                    .map(|i| checked(&states[i]))
+                    .collect::<Result<Vec<_>, _>>(),
+                (0..8)
+                    .map(|i| checked(&interpolate_state(&states[i], &states[i + 1], 0.5, 0.0)))
+                    .collect::<Result<Vec<_>, _>>(),
+            ) else {
+                continue;
+            };
+            let dt: Vec<f64> = (0..8).map(|_| 1.0 + 4.0 * uniform()).collect();
+            let m0 = a.mtom_kg * (0.6 + 0.3 * uniform());
+            let Ok(start) = check_point(
+                a,
+                &FlightState {
+                    mass_kg: m0,
+                    ..states[0]
+                },
+                &o,
+            ) else {
+                continue;
+            };
+            let k1 = fuel_flow_checked(a, &start, &o);
+            let run = |mid_lane: fn(usize) -> usize, end_lane: fn(usize) -> usize| {
+                let mut lanes = StateLanes::<LANES>::zeroed();
+                let mut intervals = Vec::new();
+                for i in 0..8 {
+                    lanes.set(mid_lane(i), mids[i].point_ignoring_mass());
+                    lanes.set(end_lane(i), ends[i].point_ignoring_mass());
+                    intervals.push(ChainInterval {
+                        mid: mid_lane(i),
+                        end: end_lane(i),
+                        duration_s: dt[i],
+                    });
+                }
+                let mut prepared = PreparedLanes {
+                    outputs: PointLanes::zeroed(),
+                    terms: PreparedTerms::zeroed(),
+                };
+                prepare_lanes(a, &o, &lanes, &mut prepared);
+                let mut chain = ChainLanes::zeroed();
+                let mut final_mass_kg = [0.0; LANES / 2];
+                let n = integrate_prepared_chain(
+                    a,
+                    &o,
+                    &prepared,
+                    &intervals,
+                    m0,
+                    k1,
+                    0.4 * a.mtom_kg,
+                    &mut chain,
+                    &mut final_mass_kg,
+                );
+                let points: Vec<String> = (0..n)
+                    .map(|i| format!("{:?}", chain.end_points.result(end_lane(i))))
+                    .collect();
+                (final_mass_kg[..n].to_vec(), points)
+            };
+            let split = run(|i| LANES / 2 + i, |i| i);
+            let interleaved = run(|i| 2 * i, |i| 2 * i + 1);
+            assert_eq!(split, interleaved);
+            // The end points are the point model at the final masses.
+            for (i, m) in split.0.iter().enumerate() {
+                let end = ends[i].at_mass(a, *m).unwrap();
+                let reference = crate::performance::evaluate_checked(a, &end, &o);
+                assert_eq!(format!("{reference:?}"), split.1[i]);
+            }
+            compared += split.0.len();
+        }
+        assert!(compared > 400, "{compared}");
+    }
+
+    #[test]
     fn chain_matches_the_exact_steps() {
         // Runs of 8 intervals of 1 to 10 s (climbs, descents at and near
         // flight idle, turns), with and without the idle floor: the chain's final
