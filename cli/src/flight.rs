@@ -12,7 +12,7 @@ use psmodel::flags::LimitFlags;
 use psmodel::trajectory::process::{MASS_FLOOR_FRACTION, MAX_INITIAL_MASS_FRACTION};
 use psmodel::trajectory::synthetic::SAMPLE_INITIAL_MASS_KG;
 use psmodel::trajectory::{
-    ColumnMap, FlightProcessor, PointOutput, Status, Summary, TrajectoryOptions,
+    ColumnMap, FlightProcessor, PointOutput, Sample, Status, Summary, TrajectoryOptions,
 };
 use std::fmt::Write as _;
 use std::io::{ErrorKind, Read, Write};
@@ -71,6 +71,11 @@ pub struct Args {
     /// alt=pressure_altitude_ft, --column gs=groundspeed_kt); repeatable.
     #[arg(long = "column", value_name = "NAME=ROLE")]
     pub columns: Vec<String>,
+    /// Threads (default: one per core): with more than one, a file of more than 4 MiB is
+    /// read, processed and written on three threads at once. The output is the same
+    /// for any number.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
     /// Draw altitude, Mach, fuel flow, efficiency and mass against time (SVG).
     #[arg(long, value_name = "SVG")]
     pub plot: Option<PathBuf>,
@@ -218,14 +223,27 @@ pub fn run(args: &Args) -> Result<(), String> {
         filter_envelope: args.filter_envelope,
         taxi_fuel: args.taxi_fuel,
     };
-    let input: Box<dyn Read> = match &args.trajectory {
+    let input: Box<dyn Read + Send> = match &args.trajectory {
         None => Box::new(SAMPLE_FLIGHT_CSV.as_bytes()),
         Some(p) if p.as_os_str() == "-" => Box::new(std::io::stdin()),
         Some(p) => Box::new(std::fs::File::open(p).map_err(|e| format!("{}: {e}", p.display()))?),
     };
+    let threads = match args.threads {
+        Some(0) => return Err("--threads = 0 is invalid (allowed: 1 or more)".into()),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    // A small file (or the sample) is quicker on one thread than the threads are to
+    // start; standard input may be large.
+    let small = match &args.trajectory {
+        None => true,
+        Some(p) if p.as_os_str() == "-" => false,
+        Some(p) => std::fs::metadata(p).is_ok_and(|m| m.is_file() && m.len() < PIPELINE_MIN_BYTES),
+    };
+    let threads = if small { 1 } else { threads };
     let to_stdout = args.output.as_ref().is_some_and(|p| p.as_os_str() == "-");
-    let output: Option<Box<dyn Write>> = match &args.output {
-        Some(_) if to_stdout => Some(Box::new(std::io::BufWriter::new(std::io::stdout().lock()))),
+    let output: Option<Box<dyn Write + Send>> = match &args.output {
+        Some(_) if to_stdout => Some(Box::new(std::io::BufWriter::new(std::io::stdout()))),
         Some(p) => Some(Box::new(std::io::BufWriter::new(
             std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?,
         ))),
@@ -255,6 +273,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         &roles,
         input,
         output,
+        threads,
         |o| {
             if let Some(p) = plot.as_mut() {
                 p.push(o);
@@ -287,15 +306,21 @@ pub fn write_ignoring_broken_pipe(w: &mut impl Write, text: &str) -> Result<(), 
 
 /// Streams `input` through the trajectory processor into `output` (if any); `each`
 /// sees every result in order. Returns the summary. Fails only on a whole-file problem
-/// (unreadable file, unusable header); bad rows get a status. Every input cell is
-/// written back byte for byte (a cell that is not UTF-8 reads as missing).
-pub fn process<W: Write>(
+/// (unreadable file, unusable header, an output that cannot be written); bad rows get a
+/// status. Every input cell is written back byte for byte (a cell that is not UTF-8
+/// reads as missing).
+///
+/// With `threads` > 1 the reading (and parsing) of the rows, the trajectory processing
+/// and the writing of the output rows run on three threads, handing blocks of rows
+/// through bounded queues; the output bytes are the same as on one thread (tested).
+pub fn process<R: Read + Send, W: Write + Send>(
     aircraft: &psmodel::Aircraft,
     initial_mass_kg: f64,
     options: TrajectoryOptions,
     roles: &[(String, String)],
-    input: impl Read,
+    input: R,
     output: Option<W>,
+    threads: usize,
     mut each: impl FnMut(&PointOutput),
 ) -> Result<Summary, String> {
     // Bounded rows (psmodel::csv_rows): memory follows the data, not the longest row, and
@@ -319,14 +344,15 @@ pub fn process<W: Write>(
     for note in &map.notes {
         eprintln!("psmodel flight: {note}");
     }
-    let width = headers.len();
     let mut writer = output.map(|w| RowWriter {
         output: w,
         lines: Vec::with_capacity(RowWriter::<W>::BLOCK_BYTES + 4096),
+        texts: LastTexts::default(),
+        width: headers.len(),
     });
     let mut header: Vec<&[u8]> = headers.iter().map(Vec::as_slice).collect();
     header.extend(OUTPUT_COLUMNS.iter().map(|c| c.as_bytes()));
-    RowWriter::write_or_stop(&mut writer, |line| {
+    RowWriter::write_or_stop(&mut writer, |line, _| {
         for (i, name) in header.iter().enumerate() {
             if i > 0 {
                 line.push(b',');
@@ -337,81 +363,213 @@ pub fn process<W: Write>(
     })?;
     let mut processor: FlightProcessor<InputCells> =
         FlightProcessor::new(aircraft, initial_mass_kg, options).map_err(|e| e.to_string())?;
-    let mut odd_rows = 0u64;
-    let mut texts = LastTexts::default();
-    // The cells' buffers of rows written, for the rows to come: no allocation per row.
-    let mut spare: Vec<Vec<u8>> = Vec::new();
-    let mut write_ready = |p: &mut FlightProcessor<InputCells>,
-                           w: &mut Option<RowWriter<W>>,
-                           spare: &mut Vec<Vec<u8>>|
-     -> Result<(), String> {
-        while let Some((o, cells)) = p.next_output() {
-            each(&o);
-            // Input cells as read (padded to the header's width), the results, then any
-            // fields beyond the header's.
-            RowWriter::write_or_stop(w, |line| {
-                line.extend_from_slice(&cells.text[..cells.head]);
-                let odd = (cells.fields != width).then_some((cells.fields, width));
-                write_output_fields(line, &mut texts, &o, odd);
-                line.extend_from_slice(&cells.text[cells.head..]);
-                line.push(b'\n');
-            })?;
-            spare.push(cells.text);
-        }
-        Ok(())
+    let mut rows = RowReader {
+        reader,
+        map,
+        width: headers.len(),
+        odd_rows: 0,
+        warnings: Vec::new(),
     };
-    let mut row_warnings: Vec<String> = Vec::new();
-    loop {
-        let row = reader
+    if threads > 1 {
+        rows = pipelined(&mut processor, rows, writer, &mut each)?;
+    } else {
+        // The cells' buffers of rows written, for the rows to come: no allocation per row.
+        let mut spare: Vec<Vec<u8>> = Vec::new();
+        let mut write_ready = |p: &mut FlightProcessor<InputCells>,
+                               w: &mut Option<RowWriter<W>>,
+                               spare: &mut Vec<Vec<u8>>|
+         -> Result<(), String> {
+            while let Some((o, cells)) = p.next_output() {
+                each(&o);
+                RowWriter::write_row(w, &o, &cells)?;
+                spare.push(cells.text);
+            }
+            Ok(())
+        };
+        while let Some((sample, cells)) = rows.next(&mut spare)? {
+            processor.push(sample, cells);
+            write_ready(&mut processor, &mut writer, &mut spare)?;
+        }
+        processor.finish();
+        write_ready(&mut processor, &mut writer, &mut spare)?;
+        RowWriter::finish(writer)?;
+    }
+    let mut summary = processor.summary().clone();
+    const SHOWN: usize = 5;
+    let more = rows.warnings.len().saturating_sub(SHOWN);
+    summary
+        .warnings
+        .extend(rows.warnings.into_iter().take(SHOWN));
+    if more > 0 {
+        summary
+            .warnings
+            .push(format!("{more} more rows with the same kinds of problems"));
+    }
+    if rows.odd_rows > 0 {
+        summary.warnings.push(format!(
+            "{} rows do not have the header's {} fields (status field_count): \
+             short rows are padded with empty cells, extra fields are kept after the status column",
+            rows.odd_rows, rows.width
+        ));
+    }
+    Ok(summary)
+}
+
+/// The rows of a trajectory after its header, each read into its sample and its input
+/// cells, with the warnings of the rows read.
+struct RowReader<R> {
+    reader: psmodel::csv_rows::CsvRows<std::io::BufReader<R>>,
+    map: ColumnMap,
+    /// The header's fields.
+    width: usize,
+    /// Rows whose field count is not the header's.
+    odd_rows: u64,
+    warnings: Vec<String>,
+}
+
+impl<R: Read> RowReader<R> {
+    /// The next row (its cells in a buffer from `spare` if there is one), `None` at the
+    /// end; `Err` when the input cannot be read.
+    fn next(&mut self, spare: &mut Vec<Vec<u8>>) -> Result<Option<(Sample, InputCells)>, String> {
+        let row = self
+            .reader
             .next_row()
             .map_err(|e| format!("reading the trajectory: {e}"))?;
         let sample = match row {
-            None => break,
+            None => return Ok(None),
             Some(Ok(span)) => {
                 if let Some(w) = span.quote_warning() {
-                    row_warnings.push(w);
+                    self.warnings.push(w);
                 }
-                let row = reader.row();
-                if row.len() != width {
-                    odd_rows += 1;
+                let row = self.reader.row();
+                if row.len() != self.width {
+                    self.odd_rows += 1;
                 }
-                map.parse_row_bytes(|i| row.get(i))
+                self.map.parse_row_bytes(|i| row.get(i))
             }
             // Not read: the row keeps its place, with no time (status invalid_time).
             Some(Err(e)) => {
-                row_warnings.push(format!("{e} (its output row has status invalid_time)"));
-                psmodel::trajectory::Sample::new(
+                self.warnings
+                    .push(format!("{e} (its output row has status invalid_time)"));
+                Sample::new(
                     f64::NAN,
                     f64::NAN,
                     psmodel::trajectory::Speed::Mach(f64::NAN),
                 )
             }
         };
-        let cells = InputCells::of(reader.row(), width, spare.pop().unwrap_or_default());
-        processor.push(sample, cells);
-        write_ready(&mut processor, &mut writer, &mut spare)?;
+        let text = spare.pop().unwrap_or_default();
+        let cells = InputCells::of(self.reader.row(), self.width, text);
+        Ok(Some((sample, cells)))
     }
-    processor.finish();
-    write_ready(&mut processor, &mut writer, &mut spare)?;
-    RowWriter::finish(writer)?;
-    let mut summary = processor.summary().clone();
-    const SHOWN: usize = 5;
-    let more = row_warnings.len().saturating_sub(SHOWN);
-    summary
-        .warnings
-        .extend(row_warnings.into_iter().take(SHOWN));
-    if more > 0 {
-        summary
-            .warnings
-            .push(format!("{more} more rows with the same kinds of problems"));
-    }
-    if odd_rows > 0 {
-        summary.warnings.push(format!(
-            "{odd_rows} rows do not have the header's {width} fields (status field_count): \
-             short rows are padded with empty cells, extra fields are kept after the status column"
-        ));
-    }
-    Ok(summary)
+}
+
+/// Files smaller than this are read on one thread.
+const PIPELINE_MIN_BYTES: u64 = 4 << 20;
+
+/// Rows handed between the threads of `pipelined` at a time.
+const PIPELINE_BLOCK_ROWS: usize = 512;
+/// Blocks waiting in each queue between two threads, at most.
+const PIPELINE_QUEUE_BLOCKS: usize = 4;
+
+/// A block of rows going round the threads of `pipelined`: the reader fills `inputs`
+/// (with the cells' buffers from `spare`), the processor moves them through the
+/// trajectory and puts the results ready into `outputs`, the writer writes them and
+/// keeps their cells' buffers in `spare` for the reader.
+#[derive(Default)]
+struct Block {
+    inputs: Vec<(Sample, InputCells)>,
+    outputs: Vec<(PointOutput, InputCells)>,
+    spare: Vec<Vec<u8>>,
+}
+
+/// The loop of `process` on three threads: this one runs the processor (and `each`), a
+/// reader thread reads the rows, a writer thread writes the results. The queues between
+/// them are bounded; the blocks go round (no allocation per block once they are there).
+/// An error on one thread ends the others: a thread whose neighbour has gone stops.
+/// Returns the reader, for its warnings.
+fn pipelined<R: Read + Send, W: Write + Send>(
+    processor: &mut FlightProcessor<InputCells>,
+    mut rows: RowReader<R>,
+    mut writer: Option<RowWriter<W>>,
+    each: &mut impl FnMut(&PointOutput),
+) -> Result<RowReader<R>, String> {
+    use std::sync::mpsc::{channel, sync_channel};
+    let (to_processor, from_reader) = sync_channel::<Block>(PIPELINE_QUEUE_BLOCKS);
+    let (to_writer, from_processor) = sync_channel::<Block>(PIPELINE_QUEUE_BLOCKS);
+    // Unbounded, but only the blocks made go round: the reader makes a block when none
+    // has come back, and the bounded queues hold the rest.
+    let (to_reader, from_writer) = channel::<Block>();
+    std::thread::scope(|scope| {
+        let reading = scope.spawn(move || -> Result<RowReader<R>, String> {
+            loop {
+                let mut block = from_writer.try_recv().unwrap_or_default();
+                while block.inputs.len() < PIPELINE_BLOCK_ROWS {
+                    match rows.next(&mut block.spare)? {
+                        Some(row) => block.inputs.push(row),
+                        None => {
+                            // The last rows; a processor that has gone has its own error.
+                            let _ = to_processor.send(block);
+                            return Ok(rows);
+                        }
+                    }
+                }
+                if to_processor.send(block).is_err() {
+                    return Ok(rows);
+                }
+            }
+        });
+        let writing = scope.spawn(move || -> Result<(), String> {
+            for mut block in from_processor {
+                for (o, cells) in block.outputs.drain(..) {
+                    RowWriter::write_row(&mut writer, &o, &cells)?;
+                    block.spare.push(cells.text);
+                }
+                // A reader that has ended needs no more blocks.
+                let _ = to_reader.send(block);
+            }
+            RowWriter::finish(writer)
+        });
+        // Hands the results ready on to the writer in `block`; `false` if it has gone.
+        let mut hand_on = |mut block: Block, p: &mut FlightProcessor<InputCells>| {
+            while let Some((o, cells)) = p.next_output() {
+                each(&o);
+                block.outputs.push((o, cells));
+            }
+            to_writer.send(block).is_ok()
+        };
+        let mut writer_gone = false;
+        for mut block in &from_reader {
+            let mut inputs = std::mem::take(&mut block.inputs);
+            for (sample, cells) in inputs.drain(..) {
+                processor.push(sample, cells);
+            }
+            block.inputs = inputs;
+            if !hand_on(block, processor) {
+                writer_gone = true;
+                break;
+            }
+        }
+        // The reader has ended (or the writer has gone: then the reader stops at its
+        // next block, as this end of its queue is dropped).
+        drop(from_reader);
+        let read = reading
+            .join()
+            .map_err(|_| String::from("the reader thread failed"))?;
+        if read.is_ok() && !writer_gone {
+            processor.finish();
+            // A writer that has gone has its own error, returned below.
+            let _ = hand_on(Block::default(), processor);
+        }
+        drop(hand_on);
+        drop(to_writer);
+        let written = writing
+            .join()
+            .map_err(|_| String::from("the writer thread failed"))?;
+        // A write error first: a reader stopped by it has no error of its own.
+        written?;
+        read
+    })
 }
 
 /// The input cells of a row as CSV text, kept with the row until its results are
@@ -470,6 +628,10 @@ struct RowWriter<W> {
     output: W,
     /// The lines not yet written.
     lines: Vec<u8>,
+    /// The texts of the last limits and status written.
+    texts: LastTexts,
+    /// The header's fields.
+    width: usize,
 }
 
 impl<W: Write> RowWriter<W> {
@@ -480,16 +642,36 @@ impl<W: Write> RowWriter<W> {
     #[inline]
     fn write_or_stop(
         writer: &mut Option<RowWriter<W>>,
-        fill: impl FnOnce(&mut Vec<u8>),
+        fill: impl FnOnce(&mut Vec<u8>, &mut LastTexts),
     ) -> Result<(), String> {
         let Some(w) = writer.as_mut() else {
             return Ok(());
         };
-        fill(&mut w.lines);
+        fill(&mut w.lines, &mut w.texts);
         if w.lines.len() >= Self::BLOCK_BYTES {
             Self::write_block(writer)?;
         }
         Ok(())
+    }
+
+    /// Adds the output row of a result: its input cells as read (padded to the header's
+    /// width), the results, then any fields beyond the header's.
+    #[inline]
+    fn write_row(
+        writer: &mut Option<RowWriter<W>>,
+        o: &PointOutput,
+        cells: &InputCells,
+    ) -> Result<(), String> {
+        let Some(width) = writer.as_ref().map(|w| w.width) else {
+            return Ok(());
+        };
+        Self::write_or_stop(writer, |line, texts| {
+            line.extend_from_slice(&cells.text[..cells.head]);
+            let odd = (cells.fields != width).then_some((cells.fields, width));
+            write_output_fields(line, texts, o, odd);
+            line.extend_from_slice(&cells.text[cells.head..]);
+            line.push(b'\n');
+        })
     }
 
     fn write_block(writer: &mut Option<RowWriter<W>>) -> Result<(), String> {
@@ -666,6 +848,7 @@ mod tests {
             &[],
             SAMPLE_FLIGHT_CSV.as_bytes(),
             Some(ClosedAfter { room: 3000 }),
+            1,
             |_| seen += 1,
         )
         .unwrap();

@@ -219,3 +219,143 @@ fn a_huge_cell_is_a_row_of_its_own_and_memory_follows_the_data() {
     // The output holds no copy of the cell.
     assert!(written.len() < 1 << 20, "{} bytes", written.len());
 }
+
+/// `psmodel flight` with its input on standard input (read on three threads with
+/// `--threads 2`, whatever its size) and `args`: exit code, output file, summary
+/// JSON, standard error.
+fn flight_from_stdin(input: &[u8], args: &[&str], dir: &std::path::Path, tag: &str) -> Output {
+    let (output, json) = (
+        dir.join(format!("{tag}.csv")),
+        dir.join(format!("{tag}.json")),
+    );
+    let mut child = psmodel()
+        .args([
+            "flight",
+            "-",
+            "--aircraft",
+            "A320",
+            "--initial-mass-fraction",
+            "0.8",
+        ])
+        .args(args)
+        .args(["-o", output.to_str().unwrap()])
+        .args(["--summary-json", json.to_str().unwrap()])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let feeding = std::thread::spawn(move || std::io::Write::write_all(&mut stdin, &input));
+    let out = child.wait_with_output().unwrap();
+    feeding.join().unwrap().unwrap();
+    Output {
+        code: out.status.code(),
+        csv: std::fs::read(output).unwrap_or_default(),
+        json: std::fs::read_to_string(json).unwrap_or_default(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+#[derive(Debug, PartialEq)]
+struct Output {
+    code: Option<i32>,
+    csv: Vec<u8>,
+    json: String,
+    stderr: String,
+}
+
+/// Issue 14 item 3: the reader, processor and writer threads of a large input give the
+/// bytes of one thread, over many blocks of rows and with every kind of odd row.
+#[test]
+fn three_threads_write_the_bytes_of_one() {
+    let dir = temp_dir("threads");
+    let sample = include_str!("../../data/sample_flight.csv");
+    let (header, rows) = sample.split_once('\n').unwrap();
+    // The sample twice (the second copy 3 h later: two flights), with odd rows in it:
+    // quoted cells, short and long rows, bytes that are not UTF-8, a row over 1 MiB.
+    let mut text: Vec<u8> = format!("{header},note\n").into_bytes();
+    for copy in 0..2 {
+        for (k, row) in rows.lines().enumerate() {
+            let row = match copy {
+                0 => row.to_string(),
+                _ => row.replacen("T06:", "T09:", 1).replacen("T07:", "T10:", 1),
+            };
+            match k % 997 {
+                10 => text.extend(format!("{row},\"a, \"\"b\"\"\"\n").as_bytes()),
+                20 => text.extend(format!("{row}\n").as_bytes()),
+                30 => text.extend(format!("{row},x,extra\n").as_bytes()),
+                40 => text.extend(format!("{row},caf\u{e9}\n").as_bytes()),
+                50 => {
+                    text.extend(row.as_bytes());
+                    text.extend(b",\xff\n");
+                }
+                _ => text.extend(format!("{row},\n").as_bytes()),
+            }
+            if copy == 1 && k == 3000 {
+                text.extend(format!("{row},{}\n", "y".repeat(1100 << 10)).as_bytes());
+            }
+        }
+    }
+    for args in [&[][..], &["--lto", "--smoothing-s", "0"][..]] {
+        let one = flight_from_stdin(&text, &[args, &["--threads", "1"]].concat(), &dir, "one");
+        let three = flight_from_stdin(&text, &[args, &["--threads", "2"]].concat(), &dir, "two");
+        assert_eq!(one.code, Some(0), "{}", one.stderr);
+        assert!(one.json.contains("\"points\": 13323,"), "{}", one.json);
+        assert_eq!(
+            one.csv.iter().filter(|&&b| b == b'\n').count(),
+            2 * 6661 + 2
+        );
+        // The whole output, the summary and the messages.
+        assert!(
+            one == three,
+            "{args:?}: outputs differ ({} and {} bytes)",
+            one.csv.len(),
+            three.csv.len()
+        );
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// A write error on the writer thread ends the run with the error (the reader and
+/// processor threads stop, nothing hangs).
+#[cfg(target_os = "linux")]
+#[test]
+fn three_threads_end_on_a_write_error() {
+    let sample = include_bytes!("../../data/sample_flight.csv");
+    for threads in ["1", "2"] {
+        let mut child = psmodel()
+            .args([
+                "flight",
+                "-",
+                "--aircraft",
+                "A320",
+                "--initial-mass-fraction",
+                "0.8",
+            ])
+            .args(["--threads", threads, "-o", "/dev/full"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdin = child.stdin.take().unwrap();
+        // Far more than the queues hold: a reader that went on would block here.
+        let feeding = std::thread::spawn(move || {
+            for _ in 0..20 {
+                if std::io::Write::write_all(&mut stdin, sample).is_err() {
+                    return;
+                }
+            }
+        });
+        let out = child.wait_with_output().unwrap();
+        feeding.join().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{threads}: {err}");
+        assert!(
+            err.contains("writing the output: No space left on device"),
+            "{threads}: {err}"
+        );
+    }
+}
