@@ -266,20 +266,18 @@ pub fn run(args: &Args) -> Result<(), String> {
             }
         }
     }
-    let summary = process(
+    let run = Run {
         aircraft,
         initial_mass_kg,
         options,
-        &roles,
-        input,
-        output,
+        roles: &roles,
         threads,
-        |o| {
-            if let Some(p) = plot.as_mut() {
-                p.push(o);
-            }
-        },
-    )?;
+    };
+    let summary = process(&run, input, output, |o| {
+        if let Some(p) = plot.as_mut() {
+            p.push(o);
+        }
+    })?;
     if let Some(p) = &args.summary_json {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
         std::fs::write(p, text + "\n").map_err(|e| format!("{}: {e}", p.display()))?;
@@ -314,15 +312,18 @@ pub fn write_ignoring_broken_pipe(w: &mut impl Write, text: &str) -> Result<(), 
 /// and the writing of the output rows run on three threads, handing blocks of rows
 /// through bounded queues; the output bytes are the same as on one thread (tested).
 pub fn process<R: Read + Send, W: Write + Send>(
-    aircraft: &psmodel::Aircraft,
-    initial_mass_kg: f64,
-    options: TrajectoryOptions,
-    roles: &[(String, String)],
+    run: &Run<'_>,
     input: R,
     output: Option<W>,
-    threads: usize,
     mut each: impl FnMut(&PointOutput),
 ) -> Result<Summary, String> {
+    let &Run {
+        aircraft,
+        initial_mass_kg,
+        options,
+        roles,
+        threads,
+    } = run;
     // Bounded rows (psmodel::csv_rows): memory follows the data, not the longest row, and
     // a row over 1 MiB is a row of its own with a status, never an abort.
     let mut reader = psmodel::csv_rows::CsvRows::new(std::io::BufReader::new(input));
@@ -413,6 +414,16 @@ pub fn process<R: Read + Send, W: Write + Send>(
         ));
     }
     Ok(summary)
+}
+
+/// What `process` runs: the aircraft, its initial mass, the options, the column roles
+/// given (`--column NAME=ROLE`) and the threads.
+pub struct Run<'a> {
+    pub aircraft: &'a psmodel::Aircraft,
+    pub initial_mass_kg: f64,
+    pub options: TrajectoryOptions,
+    pub roles: &'a [(String, String)],
+    pub threads: usize,
 }
 
 /// The rows of a trajectory after its header, each read into its sample and its input
@@ -561,7 +572,6 @@ fn pipelined<R: Read + Send, W: Write + Send>(
             // A writer that has gone has its own error, returned below.
             let _ = hand_on(Block::default(), processor);
         }
-        drop(hand_on);
         drop(to_writer);
         let written = writing
             .join()
@@ -840,19 +850,20 @@ mod tests {
             Ok(())
         );
         let a320 = psmodel::AircraftDatabase::embedded().get("A320").unwrap();
-        let mut seen = 0;
-        let summary = process(
-            a320,
-            SAMPLE_INITIAL_MASS_KG,
-            TrajectoryOptions::default(),
-            &[],
-            SAMPLE_FLIGHT_CSV.as_bytes(),
-            Some(ClosedAfter { room: 3000 }),
-            1,
-            |_| seen += 1,
-        )
-        .unwrap();
-        assert_eq!((summary.points, seen), (6661, 6661));
-        assert!(summary.trip_fuel_kg > 4000.0);
+        for threads in [1, 2] {
+            let run = Run {
+                aircraft: a320,
+                initial_mass_kg: SAMPLE_INITIAL_MASS_KG,
+                options: TrajectoryOptions::default(),
+                roles: &[],
+                threads,
+            };
+            let mut seen = 0;
+            let output = Some(ClosedAfter { room: 3000 });
+            let summary =
+                process(&run, SAMPLE_FLIGHT_CSV.as_bytes(), output, |_| seen += 1).unwrap();
+            assert_eq!((summary.points, seen), (6661, 6661), "{threads} threads");
+            assert!(summary.trip_fuel_kg > 4000.0);
+        }
     }
 }
