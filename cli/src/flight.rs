@@ -723,6 +723,9 @@ struct LastTexts {
     /// The status, the row's odd field count (`write_output_fields`) and their text.
     status: Option<(Status, FieldCount, Vec<u8>)>,
     scratch: String,
+    /// The line's pieces (kept from line to line: its array is not set to zero for
+    /// each).
+    gathered: LineBuffer,
 }
 
 /// The values of `output_fields`, comma-separated, as the CSV writer writes them
@@ -734,7 +737,7 @@ fn write_output_fields(
     o: &PointOutput,
     field_count: FieldCount,
 ) {
-    let mut gathered = LineBuffer::default();
+    let gathered = &mut texts.gathered;
     for x in output_numbers(o) {
         if x.is_finite() {
             gathered.push_f64(line, x);
