@@ -254,16 +254,24 @@ pub fn track_distance_km(times_s: &[f64], latitudes: &[f64], longitudes: &[f64])
         if !(t.is_finite() && lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0) {
             continue;
         }
-        let cos_lat = lat.to_radians().cos();
+        // A latitude repeated (ADS-B records repeat a position until the next one
+        // comes) has the cosine it had.
+        let cos_lat = match last {
+            Some((_, lat0, _, cos_lat0)) if lat == lat0 => cos_lat0,
+            _ => lat.to_radians().cos(),
+        };
         if let Some((t0, lat0, lon0, cos_lat0)) = last {
             if t <= t0 {
                 continue;
             }
-            let d = haversine_m((lat0, cos_lat0), lon0, (lat, cos_lat), lon);
-            if d > MAX_GROUND_STEP_SPEED_M_S * (t - t0) {
-                continue; // a jump no aircraft makes: a bad position
+            // The same position adds what the haversine gives for it, +0: nothing.
+            if !(lat == lat0 && lon == lon0) {
+                let d = haversine_m((lat0, cos_lat0), lon0, (lat, cos_lat), lon);
+                if d > MAX_GROUND_STEP_SPEED_M_S * (t - t0) {
+                    continue; // a jump no aircraft makes: a bad position
+                }
+                total += d;
             }
-            total += d;
         }
         last = Some((t, lat, lon, cos_lat));
     }
@@ -811,5 +819,67 @@ mod tests {
             &[8.0, 8.0, 8.0, 8.0],
         );
         assert!((d - 111.195).abs() < 0.01, "{d}");
+    }
+
+    /// The haversine sum of every step, as `track_distance_km` was written before it
+    /// skipped repeated positions.
+    fn every_step_km(times_s: &[f64], latitudes: &[f64], longitudes: &[f64]) -> f64 {
+        let mut total = 0.0;
+        let mut last: Option<(f64, f64, f64, f64)> = None;
+        for ((&t, &lat), &lon) in times_s.iter().zip(latitudes).zip(longitudes) {
+            if !(t.is_finite() && lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0) {
+                continue;
+            }
+            let cos_lat = lat.to_radians().cos();
+            if let Some((t0, lat0, lon0, cos_lat0)) = last {
+                if t <= t0 {
+                    continue;
+                }
+                let d = haversine_m((lat0, cos_lat0), lon0, (lat, cos_lat), lon);
+                if d > MAX_GROUND_STEP_SPEED_M_S * (t - t0) {
+                    continue;
+                }
+                total += d;
+            }
+            last = Some((t, lat, lon, cos_lat));
+        }
+        total / 1000.0
+    }
+
+    #[test]
+    fn repeated_positions_add_nothing_and_the_same_bits() {
+        // Random tracks where positions repeat (and -0 meets +0), with a jump, a NaN
+        // and a time going back now and then.
+        let mut draws = crate::math::tests::uniform(usize::MAX, 17);
+        let mut next = || draws.next().unwrap();
+        for _ in 0..200 {
+            let (mut times, mut lats, mut lons) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut t, mut lat, mut lon) = (0.0, 50.0 * next() - 25.0, 0.0);
+            for _ in 0..500 {
+                let pick = next();
+                t += if pick < 0.02 { -3.0 } else { 1.0 };
+                if pick > 0.4 {
+                    lat += 0.002 * (next() - 0.5);
+                }
+                if pick > 0.6 {
+                    lon += 0.002 * (next() - 0.5);
+                }
+                let lon_written = if lon == 0.0 && pick < 0.5 { -0.0 } else { lon };
+                let lat_written = match pick {
+                    p if p > 0.995 => f64::NAN,
+                    p if p > 0.99 => lat + 5.0,
+                    _ => lat,
+                };
+                times.push(t);
+                lats.push(lat_written);
+                lons.push(lon_written);
+            }
+            let (got, want) = (
+                track_distance_km(&times, &lats, &lons),
+                every_step_km(&times, &lats, &lons),
+            );
+            assert_eq!(got.to_bits(), want.to_bits(), "{got} {want}");
+            assert!(got > 0.0);
+        }
     }
 }
