@@ -10,6 +10,7 @@
 
 use super::air::AirPoint;
 use super::input::Vertical;
+use super::phases::GROUND_SPEED_LIMIT_M_S;
 use super::process::{Entry, Queue, Window, MAX_PENDING_POINTS};
 use crate::atmosphere::isa_temperature_k;
 use crate::kinematics::rate_of_climb_from_flight_level_rate;
@@ -27,6 +28,8 @@ pub(super) struct Rates {
     pub tailwind_rate_m_s2: f64,
     /// dV/dt over at most ±`ROLL_HALF_WINDOW_S`, for the take-off roll test: a wide
     /// smoothing window would spread the roll's acceleration over the taxi around it.
+    /// NaN at a true airspeed of `GROUND_SPEED_LIMIT_M_S` or more (not a roll; the
+    /// window is slid only where it is read).
     pub roll_acceleration_m_s2: f64,
 }
 
@@ -279,8 +282,12 @@ impl RateStage {
         self.speed.slide(t, w, limit, |e| {
             with_tas(e).map(|b| [e.true_airspeed_m_s, b.wind_east_m_s, b.wind_north_m_s])
         });
-        self.roll
-            .slide(t, w, limit, |e| with_tas(e).map(|_| [e.true_airspeed_m_s]));
+        // The roll's window only where a take-off roll is looked for.
+        let roll = e.true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S;
+        if roll {
+            self.roll
+                .slide(t, w, limit, |e| with_tas(e).map(|_| [e.true_airspeed_m_s]));
+        }
         // The neighbours for the secant fallback, looked up only if a window is too short.
         let neighbours =
             || self.neighbours(w, i, w.next_vertical, |e| e.true_airspeed_m_s.is_finite());
@@ -292,7 +299,11 @@ impl RateStage {
         let v_secant = || secant_of(tas, |n| n.true_airspeed_m_s);
         let [v_slope, east_slope, north_slope] = self.speed.slopes(t);
         let v_rate = v_slope.unwrap_or_else(v_secant);
-        let roll_acceleration_m_s2 = self.roll.slope(t, 0).unwrap_or_else(v_secant);
+        let roll_acceleration_m_s2 = if roll {
+            self.roll.slope(t, 0).unwrap_or_else(v_secant)
+        } else {
+            f64::NAN
+        };
         // Eq. (13)'s dV_w/dt is the inertial force of a changing wind: the rate of change
         // of the wind *vector* along the heading. Differentiating V_tw of Eq. (12) itself
         // would add a spurious V_w·dβ_h/dt in every turn (1.4 m/s², a third of the cruise

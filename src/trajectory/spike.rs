@@ -178,6 +178,9 @@ struct RawPoint {
 #[derive(Debug, Default)]
 struct RawColumns {
     start: usize,
+    /// A point was taken in with an earlier time than the one before it (never seen:
+    /// the accepted times increase; kept so that `full_sides` stays exact if one were).
+    disordered: bool,
     index: Vec<u64>,
     t_order: Vec<f64>,
     flight_level: Vec<f64>,
@@ -198,6 +201,7 @@ impl RawColumns {
             self.speed_m_s.drain(..s);
             self.start = 0;
         }
+        self.disordered |= self.t_order.last().is_some_and(|&u| p.t_order < u);
         self.index.push(p.index);
         self.t_order.push(p.t_order);
         self.flight_level.push(p.flight_level);
@@ -286,11 +290,24 @@ impl SpikeTest {
     ) -> Option<[bool; 2]> {
         let [lt, lfl, lsp] = self.raw.run_of(cursor.checked_sub(SPIKE_MAX_PER_SIDE)?)?;
         let [rt, rfl, rsp] = self.raw.run_of(cursor + 1)?;
-        let taken = lt
-            .iter()
-            .fold(true, |all, &u| all & near(u) & !past_left(u))
-            & rt.iter()
-                .fold(true, |all, &u| all & near(u) & !past_right(u));
+        let taken = if self.raw.disordered {
+            lt.iter()
+                .fold(true, |all, &u| all & near(u) & !past_left(u))
+                & rt.iter()
+                    .fold(true, |all, &u| all & near(u) & !past_right(u))
+        } else {
+            // The times in order (lt[0] ≤ … ≤ lt[7] ≤ t ≤ rt[0] ≤ … ≤ rt[7]): `near`
+            // and the edges are monotone in the time (rounding is monotone), so the
+            // farthest point of each side decides them, and the nearest whether the
+            // time is t's.
+            let last = SPIKE_MAX_PER_SIDE - 1;
+            near(lt[0])
+                & !past_left(lt[0])
+                & (lt[last] != t)
+                & near(rt[last])
+                & !past_right(rt[last])
+                & (rt[0] != t)
+        };
         if !taken {
             return None;
         }
