@@ -5,6 +5,7 @@
 use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
+use crate::batch::SimdCopy;
 
 /// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
@@ -91,6 +92,8 @@ pub(super) struct SpikeTest {
     raw_next: u64,
     /// Position in `raw` of the last point tested (tests go forward).
     cursor: usize,
+    /// The quick test on full sides runs its AVX2 copy (`batch::SimdCopy::selected`).
+    avx2: bool,
 }
 
 /// One side's nearest neighbours for the quick test, each series padded to
@@ -262,6 +265,7 @@ impl SpikeTest {
             raw: RawColumns::default(),
             raw_next: 0,
             cursor: 0,
+            avx2: SimdCopy::selected() >= SimdCopy::Avx2,
         }
     }
 
@@ -311,13 +315,49 @@ impl SpikeTest {
         if !taken {
             return None;
         }
+        let columns = [lt, rt, lfl, rfl, lsp, rsp];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the processor has AVX2 and FMA.
+            return unsafe {
+                Self::quick_full_avx2(&mut self.full_spans, t, columns, [x_fl, x_speed])
+            };
+        }
+        Self::quick_full(&mut self.full_spans, t, columns, [x_fl, x_speed])
+    }
+
+    /// `quick_full` compiled for AVX2 (a side's eight values in two instructions; the
+    /// same operations, so the same verdicts).
+    ///
+    /// # Safety
+    /// The processor must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn quick_full_avx2(
+        full_spans: &mut Option<PairSpans>,
+        t: f64,
+        columns: [&[f64; SPIKE_MAX_PER_SIDE]; 6],
+        x: [f64; 2],
+    ) -> Option<[bool; 2]> {
+        Self::quick_full(full_spans, t, columns, x)
+    }
+
+    /// The quick tests of `full_sides` on the columns (left and right times, flight
+    /// levels, speeds) of the sides it takes.
+    #[inline(always)]
+    fn quick_full(
+        full_spans: &mut Option<PairSpans>,
+        t: f64,
+        [lt, rt, lfl, rfl, lsp, rsp]: [&[f64; SPIKE_MAX_PER_SIDE]; 6],
+        [x_fl, x_speed]: [f64; 2],
+    ) -> Option<[bool; 2]> {
         let left_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| lt[k] - t);
         let right_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| rt[k] - t);
-        match &self.full_spans {
+        match full_spans {
             Some(s) if same_bits(&s.left_dt, &left_dt) & same_bits(&s.right_dt, &right_dt) => {}
-            _ => self.full_spans = Some(PairSpans::new(left_dt, right_dt)),
+            _ => *full_spans = Some(PairSpans::new(left_dt, right_dt)),
         }
-        let spans = self.full_spans.as_ref()?;
+        let spans = full_spans.as_ref()?;
         let n = (SPIKE_MAX_PER_SIDE, SPIKE_MAX_PER_SIDE);
         Some([
             spans.surely_near_padded(lfl, rfl, n, x_fl, SPIKE_FLIGHT_LEVEL),
@@ -642,6 +682,7 @@ impl PairSpans {
     }
 
     /// The counting step with the extremes of the pair slopes themselves.
+    #[inline(always)]
     fn near_at_pair_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
@@ -677,6 +718,7 @@ impl PairSpans {
     /// monotone in each operand, so the rounded slope lies between the rounded quotients
     /// of those extremes. Looser than the pair slopes' own extremes where the record
     /// climbs or accelerates.
+    #[inline(always)]
     fn slope_bounds(&self, (lv_lo, lv_hi): (f64, f64), (rv_lo, rv_hi): (f64, f64)) -> (f64, f64) {
         let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (self.left_dt_range, self.right_dt_range);
         let (span_min, span_max) = (rt_lo - lt_hi, rt_hi - lt_lo);
@@ -692,6 +734,7 @@ impl PairSpans {
     /// times: v − slope·Δt, rounded, is monotone in v and in the product slope·Δt, and
     /// that product is monotone in Δt, so over a side it lies between its values at the
     /// extremes. A few operations instead of one per point.
+    #[inline(always)]
     fn near_at_extremes(
         &self,
         (lv_lo, lv_hi): (f64, f64),
@@ -717,6 +760,7 @@ impl PairSpans {
     /// The counting step of `surely_near_line` for the slopes between `low` and `high`
     /// (already widened by `widened`), and the band (`floor`, `ceiling`) about x; `n`
     /// is the number of real points each side.
+    #[inline(always)]
     fn near_at_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
