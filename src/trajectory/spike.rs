@@ -404,8 +404,9 @@ impl SpikeTest {
             j += 1;
         }
         self.raw_next = j;
+        let live = self.raw.index.get(self.raw.start..).unwrap_or(&[]);
         let mut cursor = self.cursor;
-        while self.raw.at(cursor).index < i {
+        while live[cursor] < i {
             cursor += 1;
         }
         debug_assert_eq!(self.raw.at(cursor).index, i);
@@ -432,6 +433,27 @@ impl SpikeTest {
             e.spike_unchecked = false;
             return;
         }
+        let (verdict, unchecked) = self.test_sides(t, &a, full);
+        let e = &mut w.queue[idx];
+        e.spike = verdict;
+        e.spike_unchecked = unchecked;
+    }
+
+    /// The rest of `test` where the quick test on full sides did not pass the point
+    /// (`full`: its verdicts if it ran): the sides as the window gives them, the quick
+    /// test on them, then the exact lines. Returns the verdict and whether the point
+    /// had too few neighbours to be tested. Out of line: few points come here.
+    #[inline(never)]
+    fn test_sides(
+        &mut self,
+        t: f64,
+        a: &Quantities,
+        full: Option<[bool; 2]>,
+    ) -> (Option<BadPoint>, bool) {
+        let (half, cursor) = (self.half_s, self.cursor);
+        let near = |u: f64| (u - t).abs() <= half && u != t;
+        let past_left = |u: f64| u < t - half;
+        let past_right = |u: f64| u > t + half;
         let raw = &self.raw;
         let left = Side::scan((0..cursor).rev().map(|k| raw.at(k)), t, near, past_left);
         let right = Side::scan(
@@ -553,9 +575,7 @@ impl SpikeTest {
                 break;
             }
         }
-        let e = &mut w.queue[idx];
-        e.spike = verdict;
-        e.spike_unchecked = !(two_sided || one_sided);
+        (verdict, !(two_sided || one_sided))
     }
 }
 
