@@ -434,6 +434,13 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.integrator.summary()
     }
 
+    /// The rate stages without their shared line (`RateStage::unshared`).
+    #[cfg(test)]
+    pub(super) fn with_separate_rate_lines(mut self) -> Self {
+        self.rates.unshared();
+        self
+    }
+
     /// Whether every point up to half a window after `t` has passed the stage that
     /// `next` is the first index not yet through: the first one waiting is beyond, or
     /// all have passed and no later point can come within (`horizon`: the trusted time).

@@ -104,6 +104,21 @@ impl<const K: usize> SlidingLine<K> {
         limit: u64,
         pick: impl Fn(&Entry<T>) -> Option<[f64; K]>,
     ) {
+        self.slide_unless(c, w, limit, pick, |_| false);
+    }
+
+    /// `slide`, stopped at the first point to offer that `stop` refuses: then that
+    /// point and those after it are not offered yet, none has been let go of, and
+    /// `false` comes back (a `slide` to the same centre finishes the move, the same
+    /// operations in the same order).
+    fn slide_unless<T>(
+        &mut self,
+        c: f64,
+        w: &Window<T>,
+        limit: u64,
+        pick: impl Fn(&Entry<T>) -> Option<[f64; K]>,
+        stop: impl Fn(&Entry<T>) -> bool,
+    ) -> bool {
         if !(self.origin_t.is_finite() && (c - self.origin_t).abs() <= self.half_s.max(1.0)) {
             while self.items.front().is_some_and(|p| c - p.0 > self.half_s) {
                 self.items.pop_front();
@@ -114,6 +129,10 @@ impl<const K: usize> SlidingLine<K> {
         for e in w.entries(j, limit) {
             if e.t_order - c > self.half_s {
                 break;
+            }
+            if stop(e) {
+                self.next_index = j;
+                return false;
             }
             if let Some(x) = pick(e) {
                 self.items.push_back((e.t_order, x));
@@ -128,6 +147,28 @@ impl<const K: usize> SlidingLine<K> {
             }
             self.items.pop_front();
             self.add(t, x, -1.0);
+        }
+        true
+    }
+
+    /// The line of the series `series` alone (the same sums, so the same slopes and
+    /// the same steps from here on).
+    fn part<const M: usize>(&self, series: [usize; M]) -> SlidingLine<M> {
+        let mut items = Queue::new();
+        for &(t, x) in self.items.iter() {
+            items.push_back((t, series.map(|k| x[k])));
+        }
+        SlidingLine {
+            half_s: self.half_s,
+            items,
+            origin_t: self.origin_t,
+            origin_x: series.map(|k| self.origin_x[k]),
+            s0: self.s0,
+            s1: self.s1,
+            s2: self.s2,
+            sx: series.map(|k| self.sx[k]),
+            stx: series.map(|k| self.stx[k]),
+            next_index: self.next_index,
         }
     }
 
@@ -182,6 +223,19 @@ pub(super) struct RateStage {
     flight_level: SlidingLine<1>,
     /// True airspeed, wind east, wind north.
     speed: SlidingLine<3>,
+    /// `flight_level` and `speed` in one (flight level, true airspeed, wind east,
+    /// wind north) while they hold the same points (`shared`): while every usable
+    /// point has its true airspeed from the start (none horizontal), the speed line at
+    /// a point's rates holds the points the flight-level line held at its rate of
+    /// climb, so one line slid at the rate of climb gives both.
+    both: SlidingLine<4>,
+    /// `both` is in use: no usable point with a horizontal speed (or without a true
+    /// airspeed) has been offered to it. At the first one it is split into
+    /// `flight_level` and `speed` (`SlidingLine::part`), which go on from there.
+    shared: bool,
+    /// The slopes of true airspeed and wind that `both` gave at the rate of climb of
+    /// the points (window indices) still waiting for their rates.
+    speed_slopes: Queue<(u64, [Option<f64>; 3])>,
     roll: SlidingLine<1>,
     pub dropped_good: Option<Neighbour>,
     heading: LastSinCos,
@@ -225,10 +279,21 @@ impl RateStage {
             half_s,
             flight_level: SlidingLine::new(half_s),
             speed: SlidingLine::new(half_s),
+            both: SlidingLine::new(half_s),
+            shared: true,
+            speed_slopes: Queue::new(),
             roll: SlidingLine::new(half_s.min(ROLL_HALF_WINDOW_S)),
             dropped_good: None,
             heading: LastSinCos::new(),
         }
+    }
+
+    /// The flight-level and speed lines slid apart from the start, as if a point
+    /// with a horizontal speed had come first (for the test that sharing them changes
+    /// no bit).
+    #[cfg(test)]
+    pub fn unshared(&mut self) {
+        self.shared = false;
     }
 
     /// Rate of climb at entry `i` (given, or from the smoothed flight-level slope by
@@ -236,9 +301,32 @@ impl RateStage {
     /// Every point within the window ahead has passed the spike test.
     pub fn vertical<T>(&mut self, w: &Window<T>, i: u64, a: &AirPoint) -> (f64, f64) {
         let t = w.entry(i).t_order;
-        self.flight_level
-            .slide(t, w, w.next_spike, |e| e.usable().map(|b| [b.flight_level]));
-        let fl_rate = self.flight_level.slope(t, 0).unwrap_or_else(|| {
+        let own_speed = |e: &Entry<T>| {
+            e.usable()
+                .is_some_and(|b| b.horizontal || !e.true_airspeed_m_s.is_finite())
+        };
+        let both = |e: &Entry<T>| {
+            e.usable().map(|b| {
+                let v = e.true_airspeed_m_s;
+                [b.flight_level, v, b.wind_east_m_s, b.wind_north_m_s]
+            })
+        };
+        let fl_slope = if self.shared && self.both.slide_unless(t, w, w.next_spike, both, own_speed)
+        {
+            let [fl, v, east, north] = self.both.slopes(t);
+            self.speed_slopes.push_back((i, [v, east, north]));
+            fl
+        } else {
+            if self.shared {
+                self.shared = false;
+                self.flight_level = self.both.part([0]);
+                self.speed = self.both.part([1, 2, 3]);
+            }
+            self.flight_level
+                .slide(t, w, w.next_spike, |e| e.usable().map(|b| [b.flight_level]));
+            self.flight_level.slope(t, 0)
+        };
+        let fl_rate = fl_slope.unwrap_or_else(|| {
             let (prev, next) = self.neighbours(w, i, w.next_spike, |_| true);
             secant(t, a.flight_level, prev, next, |n| n.flight_level)
         });
@@ -279,8 +367,21 @@ impl RateStage {
         fn with_tas<T>(e: &Entry<T>) -> Option<&AirPoint> {
             e.usable().filter(|_| e.true_airspeed_m_s.is_finite())
         }
-        self.speed.slide(t, w, limit, |e| {
-            with_tas(e).map(|b| [e.true_airspeed_m_s, b.wind_east_m_s, b.wind_north_m_s])
+        // Taken at the rate of climb while the lines are shared (each point that got a
+        // rate of climb gets its rates, in the same order).
+        let taken = match self.speed_slopes.front() {
+            Some(&(j, slopes)) if j == i => {
+                self.speed_slopes.pop_front();
+                Some(slopes)
+            }
+            _ => None,
+        };
+        debug_assert!(taken.is_some() || !self.shared);
+        let speed_slopes = taken.unwrap_or_else(|| {
+            self.speed.slide(t, w, limit, |e| {
+                with_tas(e).map(|b| [e.true_airspeed_m_s, b.wind_east_m_s, b.wind_north_m_s])
+            });
+            self.speed.slopes(t)
         });
         // The roll's window only where a take-off roll is looked for.
         let roll = e.true_airspeed_m_s < GROUND_SPEED_LIMIT_M_S;
@@ -297,7 +398,7 @@ impl RateStage {
         };
         let tas = e.true_airspeed_m_s;
         let v_secant = || secant_of(tas, |n| n.true_airspeed_m_s);
-        let [v_slope, east_slope, north_slope] = self.speed.slopes(t);
+        let [v_slope, east_slope, north_slope] = speed_slopes;
         let v_rate = v_slope.unwrap_or_else(v_secant);
         let roll_acceleration_m_s2 = if roll {
             self.roll.slope(t, 0).unwrap_or_else(v_secant)
@@ -398,7 +499,76 @@ fn secant(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aircraft::AircraftDatabase;
+    use crate::trajectory::input::Speed;
+    use crate::trajectory::process::{FlightProcessor, TrajectoryOptions};
     use crate::trajectory::smoothing::LineFit;
+    use crate::trajectory::status::StatusKind;
+    use crate::trajectory::synthetic::sample_flight_samples;
+
+    /// The shared line (`RateStage::both`) gives the bits of the two lines slid apart,
+    /// before and after it is split: the sample flight as recorded (never split), with
+    /// a stretch of its cruise given as ground speed (horizontal: split there, with
+    /// points waiting between the stages), with scattered rows so, and with the first
+    /// rows so (split at once).
+    #[test]
+    fn shared_line_gives_the_bits_of_the_separate_lines() {
+        let ac = AircraftDatabase::embedded().get("A320").unwrap();
+        let run = |samples: &[crate::trajectory::Sample], separate: bool| {
+            let p = FlightProcessor::new(ac, 0.8 * ac.mtom_kg, TrajectoryOptions::default());
+            let mut p = p.unwrap();
+            if separate {
+                p = p.with_separate_rate_lines();
+            }
+            let mut out = Vec::new();
+            for s in samples {
+                p.push(*s, ());
+                while let Some((o, ())) = p.next_output() {
+                    out.push(o);
+                }
+            }
+            p.finish();
+            while let Some((o, ())) = p.next_output() {
+                out.push(o);
+            }
+            (out, format!("{:?}", p.summary()))
+        };
+        let recorded = sample_flight_samples();
+        let ground = |s: &mut crate::trajectory::Sample| {
+            if let Speed::Mach(m) = s.speed {
+                // About the ground speed of that Mach number in the cruise.
+                s.speed = Speed::Ground(m * 295.0);
+            }
+        };
+        let mut stretch = recorded.clone();
+        stretch[2500..2900].iter_mut().for_each(ground);
+        let mut scattered = recorded.clone();
+        scattered.iter_mut().skip(3000).step_by(97).for_each(ground);
+        let mut first = recorded.clone();
+        first[..30].iter_mut().for_each(ground);
+        for (name, samples) in [
+            ("recorded", &recorded),
+            ("stretch", &stretch),
+            ("scattered", &scattered),
+            ("first", &first),
+        ] {
+            let (shared, separate) = (run(samples, false), run(samples, true));
+            assert_eq!(shared.1, separate.1, "{name}: summary");
+            assert_eq!(shared.0.len(), samples.len(), "{name}");
+            for (k, (a, b)) in shared.0.iter().zip(&separate.0).enumerate() {
+                // Debug prints each float's shortest round trip: the same bits.
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{name}: row {k}");
+            }
+        }
+        // The stretch is flown on its ground speeds (its rows are not refused), with a
+        // rate of climb and a true airspeed from them.
+        let (out, _) = run(&stretch, false);
+        let flown = out[2500..2900]
+            .iter()
+            .filter(|o| o.status.kind == StatusKind::Ok && o.true_airspeed_rate_m_s2.is_finite())
+            .count();
+        assert!(flown > 390, "{flown} of 400");
+    }
 
     /// The sliding sums give the slope of a fit recomputed over the window, to rounding,
     /// over a long uneven series with a large time origin.
