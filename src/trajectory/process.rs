@@ -438,6 +438,13 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.integrator.summary()
     }
 
+    /// The spike test without its AVX2 copy (`SpikeTest::portable`).
+    #[cfg(test)]
+    pub(super) fn with_portable_spike_test(mut self) -> Self {
+        self.spikes.portable();
+        self
+    }
+
     /// The rate stages without their shared line (`RateStage::unshared`).
     #[cfg(test)]
     pub(super) fn with_separate_rate_lines(mut self) -> Self {

@@ -269,6 +269,13 @@ impl SpikeTest {
         }
     }
 
+    /// The quick test's portable copy even where the processor has AVX2 (for the test
+    /// that the copies agree).
+    #[cfg(test)]
+    pub fn portable(&mut self) {
+        self.avx2 = false;
+    }
+
     /// Follows the sampling: the window for a typical interval `typical_s`.
     pub fn follow(&mut self, typical_s: f64) {
         self.half_s = self
@@ -879,6 +886,65 @@ fn spike_allowance(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aircraft::AircraftDatabase;
+    use crate::trajectory::input::Speed;
+    use crate::trajectory::process::{FlightProcessor, TrajectoryOptions};
+    use crate::trajectory::status::StatusKind;
+    use crate::trajectory::synthetic::sample_flight_samples;
+
+    /// The quick test's AVX2 copy (where the processor has it) gives the portable
+    /// copy's results, bit for bit: the sample flight as recorded, and with spikes of
+    /// altitude and speed added every 37 rows (over 100 found: both verdicts are seen).
+    #[test]
+    fn avx2_copy_gives_the_portable_results() {
+        let ac = AircraftDatabase::embedded().get("A320").unwrap();
+        let run = |samples: &[crate::trajectory::Sample], portable: bool| {
+            let p = FlightProcessor::new(ac, 0.8 * ac.mtom_kg, TrajectoryOptions::default());
+            let mut p = p.unwrap();
+            if portable {
+                p = p.with_portable_spike_test();
+            }
+            let mut out = Vec::new();
+            for s in samples {
+                p.push(*s, ());
+                while let Some((o, ())) = p.next_output() {
+                    out.push(o);
+                }
+            }
+            p.finish();
+            while let Some((o, ())) = p.next_output() {
+                out.push(o);
+            }
+            out
+        };
+        let recorded = sample_flight_samples();
+        let mut spiky = recorded.clone();
+        for (k, s) in spiky.iter_mut().enumerate().skip(200).step_by(37) {
+            if k % 2 == 0 {
+                s.flight_level += 6.0;
+            } else if let Speed::Mach(m) = s.speed {
+                s.speed = Speed::Mach(m + 0.08);
+            }
+        }
+        for (name, samples) in [("recorded", &recorded), ("spiky", &spiky)] {
+            let (fast, portable) = (run(samples, false), run(samples, true));
+            assert_eq!(fast.len(), samples.len(), "{name}");
+            for (k, (a, b)) in fast.iter().zip(&portable).enumerate() {
+                // Debug prints each float's shortest round trip: the same bits.
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{name}: row {k}");
+            }
+        }
+        let spikes = run(&spiky, false)
+            .iter()
+            .filter(|o| {
+                matches!(
+                    o.status.kind,
+                    StatusKind::Bridged(BadData::SpikeAltitude | BadData::SpikeSpeed)
+                )
+            })
+            .count();
+        assert!(spikes > 100, "{spikes} spikes found");
+    }
 
     /// The quick test never passes a point that the exact line puts farther than the
     /// threshold: random sides (regular and jittered times, quantised and noisy values,
