@@ -438,6 +438,20 @@ impl<'a, T> FlightProcessor<'a, T> {
         self.integrator.summary()
     }
 
+    /// The spike test without its AVX2 copy (`SpikeTest::portable`).
+    #[cfg(test)]
+    pub(super) fn with_portable_spike_test(mut self) -> Self {
+        self.spikes.portable();
+        self
+    }
+
+    /// The rate stages without their shared line (`RateStage::unshared`).
+    #[cfg(test)]
+    pub(super) fn with_separate_rate_lines(mut self) -> Self {
+        self.rates.unshared();
+        self
+    }
+
     /// Whether every point up to half a window after `t` has passed the stage that
     /// `next` is the first index not yet through: the first one waiting is beyond, or
     /// all have passed and no later point can come within (`horizon`: the trusted time).

@@ -5,6 +5,7 @@
 use super::process::{Window, DEFAULT_SMOOTHING_WINDOW_S};
 use super::smoothing::{robust_line_at_centre, robust_line_through, RobustLine};
 use super::status::{BadData, BadPoint, Context, Detail};
+use crate::batch::SimdCopy;
 
 /// Spike thresholds: distance from the robust local line through the neighbours.
 pub const SPIKE_FLIGHT_LEVEL: f64 = 3.0;
@@ -91,6 +92,8 @@ pub(super) struct SpikeTest {
     raw_next: u64,
     /// Position in `raw` of the last point tested (tests go forward).
     cursor: usize,
+    /// The quick test on full sides runs its AVX2 copy (`batch::SimdCopy::selected`).
+    avx2: bool,
 }
 
 /// One side's nearest neighbours for the quick test, each series padded to
@@ -178,6 +181,9 @@ struct RawPoint {
 #[derive(Debug, Default)]
 struct RawColumns {
     start: usize,
+    /// A point was taken in with an earlier time than the one before it (never seen:
+    /// the accepted times increase; kept so that `full_sides` stays exact if one were).
+    disordered: bool,
     index: Vec<u64>,
     t_order: Vec<f64>,
     flight_level: Vec<f64>,
@@ -198,6 +204,7 @@ impl RawColumns {
             self.speed_m_s.drain(..s);
             self.start = 0;
         }
+        self.disordered |= self.t_order.last().is_some_and(|&u| p.t_order < u);
         self.index.push(p.index);
         self.t_order.push(p.t_order);
         self.flight_level.push(p.flight_level);
@@ -258,7 +265,15 @@ impl SpikeTest {
             raw: RawColumns::default(),
             raw_next: 0,
             cursor: 0,
+            avx2: SimdCopy::selected() >= SimdCopy::Avx2,
         }
+    }
+
+    /// The quick test's portable copy even where the processor has AVX2 (for the test
+    /// that the copies agree).
+    #[cfg(test)]
+    pub fn portable(&mut self) {
+        self.avx2 = false;
     }
 
     /// Follows the sampling: the window for a typical interval `typical_s`.
@@ -286,21 +301,70 @@ impl SpikeTest {
     ) -> Option<[bool; 2]> {
         let [lt, lfl, lsp] = self.raw.run_of(cursor.checked_sub(SPIKE_MAX_PER_SIDE)?)?;
         let [rt, rfl, rsp] = self.raw.run_of(cursor + 1)?;
-        let taken = lt
-            .iter()
-            .fold(true, |all, &u| all & near(u) & !past_left(u))
-            & rt.iter()
-                .fold(true, |all, &u| all & near(u) & !past_right(u));
+        let taken = if self.raw.disordered {
+            lt.iter()
+                .fold(true, |all, &u| all & near(u) & !past_left(u))
+                & rt.iter()
+                    .fold(true, |all, &u| all & near(u) & !past_right(u))
+        } else {
+            // The times in order (lt[0] ≤ … ≤ lt[7] ≤ t ≤ rt[0] ≤ … ≤ rt[7]): `near`
+            // and the edges are monotone in the time (rounding is monotone), so the
+            // farthest point of each side decides them, and the nearest whether the
+            // time is t's.
+            let last = SPIKE_MAX_PER_SIDE - 1;
+            near(lt[0])
+                & !past_left(lt[0])
+                & (lt[last] != t)
+                & near(rt[last])
+                & !past_right(rt[last])
+                & (rt[0] != t)
+        };
         if !taken {
             return None;
         }
+        let columns = [lt, rt, lfl, rfl, lsp, rsp];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the processor has AVX2 and FMA.
+            return unsafe {
+                Self::quick_full_avx2(&mut self.full_spans, t, columns, [x_fl, x_speed])
+            };
+        }
+        Self::quick_full(&mut self.full_spans, t, columns, [x_fl, x_speed])
+    }
+
+    /// `quick_full` compiled for AVX2 (a side's eight values in two instructions; the
+    /// same operations, so the same verdicts).
+    ///
+    /// # Safety
+    /// The processor must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn quick_full_avx2(
+        full_spans: &mut Option<PairSpans>,
+        t: f64,
+        columns: [&[f64; SPIKE_MAX_PER_SIDE]; 6],
+        x: [f64; 2],
+    ) -> Option<[bool; 2]> {
+        Self::quick_full(full_spans, t, columns, x)
+    }
+
+    /// The quick tests of `full_sides` on the columns (left and right times, flight
+    /// levels, speeds) of the sides it takes.
+    #[inline(always)]
+    fn quick_full(
+        full_spans: &mut Option<PairSpans>,
+        t: f64,
+        [lt, rt, lfl, rfl, lsp, rsp]: [&[f64; SPIKE_MAX_PER_SIDE]; 6],
+        [x_fl, x_speed]: [f64; 2],
+    ) -> Option<[bool; 2]> {
         let left_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| lt[k] - t);
         let right_dt: [f64; SPIKE_MAX_PER_SIDE] = std::array::from_fn(|k| rt[k] - t);
-        match &self.full_spans {
+        match full_spans {
             Some(s) if same_bits(&s.left_dt, &left_dt) & same_bits(&s.right_dt, &right_dt) => {}
-            _ => self.full_spans = Some(PairSpans::new(left_dt, right_dt)),
+            _ => *full_spans = Some(PairSpans::new(left_dt, right_dt)),
         }
-        let spans = self.full_spans.as_ref()?;
+        let spans = full_spans.as_ref()?;
         let n = (SPIKE_MAX_PER_SIDE, SPIKE_MAX_PER_SIDE);
         Some([
             spans.surely_near_padded(lfl, rfl, n, x_fl, SPIKE_FLIGHT_LEVEL),
@@ -347,8 +411,9 @@ impl SpikeTest {
             j += 1;
         }
         self.raw_next = j;
+        let live = self.raw.index.get(self.raw.start..).unwrap_or(&[]);
         let mut cursor = self.cursor;
-        while self.raw.at(cursor).index < i {
+        while live[cursor] < i {
             cursor += 1;
         }
         debug_assert_eq!(self.raw.at(cursor).index, i);
@@ -375,6 +440,27 @@ impl SpikeTest {
             e.spike_unchecked = false;
             return;
         }
+        let (verdict, unchecked) = self.test_sides(t, &a, full);
+        let e = &mut w.queue[idx];
+        e.spike = verdict;
+        e.spike_unchecked = unchecked;
+    }
+
+    /// The rest of `test` where the quick test on full sides did not pass the point
+    /// (`full`: its verdicts if it ran): the sides as the window gives them, the quick
+    /// test on them, then the exact lines. Returns the verdict and whether the point
+    /// had too few neighbours to be tested. Out of line: few points come here.
+    #[inline(never)]
+    fn test_sides(
+        &mut self,
+        t: f64,
+        a: &Quantities,
+        full: Option<[bool; 2]>,
+    ) -> (Option<BadPoint>, bool) {
+        let (half, cursor) = (self.half_s, self.cursor);
+        let near = |u: f64| (u - t).abs() <= half && u != t;
+        let past_left = |u: f64| u < t - half;
+        let past_right = |u: f64| u > t + half;
         let raw = &self.raw;
         let left = Side::scan((0..cursor).rev().map(|k| raw.at(k)), t, near, past_left);
         let right = Side::scan(
@@ -496,9 +582,7 @@ impl SpikeTest {
                 break;
             }
         }
-        let e = &mut w.queue[idx];
-        e.spike = verdict;
-        e.spike_unchecked = !(two_sided || one_sided);
+        (verdict, !(two_sided || one_sided))
     }
 }
 
@@ -625,6 +709,7 @@ impl PairSpans {
     }
 
     /// The counting step with the extremes of the pair slopes themselves.
+    #[inline(always)]
     fn near_at_pair_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
@@ -660,6 +745,7 @@ impl PairSpans {
     /// monotone in each operand, so the rounded slope lies between the rounded quotients
     /// of those extremes. Looser than the pair slopes' own extremes where the record
     /// climbs or accelerates.
+    #[inline(always)]
     fn slope_bounds(&self, (lv_lo, lv_hi): (f64, f64), (rv_lo, rv_hi): (f64, f64)) -> (f64, f64) {
         let ((lt_lo, lt_hi), (rt_lo, rt_hi)) = (self.left_dt_range, self.right_dt_range);
         let (span_min, span_max) = (rt_lo - lt_hi, rt_hi - lt_lo);
@@ -675,6 +761,7 @@ impl PairSpans {
     /// times: v − slope·Δt, rounded, is monotone in v and in the product slope·Δt, and
     /// that product is monotone in Δt, so over a side it lies between its values at the
     /// extremes. A few operations instead of one per point.
+    #[inline(always)]
     fn near_at_extremes(
         &self,
         (lv_lo, lv_hi): (f64, f64),
@@ -700,6 +787,7 @@ impl PairSpans {
     /// The counting step of `surely_near_line` for the slopes between `low` and `high`
     /// (already widened by `widened`), and the band (`floor`, `ceiling`) about x; `n`
     /// is the number of real points each side.
+    #[inline(always)]
     fn near_at_slopes(
         &self,
         lv: &[f64; SPIKE_MAX_PER_SIDE],
@@ -798,6 +886,65 @@ fn spike_allowance(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aircraft::AircraftDatabase;
+    use crate::trajectory::input::Speed;
+    use crate::trajectory::process::{FlightProcessor, TrajectoryOptions};
+    use crate::trajectory::status::StatusKind;
+    use crate::trajectory::synthetic::sample_flight_samples;
+
+    /// The quick test's AVX2 copy (where the processor has it) gives the portable
+    /// copy's results, bit for bit: the sample flight as recorded, and with spikes of
+    /// altitude and speed added every 37 rows (over 100 found: both verdicts are seen).
+    #[test]
+    fn avx2_copy_gives_the_portable_results() {
+        let ac = AircraftDatabase::embedded().get("A320").unwrap();
+        let run = |samples: &[crate::trajectory::Sample], portable: bool| {
+            let p = FlightProcessor::new(ac, 0.8 * ac.mtom_kg, TrajectoryOptions::default());
+            let mut p = p.unwrap();
+            if portable {
+                p = p.with_portable_spike_test();
+            }
+            let mut out = Vec::new();
+            for s in samples {
+                p.push(*s, ());
+                while let Some((o, ())) = p.next_output() {
+                    out.push(o);
+                }
+            }
+            p.finish();
+            while let Some((o, ())) = p.next_output() {
+                out.push(o);
+            }
+            out
+        };
+        let recorded = sample_flight_samples();
+        let mut spiky = recorded.clone();
+        for (k, s) in spiky.iter_mut().enumerate().skip(200).step_by(37) {
+            if k % 2 == 0 {
+                s.flight_level += 6.0;
+            } else if let Speed::Mach(m) = s.speed {
+                s.speed = Speed::Mach(m + 0.08);
+            }
+        }
+        for (name, samples) in [("recorded", &recorded), ("spiky", &spiky)] {
+            let (fast, portable) = (run(samples, false), run(samples, true));
+            assert_eq!(fast.len(), samples.len(), "{name}");
+            for (k, (a, b)) in fast.iter().zip(&portable).enumerate() {
+                // Debug prints each float's shortest round trip: the same bits.
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{name}: row {k}");
+            }
+        }
+        let spikes = run(&spiky, false)
+            .iter()
+            .filter(|o| {
+                matches!(
+                    o.status.kind,
+                    StatusKind::Bridged(BadData::SpikeAltitude | BadData::SpikeSpeed)
+                )
+            })
+            .count();
+        assert!(spikes > 100, "{spikes} spikes found");
+    }
 
     /// The quick test never passes a point that the exact line puts farther than the
     /// threshold: random sides (regular and jittered times, quantised and noisy values,
