@@ -1,6 +1,7 @@
 //! `psmodel flight` (the CLI's `flight::process`, compiled in from cli/src) on arbitrary
 //! bytes after four option bytes: either a whole-file error (no usable header) or one
-//! output row per input row, the summary counting them all, masses finite.
+//! output row per input row, the summary counting them all, masses finite; on one
+//! thread or (option bit 3) on the three threads of a large file.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -37,18 +38,17 @@ fuzz_target!(|data: &[u8]| {
     };
     let mut out = Vec::new();
     let mut seen = 0u64;
-    let result = flight::process(
+    let run = flight::Run {
         aircraft,
         initial_mass_kg,
         options,
-        &[],
-        csv,
-        Some(&mut out),
-        |o| {
-            seen += 1;
-            assert!(o.mass_kg.is_finite() && o.mass_kg > 0.0, "{o:?}");
-        },
-    );
+        roles: &[],
+        threads: if flags & 8 != 0 { 3 } else { 1 },
+    };
+    let result = flight::process(&run, csv, Some(&mut out), |o| {
+        seen += 1;
+        assert!(o.mass_kg.is_finite() && o.mass_kg > 0.0, "{o:?}");
+    });
     let Ok(summary) = result else {
         return;
     };
