@@ -81,6 +81,7 @@ impl<const K: usize> SlidingLine<K> {
         }
     }
 
+    #[inline(never)]
     fn rebase(&mut self, c: f64) {
         self.origin_t = c;
         self.origin_x = self.items.front().map_or([0.0; K], |p| p.1);
@@ -153,6 +154,8 @@ impl<const K: usize> SlidingLine<K> {
 
     /// The line of the series `series` alone (the same sums, so the same slopes and
     /// the same steps from here on).
+    #[cold]
+    #[inline(never)]
     fn part<const M: usize>(&self, series: [usize; M]) -> SlidingLine<M> {
         let mut items = Queue::new();
         for &(t, x) in self.items.iter() {
@@ -460,6 +463,8 @@ impl RateStage {
 
     /// The nearest usable neighbours of entry `i` with a value for `ok`, before it and
     /// after it (before `limit`: through the stage it needs), for the secant fallback.
+    #[cold]
+    #[inline(never)]
     fn neighbours<T>(
         &self,
         w: &Window<T>,
