@@ -70,6 +70,13 @@ pub fn geometric_height_at_flight_level_m(latitude_deg: f64, flight_level: f64) 
 #[inline]
 pub fn gravity_at_flight_level_m_s2(latitude_deg: f64, flight_level: f64) -> f64 {
     let (sin_phi, cos_phi) = sin_cos_deg(latitude_deg);
+    gravity_at_flight_level_from_m_s2(sin_phi, cos_phi, flight_level)
+}
+
+/// [`gravity_at_flight_level_m_s2`] from sin φ and cos φ of the latitude (for a caller
+/// that takes them with other angles, `trig::sin_cos_deg_each`), bit for bit.
+#[inline]
+pub fn gravity_at_flight_level_from_m_s2(sin_phi: f64, cos_phi: f64, flight_level: f64) -> f64 {
     gravity_radius_height(sin_phi, cos_phi, flight_level).0
 }
 

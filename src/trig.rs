@@ -95,6 +95,44 @@ pub fn sin_cos_deg_lane(deg: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos_deg`] of N angles, bit for bit, without a branch when every angle is below
+/// the reduction limit (1e15°): the same reduction and kernel, the quadrant read from
+/// the low bits of d/90 + 1.5 × 2⁵² (that sum's last bits are the nearest integer q's, in
+/// two's complement: q mod 4 exactly) and applied with bit masks, so that a few angles
+/// of one point (the trajectory's wind and latitude) share the processor's vector
+/// lanes. A larger, infinite or not-a-number angle takes `sin_cos_deg` one by one.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+pub fn sin_cos_deg_each<const N: usize>(deg: [f64; N]) -> ([f64; N], [f64; N]) {
+    // (False for NaN too.)
+    if !deg.iter().all(|d| d.abs() < REDUCED_MAX_DEG) {
+        let mut out = ([0.0; N], [0.0; N]);
+        for k in 0..N {
+            (out.0[k], out.1[k]) = sin_cos_deg(deg[k]);
+        }
+        return out;
+    }
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for k in 0..N {
+        let shifted = deg[k] / 90.0 + ROUNDING_SHIFT;
+        let q = shifted - ROUNDING_SHIFT;
+        let (s, c) = sin_cos_kernel((deg[k] - 90.0 * q).to_radians());
+        let quadrant = shifted.to_bits();
+        // Quadrants 1 and 3 swap sine and cosine; the sine is negative in 2 and 3, the
+        // cosine in 1 and 2 (`sin_cos_deg`'s table).
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let (s, c) = (s.to_bits(), c.to_bits());
+        let sin_bits = (s & !swap) | (c & swap);
+        let cos_bits = (c & !swap) | (s & swap);
+        let s = f64::from_bits(sin_bits ^ ((quadrant & 2) << 62));
+        let c = f64::from_bits(cos_bits ^ ((quadrant.wrapping_add(1) & 2) << 62));
+        // sin(±0) = ±0, as `sin_cos_deg` returns it.
+        (sin[k], cos[k]) = if deg[k] == 0.0 { (deg[k], 1.0) } else { (s, c) };
+    }
+    (sin, cos)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,6 +177,40 @@ mod tests {
             worst = worst.max(ulps(c, x.cos()));
         }
         assert!(worst <= 1.0, "{worst} ulp");
+    }
+
+    #[test]
+    fn each_gives_the_bits_of_one_by_one() {
+        // Random angles, the quadrant edges, ±0, and lanes beyond the reduction limit or
+        // not numbers (which send the whole call one by one).
+        let mut v = angles();
+        v.extend([
+            1e15,
+            -1e15,
+            1e14 + 0.5,
+            f64::INFINITY,
+            f64::NAN,
+            4.5e15,
+            -0.0,
+            0.0,
+        ]);
+        for chunk in v.chunks_exact(4) {
+            let deg = [chunk[0], chunk[1], chunk[2], chunk[3]];
+            let (s, c) = sin_cos_deg_each(deg);
+            for k in 0..4 {
+                let (ls, lc) = sin_cos_deg(deg[k]);
+                if deg[k].is_nan() || deg[k].is_infinite() {
+                    assert!(s[k].is_nan() && c[k].is_nan());
+                    continue;
+                }
+                assert_eq!(
+                    (s[k].to_bits(), c[k].to_bits()),
+                    (ls.to_bits(), lc.to_bits()),
+                    "{}",
+                    deg[k]
+                );
+            }
+        }
     }
 
     #[test]

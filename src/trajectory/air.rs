@@ -1,5 +1,6 @@
-//! One point's air state from what the sample gives: pressure, temperature, airspeed,
-//! wind components and gravity, each checked (Appendix B, Eqs 12, 14, A2–A5).
+//! One point's air state from what the sample gives: temperature, airspeed, wind
+//! components and gravity, each checked (Appendix B, Eqs 12, 14, A2–A5); the static
+//! pressure only where a calibrated airspeed needs it.
 
 use super::input::{Sample, Speed, Vertical};
 use super::phases::{GROUND_MAX_FLIGHT_LEVEL, GROUND_SPEED_LIMIT_M_S};
@@ -7,10 +8,10 @@ use super::status::{BadData, BadPoint, Context, Detail};
 use crate::air_data::mach_from_cas;
 use crate::atmosphere::{pressure_from_flight_level, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
-use crate::gravity::gravity_at_flight_level_m_s2;
+use crate::gravity::gravity_at_flight_level_from_m_s2;
 use crate::kinematics::{degrees_0_360, ground_vector_off_wind, horizontal_airspeed_m_s};
 use crate::performance::{AirTemperature, GroundTrack};
-use crate::trig::sin_cos_deg;
+use crate::trig::{sin_cos_deg, sin_cos_deg_each};
 
 use crate::ranges::{
     InputRange, AIR_TEMPERATURE_K, FLIGHT_LEVEL, ISA_DEVIATION_K, LATITUDE_DEG, RATE_OF_CLIMB_M_S,
@@ -24,7 +25,8 @@ pub struct AirPoint {
     pub flight_level: f64,
     pub temperature: AirTemperature,
     pub air_temperature_k: f64,
-    pub static_pressure_pa: f64,
+    /// At `air_temperature_k`, m/s.
+    pub speed_of_sound_m_s: f64,
     /// True airspeed, or with `horizontal` the horizontal airspeed V cos θ, m/s.
     pub speed_m_s: f64,
     pub horizontal: bool,
@@ -96,7 +98,6 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     if !AIR_TEMPERATURE_K.contains(t) {
         return Err(outside(InvalidTemperature, &AIR_TEMPERATURE_K, t));
     }
-    let p = pressure_from_flight_level(fl);
     let a = speed_of_sound_m_s(t);
     let latitude_deg = match s.latitude_deg {
         Some(lat) if LATITUDE_DEG.contains(lat) => Some(lat),
@@ -148,7 +149,7 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         Speed::Mach(m) if SAMPLE_MACH.contains(m) => (m * a, false, None),
         Speed::TrueAirspeed(v) if SAMPLE_TRUE_AIRSPEED_M_S.contains(v) => (v, false, None),
         Speed::CalibratedAirspeed(v) if SAMPLE_CALIBRATED_AIRSPEED_M_S.contains(v) => {
-            let m = mach_from_cas(v, p);
+            let m = mach_from_cas(v, pressure_from_flight_level(fl));
             if !SAMPLE_MACH.contains(m) {
                 return Err(bad(InvalidSpeed, "mach", m, "0..0.99 (from the CAS)"));
             }
@@ -189,24 +190,32 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         (Some(tr), Some(w)) => Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg)),
         _ => None,
     });
-    // The wind's angle off the heading, its sine and cosine taken once for Eq. (12)
-    // and the wind triangle (`tailwind_m_s`, `ground_vector`).
-    let off_heading = match (wind, heading) {
-        (Some(w), Some(h)) => Some(sin_cos_deg(h - w.from_deg)),
-        _ => None,
-    };
-    let (tailwind, wind_east, wind_north, tailwind_heading) = match (wind, heading, off_heading) {
-        (Some(w), Some(h), Some((_, cos_off))) => {
-            let (sin_from, cos_from) = sin_cos_deg(w.from_deg);
+    // The sines and cosines of the wind's angle off the heading (Eq. 12 and the wind
+    // triangle: `tailwind_m_s`, `ground_vector`), of the wind direction (the wind
+    // vector) and of the latitude (gravity), taken together.
+    let gravity_latitude_deg = latitude_deg.filter(|_| !constant_gravity);
+    let (off_heading, from, latitude) = match (wind, heading) {
+        (Some(w), Some(h)) => {
+            let lat = gravity_latitude_deg.unwrap_or(0.0);
+            let (sin, cos) = sin_cos_deg_each([h - w.from_deg, w.from_deg, lat, 0.0]);
             (
+                Some((sin[0], cos[0])),
+                Some((sin[1], cos[1])),
+                gravity_latitude_deg.map(|_| (sin[2], cos[2])),
+            )
+        }
+        _ => (None, None, gravity_latitude_deg.map(sin_cos_deg)),
+    };
+    let (tailwind, wind_east, wind_north, tailwind_heading) =
+        match (wind, heading, off_heading, from) {
+            (Some(w), Some(h), Some((_, cos_off)), Some((sin_from, cos_from))) => (
                 -w.speed_m_s * cos_off,
                 -w.speed_m_s * sin_from,
                 -w.speed_m_s * cos_from,
                 Some(h),
-            )
-        }
-        _ => (0.0, 0.0, 0.0, None),
-    };
+            ),
+            _ => (0.0, 0.0, 0.0, None),
+        };
 
     // Ground vector for the Eötvös term of Eq. (7): given, or from the wind triangle.
     let ground = match (groundspeed, track) {
@@ -227,15 +236,15 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
         }),
         _ => None,
     };
-    let gravity_m_s2 = match (latitude_deg, constant_gravity) {
-        (Some(lat), false) => gravity_at_flight_level_m_s2(lat, fl),
-        _ => G_ISA_M_S2,
+    let gravity_m_s2 = match latitude {
+        Some((sin_phi, cos_phi)) => gravity_at_flight_level_from_m_s2(sin_phi, cos_phi, fl),
+        None => G_ISA_M_S2,
     };
     Ok(AirPoint {
         flight_level: fl,
         temperature,
         air_temperature_k: t,
-        static_pressure_pa: p,
+        speed_of_sound_m_s: a,
         speed_m_s,
         horizontal,
         tailwind_m_s: tailwind,

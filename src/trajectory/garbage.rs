@@ -23,7 +23,7 @@ use super::phases::GROUND_SPEED_LIMIT_M_S;
 use super::process::MASS_FLOOR_FRACTION;
 use super::status::{BadData, BadPoint, Context, Detail};
 use crate::aircraft::Aircraft;
-use crate::atmosphere::speed_of_sound_m_s;
+use crate::atmosphere::pressure_from_flight_level;
 use crate::constants::{GAMMA, G_ISA_M_S2};
 use crate::ranges::{FLIGHT_LEVEL, SAMPLE_TRUE_AIRSPEED_M_S};
 
@@ -94,61 +94,207 @@ impl BurstTest {
     }
 }
 
-/// The altitude and speed limits of the type: above the ceiling, or below any flight
-/// speed.
-pub(super) fn impossible_state(
-    aircraft: &Aircraft,
-    a: &AirPoint,
-    unknown_wind: bool,
-) -> Option<BadPoint> {
-    let ceiling = aircraft.record.fl_mo + CEILING_MARGIN_FL;
-    if a.flight_level > ceiling {
-        return Some(BadPoint {
-            reason: BadData::AboveCeiling,
-            detail: Detail {
-                field: "flight_level",
-                value: a.flight_level,
-                context: Context::Range(FLIGHT_LEVEL.min, ceiling),
-            },
-        });
+/// Spacing of the flight levels at which `SpeedFloor` keeps a bound of the minimum
+/// Mach number.
+const FLOOR_GRID_FL: f64 = 50.0;
+/// Grid levels 0, 50, …, 700: above the highest accepted flight level.
+const FLOOR_GRID_LEVELS: usize = 15;
+/// How much below the grid level's pressure the bound is held, relative: far more than
+/// the few units in the last place by which the computed pressure may fail to decrease
+/// with the flight level.
+const FLOOR_PRESSURE_MARGIN: f64 = 1e-9;
+
+/// The type's altitude and speed limits: above the ceiling, or below any flight speed.
+/// The minimum speed needs the static pressure of the point (an ln and an exp); a
+/// point is first judged against a bound of it, the minimum Mach number at the pressure
+/// of the next grid level above (a lower pressure: a higher minimum), and the pressure
+/// is found only for a point slower than that bound. Every operation on the way is
+/// monotonic in the pressure, so a point above the bound is above the minimum itself:
+/// the same verdicts, and the same values in their details, as with the pressure of
+/// every point.
+#[derive(Debug, Clone)]
+pub(super) struct SpeedFloor {
+    ceiling_fl: f64,
+    /// Bounds of the minimum Mach number, at grid level k the one at the pressure of
+    /// level k · `FLOOR_GRID_FL`, less `FLOOR_PRESSURE_MARGIN`.
+    min_mach_bound: [f64; FLOOR_GRID_LEVELS],
+}
+
+impl SpeedFloor {
+    pub fn new(aircraft: &Aircraft) -> Self {
+        let mut min_mach_bound = [0.0; FLOOR_GRID_LEVELS];
+        for (k, b) in min_mach_bound.iter_mut().enumerate() {
+            let p = pressure_from_flight_level(k as f64 * FLOOR_GRID_FL);
+            *b = Self::min_mach(aircraft, p * (1.0 - FLOOR_PRESSURE_MARGIN));
+        }
+        SpeedFloor {
+            ceiling_fl: aircraft.record.fl_mo + CEILING_MARGIN_FL,
+            min_mach_bound,
+        }
     }
-    if a.speed_m_s < GROUND_SPEED_LIMIT_M_S {
-        return None;
+
+    /// C_L = m g / (γ/2 · p · M² · S) at the lightest mass: the slowest flight Mach
+    /// number at `static_pressure_pa`.
+    fn min_mach(aircraft: &Aircraft, static_pressure_pa: f64) -> f64 {
+        let mass_kg = MASS_FLOOR_FRACTION * aircraft.mtom_kg;
+        let q_per_mach2 = 0.5 * GAMMA * static_pressure_pa;
+        (mass_kg * G_ISA_M_S2 / (q_per_mach2 * aircraft.record.wing_area_m2 * MAX_LIFT_COEFFICIENT))
+            .sqrt()
     }
-    // C_L = m g / (γ/2 · p · M² · S) at the lightest mass: the slowest flight speed.
-    let mass_kg = MASS_FLOOR_FRACTION * aircraft.mtom_kg;
-    let sound = speed_of_sound_m_s(a.air_temperature_k);
-    let q_per_mach2 = 0.5 * GAMMA * a.static_pressure_pa;
-    let min_mach = (mass_kg * G_ISA_M_S2
-        / (q_per_mach2 * aircraft.record.wing_area_m2 * MAX_LIFT_COEFFICIENT))
-        .sqrt();
-    let allowance = if a.horizontal && unknown_wind {
-        UNKNOWN_WIND_M_S
-    } else {
-        0.0
-    };
-    let min_speed = min_mach * sound - allowance;
-    if a.speed_m_s < min_speed {
-        let field = if a.horizontal {
-            "horizontal_speed_m_s"
+
+    /// The bad point for a state above the ceiling or below the minimum speed.
+    pub fn check(&self, aircraft: &Aircraft, a: &AirPoint, unknown_wind: bool) -> Option<BadPoint> {
+        let ceiling = self.ceiling_fl;
+        if a.flight_level > ceiling {
+            return Some(BadPoint {
+                reason: BadData::AboveCeiling,
+                detail: Detail {
+                    field: "flight_level",
+                    value: a.flight_level,
+                    context: Context::Range(FLIGHT_LEVEL.min, ceiling),
+                },
+            });
+        }
+        if a.speed_m_s < GROUND_SPEED_LIMIT_M_S {
+            return None;
+        }
+        let sound = a.speed_of_sound_m_s;
+        let allowance = if a.horizontal && unknown_wind {
+            UNKNOWN_WIND_M_S
         } else {
-            "true_airspeed_m_s"
+            0.0
         };
-        return Some(BadPoint {
-            reason: BadData::BelowMinimumSpeed,
-            detail: Detail {
-                field,
-                value: a.speed_m_s,
-                context: Context::Range(min_speed, SAMPLE_TRUE_AIRSPEED_M_S.max),
-            },
-        });
+        // A grid level above the point, the next one above the level below it (level 0
+        // below FL 0; a checked flight level is at most FL 650, below the last level:
+        // anything else takes the pressure itself).
+        let level = (a.flight_level + FLOOR_GRID_FL) / FLOOR_GRID_FL;
+        if let Some(&bound) = self.min_mach_bound.get(level as usize) {
+            if a.speed_m_s >= bound * sound - allowance {
+                return None;
+            }
+        }
+        let min_mach = Self::min_mach(aircraft, pressure_from_flight_level(a.flight_level));
+        let min_speed = min_mach * sound - allowance;
+        if a.speed_m_s < min_speed {
+            let field = if a.horizontal {
+                "horizontal_speed_m_s"
+            } else {
+                "true_airspeed_m_s"
+            };
+            return Some(BadPoint {
+                reason: BadData::BelowMinimumSpeed,
+                detail: Detail {
+                    field,
+                    value: a.speed_m_s,
+                    context: Context::Range(min_speed, SAMPLE_TRUE_AIRSPEED_M_S.max),
+                },
+            });
+        }
+        None
     }
-    None
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `SpeedFloor::check` written out with the pressure of every point.
+    fn check_with_the_pressure(ac: &Aircraft, a: &AirPoint, unknown_wind: bool) -> Option<BadData> {
+        if a.flight_level > ac.record.fl_mo + CEILING_MARGIN_FL {
+            return Some(BadData::AboveCeiling);
+        }
+        let p = pressure_from_flight_level(a.flight_level);
+        let weight_n = MASS_FLOOR_FRACTION * ac.mtom_kg * G_ISA_M_S2;
+        let min_mach =
+            (weight_n / (0.5 * GAMMA * p * ac.record.wing_area_m2 * MAX_LIFT_COEFFICIENT)).sqrt();
+        let allowance = if a.horizontal && unknown_wind {
+            UNKNOWN_WIND_M_S
+        } else {
+            0.0
+        };
+        let min_speed =
+            min_mach * crate::atmosphere::speed_of_sound_m_s(a.air_temperature_k) - allowance;
+        (a.speed_m_s >= GROUND_SPEED_LIMIT_M_S && a.speed_m_s < min_speed)
+            .then_some(BadData::BelowMinimumSpeed)
+    }
+
+    #[test]
+    fn the_speed_floor_judges_as_the_pressure_of_every_point() {
+        // Every type, levels across the accepted range, speeds around the type's minimum
+        // (just below, at, just above it, and random near it), with and without the
+        // head-wind allowance: the bound of the grid level decides only points it can
+        // decide, and the verdicts are those of the pressure itself.
+        use crate::trajectory::input::{Sample, Speed};
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut slow, mut judged) = (0, 0);
+        for ac in crate::aircraft::AircraftDatabase::embedded().iter() {
+            let floor = SpeedFloor::new(ac);
+            for _ in 0..400 {
+                let fl = -20.0 + 670.0 * uniform();
+                let mut s = Sample::new(0.0, fl, Speed::Mach(0.5));
+                s.temperature =
+                    crate::performance::AirTemperature::Kelvin(190.0 + 120.0 * uniform());
+                let Ok(mut a) = crate::trajectory::air::air_point(&s, true) else {
+                    continue;
+                };
+                a.horizontal = uniform() < 0.3;
+                let unknown_wind = uniform() < 0.5;
+                let mut a0 = a;
+                a0.speed_m_s = 300.0;
+                let min_speed = match floor.check(ac, &a0, unknown_wind) {
+                    Some(b) if b.reason == BadData::AboveCeiling => {
+                        assert_eq!(
+                            check_with_the_pressure(ac, &a, unknown_wind),
+                            Some(b.reason)
+                        );
+                        continue;
+                    }
+                    _ => {
+                        a0.speed_m_s = GROUND_SPEED_LIMIT_M_S;
+                        match floor.check(ac, &a0, unknown_wind) {
+                            Some(BadPoint {
+                                detail:
+                                    Detail {
+                                        context: Context::Range(m, _),
+                                        ..
+                                    },
+                                ..
+                            }) => m,
+                            _ => GROUND_SPEED_LIMIT_M_S + 20.0 * uniform(),
+                        }
+                    }
+                };
+                let near = [
+                    min_speed,
+                    f64::from_bits(min_speed.to_bits() - 1),
+                    f64::from_bits(min_speed.to_bits() + 1),
+                    min_speed * (0.97 + 0.06 * uniform()),
+                    min_speed * (1.0 + 0.3 * uniform()),
+                ];
+                for v in near {
+                    a.speed_m_s = v;
+                    let got = floor.check(ac, &a, unknown_wind);
+                    assert_eq!(
+                        got.map(|b| b.reason),
+                        check_with_the_pressure(ac, &a, unknown_wind),
+                        "{} FL {fl} {v}",
+                        ac.icao()
+                    );
+                    slow += got.is_some() as usize;
+                    judged += 1;
+                }
+            }
+        }
+        // Both verdicts are well represented (below FL 200 or so every type's minimum is
+        // under the 50 m/s of the ground test).
+        assert!(slow > 2000 && judged - slow > 2000, "{slow} of {judged}");
+    }
 
     #[test]
     fn bursts_of_any_length_leave_and_return() {

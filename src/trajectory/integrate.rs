@@ -31,7 +31,7 @@ use super::summary::{
     ground_map, phase_map, reason_map, FlightCounts, FlightStart, FlightSummary, Summary, Totals,
 };
 use crate::aircraft::Aircraft;
-use crate::atmosphere::{isa_temperature_k, pressure_from_flight_level, speed_of_sound_m_s};
+use crate::atmosphere::{isa_temperature_k, speed_of_sound_m_s};
 use crate::constants::G_ISA_M_S2;
 use crate::error::{MessageValue, ModelError};
 use crate::flags::{LimitFlags, ModelFlags};
@@ -691,7 +691,7 @@ impl<'a, T> Integrator<'a, T> {
             flight_level: fl,
             temperature: AirTemperature::Isa,
             air_temperature_k: t,
-            static_pressure_pa: pressure_from_flight_level(fl),
+            speed_of_sound_m_s: speed_of_sound_m_s(t),
             speed_m_s: 0.0,
             horizontal: false,
             tailwind_m_s: 0.0,

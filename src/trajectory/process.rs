@@ -19,7 +19,7 @@
 //! look complete, and can still be taken out when the record comes back.
 
 use super::air::{air_point, AirPoint};
-use super::garbage::{impossible_state, BurstTest};
+use super::garbage::{BurstTest, SpeedFloor};
 use super::input::{Sample, Speed};
 use super::integrate::{Derived, Hint, Integrator};
 use super::phases::Phase;
@@ -301,6 +301,7 @@ pub struct FlightProcessor<'a, T> {
     window: Window<T>,
     times: TimeBook,
     bursts: BurstTest,
+    speed_floor: SpeedFloor,
     spikes: SpikeTest,
     rates: RateStage,
     integrator: Integrator<'a, T>,
@@ -351,6 +352,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             },
             times: TimeBook::new(w),
             bursts: BurstTest::default(),
+            speed_floor: SpeedFloor::new(aircraft),
             integrator: Integrator::new(aircraft, initial_mass_kg, options, spikes.min_half_s),
             spikes,
             rates: RateStage::new(w),
@@ -384,7 +386,10 @@ impl<'a, T> FlightProcessor<'a, T> {
             if let Some(bad) = self.bursts.check(t, a.flight_level) {
                 return Err(bad);
             }
-            match impossible_state(self.aircraft, &a, sample.wind.is_none()) {
+            match self
+                .speed_floor
+                .check(self.aircraft, &a, sample.wind.is_none())
+            {
                 Some(bad) => Err(bad),
                 None => Ok(a),
             }
