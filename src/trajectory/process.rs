@@ -376,24 +376,21 @@ impl<'a, T> FlightProcessor<'a, T> {
                 | Speed::Ground(v) => v,
             },
         };
-        let air = verdict.check.and_then(|()| {
-            if hint.on_ground_flag {
-                // On the ground by the flag: the altitude is not tested (nor used).
-                return air_point(&sample, self.options.model.constant_gravity);
+        let mut air = verdict
+            .check
+            .and_then(|()| air_point(&sample, self.options.model.constant_gravity));
+        // On the ground by the flag, the altitude is not tested (nor used); only rows valid
+        // otherwise can be trusted for the burst test. (The state is judged where it
+        // lies, not moved in and out of another result.)
+        if let (Ok(a), false) = (&air, hint.on_ground_flag) {
+            let bad = self.bursts.check(t, a.flight_level).or_else(|| {
+                self.speed_floor
+                    .check(self.aircraft, a, sample.wind.is_none())
+            });
+            if let Some(bad) = bad {
+                air = Err(bad);
             }
-            // Only rows valid otherwise can be trusted for the burst test.
-            let a = air_point(&sample, self.options.model.constant_gravity)?;
-            if let Some(bad) = self.bursts.check(t, a.flight_level) {
-                return Err(bad);
-            }
-            match self
-                .speed_floor
-                .check(self.aircraft, &a, sample.wind.is_none())
-            {
-                Some(bad) => Err(bad),
-                None => Ok(a),
-            }
-        });
+        }
         let true_airspeed_m_s = match &air {
             Ok(a) if !a.horizontal => a.speed_m_s,
             _ => f64::NAN,
