@@ -186,10 +186,13 @@ pub fn air_point(s: &Sample, constant_gravity: bool) -> Result<AirPoint, BadPoin
     }
 
     // Heading for Eq. (12): given, or from the track and the wind triangle.
-    let heading = heading.or_else(|| match (track, wind) {
-        (Some(tr), Some(w)) => Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg)),
+    let heading = match (heading, track, wind) {
+        (Some(h), _, _) => Some(h),
+        (None, Some(tr), Some(w)) => {
+            Some(heading_from_track(tr, speed_m_s, w.speed_m_s, w.from_deg))
+        }
         _ => None,
-    });
+    };
     // The sines and cosines of the wind's angle off the heading (Eq. 12 and the wind
     // triangle: `tailwind_m_s`, `ground_vector`), of the wind direction (the wind
     // vector) and of the latitude (gravity), taken together.

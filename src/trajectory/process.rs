@@ -382,19 +382,22 @@ impl<'a, T> FlightProcessor<'a, T> {
         // On the ground by the flag, the altitude is not tested (nor used); only rows valid
         // otherwise can be trusted for the burst test. (The state is judged where it
         // lies, not moved in and out of another result.)
-        if let (Ok(a), false) = (&air, hint.on_ground_flag) {
-            let bad = self.bursts.check(t, a.flight_level).or_else(|| {
-                self.speed_floor
-                    .check(self.aircraft, a, sample.wind.is_none())
-            });
-            if let Some(bad) = bad {
-                air = Err(bad);
+        let mut true_airspeed_m_s = f64::NAN;
+        if let Ok(a) = &air {
+            let bad = if hint.on_ground_flag {
+                None
+            } else {
+                self.bursts.check(t, a.flight_level).or_else(|| {
+                    self.speed_floor
+                        .check(self.aircraft, a, sample.wind.is_none())
+                })
+            };
+            match bad {
+                Some(bad) => air = Err(bad),
+                None if !a.horizontal => true_airspeed_m_s = a.speed_m_s,
+                None => {}
             }
         }
-        let true_airspeed_m_s = match &air {
-            Ok(a) if !a.horizontal => a.speed_m_s,
-            _ => f64::NAN,
-        };
         self.window.queue.push_back(Entry {
             tag: Some(tag),
             t_order: verdict.t_order,

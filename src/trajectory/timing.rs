@@ -49,20 +49,24 @@ pub(super) struct RecentTimes {
     /// `typical_interval_s` of the times kept, found when they change (it is read
     /// twice per row).
     typical_s: Option<f64>,
+    /// The newest interval, newest time minus the one before, s (with two or more kept
+    /// times; found once per push).
+    newest_interval_s: f64,
 }
 
 impl RecentTimes {
     fn push(&mut self, a: Accepted) {
-        self.equal_run = match (self.newest(0), self.newest(1)) {
-            (Some(last), Some(before))
-                if (a.time_s - last.time_s).to_bits()
-                    == (last.time_s - before.time_s).to_bits() =>
-            {
+        let interval = self.newest(0).map(|last| a.time_s - last.time_s);
+        self.equal_run = match interval {
+            Some(d) if self.len >= 2 && d.to_bits() == self.newest_interval_s.to_bits() => {
                 self.equal_run + 1
             }
-            (Some(_), _) => 1,
-            (None, _) => 0,
+            Some(_) => 1,
+            None => 0,
         };
+        if let Some(d) = interval {
+            self.newest_interval_s = d;
+        }
         if self.len == RECENT_TIMES {
             self.start = (self.start + 1) % RECENT_TIMES;
             self.len -= 1;
@@ -88,6 +92,9 @@ impl RecentTimes {
                 .count(),
             None => 0,
         };
+        if let Some(bits) = first {
+            self.newest_interval_s = f64::from_bits(bits);
+        }
         self.typical_s = self.median_interval_s();
         Some(a)
     }
@@ -108,7 +115,7 @@ impl RecentTimes {
         let n = self.len.saturating_sub(1);
         // A regular record: every interval the same (the median, without sorting).
         if n > 0 && self.equal_run == n {
-            return Some(self.newest(0)?.time_s - self.newest(1)?.time_s);
+            return Some(self.newest_interval_s);
         }
         let mut d = [0.0; TYPICAL_INTERVALS];
         for (k, x) in d.iter_mut().enumerate().take(n) {
