@@ -66,7 +66,7 @@ pub fn ground_vector(
 
 /// `ground_vector` from the horizontal airspeed and the sine and cosine of the heading
 /// minus the wind direction (for a caller that has them already, e.g. from Eq. 12).
-#[inline]
+#[inline(always)]
 pub fn ground_vector_off_wind(
     horizontal_airspeed_m_s: f64,
     heading_deg: f64,
