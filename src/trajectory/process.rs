@@ -19,7 +19,7 @@
 //! look complete, and can still be taken out when the record comes back.
 
 use super::air::{air_point, AirPoint};
-use super::garbage::{impossible_state, BurstTest};
+use super::garbage::{BurstTest, SpeedFloor};
 use super::input::{Sample, Speed};
 use super::integrate::{Derived, Hint, Integrator};
 use super::phases::Phase;
@@ -305,6 +305,7 @@ pub struct FlightProcessor<'a, T> {
     window: Window<T>,
     times: TimeBook,
     bursts: BurstTest,
+    speed_floor: SpeedFloor,
     spikes: SpikeTest,
     rates: RateStage,
     integrator: Integrator<'a, T>,
@@ -355,6 +356,7 @@ impl<'a, T> FlightProcessor<'a, T> {
             },
             times: TimeBook::new(w),
             bursts: BurstTest::default(),
+            speed_floor: SpeedFloor::new(aircraft),
             integrator: Integrator::new(aircraft, initial_mass_kg, options, spikes.min_half_s),
             spikes,
             rates: RateStage::new(w),
@@ -378,25 +380,28 @@ impl<'a, T> FlightProcessor<'a, T> {
                 | Speed::Ground(v) => v,
             },
         };
-        let air = verdict.check.and_then(|()| {
-            if hint.on_ground_flag {
-                // On the ground by the flag: the altitude is not tested (nor used).
-                return air_point(&sample, self.options.model.constant_gravity);
+        let mut air = verdict
+            .check
+            .and_then(|()| air_point(&sample, self.options.model.constant_gravity));
+        // On the ground by the flag, the altitude is not tested (nor used); only rows valid
+        // otherwise can be trusted for the burst test. (The state is judged where it
+        // lies, not moved in and out of another result.)
+        let mut true_airspeed_m_s = f64::NAN;
+        if let Ok(a) = &air {
+            let bad = if hint.on_ground_flag {
+                None
+            } else {
+                self.bursts.check(t, a.flight_level).or_else(|| {
+                    self.speed_floor
+                        .check(self.aircraft, a, sample.wind.is_none())
+                })
+            };
+            match bad {
+                Some(bad) => air = Err(bad),
+                None if !a.horizontal => true_airspeed_m_s = a.speed_m_s,
+                None => {}
             }
-            // Only rows valid otherwise can be trusted for the burst test.
-            let a = air_point(&sample, self.options.model.constant_gravity)?;
-            if let Some(bad) = self.bursts.check(t, a.flight_level) {
-                return Err(bad);
-            }
-            match impossible_state(self.aircraft, &a, sample.wind.is_none()) {
-                Some(bad) => Err(bad),
-                None => Ok(a),
-            }
-        });
-        let true_airspeed_m_s = match &air {
-            Ok(a) if !a.horizontal => a.speed_m_s,
-            _ => f64::NAN,
-        };
+        }
         self.window.queue.push_back(Entry {
             tag: Some(tag),
             t_order: verdict.t_order,
