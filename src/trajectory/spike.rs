@@ -450,6 +450,7 @@ impl SpikeTest {
     /// (`full`: its verdicts if it ran): the sides as the window gives them, the quick
     /// test on them, then the exact lines. Returns the verdict and whether the point
     /// had too few neighbours to be tested. Out of line: few points come here.
+    #[cold]
     #[inline(never)]
     fn test_sides(
         &mut self,
