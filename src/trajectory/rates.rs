@@ -81,6 +81,7 @@ impl<const K: usize> SlidingLine<K> {
         }
     }
 
+    #[cold]
     #[inline(never)]
     fn rebase(&mut self, c: f64) {
         self.origin_t = c;
