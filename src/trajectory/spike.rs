@@ -197,18 +197,25 @@ impl RawColumns {
     #[inline]
     fn push(&mut self, p: RawPoint) {
         if self.start >= RAW_COMPACT_AT && 2 * self.start >= self.index.len() {
-            let s = self.start;
-            self.index.drain(..s);
-            self.t_order.drain(..s);
-            self.flight_level.drain(..s);
-            self.speed_m_s.drain(..s);
-            self.start = 0;
+            self.compact();
         }
         self.disordered |= self.t_order.last().is_some_and(|&u| p.t_order < u);
         self.index.push(p.index);
         self.t_order.push(p.t_order);
         self.flight_level.push(p.flight_level);
         self.speed_m_s.push(p.speed_m_s);
+    }
+
+    /// Removes the points let go of (rare: once per `RAW_COMPACT_AT` points or more).
+    #[cold]
+    #[inline(never)]
+    fn compact(&mut self) {
+        let s = self.start;
+        self.index.drain(..s);
+        self.t_order.drain(..s);
+        self.flight_level.drain(..s);
+        self.speed_m_s.drain(..s);
+        self.start = 0;
     }
 
     /// Lets go of the points before window index `base`; returns how many.
