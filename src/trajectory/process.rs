@@ -230,10 +230,17 @@ impl<T> Queue<T> {
 
     pub fn push_back(&mut self, item: T) {
         if self.start >= QUEUE_COMPACT_AT && 2 * self.start >= self.items.len() {
-            self.items.drain(..self.start);
-            self.start = 0;
+            self.compact();
         }
         self.items.push(item);
+    }
+
+    /// Removes the items let go of (rare: once per `QUEUE_COMPACT_AT` items or more).
+    #[cold]
+    #[inline(never)]
+    fn compact(&mut self) {
+        self.items.drain(..self.start);
+        self.start = 0;
     }
 
     pub fn front(&self) -> Option<&T> {
