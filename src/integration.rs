@@ -689,7 +689,7 @@ fn chain_portable(
         prepared,
         &masses,
         &mut lanes.passes,
-        LaneFinish::SecondPass,
+        LaneFinish::SecondPass(&a.fuel_flow_kg_s),
     );
     let b = Pass::of(&lanes.passes, &prepared.terms);
 
@@ -852,11 +852,13 @@ fn exact_lane_fuel_flow_kg_s(
 
 /// What [`finish_lanes_portable`] computes for [`integrate_prepared_chain`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum LaneFinish {
-    /// `PreparedLanes::finish_thrust` (what `Pass::of` reads), into fresh lanes.
+enum LaneFinish<'a> {
+    /// `PreparedLanes::finish_thrust` (what `Pass::of` reads), into fresh lanes (the
+    /// mass-loss iteration from ṁ = 0: the start's fuel flow is no better a guess).
     FirstPass,
-    /// The same into the lanes of the first pass, at other masses.
-    SecondPass,
+    /// The same into the lanes of the first pass, at other masses (from its fuel flows:
+    /// grams of mass away, one Newton step fewer than from ṁ = 0).
+    SecondPass(&'a [f64; LANES]),
     /// `PreparedLanes::finish`: every output.
     EndPoints,
     /// The same of lanes `0..LANES / 2` alone (the other lanes are not written).
@@ -875,8 +877,12 @@ fn finish_lanes_portable(
     what: LaneFinish,
 ) {
     match what {
-        LaneFinish::FirstPass => prepared.finish_thrust(aircraft, options, mass_kg, out, true),
-        LaneFinish::SecondPass => prepared.finish_thrust(aircraft, options, mass_kg, out, false),
+        LaneFinish::FirstPass => {
+            prepared.finish_thrust(aircraft, options, mass_kg, out, true, &[0.0; LANES])
+        }
+        LaneFinish::SecondPass(start) => {
+            prepared.finish_thrust(aircraft, options, mass_kg, out, false, start)
+        }
         LaneFinish::EndPoints => prepared.finish(aircraft, options, mass_kg, out),
         LaneFinish::EndPointsFirstHalf => {
             // Each lane is computed on its own: the same bits as in all lanes.

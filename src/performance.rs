@@ -112,7 +112,9 @@ impl<const N: usize> PreparedLanes<N> {
     /// read nothing else. `out` must hold the mass-independent outputs the kernel
     /// reads (g_n, sin θ, M, Cd₀, K, the engine's normalising values, flight idle) of
     /// this preparation: with `fresh` they are copied from [`Self::outputs`] first
-    /// (those alone), else they are there from an earlier call.
+    /// (those alone), else they are there from an earlier call. Each lane's mass-loss
+    /// iteration starts from `start_fuel_flow_kg_s` (a guess: the bits then differ
+    /// from [`Self::finish`]'s at rounding level, within its tolerance).
     #[inline(always)]
     pub fn finish_thrust(
         &self,
@@ -121,6 +123,7 @@ impl<const N: usize> PreparedLanes<N> {
         mass_kg: &[f64; N],
         out: &mut PointLanes<N>,
         fresh: bool,
+        start_fuel_flow_kg_s: &[f64; N],
     ) {
         if fresh {
             let given = &self.outputs;
@@ -133,7 +136,14 @@ impl<const N: usize> PreparedLanes<N> {
             out.thrust_coefficient_at_best_efficiency = given.thrust_coefficient_at_best_efficiency;
             out.flight_idle_fuel_flow_kg_s = given.flight_idle_fuel_flow_kg_s;
         }
-        finish_lanes::<N, false, true>(aircraft, options, &self.terms, mass_kg, out);
+        finish_lanes::<N, false, true>(
+            aircraft,
+            options,
+            &self.terms,
+            mass_kg,
+            start_fuel_flow_kg_s,
+            out,
+        );
     }
 
     /// The fuel flow of lane `k` at `mass_kg`: the bits of [`Self::finish`]'s
@@ -150,7 +160,14 @@ impl<const N: usize> PreparedLanes<N> {
     ) -> f64 {
         let lane = self.lane(k);
         let mut out = lane.outputs;
-        finish_lanes::<1, false, false>(aircraft, options, &lane.terms, &[mass_kg], &mut out);
+        finish_lanes::<1, false, false>(
+            aircraft,
+            options,
+            &lane.terms,
+            &[mass_kg],
+            &[0.0],
+            &mut out,
+        );
         out.fuel_flow_kg_s[0]
     }
 }
@@ -196,7 +213,14 @@ impl PreparedPoint {
     #[inline(always)]
     fn finish_fuel_flow(&self, aircraft: &Aircraft, options: &ModelOptions, mass_kg: f64) -> f64 {
         let mut out = self.lanes.outputs;
-        finish_lanes::<1, false, false>(aircraft, options, &self.lanes.terms, &[mass_kg], &mut out);
+        finish_lanes::<1, false, false>(
+            aircraft,
+            options,
+            &self.lanes.terms,
+            &[mass_kg],
+            &[0.0],
+            &mut out,
+        );
         out.fuel_flow_kg_s[0]
     }
 
@@ -314,7 +338,7 @@ pub(crate) fn evaluate_lanes<const N: usize, const ALL: bool>(
     out: &mut PointLanes<N>,
 ) {
     prepare_lanes::<N, ALL>(aircraft, options, s, terms, out);
-    finish_lanes::<N, ALL, false>(aircraft, options, terms, &s.mass_kg, out);
+    finish_lanes::<N, ALL, false>(aircraft, options, terms, &s.mass_kg, &[0.0; N], out);
 }
 
 /// The part of [`evaluate_points`] that does not depend on the mass: writes the outputs
@@ -437,18 +461,21 @@ pub fn finish_points<const N: usize>(
     mass_kg: &[f64; N],
     out: &mut PointLanes<N>,
 ) {
-    finish_lanes::<N, true, false>(aircraft, options, terms, mass_kg, out)
+    finish_lanes::<N, true, false>(aircraft, options, terms, mass_kg, &[0.0; N], out)
 }
 
 /// [`finish_points`]; with `ALL` false only `out.fuel_flow_kg_s` is written (from
 /// the outputs `prepare_lanes::<N, false>` wrote), and with `PASS` also `thrust_n`,
 /// `map_overall_efficiency` and `flight_idle` (`PreparedLanes::finish_thrust`).
+/// Each lane's mass-loss iteration starts from `start_fuel_flow_kg_s` (zeros: the
+/// bits of [`finish_points`] and of the point model).
 #[inline(always)]
 fn finish_lanes<const N: usize, const ALL: bool, const PASS: bool>(
     aircraft: &Aircraft,
     options: &ModelOptions,
     terms: &PreparedTerms<N>,
     mass_kg: &[f64; N],
+    start_fuel_flow_kg_s: &[f64; N],
     out: &mut PointLanes<N>,
 ) {
     let r = &aircraft.record;
@@ -501,8 +528,20 @@ fn finish_lanes<const N: usize, const ALL: bool, const PASS: bool>(
     // which a slope taken at fixed η suffers. A lane that has converged keeps its
     // values while the others finish; the last iterate reports g itself (computed
     // once, after the loop), so thrust, η and ṁ satisfy Eq. (19) exactly.
+    // A lane starts from `start_fuel_flow_kg_s` where the thrust there is positive
+    // (else from ṁ = 0, where the thrust is A: a start past the zero-thrust kink
+    // would end the iteration at once).
+    let mut fuel_flow = [0.0; N];
+    for k in 0..N {
+        let start = start_fuel_flow_kg_s[k];
+        fuel_flow[k] = if a_term[k] - b_term[k] * start > 0.0 {
+            start
+        } else {
+            0.0
+        };
+    }
     let mut it = MassLossIteration {
-        fuel_flow: [0.0; N],
+        fuel_flow,
         thrust: a_term,
         normalised_thrust: [0.0; N],
         map_efficiency: [0.0; N],
