@@ -6,7 +6,9 @@
 //! flight levels follow from Eqs (50)–(51).
 
 use crate::aerodynamics::{drag_polar, reynolds_number, zero_lift_and_induced};
-use crate::air_data::{cas_from_mach_m_s, eas_from_mach_m_s, impact_pressure_from_cas_pa};
+use crate::air_data::{
+    cas_from_mach_m_s, eas_from_mach_m_s, impact_pressure_from_cas_pa, total_temperature_ratio,
+};
 use crate::aircraft::Aircraft;
 use crate::atmosphere::{
     dynamic_viscosity_pa_s, flight_level_from_pressure, pressure_from_flight_level,
@@ -28,6 +30,12 @@ pub const SERVICE_CEILING_CLIMB_RATE_M_S: f64 = 300.0 * FOOT_M / 60.0;
 pub const RELAXATION_FACTOR: f64 = 1.2;
 /// ATC speed limit below FL100: 250 kt CAS (Eq. 64).
 pub const ATC_SPEED_LIMIT_CAS_M_S: f64 = 250.0 * KNOT_M_S;
+
+/// How far (relative) from the impact pressure of 250 kt CAS [`check_envelope_lanes`]
+/// decides the 250-kt test from its power-free impact pressure: far above that form's
+/// error (a few ulps over the M² of p_i ≈ 0.7 p M², i.e. < 1e-12 down to M = 0.01)
+/// and the rounding of the exact test's two powers.
+const ATC_TEST_MARGIN: f64 = 1e-9;
 /// The flight level below which the ATC speed limit applies.
 pub const ATC_SPEED_LIMIT_BELOW_FL: f64 = 100.0;
 
@@ -492,8 +500,9 @@ pub fn check_envelope(
 /// [`check_envelope`] of N points at once, lane `k` the flags of `check_envelope(
 /// aircraft, mach[k], fl[k], lane k of point, relaxed)`: the same operations in the
 /// same order, written without branches (every test computed, the results masked)
-/// so that the lane loop compiles to vector instructions; only the 250-kt test, whose
-/// calibrated airspeed needs a power, runs for the lanes below FL100 alone. For the
+/// so that the lane loop compiles to vector instructions; only the 250-kt test of a
+/// lane within `ATC_TEST_MARGIN` of the limit, whose calibrated airspeed needs two
+/// powers, runs for that lane alone. For the
 /// whole-flight integration's end points (`PointLanes`).
 #[inline(always)]
 pub fn check_envelope_lanes<const N: usize>(
@@ -538,11 +547,35 @@ pub fn check_envelope_lanes<const N: usize>(
         any_low |= f < ATC_SPEED_LIMIT_BELOW_FL;
     }
     if any_low {
+        // CAS above 250 kt is the impact pressure above that of 250 kt (Eq. B5 is
+        // monotone). With p_i from (1 + 0.2 M²)³ √(1 + 0.2 M²) (Eq. B1 without the
+        // power, a few ulps from it) the lanes farther from the limit than
+        // `ATC_TEST_MARGIN` are decided in the vector loop, as the exact test decides
+        // them; those nearer (few) take the exact test.
+        let limit_pa = impact_pressure_from_cas_pa(ATC_SPEED_LIMIT_CAS_M_S);
+        let (over_pa, under_pa) = (
+            limit_pa * (1.0 + ATC_TEST_MARGIN),
+            limit_pa * (1.0 - ATC_TEST_MARGIN),
+        );
+        let mut near = [false; N];
+        let mut any_near = false;
         for k in 0..N {
-            if fl[k] < ATC_SPEED_LIMIT_BELOW_FL
-                && cas_from_mach_m_s(mach[k], point.static_pressure_pa[k]) > ATC_SPEED_LIMIT_CAS_M_S
-            {
-                bits[k] |= LimitFlags::ATC_250_KT.bits();
+            let low = fl[k] < ATC_SPEED_LIMIT_BELOW_FL;
+            let x = total_temperature_ratio(mach[k]);
+            let p_i = point.static_pressure_pa[k] * (x * x * x * x.sqrt() - 1.0);
+            let (over, under) = (p_i > over_pa, p_i < under_pa);
+            bits[k] |= flag(low & over, LimitFlags::ATC_250_KT);
+            near[k] = low & !over & !under;
+            any_near |= near[k];
+        }
+        if any_near {
+            for k in 0..N {
+                if near[k]
+                    && cas_from_mach_m_s(mach[k], point.static_pressure_pa[k])
+                        > ATC_SPEED_LIMIT_CAS_M_S
+                {
+                    bits[k] |= LimitFlags::ATC_250_KT.bits();
+                }
             }
         }
     }
@@ -611,6 +644,48 @@ mod tests {
         }
         assert_eq!(seen, (1 << 7) - 1, "{seen:b}");
         assert_eq!(compared, 3200);
+    }
+
+    #[test]
+    fn lanes_250_kt_test_is_the_exact_test_at_the_limit() {
+        // Mach numbers at 250 kt CAS times 1 ± δ, δ from 0 (the exact test's rounding
+        // decides) through the margin to far from it, at pressures from FL0 to FL100:
+        // the lanes' ATC flag is the exact test's (CAS from Eqs B1, B6 against 250 kt),
+        // and it is set on both sides where the exact test sets it.
+        let a = a320();
+        let deltas = [0.0, 1e-15, 1e-13, 1e-11, 1e-9, 2e-9, 1e-7, 1e-3, 0.2];
+        let (mut set, mut clear) = (0, 0);
+        for step in 0..40 {
+            let p = 69_700.0 + 800.0 * step as f64;
+            let mut lanes = PointLanes::<8>::zeroed();
+            lanes.static_pressure_pa = [p; 8];
+            for sign in [-1.0, 1.0] {
+                for chunk in deltas.chunks(8).chain([&deltas[1..]]) {
+                    let mut mach = [0.5; 8];
+                    for (m, d) in mach.iter_mut().zip(chunk) {
+                        let cas = ATC_SPEED_LIMIT_CAS_M_S * (1.0 + sign * d);
+                        *m = crate::air_data::mach_from_cas(cas, p);
+                    }
+                    let fl = [50.0; 8];
+                    let got = check_envelope_lanes(a, &mach, &fl, &lanes, false);
+                    for k in 0..8 {
+                        let exact = cas_from_mach_m_s(mach[k], p) > ATC_SPEED_LIMIT_CAS_M_S;
+                        assert_eq!(
+                            got[k].contains(LimitFlags::ATC_250_KT),
+                            exact,
+                            "p {p} M {}",
+                            mach[k]
+                        );
+                        if exact {
+                            set += 1;
+                        } else {
+                            clear += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(set > 300 && clear > 300, "{set} {clear}");
     }
 
     #[test]
