@@ -14,7 +14,9 @@ Jobs:
           flight` (the CLI, CPU time of the process) and psm_flight_run (in process)
           against PSFlight.eval. A flight takes milliseconds, so each round runs the
           three flight jobs `--flight-repeats` times, interleaved: the best of
-          rounds x repeats, the same number of tries for each side.
+          rounds x repeats, the same number of tries for each side. Then the two
+          in-process flight jobs back to back (each run `--flight-repeats` times in a
+          row, three groups alternated): warm, as an inventory's loop runs them.
 
 Run through benches/peers/run.sh (builds, creates the venv). Usage:
   peers.py [--points N] [--rounds R] [--flight-repeats K]
@@ -344,6 +346,19 @@ def main():
                                                   "-o", os.path.join(tmp, "flight.csv")]))
             keep("psmodel psm_flight_run (in process)", cpu(sample.run)[0])
             keep("pycontrails PSFlight.eval", cpu(lambda: ps.eval(fl_obj.copy()))[0])
+    # The flights back to back (warm): each side run `flight_repeats` times in a row,
+    # three such groups alternated. A program that runs many flights one after the
+    # other (an inventory) sees these; the interleaved figures above have the other
+    # jobs' memory and caches in between, which costs PSFlight (pandas, numpy
+    # allocations) more than psm_flight_run.
+    warm = {}
+    for _ in range(3):
+        for name, job in (("psmodel psm_flight_run, back to back", sample.run),
+                          ("pycontrails PSFlight.eval, back to back",
+                           lambda: ps.eval(fl_obj.copy()))):
+            for _ in range(args.flight_repeats):
+                warm[name] = min(warm.get(name, float("inf")), cpu(job)[0])
+    best.update(warm)
     for w in workers.values():
         w.stdin.write("stop\n")
         w.stdin.close()
@@ -366,6 +381,9 @@ def main():
           f"{best['pycontrails PSFlight.eval'] / best['psmodel psm_flight_run (in process)']:5.2f} x"
           "  (psm_flight_run through ctypes; the flight copied for PSFlight is in its time)")
     print(f"flight CLI / PSFlight.eval:      {best['pycontrails PSFlight.eval'] / best['psmodel flight CLI']:5.2f} x")
+    print(f"flight back to back / PSFlight.eval back to back: "
+          f"{best['pycontrails PSFlight.eval, back to back'] / best['psmodel psm_flight_run, back to back']:5.2f} x"
+          "  (each side's runs in a row: warm caches and allocator)")
 
 
 if __name__ == "__main__":
