@@ -191,13 +191,7 @@ mod tests {
         // Latitudes, flight levels, ground speeds and tracks across the accepted ranges
         // (and the edges, the quadrant boundaries, ±0): the lane versions against
         // `trig::sin_cos_deg` and `vertical_acceleration_m_s2`, bit for bit.
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x2545_f491_4f6c_dd1du64);
         let mut angles = vec![0.0, -0.0, 90.0, -90.0, 180.0, 270.0, 360.0, 720.0, -360.0];
         for k in -16..=16 {
             let edge = 45.0 * k as f64;

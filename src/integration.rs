@@ -1143,13 +1143,7 @@ mod tests {
         // path against the one-state path, bit for bit, and the same errors.
         let a = AircraftDatabase::embedded().get("A320").unwrap();
         let o = ModelOptions::default();
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x9e37_79b9_7f4a_7c15u64);
         let mut compared = 0;
         for _ in 0..400 {
             let mut states = [FlightState::steady(0.0, 0.0, 0.0); 2];
@@ -1229,13 +1223,7 @@ mod tests {
         // same final masses and end points, bit for bit, on climbs and descents.
         let a = AircraftDatabase::embedded().get("A320").unwrap();
         let o = ModelOptions::default();
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x2545_f491_4f6c_dd1du64);
         let mut compared = 0;
         for _ in 0..100 {
             let mut s = FlightState::steady(0.0, 0.4 + 0.4 * uniform(), 50.0 + 330.0 * uniform());
@@ -1332,13 +1320,7 @@ mod tests {
         // masses against `integrate_prepared_interval` step by step (the exact stages),
         // its end points against the point model at its masses, bit for bit.
         let a = AircraftDatabase::embedded().get("A320").unwrap();
-        let mut x = 0x51_7cc1_b727_220au64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x51_7cc1_b727_220au64);
         let (mut chains, mut steps, mut worst) = (0, 0, 0.0f64);
         for run in 0..300 {
             let o = ModelOptions {

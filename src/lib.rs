@@ -40,6 +40,9 @@ pub mod ranges;
 pub mod trajectory;
 pub mod trig;
 
+#[cfg(test)]
+mod test_rng;
+
 pub use aircraft::{Aircraft, AircraftDatabase, AircraftRecord};
 pub use atmosphere::Atmosphere;
 pub use batch::{evaluate_batch, evaluate_batch_parallel};

@@ -599,13 +599,7 @@ mod tests {
         // lanes' flags are `check_state`'s, and every flag occurs.
         let a = a320();
         let o = ModelOptions::default();
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x9e37_79b9_7f4a_7c15u64);
         let mut seen = 0u32;
         let mut compared = 0;
         for run in 0..400 {

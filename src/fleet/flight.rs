@@ -846,13 +846,7 @@ mod tests {
     fn haversine_matches_the_library_formula() {
         // The same formula on the library's sine and arcsine (half differences in
         // degrees): steps from 1 m to 2,000 km, anywhere, across the antimeridian.
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x9e37_79b9_7f4a_7c15u64);
         for _ in 0..20_000 {
             let lat0 = 170.0 * uniform() - 85.0;
             let lon0 = 360.0 * uniform() - 180.0;

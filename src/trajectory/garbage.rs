@@ -225,13 +225,7 @@ mod tests {
         // head-wind allowance: the bound of the grid level decides only points it can
         // decide, and the verdicts are those of the pressure itself.
         use crate::trajectory::input::{Sample, Speed};
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x2545_f491_4f6c_dd1du64);
         let (mut slow, mut judged) = (0, 0);
         for ac in crate::aircraft::AircraftDatabase::embedded().iter() {
             let floor = SpeedFloor::new(ac);

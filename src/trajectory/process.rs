@@ -597,6 +597,27 @@ impl<'a, T> FlightProcessor<'a, T> {
     }
 }
 
+/// Every output of `p` for `samples` pushed in order, and the summary (for the tests
+/// that compare two ways of processing the same record).
+#[cfg(test)]
+pub(super) fn run_all(
+    mut p: FlightProcessor<'_, ()>,
+    samples: &[Sample],
+) -> (Vec<PointOutput>, Summary) {
+    let mut out = Vec::new();
+    for s in samples {
+        p.push(*s, ());
+        while let Some((o, ())) = p.next_output() {
+            out.push(o);
+        }
+    }
+    p.finish();
+    while let Some((o, ())) = p.next_output() {
+        out.push(o);
+    }
+    (out, p.summary().clone())
+}
+
 /// Whether a bad point's reason is about its time (its time cannot be used).
 pub(super) fn is_time_reason(bad: &BadPoint) -> bool {
     matches!(

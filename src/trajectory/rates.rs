@@ -507,7 +507,7 @@ mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
     use crate::trajectory::input::Speed;
-    use crate::trajectory::process::{FlightProcessor, TrajectoryOptions};
+    use crate::trajectory::process::{run_all, FlightProcessor, TrajectoryOptions};
     use crate::trajectory::smoothing::LineFit;
     use crate::trajectory::status::StatusKind;
     use crate::trajectory::synthetic::sample_flight_samples;
@@ -526,18 +526,8 @@ mod tests {
             if separate {
                 p = p.with_separate_rate_lines();
             }
-            let mut out = Vec::new();
-            for s in samples {
-                p.push(*s, ());
-                while let Some((o, ())) = p.next_output() {
-                    out.push(o);
-                }
-            }
-            p.finish();
-            while let Some((o, ())) = p.next_output() {
-                out.push(o);
-            }
-            (out, format!("{:?}", p.summary()))
+            let (out, summary) = run_all(p, samples);
+            (out, format!("{summary:?}"))
         };
         let recorded = sample_flight_samples();
         let ground = |s: &mut crate::trajectory::Sample| {

@@ -896,7 +896,7 @@ mod tests {
     use super::*;
     use crate::aircraft::AircraftDatabase;
     use crate::trajectory::input::Speed;
-    use crate::trajectory::process::{FlightProcessor, TrajectoryOptions};
+    use crate::trajectory::process::{run_all, FlightProcessor, TrajectoryOptions};
     use crate::trajectory::status::StatusKind;
     use crate::trajectory::synthetic::sample_flight_samples;
 
@@ -912,18 +912,7 @@ mod tests {
             if portable {
                 p = p.with_portable_spike_test();
             }
-            let mut out = Vec::new();
-            for s in samples {
-                p.push(*s, ());
-                while let Some((o, ())) = p.next_output() {
-                    out.push(o);
-                }
-            }
-            p.finish();
-            while let Some((o, ())) = p.next_output() {
-                out.push(o);
-            }
-            out
+            run_all(p, samples).0
         };
         let recorded = sample_flight_samples();
         let mut spiky = recorded.clone();
