@@ -402,25 +402,8 @@ impl<'a, T> Integrator<'a, T> {
 
     /// Takes the next point: into the window, which goes on (`run_window`) when full.
     pub fn route(&mut self, d: Derived<T>) {
-        let Derived {
-            tag,
-            time_s,
-            air,
-            rates,
-            after_gap,
-            spike_unchecked,
-            hint,
-        } = d;
-        self.window.push(Derived {
-            tag: (),
-            time_s,
-            air,
-            rates,
-            after_gap,
-            spike_unchecked,
-            hint,
-        });
-        self.window_tags.push(tag);
+        self.window.push(d.with_tag(()));
+        self.window_tags.push(d.tag);
         if self.window.len() == WINDOW_POINTS {
             self.run_window();
         }
