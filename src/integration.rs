@@ -1215,6 +1215,17 @@ mod tests {
         assert!(compared > 200, "{compared}");
     }
 
+    /// The fuel flow at the chain's start, `state` at `mass_kg`, if it passes the checks.
+    fn start_fuel_flow(
+        a: &crate::aircraft::Aircraft,
+        state: &FlightState,
+        mass_kg: f64,
+        o: &ModelOptions,
+    ) -> Option<f64> {
+        let start = check_point(a, &FlightState { mass_kg, ..*state }, o).ok()?;
+        Some(fuel_flow_checked(a, &start, o))
+    }
+
     #[test]
     fn chain_with_its_ends_in_the_first_half_gives_the_same_bits() {
         // The whole-flight window's layout (ends in lanes 0..8, midpoints in 8..16,
@@ -1253,17 +1264,9 @@ mod tests {
             };
             let dt: Vec<f64> = (0..8).map(|_| 1.0 + 4.0 * uniform()).collect();
             let m0 = a.mtom_kg * (0.6 + 0.3 * uniform());
-            let Ok(start) = check_point(
-                a,
-                &FlightState {
-                    mass_kg: m0,
-                    ..states[0]
-                },
-                &o,
-            ) else {
+            let Some(k1) = start_fuel_flow(a, &states[0], m0, &o) else {
                 continue;
             };
-            let k1 = fuel_flow_checked(a, &start, &o);
             let run = |mid_lane: fn(usize) -> usize, end_lane: fn(usize) -> usize| {
                 let mut lanes = StateLanes::<LANES>::zeroed();
                 let mut intervals = Vec::new();
@@ -1375,17 +1378,9 @@ mod tests {
             };
             prepare_lanes(a, &o, &lanes, &mut prepared);
             let m0 = a.mtom_kg * (0.5 + 0.5 * uniform());
-            let Ok(start) = check_point(
-                a,
-                &FlightState {
-                    mass_kg: m0,
-                    ..states[0]
-                },
-                &o,
-            ) else {
+            let Some(k1) = start_fuel_flow(a, &states[0], m0, &o) else {
                 continue;
             };
-            let k1 = fuel_flow_checked(a, &start, &o);
             let floor = 0.4 * a.mtom_kg;
             let mut chain = ChainLanes::zeroed();
             let mut final_mass_kg = [0.0; LANES / 2];

@@ -10,6 +10,20 @@ fn psmodel() -> Command {
     Command::new(env!("CARGO_BIN_EXE_psmodel"))
 }
 
+/// `psmodel flight -` (the trajectory on standard input) for an A320 at 0.8 MTOM.
+fn flight_stdin_command() -> Command {
+    let mut c = psmodel();
+    c.args([
+        "flight",
+        "-",
+        "--aircraft",
+        "A320",
+        "--initial-mass-fraction",
+        "0.8",
+    ]);
+    c
+}
+
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("psmodel-cli-io-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -228,15 +242,7 @@ fn flight_from_stdin(input: &[u8], args: &[&str], dir: &std::path::Path, tag: &s
         dir.join(format!("{tag}.csv")),
         dir.join(format!("{tag}.json")),
     );
-    let mut child = psmodel()
-        .args([
-            "flight",
-            "-",
-            "--aircraft",
-            "A320",
-            "--initial-mass-fraction",
-            "0.8",
-        ])
+    let mut child = flight_stdin_command()
         .args(args)
         .args(["-o", output.to_str().unwrap()])
         .args(["--summary-json", json.to_str().unwrap()])
@@ -325,15 +331,7 @@ fn three_threads_write_the_bytes_of_one() {
 fn three_threads_end_on_a_write_error() {
     let sample = include_bytes!("../../data/sample_flight.csv");
     for threads in ["1", "2"] {
-        let mut child = psmodel()
-            .args([
-                "flight",
-                "-",
-                "--aircraft",
-                "A320",
-                "--initial-mass-fraction",
-                "0.8",
-            ])
+        let mut child = flight_stdin_command()
             .args(["--threads", threads, "-o", "/dev/full"])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
